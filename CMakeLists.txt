@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.22)
+project(kme VERSION 0.1.0 DESCRIPTION "KME - Kouretes Motion Editor, new implementation" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "build type" FORCE)
+endif()
+
+# programs land in build/bin, bundled data in build/share/kme
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(KME_SHARE_DIR ${CMAKE_BINARY_DIR}/share/kme)
+
+option(KME_BUILD_TESTS "build the unit and integration tests" ON)
+option(KME_BUILD_BENCH "build the benchmarks in bench/" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+include(GNUInstallDirs)
+if(KME_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# copy bundled robots and motions beside the programs (build/share/kme)
+file(GLOB KME_DATA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/robots/* ${CMAKE_SOURCE_DIR}/data/motions/*)
+add_custom_target(kme_data ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_SOURCE_DIR}/data ${KME_SHARE_DIR}
+  DEPENDS ${KME_DATA_FILES}
+  COMMENT "copying bundled robots and motions to ${KME_SHARE_DIR}")
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kme)
+
+# layers, each depending only on the ones above it
+add_subdirectory(executor)      # dependency-free header for robot controllers
+add_subdirectory(libkme)        # toolkit-free core
+add_subdirectory(sim)           # MuJoCo simulation of the Nao (physics; no other KME code)
+add_subdirectory(cli)           # kme command line tool
+add_subdirectory(examples/controller)
+if(KME_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,22 @@
+# kme: the command line tool (inspect, check, convert motions; list robots)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+set(KME_CLI_VERSION "${CMAKE_PROJECT_VERSION}")
+if(NOT KME_CLI_VERSION)
+  set(KME_CLI_VERSION "0.1.0")
+endif()
+
+add_executable(kme
+  main.cpp
+  cli_common.cpp
+  commands_files.cpp
+  commands_robots.cpp
+)
+target_link_libraries(kme PRIVATE kme::core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(kme PRIVATE KME_VERSION="${KME_CLI_VERSION}")
+install(TARGETS kme)
+
+if(KME_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,133 @@
+#include "cli_common.hpp"
+
+#include <cmath>
+#include <iostream>
+
+#include "kme/numbers.hpp"
+
+namespace kme::cli {
+
+void fail(const std::string& message, int code) { throw Failure(message, code); }
+
+int error_exit(const std::string& message, int code) {
+  std::string line = message;
+  for (auto& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  std::cerr << "kme: " << line << "\n";
+  return code;
+}
+
+std::string describe(const Diagnostic& d, const std::string& fallback_file) {
+  const std::string& file = d.file.empty() ? fallback_file : d.file;
+  std::string out;
+  if (!file.empty()) {
+    out = file;
+    if (d.line > 0) out += ":" + std::to_string(d.line);
+    out += ": ";
+  }
+  return out + d.message;
+}
+
+void print_warnings(const Diagnostics& diags, const std::string& fallback_file, bool include_errors) {
+  for (const auto& d : diags.all())
+    if (d.severity == Severity::warning || include_errors) std::cerr << "warning: " << describe(d, fallback_file) << "\n";
+}
+
+std::string error_line(const Diagnostics& diags, const std::string& fallback_file, bool aborting) {
+  const Diagnostic* first = nullptr;
+  for (const auto& d : diags.all())
+    if (d.severity == Severity::error) {
+      first = &d;
+      break;
+    }
+  if (!first) return {};
+  std::string line = describe(*first, fallback_file);
+  // the readers say "; skipped" because they go on; a command that stops at the error did not skip
+  constexpr std::string_view skipped = "; skipped";
+  if (aborting && line.ends_with(skipped)) line.resize(line.size() - skipped.size());
+  if (auto more = diags.error_count() - 1; more > 0)
+    line += " (and " + std::to_string(more) + " more error" + (more > 1 ? "s" : "") + ")";
+  return line;
+}
+
+nlohmann::json to_json(const Diagnostic& d) { return {{"line", d.line}, {"message", d.message}}; }
+
+nlohmann::json to_json(const Diagnostics& diags, bool errors) {
+  auto list = nlohmann::json::array();
+  for (const auto& d : diags.all())
+    if ((d.severity == Severity::error) == errors) list.push_back(to_json(d));
+  return list;
+}
+
+std::string human_number(double v) {
+  if (!std::isfinite(v)) return format_double(v);
+  std::string s = format_fixed(v, 6);
+  if (s.find('.') != std::string::npos) {
+    while (s.back() == '0') s.pop_back();
+    if (s.back() == '.') s.pop_back();
+  }
+  return s;
+}
+
+std::optional<RobotDescription> robot_option(const std::string& name_or_path) {
+  if (name_or_path.empty()) return std::nullopt;
+  auto loaded = find_robot(name_or_path);
+  if (!loaded.robot || loaded.diagnostics.has_errors()) {
+    auto line = error_line(loaded.diagnostics, "", false);
+    fail(line.empty() ? "cannot load robot '" + name_or_path + "'" : line);
+  }
+  print_warnings(loaded.diagnostics);
+  return std::move(loaded.robot);
+}
+
+std::optional<MotionFormat> format_option(const std::string& name, const char* option) {
+  if (name.empty()) return std::nullopt;
+  auto f = format_from_name(name);
+  if (!f) fail(std::string(option) + ": unknown format '" + name + "' (use kme, kmotion or csv)", exit_usage);
+  return f;
+}
+
+MotionFormat format_of(const std::string& path, std::optional<MotionFormat> forced, const char* option) {
+  if (forced) return *forced;
+  if (auto f = format_from_path(path)) return *f;
+  fail(path + ": unknown motion file type (use .kme, .kmotion or .csv, or say " + option + " kme|kmotion|csv)");
+}
+
+CLI::Validator format_validator() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        return format_from_name(s) ? std::string() : "unknown format '" + s + "' (use kme, kmotion or csv)";
+      },
+      "kme|kmotion|csv");
+}
+
+CLI::Validator positive_factor_validator() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        auto v = parse_double(s);
+        if (!v || !std::isfinite(*v) || *v <= 0) return "must be a finite number > 0, not '" + excerpt(s) + "'";
+        return {};
+      },
+      "FACTOR>0");
+}
+
+LoadedMotion load_motion(const std::string& path, const std::optional<RobotDescription>& robot,
+                         std::optional<MotionFormat> forced_format) {
+  LoadedMotion out;
+  out.format = format_of(path, forced_format, "--from");
+  out.read = read_motion_file(path, robot ? &*robot : nullptr, out.format);
+  if (robot) {
+    out.robot_note = "given with --robot";
+  } else if (!out.read.robot_note.empty()) {
+    out.robot_note = out.read.robot_note;
+  } else if (out.read.robot) {
+    out.robot_note = "named by the file";
+  } else if (out.read.motion && !out.read.motion->robot.empty()) {
+    out.robot_note = "named by the file, but not a bundled robot; say --robot";
+  } else if (out.read.motion) {
+    out.robot_note = "no bundled robot matches; say --robot";
+  }
+  return out;
+}
+
+}  // namespace kme::cli

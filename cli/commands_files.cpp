@@ -1,0 +1,234 @@
+// kme info, check, convert, mirror, scale: commands on motion files.
+#include <iostream>
+#include <memory>
+
+#include "cli_common.hpp"
+#include "kme/check.hpp"
+#include "kme/transform.hpp"
+
+namespace kme::cli {
+
+namespace {
+
+const char* const robot_help = "robot: a bundled name (see 'kme robots') or a robot description file";
+const char* const from_help = "input format kme|kmotion|csv (default: by the input's extension)";
+
+// ---- kme info -----------------------------------------------------------------------------
+
+struct InfoOptions {
+  std::string file, robot, from;
+  bool json = false;
+};
+
+int run_info(const InfoOptions& o) {
+  auto robot = robot_option(o.robot);
+  auto loaded = load_motion(o.file, robot, format_option(o.from, "--from"));
+  const auto& read = loaded.read.diagnostics;
+  const Motion empty;
+  const Motion& motion = loaded.read.motion ? *loaded.read.motion : empty;
+
+  Diagnostics checks;
+  if (loaded.read.motion && loaded.robot()) {
+    CheckOptions options;
+    options.file = o.file;
+    checks = check_motion(motion, *loaded.robot(), options);
+  }
+  const std::string robot_name = loaded.robot() ? loaded.robot()->name : motion.robot;
+
+  if (o.json) {
+    // "warnings" holds every finding (read errors and warnings, check findings); "errors" the read errors
+    auto warnings = nlohmann::json::array();
+    for (const auto& d : read.all()) warnings.push_back(to_json(d));
+    for (const auto& d : checks.all()) warnings.push_back(to_json(d));
+    nlohmann::json doc = {{"robot", robot_name},
+                          {"joints", motion.joints.size()},
+                          {"poses", motion.poses.size()},
+                          {"duration", motion.duration()},
+                          {"warnings", warnings},
+                          {"errors", to_json(read, true)}};
+    std::cout << doc.dump(2) << "\n";
+  } else {
+    std::cout << "file:      " << o.file << " (" << to_string(loaded.format) << ")\n"
+              << "robot:     " << (robot_name.empty() ? "unknown" : robot_name)
+              << (loaded.robot_note.empty() ? "" : " (" + loaded.robot_note + ")") << "\n"
+              << "joints:    " << motion.joints.size() << "\n"
+              << "poses:     " << motion.poses.size() << "\n"
+              << "duration:  " << human_number(motion.duration()) << " s\n";
+    if (loaded.read.motion && !loaded.robot()) std::cout << "check:     not done (the robot is not known)\n";
+    std::cout << "errors:    " << read.error_count() << "\n";
+    for (const auto& d : read.all())
+      if (d.severity == Severity::error) std::cout << "  " << describe(d, o.file) << "\n";
+    std::cout << "warnings:  " << read.warning_count() + checks.all().size() << "\n";
+    for (const auto& d : read.all())
+      if (d.severity == Severity::warning) std::cout << "  " << describe(d, o.file) << "\n";
+    for (const auto& d : checks.all()) std::cout << "  " << describe(d, o.file) << "\n";
+  }
+  if (read.has_errors()) return error_exit(error_line(read, o.file, false));
+  return exit_ok;
+}
+
+// ---- kme check ----------------------------------------------------------------------------
+
+struct CheckCmdOptions {
+  std::string file, robot, from;
+  bool json = false, no_speed = false;
+};
+
+int run_check(const CheckCmdOptions& o) {
+  auto robot = robot_option(o.robot);
+  auto loaded = load_motion(o.file, robot, format_option(o.from, "--from"));
+  const auto& read = loaded.read.diagnostics;
+  if (!loaded.read.motion) fail(error_line(read, o.file));
+  if (!loaded.robot()) fail(o.file + ": the robot is not known (" + loaded.robot_note + ")");
+  const Motion& motion = *loaded.read.motion;
+  CheckOptions options;
+  options.file = o.file;
+  options.check_speed = !o.no_speed;
+  auto findings = check_motion(motion, *loaded.robot(), options);
+
+  if (o.json) {
+    auto list = nlohmann::json::array();
+    for (const auto& d : findings.all()) list.push_back(to_json(d));
+    nlohmann::json doc = {{"robot", loaded.robot()->name},
+                          {"poses", motion.poses.size()},
+                          {"findings", list},
+                          {"warnings", to_json(read, false)},
+                          {"errors", to_json(read, true)}};
+    std::cout << doc.dump(2) << "\n";
+  } else {
+    print_warnings(read, o.file);
+    for (const auto& d : findings.all()) std::cout << describe(d, o.file) << "\n";
+    if (findings.empty())
+      std::cout << o.file << ": no findings (" << motion.poses.size() << " poses checked against robot "
+                << loaded.robot()->name << ")\n";
+    else
+      std::cout << o.file << ": " << findings.all().size() << " finding" << (findings.all().size() > 1 ? "s" : "")
+                << "\n";
+  }
+  if (read.has_errors()) return error_exit(error_line(read, o.file, false));
+  return findings.empty() ? exit_ok : exit_findings;
+}
+
+// ---- kme convert / mirror / scale ---------------------------------------------------------
+
+struct ConvertOptions {
+  std::string in, out, robot, to, from;
+  bool mirror = false;
+  double scale = 1;
+  bool keep_going = false, verbose = false;
+};
+
+int run_convert(const ConvertOptions& o) {
+  auto robot = robot_option(o.robot);
+  // the output's format first: a wrong name is found before any work is done
+  const MotionFormat out_format = format_of(o.out, format_option(o.to, "--to"), "--to");
+  auto loaded = load_motion(o.in, robot, format_option(o.from, "--from"));
+  const auto& read = loaded.read.diagnostics;
+  if (!loaded.read.motion) fail(error_line(read, o.in));
+  if (read.has_errors() && !o.keep_going) {
+    print_warnings(read, o.in);
+    fail(error_line(read, o.in) + "; nothing written (--keep-going writes the poses that could be read)");
+  }
+  print_warnings(read, o.in, /*include_errors=*/true);
+
+  Motion motion = *loaded.read.motion;
+  const RobotDescription* r = loaded.robot();
+  if (o.mirror) {
+    if (!r) fail(o.in + ": mirroring needs the robot's mirror map, and the robot is not known; say --robot");
+    std::string error;
+    motion = mirror(motion, *r, &error);
+    if (!error.empty()) fail(o.in + ": " + error);
+  }
+  if (o.scale != 1) motion = scale_time(motion, o.scale);
+
+  Diagnostics written;
+  auto error = write_motion_file(o.out, motion, r, out_format, &written);
+  if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);
+  print_warnings(written, o.out);
+  if (o.verbose)
+    std::cerr << "kme: wrote " << o.out << " (" << to_string(out_format) << ", " << motion.poses.size()
+              << " poses, " << human_number(motion.duration()) << " s, robot "
+              << (motion.robot.empty() ? "unknown" : motion.robot) << ")\n";
+  return exit_ok;
+}
+
+// options convert, mirror and scale share
+void add_io_options(CLI::App* sub, ConvertOptions& o) {
+  sub->add_option("--robot", o.robot, robot_help)->option_text("NAME|FILE");
+  sub->add_option("--to", o.to, "output format kme|kmotion|csv (default: by OUT's extension)")
+      ->check(format_validator())
+      ->option_text("FORMAT");
+  sub->add_option("--from", o.from, from_help)->check(format_validator())->option_text("FORMAT");
+  sub->add_flag("--keep-going", o.keep_going,
+                "write the poses that could be read even if some could not (errors shown as warnings)");
+  sub->add_flag("-v,--verbose", o.verbose, "say what was written");
+}
+
+void add_in_out(CLI::App* sub, ConvertOptions& o) {
+  sub->add_option("IN", o.in, "input motion file (.kme, .kmotion, .csv)")->required();
+  sub->add_option("OUT", o.out, "output motion file, written atomically (format by extension unless --to)")
+      ->required();
+}
+
+}  // namespace
+
+void add_file_commands(CLI::App& app, std::vector<Command>& commands) {
+  {
+    auto o = std::make_shared<InfoOptions>();
+    auto* sub = app.add_subcommand("info", "summary of a motion file: robot, joints, poses, duration, findings");
+    sub->add_option("FILE", o->file, "motion file (.kme, .kmotion, .csv)")->required();
+    sub->add_option("--robot", o->robot, robot_help)->option_text("NAME|FILE");
+    sub->add_option("--from", o->from, from_help)->check(format_validator())->option_text("FORMAT");
+    sub->add_flag("--json", o->json, "print JSON: robot, joints, poses, duration, warnings, errors");
+    sub->footer("Exit status: 0 read without errors (warnings are fine), 1 read errors (what was read is "
+                "still shown), 2 usage error.");
+    commands.push_back({sub, [o] { return run_info(*o); }});
+  }
+  {
+    auto o = std::make_shared<CheckCmdOptions>();
+    auto* sub = app.add_subcommand("check", "check a motion against its robot: limits, times, speeds");
+    sub->add_option("FILE", o->file, "motion file (.kme, .kmotion, .csv)")->required();
+    sub->add_option("--robot", o->robot, robot_help)->option_text("NAME|FILE");
+    sub->add_option("--from", o->from, from_help)->check(format_validator())->option_text("FORMAT");
+    sub->add_flag("--no-speed", o->no_speed, "do not check joint speeds against the robot's max velocities");
+    sub->add_flag("--json", o->json, "print JSON: robot, poses, findings, warnings, errors");
+    sub->footer("Exit status: 0 no findings, 3 findings (listed on stdout), 1 the file could not be read "
+                "(or only in part), 2 usage error.");
+    commands.push_back({sub, [o] { return run_check(*o); }});
+  }
+  {
+    auto o = std::make_shared<ConvertOptions>();
+    auto* sub = app.add_subcommand("convert", "convert a motion between formats, optionally mirrored or retimed");
+    add_in_out(sub, *o);
+    sub->add_flag("--mirror", o->mirror, "mirror in the sagittal plane (left and right exchanged)");
+    sub->add_option("--scale", o->scale, "multiply every transition time by F (2 plays twice as slow)")
+        ->check(positive_factor_validator())
+        ->option_text("F>0");
+    add_io_options(sub, *o);
+    sub->footer("Read errors abort (nothing is written) unless --keep-going. Exit status: 0 written, 1 read or "
+                "write error, 2 usage error.");
+    commands.push_back({sub, [o] { return run_convert(*o); }});
+  }
+  {
+    auto o = std::make_shared<ConvertOptions>();
+    o->mirror = true;
+    auto* sub = app.add_subcommand("mirror", "mirror a motion in the sagittal plane (= convert --mirror)");
+    add_in_out(sub, *o);
+    add_io_options(sub, *o);
+    sub->footer("Exit status: 0 written, 1 read or write error, 2 usage error.");
+    commands.push_back({sub, [o] { return run_convert(*o); }});
+  }
+  {
+    auto o = std::make_shared<ConvertOptions>();
+    auto* sub = app.add_subcommand("scale", "multiply a motion's transition times (= convert --scale FACTOR)");
+    add_in_out(sub, *o);
+    sub->add_option("FACTOR", o->scale, "time factor > 0 (2 plays twice as slow)")
+        ->required()
+        ->check(positive_factor_validator());
+    add_io_options(sub, *o);
+    sub->footer("Exit status: 0 written, 1 read or write error, 2 usage error.");
+    commands.push_back({sub, [o] { return run_convert(*o); }});
+  }
+}
+
+}  // namespace kme::cli

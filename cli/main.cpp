@@ -1,0 +1,70 @@
+// kme: the command line tool of KME: inspect, check and convert motions, list robots.
+#include <iostream>
+
+#include "cli_common.hpp"
+
+#ifndef KME_VERSION
+#define KME_VERSION "0.1.0"
+#endif
+
+namespace {
+
+// "kme convert" for the subcommand being parsed when an error came up
+std::string command_path(const CLI::App& app) {
+  std::string path = app.get_name().empty() ? "kme" : app.get_name();
+  const CLI::App* at = &app;
+  while (!at->get_subcommands().empty()) {
+    at = at->get_subcommands().back();
+    path += " " + at->get_name();
+  }
+  return path;
+}
+
+std::string one_line(std::string text) {
+  for (auto& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace kme::cli;
+  CLI::App app{"kme - Kouretes Motion Editor: inspect, check and convert robot motions", "kme"};
+  app.set_version_flag("--version", "kme " KME_VERSION, "print the version and exit");
+  app.set_help_flag("-h,--help", "print this help and exit");
+  app.require_subcommand(0, 1);
+  app.footer(
+      "Motion formats: .kme (original KME), .kmotion (KME's JSON), .csv (time,<joints>).\n"
+      "Run 'kme COMMAND --help' for a command's options.\n"
+      "Exit status: 0 ok, 1 an input could not be read or an output not written, 2 usage error,\n"
+      "3 'kme check' has findings.");
+
+  std::vector<Command> commands;
+  add_file_commands(app, commands);
+  add_robot_commands(app, commands);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --version
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kme: " << one_line(e.what()) << " (see '" << command_path(app) << " --help')\n";
+    return exit_usage;
+  }
+
+  for (const auto& command : commands) {
+    if (!command.app->parsed()) continue;
+    try {
+      return command.run();
+    } catch (const Failure& f) {
+      return error_exit(f.what(), f.code);
+    } catch (const std::exception& e) {
+      return error_exit(std::string("internal error: ") + e.what());
+    }
+  }
+  std::cout << app.help();
+  std::cerr << "kme: no command given (see 'kme --help')\n";
+  return exit_usage;
+}

@@ -1,0 +1,618 @@
+// Runs the built `kme` program and checks exit codes, stdout and stderr.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "kme/formats/motion_file.hpp"
+#include "kme/numbers.hpp"
+#include "kme/robot.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+const std::string legacy_dir = KME_LEGACY_DIR;
+std::string legacy(const std::string& name) { return legacy_dir + "/" + name; }
+const std::vector<std::string> samples = {"getup.kme", "KickForwardLeft.kme", "zeroPoseToSitPose.kme"};
+
+#define REQUIRE_LEGACY()                                                         \
+  if (!fs::exists(legacy("getup.kme"))) {                                        \
+    GTEST_SKIP() << "legacy samples not found in " << legacy_dir;                \
+  }                                                                              \
+  static_assert(true)
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void spit(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+}
+
+int count_lines(const std::string& text) {
+  int n = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) n += !line.empty();
+  return n;
+}
+
+bool one_line(const std::string& text) {
+  return !text.empty() && text.back() == '\n' && std::count(text.begin(), text.end(), '\n') == 1;
+}
+
+// sum of the last %-field of every line of a .kme file
+double kme_duration(const std::string& text) {
+  double total = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    total += std::stod(line.substr(line.rfind('%') + 1));
+  }
+  return total;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("kme_cli_test_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // run kme with these arguments; stdin is /dev/null, stdout and stderr are captured
+  Result kme(const std::vector<std::string>& args) const {
+    const std::string out_file = path(".stdout"), err_file = path(".stderr");
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<std::string> all = {KME_EXE};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    Result r;
+    pid_t pid = 0;
+    int rc = posix_spawn(&pid, KME_EXE, &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) {
+      ADD_FAILURE() << "cannot run " << KME_EXE << ": " << std::strerror(rc);
+      return r;
+    }
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.out = slurp(out_file);
+    r.err = slurp(err_file);
+    return r;
+  }
+
+  json kme_json(const std::vector<std::string>& args, int expected_code = 0) const {
+    auto r = kme(args);
+    EXPECT_EQ(r.code, expected_code) << r.err;
+    try {
+      return json::parse(r.out);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not JSON: " << e.what() << "\n" << r.out;
+      return {};
+    }
+  }
+
+  // a getup.kme copy whose line 2 has a non-numeric field
+  std::string bad_getup() const {
+    std::istringstream in(slurp(legacy("getup.kme")));
+    std::string text, line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      if (n == 2) line.replace(line.find('%', 5), 0, "%abc");  // play%v1%abc%v2...: 24 fields, one not a number
+      text += line + "\n";
+    }
+    spit(path("bad.kme"), text);
+    return path("bad.kme");
+  }
+
+  fs::path dir_;
+};
+
+kme::Motion read_back(const std::string& file, std::optional<kme::MotionFormat> format = std::nullopt) {
+  auto r = kme::read_motion_file(file, nullptr, format);
+  EXPECT_FALSE(r.diagnostics.has_errors()) << r.diagnostics.to_string();
+  EXPECT_TRUE(r.motion.has_value()) << file;
+  return r.motion ? *r.motion : kme::Motion{};
+}
+
+void expect_near_motion(const kme::Motion& a, const kme::Motion& b, double tolerance = 1e-6) {
+  ASSERT_EQ(a.joints, b.joints);
+  ASSERT_EQ(a.poses.size(), b.poses.size());
+  for (std::size_t p = 0; p < a.poses.size(); ++p) {
+    EXPECT_NEAR(a.poses[p].time, b.poses[p].time, tolerance) << "pose " << p + 1;
+    ASSERT_EQ(a.poses[p].values.size(), b.poses[p].values.size());
+    for (std::size_t j = 0; j < a.poses[p].values.size(); ++j) {
+      ASSERT_EQ(a.poses[p].values[j].has_value(), b.poses[p].values[j].has_value());
+      if (a.poses[p].values[j]) {
+        EXPECT_NEAR(*a.poses[p].values[j], *b.poses[p].values[j], tolerance) << "pose " << p + 1 << " " << a.joints[j];
+      }
+    }
+  }
+}
+
+// ---- top level ----------------------------------------------------------------------------
+
+TEST_F(Cli, Version) {
+  auto r = kme({"--version"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, "kme 0.1.0\n");
+}
+
+TEST_F(Cli, HelpExitsZero) {
+  auto r = kme({"--help"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  for (const char* cmd : {"info", "convert", "mirror", "scale", "check", "robots", "robot"})
+    EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
+  r = kme({"convert", "--help"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  for (const char* opt : {"--mirror", "--scale", "--to", "--robot", "--keep-going"})
+    EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
+  for (const char* cmd : {"info", "mirror", "scale", "check", "robots", "robot"})
+    EXPECT_EQ(kme({cmd, "--help"}).code, 0) << cmd;
+  EXPECT_NE(kme({"check", "--help"}).out.find("3"), std::string::npos);  // documents exit status 3
+}
+
+TEST_F(Cli, NoCommandPrintsHelpAndFails) {
+  auto r = kme({});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("convert"), std::string::npos);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+}
+
+TEST_F(Cli, ParseErrorsAreOneLineWithUsageHint) {
+  auto r = kme({"--bogus"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.err.rfind("kme: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("--bogus"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--help"), std::string::npos) << r.err;
+
+  r = kme({"convert", "--bogus", "a.kme", "b.kme"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("kme convert --help"), std::string::npos) << r.err;
+
+  r = kme({"convert", "a.kme"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("OUT"), std::string::npos) << r.err;
+
+  r = kme({"frobnicate"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+}
+
+// ---- info ---------------------------------------------------------------------------------
+
+TEST_F(Cli, InfoTextOnEachSample) {
+  REQUIRE_LEGACY();
+  for (const auto& name : samples) {
+    auto r = kme({"info", legacy(name)});
+    EXPECT_EQ(r.code, 0) << name << "\n" << r.err;
+    EXPECT_NE(r.out.find("robot:     nao-rc (robot nao-rc chosen for 23 numbers per pose)"), std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("joints:    22\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("poses:     " + std::to_string(count_lines(slurp(legacy(name)))) + "\n"), std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("duration:  "), std::string::npos) << r.out;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+  }
+  EXPECT_NE(kme({"info", legacy("getup.kme")}).out.find("duration:  4.7 s\n"), std::string::npos);
+}
+
+TEST_F(Cli, InfoJsonOnEachSample) {
+  REQUIRE_LEGACY();
+  for (const auto& name : samples) {
+    SCOPED_TRACE(name);
+    const std::string text = slurp(legacy(name));
+    auto doc = kme_json({"info", "--json", legacy(name)});
+    ASSERT_TRUE(doc.is_object());
+    std::set<std::string> keys;
+    for (const auto& [k, v] : doc.items()) keys.insert(k);
+    EXPECT_EQ(keys, (std::set<std::string>{"robot", "joints", "poses", "duration", "warnings", "errors"}));
+    EXPECT_EQ(doc["robot"], "nao-rc");
+    EXPECT_EQ(doc["joints"], 22);
+    EXPECT_EQ(doc["poses"], count_lines(text));
+    EXPECT_NEAR(doc["duration"].get<double>(), kme_duration(text), 1e-9);
+    EXPECT_TRUE(doc["errors"].is_array() && doc["errors"].empty());
+    ASSERT_TRUE(doc["warnings"].is_array());
+    for (const auto& w : doc["warnings"]) {
+      ASSERT_TRUE(w["line"].is_number_integer()) << w;
+      EXPECT_GE(w["line"].get<int>(), 1);
+      EXPECT_LE(w["line"].get<int>(), count_lines(text));
+      EXPECT_FALSE(w["message"].get<std::string>().empty());
+    }
+  }
+  auto getup = kme_json({"info", "--json", legacy("getup.kme")});
+  EXPECT_EQ(getup["poses"], 5);
+  EXPECT_NEAR(getup["duration"].get<double>(), 4.7, 1e-9);
+  // getup's first pose has RElbowRoll below its limit
+  ASSERT_FALSE(getup["warnings"].empty());
+  EXPECT_EQ(getup["warnings"][0]["line"], 1);
+  EXPECT_NE(getup["warnings"][0]["message"].get<std::string>().find("RElbowRoll"), std::string::npos);
+}
+
+TEST_F(Cli, InfoWithRobotPathWarnsAboutTheDescription) {
+  REQUIRE_LEGACY();
+  auto r = kme({"info", legacy("getup.kme"), "--robot", legacy("naoRC.xml")});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("given with --robot"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("RHipYawPitch"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, InfoOnBadFileReportsWhatWasRead) {
+  REQUIRE_LEGACY();
+  auto bad = bad_getup();
+  auto r = kme({"info", "--json", bad});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("bad.kme:2:"), std::string::npos) << r.err;
+  auto doc = json::parse(r.out);
+  EXPECT_EQ(doc["poses"], 4);
+  ASSERT_EQ(doc["errors"].size(), 1u);
+  EXPECT_EQ(doc["errors"][0]["line"], 2);
+  EXPECT_EQ(doc["warnings"][0]["line"], 2);  // every finding is in "warnings", read errors too
+
+  r = kme({"info", bad});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("poses:     4\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("errors:    1\n"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, InfoMissingFile) {
+  auto r = kme({"info", path("nothere.kme")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("nothere.kme"), std::string::npos) << r.err;
+}
+
+// ---- convert ------------------------------------------------------------------------------
+
+TEST_F(Cli, ConvertRoundTripKmeKmotionKme) {
+  REQUIRE_LEGACY();
+  for (const auto& name : samples) {
+    SCOPED_TRACE(name);
+    auto r = kme({"convert", legacy(name), path("a.kmotion")});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    r = kme({"convert", path("a.kmotion"), path("b.kme")});
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto original = read_back(legacy(name));
+    EXPECT_EQ(original.robot, "nao-rc");
+    expect_near_motion(original, read_back(path("a.kmotion")));
+    expect_near_motion(original, read_back(path("b.kme")));
+  }
+}
+
+TEST_F(Cli, ConvertToCsv) {
+  REQUIRE_LEGACY();
+  auto r = kme({"convert", legacy("getup.kme"), path("g.csv")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto text = slurp(path("g.csv"));
+  EXPECT_EQ(text.rfind("time,HeadYaw,HeadPitch,", 0), 0u) << text.substr(0, 80);
+  EXPECT_EQ(count_lines(text), 6);  // header + 5 poses
+  EXPECT_NE(text.find("\n4.7,"), std::string::npos);  // cumulative time of the last pose
+  auto original = read_back(legacy("getup.kme"));
+  expect_near_motion(original, read_back(path("g.csv")));
+  // and back: csv chooses its robot by the joint names
+  r = kme({"convert", path("g.csv"), path("g.kme")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_near_motion(original, read_back(path("g.kme")));
+}
+
+TEST_F(Cli, MirrorTwiceIsIdentity) {
+  REQUIRE_LEGACY();
+  for (const char* ext : {".kme", ".kmotion"}) {
+    SCOPED_TRACE(ext);
+    const std::string plain = path(std::string("plain") + ext), m1 = path(std::string("m1") + ext),
+                      m2 = path(std::string("m2") + ext), s1 = path(std::string("s1") + ext);
+    ASSERT_EQ(kme({"convert", legacy("KickForwardLeft.kme"), plain}).code, 0);
+    ASSERT_EQ(kme({"convert", "--mirror", legacy("KickForwardLeft.kme"), m1}).code, 0);
+    ASSERT_EQ(kme({"convert", m1, m2, "--mirror"}).code, 0);
+    EXPECT_NE(slurp(m1), slurp(plain));
+    EXPECT_EQ(slurp(m2), slurp(plain));
+    // the shorthand does the same
+    auto r = kme({"mirror", legacy("KickForwardLeft.kme"), s1});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(slurp(s1), slurp(m1));
+  }
+}
+
+TEST_F(Cli, MirrorExchangesSides) {
+  REQUIRE_LEGACY();
+  ASSERT_EQ(kme({"mirror", legacy("getup.kme"), path("m.kmotion")}).code, 0);
+  auto a = read_back(legacy("getup.kme")), m = read_back(path("m.kmotion"));
+  auto idx = [&](const char* n) { return std::find(a.joints.begin(), a.joints.end(), n) - a.joints.begin(); };
+  for (std::size_t p = 0; p < a.poses.size(); ++p) {
+    const auto& in = a.poses[p].values;
+    const auto& out = m.poses[p].values;
+    EXPECT_EQ(*out[idx("LShoulderPitch")], *in[idx("RShoulderPitch")]);  // pitch keeps its sign
+    EXPECT_EQ(*out[idx("LShoulderRoll")], -*in[idx("RShoulderRoll")]);   // roll is negated
+    EXPECT_EQ(*out[idx("HeadPitch")], *in[idx("HeadPitch")]);
+    EXPECT_EQ(a.poses[p].time, m.poses[p].time);
+  }
+}
+
+TEST_F(Cli, ScaleThereAndBackIsIdentity) {
+  REQUIRE_LEGACY();
+  ASSERT_EQ(kme({"convert", legacy("KickForwardLeft.kme"), path("plain.kme")}).code, 0);
+  ASSERT_EQ(kme({"convert", legacy("KickForwardLeft.kme"), path("s2.kme"), "--scale", "2"}).code, 0);
+  ASSERT_EQ(kme({"convert", path("s2.kme"), path("back.kme"), "--scale", "0.5"}).code, 0);
+  EXPECT_NE(slurp(path("s2.kme")), slurp(path("plain.kme")));
+  EXPECT_EQ(slurp(path("back.kme")), slurp(path("plain.kme")));
+  auto doc = kme_json({"info", "--json", path("s2.kme")});
+  EXPECT_NEAR(doc["duration"].get<double>(), 2 * kme_duration(slurp(legacy("KickForwardLeft.kme"))), 1e-9);
+  // the shorthand does the same
+  auto r = kme({"scale", legacy("KickForwardLeft.kme"), path("t2.kme"), "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(path("t2.kme")), slurp(path("s2.kme")));
+}
+
+TEST_F(Cli, ToOverridesTheExtension) {
+  REQUIRE_LEGACY();
+  auto r = kme({"convert", legacy("getup.kme"), path("out.txt"), "--to", "kmotion"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(path("out.txt")).rfind("{", 0), 0u);
+  EXPECT_EQ(read_back(path("out.txt"), kme::MotionFormat::native).poses.size(), 5u);
+
+  r = kme({"convert", legacy("getup.kme"), path("out.kme"), "--to", "csv"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(path("out.kme")).rfind("time,", 0), 0u);
+}
+
+TEST_F(Cli, UnknownExtension) {
+  REQUIRE_LEGACY();
+  auto r = kme({"convert", legacy("getup.kme"), path("out.xyz")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("out.xyz"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown motion file type"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--to"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("out.xyz")));
+
+  spit(path("in.txt"), "play%1%2\n");
+  r = kme({"convert", path("in.txt"), path("out.kme")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("in.txt"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--from"), std::string::npos) << r.err;
+
+  r = kme({"convert", legacy("getup.kme"), path("out.kme"), "--to", "bogus"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+}
+
+TEST_F(Cli, MissingInputFile) {
+  auto r = kme({"convert", path("nothere.kme"), path("out.kmotion")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.err.rfind("kme: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("nothere.kme"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("out.kmotion")));
+}
+
+TEST_F(Cli, BadFieldAbortsAndWritesNothing) {
+  REQUIRE_LEGACY();
+  auto bad = bad_getup();
+  auto r = kme({"convert", bad, path("out.kmotion")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("bad.kme:2:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not a number"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("out.kmotion")));
+  // an existing output stays as it was
+  spit(path("keep.kmotion"), "keep me");
+  EXPECT_EQ(kme({"convert", bad, path("keep.kmotion")}).code, 1);
+  EXPECT_EQ(slurp(path("keep.kmotion")), "keep me");
+  for (const auto& entry : fs::directory_iterator(dir_))
+    EXPECT_EQ(entry.path().filename().string().find("kme-tmp"), std::string::npos) << entry.path();
+}
+
+TEST_F(Cli, KeepGoingWritesTheRest) {
+  REQUIRE_LEGACY();
+  auto bad = bad_getup();
+  auto r = kme({"convert", "--keep-going", bad, path("out.kmotion")});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.rfind("warning: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("bad.kme:2:"), std::string::npos) << r.err;
+  auto out = read_back(path("out.kmotion"));
+  auto original = read_back(legacy("getup.kme"));
+  ASSERT_EQ(out.poses.size(), 4u);
+  original.poses.erase(original.poses.begin() + 1);
+  for (std::size_t p = 0; p < 4; ++p) EXPECT_EQ(out.poses[p].values, original.poses[p].values) << p;
+}
+
+TEST_F(Cli, ScaleMustBePositiveAndFinite) {
+  REQUIRE_LEGACY();
+  for (const char* f : {"0", "-1", "nan", "inf", "abc", "-0"}) {
+    SCOPED_TRACE(f);
+    auto r = kme({"convert", legacy("getup.kme"), path("out.kme"), "--scale", f});
+    EXPECT_NE(r.code, 0);
+    EXPECT_TRUE(one_line(r.err)) << r.err;
+    EXPECT_NE(r.err.find("--scale"), std::string::npos) << r.err;
+    r = kme({"scale", legacy("getup.kme"), path("out.kme"), f});
+    EXPECT_NE(r.code, 0);
+    EXPECT_TRUE(one_line(r.err)) << r.err;
+    EXPECT_FALSE(fs::exists(path("out.kme")));
+  }
+}
+
+TEST_F(Cli, UnknownRobotListsTheBundledOnes) {
+  REQUIRE_LEGACY();
+  auto r = kme({"convert", legacy("getup.kme"), path("out.kme"), "--robot", "nosuchbot"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  for (const char* name : {"nosuchbot", "nao-rc", "nao-academics", "nao-v6"})
+    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("out.kme")));
+}
+
+TEST_F(Cli, WrongRobotForTheFile) {
+  REQUIRE_LEGACY();
+  auto r = kme({"convert", legacy("getup.kme"), path("out.kme"), "--robot", "nao-v6"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("getup.kme:1:"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("out.kme")));
+}
+
+// ---- check --------------------------------------------------------------------------------
+
+TEST_F(Cli, CheckFindingsExitThree) {
+  REQUIRE_LEGACY();
+  auto r = kme({"check", legacy("getup.kme")});
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.out.find("getup.kme:1:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("RElbowRoll"), std::string::npos) << r.out;
+  auto doc = kme_json({"check", "--json", legacy("getup.kme")}, 3);
+  EXPECT_EQ(doc["robot"], "nao-rc");
+  EXPECT_EQ(doc["findings"].size(), 3u);
+}
+
+TEST_F(Cli, CheckCleanMotionExitsZero) {
+  auto robot = kme::find_robot("nao-rc");
+  ASSERT_TRUE(robot.robot) << robot.diagnostics.to_string();
+  std::string text;
+  for (int p = 0; p < 2; ++p) {
+    text += "play";
+    for (const auto& j : robot.robot->joints) text += "%" + kme::format_double(j.clamp(0.0));
+    text += "%1.0\n";
+  }
+  spit(path("clean.kme"), text);
+  auto r = kme({"check", path("clean.kme")});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("no findings"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, CheckMissingFile) {
+  auto r = kme({"check", path("nothere.kme")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("nothere.kme"), std::string::npos) << r.err;
+}
+
+// ---- robots -------------------------------------------------------------------------------
+
+TEST_F(Cli, RobotsListsTheBundledRobots) {
+  auto r = kme({"robots"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  for (const char* name : {"nao-rc", "nao-academics", "nao-v6"}) EXPECT_NE(r.out.find(name), std::string::npos);
+  auto doc = kme_json({"robots", "--json"});
+  ASSERT_TRUE(doc.is_array());
+  bool found = false;
+  for (const auto& robot : doc)
+    if (robot["name"] == "nao-rc") {
+      found = true;
+      EXPECT_EQ(robot["joints"], 22);
+      EXPECT_FALSE(robot["description"].get<std::string>().empty());
+    }
+  EXPECT_TRUE(found) << doc;
+}
+
+TEST_F(Cli, RobotLegacyNaoRC) {
+  REQUIRE_LEGACY();
+  auto r = kme({"robot", legacy("naoRC.xml")});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("joints:       22\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("RHipYawPitch"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("naoRC.xml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("RHipYawPitch"), std::string::npos) << r.err;
+
+  auto doc = kme_json({"robot", "--json", legacy("naoRC.xml")});
+  ASSERT_EQ(doc["joints"].size(), 22u);
+  EXPECT_EQ(doc["joints"][0]["name"], "HeadYaw");
+  EXPECT_EQ(doc["joints"][0]["index"], 0);
+  bool warned = false;
+  for (const auto& w : doc["warnings"])
+    warned = warned || w["message"].get<std::string>().find("RHipYawPitch") != std::string::npos;
+  EXPECT_TRUE(warned) << doc["warnings"];
+}
+
+TEST_F(Cli, RobotBundledByName) {
+  auto doc = kme_json({"robot", "nao-rc", "--json"});
+  EXPECT_EQ(doc["name"], "nao-rc");
+  ASSERT_EQ(doc["joints"].size(), 22u);
+  for (const auto& j : doc["joints"]) {
+    EXPECT_LE(j["min"].get<double>(), j["max"].get<double>()) << j;
+    EXPECT_FALSE(j["mirror_partner"].get<std::string>().empty()) << j;
+    EXPECT_TRUE(j["mirror_sign"] == 1 || j["mirror_sign"] == -1) << j;
+  }
+}
+
+TEST_F(Cli, BadRobotDescription) {
+  spit(path("bad.xml"),
+       "<?xml version=\"1.0\"?>\n"
+       "<Robot>\n"
+       "  <JointNumber>1</JointNumber>\n"
+       "  <Joint>\n"
+       "    <name>HeadYaw</name>\n"
+       "    <minBound>1.0</minBound>\n"
+       "    <maxBound>-1.0</maxBound>\n"
+       "    <coupledWith>None</coupledWith>\n"
+       "    <couplingType>None</couplingType>\n"
+       "    <indexOrder>0</indexOrder>\n"
+       "  </Joint>\n"
+       "</Robot>\n");
+  auto r = kme({"robot", path("bad.xml")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("bad.xml:4:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("minBound"), std::string::npos) << r.err;
+  // the same description given to another command
+  r = kme({"info", path("whatever.kme"), "--robot", path("bad.xml")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("bad.xml:4:"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, UnknownRobotName) {
+  auto r = kme({"robot", "nosuchbot"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("nao-rc"), std::string::npos) << r.err;
+}
+
+}  // namespace

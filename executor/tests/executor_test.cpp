@@ -1,0 +1,380 @@
+// executor_test.cpp - running motions: start, tick, timing, the interpolation rule.
+#include "kme/executor.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fixture.hpp"
+
+namespace kme::exec {
+namespace {
+
+using test::kLegacyFiles;
+using test::kLegacyJoints;
+using test::legacy_available;
+using test::legacy_path;
+using test::pose_line;
+
+// the documented rule, written plainly with a linear search (as the core library does it)
+bool reference_value(const Executor& ex, std::size_t motion, double scale, const double* p0,
+                     double e, double* out) {
+  const std::size_t n = ex.pose_count(motion);
+  const std::size_t joints = ex.joint_count();
+  std::vector<double> c(n + 1, 0.0);
+  for (std::size_t k = 0; k < n; ++k) c[k + 1] = c[k] + ex.pose_time(motion, k) * scale;
+  if (e >= c[n]) {
+    std::memcpy(out, ex.pose(motion, n - 1), joints * sizeof(double));
+    return false;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!(c[k] <= e && e < c[k + 1])) continue;
+    const double span = ex.pose_time(motion, k) * scale;
+    const double* b = ex.pose(motion, k);
+    const double* a = k == 0 ? p0 : ex.pose(motion, k - 1);
+    for (std::size_t j = 0; j < joints; ++j) {
+      if (span <= 0) {
+        out[j] = b[j];
+        continue;
+      }
+      // every operation rounded on its own, as the rule is written (no fused multiply-add)
+      const double u = (e - c[k]) / span;
+      const volatile double step = (b[j] - a[j]) * u;
+      out[j] = a[j] + step;
+    }
+    return true;
+  }
+  ADD_FAILURE() << "no segment holds e = " << e;
+  return false;
+}
+
+// a made-up current pose, away from every legacy pose
+std::vector<double> current_pose(std::size_t joints) {
+  std::vector<double> pose(joints);
+  for (std::size_t j = 0; j < joints; ++j) pose[j] = 0.3 * std::sin(static_cast<double>(j) + 1.0);
+  return pose;
+}
+
+// loads one legacy sample or skips the test
+#define LOAD_LEGACY_OR_SKIP(ex, name, file)                                               \
+  do {                                                                                     \
+    if (!legacy_available()) GTEST_SKIP() << "no legacy samples in " KME_LEGACY_DIR;      \
+    std::string load_error;                                                                \
+    ASSERT_TRUE((ex).load_file((name), legacy_path(file), &load_error)) << load_error;     \
+  } while (0)
+
+TEST(ExecutorLegacy, LoadsTheThreeOriginalSamples) {
+  Executor ex(kLegacyJoints);
+  for (const char* file : kLegacyFiles) LOAD_LEGACY_OR_SKIP(ex, file, file);
+
+  // pose counts as in the files
+  EXPECT_EQ(ex.motion_count(), 3u);
+  EXPECT_EQ(ex.pose_count(ex.find("getup.kme")), 5u);
+  EXPECT_EQ(ex.pose_count(ex.find("KickForwardLeft.kme")), 60u);
+  EXPECT_EQ(ex.pose_count(ex.find("zeroPoseToSitPose.kme")), 2u);
+
+  // a few values and times read exactly
+  const std::size_t getup = ex.find("getup.kme");
+  EXPECT_EQ(ex.pose(getup, 0)[0], 0.253);
+  EXPECT_EQ(ex.pose(getup, 0)[21], 0.014);
+  EXPECT_EQ(ex.pose_time(getup, 0), 1.0);
+  EXPECT_EQ(ex.pose_time(getup, 4), 0.7);
+  const std::size_t kick = ex.find("KickForwardLeft.kme");
+  EXPECT_EQ(ex.pose(kick, 1)[11], 4.19617e-05);
+  EXPECT_EQ(ex.pose_time(kick, 0), 0.1);
+  const std::size_t sit = ex.find("zeroPoseToSitPose.kme");
+  EXPECT_EQ(ex.pose(sit, 0)[4], -0.25);
+  EXPECT_EQ(ex.pose(sit, 1)[21], 0.035);
+}
+
+TEST(ExecutorLegacy, EveryTickMatchesTheDocumentedRuleBitForBit) {
+  Executor ex(kLegacyJoints);
+  for (const char* file : kLegacyFiles) LOAD_LEGACY_OR_SKIP(ex, file, file);
+  const std::vector<double> p0 = current_pose(kLegacyJoints);
+  std::vector<double> out(kLegacyJoints), expected(kLegacyJoints);
+
+  // every sample, several scales, a regular and an irregular clock
+  for (std::size_t m = 0; m < ex.motion_count(); ++m) {
+    for (double scale : {0.5, 1.0, 1.3, 2.0}) {
+      for (int clock = 0; clock < 2; ++clock) {
+        ASSERT_TRUE(ex.start(m, scale, p0.data()));
+        double e = 0.0;
+        for (int i = 0; i < 100000; ++i) {
+          const double dt = clock == 0 ? 0.01 : 0.001 * static_cast<double>(1 + (i * 7) % 13);
+          e = e + dt;
+          const bool more = ex.tick(dt, out.data());
+          const bool expected_more =
+              reference_value(ex, m, scale, p0.data(), e, expected.data());
+          ASSERT_EQ(more, expected_more) << ex.motion_name(m) << " e=" << e;
+          for (std::size_t j = 0; j < kLegacyJoints; ++j) {
+            ASSERT_EQ(out[j], expected[j]) << ex.motion_name(m) << " e=" << e << " j=" << j;
+          }
+          if (!more) break;
+        }
+        EXPECT_FALSE(ex.running());
+      }
+    }
+  }
+}
+
+TEST(ExecutorLegacy, FirstTickStartsFromTheCurrentPose) {
+  Executor ex(kLegacyJoints);
+  LOAD_LEGACY_OR_SKIP(ex, "getup", "getup.kme");
+  const std::vector<double> p0 = current_pose(kLegacyJoints);
+  std::vector<double> out(kLegacyJoints);
+
+  // after a microsecond no joint has moved more than a few microradians
+  ASSERT_TRUE(ex.start("getup", 1.0, p0.data()));
+  ASSERT_TRUE(ex.tick(1e-6, out.data()));
+  for (std::size_t j = 0; j < kLegacyJoints; ++j) EXPECT_NEAR(out[j], p0[j], 1e-5) << j;
+
+  // a zero first tick gives the current pose exactly
+  ASSERT_TRUE(ex.start("getup", 1.0, p0.data()));
+  ASSERT_TRUE(ex.tick(0.0, out.data()));
+  EXPECT_EQ(out, p0);
+}
+
+TEST(ExecutorLegacy, EndsExactlyAtTheLastPoseAndHoldsIt) {
+  Executor ex(kLegacyJoints);
+  LOAD_LEGACY_OR_SKIP(ex, "kick", "KickForwardLeft.kme");
+  const std::vector<double> p0 = current_pose(kLegacyJoints);
+  std::vector<double> out(kLegacyJoints);
+  const std::size_t kick = ex.find("kick");
+  const double* last = ex.pose(kick, ex.pose_count(kick) - 1);
+  const std::vector<double> last_pose(last, last + kLegacyJoints);
+
+  // tick at 100 Hz until the end
+  ASSERT_TRUE(ex.start(kick, 1.0, p0.data()));
+  int ticks = 0;
+  while (ex.tick(0.01, out.data())) ASSERT_LT(++ticks, 10000);
+  EXPECT_FALSE(ex.running());
+  EXPECT_EQ(out, last_pose);
+  EXPECT_GE(ex.elapsed(), ex.duration());
+
+  // later ticks keep returning false with the last pose
+  std::fill(out.begin(), out.end(), 99.0);
+  EXPECT_FALSE(ex.tick(0.01, out.data()));
+  EXPECT_EQ(out, last_pose);
+}
+
+TEST(ExecutorLegacy, DurationIsTheSumOfTimesTimesTheScale) {
+  Executor ex(kLegacyJoints);
+  LOAD_LEGACY_OR_SKIP(ex, "getup", "getup.kme");
+  const std::vector<double> p0 = current_pose(kLegacyJoints);
+
+  // nominal: 1 + 1 + 1 + 1 + 0.7 seconds
+  ASSERT_TRUE(ex.start("getup", 1.0, p0.data()));
+  const double nominal = ex.duration();
+  EXPECT_DOUBLE_EQ(nominal, 4.7);
+
+  // scale 2 doubles it exactly, scale 0.5 halves it
+  ASSERT_TRUE(ex.start("getup", 2.0, p0.data()));
+  EXPECT_EQ(ex.duration(), 2.0 * nominal);
+  ASSERT_TRUE(ex.start("getup", 0.5, p0.data()));
+  EXPECT_EQ(ex.duration(), 0.5 * nominal);
+
+  // any scale: the sum of the scaled times in file order
+  ASSERT_TRUE(ex.start("getup", 1.3, p0.data()));
+  double sum = 0.0;
+  for (std::size_t k = 0; k < 5; ++k) sum = sum + ex.pose_time(0, k) * 1.3;
+  EXPECT_EQ(ex.duration(), sum);
+}
+
+TEST(ExecutorTiming, HalfTimeOfOneSegmentIsTheMidpoint) {
+  Executor ex(3);
+  std::string err;
+  ASSERT_TRUE(ex.load_text("one", pose_line({2.0, 4.0, -6.0}, 1.0), &err)) << err;
+  const double p0[3] = {0.0, 1.0, 2.0};
+  double out[3] = {};
+
+  // nominal speed: midpoint at 0.5 s
+  ASSERT_TRUE(ex.start("one", 1.0, p0));
+  ASSERT_TRUE(ex.tick(0.5, out));
+  EXPECT_EQ(out[0], 1.0);
+  EXPECT_EQ(out[1], 2.5);
+  EXPECT_EQ(out[2], -2.0);
+
+  // twice as slow: midpoint at 1 s, end at 2 s
+  ASSERT_TRUE(ex.start("one", 2.0, p0));
+  ASSERT_TRUE(ex.tick(1.0, out));
+  EXPECT_EQ(out[0], 1.0);
+  EXPECT_EQ(out[1], 2.5);
+  ASSERT_TRUE(ex.tick(0.5, out));
+  EXPECT_EQ(out[0], 1.5);
+  EXPECT_FALSE(ex.tick(0.5, out));
+  EXPECT_EQ(out[0], 2.0);
+  EXPECT_EQ(out[2], -6.0);
+}
+
+TEST(ExecutorTiming, ZeroTimeSegmentsArePassedOverInstantly) {
+  Executor ex(1);
+  std::string err;
+  ASSERT_TRUE(ex.load_text("m", pose_line({2.0}, 1.0) + pose_line({10.0}, 0.0) +
+                                    pose_line({20.0}, 1.0), &err)) << err;
+  const double p0[1] = {0.0};
+  double out[1] = {};
+
+  // halfway into the first segment, then halfway from the instant pose to the last
+  ASSERT_TRUE(ex.start("m", 1.0, p0));
+  EXPECT_DOUBLE_EQ(ex.duration(), 2.0);
+  ASSERT_TRUE(ex.tick(0.5, out));
+  EXPECT_EQ(out[0], 1.0);
+  ASSERT_TRUE(ex.tick(0.5, out));
+  EXPECT_EQ(out[0], 10.0);
+  ASSERT_TRUE(ex.tick(0.5, out));
+  EXPECT_EQ(out[0], 15.0);
+
+  // a motion of only zero times finishes on the first tick
+  ASSERT_TRUE(ex.load_text("instant", pose_line({3.0}, 0.0) + pose_line({4.0}, 0.0), &err));
+  ASSERT_TRUE(ex.start("instant", 1.0, p0));
+  EXPECT_EQ(ex.duration(), 0.0);
+  EXPECT_FALSE(ex.tick(0.0, out));
+  EXPECT_EQ(out[0], 4.0);
+}
+
+TEST(ExecutorTiming, ElapsedIsTheSumOfTicksAndBadDtCountsAsZero) {
+  Executor ex(1);
+  std::string err;
+  ASSERT_TRUE(ex.load_text("m", pose_line({1.0}, 10.0), &err)) << err;
+  const double p0[1] = {0.0};
+  double out[1] = {};
+  ASSERT_TRUE(ex.start("m", 1.0, p0));
+
+  // elapsed adds every dt
+  ASSERT_TRUE(ex.tick(0.25, out));
+  ASSERT_TRUE(ex.tick(0.5, out));
+  EXPECT_EQ(ex.elapsed(), 0.75);
+
+  // negative and NaN dt leave time where it is
+  ASSERT_TRUE(ex.tick(-1.0, out));
+  ASSERT_TRUE(ex.tick(std::numeric_limits<double>::quiet_NaN(), out));
+  EXPECT_EQ(ex.elapsed(), 0.75);
+  EXPECT_EQ(out[0], 0.075);
+}
+
+TEST(ExecutorStart, RejectsBadScalesAndPosesAndChangesNothing) {
+  Executor ex(2);
+  std::string err;
+  ASSERT_TRUE(ex.load_text("m", pose_line({1.0, 1.0}, 1.0), &err)) << err;
+  ASSERT_TRUE(ex.load_text("huge", pose_line({1.0, 1.0}, 1e308) + pose_line({0.0, 0.0}, 1e308),
+                           &err)) << err;
+  const double p0[2] = {0.0, 0.0};
+  const double nan_pose[2] = {0.0, std::numeric_limits<double>::quiet_NaN()};
+  const double inf = std::numeric_limits<double>::infinity();
+
+  // time scales that are not finite and positive
+  for (double scale : {0.0, -0.0, -1.0, inf, -inf, std::numeric_limits<double>::quiet_NaN()}) {
+    EXPECT_FALSE(ex.start("m", scale, p0)) << scale;
+  }
+  // unknown motions, missing or non-finite current poses, an overflowing duration
+  EXPECT_FALSE(ex.start("nope", 1.0, p0));
+  EXPECT_FALSE(ex.start(std::size_t{7}, 1.0, p0));
+  EXPECT_FALSE(ex.start(Executor::npos, 1.0, p0));
+  EXPECT_FALSE(ex.start("m", 1.0, nullptr));
+  EXPECT_FALSE(ex.start("m", 1.0, nan_pose));
+  EXPECT_FALSE(ex.start("huge", 1.0, p0));
+  EXPECT_FALSE(ex.running());
+  EXPECT_EQ(ex.current_motion(), Executor::npos);
+
+  // a failed start leaves the running motion as it was
+  double out[2] = {};
+  ASSERT_TRUE(ex.start("m", 2.0, p0));
+  ASSERT_TRUE(ex.tick(1.0, out));
+  EXPECT_FALSE(ex.start("m", 0.0, p0));
+  EXPECT_FALSE(ex.start("huge", 1.0, p0));
+  ASSERT_TRUE(ex.tick(0.5, out));
+  EXPECT_EQ(out[0], 0.75);
+  EXPECT_EQ(ex.duration(), 2.0);
+}
+
+TEST(ExecutorStart, FindsMotionsByAnyStringTypeAndByIndex) {
+  Executor ex(1);
+  std::string err;
+  ASSERT_TRUE(ex.load_text("walk", pose_line({1.0}, 1.0), &err)) << err;
+  ASSERT_TRUE(ex.load_text("kick", pose_line({2.0}, 1.0), &err)) << err;
+  const double p0[1] = {0.0};
+
+  // names as literal, std::string and std::string_view
+  const std::string kick = "kick";
+  EXPECT_EQ(ex.find("walk"), 0u);
+  EXPECT_EQ(ex.find(kick), 1u);
+  EXPECT_EQ(ex.find(std::string_view("kickx", 4)), 1u);
+  EXPECT_EQ(ex.find("Kick"), Executor::npos);
+  EXPECT_TRUE(ex.has_motion("walk"));
+  EXPECT_FALSE(ex.has_motion(""));
+
+  // starting by name or index picks the same motion
+  ASSERT_TRUE(ex.start(kick, 1.0, p0));
+  EXPECT_EQ(ex.current_motion(), 1u);
+  ASSERT_TRUE(ex.start(std::size_t{0}, 1.0, p0));
+  EXPECT_EQ(ex.current_motion(), 0u);
+}
+
+TEST(ExecutorStart, RestartingWhileRunningBeginsFromTheGivenPose) {
+  Executor ex(1);
+  std::string err;
+  ASSERT_TRUE(ex.load_text("m", pose_line({10.0}, 1.0), &err)) << err;
+  const double p0[1] = {0.0};
+  double out[1] = {};
+  ASSERT_TRUE(ex.start("m", 1.0, p0));
+  ASSERT_TRUE(ex.tick(0.5, out));
+
+  // restart from where the robot is now
+  ASSERT_TRUE(ex.start("m", 1.0, out));
+  EXPECT_EQ(ex.elapsed(), 0.0);
+  ASSERT_TRUE(ex.tick(0.5, out));
+  EXPECT_EQ(out[0], 7.5);
+}
+
+TEST(ExecutorStart, StopAndIdleTicksLeaveTheOutputUntouched) {
+  Executor ex(1);
+  std::string err;
+  ASSERT_TRUE(ex.load_text("m", pose_line({10.0}, 1.0), &err)) << err;
+  const double p0[1] = {0.0};
+  double out[1] = {-1.0};
+
+  // nothing started yet
+  EXPECT_FALSE(ex.running());
+  EXPECT_FALSE(ex.tick(0.1, out));
+  EXPECT_EQ(out[0], -1.0);
+
+  // stopped mid-motion
+  ASSERT_TRUE(ex.start("m", 1.0, p0));
+  ASSERT_TRUE(ex.tick(0.5, out));
+  ex.stop();
+  EXPECT_FALSE(ex.running());
+  out[0] = -1.0;
+  EXPECT_FALSE(ex.tick(0.1, out));
+  EXPECT_EQ(out[0], -1.0);
+}
+
+TEST(ExecutorStart, ReplacingAMotionKeepsItsIndexAndStopsIt) {
+  Executor ex(1);
+  std::string err;
+  ASSERT_TRUE(ex.load_text("a", pose_line({1.0}, 1.0), &err)) << err;
+  ASSERT_TRUE(ex.load_text("b", pose_line({2.0}, 1.0), &err)) << err;
+  const double p0[1] = {0.0};
+  double out[1] = {};
+
+  // replacing the running motion stops it
+  ASSERT_TRUE(ex.start("a", 1.0, p0));
+  ASSERT_TRUE(ex.load_text("a", pose_line({5.0}, 1.0) + pose_line({6.0}, 1.0), &err)) << err;
+  EXPECT_FALSE(ex.running());
+  EXPECT_EQ(ex.find("a"), 0u);
+  EXPECT_EQ(ex.pose_count(0), 2u);
+
+  // loading another motion while one runs does not disturb it
+  ASSERT_TRUE(ex.start("a", 1.0, p0));
+  ASSERT_TRUE(ex.load_text("c", pose_line({3.0}, 1.0), &err)) << err;
+  ASSERT_TRUE(ex.tick(1.5, out));
+  EXPECT_EQ(out[0], 5.5);
+}
+
+}  // namespace
+}  // namespace kme::exec

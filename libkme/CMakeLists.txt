@@ -1,0 +1,32 @@
+# libkme: the toolkit-free core (no GUI, no sockets, no physics engine)
+find_package(pugixml REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_library(kme_core STATIC
+  src/diagnostics.cpp
+  src/numbers.cpp
+  src/robot.cpp
+  src/robot_xml.cpp
+  src/motion.cpp
+  src/motion_edit.cpp
+  src/coupling.cpp
+  src/transform.cpp
+  src/check.cpp
+  src/interpolation/linear.cpp
+  src/interpolation/motion_trajectory.cpp
+  src/formats/motion_file.cpp
+  src/formats/legacy_kme.cpp
+  src/formats/native.cpp
+  src/formats/csv.cpp
+)
+add_library(kme::core ALIAS kme_core)
+target_include_directories(kme_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(kme_core PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json)
+target_compile_features(kme_core PUBLIC cxx_std_20)
+# bundled robots are found from the source tree too, so tests and build/bin work without installing
+target_compile_definitions(kme_core PRIVATE KME_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+set_target_properties(kme_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(KME_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,54 @@
+// Reading and writing motion files in every format KME knows.
+//
+//   .kme      the original KME format: play%v1%...%vN%t per line (legacy_kme.cpp)
+//   .kmotion  KME's native, self-describing JSON format (native.cpp)
+//   .csv      time,<joint names...> with cumulative times (csv.cpp)
+// docs/formats.md describes all three.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "kme/diagnostics.hpp"
+#include "kme/motion.hpp"
+#include "kme/robot.hpp"
+
+namespace kme {
+
+enum class MotionFormat { legacy_kme, native, csv };
+std::string_view to_string(MotionFormat format);
+// by file extension (.kme, .kmotion, .csv)
+std::optional<MotionFormat> format_from_path(std::string_view path);
+// by name as --to takes it: kme, native (or kmotion), csv
+std::optional<MotionFormat> format_from_name(std::string_view name);
+
+struct MotionReadResult {
+  std::optional<Motion> motion;            // set unless the file could not be read at all
+  std::optional<RobotDescription> robot;   // the robot the values were read for, when known
+  Diagnostics diagnostics;                 // errors: parts not read; warnings: oddities
+  std::string robot_note;                  // how the robot was chosen, e.g. "22 values per pose"
+};
+
+// robot: the robot to read values for; nullptr lets the reader choose (the native format names
+// its robot, an original .kme file is matched to a bundled robot by its value count)
+MotionReadResult read_motion_text(std::string_view text, MotionFormat format, const std::string& file,
+                                  const RobotDescription* robot);
+MotionReadResult read_motion_file(const std::string& path, const RobotDescription* robot,
+                                  std::optional<MotionFormat> format = std::nullopt);
+
+struct WriteResult {
+  std::string text;
+  Diagnostics diagnostics;  // warnings (e.g. partial poses filled in for .kme); an error means no text
+};
+// robot may be nullptr for the native format
+WriteResult write_motion_text(const Motion& motion, const RobotDescription* robot, MotionFormat format);
+// writes atomically (temporary file, then rename); returns "" or the error
+std::string write_motion_file(const std::string& path, const Motion& motion, const RobotDescription* robot,
+                              MotionFormat format, Diagnostics* warnings = nullptr);
+
+// limits on untrusted input
+inline constexpr std::size_t max_motion_file_bytes = 64u << 20;
+inline constexpr std::size_t max_motion_line_bytes = 64u << 10;
+
+}  // namespace kme

@@ -1,0 +1,109 @@
+// Robot descriptions: joints, limits, chains, couplings and the sagittal mirror map.
+//
+// Two on-disk forms are read by the same loader:
+//  - the original KME robot config (Robot/manufacturer/type/JointNumber/Joint{...}), exactly as
+//    the original tool wrote it;
+//  - KME's own description, a documented superset of it (docs/formats.md): <Robot kmeFormat="1">
+//    with chains, mirror map, rest pose, velocity limits, physics model and layout hints.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "kme/diagnostics.hpp"
+
+namespace kme {
+
+struct Color {
+  std::uint8_t r = 0x80, g = 0x80, b = 0x80;
+  std::string hex() const;  // "#RRGGBB"
+  // "#RRGGBB" or an FLTK colour index ("54"), as the original configs use
+  static std::optional<Color> parse(std::string_view text);
+  bool operator==(const Color&) const = default;
+};
+
+// how a coupled joint follows its dominant partner
+enum class CouplingKind { none, matching, mirrored };
+std::string_view to_string(CouplingKind kind);
+
+struct Joint {
+  std::string name;
+  double min = 0;  // enforced lower limit (rad)
+  double max = 0;  // enforced upper limit (rad)
+  // the original config's bounds, kept when the description enforces other (documented) ones
+  std::optional<double> legacy_min, legacy_max;
+  double step = 0;  // slider step, 0 = continuous
+  Color color;
+  std::string chain;             // name of the chain this joint belongs to
+  std::string coupling_partner;  // symmetric partner a coupling may be offered with, "" = none
+  CouplingKind coupling_kind = CouplingKind::none;  // the coupling the config offers
+  std::string mirror_partner;    // joint this one becomes in the sagittal mirror (itself if central)
+  int mirror_sign = +1;          // +1 keep sign, -1 negate when mirroring
+  double rest = 0;               // rest pose value (rad)
+  double max_velocity = 0;       // rad/s, 0 = unknown
+  double max_effort = 0;         // N·m, 0 = unknown
+  int source_line = 0;           // line of <Joint> in the description file
+
+  bool within_limits(double v) const { return v >= min && v <= max; }
+  double clamp(double v) const { return v < min ? min : (v > max ? max : v); }
+};
+
+struct Chain {
+  std::string name;
+  Color color;
+  std::string side = "centre";  // layout hint: robot's "left", "right" or "centre"
+  int row = 0;                  // layout hint: 0 top (head), larger further down
+  std::vector<int> joints;      // joint indices (wire order) in slider layout order
+};
+
+// a coupling switched on when the robot is chosen (Nao: L/R HipYawPitch share one motor)
+struct DefaultCoupling {
+  int left = -1, right = -1;
+  CouplingKind kind = CouplingKind::matching;
+  bool left_dominant = true;
+};
+
+struct RobotDescription {
+  std::string name;  // short name ("nao-rc") or the file's stem
+  std::string manufacturer;
+  std::string type;
+  std::string description;
+  std::string source_file;
+  bool legacy_format = false;  // read from an original KME config
+  std::string limits_note;     // which limits are enforced, and where they come from
+  std::string model_file;      // absolute path of the physics model, "" if none
+
+  std::vector<Joint> joints;  // in wire order: joints[i] is value i in files and messages
+  std::vector<int> layout;    // joint indices in slider layout order (element order of the file)
+  std::vector<Chain> chains;
+  std::vector<DefaultCoupling> default_couplings;
+  std::vector<int> mirror_index;  // mirror_index[i] = joint that i becomes in the mirror
+
+  std::size_t size() const { return joints.size(); }
+  int index_of(std::string_view joint_name) const;  // -1 if absent
+  int chain_index(std::string_view chain_name) const;
+  std::vector<double> rest_pose() const;
+  std::vector<std::string> joint_names() const;
+};
+
+struct RobotLoadResult {
+  std::optional<RobotDescription> robot;
+  Diagnostics diagnostics;
+};
+
+// read a description from a file / from XML text (display_name is used in messages)
+RobotLoadResult load_robot_file(const std::string& path);
+RobotLoadResult load_robot_text(std::string_view xml, const std::string& display_name);
+
+// where bundled robots are looked up: $KME_ROBOT_PATH (':'-separated), then <exe>/../share/kme/robots,
+// then the source tree's data/robots
+std::vector<std::string> robot_search_path();
+// names of the bundled robots found on the search path, sorted
+std::vector<std::string> bundled_robot_names();
+// a bundled robot by name ("nao-rc") or any description file by path
+RobotLoadResult find_robot(const std::string& name_or_path);
+
+}  // namespace kme

@@ -1,0 +1,20 @@
+// Whole-motion transformations. They are exact on the data and never clamp: limits are enforced
+// where values go to a robot, and reported by checks.
+#pragma once
+
+#include <string>
+
+#include "kme/motion.hpp"
+#include "kme/robot.hpp"
+
+namespace kme {
+
+// the motion mirrored in the robot's sagittal plane (left and right exchanged, rolls and yaws
+// negated, as the robot's mirror map says); mirroring twice gives the motion back exactly.
+// `error` is set and the motion returned unchanged when the motion's joints are not the robot's
+Motion mirror(const Motion& motion, const RobotDescription& robot, std::string* error = nullptr);
+
+// every transition time multiplied by factor (> 0): 2 plays twice as slow
+Motion scale_time(const Motion& motion, double factor);
+
+}  // namespace kme

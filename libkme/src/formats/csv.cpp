@@ -1,0 +1,145 @@
+// CSV motions: header time,<joint names...>; time in seconds since the motion's start.
+#include <algorithm>
+#include <cmath>
+
+#include "formats_internal.hpp"
+#include "kme/numbers.hpp"
+
+namespace kme::detail {
+
+namespace {
+std::vector<std::string_view> split_commas(std::string_view line) {
+  std::vector<std::string_view> cells;
+  while (true) {
+    auto comma = line.find(',');
+    auto cell = line.substr(0, comma);
+    while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
+    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t')) cell.remove_suffix(1);
+    cells.push_back(cell);
+    if (comma == std::string_view::npos) break;
+    line.remove_prefix(comma + 1);
+  }
+  return cells;
+}
+}  // namespace
+
+MotionReadResult read_csv(std::string_view text, const std::string& file, const RobotDescription* robot) {
+  MotionReadResult result;
+  auto& diags = result.diagnostics;
+  auto lines = split_lines(text);
+
+  // the header: first non-empty line
+  std::size_t i = 0;
+  while (i < lines.size() && lines[i].text.find_first_not_of(" \t") == std::string_view::npos) ++i;
+  if (i == lines.size()) {
+    diags.error(file, 0, "empty file; expected a header line time,<joint names>");
+    return result;
+  }
+  const auto& header_line = lines[i++];
+  if (header_line.text.size() > max_motion_line_bytes || !is_text(header_line.text)) {
+    diags.error(file, header_line.number, "the header is not a text line time,<joint names>");
+    return result;
+  }
+  auto header = split_commas(header_line.text);
+  if (header.empty() || header[0] != "time") {
+    diags.error(file, header_line.number, "the first column must be 'time' (header time,<joint names>)");
+    return result;
+  }
+  std::vector<std::string> names;
+  for (std::size_t c = 1; c < header.size(); ++c) names.emplace_back(header[c]);
+
+  // the robot: given, or the bundled one with these joints
+  std::optional<RobotDescription> chosen;
+  if (robot) chosen = *robot;
+  else if ((chosen = bundled_robot_with_joints(names))) result.robot_note = "robot " + chosen->name + " chosen by its joint names";
+  Motion motion;
+  motion.robot = chosen ? chosen->name : "";
+  motion.joints = chosen ? chosen->joint_names() : names;
+  std::vector<int> column_to_joint;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    auto it = std::find(motion.joints.begin(), motion.joints.end(), names[c]);
+    if (it == motion.joints.end() || std::find(names.begin(), names.begin() + static_cast<long>(c), names[c]) != names.begin() + static_cast<long>(c)) {
+      diags.error(file, header_line.number, "column " + std::to_string(c + 2) + " '" + excerpt(names[c]) +
+                                                (it == motion.joints.end() ? "' is not a joint of robot '" + motion.robot + "'"
+                                                                           : "' appears twice"));
+      return result;
+    }
+    column_to_joint.push_back(static_cast<int>(it - motion.joints.begin()));
+  }
+
+  // one row per pose
+  double previous_time = 0;
+  for (; i < lines.size(); ++i) {
+    const auto& line = lines[i];
+    if (line.text.find_first_not_of(" \t") == std::string_view::npos) continue;
+    if (line.text.size() > max_motion_line_bytes) {
+      diags.error(file, line.number, "line is " + std::to_string(line.text.size()) + " bytes long; skipped");
+      continue;
+    }
+    if (!is_text(line.text)) {
+      diags.error(file, line.number, "binary data, not a CSV text file; the rest of the file was not read");
+      break;
+    }
+    auto cells = split_commas(line.text);
+    if (cells.size() != header.size()) {
+      diags.error(file, line.number, "has " + std::to_string(cells.size()) + " cells, the header has " +
+                                         std::to_string(header.size()) + "; skipped");
+      continue;
+    }
+    auto time = parse_double(cells[0]);
+    if (!time || !std::isfinite(*time) || *time < previous_time) {
+      diags.error(file, line.number, "time '" + excerpt(cells[0]) + "' is not a number >= the previous row's (" +
+                                         format_double(previous_time) + "); skipped");
+      continue;
+    }
+    Pose pose;
+    pose.source_line = line.number;
+    pose.name = "pose " + std::to_string(motion.poses.size() + 1);
+    pose.time = *time - previous_time;
+    pose.values.assign(motion.joints.size(), std::nullopt);
+    bool ok = true;
+    for (std::size_t c = 1; c < cells.size() && ok; ++c) {
+      if (cells[c].empty()) continue;  // unset joint
+      auto v = parse_double(cells[c]);
+      if (!v || !std::isfinite(*v)) {
+        diags.error(file, line.number, "column " + std::to_string(c + 1) + " (" + names[c - 1] + "): '" +
+                                           excerpt(cells[c]) + "' is not a number; skipped");
+        ok = false;
+      } else {
+        pose.values[column_to_joint[c - 1]] = *v;
+      }
+    }
+    if (!ok) continue;
+    previous_time = *time;
+    motion.poses.push_back(std::move(pose));
+  }
+  result.motion = std::move(motion);
+  result.robot = std::move(chosen);
+  return result;
+}
+
+WriteResult write_csv(const Motion& motion) {
+  WriteResult out;
+  out.text = "time";
+  for (const auto& j : motion.joints) out.text += "," + j;
+  out.text += "\n";
+  double t = 0;
+  for (std::size_t p = 0; p < motion.poses.size(); ++p) {
+    const auto& pose = motion.poses[p];
+    t += pose.time;
+    std::string row = format_double(t);
+    for (std::size_t j = 0; j < pose.values.size(); ++j) {
+      row += ",";
+      if (!pose.values[j]) continue;
+      if (!std::isfinite(*pose.values[j])) {
+        out.diagnostics.error("", 0, "pose " + std::to_string(p + 1) + ": " + motion.joints[j] + " is not a number");
+        return out;
+      }
+      row += format_double(*pose.values[j]);
+    }
+    out.text += row + "\n";
+  }
+  return out;
+}
+
+}  // namespace kme::detail

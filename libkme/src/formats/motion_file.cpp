@@ -1,0 +1,164 @@
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "formats_internal.hpp"
+
+namespace kme {
+
+namespace fs = std::filesystem;
+
+std::string_view to_string(MotionFormat format) {
+  switch (format) {
+    case MotionFormat::legacy_kme: return "kme";
+    case MotionFormat::native: return "kmotion";
+    case MotionFormat::csv: return "csv";
+  }
+  return "kme";
+}
+
+std::optional<MotionFormat> format_from_path(std::string_view path) {
+  auto ext = fs::path(path).extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".kme") return MotionFormat::legacy_kme;
+  if (ext == ".kmotion") return MotionFormat::native;
+  if (ext == ".csv") return MotionFormat::csv;
+  return std::nullopt;
+}
+
+std::optional<MotionFormat> format_from_name(std::string_view name) {
+  if (name == "kme" || name == "original" || name == "legacy") return MotionFormat::legacy_kme;
+  if (name == "kmotion" || name == "native") return MotionFormat::native;
+  if (name == "csv") return MotionFormat::csv;
+  return std::nullopt;
+}
+
+MotionReadResult read_motion_text(std::string_view text, MotionFormat format, const std::string& file,
+                                  const RobotDescription* robot) {
+  switch (format) {
+    case MotionFormat::legacy_kme: return detail::read_legacy_kme(text, file, robot);
+    case MotionFormat::native: return detail::read_native(text, file, robot);
+    case MotionFormat::csv: return detail::read_csv(text, file, robot);
+  }
+  return {};
+}
+
+MotionReadResult read_motion_file(const std::string& path, const RobotDescription* robot,
+                                  std::optional<MotionFormat> format) {
+  MotionReadResult result;
+  if (!format) format = format_from_path(path);
+  if (!format) {
+    result.diagnostics.error(path, 0, "unknown motion file type (use .kme, .kmotion or .csv, or say --to)");
+    return result;
+  }
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    result.diagnostics.error(path, 0, "is a directory, not a motion file");
+    return result;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    result.diagnostics.error(path, 0, "cannot open for reading (does it exist? is it readable?)");
+    return result;
+  }
+  // read at most the size limit, plus one byte to notice an oversized file
+  std::string text(max_motion_file_bytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > max_motion_file_bytes) {
+    result.diagnostics.error(path, 0, "file is larger than " + std::to_string(max_motion_file_bytes >> 20) +
+                                          " MiB; not a motion file");
+    return result;
+  }
+  return read_motion_text(text, *format, path, robot);
+}
+
+WriteResult write_motion_text(const Motion& motion, const RobotDescription* robot, MotionFormat format) {
+  switch (format) {
+    case MotionFormat::legacy_kme:
+      if (!robot) {
+        WriteResult r;
+        r.diagnostics.error("", 0, "writing a .kme file needs the robot description (its joint order)");
+        return r;
+      }
+      return detail::write_legacy_kme(motion, *robot);
+    case MotionFormat::native: return detail::write_native(motion);
+    case MotionFormat::csv: return detail::write_csv(motion);
+  }
+  return {};
+}
+
+std::string write_motion_file(const std::string& path, const Motion& motion, const RobotDescription* robot,
+                              MotionFormat format, Diagnostics* warnings) {
+  auto written = write_motion_text(motion, robot, format);
+  if (warnings) warnings->append(written.diagnostics);
+  if (written.diagnostics.has_errors()) return written.diagnostics.first_error();
+
+  // write beside the target, flush to disk, then rename over it: a crash never leaves half a file
+  auto target = fs::path(path);
+  auto tmp = target;
+  tmp += ".kme-tmp-" + std::to_string(::getpid());
+  {
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) return path + ": cannot open for writing (check the folder exists and is writable)";
+    bool ok = std::fwrite(written.text.data(), 1, written.text.size(), f) == written.text.size();
+    ok = std::fflush(f) == 0 && ok;
+    ok = ::fsync(fileno(f)) == 0 && ok;
+    ok = std::fclose(f) == 0 && ok;
+    if (!ok) {
+      std::remove(tmp.c_str());
+      return path + ": writing failed (disk full?)";
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    return path + ": cannot replace the file: " + ec.message();
+  }
+  return {};
+}
+
+namespace detail {
+
+std::vector<TextLine> split_lines(std::string_view text) {
+  std::vector<TextLine> lines;
+  int number = 1;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    auto end = text.find('\n', start);
+    auto line = text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
+    // tolerate CRLF and the NUL the original server appended after each line
+    while (!line.empty() && (line.back() == '\r' || line.back() == '\0')) line.remove_suffix(1);
+    while (!line.empty() && line.front() == '\0') line.remove_prefix(1);
+    lines.push_back({number++, line});
+    if (end == std::string_view::npos) break;
+    start = end + 1;
+  }
+  return lines;
+}
+
+bool is_text(std::string_view line) {
+  for (unsigned char c : line)
+    if ((c < 0x20 && c != '\t') || c == 0x7f) return false;
+  return true;
+}
+
+std::optional<RobotDescription> bundled_robot_with_joints(const std::vector<std::string>& names) {
+  std::optional<RobotDescription> superset;
+  for (const auto& name : bundled_robot_names()) {
+    auto loaded = find_robot(name);
+    if (!loaded.robot) continue;
+    auto joints = loaded.robot->joint_names();
+    if (joints == names) return loaded.robot;
+    bool all = true;
+    for (const auto& n : names) all = all && loaded.robot->index_of(n) >= 0;
+    if (all && !superset) superset = loaded.robot;
+  }
+  return superset;
+}
+
+}  // namespace detail
+}  // namespace kme

@@ -1,0 +1,159 @@
+// KME's native motion format (.kmotion): JSON, one pose per line, versioned.
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "formats_internal.hpp"
+#include "kme/numbers.hpp"
+
+namespace kme::detail {
+
+namespace {
+constexpr int native_version = 1;
+constexpr const char* native_format_name = "kme-motion";
+using json = nlohmann::json;
+
+std::string quoted(const std::string& s) { return json(s).dump(); }
+}  // namespace
+
+MotionReadResult read_native(std::string_view text, const std::string& file, const RobotDescription* robot) {
+  MotionReadResult result;
+  auto& diags = result.diagnostics;
+  json doc;
+  try {
+    doc = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    // nlohmann says "parse error at line L, column C: ..."; keep that part
+    std::string what = e.what();
+    auto at = what.find("parse error");
+    diags.error(file, 0, "not a valid .kmotion (JSON) file: " + (at == std::string::npos ? what : what.substr(at)));
+    return result;
+  }
+  auto fail = [&](const std::string& where, const std::string& message) {
+    diags.error(file, 0, where + ": " + message);
+    return result;
+  };
+  if (!doc.is_object()) return fail("top level", "expected a JSON object");
+  if (doc.value("format", "") != native_format_name)
+    return fail("\"format\"", "expected \"kme-motion\"; is this a KME motion file?");
+  if (!doc.contains("version") || !doc["version"].is_number_integer())
+    return fail("\"version\"", "missing or not a whole number");
+  if (doc["version"].get<int>() > native_version)
+    return fail("\"version\"", "file version " + std::to_string(doc["version"].get<int>()) +
+                                   " is newer than this KME reads (" + std::to_string(native_version) + "); update KME");
+  static const std::set<std::string> known = {"format", "version", "robot", "joints", "poses", "comment"};
+  for (const auto& [key, value] : doc.items())
+    if (!known.count(key)) diags.warn(file, 0, "unknown key \"" + key + "\" ignored");
+
+  // joints named by the file
+  if (!doc.contains("joints") || !doc["joints"].is_array()) return fail("\"joints\"", "missing or not a list of names");
+  std::vector<std::string> file_joints;
+  for (const auto& j : doc["joints"]) {
+    if (!j.is_string()) return fail("\"joints\"", "every joint name must be a string");
+    file_joints.push_back(j.get<std::string>());
+  }
+  std::string robot_name = doc.contains("robot") && doc["robot"].is_string() ? doc["robot"].get<std::string>() : "";
+
+  // the robot: the one given, else the one the file names, else the values stay in the file's order
+  std::optional<RobotDescription> chosen;
+  if (robot) {
+    chosen = *robot;
+  } else if (!robot_name.empty()) {
+    auto found = find_robot(robot_name);
+    if (found.robot) chosen = std::move(found.robot);
+    else diags.warn(file, 0, "robot '" + robot_name + "' is not a bundled robot; values kept in the file's joint order");
+  }
+  Motion motion;
+  motion.robot = chosen ? chosen->name : robot_name;
+  motion.joints = chosen ? chosen->joint_names() : file_joints;
+  if (doc.contains("comment") && doc["comment"].is_string()) motion.comment = doc["comment"].get<std::string>();
+
+  // where each file column goes
+  std::vector<int> column_to_joint(file_joints.size(), -1);
+  for (std::size_t c = 0; c < file_joints.size(); ++c) {
+    for (std::size_t k = 0; k < c; ++k)
+      if (file_joints[k] == file_joints[c]) return fail("\"joints\"", "joint '" + file_joints[c] + "' listed twice");
+    auto it = std::find(motion.joints.begin(), motion.joints.end(), file_joints[c]);
+    if (it == motion.joints.end())
+      return fail("\"joints\"", "joint '" + file_joints[c] + "' is not a joint of robot '" + motion.robot + "'");
+    column_to_joint[c] = static_cast<int>(it - motion.joints.begin());
+  }
+  if (chosen && file_joints.size() < motion.joints.size())
+    diags.warn(file, 0, std::to_string(motion.joints.size() - file_joints.size()) +
+                            " joints of the robot are not in the file; they are left unset");
+
+  if (!doc.contains("poses") || !doc["poses"].is_array()) return fail("\"poses\"", "missing or not a list");
+  const auto& poses = doc["poses"];
+  for (std::size_t p = 0; p < poses.size(); ++p) {
+    const auto& jp = poses[p];
+    const std::string where = "poses[" + std::to_string(p) + "]";
+    if (!jp.is_object()) return fail(where, "expected an object");
+    Pose pose;
+    pose.name = jp.contains("name") && jp["name"].is_string() ? jp["name"].get<std::string>() : "";
+    if (!jp.contains("time") || !jp["time"].is_number()) return fail(where, "\"time\" missing or not a number");
+    pose.time = jp["time"].get<double>();
+    if (!std::isfinite(pose.time) || pose.time < 0) return fail(where, "\"time\" must be >= 0");
+    auto interp = jp.value("interpolation", std::string("linear"));
+    if (auto kind = parse_interpolation(interp)) pose.interpolation = *kind;
+    else return fail(where, "interpolation '" + interp + "' unknown (this KME knows: linear)");
+    if (!jp.contains("values") || !jp["values"].is_array()) return fail(where, "\"values\" missing or not a list");
+    const auto& values = jp["values"];
+    if (values.size() != file_joints.size())
+      return fail(where, "has " + std::to_string(values.size()) + " values for " + std::to_string(file_joints.size()) +
+                             " joints");
+    pose.values.assign(motion.joints.size(), std::nullopt);
+    for (std::size_t c = 0; c < values.size(); ++c) {
+      if (values[c].is_null()) continue;  // unset joint
+      if (!values[c].is_number())
+        return fail(where, "value for '" + file_joints[c] + "' is not a number or null");
+      pose.values[column_to_joint[c]] = values[c].get<double>();
+    }
+    motion.poses.push_back(std::move(pose));
+  }
+  result.motion = std::move(motion);
+  result.robot = std::move(chosen);
+  return result;
+}
+
+WriteResult write_native(const Motion& motion) {
+  WriteResult out;
+  std::string& t = out.text;
+  t += "{\n";
+  t += "  \"format\": \"kme-motion\",\n";
+  t += "  \"version\": " + std::to_string(native_version) + ",\n";
+  t += "  \"robot\": " + quoted(motion.robot) + ",\n";
+  if (!motion.comment.empty()) t += "  \"comment\": " + quoted(motion.comment) + ",\n";
+  t += "  \"joints\": [";
+  for (std::size_t j = 0; j < motion.joints.size(); ++j) t += (j ? ", " : "") + quoted(motion.joints[j]);
+  t += "],\n";
+  t += "  \"poses\": [";
+  for (std::size_t p = 0; p < motion.poses.size(); ++p) {
+    const auto& pose = motion.poses[p];
+    if (!std::isfinite(pose.time)) {
+      out.diagnostics.error("", 0, "pose " + std::to_string(p + 1) + " has a time that is not a number");
+      return out;
+    }
+    // one pose per line, so that a change to a pose is a one-line diff
+    t += p ? ",\n" : "\n";
+    t += "    {\"name\": " + quoted(pose.name) + ", \"time\": " + format_double(pose.time) +
+         ", \"interpolation\": \"" + std::string(to_string(pose.interpolation)) + "\", \"values\": [";
+    for (std::size_t j = 0; j < pose.values.size(); ++j) {
+      if (j) t += ", ";
+      if (!pose.values[j]) {
+        t += "null";
+      } else if (!std::isfinite(*pose.values[j])) {
+        out.diagnostics.error("", 0, "pose " + std::to_string(p + 1) + ": " + motion.joints[j] + " is not a number");
+        return out;
+      } else {
+        t += format_double(*pose.values[j]);
+      }
+    }
+    t += "]}";
+  }
+  t += motion.poses.empty() ? "]\n}\n" : "\n  ]\n}\n";
+  return out;
+}
+
+}  // namespace kme::detail

@@ -1,0 +1,423 @@
+// Reading robot descriptions: the original KME config and KME's superset of it.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <pugixml.hpp>
+
+#include "kme/numbers.hpp"
+#include "kme/robot.hpp"
+
+namespace kme {
+
+namespace {
+
+class Reader {
+ public:
+  Reader(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {}
+
+  RobotLoadResult read();
+
+ private:
+  int line_of(const pugi::xml_node& node) const { return line_at(static_cast<std::size_t>(node.offset_debug())); }
+  int line_at(std::size_t offset) const {
+    if (offset > text_.size()) return 0;
+    return 1 + static_cast<int>(std::count(text_.begin(), text_.begin() + static_cast<long>(offset), '\n'));
+  }
+  static std::string text_of(const pugi::xml_node& node) {
+    std::string s = node.child_value();
+    auto b = s.find_first_not_of(" \t\r\n");
+    auto e = s.find_last_not_of(" \t\r\n");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  }
+  void error(const pugi::xml_node& node, std::string msg) { diags_.error(file_, line_of(node), std::move(msg)); }
+  void warn(const pugi::xml_node& node, std::string msg) { diags_.warn(file_, line_of(node), std::move(msg)); }
+
+  std::optional<double> number(const pugi::xml_node& parent, const char* tag, bool required, const std::string& who);
+  void read_joint(const pugi::xml_node& node, RobotDescription& robot, std::vector<int>& index_order);
+  void read_chains(const pugi::xml_node& root, RobotDescription& robot);
+  void derive_chains(RobotDescription& robot);
+  void resolve_couplings(RobotDescription& robot, const std::vector<pugi::xml_node>& joint_nodes);
+  void resolve_mirror(RobotDescription& robot, const std::vector<pugi::xml_node>& joint_nodes, bool native);
+  void read_default_couplings(const pugi::xml_node& root, RobotDescription& robot);
+
+  std::string_view text_;
+  std::string file_;
+  Diagnostics diags_;
+};
+
+// parse "coupled"/"matching", "mirrored", "None"/"none"/""
+std::optional<CouplingKind> parse_coupling(const std::string& s) {
+  std::string t;
+  for (char c : s) t += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (t.empty() || t == "none") return CouplingKind::none;
+  if (t == "coupled" || t == "matching") return CouplingKind::matching;
+  if (t == "mirrored") return CouplingKind::mirrored;
+  return std::nullopt;
+}
+
+bool is_none(const std::string& s) { return s.empty() || s == "None" || s == "none"; }
+
+// sagittal mirror by naming convention: L<x> <-> R<x>; rotations about x (roll) and z (yaw)
+// change sign, pitch (about y) and anything else keeps it. HipYawPitch ends in Pitch: kept.
+int mirror_sign_from_name(const std::string& name) {
+  auto ends = [&](std::string_view suffix) { return name.size() >= suffix.size() && name.ends_with(suffix); };
+  if (ends("Pitch")) return +1;
+  if (ends("Roll") || ends("Yaw")) return -1;
+  return +1;
+}
+
+std::string swapped_side(const std::string& name) {
+  if (name.size() > 1 && (name[0] == 'L' || name[0] == 'R') && std::isupper(static_cast<unsigned char>(name[1])))
+    return (name[0] == 'L' ? "R" : "L") + name.substr(1);
+  return {};
+}
+
+std::optional<double> Reader::number(const pugi::xml_node& parent, const char* tag, bool required,
+                                     const std::string& who) {
+  auto node = parent.child(tag);
+  if (!node) {
+    if (required) error(parent, who + ": missing <" + tag + ">");
+    return std::nullopt;
+  }
+  auto text = text_of(node);
+  auto value = parse_double(text);
+  if (!value || !std::isfinite(*value)) {
+    error(node, who + ": <" + tag + "> is '" + excerpt(text) + "', expected a finite number");
+    return std::nullopt;
+  }
+  return value;
+}
+
+void Reader::read_joint(const pugi::xml_node& node, RobotDescription& robot, std::vector<int>& index_order) {
+  Joint j;
+  j.source_line = line_of(node);
+  j.name = text_of(node.child("name"));
+  if (!node.child("name") || j.name.empty()) {
+    error(node, "joint without a <name>");
+    j.name = "?";
+  }
+  const std::string who = "joint '" + j.name + "'";
+
+  // bounds: in the native form minBound/maxBound are the enforced limits, legacy* the original ones
+  auto lo = number(node, "minBound", true, who);
+  auto hi = number(node, "maxBound", true, who);
+  j.min = lo.value_or(0);
+  j.max = hi.value_or(0);
+  if (lo && hi && *lo > *hi)
+    error(node, who + ": minBound " + format_double(*lo) + " is greater than maxBound " + format_double(*hi));
+  j.legacy_min = number(node, "legacyMinBound", false, who);
+  j.legacy_max = number(node, "legacyMaxBound", false, who);
+
+  j.step = number(node, "step", false, who).value_or(0);
+  if (j.step < 0) error(node.child("step"), who + ": <step> must not be negative");
+
+  if (auto c = node.child("color")) {
+    if (auto color = Color::parse(text_of(c)))
+      j.color = *color;
+    else
+      warn(c, who + ": colour '" + excerpt(text_of(c)) + "' not understood (use #RRGGBB); grey used");
+  }
+
+  // offered coupling; a partner of None with a type is an oddity of the original files
+  j.coupling_partner = text_of(node.child("coupledWith"));
+  if (is_none(j.coupling_partner)) j.coupling_partner.clear();
+  auto type_text = text_of(node.child("couplingType"));
+  auto kind = parse_coupling(type_text);
+  if (!kind) {
+    error(node.child("couplingType"), who + ": couplingType '" + excerpt(type_text) +
+                                          "' unknown (use None, coupled or mirrored)");
+  } else {
+    j.coupling_kind = *kind;
+  }
+  if (j.coupling_partner.empty() && j.coupling_kind != CouplingKind::none) {
+    warn(node.child("couplingType"),
+         who + ": couplingType '" + type_text + "' without a partner (coupledWith None); ignored");
+    j.coupling_kind = CouplingKind::none;
+  }
+
+  // index order: position of this joint's value in files and messages
+  int index = -1;
+  if (auto n = number(node, "indexOrder", true, who)) {
+    if (*n != std::floor(*n) || *n < 0)
+      error(node.child("indexOrder"), who + ": indexOrder must be a whole number >= 0");
+    else
+      index = static_cast<int>(*n);
+  }
+
+  // KME superset fields
+  j.chain = text_of(node.child("chain"));
+  j.rest = number(node, "rest", false, who).value_or(0);
+  j.max_velocity = number(node, "maxVelocity", false, who).value_or(0);
+  j.max_effort = number(node, "maxEffort", false, who).value_or(0);
+  if (j.max_velocity < 0) error(node.child("maxVelocity"), who + ": maxVelocity must not be negative");
+
+  static const std::set<std::string> known = {"name",          "minBound",     "maxBound",       "step",
+                                              "color",         "coupledWith",  "couplingType",   "indexOrder",
+                                              "chain",         "mirrorPartner", "mirrorSign",    "rest",
+                                              "maxVelocity",   "maxEffort",    "legacyMinBound", "legacyMaxBound"};
+  for (auto child : node.children())
+    if (child.type() == pugi::node_element && !known.count(child.name()))
+      warn(child, who + ": unknown element <" + std::string(child.name()) + "> ignored");
+
+  index_order.push_back(index);
+  robot.joints.push_back(std::move(j));
+}
+
+void Reader::resolve_couplings(RobotDescription& robot, const std::vector<pugi::xml_node>& nodes) {
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    auto& j = robot.joints[i];
+    if (j.coupling_partner.empty()) continue;
+    int p = robot.index_of(j.coupling_partner);
+    if (p < 0) {
+      error(nodes[i].child("coupledWith"),
+            "joint '" + j.name + "': coupledWith names '" + j.coupling_partner + "', which is not a joint of this robot");
+    } else if (p == static_cast<int>(i)) {
+      error(nodes[i].child("coupledWith"), "joint '" + j.name + "' is coupled with itself");
+    } else if (robot.joints[p].coupling_partner != j.name) {
+      warn(nodes[i].child("coupledWith"), "joint '" + j.name + "' is coupled with '" + j.coupling_partner +
+                                              "', but that joint is not coupled back");
+    }
+  }
+}
+
+void Reader::resolve_mirror(RobotDescription& robot, const std::vector<pugi::xml_node>& nodes, bool native) {
+  robot.mirror_index.assign(robot.joints.size(), -1);
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    auto& j = robot.joints[i];
+    auto partner_node = nodes[i].child("mirrorPartner");
+    if (partner_node) {
+      j.mirror_partner = text_of(partner_node);
+      auto sign = number(nodes[i], "mirrorSign", true, "joint '" + j.name + "'");
+      if (sign && *sign != 1 && *sign != -1)
+        error(nodes[i].child("mirrorSign"), "joint '" + j.name + "': mirrorSign must be 1 or -1");
+      j.mirror_sign = sign && *sign < 0 ? -1 : +1;
+    } else {
+      // derive: the coupling partner or the L/R twin, else the joint itself; sign from the name
+      if (!j.coupling_partner.empty())
+        j.mirror_partner = j.coupling_partner;
+      else if (auto twin = swapped_side(j.name); !twin.empty() && robot.index_of(twin) >= 0)
+        j.mirror_partner = twin;
+      else
+        j.mirror_partner = j.name;
+      j.mirror_sign = mirror_sign_from_name(j.name);
+      if (native)
+        warn(nodes[i], "joint '" + j.name + "': no <mirrorPartner>; mirror derived as '" + j.mirror_partner +
+                           "' with sign " + (j.mirror_sign < 0 ? "-1" : "+1"));
+    }
+    int p = robot.index_of(j.mirror_partner);
+    if (p < 0)
+      error(partner_node ? partner_node : nodes[i],
+            "joint '" + j.name + "': mirror partner '" + j.mirror_partner + "' is not a joint of this robot");
+    robot.mirror_index[i] = p;
+  }
+  // the mirror must be an involution: mirroring twice gives the motion back
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    int p = robot.mirror_index[i];
+    if (p < 0) continue;
+    if (robot.mirror_index[p] != static_cast<int>(i) || robot.joints[p].mirror_sign != robot.joints[i].mirror_sign)
+      error(nodes[i], "joint '" + robot.joints[i].name + "' mirrors to '" + robot.joints[p].name +
+                          "', which does not mirror back with the same sign");
+  }
+}
+
+void Reader::read_chains(const pugi::xml_node& root, RobotDescription& robot) {
+  for (auto c : root.children("Chain")) {
+    Chain chain;
+    chain.name = c.attribute("name").value();
+    if (chain.name.empty()) {
+      error(c, "<Chain> without a name attribute");
+      continue;
+    }
+    if (robot.chain_index(chain.name) >= 0) error(c, "chain '" + chain.name + "' defined twice");
+    if (auto color = Color::parse(c.attribute("color").value()))
+      chain.color = *color;
+    else if (c.attribute("color"))
+      warn(c, "chain '" + chain.name + "': colour not understood (use #RRGGBB)");
+    std::string side = c.attribute("side").as_string("centre");
+    if (side == "center") side = "centre";
+    if (side != "left" && side != "right" && side != "centre")
+      error(c, "chain '" + chain.name + "': side must be left, right or centre");
+    chain.side = side;
+    chain.row = c.attribute("row").as_int(0);
+    robot.chains.push_back(std::move(chain));
+  }
+}
+
+// the original configs have no chains: group joints by slider colour and name each group
+void Reader::derive_chains(RobotDescription& robot) {
+  std::vector<Color> colour_of_chain;  // for chains named "chain N": the colour that groups them
+  for (int index : robot.layout) {
+    auto& j = robot.joints[index];
+    if (!j.chain.empty()) continue;
+    // a name the user recognises from Nao-style joint names: Head, LArm, RLeg, ...
+    auto has = [&](std::initializer_list<const char*> words) {
+      return std::any_of(words.begin(), words.end(), [&](const char* w) { return j.name.find(w) != std::string::npos; });
+    };
+    std::string side = j.name.size() > 1 && (j.name[0] == 'L' || j.name[0] == 'R') ? std::string(1, j.name[0]) : "";
+    std::string name;
+    if (j.name.rfind("Head", 0) == 0) name = "Head";
+    else if (!side.empty() && has({"Shoulder", "Elbow", "Wrist", "Hand"})) name = side + "Arm";
+    else if (!side.empty() && has({"Hip", "Knee", "Ankle"})) name = side + "Leg";
+    // otherwise joints of one slider colour form one chain
+    if (name.empty()) {
+      for (std::size_t c = 0; c < colour_of_chain.size() && name.empty(); ++c)
+        if (colour_of_chain[c] == j.color) name = "chain " + std::to_string(c + 1);
+      if (name.empty()) {
+        colour_of_chain.push_back(j.color);
+        name = "chain " + std::to_string(colour_of_chain.size());
+      }
+    }
+    if (robot.chain_index(name) < 0) {
+      Chain c;
+      c.name = name;
+      c.color = j.color;
+      c.side = side == "L" ? "left" : side == "R" ? "right" : "centre";
+      c.row = name == "Head" ? 0 : name.ends_with("Arm") ? 1 : 2;
+      robot.chains.push_back(c);
+    }
+    j.chain = name;
+  }
+}
+
+void Reader::read_default_couplings(const pugi::xml_node& root, RobotDescription& robot) {
+  for (auto c : root.children("DefaultCoupling")) {
+    DefaultCoupling d;
+    d.left = robot.index_of(c.attribute("left").value());
+    d.right = robot.index_of(c.attribute("right").value());
+    if (d.left < 0 || d.right < 0 || d.left == d.right) {
+      error(c, "<DefaultCoupling>: left and right must name two different joints of this robot");
+      continue;
+    }
+    auto kind = parse_coupling(c.attribute("type").as_string("matching"));
+    if (!kind || *kind == CouplingKind::none) {
+      error(c, "<DefaultCoupling>: type must be matching (coupled) or mirrored");
+      continue;
+    }
+    d.kind = *kind;
+    std::string dominant = c.attribute("dominant").as_string("left");
+    if (dominant != "left" && dominant != "right") error(c, "<DefaultCoupling>: dominant must be left or right");
+    d.left_dominant = dominant != "right";
+    robot.default_couplings.push_back(d);
+  }
+}
+
+RobotLoadResult Reader::read() {
+  RobotLoadResult result;
+  pugi::xml_document doc;
+  auto parsed = doc.load_buffer(text_.data(), text_.size(), pugi::parse_default, pugi::encoding_utf8);
+  if (!parsed) {
+    diags_.error(file_, line_at(static_cast<std::size_t>(parsed.offset)),
+                 std::string("not a valid XML robot description: ") + parsed.description());
+    result.diagnostics = diags_;
+    return result;
+  }
+  auto root = doc.child("Robot");
+  if (!root) {
+    auto first = doc.document_element();
+    diags_.error(file_, first ? line_of(first) : 1,
+                 "the root element must be <Robot> (found <" + std::string(first ? first.name() : "") + ">)");
+    result.diagnostics = diags_;
+    return result;
+  }
+
+  RobotDescription robot;
+  bool native = static_cast<bool>(root.attribute("kmeFormat"));
+  if (native && root.attribute("kmeFormat").as_int() != 1)
+    error(root, "kmeFormat " + std::string(root.attribute("kmeFormat").value()) +
+                    " is newer than this KME understands (1); update KME");
+  robot.legacy_format = !native;
+  robot.name = text_of(root.child("name"));
+  robot.manufacturer = text_of(root.child("manufacturer"));
+  robot.type = text_of(root.child("type"));
+  robot.description = text_of(root.child("description"));
+  robot.limits_note = text_of(root.child("limits"));
+  robot.model_file = text_of(root.child("model"));
+  if (robot.limits_note.empty())
+    robot.limits_note = "minBound/maxBound of " + (file_.empty() ? std::string("the description") : file_);
+
+  // joints, in element (= slider layout) order first
+  std::vector<pugi::xml_node> element_nodes;
+  std::vector<int> index_order;
+  for (auto node : root.children("Joint")) {
+    element_nodes.push_back(node);
+    read_joint(node, robot, index_order);
+  }
+  if (robot.joints.empty()) error(root, "the robot has no <Joint> elements");
+
+  // joint count declared by the file
+  auto declared = number(root, "JointNumber", true, "robot");
+  if (declared && *declared != static_cast<double>(robot.joints.size()))
+    error(root.child("JointNumber"), "JointNumber says " + format_double(*declared) + " but the file has " +
+                                         std::to_string(robot.joints.size()) + " <Joint> elements");
+
+  // duplicate names
+  for (std::size_t i = 0; i < robot.joints.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (robot.joints[i].name == robot.joints[k].name)
+        error(element_nodes[i], "joint name '" + robot.joints[i].name + "' is used twice (first on line " +
+                                    std::to_string(robot.joints[k].source_line) + ")");
+
+  // indexOrder must be a permutation of 0..N-1
+  const int n = static_cast<int>(robot.joints.size());
+  std::vector<int> owner(n, -1);
+  for (int e = 0; e < n; ++e) {
+    int idx = index_order[e];
+    if (idx < 0) continue;
+    if (idx >= n) {
+      error(element_nodes[e].child("indexOrder"), "joint '" + robot.joints[e].name + "': indexOrder " +
+                                                      std::to_string(idx) + " is out of range 0.." + std::to_string(n - 1));
+    } else if (owner[idx] >= 0) {
+      error(element_nodes[e].child("indexOrder"), "joint '" + robot.joints[e].name + "': indexOrder " +
+                                                      std::to_string(idx) + " is already used by '" +
+                                                      robot.joints[owner[idx]].name + "'");
+    } else {
+      owner[idx] = e;
+    }
+  }
+  for (int idx = 0; idx < n; ++idx)
+    if (owner[idx] < 0 && std::find(index_order.begin(), index_order.end(), -1) == index_order.end())
+      error(root, "indexOrder has a gap: no joint has index " + std::to_string(idx));
+
+  if (!diags_.has_errors()) {
+    // reorder joints into wire order; layout keeps the element order
+    std::vector<Joint> wire(n);
+    std::vector<pugi::xml_node> wire_nodes(n);
+    robot.layout.resize(n);
+    for (int e = 0; e < n; ++e) {
+      wire[index_order[e]] = robot.joints[e];
+      wire_nodes[index_order[e]] = element_nodes[e];
+      robot.layout[e] = index_order[e];
+    }
+    robot.joints = std::move(wire);
+
+    resolve_couplings(robot, wire_nodes);
+    resolve_mirror(robot, wire_nodes, native);
+    read_chains(root, robot);
+    for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+      const auto& c = robot.joints[i].chain;
+      if (!c.empty() && robot.chain_index(c) < 0)
+        error(wire_nodes[i].child("chain"), "joint '" + robot.joints[i].name + "': chain '" + c + "' is not defined by a <Chain>");
+    }
+    derive_chains(robot);
+    for (int index : robot.layout) robot.chains[robot.chain_index(robot.joints[index].chain)].joints.push_back(index);
+    read_default_couplings(root, robot);
+    for (const auto& j : robot.joints)
+      if (!j.within_limits(j.rest))
+        diags_.warn(file_, j.source_line, "joint '" + j.name + "': rest value " + format_double(j.rest) +
+                                              " is outside its limits");
+  }
+
+  result.diagnostics = diags_;
+  if (!diags_.has_errors()) result.robot = std::move(robot);
+  return result;
+}
+
+}  // namespace
+
+RobotLoadResult load_robot_text(std::string_view xml, const std::string& display_name) {
+  return Reader(xml, display_name).read();
+}
+
+}  // namespace kme

@@ -1,0 +1,243 @@
+// Editing commands, undo/redo, couplings, mirror, time scaling, checks.
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "kme/check.hpp"
+#include "kme/coupling.hpp"
+#include "kme/motion_edit.hpp"
+#include "kme/transform.hpp"
+#include "test_util.hpp"
+
+namespace kme {
+namespace {
+
+using ::testing::HasSubstr;
+using test::bundled;
+
+Pose pose(const std::string& name, double v, std::size_t n = 3, double time = 1.0) {
+  Pose p;
+  p.name = name;
+  p.time = time;
+  p.values.assign(n, v);
+  return p;
+}
+
+Motion three_joint_motion() {
+  Motion m;
+  m.joints = {"A", "B", "C"};
+  return m;
+}
+
+std::vector<std::string> names(const Motion& m) {
+  std::vector<std::string> out;
+  for (const auto& p : m.poses) out.push_back(p.name);
+  return out;
+}
+
+TEST(Editing, StoreInsertUpdateDeleteSwapMoveRenameRetime) {
+  Motion m = three_joint_motion();
+  UndoStack s;
+  EXPECT_EQ(s.push(store_pose(pose("a", 0.1)), m), "");
+  EXPECT_EQ(s.push(store_pose(pose("c", 0.3)), m), "");
+  EXPECT_EQ(s.push(insert_pose(0, pose("b", 0.2)), m), "");  // after the first
+  EXPECT_EQ(names(m), (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(s.push(insert_pose(-1, pose("front", 0)), m), "");
+  EXPECT_EQ(names(m).front(), "front");
+  EXPECT_EQ(s.push(delete_pose(0), m), "");
+  EXPECT_EQ(s.push(update_pose(1, PoseValues{1.0, std::nullopt, 2.0}), m), "");
+  EXPECT_EQ(m.poses[1].name, "b");  // update keeps name and time
+  EXPECT_EQ(m.poses[1].values[0], 1.0);
+  EXPECT_FALSE(m.poses[1].values[1]);
+  EXPECT_EQ(s.push(swap_poses(0, 2), m), "");
+  EXPECT_EQ(names(m), (std::vector<std::string>{"c", "b", "a"}));
+  EXPECT_EQ(s.push(move_pose_up(2), m), "");
+  EXPECT_EQ(names(m), (std::vector<std::string>{"c", "a", "b"}));
+  EXPECT_EQ(s.push(move_pose_down(0), m), "");
+  EXPECT_EQ(names(m), (std::vector<std::string>{"a", "c", "b"}));
+  EXPECT_EQ(s.push(rename_pose(0, "start"), m), "");
+  EXPECT_EQ(s.push(retime_pose(0, 2.5), m), "");
+  EXPECT_EQ(m.poses[0].name, "start");
+  EXPECT_EQ(m.poses[0].time, 2.5);
+
+  // undo everything, redo everything
+  Motion final_state = m;
+  while (s.undo(m)) {
+  }
+  EXPECT_TRUE(m.poses.empty());
+  while (s.redo(m)) {
+  }
+  EXPECT_EQ(m, final_state);
+}
+
+TEST(Editing, BadCommandsAreRefusedWithAReasonAndChangeNothing) {
+  Motion m = three_joint_motion();
+  UndoStack s;
+  s.push(store_pose(pose("a", 0.1)), m);
+  Motion before = m;
+  EXPECT_EQ(s.push(delete_pose(3), m), "delete pose: there is no pose 4 (the motion has 1)");
+  EXPECT_EQ(s.push(move_pose_up(0), m), "swap poses: there is no pose 0 (the motion has 1)");
+  EXPECT_EQ(s.push(move_pose_down(0), m), "swap poses: there is no pose 2 (the motion has 1)");
+  EXPECT_EQ(s.push(store_pose(pose("x", 0.1, 2)), m), "store pose: the pose has 2 values, the motion has 3 joints");
+  EXPECT_EQ(s.push(update_pose(0, PoseValues{NAN, 0.0, 0.0}), m), "update pose: joint 'A' is not a finite number");
+  EXPECT_EQ(s.push(retime_pose(0, -1), m), "retime pose: the transition time must be a number >= 0");
+  EXPECT_EQ(s.push(insert_pose(5, pose("x", 0.1)), m), "insert pose: cannot insert after pose 6");
+  EXPECT_EQ(m, before);
+  EXPECT_EQ(s.size(), 1u);
+}
+
+TEST(Editing, SuccessiveRetimesOfOnePoseAreOneUndoStep) {
+  Motion m = three_joint_motion();
+  UndoStack s;
+  s.push(store_pose(pose("a", 0.1)), m);
+  for (double t : {1.1, 1.2, 1.3}) s.push(retime_pose(0, t), m);
+  EXPECT_EQ(m.poses[0].time, 1.3);
+  EXPECT_EQ(s.size(), 2u);
+  s.undo(m);
+  EXPECT_EQ(m.poses[0].time, 1.0);
+  EXPECT_EQ(s.undo_text(), "Store pose");
+}
+
+TEST(Editing, CleanStateTracksSaves) {
+  Motion m = three_joint_motion();
+  UndoStack s;
+  EXPECT_TRUE(s.is_clean());
+  s.push(store_pose(pose("a", 0.1)), m);
+  EXPECT_FALSE(s.is_clean());
+  s.set_clean();
+  s.push(rename_pose(0, "b"), m);
+  EXPECT_FALSE(s.is_clean());
+  s.undo(m);
+  EXPECT_TRUE(s.is_clean());
+  s.undo(m);
+  s.push(store_pose(pose("z", 0)), m);  // the saved state is gone from history
+  EXPECT_FALSE(s.is_clean());
+}
+
+TEST(Couplings, HipYawPitchIsCoupledByDefaultOnNao) {
+  auto rc = bundled("nao-rc");
+  Couplings c(rc);
+  int l = rc.index_of("LHipYawPitch"), r = rc.index_of("RHipYawPitch");
+  int k = c.pair_of(l);
+  ASSERT_GE(k, 0);
+  EXPECT_EQ(c.state(k).kind, CouplingKind::matching);
+  EXPECT_TRUE(c.is_follower(r));
+  auto values = rc.rest_pose();
+  EXPECT_EQ(c.set_joint(rc, values, l, -0.5), std::vector<int>{r});
+  EXPECT_EQ(values[r], -0.5);
+  // 11 symmetric pairs offered on the 22-joint Nao; all but HipYawPitch off
+  EXPECT_EQ(c.pairs().size(), 10u);
+}
+
+TEST(Couplings, MatchingMirroredDominantRightAndClamping) {
+  auto rc = bundled("nao-rc");
+  Couplings c(rc);
+  int l = rc.index_of("LShoulderRoll"), r = rc.index_of("RShoulderRoll");
+  int k = c.pair_of(l);
+  EXPECT_EQ(c.pairs()[k].left, l);
+  EXPECT_EQ(c.pairs()[k].offered, CouplingKind::mirrored);
+  auto values = rc.rest_pose();
+
+  c.set_state(k, {CouplingKind::mirrored, true});
+  c.set_joint(rc, values, l, 1.0);
+  EXPECT_EQ(values[r], -1.0);
+  // the follower is clamped to its own limits: RShoulderRoll max is 0.314159
+  c.set_joint(rc, values, l, -0.3);
+  EXPECT_DOUBLE_EQ(values[r], 0.3);
+  c.set_state(k, {CouplingKind::matching, true});
+  c.set_joint(rc, values, l, 1.2);
+  EXPECT_DOUBLE_EQ(values[r], 0.314159);
+  // dominant right: moving the left joint no longer moves the right one
+  c.set_state(k, {CouplingKind::mirrored, false});
+  EXPECT_TRUE(c.set_joint(rc, values, l, 0.5).empty());
+  EXPECT_EQ(c.set_joint(rc, values, r, -0.7), std::vector<int>{l});
+  EXPECT_DOUBLE_EQ(values[l], 0.7);
+  c.set_state(k, {CouplingKind::none, true});
+  EXPECT_TRUE(c.set_joint(rc, values, r, -0.2).empty());
+}
+
+TEST(Mirror, ExchangesSidesAndNegatesRollsAndYaws) {
+  auto rc = bundled("nao-rc");
+  Motion m;
+  m.robot = "nao-rc";
+  m.joints = rc.joint_names();
+  Pose p;
+  for (std::size_t j = 0; j < rc.size(); ++j) p.values.push_back(0.01 * static_cast<double>(j + 1));
+  p.values[rc.index_of("HeadPitch")] = std::nullopt;
+  m.poses = {p};
+  auto mm = mirror(m, rc);
+  auto v = [&](const Motion& x, const char* n) { return x.poses[0].values[rc.index_of(n)]; };
+  EXPECT_EQ(v(mm, "HeadYaw"), -*v(m, "HeadYaw"));
+  EXPECT_FALSE(v(mm, "HeadPitch"));
+  EXPECT_EQ(v(mm, "RShoulderPitch"), *v(m, "LShoulderPitch"));
+  EXPECT_EQ(v(mm, "RShoulderRoll"), -*v(m, "LShoulderRoll"));
+  EXPECT_EQ(v(mm, "LHipYawPitch"), *v(m, "RHipYawPitch"));
+  EXPECT_EQ(v(mm, "LAnkleRoll"), -*v(m, "RAnkleRoll"));
+  EXPECT_EQ(mirror(mm, rc), m);
+}
+
+TEST(Mirror, DoesNotClampAndRefusesAnotherRobotsMotion) {
+  auto rc = bundled("nao-rc");
+  Motion m;
+  m.robot = "nao-rc";
+  m.joints = rc.joint_names();
+  m.poses = {Pose{}};
+  m.poses[0].values.assign(rc.size(), 0.0);
+  m.poses[0].values[rc.index_of("LShoulderRoll")] = 1.6;  // beyond RShoulderRoll's range once mirrored
+  auto mm = mirror(m, rc);
+  EXPECT_EQ(mm.poses[0].values[rc.index_of("RShoulderRoll")], -1.6);
+  std::string error;
+  mirror(m, bundled("nao-v6"), &error);
+  EXPECT_EQ(error, "cannot mirror: the motion's joints are not those of robot 'nao-v6'");
+}
+
+TEST(ScaleTime, MultipliesEveryTransition) {
+  Motion m = three_joint_motion();
+  m.poses = {pose("a", 0, 3, 1.0), pose("b", 0, 3, 0.3)};
+  auto s = scale_time(m, 2.0);
+  EXPECT_EQ(s.poses[0].time, 2.0);
+  EXPECT_EQ(s.poses[1].time, 0.6);
+  EXPECT_DOUBLE_EQ(s.duration(), 2.6);
+}
+
+TEST(Checks, LimitsTimesAndSpeedsAreWarnings) {
+  auto rc = bundled("nao-rc");
+  Motion m;
+  m.robot = "nao-rc";
+  m.joints = rc.joint_names();
+  Pose a;
+  a.values = Pose::full(rc.rest_pose());
+  a.source_line = 1;
+  Pose b = a;
+  b.source_line = 2;
+  b.values[0] = 3.0;  // HeadYaw beyond 2.08567, and 3 rad in 0.1 s is too fast
+  b.time = 0.1;
+  Pose c = a;
+  c.source_line = 3;
+  c.time = 0;
+  m.poses = {a, b, c};
+  auto d = check_motion(m, rc, {.file = "m.kme"});
+  EXPECT_FALSE(d.has_errors());
+  auto text = d.to_string();
+  EXPECT_THAT(text, HasSubstr("m.kme:2: warning: pose 2: HeadYaw = 3.0000 is outside its limits [-2.0857, 2.0857]; it will be clamped on the robot"));
+  EXPECT_THAT(text, HasSubstr("m.kme:2: warning: pose 2: HeadYaw would need 30.00 rad/s (max 8.27)"));
+  EXPECT_THAT(text, HasSubstr("m.kme:3: warning: pose 3: transition time is 0"));
+}
+
+TEST(Checks, RobotTargetsAreClampedAndNeverNaN) {
+  auto rc = bundled("nao-rc");
+  PoseValues v(rc.size(), std::nullopt);
+  v[0] = 10.0;
+  v[1] = NAN;
+  auto t = robot_targets(v, rc, rc.rest_pose());
+  EXPECT_DOUBLE_EQ(t[0], 2.08567);
+  EXPECT_EQ(t[1], rc.joints[1].rest);
+  for (std::size_t j = 0; j < t.size(); ++j) {
+    EXPECT_TRUE(std::isfinite(t[j]));
+    EXPECT_TRUE(rc.joints[j].within_limits(t[j]));
+  }
+}
+
+}  // namespace
+}  // namespace kme

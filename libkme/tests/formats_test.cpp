@@ -1,0 +1,231 @@
+// Native (.kmotion) and CSV formats, round trips between all formats, file handling.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "kme/formats/motion_file.hpp"
+#include "kme/transform.hpp"
+#include "test_util.hpp"
+
+namespace kme {
+namespace {
+
+using ::testing::HasSubstr;
+using test::bundled;
+
+Motion read_ok(const std::string& path, const RobotDescription* robot = nullptr) {
+  auto r = read_motion_file(path, robot);
+  EXPECT_TRUE(r.motion) << r.diagnostics.to_string();
+  EXPECT_FALSE(r.diagnostics.has_errors()) << r.diagnostics.to_string();
+  return r.motion ? *r.motion : Motion{};
+}
+
+Motion partial_motion(const RobotDescription& rc) {
+  Motion m;
+  m.robot = rc.name;
+  m.joints = rc.joint_names();
+  Pose a;
+  a.name = "crouch \"low\"";  // a name that needs escaping
+  a.time = 0.75;
+  for (std::size_t j = 0; j < rc.size(); ++j) a.values.push_back(0.1 * static_cast<double>(j) - 1.0 / 3.0);
+  Pose b;
+  b.name = "arms only";
+  b.time = 1e-3;
+  b.values.assign(rc.size(), std::nullopt);
+  b.values[2] = 1.23456789012345678;
+  m.poses = {a, b};
+  m.comment = "two poses, one partial";
+  return m;
+}
+
+TEST(NativeFormat, LosslessRoundTripWithPartialPoses) {
+  auto rc = bundled("nao-rc");
+  auto m = partial_motion(rc);
+  auto w = write_motion_text(m, &rc, MotionFormat::native);
+  ASSERT_FALSE(w.diagnostics.has_errors());
+  auto back = read_motion_text(w.text, MotionFormat::native, "m.kmotion", nullptr);
+  ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
+  EXPECT_TRUE(back.diagnostics.empty()) << back.diagnostics.to_string();
+  EXPECT_EQ(*back.motion, m);  // bit-exact doubles, names, unset joints
+  EXPECT_EQ(back.robot->name, "nao-rc");
+}
+
+TEST(NativeFormat, OnePosePerLineForDiffs) {
+  auto rc = bundled("nao-rc");
+  auto text = write_motion_text(partial_motion(rc), &rc, MotionFormat::native).text;
+  EXPECT_THAT(text, HasSubstr("\"format\": \"kme-motion\""));
+  EXPECT_THAT(text, HasSubstr("\"version\": 1"));
+  EXPECT_THAT(text, HasSubstr("\n    {\"name\": \"arms only\", \"time\": 0.001, \"interpolation\": \"linear\", \"values\": [null, null, 1.2345678901234567, null"));
+  EXPECT_EQ(text, test::read_text(test::testdata("golden/partial.kmotion")));
+}
+
+TEST(NativeFormat, JointsAreMatchedByName) {
+  auto rc = bundled("nao-rc");
+  std::string text = R"({"format": "kme-motion", "version": 1, "robot": "nao-rc", "joints": ["RElbowRoll", "HeadYaw"],
+    "poses": [{"name": "p", "time": 1, "values": [0.5, -0.25]}]})";
+  auto r = read_motion_text(text, MotionFormat::native, "m.kmotion", nullptr);
+  ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
+  EXPECT_THAT(r.diagnostics.to_string(), HasSubstr("20 joints of the robot are not in the file; they are left unset"));
+  const auto& v = r.motion->poses[0].values;
+  EXPECT_EQ(v[0], -0.25);
+  EXPECT_EQ(v[21], 0.5);
+  EXPECT_FALSE(v[1]);
+}
+
+struct BadNative {
+  const char* label;
+  std::string text;
+  const char* error;
+};
+class BadNativeFile : public ::testing::TestWithParam<BadNative> {};
+TEST_P(BadNativeFile, FailsWithWhereAndWhat) {
+  auto r = read_motion_text(GetParam().text, MotionFormat::native, "m.kmotion", nullptr);
+  EXPECT_FALSE(r.motion) << GetParam().label;
+  EXPECT_THAT(r.diagnostics.first_error(), HasSubstr(GetParam().error)) << GetParam().label;
+}
+const std::string head = R"({"format": "kme-motion", "version": 1, "robot": "nao-rc", "joints": ["HeadYaw"], "poses": )";
+INSTANTIATE_TEST_SUITE_P(
+    Files, BadNativeFile,
+    ::testing::Values(
+        BadNative{"truncated", head + "[{\"name\": \"a\", \"ti", "parse error at line 1, column"},
+        BadNative{"binary", std::string("\x89PNG\r\n\x1a\n\0\0", 10), "not a valid .kmotion (JSON) file"},
+        BadNative{"not kme", R"({"format": "other"})", "\"format\": expected \"kme-motion\""},
+        BadNative{"newer version", R"({"format": "kme-motion", "version": 9, "joints": [], "poses": []})",
+                  "file version 9 is newer than this KME reads (1); update KME"},
+        BadNative{"wrong count", head + R"([{"name": "a", "time": 1, "values": [1, 2]}]})", "poses[0]: has 2 values for 1 joints"},
+        BadNative{"non-numeric", head + R"([{"name": "a", "time": 1, "values": ["x"]}]})",
+                  "poses[0]: value for 'HeadYaw' is not a number or null"},
+        BadNative{"negative time", head + R"([{"name": "a", "time": -1, "values": [1]}]})", "poses[0]: \"time\" must be >= 0"},
+        BadNative{"unknown joint", R"({"format": "kme-motion", "version": 1, "robot": "nao-rc", "joints": ["Tail"], "poses": []})",
+                  "joint 'Tail' is not a joint of robot 'nao-rc'"},
+        BadNative{"unknown interpolation", head + R"([{"name": "a", "time": 1, "interpolation": "magic", "values": [1]}]})",
+                  "interpolation 'magic' unknown"}),
+    [](const auto& info) {
+      std::string n = info.param.label;
+      for (auto& ch : n)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return n;
+    });
+
+TEST(CsvFormat, HeaderAndCumulativeTimes) {
+  auto rc = bundled("nao-rc");
+  auto m = partial_motion(rc);
+  auto text = write_motion_text(m, &rc, MotionFormat::csv).text;
+  EXPECT_EQ(text.rfind("time,HeadYaw,HeadPitch,LShoulderPitch,", 0), 0u);
+  EXPECT_THAT(text, HasSubstr("\n0.751,,,1.2345678901234567,"));  // 0.75 + 0.001, unset cells empty
+  auto back = read_motion_text(text, MotionFormat::csv, "m.csv", &rc);
+  ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
+  ASSERT_EQ(back.motion->poses.size(), 2u);
+  EXPECT_NEAR(back.motion->poses[1].time, 0.001, 1e-12);
+  EXPECT_EQ(back.motion->poses[0].values, m.poses[0].values);
+  EXPECT_EQ(back.motion->poses[1].values, m.poses[1].values);
+}
+
+TEST(CsvFormat, ChoosesTheRobotByJointNames) {
+  auto r = read_motion_text("time,HeadYaw,LHand\n1,0.1,0.5\n", MotionFormat::csv, "m.csv", nullptr);
+  ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
+  EXPECT_EQ(r.motion->robot, "nao-academics");  // the first bundled robot with an LHand
+}
+
+TEST(CsvFormat, BadRowsAreReportedAndSkipped) {
+  auto rc = bundled("nao-rc");
+  auto r = read_motion_text("time,HeadYaw\n1,0.1\n0.5,0.2\n2,x\n3,0.3,9\n4,0.4\n", MotionFormat::csv, "m.csv", &rc);
+  ASSERT_TRUE(r.motion);
+  EXPECT_EQ(r.motion->poses.size(), 2u);
+  auto all = r.diagnostics.to_string();
+  EXPECT_THAT(all, HasSubstr("m.csv:3: error: time '0.5' is not a number >= the previous row's (1); skipped"));
+  EXPECT_THAT(all, HasSubstr("m.csv:4: error: column 2 (HeadYaw): 'x' is not a number; skipped"));
+  EXPECT_THAT(all, HasSubstr("m.csv:5: error: has 3 cells, the header has 2; skipped"));
+  auto no_header = read_motion_text("0,1,2\n", MotionFormat::csv, "m.csv", &rc);
+  EXPECT_THAT(no_header.diagnostics.first_error(), HasSubstr("m.csv:1: error: the first column must be 'time'"));
+}
+
+TEST(RoundTrips, OriginalToNativeToOriginalIsByteIdenticalForTheSamples) {
+  if (!test::have_legacy()) GTEST_SKIP() << "legacy samples not present";
+  auto rc = bundled("nao-rc");
+  test::TempDir dir;
+  for (const char* name : {"getup.kme", "zeroPoseToSitPose.kme", "KickForwardLeft.kme"}) {
+    auto original = read_ok(test::legacy(name), &rc);
+    ASSERT_EQ(write_motion_file(dir.file("a.kme"), original, &rc, MotionFormat::legacy_kme), "");
+    ASSERT_EQ(write_motion_file(dir.file("b.kmotion"), original, &rc, MotionFormat::native), "");
+    auto native = read_ok(dir.file("b.kmotion"));
+    EXPECT_EQ(native, original) << name;
+    ASSERT_EQ(write_motion_file(dir.file("c.kme"), native, &rc, MotionFormat::legacy_kme), "");
+    EXPECT_EQ(test::read_text(dir.file("a.kme")), test::read_text(dir.file("c.kme"))) << name;
+    // and the values survive within 1e-6 of the original text
+    auto again = read_ok(dir.file("c.kme"), &rc);
+    for (std::size_t p = 0; p < original.poses.size(); ++p)
+      for (std::size_t j = 0; j < rc.size(); ++j)
+        EXPECT_NEAR(*again.poses[p].values[j], *original.poses[p].values[j], 1e-6);
+  }
+}
+
+TEST(RoundTrips, MirrorTwiceIsIdentityAndScaleTwoThenHalfIsIdentity) {
+  if (!test::have_legacy()) GTEST_SKIP() << "legacy samples not present";
+  for (const char* name : {"getup.kme", "zeroPoseToSitPose.kme", "KickForwardLeft.kme"}) {
+    for (const char* robot_name : {"nao-rc"}) {
+      auto robot = bundled(robot_name);
+      auto m = read_ok(test::legacy(name), &robot);
+      EXPECT_EQ(mirror(mirror(m, robot), robot), m) << name;
+      EXPECT_EQ(scale_time(scale_time(m, 2.0), 0.5), m) << name;
+      EXPECT_NE(mirror(m, robot), m) << name;
+    }
+  }
+}
+
+TEST(MotionFiles, FormatByExtensionAndName) {
+  EXPECT_EQ(format_from_path("a/b.KME"), MotionFormat::legacy_kme);
+  EXPECT_EQ(format_from_path("x.kmotion"), MotionFormat::native);
+  EXPECT_EQ(format_from_path("x.csv"), MotionFormat::csv);
+  EXPECT_FALSE(format_from_path("x.txt"));
+  EXPECT_EQ(format_from_name("native"), MotionFormat::native);
+  EXPECT_EQ(format_from_name("kme"), MotionFormat::legacy_kme);
+  auto r = read_motion_file("x.txt", nullptr);
+  EXPECT_THAT(r.diagnostics.first_error(), HasSubstr("x.txt: error: unknown motion file type (use .kme, .kmotion or .csv"));
+}
+
+TEST(MotionFiles, AtomicWriteLeavesNoTemporaryAndReportsBadFolders) {
+  auto rc = bundled("nao-rc");
+  test::TempDir dir;
+  auto m = partial_motion(rc);
+  ASSERT_EQ(write_motion_file(dir.file("m.kmotion"), m, &rc, MotionFormat::native), "");
+  int files = 0;
+  for ([[maybe_unused]] auto& e : std::filesystem::directory_iterator(dir.file(""))) ++files;
+  EXPECT_EQ(files, 1);
+  EXPECT_THAT(write_motion_file("/nonexistent/dir/m.kme", m, &rc, MotionFormat::legacy_kme),
+              HasSubstr("/nonexistent/dir/m.kme: cannot open for writing"));
+  EXPECT_THAT(write_motion_file(dir.file("m.kme"), m, nullptr, MotionFormat::legacy_kme),
+              HasSubstr("writing a .kme file needs the robot description"));
+}
+
+TEST(MotionFiles, DirectoryAndHugeFilesAreRefused) {
+  test::TempDir dir;
+  auto r = read_motion_file(dir.file(""), nullptr, MotionFormat::legacy_kme);
+  EXPECT_THAT(r.diagnostics.first_error(), HasSubstr("is a directory, not a motion file"));
+}
+
+}  // namespace
+}  // namespace kme
+
+namespace kme {
+namespace {
+
+// golden files: the exact text each writer produces for the getup sample
+TEST(GoldenFiles, GetupInEveryFormat) {
+  if (!test::have_legacy()) GTEST_SKIP() << "legacy samples not present";
+  auto rc = test::bundled("nao-rc");
+  auto motion = *read_motion_file(test::legacy("getup.kme"), &rc).motion;
+  EXPECT_EQ(write_motion_text(motion, &rc, MotionFormat::native).text, test::read_text(test::testdata("golden/getup.kmotion")));
+  EXPECT_EQ(write_motion_text(motion, &rc, MotionFormat::csv).text, test::read_text(test::testdata("golden/getup.csv")));
+  // and each golden file reads back to the same motion
+  auto native = read_motion_file(test::testdata("golden/getup.kmotion"), nullptr);
+  EXPECT_EQ(*native.motion, motion);
+  auto csv = read_motion_file(test::testdata("golden/getup.csv"), &rc);
+  ASSERT_EQ(csv.motion->poses.size(), motion.poses.size());
+  for (std::size_t p = 0; p < motion.poses.size(); ++p) {
+    EXPECT_NEAR(csv.motion->poses[p].time, motion.poses[p].time, 1e-12);
+    EXPECT_EQ(csv.motion->poses[p].values, motion.poses[p].values);
+  }
+}
+
+}  // namespace
+}  // namespace kme

@@ -1,0 +1,52 @@
+// Shared helpers for the libkme tests.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "kme/robot.hpp"
+
+namespace kme::test {
+
+inline std::string legacy(const std::string& name) { return std::string(KME_LEGACY_DIR) + "/" + name; }
+inline std::string testdata(const std::string& name) { return std::string(KME_TESTDATA_DIR) + "/" + name; }
+inline bool have_legacy() { return std::filesystem::exists(KME_LEGACY_DIR); }
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline RobotDescription bundled(const std::string& name) {
+  auto loaded = find_robot(name);
+  EXPECT_TRUE(loaded.robot) << loaded.diagnostics.to_string();
+  return loaded.robot ? *loaded.robot : RobotDescription{};
+}
+
+// a temporary folder removed at the end of the test
+class TempDir {
+ public:
+  TempDir() {
+    path_ = std::filesystem::temp_directory_path() /
+            ("kme-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
+             std::to_string(reinterpret_cast<std::uintptr_t>(this)));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(file(name), std::ios::binary) << text;
+    return file(name);
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace kme::test

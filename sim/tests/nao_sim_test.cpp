@@ -1,0 +1,248 @@
+// Tests of kme_sim against the Nao model (KME_SIM_MODEL_PATH = data/models/nao.xml).
+#include <kme/sim/nao_sim.hpp>
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#ifndef KME_SIM_MODEL_PATH
+#error "KME_SIM_MODEL_PATH must name data/models/nao.xml"
+#endif
+
+namespace {
+
+using kme::sim::MujocoSim;
+
+std::unique_ptr<MujocoSim> load_model() {
+    std::string error;
+    auto sim = MujocoSim::load(KME_SIM_MODEL_PATH, &error);
+    EXPECT_NE(sim, nullptr) << error;
+    return sim;
+}
+
+double foot_sum(const MujocoSim& sim) {
+    double s = 0;
+    for (double f : sim.foot_pressures()) s += f;
+    return s;
+}
+
+int joint(const MujocoSim& sim, const char* name) {
+    const int j = sim.index_of(name);
+    EXPECT_GE(j, 0) << name;
+    return j;
+}
+
+TEST(NaoSim, LoadsWithNaoqiJointsInBodyOrder) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const std::vector<std::string> expected = {
+        "HeadYaw",        "HeadPitch",     "LShoulderPitch", "LShoulderRoll", "LElbowYaw",
+        "LElbowRoll",     "LWristYaw",     "LHand",          "LHipYawPitch",  "LHipRoll",
+        "LHipPitch",      "LKneePitch",    "LAnklePitch",    "LAnkleRoll",    "RHipYawPitch",
+        "RHipRoll",       "RHipPitch",     "RKneePitch",     "RAnklePitch",   "RAnkleRoll",
+        "RShoulderPitch", "RShoulderRoll", "RElbowYaw",      "RElbowRoll",    "RWristYaw",
+        "RHand"};
+    ASSERT_EQ(sim->joint_count(), 26);
+    EXPECT_EQ(sim->joint_names(), expected);
+    for (int i = 0; i < 26; ++i) EXPECT_EQ(sim->index_of(expected[i]), i);
+    EXPECT_EQ(sim->index_of("NoSuchJoint"), -1);
+    EXPECT_NEAR(sim->total_mass(), 5.3054, 0.001);
+}
+
+TEST(NaoSim, ActuatorLimitsAreTheDocumentedEfforts) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    struct E { const char* side_free; double effort; };
+    // facts sheet "Limits, speeds, torques", effort column (N m); same for both sides
+    const std::array<E, 14> efforts = {{{"HeadYaw", 1.547},     {"HeadPitch", 1.532},
+                                        {"ShoulderPitch", 1.329}, {"ShoulderRoll", 1.7835},
+                                        {"ElbowYaw", 1.547},    {"ElbowRoll", 1.532},
+                                        {"WristYaw", 0.4075},   {"Hand", 0.292},
+                                        {"HipYawPitch", 3.348}, {"HipRoll", 3.348},
+                                        {"HipPitch", 3.023},    {"KneePitch", 3.023},
+                                        {"AnklePitch", 3.023},  {"AnkleRoll", 3.348}}};
+    int checked = 0;
+    for (const auto& e : efforts) {
+        const std::string base = e.side_free;
+        const bool head = base.rfind("Head", 0) == 0;
+        for (const std::string& name : head ? std::vector<std::string>{base}
+                                           : std::vector<std::string>{"L" + base, "R" + base}) {
+            const int j = sim->index_of(name);
+            ASSERT_GE(j, 0) << name;
+            EXPECT_DOUBLE_EQ(sim->effort_limit(j), e.effort) << name;
+            ++checked;
+        }
+    }
+    EXPECT_EQ(checked, 26);
+    // a few ranges from the same table
+    EXPECT_DOUBLE_EQ(sim->joint_min(joint(*sim, "LShoulderRoll")), -0.314159);
+    EXPECT_DOUBLE_EQ(sim->joint_max(joint(*sim, "RShoulderRoll")), 0.314159);
+    EXPECT_DOUBLE_EQ(sim->joint_max(joint(*sim, "RAnklePitch")), 0.932006);
+    EXPECT_DOUBLE_EQ(sim->joint_max(joint(*sim, "LHand")), 1.0);
+}
+
+TEST(NaoSim, StandsTenSecondsInRestPose) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const double h0 = sim->torso_height();
+    EXPECT_GT(h0, 0.25);
+    EXPECT_LT(h0, 0.36);
+    sim->step(10.0);
+    EXPECT_NEAR(sim->time(), 10.0, 1e-6);
+    EXPECT_FALSE(sim->fallen());
+    EXPECT_NEAR(sim->torso_height(), h0, 0.03);
+    const auto a = sim->torso_angles();
+    EXPECT_LT(std::fabs(a[0]), 0.1);
+    EXPECT_LT(std::fabs(a[1]), 0.2);
+    const double weight = sim->total_mass() * 9.81;
+    EXPECT_NEAR(foot_sum(*sim), weight, 0.15 * weight);
+    // both feet carry load, and the IMU sees gravity only
+    const auto f = sim->foot_pressures();
+    EXPECT_GT(f[0] + f[1] + f[2] + f[3], 0.25 * weight);
+    EXPECT_GT(f[4] + f[5] + f[6] + f[7], 0.25 * weight);
+    const auto acc = sim->accelerometer();
+    EXPECT_NEAR(std::sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]), 9.81, 0.3);
+    for (double w : sim->gyroscope()) EXPECT_LT(std::fabs(w), 0.05);
+}
+
+TEST(NaoSim, CollapsesWithoutStiffness) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const double h0 = sim->torso_height();
+    sim->set_all_stiffness(0.0);
+    for (int j = 0; j < sim->joint_count(); ++j) EXPECT_EQ(sim->stiffness(j), 0.0);
+    sim->step(3.0);
+    EXPECT_TRUE(h0 - sim->torso_height() > 0.10 || sim->fallen())
+        << "height " << sim->torso_height() << " (start " << h0 << ")";
+}
+
+TEST(NaoSim, ServoReachesANewTargetWithinOneSecond) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    std::vector<double> targets(sim->rest_pose().begin(), sim->rest_pose().end());
+    const int j = joint(*sim, "LShoulderPitch");
+    targets[j] = 0.3;  // arm from hanging to nearly horizontal
+    sim->set_targets(targets.data());
+    sim->step(1.0);
+    EXPECT_NEAR(sim->positions()[j], 0.3, 0.05);
+    EXPECT_FALSE(sim->fallen());
+
+    const int hy = joint(*sim, "HeadYaw");
+    sim->set_target(hy, 1.0);
+    sim->step(1.0);
+    EXPECT_NEAR(sim->positions()[hy], 1.0, 0.05);
+}
+
+TEST(NaoSim, SquatsUnderLoad) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const double h0 = sim->torso_height();
+    std::vector<double> targets(sim->rest_pose().begin(), sim->rest_pose().end());
+    for (const char* side : {"L", "R"}) {
+        targets[joint(*sim, (std::string(side) + "HipPitch").c_str())] = -0.7;
+        targets[joint(*sim, (std::string(side) + "KneePitch").c_str())] = 1.4;
+        targets[joint(*sim, (std::string(side) + "AnklePitch").c_str())] = -0.7;
+    }
+    sim->set_targets(targets.data());
+    sim->step(2.0);
+    EXPECT_FALSE(sim->fallen());
+    const int k = joint(*sim, "RKneePitch");
+    EXPECT_NEAR(sim->positions()[k], 1.4, 0.05);
+    EXPECT_LT(sim->torso_height(), h0 - 0.02);  // it went down
+    const double weight = sim->total_mass() * 9.81;
+    double sum = 0;
+    for (double f : sim->foot_pressures()) sum += f;
+    EXPECT_NEAR(sum, weight, 0.15 * weight);
+}
+
+TEST(NaoSim, TargetsAreClampedAndHipYawPitchIsCoupled) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const int j = joint(*sim, "LElbowRoll");
+    sim->set_target(j, 0.5);  // beyond the upper limit -0.0349066
+    EXPECT_DOUBLE_EQ(sim->target(j), sim->joint_max(j));
+    const int l = joint(*sim, "LHipYawPitch"), r = joint(*sim, "RHipYawPitch");
+    sim->set_target(l, -0.3);
+    EXPECT_DOUBLE_EQ(sim->target(r), -0.3);
+    sim->set_target(r, 0.2);  // ignored: the left joint drives the shared motor
+    EXPECT_DOUBLE_EQ(sim->target(r), -0.3);
+    sim->step(1.0);
+    EXPECT_NEAR(sim->positions()[l], -0.3, 0.05);
+    EXPECT_NEAR(sim->positions()[r], sim->positions()[l], 0.01);
+    sim->set_stiffness(l, 0.4);
+    EXPECT_DOUBLE_EQ(sim->stiffness(r), 0.4);
+}
+
+TEST(NaoSim, HandMovesALimpArmAndAStiffServoResists) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const char* chain[] = {"LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw", "LHand"};
+    const int j = joint(*sim, "LShoulderPitch");
+    const double rest = sim->positions()[j];
+    const double goal = 0.4;  // lift the arm forward by about 1 rad
+
+    // stiffness on: the servo holds its target against the hand
+    sim->set_external_hold(j, goal, 1.0);
+    EXPECT_TRUE(sim->has_external_hold(j));
+    sim->step(2.0);
+    EXPECT_NEAR(sim->positions()[j], rest, 0.1);
+    EXPECT_FALSE(sim->fallen());
+
+    // chain limp: the hand moves the arm
+    for (const char* name : chain) sim->set_stiffness(joint(*sim, name), 0.0);
+    sim->step(2.0);
+    EXPECT_NEAR(sim->positions()[j], goal, 0.1);
+    EXPECT_FALSE(sim->fallen());
+
+    // released: the limp arm falls back down under gravity
+    sim->clear_external_hold(j);
+    EXPECT_FALSE(sim->has_external_hold(j));
+    sim->step(2.0);
+    EXPECT_GT(sim->positions()[j], goal + 0.5);
+}
+
+TEST(NaoSim, ViewerKeyframeMatchesTheRestState) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const mjModel* m = sim->model();
+    const mjData* d = sim->data();
+    const int key = mj_name2id(m, mjOBJ_KEY, "rest");
+    ASSERT_GE(key, 0);
+    for (int i = 0; i < m->nq; ++i) EXPECT_NEAR(m->key_qpos[key * m->nq + i], d->qpos[i], 1e-5) << "qpos " << i;
+    for (int i = 0; i < m->nu; ++i) EXPECT_NEAR(m->key_ctrl[key * m->nu + i], d->ctrl[i], 1e-9) << "ctrl " << i;
+}
+
+TEST(NaoSim, BadPathGivesNullAndAMessageWithThePath) {
+    std::string error;
+    const std::string path = "/nonexistent/dir/no_such_nao.xml";
+    auto sim = MujocoSim::load(path, &error);
+    EXPECT_EQ(sim, nullptr);
+    EXPECT_NE(error.find(path), std::string::npos) << error;
+    EXPECT_EQ(MujocoSim::load(path, nullptr), nullptr);  // error pointer optional
+}
+
+TEST(NaoSim, StepCarriesRemaindersAndResetRestores) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const double dt = sim->timestep();
+    EXPECT_EQ(sim->step(0.6 * dt), 0);
+    EXPECT_EQ(sim->step(0.6 * dt), 1);
+    EXPECT_EQ(sim->step(0.012), static_cast<int>(std::lround(0.012 / dt)));
+    EXPECT_EQ(sim->step(-1.0), 0);
+    const double h0 = [&] { auto s = load_model(); return s->torso_height(); }();
+    sim->set_all_stiffness(0.0);
+    sim->step(1.0);
+    sim->reset();
+    EXPECT_DOUBLE_EQ(sim->time(), 0.0);
+    EXPECT_DOUBLE_EQ(sim->torso_height(), h0);
+    for (int j = 0; j < sim->joint_count(); ++j) {
+        EXPECT_EQ(sim->stiffness(j), 1.0);
+        EXPECT_DOUBLE_EQ(sim->positions()[j], sim->rest_pose()[j]);
+    }
+}
+
+}  // namespace
