@@ -37,6 +37,8 @@ install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kme)
 add_subdirectory(executor)      # dependency-free header for robot controllers
 add_subdirectory(libkme)        # toolkit-free core
 add_subdirectory(sim)           # MuJoCo simulation of the Nao (physics; no other KME code)
+add_subdirectory(protocol)      # the wire protocol, no sockets
+add_subdirectory(server)        # kme-server: backends, control loop, network
 add_subdirectory(cli)           # kme command line tool
 add_subdirectory(examples/controller)
 if(KME_BUILD_BENCH)

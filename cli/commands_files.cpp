@@ -141,6 +141,8 @@ int run_convert(const ConvertOptions& o) {
   }
   if (o.scale != 1) motion = scale_time(motion, o.scale);
 
+  if (out_format == MotionFormat::legacy_kme && !r)
+    fail(o.out + ": a .kme file has no joint names, so writing one needs the robot, which is not known; say --robot");
   Diagnostics written;
   auto error = write_motion_file(o.out, motion, r, out_format, &written);
   if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);

@@ -16,7 +16,9 @@ Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, co
   for (std::size_t p = 0; p < motion.poses.size(); ++p) {
     const auto& pose = motion.poses[p];
     const int line = pose.source_line;
-    const std::string where = "pose " + std::to_string(p + 1) + (pose.name.empty() ? "" : " '" + pose.name + "'");
+    // readers name unnamed poses "pose N": say that only once
+    const std::string number = "pose " + std::to_string(p + 1);
+    const std::string where = number + (pose.name.empty() || pose.name == number ? "" : " '" + pose.name + "'");
     if (!std::isfinite(pose.time) || pose.time < 0)
       d.warn(options.file, line, where + ": transition time " + format_double(pose.time) + " is not a time");
     else if (pose.time == 0)

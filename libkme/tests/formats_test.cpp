@@ -124,6 +124,9 @@ TEST(CsvFormat, ChoosesTheRobotByJointNames) {
   auto r = read_motion_text("time,HeadYaw,LHand\n1,0.1,0.5\n", MotionFormat::csv, "m.csv", nullptr);
   ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
   EXPECT_EQ(r.motion->robot, "nao-academics");  // the first bundled robot with an LHand
+  EXPECT_EQ(r.robot_note, "robot nao-academics chosen by its joint names (the file has 2 of its 26 joints)");
+  auto rc = read_motion_text("time,HeadYaw\n1,0.1\n", MotionFormat::csv, "m.csv", nullptr);
+  EXPECT_EQ(rc.motion->robot, "nao-rc");  // the paper's robot wins ties
 }
 
 TEST(CsvFormat, BadRowsAreReportedAndSkipped) {
@@ -180,7 +183,7 @@ TEST(MotionFiles, FormatByExtensionAndName) {
   EXPECT_EQ(format_from_name("native"), MotionFormat::native);
   EXPECT_EQ(format_from_name("kme"), MotionFormat::legacy_kme);
   auto r = read_motion_file("x.txt", nullptr);
-  EXPECT_THAT(r.diagnostics.first_error(), HasSubstr("x.txt: error: unknown motion file type (use .kme, .kmotion or .csv"));
+  EXPECT_THAT(r.diagnostics.first_error(), HasSubstr("x.txt: error: unknown motion file type (use .kme, .kmotion or .csv, or name the format)"));
 }
 
 TEST(MotionFiles, AtomicWriteLeavesNoTemporaryAndReportsBadFolders) {

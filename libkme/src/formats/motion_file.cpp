@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -50,7 +51,7 @@ MotionReadResult read_motion_file(const std::string& path, const RobotDescriptio
   MotionReadResult result;
   if (!format) format = format_from_path(path);
   if (!format) {
-    result.diagnostics.error(path, 0, "unknown motion file type (use .kme, .kmotion or .csv, or say --to)");
+    result.diagnostics.error(path, 0, "unknown motion file type (use .kme, .kmotion or .csv, or name the format)");
     return result;
   }
   std::error_code ec;
@@ -94,7 +95,10 @@ std::string write_motion_file(const std::string& path, const Motion& motion, con
                               MotionFormat format, Diagnostics* warnings) {
   auto written = write_motion_text(motion, robot, format);
   if (warnings) warnings->append(written.diagnostics);
-  if (written.diagnostics.has_errors()) return written.diagnostics.first_error();
+  if (written.diagnostics.has_errors()) {
+    for (const auto& d : written.diagnostics.all())
+      if (d.severity == Severity::error) return path + ": " + d.message;
+  }
 
   // write beside the target, flush to disk, then rename over it: a crash never leaves half a file
   auto target = fs::path(path);
@@ -148,7 +152,9 @@ bool is_text(std::string_view line) {
 
 std::optional<RobotDescription> bundled_robot_with_joints(const std::vector<std::string>& names) {
   std::optional<RobotDescription> superset;
-  for (const auto& name : bundled_robot_names()) {
+  auto robots = bundled_robot_names();
+  std::stable_partition(robots.begin(), robots.end(), [](const std::string& n) { return n == "nao-rc"; });
+  for (const auto& name : robots) {
     auto loaded = find_robot(name);
     if (!loaded.robot) continue;
     auto joints = loaded.robot->joint_names();

@@ -1,0 +1,109 @@
+// The fixed-rate control loop that owns the robot: each cycle it reads the hardware, advances the
+// transition or motion in progress, applies the safety rules, and writes targets and stiffness.
+//
+// Thread model: one loop thread; any other thread (the network) posts commands and reads
+// snapshots. Commands take effect at the next cycle, the newest one wins, and the loop never
+// blocks on them (try_lock) nor allocates or throws.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "kme/motion.hpp"
+#include "kme/robot.hpp"
+#include "kme/server/hardware.hpp"
+
+namespace kme::server {
+
+struct LoopOptions {
+  double rate_hz = 100.0;         // control rate
+  double time_factor = 1.0;       // 1 = real time, 4 = four times faster, 0 = as fast as possible
+  double velocity_scale = 1.0;    // fraction of each joint's max velocity the server allows
+  double default_max_velocity = 2.0;  // rad/s for joints whose description gives none
+  double stiffness_ramp_s = 0.5;  // seconds for a 0 -> 1 stiffness change
+  double initial_stiffness = 1.0;
+};
+
+enum class PlanEnd { completed, stopped, preempted };
+
+struct PlanEndRecord {
+  std::uint64_t plan_id = 0;
+  PlanEnd how = PlanEnd::completed;
+};
+
+// what the loop is doing, copied out for other threads (which poll it: the loop itself never
+// calls out, so it cannot be slowed down by a handler)
+struct Snapshot {
+  std::uint64_t cycle = 0;
+  double time = 0;                 // loop time, seconds since start (simulated time for sim)
+  std::vector<double> position;    // measured
+  std::vector<double> target;      // commanded (after safety)
+  std::vector<double> stiffness;   // applied (ramping)
+  std::vector<double> sensors;
+  // motion or transition in progress
+  bool moving = false;
+  std::uint64_t plan_id = 0;       // id of the plan running or last run
+  int pose_index = -1;             // segment being played, -1 when idle
+  double elapsed = 0, duration = 0;
+  std::uint64_t overruns = 0;      // cycles that started late
+  bool hardware_failed = false;
+  // the most recent plan ends: ends[(end_count - 1) % size] is the newest
+  std::array<PlanEndRecord, 16> ends{};
+  std::uint64_t end_count = 0;
+  // robot-side button presses so far, and the name of the last one
+  std::uint64_t button_count = 0;
+  std::string last_button;
+};
+
+class ControlLoop {
+ public:
+  ControlLoop(RobotDescription robot, std::unique_ptr<RobotHardware> hardware, LoopOptions options = {});
+  ~ControlLoop();
+  ControlLoop(const ControlLoop&) = delete;
+  ControlLoop& operator=(const ControlLoop&) = delete;
+
+  // configure + activate the hardware and start the loop thread
+  bool start(std::string* error);
+  void stop();
+
+  const RobotDescription& robot() const { return robot_; }
+  const std::vector<std::string>& sensor_names() const;
+  bool supports_hand() const;
+
+  // commands; each returns the id of the plan it created (for plan_ended events).
+  // values are partial poses in wire order; non-finite values must be refused by the caller.
+  // set_target: go to values as fast as the velocity limits allow
+  std::uint64_t set_target(const PoseValues& values);
+  // go_to: reach values in `seconds` (stretched by velocity limits); *planned gets the duration
+  // estimated from the latest snapshot
+  std::uint64_t go_to(const PoseValues& values, double seconds, double* planned = nullptr);
+  // play poses [from, end) of a motion with a time scale, from the pose reached now
+  std::uint64_t run_motion(const Motion& motion, double scale, std::size_t from, double* planned = nullptr);
+  // stop whatever runs: the robot holds the pose it has reached
+  std::uint64_t hold();
+  // stiffness targets (ramped): joint index, or -1 for all
+  void set_stiffness(int joint, double value);
+  // simulator hand (applied by the loop thread at the next cycle)
+  void hand_hold(int joint, double angle, double strength);
+  void hand_release(int joint);  // -1: all
+  void press_button(const std::string& name);
+
+  Snapshot snapshot() const;
+  // lock-step for tests: when time_factor == 0 the loop runs freely; wait_cycles blocks the caller
+  // until n more cycles have run
+  void wait_cycles(std::uint64_t n) const;
+
+ private:
+  struct Impl;
+  RobotDescription robot_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace kme::server
