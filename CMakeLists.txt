@@ -17,6 +17,8 @@ option(KME_BUILD_TESTS "build the unit and integration tests" ON)
 option(KME_BUILD_BENCH "build the benchmarks in bench/" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# no fused multiply-add contraction: libkme and the executor must interpolate bit for bit alike
+add_compile_options($<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 
 include(GNUInstallDirs)
 if(KME_BUILD_TESTS)
@@ -38,8 +40,17 @@ add_subdirectory(executor)      # dependency-free header for robot controllers
 add_subdirectory(libkme)        # toolkit-free core
 add_subdirectory(sim)           # MuJoCo simulation of the Nao (physics; no other KME code)
 add_subdirectory(protocol)      # the wire protocol, no sockets
+if(KME_BUILD_TESTS)
+  add_subdirectory(testing)     # helpers for integration tests
+endif()
+if(EXISTS ${CMAKE_SOURCE_DIR}/client/CMakeLists.txt)
+  add_subdirectory(client)      # client library (no Qt) for the CLI, tests and editor
+endif()
 add_subdirectory(server)        # kme-server: backends, control loop, network
 add_subdirectory(cli)           # kme command line tool
+if(EXISTS ${CMAKE_SOURCE_DIR}/editor/CMakeLists.txt)
+  add_subdirectory(editor)      # kme-editor (Qt 6)
+endif()
 add_subdirectory(examples/controller)
 if(KME_BUILD_BENCH)
   add_subdirectory(bench)
