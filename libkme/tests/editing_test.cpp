@@ -159,9 +159,7 @@ TEST(Couplings, MatchingMirroredDominantRightAndClamping) {
 
 TEST(Mirror, ExchangesSidesAndNegatesRollsAndYaws) {
   auto rc = bundled("nao-rc");
-  Motion m;
-  m.robot = "nao-rc";
-  m.joints = rc.joint_names();
+  Motion m = test::empty_motion(rc);
   Pose p;
   for (std::size_t j = 0; j < rc.size(); ++j) p.values.push_back(0.01 * static_cast<double>(j + 1));
   p.values[rc.index_of("HeadPitch")] = std::nullopt;
@@ -179,9 +177,7 @@ TEST(Mirror, ExchangesSidesAndNegatesRollsAndYaws) {
 
 TEST(Mirror, DoesNotClampAndRefusesAnotherRobotsMotion) {
   auto rc = bundled("nao-rc");
-  Motion m;
-  m.robot = "nao-rc";
-  m.joints = rc.joint_names();
+  Motion m = test::empty_motion(rc);
   m.poses = {Pose{}};
   m.poses[0].values.assign(rc.size(), 0.0);
   m.poses[0].values[rc.index_of("LShoulderRoll")] = 1.6;  // beyond RShoulderRoll's range once mirrored
@@ -203,9 +199,7 @@ TEST(ScaleTime, MultipliesEveryTransition) {
 
 TEST(Checks, LimitsTimesAndSpeedsAreWarnings) {
   auto rc = bundled("nao-rc");
-  Motion m;
-  m.robot = "nao-rc";
-  m.joints = rc.joint_names();
+  Motion m = test::empty_motion(rc);
   Pose a;
   a.values = Pose::full(rc.rest_pose());
   a.source_line = 1;

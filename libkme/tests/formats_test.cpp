@@ -20,9 +20,7 @@ Motion read_ok(const std::string& path, const RobotDescription* robot = nullptr)
 }
 
 Motion partial_motion(const RobotDescription& rc) {
-  Motion m;
-  m.robot = rc.name;
-  m.joints = rc.joint_names();
+  Motion m = test::empty_motion(rc);
   Pose a;
   a.name = "crouch \"low\"";  // a name that needs escaping
   a.time = 0.75;
@@ -99,12 +97,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "joint 'Tail' is not a joint of robot 'nao-rc'"},
         BadNative{"unknown interpolation", head + R"([{"name": "a", "time": 1, "interpolation": "magic", "values": [1]}]})",
                   "interpolation 'magic' unknown"}),
-    [](const auto& info) {
-      std::string n = info.param.label;
-      for (auto& ch : n)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      return n;
-    });
+    test::LabelName());
 
 TEST(CsvFormat, HeaderAndCumulativeTimes) {
   auto rc = bundled("nao-rc");

@@ -144,12 +144,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"not a pose", kme_line(22) + "hello world\n", 1, "m.kme:2: error: 'hello' is not a pose"},
         BadFile{"wrong robot", kme_line(26) + kme_line(26), 0,
                 "no line has the value count of robot nao-rc (22 values + time); is this file for another robot? say --robot"}),
-    [](const auto& info) {
-      std::string n = info.param.label;
-      for (auto& ch : n)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      return n;
-    });
+    test::LabelName());
 
 TEST(LegacyKme, MissingAndEmptyFiles) {
   auto missing = read_motion_file("/nonexistent/x.kme", nullptr);
@@ -176,9 +171,7 @@ TEST(LegacyKme, ExportIsPlainDecimalsOnePosePerLine) {
 
 TEST(LegacyKme, ExportFillsPartialPosesWithTheValueReached) {
   auto rc = bundled("nao-rc");
-  Motion m;
-  m.robot = "nao-rc";
-  m.joints = rc.joint_names();
+  Motion m = test::empty_motion(rc);
   Pose a;
   a.values.assign(22, 0.5);
   Pose b = a;
@@ -194,9 +187,7 @@ TEST(LegacyKme, ExportFillsPartialPosesWithTheValueReached) {
 
 TEST(LegacyKme, ExportLosesLessThanAMicroradian) {
   auto rc = bundled("nao-rc");
-  Motion m;
-  m.robot = "nao-rc";
-  m.joints = rc.joint_names();
+  Motion m = test::empty_motion(rc);
   Pose p;
   for (int j = 0; j < 22; ++j) p.values.push_back(std::sin(j * 1.2345678901) * 1.7 + 1e-9 * j);
   p.time = 1.0 / 3.0;

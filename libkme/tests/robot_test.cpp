@@ -226,12 +226,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{"no joints", config("", 0), 2, "the robot has no <Joint> elements"},
         BadConfig{"newer format", "<Robot kmeFormat=\"7\">\n<JointNumber>1</JointNumber>" + joint("A", "0", "1", 0) + "</Robot>", 1,
                   "kmeFormat 7 is newer than this KME understands"}),
-    [](const auto& info) {
-      std::string n = info.param.label;
-      for (auto& ch : n)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      return n;
-    });
+    test::LabelName());
 
 TEST(RobotConfig, CouplingNotReturnedIsAWarning) {
   auto xml = config(joint("LA", "0", "1", 0, "RA", "mirrored") + joint("RA", "0", "1", 1) + joint("C", "0", "1", 2), 3);

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "kme/motion.hpp"
 #include "kme/robot.hpp"
 
 namespace kme::test {
@@ -28,6 +29,25 @@ inline RobotDescription bundled(const std::string& name) {
   EXPECT_TRUE(loaded.robot) << loaded.diagnostics.to_string();
   return loaded.robot ? *loaded.robot : RobotDescription{};
 }
+
+// an empty motion for this robot's joints
+inline Motion empty_motion(const RobotDescription& robot) {
+  Motion m;
+  m.robot = robot.name;
+  m.joints = robot.joint_names();
+  return m;
+}
+
+// names parameterised tests by their "label" field
+struct LabelName {
+  template <class Info>
+  std::string operator()(const Info& info) const {
+    std::string n = info.param.label;
+    for (auto& ch : n)
+      if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    return n;
+  }
+};
 
 // a temporary folder removed at the end of the test
 class TempDir {
