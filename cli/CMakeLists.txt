@@ -1,4 +1,4 @@
-# kme: the command line tool (inspect, check, convert motions; list robots)
+# kme: the command line tool (inspect, check, convert motions; list robots; play on a kme-server)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
@@ -12,8 +12,9 @@ add_executable(kme
   cli_common.cpp
   commands_files.cpp
   commands_robots.cpp
+  commands_robot.cpp
 )
-target_link_libraries(kme PRIVATE kme::core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(kme PRIVATE kme::core kme::client CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(kme PRIVATE KME_VERSION="${KME_CLI_VERSION}")
 install(TARGETS kme)
 

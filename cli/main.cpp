@@ -1,7 +1,9 @@
-// kme: the command line tool of KME: inspect, check and convert motions, list robots.
+// kme: the command line tool of KME: inspect, check and convert motions, list robots, play motions
+// on a kme-server.
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "commands_robot.hpp"
 
 #ifndef KME_VERSION
 #define KME_VERSION "0.1.0"
@@ -31,19 +33,21 @@ std::string one_line(std::string text) {
 
 int main(int argc, char** argv) {
   using namespace kme::cli;
-  CLI::App app{"kme - Kouretes Motion Editor: inspect, check and convert robot motions", "kme"};
+  CLI::App app{"kme - Kouretes Motion Editor: inspect, check and convert robot motions, play them on a robot", "kme"};
   app.set_version_flag("--version", "kme " KME_VERSION, "print the version and exit");
   app.set_help_flag("-h,--help", "print this help and exit");
   app.require_subcommand(0, 1);
   app.footer(
       "Motion formats: .kme (original KME), .kmotion (KME's JSON), .csv (time,<joints>).\n"
       "Run 'kme COMMAND --help' for a command's options.\n"
-      "Exit status: 0 ok, 1 an input could not be read or an output not written, 2 usage error,\n"
-      "3 'kme check' has findings.");
+      "Exit status: 0 ok, 1 an input could not be read or an output not written (or the server could\n"
+      "not be reached or refused), 2 usage error, 3 'kme check' has findings, 4 'kme play': the motion\n"
+      "was stopped or replaced before it completed, 130 'kme play' interrupted by Ctrl-C.");
 
   std::vector<Command> commands;
   add_file_commands(app, commands);
   add_robot_commands(app, commands);
+  add_server_commands(app, commands);
 
   try {
     app.parse(argc, argv);

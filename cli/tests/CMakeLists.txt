@@ -6,3 +6,16 @@ target_compile_definitions(kme_cli_test PRIVATE
   KME_EXE="$<TARGET_FILE:kme>"
   KME_LEGACY_DIR="${CMAKE_SOURCE_DIR}/../shared/legacy/kouretes")
 gtest_discover_tests(kme_cli_test DISCOVERY_TIMEOUT 30)
+
+# kme_cli_robot_test: kme play, capture, sensors, stiffness against the real kme-server
+if(TARGET kme-server)
+  add_executable(kme_cli_robot_test cli_robot_test.cpp)
+  target_link_libraries(kme_cli_robot_test PRIVATE kme::client kme::testing nlohmann_json::nlohmann_json
+    GTest::gtest GTest::gtest_main)
+  add_dependencies(kme_cli_robot_test kme kme-server)
+  target_compile_definitions(kme_cli_robot_test PRIVATE
+    KME_EXE="$<TARGET_FILE:kme>"
+    KME_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../data"
+    KME_LEGACY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../../shared/legacy/kouretes")
+  gtest_discover_tests(kme_cli_robot_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS client)
+endif()

@@ -97,8 +97,11 @@ class ControlLoop {
 
   Snapshot snapshot() const;
   // lock-step for tests: when time_factor == 0 the loop runs freely; wait_cycles blocks the caller
-  // until n more cycles have run
+  // until n more cycles have run (and been published); returns at once when the loop is not
+  // running or has stopped on a hardware failure
   void wait_cycles(std::uint64_t n) const;
+  // the loop thread's id (default-constructed when not running), e.g. for allocation checks
+  std::thread::id loop_thread_id() const;
 
  private:
   struct Impl;

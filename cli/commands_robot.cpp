@@ -1,0 +1,458 @@
+// kme play, capture, sensors, stiffness: commands that talk to a kme-server (kme::client).
+#include "commands_robot.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "kme/client/client.hpp"
+#include "kme/numbers.hpp"
+
+namespace kme::cli {
+
+namespace {
+
+using client::Connection;
+using client::Millis;
+
+const char* const server_help =
+    "the kme-server to talk to: HOST:PORT, HOST or :PORT ([::1]:PORT for IPv6; port 50000 if none); default "
+    "127.0.0.1:50000";
+const char* const take_control_help =
+    "take control of the robot from the client that has it (without this, a robot controlled by another "
+    "client is refused)";
+
+// ---- options and connecting ---------------------------------------------------------------
+
+struct ServerOptions {
+  std::string server = "127.0.0.1:50000";
+  double timeout = 5;  // seconds, connect and each reply
+  Millis timeout_ms() const { return Millis(static_cast<long long>(timeout * 1000)); }
+};
+
+void add_server_options(CLI::App* sub, ServerOptions& o) {
+  sub->add_option("-s,--server", o.server, server_help)->option_text("HOST:PORT");
+  sub->add_option("--timeout", o.timeout, "seconds to wait for the server to connect and to answer each request (default 5)")
+      ->check(positive_factor_validator())
+      ->option_text("S")
+      ;
+}
+
+struct Session {
+  client::Endpoint endpoint;
+  Connection connection;
+  client::ServerInfo info;
+  Millis timeout{5000};
+  std::string where() const { return endpoint.to_string(); }
+  // "kme: 127.0.0.1:50000: <what the error says>"
+  [[noreturn]] void fail_with(const client::Error& e, const std::string& doing = "") const {
+    std::string text = e.message();
+    if (e.kind == client::Error::Kind::server && e.code == protocol::not_in_control) {
+      // the server's hint names the protocol request; a kme user has an option for it
+      std::string t = e.text;
+      if (auto at = t.find(" (send take_control)"); at != std::string::npos) t.erase(at, 20);
+      text = t + "; say --take-control to take it over (error 403)";
+    }
+    fail(where() + ": " + (doing.empty() ? "" : doing + ": ") + text);
+  }
+};
+
+std::unique_ptr<Session> open_session(const ServerOptions& o, const std::string& client_name) {
+  auto s = std::make_unique<Session>();
+  std::string error;
+  auto endpoint = client::parse_endpoint(o.server, &error);
+  if (!endpoint) fail("--server: " + error, exit_usage);
+  s->endpoint = *endpoint;
+  s->timeout = o.timeout_ms();
+  if (auto c = s->connection.connect(*endpoint, s->timeout); !c) {
+    std::string text = "cannot connect to " + s->where() + ": " + c.error().message();
+    if (c.error().text == "connection refused") text += " (is kme-server running?)";
+    fail(text);
+  }
+  auto hello = s->connection.hello(client_name, s->timeout);
+  if (!hello) s->fail_with(hello.error(), "hello");
+  s->info = *hello;
+  return s;
+}
+
+void take_control_if(Session& s, bool take) {
+  if (!take) return;
+  if (auto t = s.connection.take_control(s.timeout); !t) s.fail_with(t.error(), "take_control");
+}
+
+std::string joined(const std::vector<std::string>& names, std::size_t max = 8) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size() && i < max; ++i) out += (i ? ", " : "") + names[i];
+  if (names.size() > max) out += ", ...";
+  return out;
+}
+
+// ---- Ctrl-C ---------------------------------------------------------------------------------
+
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_signal(int signal) { g_signal = signal; }
+
+// while alive, SIGINT and SIGTERM set g_signal instead of killing the program (no SA_RESTART, so a
+// wait returns early)
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+// ---- kme play -------------------------------------------------------------------------------
+
+struct PlayOptions {
+  ServerOptions server;
+  std::string file, robot, format;
+  double speed = 1;
+  int from = 1;
+  bool quiet = false, take_control = false;
+};
+
+// the motion read for the server's robot
+Motion load_for_server(const PlayOptions& o, const Session& s) {
+  const MotionFormat format = format_of(o.file, format_option(o.format, "--format"), "--format");
+  std::optional<RobotDescription> robot = robot_option(o.robot);
+  if (!robot && format == MotionFormat::legacy_kme) {
+    // an original .kme file names no robot: it is a motion for the robot the server drives
+    auto found = find_robot(s.info.robot);
+    if (!found.robot || found.diagnostics.has_errors())
+      fail(o.file + ": an original .kme file names no robot, and the server's robot '" + s.info.robot +
+           "' is not a bundled robot here; say --robot NAME|FILE");
+    robot = std::move(found.robot);
+  }
+  auto read = read_motion_file(o.file, robot ? &*robot : nullptr, format);
+  if (!read.motion) fail(error_line(read.diagnostics, o.file));
+  if (read.diagnostics.has_errors()) {
+    print_warnings(read.diagnostics, o.file);
+    fail(error_line(read.diagnostics, o.file) + "; not played");
+  }
+  print_warnings(read.diagnostics, o.file);
+  Motion motion = std::move(*read.motion);
+
+  // a file that names its robot (or is matched to one by its joints) must be for the server's
+  if (!robot && !motion.robot.empty() && motion.robot != s.info.robot)
+    fail(o.file + " is a motion for robot " + motion.robot + ", but the server at " + s.where() + " drives " +
+         s.info.robot + " (convert it, or say --robot to read it for another robot)");
+  if (motion.joints != s.info.joints) {
+    std::string detail;
+    if (motion.joints.size() != s.info.joints.size()) {
+      detail = "the file has " + std::to_string(motion.joints.size()) + " joints, the server's robot " +
+               std::to_string(s.info.joints.size());
+    } else {
+      for (std::size_t i = 0; i < motion.joints.size(); ++i)
+        if (motion.joints[i] != s.info.joints[i]) {
+          detail = "joint " + std::to_string(i + 1) + " is " + motion.joints[i] + " in the file, " +
+                   s.info.joints[i] + " on the server";
+          break;
+        }
+    }
+    fail(o.file + ": its joints do not match the server's robot " + s.info.robot + " (" + detail + ")");
+  }
+  if (motion.poses.empty()) fail(o.file + ": the motion has no poses; nothing to play");
+  return motion;
+}
+
+// the progress line on stderr: a bar redrawn in place on a terminal, a line per pose otherwise
+class ProgressBar {
+ public:
+  ProgressBar(std::size_t poses, bool quiet) : poses_(poses), quiet_(quiet), tty_(::isatty(2) == 1) {}
+  void update(int pose, double elapsed, double duration) {
+    last_pose_ = pose;
+    if (quiet_) return;
+    const int width = 20;
+    double fraction = duration > 0 ? std::clamp(elapsed / duration, 0.0, 1.0) : 1.0;
+    int filled = static_cast<int>(std::lround(fraction * width));
+    const std::size_t shown = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(pose, 0)) + 1, 1, poses_);
+    line_ = "[" + std::string(static_cast<std::size_t>(filled), '#') +
+            std::string(static_cast<std::size_t>(width - filled), '.') + "] pose " + std::to_string(shown) + "/" +
+            std::to_string(poses_) + " " + format_fixed(elapsed, 1) + "/" + format_fixed(duration, 1) + " s";
+    if (tty_) {
+      std::cerr << "\r" << line_ << "\033[K" << std::flush;
+      open_ = true;
+      printed_ = line_;
+    } else if (shown != shown_) {
+      print_line();
+    }
+    shown_ = shown;
+  }
+  // ends the bar (before a message, or at the end); on a pipe the last state is printed once more
+  // if it was not, so a log shows where the motion ended
+  void finish() {
+    if (open_) std::cerr << "\n" << std::flush;
+    open_ = false;
+    if (!quiet_ && !tty_ && !line_.empty() && line_ != printed_) print_line();
+  }
+  // 1-based pose last reported
+  std::size_t pose() const { return static_cast<std::size_t>(std::max(last_pose_, 0)) + 1; }
+
+ private:
+  void print_line() {
+    std::cerr << line_ << "\n" << std::flush;
+    printed_ = line_;
+  }
+  std::size_t poses_;
+  bool quiet_, tty_, open_ = false;
+  int last_pose_ = 0;
+  std::size_t shown_ = 0;
+  std::string line_, printed_;
+};
+
+int run_play(const PlayOptions& o) {
+  // a missing file is reported before anything else
+  if (!std::ifstream(o.file)) fail(o.file + ": cannot open for reading (does it exist? is it readable?)");
+  (void)format_of(o.file, format_option(o.format, "--format"), "--format");
+  auto s = open_session(o.server, "kme play");
+  Motion motion = load_for_server(o, *s);
+  if (o.from < 1 || static_cast<std::size_t>(o.from) > motion.poses.size())
+    fail("--from " + std::to_string(o.from) + ": " + o.file + " has " + std::to_string(motion.poses.size()) +
+             " poses (1 to " + std::to_string(motion.poses.size()) + ")",
+         exit_usage);
+
+  SignalGuard guard;
+  auto& c = s->connection;
+  take_control_if(*s, o.take_control);
+  if (auto up = c.upload_motion(motion, s->timeout); !up) s->fail_with(up.error(), "uploading the motion");
+  // whatever ended before this run must not be taken for its end
+  if (auto drained = c.poll_events(Millis(0)); !drained) s->fail_with(drained.error());
+  if (g_signal) return error_exit("interrupted before the motion started", exit_interrupted);
+
+  auto planned = c.run_motion(1.0 / o.speed, static_cast<std::size_t>(o.from - 1), s->timeout);
+  if (!planned) s->fail_with(planned.error(), "motion_run");
+
+  ProgressBar bar(motion.poses.size(), o.quiet);
+  bar.update(o.from - 1, 0, *planned);
+  double duration = *planned;
+  auto quiet_since = std::chrono::steady_clock::now();
+  int idle_checks = 0;
+  while (true) {
+    if (g_signal) {
+      const int sig = g_signal;
+      bar.finish();
+      auto stopped = c.stop(Millis(2000));
+      if (!stopped) return error_exit("interrupted; stopping the motion failed: " + stopped.error().message());
+      return error_exit("interrupted: motion stopped at pose " + std::to_string(bar.pose()) + "/" +
+                            std::to_string(motion.poses.size()) + "; the robot holds its pose",
+                        sig == SIGTERM ? 128 + SIGTERM : exit_interrupted);
+    }
+    auto events = c.poll_events(Millis(100));
+    if (!events) {
+      bar.finish();
+      s->fail_with(events.error(), "while playing");
+    }
+    if (!events->empty()) {
+      quiet_since = std::chrono::steady_clock::now();
+      idle_checks = 0;
+    }
+    for (const auto& e : *events) {
+      if (auto p = client::as_progress(e)) {
+        if (p->duration > 0) duration = p->duration;
+        bar.update(p->pose, p->elapsed, duration);
+      } else if (auto how = client::as_done(e)) {
+        const std::string where = "at pose " + std::to_string(bar.pose()) + "/" + std::to_string(motion.poses.size());
+        if (*how == "completed") {
+          bar.update(static_cast<int>(motion.poses.size()) - 1, duration, duration);
+          bar.finish();
+          return exit_ok;
+        }
+        bar.finish();
+        if (*how == "stopped") return error_exit("the motion was stopped " + where + " (by a stop or a disconnect)",
+                                                 exit_not_completed);
+        if (*how == "preempted")
+          return error_exit("the motion was replaced by a newer command " + where + " (another client?)",
+                            exit_not_completed);
+        return error_exit("the motion ended " + where + ": " + *how, exit_not_completed);
+      } else if (client::event_kind(e) == "control" && e.fields.size() >= 2 && e.fields[1] == "lost") {
+        bar.finish();
+        return error_exit("another client (" + (e.fields.size() > 2 ? e.fields[2] : std::string("?")) +
+                              ") took control of the robot at pose " + std::to_string(bar.pose()) + "/" +
+                              std::to_string(motion.poses.size()) + ", before the motion completed",
+                          exit_not_completed);
+      }
+    }
+    // no event for a while: make sure the server is there and still moving
+    if (std::chrono::steady_clock::now() - quiet_since > std::chrono::seconds(2)) {
+      quiet_since = std::chrono::steady_clock::now();
+      auto st = c.status(s->timeout);
+      if (!st) {
+        bar.finish();
+        s->fail_with(st.error(), "while playing");
+      }
+      if (!st->moving && ++idle_checks >= 2) {
+        bar.finish();
+        fail(s->where() + ": the robot stopped moving but the server never said the motion ended");
+      }
+    }
+  }
+}
+
+// ---- kme capture / sensors ------------------------------------------------------------------
+
+struct ReadOptions {
+  ServerOptions server;
+  bool json = false;
+};
+
+int run_capture(const ReadOptions& o) {
+  auto s = open_session(o.server, "kme capture");
+  auto pose = s->connection.get_pose(s->timeout);
+  if (!pose) s->fail_with(pose.error(), "get_pose");
+  if (o.json) {
+    nlohmann::ordered_json doc = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < pose->size(); ++i) doc[s->info.joints[i]] = (*pose)[i];
+    std::cout << doc.dump(2) << "\n";
+  } else {
+    for (std::size_t i = 0; i < pose->size(); ++i) std::cout << s->info.joints[i] << " " << format_double((*pose)[i]) << "\n";
+  }
+  s->connection.disconnect();
+  return exit_ok;
+}
+
+int run_sensors(const ReadOptions& o) {
+  auto s = open_session(o.server, "kme sensors");
+  auto values = s->connection.sensors(s->timeout);
+  if (!values) s->fail_with(values.error(), "sensors");
+  if (o.json) {
+    nlohmann::ordered_json doc = nlohmann::ordered_json::object();
+    for (const auto& [name, v] : *values) doc[name] = v;
+    std::cout << doc.dump(2) << "\n";
+  } else {
+    for (const auto& [name, v] : *values) std::cout << name << " " << format_double(v) << "\n";
+    if (values->empty()) {
+      auto st = s->connection.status(s->timeout);
+      std::cerr << "kme: note: the server reports no sensors"
+                << (st && !st->backend.empty() ? " (backend " + st->backend + ")" : std::string()) << "\n";
+    }
+  }
+  s->connection.disconnect();
+  return exit_ok;
+}
+
+// ---- kme stiffness --------------------------------------------------------------------------
+
+struct StiffnessOptions {
+  ServerOptions server;
+  std::string value, chain, joint;
+  bool take_control = false;
+};
+
+std::optional<double> stiffness_value(const std::string& text) {
+  if (text == "on") return 1.0;
+  if (text == "off") return 0.0;
+  auto v = parse_double(text);
+  if (v && std::isfinite(*v) && *v >= 0 && *v <= 1) return v;
+  return std::nullopt;
+}
+
+int run_stiffness(const StiffnessOptions& o) {
+  auto value = stiffness_value(o.value);
+  if (!value) fail("stiffness must be on, off or a number from 0 to 1, not '" + excerpt(o.value) + "'", exit_usage);
+  auto s = open_session(o.server, "kme stiffness");
+  auto& c = s->connection;
+  if (!o.joint.empty()) {
+    bool known = false;
+    for (const auto& j : s->info.joints) known = known || j == o.joint;
+    if (!known)
+      fail("--joint: robot " + s->info.robot + " has no joint '" + excerpt(o.joint) + "' (its joints: " +
+           joined(s->info.joints) + ")");
+  }
+  take_control_if(*s, o.take_control);
+  client::Status done = !o.joint.empty()   ? c.stiffness_joint(o.joint, *value, s->timeout)
+                        : !o.chain.empty() ? c.stiffness_chain(o.chain, *value, s->timeout)
+                                           : c.stiffness_all(*value, s->timeout);
+  if (!done) s->fail_with(done.error(), "stiffness");
+  c.disconnect();
+  return exit_ok;
+}
+
+}  // namespace
+
+void add_server_commands(CLI::App& app, std::vector<Command>& commands) {
+  {
+    auto o = std::make_shared<PlayOptions>();
+    auto* sub = app.add_subcommand("play", "play a motion file on the robot of a kme-server");
+    sub->add_option("FILE", o->file, "motion file (.kme, .kmotion, .csv)")->required();
+    add_server_options(sub, o->server);
+    sub->add_option("--robot", o->robot,
+                    "read FILE for this robot (a bundled name or a description file); default: an original .kme "
+                    "file is read for the server's robot, other files name their own")
+        ->option_text("NAME|FILE");
+    sub->add_option("--format", o->format, "input format kme|kmotion|csv (default: by FILE's extension)")
+        ->check(format_validator())
+        ->option_text("FORMAT");
+    sub->add_option("--speed", o->speed, "play F times as fast (2: twice as fast, 0.5: half as fast; default 1)")
+        ->check(positive_factor_validator())
+        ->option_text("F>0")
+        ;
+    sub->add_option("--from", o->from, "start at pose N (1 = the first, as the editor numbers them; default 1)")
+        ->option_text("N")
+        ;
+    sub->add_flag("--take-control", o->take_control, take_control_help);
+    sub->add_flag("-q,--quiet", o->quiet, "no progress bar on stderr");
+    sub->footer(
+        "The robot goes from its current pose to pose N, then plays on to the end. A progress line\n"
+        "'[#####.....] pose K/M ELAPSED/TOTAL s' is shown on stderr. Ctrl-C stops the motion (the robot\n"
+        "holds the pose it has reached). The file's joints must be the server robot's, in its order.\n"
+        "Exit status: 0 the motion completed, 1 the file could not be read or does not fit the server's\n"
+        "robot, the connection failed or broke, or the server refused a request, 2 usage error, 4 the\n"
+        "motion was stopped or replaced before it completed (another client), 130 Ctrl-C (143 SIGTERM).");
+    commands.push_back({sub, [o] { return run_play(*o); }});
+  }
+  {
+    auto o = std::make_shared<ReadOptions>();
+    auto* sub = app.add_subcommand("capture", "print the robot's current joint angles (a pose to store)");
+    add_server_options(sub, o->server);
+    sub->add_flag("--json", o->json, "print a JSON object: joint name -> radians, in the robot's joint order");
+    sub->footer("Prints 'JOINT RADIANS' lines in the robot's joint order (hands: 0..1).\n"
+                "Exit status: 0 ok, 1 the server could not be reached or refused, 2 usage error.");
+    commands.push_back({sub, [o] { return run_capture(*o); }});
+  }
+  {
+    auto o = std::make_shared<ReadOptions>();
+    auto* sub = app.add_subcommand("sensors", "print the robot's sensor values (IMU, foot pressure, ...)");
+    add_server_options(sub, o->server);
+    sub->add_flag("--json", o->json, "print a JSON object: sensor name -> value");
+    sub->footer("Prints 'NAME VALUE' lines (docs/protocol.md lists names and units); the ideal backend has none.\n"
+                "Exit status: 0 ok, 1 the server could not be reached or refused, 2 usage error.");
+    commands.push_back({sub, [o] { return run_sensors(*o); }});
+  }
+  {
+    auto o = std::make_shared<StiffnessOptions>();
+    auto* sub = app.add_subcommand("stiffness", "switch the robot's joints stiff or limp (ramped over 0.5 s)");
+    sub->add_option("VALUE", o->value, "on, off, or a stiffness from 0 to 1")->required()->option_text("on|off|S");
+    auto* chain = sub->add_option("--chain", o->chain, "only this chain (Head, LArm, RArm, LLeg, RLeg, ...)");
+    auto* joint = sub->add_option("--joint", o->joint, "only this joint (e.g. HeadYaw)");
+    chain->excludes(joint);
+    add_server_options(sub, o->server);
+    sub->add_flag("--take-control", o->take_control, take_control_help);
+    sub->footer("Without --chain or --joint, every joint. A limp robot falls unless someone holds it!\n"
+                "Exit status: 0 ok, 1 the server could not be reached or refused, 2 usage error.");
+    commands.push_back({sub, [o] { return run_stiffness(*o); }});
+  }
+}
+
+}  // namespace kme::cli

@@ -1,0 +1,437 @@
+// kme play, capture, sensors, stiffness against the real kme-server (ideal backend).
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "kme/client/client.hpp"
+#include "kme/formats/motion_file.hpp"
+#include "kme/robot.hpp"
+#include "kme/testing/server_process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+using kme::testing::ServerProcess;
+
+const std::string data_dir = KME_DATA_DIR;
+const std::string legacy_dir = KME_LEGACY_DIR;
+const std::string wave = data_dir + "/motions/wave.kmotion";
+const std::string getup = legacy_dir + "/getup.kme";
+
+std::vector<std::string> ideal(const std::string& time_factor) {
+  return {"--robot", "nao-rc", "--backend", "ideal", "--time-factor", time_factor};
+}
+
+struct KmeRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int free_port() {
+  int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t len = sizeof a;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  int port = ntohs(a.sin_port);
+  close(fd);
+  return port;
+}
+
+// the last "ELAPSED/TOTAL s" of kme play's progress output
+double total_seconds(const std::string& err) {
+  static const std::regex re(R"(([0-9.]+)/([0-9.]+) s)");
+  double total = -1;
+  for (auto it = std::sregex_iterator(err.begin(), err.end(), re); it != std::sregex_iterator(); ++it)
+    total = std::stod((*it)[2]);
+  return total;
+}
+
+kme::Motion read_motion(const std::string& file) {
+  auto robot = kme::find_robot("nao-rc");
+  auto r = kme::read_motion_file(file, file.ends_with(".kme") ? &*robot.robot : nullptr);
+  EXPECT_TRUE(r.motion) << file;
+  return r.motion ? *r.motion : kme::Motion{};
+}
+
+// the last value every joint is given in the motion, clamped to the robot's limits
+std::vector<double> final_pose(const kme::Motion& m) {
+  auto robot = kme::find_robot("nao-rc");
+  std::vector<double> v = robot.robot->rest_pose();
+  for (const auto& p : m.poses)
+    for (std::size_t j = 0; j < p.values.size() && j < v.size(); ++j)
+      if (p.values[j]) v[j] = robot.robot->joints[j].clamp(*p.values[j]);
+  return v;
+}
+
+class CliRobot : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("kme_cli_robot_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // starts kme with these arguments (stdin /dev/null, stdout/stderr to files); returns its pid
+  pid_t spawn(const std::vector<std::string>& args, const std::string& tag) const {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    const std::string out = path(tag + ".out"), err = path(tag + ".err");
+    posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<std::string> all = {KME_EXE};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = -1;
+    int rc = posix_spawn(&pid, KME_EXE, &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) ADD_FAILURE() << "cannot run " << KME_EXE << ": " << std::strerror(rc);
+    return rc == 0 ? pid : -1;
+  }
+  // waits for it (killing it after `limit`)
+  KmeRun finish(pid_t pid, const std::string& tag, std::chrono::milliseconds limit = 30s) const {
+    KmeRun r;
+    if (pid <= 0) return r;
+    int status = 0;
+    auto end = Clock::now() + limit;
+    while (true) {
+      pid_t w = waitpid(pid, &status, WNOHANG);
+      if (w == pid) break;
+      if (Clock::now() > end) {
+        ADD_FAILURE() << "kme did not end in time; killed";
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        break;
+      }
+      std::this_thread::sleep_for(5ms);
+    }
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.out = slurp(path(tag + ".out"));
+    r.err = slurp(path(tag + ".err"));
+    return r;
+  }
+  KmeRun kme(const std::vector<std::string>& args) const { return finish(spawn(args, "run"), "run"); }
+
+  static std::string server_arg(const ServerProcess& s) { return "127.0.0.1:" + std::to_string(s.port()); }
+
+  json capture(const ServerProcess& s) const {
+    auto r = kme({"capture", "--json", "--server", server_arg(s)});
+    EXPECT_EQ(r.code, 0) << r.err;
+    try {
+      return json::parse(r.out);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not JSON: " << e.what() << "\n" << r.out;
+      return json::object();
+    }
+  }
+
+  void expect_pose(const json& captured, const std::vector<double>& want, double tol = 0.01) const {
+    auto robot = kme::find_robot("nao-rc");
+    const auto names = robot.robot->joint_names();
+    ASSERT_EQ(captured.size(), names.size()) << captured.dump();
+    std::size_t i = 0;
+    for (auto it = captured.begin(); it != captured.end(); ++it, ++i) {
+      EXPECT_EQ(it.key(), names[i]) << "joint order";
+      EXPECT_NEAR(it.value().get<double>(), want[i], tol) << names[i];
+    }
+  }
+
+  fs::path dir_;
+};
+
+#define START_SERVER(name, factor)                                            \
+  ServerProcess name(ideal(factor));                                          \
+  ASSERT_TRUE(name.ok()) << "kme-server did not start: " << name.first_line()
+
+TEST_F(CliRobot, PlayBundledMotionThenCapture) {
+  START_SERVER(server, "0");
+  auto r = kme({"play", wave, "--server", server_arg(server)});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("pose 9/9"), std::string::npos) << r.err;
+  expect_pose(capture(server), final_pose(read_motion(wave)));
+
+  // text capture: "JOINT RADIANS" per joint, in wire order
+  auto text = kme({"capture", "--server", server_arg(server)});
+  ASSERT_EQ(text.code, 0) << text.err;
+  std::istringstream in(text.out);
+  std::string name;
+  double value = 0;
+  ASSERT_TRUE(in >> name >> value);
+  EXPECT_EQ(name, "HeadYaw");
+
+  // quiet: no progress at all
+  auto q = kme({"play", wave, "-q", "--server", server_arg(server)});
+  ASSERT_EQ(q.code, 0) << q.err;
+  EXPECT_TRUE(q.err.empty()) << q.err;
+}
+
+TEST_F(CliRobot, PlayLegacyKmeForTheServersRobot) {
+  if (!fs::exists(getup)) GTEST_SKIP() << "legacy samples not found in " << legacy_dir;
+  START_SERVER(server, "0");
+  auto r = kme({"play", getup, "--server", server_arg(server)});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("pose 5/5"), std::string::npos) << r.err;
+  expect_pose(capture(server), final_pose(read_motion(getup)));
+}
+
+TEST_F(CliRobot, SpeedTwoHalvesTheDuration) {
+  START_SERVER(server, "2");
+  // start where the motion ends (its first pose too), so only --speed differs
+  ASSERT_EQ(kme({"play", wave, "-q", "--server", server_arg(server)}).code, 0);
+  auto t0 = Clock::now();
+  auto normal = kme({"play", wave, "--server", server_arg(server)});
+  auto normal_wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_EQ(normal.code, 0) << normal.err;
+  t0 = Clock::now();
+  auto fast = kme({"play", wave, "--speed", "2", "--server", server_arg(server)});
+  auto fast_wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_EQ(fast.code, 0) << fast.err;
+  const double normal_total = total_seconds(normal.err), fast_total = total_seconds(fast.err);
+  EXPECT_NEAR(normal_total, read_motion(wave).duration(), 0.15) << normal.err;
+  EXPECT_NEAR(fast_total, normal_total / 2, 0.1) << fast.err;
+  // and it really takes about half as long (2x real time: ~2.9 s and ~1.45 s, plus starting kme)
+  EXPECT_LT(fast_wall, normal_wall * 0.8) << normal_wall << " s vs " << fast_wall << " s";
+  EXPECT_GT(fast_wall, normal_wall * 0.3) << normal_wall << " s vs " << fast_wall << " s";
+
+  auto bad = kme({"play", wave, "--speed", "0", "--server", server_arg(server)});
+  EXPECT_EQ(bad.code, 2) << bad.err;
+}
+
+TEST_F(CliRobot, FromStartsAtThatPose) {
+  START_SERVER(server, "0");
+  ASSERT_EQ(kme({"play", wave, "-q", "--server", server_arg(server)}).code, 0);
+  auto r = kme({"play", wave, "--from", "8", "--server", server_arg(server)});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("pose 8/9"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("pose 7/9"), std::string::npos) << r.err;
+  // poses 8 and 9 only: 0.4 + 1.2 s
+  EXPECT_NEAR(total_seconds(r.err), 1.6, 0.15) << r.err;
+  expect_pose(capture(server), final_pose(read_motion(wave)));
+
+  for (const char* n : {"0", "10", "-1"}) {
+    auto bad = kme({"play", wave, "--from", n, "--server", server_arg(server)});
+    EXPECT_EQ(bad.code, 2) << n << ": " << bad.err;
+    EXPECT_NE(bad.err.find("--from"), std::string::npos) << bad.err;
+  }
+}
+
+TEST_F(CliRobot, CtrlCStopsAndTheRobotHolds) {
+  START_SERVER(server, "1");
+  // the rest pose is the wave's first: 3 s in at half speed, the right arm is rising (pose 2)
+  auto pid = spawn({"play", wave, "--speed", "0.5", "--server", server_arg(server)}, "play");
+  std::this_thread::sleep_for(3000ms);
+  kill(pid, SIGINT);
+  auto t0 = Clock::now();
+  auto r = finish(pid, "play", 10s);
+  EXPECT_LT(Clock::now() - t0, 3s);
+  EXPECT_EQ(r.code, 130) << r.err;
+  EXPECT_NE(r.err.find("kme: interrupted"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("holds"), std::string::npos) << r.err;
+
+  // the target does not change any more, and nothing is moving
+  kme::client::Connection c;
+  ASSERT_TRUE(c.connect("127.0.0.1", server.port(), 5s));
+  ASSERT_TRUE(c.hello("cli_robot_test"));
+  auto a = c.get_target();
+  ASSERT_TRUE(a) << a.error().message();
+  std::this_thread::sleep_for(400ms);
+  auto b = c.get_target();
+  ASSERT_TRUE(b) << b.error().message();
+  EXPECT_EQ(*a, *b);
+  auto st = c.status();
+  ASSERT_TRUE(st);
+  EXPECT_FALSE(st->moving);
+  // and it stopped part way: not at the motion's end
+  auto end = final_pose(read_motion(wave));
+  double far = 0;
+  for (std::size_t i = 0; i < end.size(); ++i) far = std::max(far, std::abs((*b)[i] - end[i]));
+  EXPECT_GT(far, 0.05);
+}
+
+TEST_F(CliRobot, AnotherClientTakingOverEndsPlay) {
+  START_SERVER(server, "1");
+  auto pid = spawn({"play", wave, "--server", server_arg(server)}, "play");
+  std::this_thread::sleep_for(1000ms);
+  kme::client::Connection c;
+  ASSERT_TRUE(c.connect("127.0.0.1", server.port(), 5s));
+  ASSERT_TRUE(c.hello("intruder"));
+  ASSERT_TRUE(c.take_control());
+  ASSERT_TRUE(c.stop());
+  auto r = finish(pid, "play", 10s);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("kme: "), std::string::npos) << r.err;
+}
+
+TEST_F(CliRobot, ServerGoingAwayDuringPlay) {
+  auto server = std::make_unique<ServerProcess>(ideal("1"));
+  ASSERT_TRUE(server->ok());
+  auto pid = spawn({"play", wave, "--server", server_arg(*server)}, "play");
+  std::this_thread::sleep_for(800ms);
+  server.reset();
+  auto t0 = Clock::now();
+  auto r = finish(pid, "play", 10s);
+  EXPECT_LT(Clock::now() - t0, 3s);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("connection lost"), std::string::npos) << r.err;
+}
+
+TEST_F(CliRobot, StiffnessThenSensorsAndCapture) {
+  START_SERVER(server, "0");
+  const auto s = server_arg(server);
+  auto off = kme({"stiffness", "off", "--server", s});
+  ASSERT_EQ(off.code, 0) << off.err;
+  kme::client::Connection c;
+  ASSERT_TRUE(c.connect("127.0.0.1", server.port(), 5s));
+  ASSERT_TRUE(c.hello("cli_robot_test"));
+  auto wait_stiffness = [&](auto&& ok) {
+    auto end = Clock::now() + 5s;
+    while (Clock::now() < end) {
+      auto st = c.get_stiffness();
+      if (st && ok(*st)) return true;
+      std::this_thread::sleep_for(20ms);
+    }
+    return false;
+  };
+  EXPECT_TRUE(wait_stiffness([](const std::vector<double>& v) {
+    for (double x : v)
+      if (x > 1e-6) return false;
+    return true;
+  }));
+
+  auto sensors = kme({"sensors", "--server", s});
+  EXPECT_EQ(sensors.code, 0) << sensors.err;
+  auto sensors_json = kme({"sensors", "--json", "--server", s});
+  ASSERT_EQ(sensors_json.code, 0) << sensors_json.err;
+  EXPECT_TRUE(json::parse(sensors_json.out).is_object()) << sensors_json.out;
+  auto pose = capture(server);
+  EXPECT_EQ(pose.size(), 22u);
+
+  auto robot = kme::find_robot("nao-rc");
+  const int head = robot.robot->chain_index("Head");
+  ASSERT_GE(head, 0);
+  auto on = kme({"stiffness", "on", "--chain", "Head", "--server", s});
+  ASSERT_EQ(on.code, 0) << on.err;
+  EXPECT_TRUE(wait_stiffness([&](const std::vector<double>& v) {
+    for (std::size_t j = 0; j < v.size(); ++j) {
+      bool in_head = robot.robot->joints[j].chain == "Head";
+      if (std::abs(v[j] - (in_head ? 1.0 : 0.0)) > 1e-6) return false;
+    }
+    return true;
+  }));
+  auto half = kme({"stiffness", "0.5", "--joint", "LShoulderPitch", "--server", s});
+  ASSERT_EQ(half.code, 0) << half.err;
+  const int ls = robot.robot->index_of("LShoulderPitch");
+  EXPECT_TRUE(wait_stiffness([&](const std::vector<double>& v) { return std::abs(v[ls] - 0.5) < 1e-6; }));
+
+  auto bad_chain = kme({"stiffness", "on", "--chain", "Tail", "--server", s});
+  EXPECT_EQ(bad_chain.code, 1);
+  EXPECT_NE(bad_chain.err.find("Tail"), std::string::npos) << bad_chain.err;
+  auto bad_joint = kme({"stiffness", "on", "--joint", "Tail", "--server", s});
+  EXPECT_EQ(bad_joint.code, 1);
+  EXPECT_NE(bad_joint.err.find("Tail"), std::string::npos) << bad_joint.err;
+  EXPECT_EQ(kme({"stiffness", "on", "--chain", "Head", "--joint", "HeadYaw", "--server", s}).code, 2);
+  EXPECT_EQ(kme({"stiffness", "1.5", "--server", s}).code, 2);
+  EXPECT_EQ(kme({"stiffness", "--server", s}).code, 2);
+}
+
+TEST_F(CliRobot, ConnectionRefused) {
+  const int port = free_port();
+  const std::string addr = "127.0.0.1:" + std::to_string(port);
+  const std::string expected = "kme: cannot connect to " + addr + ": connection refused (is kme-server running?)\n";
+  for (const auto& args : std::vector<std::vector<std::string>>{{"play", wave, "--server", addr},
+                                                                {"capture", "--server", addr},
+                                                                {"capture", "--json", "--server", addr},
+                                                                {"sensors", "--server", addr},
+                                                                {"stiffness", "off", "--server", addr}}) {
+    auto r = kme(args);
+    EXPECT_EQ(r.code, 1) << args[0];
+    EXPECT_EQ(r.err, expected) << args[0];
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  // the default server is documented
+  auto help = kme({"play", "--help"});
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("127.0.0.1:50000"), std::string::npos);
+  EXPECT_NE(help.out.find("130"), std::string::npos);
+  // a bad address is a usage error
+  auto bad = kme({"capture", "--server", "localhost:99999"});
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--server"), std::string::npos) << bad.err;
+}
+
+TEST_F(CliRobot, WrongRobotIsRefused) {
+  START_SERVER(server, "0");
+  // a CSV motion with nao-v6's joints
+  auto v6 = kme::find_robot("nao-v6");
+  ASSERT_TRUE(v6.robot);
+  std::string csv = "time";
+  for (const auto& n : v6.robot->joint_names()) csv += "," + n;
+  csv += "\n1";
+  for (double v : v6.robot->rest_pose()) csv += "," + std::to_string(v);
+  csv += "\n";
+  std::ofstream(path("v6.csv")) << csv;
+  auto r = kme({"play", path("v6.csv"), "--server", server_arg(server)});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("nao-v6"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nao-rc"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+
+  // a native file naming another robot
+  std::ofstream(path("v6.kmotion")) << json{{"format", "kme-motion"},
+                                            {"version", 1},
+                                            {"robot", "nao-v6"},
+                                            {"joints", v6.robot->joint_names()},
+                                            {"poses", json::array({json{{"time", 1}, {"values", v6.robot->rest_pose()}}})}}
+                                           .dump();
+  auto native = kme({"play", path("v6.kmotion"), "--server", server_arg(server)});
+  EXPECT_EQ(native.code, 1) << native.err;
+  EXPECT_NE(native.err.find("nao-v6"), std::string::npos) << native.err;
+
+  // a missing file
+  auto missing = kme({"play", path("nope.kmotion"), "--server", server_arg(server)});
+  EXPECT_EQ(missing.code, 1) << missing.err;
+  EXPECT_NE(missing.err.find("nope.kmotion"), std::string::npos) << missing.err;
+}
+
+}  // namespace

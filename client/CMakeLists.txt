@@ -1,0 +1,26 @@
+# kme_client: a kme-server client library without Qt (TCP, the extended dialect of
+# docs/protocol.md), used by the kme command line tool, the tests and the editor
+add_library(kme_client STATIC src/connection.cpp)
+add_library(kme::client ALIAS kme_client)
+target_include_directories(kme_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(kme_client PUBLIC kme::protocol kme::core)
+target_compile_features(kme_client PUBLIC cxx_std_20)
+set_target_properties(kme_client PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(KME_BUILD_TESTS)
+  # against the real kme-server (started by kme::testing::ServerProcess)
+  find_package(Threads REQUIRED)
+  add_executable(client_test tests/client_test.cpp)
+  target_link_libraries(client_test PRIVATE kme::client kme::testing GTest::gtest GTest::gtest_main Threads::Threads)
+  gtest_discover_tests(client_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS client)
+  # kme-server is defined after this directory: depend on it once every target is known
+  function(kme_client_test_server_dependency)
+    if(TARGET kme-server)
+      add_dependencies(client_test kme-server)
+    else()
+      message(STATUS "client_test: no kme-server target yet; its tests will fail until the server is built")
+      target_compile_definitions(client_test PRIVATE KME_SERVER_BINARY="kme-server-not-built")
+    endif()
+  endfunction()
+  cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL kme_client_test_server_dependency)
+endif()

@@ -1,0 +1,259 @@
+// kme::client: a kme-server client without Qt (docs/protocol.md, extended dialect), for the kme
+// command line tool, tests and the editor.
+//
+// One Connection is one TCP session. It is not thread-safe: use it from one thread (the editor
+// can watch fd() with a QSocketNotifier and call poll_events(0)). Every call returns its errors
+// as values; nothing throws across this API.
+//
+//   Connection c;
+//   if (auto ok = c.connect("127.0.0.1", 50000, std::chrono::seconds(3)); !ok) { ... ok.error().message() ... }
+//   auto hello = c.hello("my tool");          // robot name, joint names (wire order), versions
+//   auto pose = c.get_pose();                 // Result<std::vector<double>>
+//   c.send_target(values);                    // slider stream: fire and forget
+//   auto events = c.poll_events(std::chrono::milliseconds(100));
+//
+// Replies are matched to requests by order (the server answers every request with exactly one
+// line, in order): the connection counts the requests outstanding, so the replies to
+// fire-and-forget sends, and late replies to requests that timed out, are dropped when they
+// arrive instead of being taken for the reply to a later request. `event%…` lines that arrive
+// while a call waits are queued for poll_events(), never lost (up to max_queued_events).
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "kme/motion.hpp"
+#include "kme/protocol/protocol.hpp"
+
+namespace kme::client {
+
+using Millis = std::chrono::milliseconds;
+inline constexpr int default_port = 50000;
+inline constexpr Millis default_timeout{5000};
+
+// ---- errors and results ---------------------------------------------------------------------
+
+struct Error {
+  enum class Kind {
+    server,      // the server answered `error <code> <text>`
+    connect,     // the TCP connection could not be made (text: "connection refused", …)
+    lost,        // the connection broke or the server closed it
+    timeout,     // no reply in time (the connection stays usable)
+    protocol,    // the server sent something this client does not understand
+    invalid,     // the call's arguments are wrong (e.g. a pose with the wrong number of joints)
+  };
+  Kind kind = Kind::protocol;
+  int code = 0;      // the server's code for Kind::server (403, 409, …), else 0
+  std::string text;  // what went wrong, one line
+
+  // "error 403: another client controls the robot", "connection lost", "timed out after 5 s", …
+  std::string message() const;
+};
+
+// a value or an Error
+template <class T>
+class Result {
+ public:
+  Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit on purpose
+  Result(Error error) : error_(std::move(error)) {}  // NOLINT
+  bool ok() const { return value_.has_value(); }
+  explicit operator bool() const { return ok(); }
+  T& value() { return *value_; }
+  const T& value() const { return *value_; }
+  T& operator*() { return *value_; }
+  const T& operator*() const { return *value_; }
+  T* operator->() { return &*value_; }
+  const T* operator->() const { return &*value_; }
+  // only meaningful when !ok()
+  const Error& error() const { return error_; }
+
+ private:
+  std::optional<T> value_;
+  Error error_;
+};
+
+struct Done {};
+using Status = Result<Done>;  // success carries nothing
+
+// ---- addresses ------------------------------------------------------------------------------
+
+struct Endpoint {
+  std::string host;  // "127.0.0.1", "localhost", "::1" (no brackets)
+  int port = default_port;
+  // "127.0.0.1:50000", "[::1]:50000"
+  std::string to_string() const;
+};
+// "HOST", "HOST:PORT", "[V6]", "[V6]:PORT", ":PORT" (127.0.0.1); nullopt and *error on a bad one
+std::optional<Endpoint> parse_endpoint(std::string_view text, std::string* error = nullptr,
+                                       int fallback_port = default_port);
+
+// ---- what the server says -------------------------------------------------------------------
+
+struct ServerInfo {  // the hello reply
+  int protocol_version = 0;
+  std::string server_version;
+  std::string robot;                // robot name
+  std::vector<std::string> joints;  // joint names in wire order
+  std::string client_id;            // this session's id (control events name clients by it)
+};
+
+struct ServerStatus {  // the status reply
+  double time = 0;     // loop clock, s (simulated time on sim)
+  std::uint64_t cycle = 0;
+  double rate = 0;     // Hz
+  std::string backend;
+  bool moving = false;
+  std::uint64_t overruns = 0;
+  std::map<std::string, std::string> fields;  // every key=value, including ones not above
+};
+
+using Sensors = std::vector<std::pair<std::string, double>>;
+
+// typed views of `event%…` messages (nullopt when the message is another kind)
+struct ProgressEvent {
+  int pose = 0;        // index of the pose being played (0-based, in the uploaded motion)
+  double elapsed = 0;  // s since the motion started
+  double duration = 0; // s, the whole run
+};
+std::optional<ProgressEvent> as_progress(const protocol::Message& m);
+// "completed", "stopped" or "preempted"
+std::optional<std::string> as_done(const protocol::Message& m);
+// the event's kind: "pose", "progress", "done", "control", "button", …; "" if not an event
+std::string event_kind(const protocol::Message& m);
+// key=value fields from `first` on (sensors, status); nullopt on a field that is not key=number
+std::optional<Sensors> parse_named_values(const std::vector<std::string>& fields, std::size_t first);
+
+// ---- the connection -------------------------------------------------------------------------
+
+class Connection {
+ public:
+  Connection() = default;
+  ~Connection();
+  Connection(Connection&& other) noexcept;
+  Connection& operator=(Connection&& other) noexcept;
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
+
+  // TCP connect (TCP_NODELAY), trying each address the host resolves to. A failure is a
+  // Kind::connect error whose text is "connection refused", "timed out", "unknown host 'x'", …
+  Status connect(const std::string& host, int port, Millis timeout = default_timeout);
+  Status connect(const Endpoint& endpoint, Millis timeout = default_timeout) {
+    return connect(endpoint.host, endpoint.port, timeout);
+  }
+  // sends `hello%1%<client_name>` and switches the session to the extended dialect
+  Result<ServerInfo> hello(const std::string& client_name, Millis timeout = default_timeout);
+  // sends `disconnect` (the robot holds its pose) and closes
+  void disconnect();
+  // closes without a word
+  void close();
+
+  bool is_open() const { return fd_ >= 0; }
+  // after hello: what the server said
+  const ServerInfo& info() const { return info_; }
+  std::size_t joint_count() const { return info_.joints.size(); }
+  // the socket, for a GUI event loop (readable: call poll_events(0)); -1 when closed
+  int fd() const { return fd_; }
+
+  // one request, one reply (its own, `ok%…` or an error line, parsed; an error line is returned as
+  // a Message with is_error set, not as an Error: the typed helpers below turn it into one).
+  // Events arriving meanwhile are queued. On timeout the late reply is dropped when it comes.
+  Result<protocol::Message> request(const std::string& line, Millis timeout = default_timeout);
+  // several requests written at once (in flight together, a window at a time), replies in order
+  Result<std::vector<protocol::Message>> request_all(const std::vector<std::string>& lines,
+                                                     Millis timeout = default_timeout);
+  // fire and forget (slider `set` streams): its reply is dropped when it arrives. An error reply
+  // is counted and kept (dropped_errors(), last_dropped_error()) instead.
+  Status send(const std::string& line);
+
+  // queued events first; when there are none, waits up to `timeout` for some (0: only what has
+  // already arrived). A broken connection is reported once the queue is empty.
+  Result<std::vector<protocol::Message>> poll_events(Millis timeout = Millis(0));
+  std::size_t queued_events() const { return events_.size(); }
+  // events dropped because the queue was full (nobody polled)
+  std::uint64_t dropped_events() const { return dropped_events_; }
+  std::uint64_t dropped_errors() const { return dropped_errors_; }
+  const std::optional<Error>& last_dropped_error() const { return last_dropped_error_; }
+  // requests whose replies have not arrived yet (sends and timed-out requests included)
+  std::size_t outstanding() const { return outstanding_.size(); }
+
+  // ---- typed requests (after hello) ----
+  Result<double> ping(Millis timeout = default_timeout);  // round trip, ms
+  Result<std::vector<double>> get_pose(Millis timeout = default_timeout);    // measured
+  Result<std::vector<double>> get_target(Millis timeout = default_timeout);  // commanded
+  Result<std::vector<double>> get_stiffness(Millis timeout = default_timeout);
+  Status set_target(const PoseValues& values, Millis timeout = default_timeout);  // waits for ok%set
+  Status send_target(const PoseValues& values);  // slider stream: `set` without waiting
+  Result<double> go_to(const PoseValues& values, double seconds, Millis timeout = default_timeout);  // real s
+  // motion_clear, then one motion_add per pose (pipelined). The motion's values must be in the
+  // server's wire order (joint names are checked when the motion names them).
+  Status upload_motion(const Motion& motion, Millis timeout = default_timeout);
+  // play the uploaded motion from pose `from` (0-based) with time scale `scale` (2 = twice as
+  // slow); returns the planned duration in s. Progress and the end come as events.
+  Result<double> run_motion(double scale, std::size_t from, Millis timeout = default_timeout);
+  Status stop(Millis timeout = default_timeout);
+  Status stiffness_all(double stiffness, Millis timeout = default_timeout);
+  Status stiffness_chain(const std::string& chain, double stiffness, Millis timeout = default_timeout);
+  Status stiffness_joint(const std::string& joint, double stiffness, Millis timeout = default_timeout);
+  Result<Sensors> sensors(Millis timeout = default_timeout);
+  Result<ServerStatus> status(Millis timeout = default_timeout);
+  Status subscribe_pose(double hz, Millis timeout = default_timeout);
+  Status subscribe_sensors(double hz, Millis timeout = default_timeout);
+  Result<std::string> control(Millis timeout = default_timeout);  // "you", "none" or a client id
+  Status take_control(Millis timeout = default_timeout);
+  Status release_control(Millis timeout = default_timeout);
+  Status button(const std::string& name, Millis timeout = default_timeout);
+  Status sim_hand(const std::string& joint, double angle, double strength = 1.0, Millis timeout = default_timeout);
+  Status sim_release(const std::string& joint = "all", Millis timeout = default_timeout);
+
+  // at most this many events are kept for poll_events (the oldest go first)
+  static constexpr std::size_t max_queued_events = 100000;
+  // pipelined requests in flight at once (request_all, upload_motion)
+  static constexpr std::size_t pipeline_window = 64;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  struct Pending {
+    bool wanted = false;  // someone waits for this reply (false: drop it)
+    std::uint64_t id = 0;
+  };
+
+  // write `data` completely (reading what arrives meanwhile); Kind::lost on failure
+  Status write_all(const std::string& data, Clock::time_point deadline);
+  // reads what has arrived (waiting until `deadline` for something if nothing has); false and
+  // lost_ set when the connection broke
+  bool read_some(Clock::time_point deadline, bool wait);
+  void handle_line(std::string line);
+  Error lost_error() const;
+  std::uint64_t enqueue(bool wanted);
+  // wait for the reply of request `id`
+  Result<protocol::Message> await(std::uint64_t id, Clock::time_point deadline, Millis timeout);
+  void abandon(std::uint64_t from_id);  // replies from this id on are no longer wanted
+  Status expect_ok(const std::string& line, std::string_view word, Millis timeout);
+  Result<protocol::Message> expect(const std::string& line, std::string_view reply_word, Millis timeout);
+  Result<std::vector<double>> values_reply(const std::string& line, std::string_view reply_word, Millis timeout);
+  Status check_pose(const PoseValues& values) const;
+
+  int fd_ = -1;
+  bool extended_ = false;
+  std::string lost_text_;  // why the connection broke ("" while it is fine)
+  protocol::LineFramer framer_;
+  ServerInfo info_;
+  std::deque<Pending> outstanding_;
+  std::map<std::uint64_t, protocol::Message> replies_;  // arrived, wanted, not yet picked up
+  std::uint64_t next_id_ = 1;
+  std::deque<protocol::Message> events_;
+  std::uint64_t dropped_events_ = 0;
+  std::uint64_t dropped_errors_ = 0;
+  std::optional<Error> last_dropped_error_;
+  std::uint64_t ping_counter_ = 0;
+};
+
+}  // namespace kme::client

@@ -1,0 +1,43 @@
+// Private: the backends behind make_hardware(), and what they share.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "kme/server/hardware.hpp"
+
+namespace kme::server::detail {
+
+std::unique_ptr<RobotHardware> make_ideal_backend();
+std::unique_ptr<RobotHardware> make_sim_backend();
+
+// A button press kept until the next read(), in a fixed buffer: press_button() and read() run in
+// the control thread and must not allocate. Names longer than kMax are cut.
+class PendingButton {
+ public:
+  static constexpr std::size_t kMax = 63;
+  void press(const std::string& name) {
+    len_ = name.size() < kMax ? name.size() : kMax;
+    name.copy(buf_.data(), len_);
+    pressed_ = true;
+  }
+  // reports the press into `out` (allocation-free while out.capacity() >= kMax) and clears it
+  void take(std::string& out) {
+    if (pressed_) {
+      out.assign(buf_.data(), len_);
+      pressed_ = false;
+    } else if (!out.empty()) {
+      out.clear();
+    }
+  }
+  void clear() { pressed_ = false; }
+
+ private:
+  std::array<char, kMax + 1> buf_{};
+  std::size_t len_ = 0;
+  bool pressed_ = false;
+};
+
+}  // namespace kme::server::detail

@@ -1,0 +1,264 @@
+// ControlLoop: the callers' side. Commands become plans here (allocation is fine in the caller's
+// thread) and are handed to the loop thread through the inbox; see loop_thread.cpp for the cycle.
+#include "kme/server/control_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "loop_impl.hpp"
+
+namespace kme::server {
+
+using detail::MotionPlan;
+
+ControlLoop::Impl::Impl(const RobotDescription& robot_ref, std::unique_ptr<RobotHardware> hardware,
+                        LoopOptions options)
+    : robot(robot_ref), hw(std::move(hardware)), opt(options), n(robot_ref.size()) {
+  period = opt.rate_hz > 0 && std::isfinite(opt.rate_hz) ? 1.0 / opt.rate_hz : 0.01;
+  const double scale = opt.velocity_scale > 0 && std::isfinite(opt.velocity_scale) ? opt.velocity_scale : 1.0;
+  const double fallback =
+      opt.default_max_velocity > 0 && std::isfinite(opt.default_max_velocity) ? opt.default_max_velocity : 2.0;
+  limits.min.resize(n);
+  limits.max.resize(n);
+  limits.vmax.resize(n);
+  rest.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Joint& joint = robot.joints[j];
+    limits.min[j] = joint.min;
+    limits.max[j] = joint.max;
+    limits.vmax[j] = (joint.max_velocity > 0 ? joint.max_velocity : fallback) * scale;
+    rest[j] = joint.clamp(joint.rest);
+  }
+  const double s0 = std::isfinite(opt.initial_stiffness) ? std::clamp(opt.initial_stiffness, 0.0, 1.0) : 1.0;
+  inbox_stiffness.assign(n, s0);
+  inbox_hand.assign(n, HandCommand{});
+}
+
+ControlLoop::ControlLoop(RobotDescription robot, std::unique_ptr<RobotHardware> hardware, LoopOptions options)
+    : robot_(std::move(robot)), impl_(std::make_unique<Impl>(robot_, std::move(hardware), options)) {}
+
+ControlLoop::~ControlLoop() { stop(); }
+
+bool ControlLoop::start(std::string* error) {
+  Impl& m = *impl_;
+  auto fail = [&](const std::string& message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (m.alive.load() || m.thread.joinable()) return fail("control loop: already started");
+  if (!m.hw) return fail("control loop: no hardware");
+  if (!(m.opt.rate_hz > 0) || !std::isfinite(m.opt.rate_hz)) return fail("control loop: rate_hz must be > 0");
+  if (!(m.opt.time_factor >= 0) || !std::isfinite(m.opt.time_factor))
+    return fail("control loop: time_factor must be >= 0 (0 = as fast as possible)");
+  if (!(m.opt.velocity_scale > 0) || !std::isfinite(m.opt.velocity_scale))
+    return fail("control loop: velocity_scale must be > 0");
+  if (m.n == 0) return fail("control loop: robot '" + robot_.name + "' has no joints");
+
+  std::string why;
+  if (m.hw->on_configure(robot_, &why) != ReturnType::ok)
+    return fail(why.empty() ? "hardware " + m.hw->name() + ": configure failed" : why);
+  m.sensor_names = m.hw->sensor_names();
+  const std::size_t n = m.n, ns = m.sensor_names.size();
+  m.state.position.assign(n, 0.0);
+  m.state.velocity.assign(n, 0.0);
+  m.state.sensors.assign(ns, 0.0);
+  m.state.button.reserve(detail::PendingButton::kMax + 1);
+  m.command.position.assign(n, 0.0);
+  m.command.stiffness.assign(n, 0.0);
+  if (m.hw->on_activate(&why) != ReturnType::ok)
+    return fail(why.empty() ? "hardware " + m.hw->name() + ": activate failed" : why);
+  m.activated = true;
+  // the first commanded pose is the measured one
+  if (m.hw->read(0.0, m.period, m.state) != ReturnType::ok) {
+    m.hw->on_deactivate();
+    m.activated = false;
+    return fail("hardware " + m.hw->name() + ": first read failed");
+  }
+  m.target.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double q = m.state.position[j];
+    m.target[j] = m.limits.clamp(j, std::isfinite(q) ? q : m.rest[j]);
+  }
+  m.planned = m.target;
+  {
+    std::lock_guard lock(m.cmd_mutex);
+    m.desired_stiffness = m.inbox_stiffness;  // applied from the start, not ramped from 0
+    m.stiffness_dirty = false;
+  }
+  m.applied_stiffness = m.desired_stiffness;
+  m.hand_work.assign(n, Impl::HandCommand{});
+  m.button_work.reserve(detail::PendingButton::kMax + 1);
+  m.state.button.clear();
+  m.time = 0;
+
+  Snapshot& w = m.work;
+  w = Snapshot{};
+  w.position = m.state.position;
+  w.target = m.target;
+  w.stiffness = m.applied_stiffness;
+  w.sensors = m.state.sensors;
+  w.last_button.reserve(detail::PendingButton::kMax + 1);
+  {
+    std::lock_guard lock(m.snap_mutex);
+    m.published = w;
+    m.published.last_button.reserve(detail::PendingButton::kMax + 1);
+  }
+  m.published_cycle.store(0);
+
+  m.running.store(true, std::memory_order_release);
+  m.alive.store(true, std::memory_order_release);
+  m.thread = std::thread([&m] { m.run(); });
+  return true;
+}
+
+void ControlLoop::stop() {
+  Impl& m = *impl_;
+  m.running.store(false, std::memory_order_release);
+  if (m.thread.joinable()) m.thread.join();
+  m.alive.store(false);
+  m.loop_id.store(std::thread::id{});
+  if (m.activated) {
+    m.hw->on_deactivate();
+    m.activated = false;
+  }
+}
+
+const std::vector<std::string>& ControlLoop::sensor_names() const { return impl_->sensor_names; }
+
+bool ControlLoop::supports_hand() const { return impl_->hw && impl_->hw->supports_hand(); }
+
+std::thread::id ControlLoop::loop_thread_id() const { return impl_->loop_id.load(); }
+
+// --- commands ---
+
+std::uint64_t ControlLoop::Impl::post(std::unique_ptr<MotionPlan> plan) {
+  const std::uint64_t id = plan->id();
+  std::unique_ptr<MotionPlan> dropped_plan, old;
+  {
+    std::lock_guard lock(cmd_mutex);
+    dropped_plan = std::move(pending);  // never picked up: superseded before it started
+    if (dropped_plan && dropped_plan->reports_end()) {
+      if (dropped_count == dropped.size()) {  // keep the newest
+        for (std::size_t i = 1; i < dropped.size(); ++i) dropped[i - 1] = dropped[i];
+        --dropped_count;
+      }
+      dropped[dropped_count++] = dropped_plan->id();
+    }
+    pending = std::move(plan);
+    old = std::move(retired);
+  }
+  return id;  // dropped_plan and old are freed here, outside the lock
+}
+
+std::vector<double> ControlLoop::Impl::estimate_start() const {
+  std::lock_guard lock(snap_mutex);
+  if (published.target.size() == n) return published.target;
+  return rest;
+}
+
+std::uint64_t ControlLoop::set_target(const PoseValues& values) {
+  Impl& m = *impl_;
+  auto plan = MotionPlan::move(m.next_id++, m.n, 1, false, 0);
+  plan->set_segment(0, values, 0.0);  // as fast as the velocity limits allow
+  return m.post(std::move(plan));
+}
+
+std::uint64_t ControlLoop::go_to(const PoseValues& values, double seconds, double* planned) {
+  Impl& m = *impl_;
+  auto plan = MotionPlan::move(m.next_id++, m.n, 1, true, 0);
+  plan->set_segment(0, values, seconds);
+  if (planned) {
+    plan->resolve(m.estimate_start(), m.limits);
+    *planned = plan->duration();
+  }
+  return m.post(std::move(plan));
+}
+
+std::uint64_t ControlLoop::run_motion(const Motion& motion, double scale, std::size_t from, double* planned) {
+  Impl& m = *impl_;
+  if (!(scale > 0) || !std::isfinite(scale)) scale = 1.0;
+  const std::size_t count = from < motion.poses.size() ? motion.poses.size() - from : 0;
+  auto plan = MotionPlan::move(m.next_id++, m.n, count, true, static_cast<int>(from));
+  for (std::size_t s = 0; s < count; ++s) {
+    const Pose& pose = motion.poses[from + s];
+    plan->set_segment(s, pose.values, pose.time * scale);
+  }
+  if (planned) {
+    plan->resolve(m.estimate_start(), m.limits);
+    *planned = plan->duration();
+  }
+  return m.post(std::move(plan));
+}
+
+std::uint64_t ControlLoop::hold() {
+  Impl& m = *impl_;
+  return m.post(MotionPlan::hold(m.next_id++, m.n));
+}
+
+void ControlLoop::set_stiffness(int joint, double value) {
+  Impl& m = *impl_;
+  if (!std::isfinite(value)) return;
+  value = std::clamp(value, 0.0, 1.0);
+  std::lock_guard lock(m.cmd_mutex);
+  if (joint == -1) {
+    for (double& s : m.inbox_stiffness) s = value;
+  } else if (joint >= 0 && static_cast<std::size_t>(joint) < m.n) {
+    m.inbox_stiffness[static_cast<std::size_t>(joint)] = value;
+  } else {
+    return;
+  }
+  m.stiffness_dirty = true;
+}
+
+void ControlLoop::hand_hold(int joint, double angle, double strength) {
+  Impl& m = *impl_;
+  if (joint < 0 || static_cast<std::size_t>(joint) >= m.n || !std::isfinite(angle) || !std::isfinite(strength))
+    return;
+  std::lock_guard lock(m.cmd_mutex);
+  m.inbox_hand[static_cast<std::size_t>(joint)] = Impl::HandCommand{true, true, angle, std::clamp(strength, 0.0, 1.0)};
+  m.hand_dirty = true;
+}
+
+void ControlLoop::hand_release(int joint) {
+  Impl& m = *impl_;
+  std::lock_guard lock(m.cmd_mutex);
+  if (joint == -1) {
+    for (auto& h : m.inbox_hand) h = Impl::HandCommand{true, false, 0, 0};
+  } else if (joint >= 0 && static_cast<std::size_t>(joint) < m.n) {
+    m.inbox_hand[static_cast<std::size_t>(joint)] = Impl::HandCommand{true, false, 0, 0};
+  } else {
+    return;
+  }
+  m.hand_dirty = true;
+}
+
+void ControlLoop::press_button(const std::string& name) {
+  Impl& m = *impl_;
+  std::lock_guard lock(m.cmd_mutex);
+  if (m.button_count == m.buttons.size()) return;  // a burst beyond the queue: dropped
+  m.buttons[(m.button_head + m.button_count) % m.buttons.size()].press(name);
+  ++m.button_count;
+}
+
+// --- observing ---
+
+Snapshot ControlLoop::snapshot() const {
+  std::lock_guard lock(impl_->snap_mutex);
+  return impl_->published;
+}
+
+void ControlLoop::wait_cycles(std::uint64_t count) const {
+  const Impl& m = *impl_;
+  const std::uint64_t goal = m.published_cycle.load(std::memory_order_acquire) + count;
+  int spins = 0;
+  while (m.published_cycle.load(std::memory_order_acquire) < goal) {
+    if (!m.alive.load(std::memory_order_acquire)) return;  // stopped or failed: it will not come
+    if (++spins < 64)
+      std::this_thread::yield();
+    else
+      std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
+}
+
+}  // namespace kme::server

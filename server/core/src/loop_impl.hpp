@@ -1,0 +1,100 @@
+// Private: the state of a ControlLoop, shared by control_loop.cpp (the callers' side) and
+// loop_thread.cpp (the loop thread).
+//
+// Three kinds of data, by who touches them:
+//  - inbox (cmd_mutex): commands posted by callers, picked up by the loop with try_lock;
+//  - loop-only: everything the cycle works on, sized before the thread starts;
+//  - published (snap_mutex): the Snapshot copy callers read; the loop fills it with try_lock and
+//    skips a cycle's publication when a reader holds it.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "backends.hpp"
+#include "kme/server/control_loop.hpp"
+#include "motion_plan.hpp"
+
+namespace kme::server {
+
+struct ControlLoop::Impl {
+  Impl(const RobotDescription& robot, std::unique_ptr<RobotHardware> hardware, LoopOptions options);
+
+  // --- fixed at construction ---
+  const RobotDescription& robot;  // the ControlLoop's copy
+  std::unique_ptr<RobotHardware> hw;
+  LoopOptions opt;
+  std::size_t n = 0;
+  double period = 0.01;
+  detail::JointLimits limits;
+  std::vector<std::string> sensor_names;  // fixed by start()
+  std::vector<double> rest;               // clamped rest pose (estimates before start)
+
+  // --- inbox: callers write, the loop takes (try_lock) ---
+  struct HandCommand {
+    bool dirty = false;
+    bool hold = false;
+    double angle = 0, strength = 0;
+  };
+  static constexpr std::size_t kButtonQueue = 8;
+  static constexpr std::size_t kDropped = 16;
+  std::mutex cmd_mutex;
+  std::unique_ptr<detail::MotionPlan> pending;  // the newest plan not yet picked up
+  std::unique_ptr<detail::MotionPlan> retired;  // handed back by the loop; freed by callers
+  std::array<std::uint64_t, kDropped> dropped{};  // reported plans replaced before the loop saw them
+  std::size_t dropped_count = 0;
+  std::vector<double> inbox_stiffness;  // desired stiffness per joint
+  bool stiffness_dirty = false;
+  std::vector<HandCommand> inbox_hand;
+  bool hand_dirty = false;
+  std::array<detail::PendingButton, kButtonQueue> buttons;
+  std::size_t button_head = 0, button_count = 0;
+  std::atomic<std::uint64_t> next_id{1};
+
+  // --- loop thread only ---
+  HardwareState state;
+  HardwareCommand command;
+  std::unique_ptr<detail::MotionPlan> active;  // the plan running or last run
+  bool plan_running = false;
+  std::uint64_t plan_cycles = 0;
+  std::vector<double> target;      // commanded, after safety (= the previous target in safety)
+  std::vector<double> planned;     // what the plan asks for this cycle
+  std::vector<double> desired_stiffness, applied_stiffness;
+  std::vector<HandCommand> hand_work;
+  bool hand_work_dirty = false;
+  std::string button_work;         // capacity reserved
+  bool button_work_pressed = false;
+  double time = 0;
+  Snapshot work;
+
+  // --- published ---
+  mutable std::mutex snap_mutex;
+  Snapshot published;
+  std::atomic<std::uint64_t> published_cycle{0};
+
+  // --- thread ---
+  std::thread thread;
+  std::atomic<bool> running{false};  // asked to run
+  std::atomic<bool> alive{false};    // the loop thread is cycling
+  std::atomic<std::thread::id> loop_id{};
+  bool activated = false;
+
+  // loop thread (loop_thread.cpp)
+  void run() noexcept;
+  bool cycle() noexcept;  // false: the hardware failed
+  bool take_inbox() noexcept;  // true: a new plan was picked up
+  void record_end(std::uint64_t id, PlanEnd how) noexcept;
+  void publish(bool block) noexcept;
+
+  // callers (control_loop.cpp)
+  std::uint64_t post(std::unique_ptr<detail::MotionPlan> plan);
+  std::vector<double> estimate_start() const;
+};
+
+}  // namespace kme::server

@@ -1,0 +1,144 @@
+// sim: the MuJoCo Nao (kme::sim::MujocoSim) behind the hardware interface. The robot's joints are
+// mapped to the sim's by name; sim joints the description lacks (hands and wrists of the 22-joint
+// nao-rc) are held at the sim's rest pose with full stiffness. write() sets targets and stiffness
+// and advances the simulation by one period (the sim carries the remainder of whole timesteps).
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include "backends.hpp"
+#include "kme/sim/nao_sim.hpp"
+
+namespace kme::server::detail {
+namespace {
+
+using kme::sim::MujocoSim;
+
+class SimBackend final : public RobotHardware {
+ public:
+  std::string name() const override { return "sim"; }
+
+  ReturnType on_configure(const RobotDescription& robot, std::string* error) override {
+    auto fail = [&](std::string message) {
+      if (error) *error = std::move(message);
+      return ReturnType::error;
+    };
+    if (robot.model_file.empty())
+      return fail("sim backend: robot '" + robot.name +
+                  "' names no physics model (<model> in its description " + robot.source_file + ")");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(robot.model_file, ec))
+      return fail("sim backend: physics model " + robot.model_file + " of robot '" + robot.name +
+                  "' not found");
+    std::string load_error;
+    sim_ = MujocoSim::load(robot.model_file, &load_error);
+    if (!sim_) return fail("sim backend: cannot load " + robot.model_file + ": " + load_error);
+
+    const int count = sim_->joint_count();
+    map_.assign(robot.size(), -1);
+    mapped_.assign(static_cast<std::size_t>(count), false);
+    for (std::size_t i = 0; i < robot.size(); ++i) {
+      const int s = sim_->index_of(robot.joints[i].name);
+      if (s < 0)
+        return fail("sim backend: joint '" + robot.joints[i].name + "' of robot '" + robot.name +
+                    "' is not in the model " + robot.model_file);
+      if (mapped_[static_cast<std::size_t>(s)])
+        return fail("sim backend: joint '" + robot.joints[i].name + "' appears twice in robot '" +
+                    robot.name + "'");
+      map_[i] = s;
+      mapped_[static_cast<std::size_t>(s)] = true;
+    }
+    sensor_names_ = {"accel.x",  "accel.y",  "accel.z",  "gyro.x",   "gyro.y",   "gyro.z",
+                     "angle.x",  "angle.y",  "fsr.l.fl", "fsr.l.fr", "fsr.l.rl", "fsr.l.rr",
+                     "fsr.r.fl", "fsr.r.fr", "fsr.r.rl", "fsr.r.rr", "sim.torso_height",
+                     "sim.fallen"};
+    return ReturnType::ok;
+  }
+
+  ReturnType on_activate(std::string* error) override {
+    if (!sim_) {
+      if (error) *error = "sim backend: activate before configure";
+      return ReturnType::error;
+    }
+    // standing rest pose, every servo at the rest target with stiffness 1, no hands; the joints
+    // the description lacks stay like that
+    sim_->reset();
+    button_.clear();
+    return ReturnType::ok;
+  }
+
+  ReturnType on_deactivate() override {
+    if (sim_) sim_->clear_external_holds();
+    return ReturnType::ok;
+  }
+
+  const std::vector<std::string>& sensor_names() const override { return sensor_names_; }
+
+  ReturnType read(double /*time*/, double /*period*/, HardwareState& state) override {
+    const std::size_t n = map_.size();
+    if (!sim_ || state.position.size() != n || state.velocity.size() != n ||
+        state.sensors.size() != sensor_names_.size())
+      return ReturnType::error;
+    const auto q = sim_->positions();
+    const auto qd = sim_->velocities();
+    for (std::size_t i = 0; i < n; ++i) {
+      state.position[i] = q[static_cast<std::size_t>(map_[i])];
+      state.velocity[i] = qd[static_cast<std::size_t>(map_[i])];
+    }
+    double* s = state.sensors.data();
+    for (double v : sim_->accelerometer()) *s++ = v;
+    for (double v : sim_->gyroscope()) *s++ = v;
+    for (double v : sim_->torso_angles()) *s++ = v;
+    for (double v : sim_->foot_pressures()) *s++ = v;
+    *s++ = sim_->torso_height();
+    *s++ = sim_->fallen() ? 1.0 : 0.0;
+    button_.take(state.button);
+    return ReturnType::ok;
+  }
+
+  ReturnType write(double /*time*/, double period, const HardwareCommand& command) override {
+    const std::size_t n = map_.size();
+    if (!sim_ || command.position.size() != n || command.stiffness.size() != n) return ReturnType::error;
+    for (std::size_t i = 0; i < n; ++i) {
+      sim_->set_target(map_[i], command.position[i]);  // clamped to the model's range, NaN ignored
+      sim_->set_stiffness(map_[i], command.stiffness[i]);
+    }
+    sim_->step(period);
+    return ReturnType::ok;
+  }
+
+  bool supports_hand() const override { return true; }
+
+  bool hand_hold(int joint, double angle, double strength) override {
+    if (!sim_ || joint < 0 || static_cast<std::size_t>(joint) >= map_.size()) return false;
+    if (!std::isfinite(angle) || !std::isfinite(strength)) return false;
+    sim_->set_external_hold(map_[static_cast<std::size_t>(joint)], angle, strength);
+    return true;
+  }
+
+  bool hand_release(int joint) override {
+    if (!sim_) return false;
+    if (joint == -1) {
+      sim_->clear_external_holds();
+      return true;
+    }
+    if (joint < 0 || static_cast<std::size_t>(joint) >= map_.size()) return false;
+    sim_->clear_external_hold(map_[static_cast<std::size_t>(joint)]);
+    return true;
+  }
+
+  void press_button(const std::string& name) override { button_.press(name); }
+
+ private:
+  std::unique_ptr<MujocoSim> sim_;
+  std::vector<int> map_;       // robot joint (wire order) -> sim joint
+  std::vector<bool> mapped_;   // per sim joint
+  std::vector<std::string> sensor_names_;
+  PendingButton button_;
+};
+
+}  // namespace
+
+std::unique_ptr<RobotHardware> make_sim_backend() { return std::make_unique<SimBackend>(); }
+
+}  // namespace kme::server::detail

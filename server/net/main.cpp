@@ -1,0 +1,81 @@
+// kme-server: owns the robot (a backend behind the control loop) and serves KME clients over TCP
+// (docs/protocol.md).
+#include <cmath>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "kme/robot.hpp"
+#include "kme/server/control_loop.hpp"
+#include "kme/server/hardware.hpp"
+#include "kme/server/net/server.hpp"
+
+int main(int argc, char** argv) {
+  std::string robot_name = "nao-rc";
+  std::string backend = "sim";
+  kme::server::NetOptions net;
+  kme::server::LoopOptions loop_options;
+
+  CLI::App app{"kme-server: drives a robot (simulated or ideal) for KME clients over TCP"};
+  app.set_version_flag("--version", std::string(KME_SERVER_VERSION));
+  app.add_option("--robot", robot_name, "robot description: a bundled name or a file")->capture_default_str();
+  app.add_option("--backend", backend, "robot backend")->check(CLI::IsMember({"sim", "ideal"}))->capture_default_str();
+  app.add_option("--listen", net.listen, "address to listen on")->capture_default_str();
+  app.add_option("--port", net.port, "first port tried")->check(CLI::Range(1, 65535))->capture_default_str();
+  app.add_option("--port-tries", net.port_tries, "how many ports to try from --port upward")
+      ->check(CLI::Range(1, 65535))
+      ->capture_default_str();
+  app.add_option("--rate", loop_options.rate_hz, "control rate (Hz)")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
+  app.add_option("--time-factor", loop_options.time_factor, "1 = real time, 4 = four times faster, 0 = as fast as possible")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  app.add_option("--velocity-scale", loop_options.velocity_scale, "fraction of each joint's maximum velocity allowed")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);       // prints help/version, or the error
+    return rc == 0 ? 0 : 2;     // a usage error
+  }
+
+  auto loaded = kme::find_robot(robot_name);
+  if (!loaded.robot) {
+    std::string text = loaded.diagnostics.to_string();
+    if (text.empty()) text = "cannot load robot '" + robot_name + "'";
+    std::cerr << text << (text.back() == '\n' ? "" : "\n");
+    return 1;
+  }
+  std::string error;
+  auto hardware = kme::server::make_hardware(backend, &error);
+  if (!hardware) {
+    std::cerr << "kme-server: " << error << "\n";
+    return 1;
+  }
+
+  net.version = KME_SERVER_VERSION;
+  net.backend = backend;
+  net.rate_hz = loop_options.rate_hz;
+  kme::server::ControlLoop loop(*loaded.robot, std::move(hardware), loop_options);
+  kme::server::NetServer server(loop, net);
+  if (!server.bind(&error)) {
+    std::cerr << "kme-server: " << error << "\n";
+    return 1;
+  }
+  if (!loop.start(&error)) {
+    std::cerr << "kme-server: cannot start the " << backend << " backend: " << error << "\n";
+    return 1;
+  }
+  server.catch_signals();
+  std::cout << "listening on " << server.address() << std::endl;
+  std::cerr << "kme-server: " << loaded.robot->name << " (" << loaded.robot->size() << " joints) on " << backend
+            << " at " << loop_options.rate_hz << " Hz, listening on " << server.address() << std::endl;
+
+  server.run();
+  // the robot holds where it is, then the hardware is deactivated
+  loop.hold();
+  if (!loop.snapshot().hardware_failed) loop.wait_cycles(2);
+  loop.stop();
+  std::cerr << "kme-server: stopped" << std::endl;
+  return 0;
+}

@@ -1,0 +1,232 @@
+// Request handlers: the dialect switch, poses, motions, control. Each request of the extended
+// dialect gets exactly one reply line; original-dialect requests get a line only on error.
+#include <cmath>
+
+#include "kme/numbers.hpp"
+#include "net_internal.hpp"
+
+namespace kme::server {
+
+using protocol::Error;
+using protocol::Message;
+
+namespace {
+
+// "v1%…%vN%t": joint values (partial allowed) and a time >= 0
+bool parse_timed_pose(const Message& m, std::size_t joints, PoseValues* values, double* seconds, Error* e) {
+  if (m.fields.size() != joints + 1) {
+    *e = {protocol::wrong_count, "expected " + std::to_string(joints) + " joint values and a time (" +
+                                     std::to_string(joints + 1) + " fields), got " + std::to_string(m.fields.size()) +
+                                     " fields"};
+    return false;
+  }
+  std::vector<std::string> value_fields(m.fields.begin(), m.fields.end() - 1);
+  auto v = protocol::parse_pose(value_fields, 0, joints, true, e);
+  if (!v) return false;
+  auto t = protocol::parse_number(m.fields.back(), "time", e);
+  if (!t) return false;
+  if (*t < 0) {
+    *e = {protocol::out_of_range, "time " + excerpt(m.fields.back()) + " is negative"};
+    return false;
+  }
+  *values = std::move(*v);
+  *seconds = *t;
+  return true;
+}
+
+}  // namespace
+
+void Session::reply_error(const Error& e) { reply_error(e.code, e.text); }
+
+void Session::reply_error(int code, const std::string& text) {
+  // logged, but a client that sends nothing but junk does not flood the log
+  if (++errors_logged_ <= 20)
+    server_.log("client " + std::to_string(id) + ": error " + std::to_string(code) + " " + text +
+                (errors_logged_ == 20 ? " (further errors of this client are not logged)" : ""));
+  send(protocol::error_line(code, text));
+}
+
+bool Session::expect_fields(const Message& m, std::size_t min, std::size_t max, const std::string& usage) {
+  if (m.fields.size() >= min && m.fields.size() <= max) return true;
+  reply_error(protocol::malformed, m.word + ": expected " + usage);
+  return false;
+}
+
+bool Session::commanding_allowed() {
+  if (server_.seen_failure) {
+    reply_error(protocol::backend_failed, "the robot backend failed; restart kme-server");
+    return false;
+  }
+  Error e;
+  if (!server_.may_command(*this, &e)) {
+    reply_error(e);
+    return false;
+  }
+  return true;
+}
+
+void Session::track(std::uint64_t plan, bool motion) {
+  if (plans.size() >= 32) plans.erase(plans.begin());
+  TrackedPlan t;
+  t.id = plan;
+  t.motion = motion;
+  plans.push_back(t);
+}
+
+void Session::dispatch(const Message& m) {
+  const std::string& w = m.word;
+  if (w == "hello") return cmd_hello(m);
+  if (w == "disconnect") return close_after_flush();
+  if (!extended) {
+    if (w == "play" || w == "pose") return cmd_goto(m, w);
+    if (w == "stiffness_on_all" || w == "stiffness_off_all") return cmd_stiffness_all(m, w == "stiffness_on_all");
+    return reply_error(protocol::unknown_command,
+                       "unknown command '" + excerpt(w) +
+                           "' (this session speaks the original dialect: play, pose, stiffness_on_all, "
+                           "stiffness_off_all, disconnect; send hello%1 for the extended one)");
+  }
+  if (w == "ping") return send(protocol::join("pong", m.fields));
+  if (w == "set") return cmd_set(m);
+  if (w == "goto" || w == "play" || w == "pose") return cmd_goto(m, w);
+  if (w == "motion_add") return cmd_motion_add(m);
+  if (w == "motion_run") return cmd_motion_run(m);
+  if (w == "motion_clear") {
+    if (!expect_fields(m, 0, 0, "no fields")) return;
+    uploaded.poses.clear();
+    return send("ok%motion_clear");
+  }
+  if (w == "stop") {
+    if (!expect_fields(m, 0, 0, "no fields") || !commanding_allowed()) return;
+    server_.loop.hold();
+    return send("ok%stop");
+  }
+  if (w == "get_pose" || w == "get_target" || w == "get_stiffness" || w == "sensors") {
+    if (!expect_fields(m, 0, 0, "no fields")) return;
+    auto s = server_.loop.snapshot();
+    if (w == "get_pose") return send(protocol::pose_line("pose", s.position));
+    if (w == "get_target") return send(protocol::pose_line("target", s.target));
+    if (w == "get_stiffness") return send(protocol::pose_line("stiffness", s.stiffness));
+    return send(sensors_line("sensors", server_.loop.sensor_names(), s.sensors));
+  }
+  if (w == "status") return cmd_status(m);
+  if (w == "stiffness") return cmd_stiffness(m);
+  if (w == "stiffness_on_all" || w == "stiffness_off_all") return cmd_stiffness_all(m, w == "stiffness_on_all");
+  if (w == "subscribe") return cmd_subscribe(m);
+  if (w == "control" || w == "take_control" || w == "release_control") return cmd_control(m, w);
+  if (w == "button") return cmd_button(m);
+  if (w == "sim_hand") return cmd_sim_hand(m);
+  if (w == "sim_release") return cmd_sim_release(m);
+  reply_error(protocol::unknown_command, "unknown command '" + excerpt(w) + "'");
+}
+
+void Session::cmd_hello(const Message& m) {
+  std::optional<double> version;
+  if (!m.fields.empty()) version = parse_double(m.fields[0]);
+  if (!version || !std::isfinite(*version) || *version < 1 || std::floor(*version) != *version) {
+    return reply_error(protocol::malformed, "hello needs a protocol version: hello%1[%client name]");
+  }
+  // a newer client is answered with the version this server speaks, and may go on with it
+  if (m.fields.size() > 1) {
+    std::string name = m.fields[1];
+    for (std::size_t i = 2; i < m.fields.size(); ++i) name += "%" + m.fields[i];
+    client_name = excerpt(name, 60);
+  }
+  if (!extended)
+    server_.log("client " + std::to_string(id) + " speaks the extended dialect" +
+                (client_name.empty() ? std::string() : " (" + client_name + ")"));
+  extended = true;
+  const auto& robot = server_.loop.robot();
+  std::vector<std::string> f{std::to_string(protocol::version), server_.options.version, robot.name,
+                             std::to_string(robot.size())};
+  for (const auto& j : robot.joints) f.push_back(j.name);
+  f.push_back(std::to_string(id));
+  send(protocol::join("hello", f));
+}
+
+void Session::cmd_set(const Message& m) {
+  Error e;
+  auto values = protocol::parse_pose(m.fields, 0, server_.loop.robot().size(), true, &e);
+  if (!values) return reply_error(e);
+  if (!commanding_allowed()) return;
+  // merged with the other sets of this read; flush_set() hands the result to the loop
+  if (!set_pending_) set_values_.assign(values->size(), std::nullopt);
+  for (std::size_t j = 0; j < values->size(); ++j)
+    if ((*values)[j]) set_values_[j] = (*values)[j];
+  set_pending_ = true;
+  send("ok%set");
+}
+
+void Session::cmd_goto(const Message& m, const std::string& word) {
+  PoseValues values;
+  double t = 0;
+  Error e;
+  if (!parse_timed_pose(m, server_.loop.robot().size(), &values, &t, &e)) return reply_error(e);
+  if (word != "goto" && t < 0.2) t = 1.0;  // the original server's rule
+  if (!commanding_allowed()) return;
+  double planned = t;
+  auto plan = server_.loop.go_to(values, t, &planned);
+  if (!extended) return;  // the original server answered nothing
+  track(plan, false);
+  // `pose` is answered like `play` (docs/protocol.md)
+  send(std::string("ok%") + (word == "goto" ? "goto" : "play") + "%" + seconds_text(planned));
+}
+
+void Session::cmd_motion_add(const Message& m) {
+  PoseValues values;
+  double t = 0;
+  Error e;
+  const auto& robot = server_.loop.robot();
+  if (!parse_timed_pose(m, robot.size(), &values, &t, &e)) return reply_error(e);
+  if (uploaded.poses.size() >= protocol::max_motion_poses)
+    return reply_error(protocol::conflict, "the motion has " + std::to_string(protocol::max_motion_poses) +
+                                               " poses, the most a server keeps (send motion_clear)");
+  if (uploaded.poses.empty()) {
+    uploaded.robot = robot.name;
+    uploaded.joints = robot.joint_names();
+  }
+  Pose p;
+  p.time = t;
+  p.values = std::move(values);
+  uploaded.poses.push_back(std::move(p));
+  send("ok%motion_add%" + std::to_string(uploaded.poses.size() - 1));
+}
+
+void Session::cmd_motion_run(const Message& m) {
+  if (!expect_fields(m, 2, 2, "motion_run%<scale>%<from>")) return;
+  Error e;
+  auto scale = protocol::parse_number(m.fields[0], "scale", &e);
+  if (!scale) return reply_error(e);
+  if (*scale <= 0) return reply_error(protocol::out_of_range, "scale " + excerpt(m.fields[0]) + " must be > 0");
+  auto from = protocol::parse_number(m.fields[1], "from", &e);
+  if (!from) return reply_error(e);
+  if (std::floor(*from) != *from)
+    return reply_error(protocol::malformed, "from " + excerpt(m.fields[1]) + " is not a pose index");
+  if (*from < 0) return reply_error(protocol::out_of_range, "from " + excerpt(m.fields[1]) + " is negative");
+  if (uploaded.poses.empty())
+    return reply_error(protocol::conflict, "no motion uploaded (send motion_add first)");
+  if (*from >= static_cast<double>(uploaded.poses.size()))
+    return reply_error(protocol::conflict, "from " + excerpt(m.fields[1]) + " is beyond the motion's " +
+                                               std::to_string(uploaded.poses.size()) + " poses (0.." +
+                                               std::to_string(uploaded.poses.size() - 1) + ")");
+  if (!commanding_allowed()) return;
+  double planned = 0;
+  auto plan = server_.loop.run_motion(uploaded, *scale, static_cast<std::size_t>(*from), &planned);
+  track(plan, true);
+  send("ok%motion_run%" + seconds_text(planned));
+}
+
+void Session::cmd_control(const Message& m, const std::string& word) {
+  if (!expect_fields(m, 0, 0, "no fields")) return;
+  if (word == "control") {
+    int c = server_.controller;
+    return send(std::string("control%") + (c == 0 ? "none" : c == id ? "you" : std::to_string(c)));
+  }
+  if (word == "take_control") {
+    server_.take_control(*this);
+    return send("ok%take_control");
+  }
+  server_.release_control(*this);
+  send("ok%release_control");
+}
+
+}  // namespace kme::server

@@ -1,0 +1,155 @@
+// Request handlers: stiffness, subscriptions, buttons, the simulator's hand, status.
+#include "kme/numbers.hpp"
+#include "net_internal.hpp"
+
+namespace kme::server {
+
+using protocol::Error;
+using protocol::Message;
+
+namespace {
+
+std::string known_list(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// a stiffness 0..1 or an error
+std::optional<double> parse_stiffness(const std::string& field, Error* e) {
+  auto v = protocol::parse_number(field, "stiffness", e);
+  if (!v) return std::nullopt;
+  if (*v < 0 || *v > 1) {
+    *e = {protocol::out_of_range, "stiffness " + excerpt(field) + " is outside 0..1"};
+    return std::nullopt;
+  }
+  return v;
+}
+
+}  // namespace
+
+void Session::cmd_stiffness_all(const Message& m, double value) {
+  if (!expect_fields(m, 0, 0, "no fields") || !commanding_allowed()) return;
+  server_.loop.set_stiffness(-1, value);
+  if (extended) send("ok%" + m.word);
+}
+
+void Session::cmd_stiffness(const Message& m) {
+  const auto& robot = server_.loop.robot();
+  const char* usage = "stiffness%all%<s>, stiffness%chain%<chain>%<s> or stiffness%joint%<joint>%<s>";
+  if (m.fields.empty()) return reply_error(protocol::malformed, std::string("stiffness: expected ") + usage);
+  const std::string& scope = m.fields[0];
+  Error e;
+  std::vector<int> joints;
+  if (scope == "all") {
+    if (!expect_fields(m, 2, 2, usage)) return;
+  } else if (scope == "chain" || scope == "joint") {
+    if (!expect_fields(m, 3, 3, usage)) return;
+    const std::string& name = m.fields[1];
+    if (scope == "chain") {
+      int c = robot.chain_index(name);
+      if (c < 0) {
+        std::vector<std::string> names;
+        for (const auto& ch : robot.chains) names.push_back(ch.name);
+        return reply_error(protocol::malformed,
+                           "unknown chain '" + excerpt(name) + "' (" + robot.name + " has " + known_list(names) + ")");
+      }
+      joints = robot.chains[c].joints;
+    } else {
+      int j = robot.index_of(name);
+      if (j < 0)
+        return reply_error(protocol::malformed, "unknown joint '" + excerpt(name) + "' (" + robot.name + " has " +
+                                                    known_list(robot.joint_names()) + ")");
+      joints.push_back(j);
+    }
+  } else {
+    return reply_error(protocol::malformed, "unknown stiffness scope '" + excerpt(scope) + "' (all, chain, joint)");
+  }
+  auto value = parse_stiffness(m.fields.back(), &e);
+  if (!value) return reply_error(e);
+  if (!commanding_allowed()) return;
+  if (scope == "all") {
+    server_.loop.set_stiffness(-1, *value);
+  } else {
+    for (int j : joints) server_.loop.set_stiffness(j, *value);
+  }
+  send("ok%stiffness");
+}
+
+void Session::cmd_subscribe(const Message& m) {
+  if (!expect_fields(m, 2, 2, "subscribe%pose%<hz> or subscribe%sensors%<hz>")) return;
+  Subscription* sub = nullptr;
+  if (m.fields[0] == "pose") sub = &pose_sub;
+  if (m.fields[0] == "sensors") sub = &sensors_sub;
+  if (!sub) return reply_error(protocol::malformed, "unknown subscription '" + excerpt(m.fields[0]) + "' (pose, sensors)");
+  Error e;
+  auto hz = protocol::parse_number(m.fields[1], "rate", &e);
+  if (!hz) return reply_error(e);
+  if (*hz < 0 || *hz > 100) return reply_error(protocol::out_of_range, "rate " + excerpt(m.fields[1]) + " is outside 0..100 Hz");
+  sub->hz = *hz;
+  sub->next = Clock::now();
+  send("ok%subscribe");
+}
+
+void Session::cmd_button(const Message& m) {
+  if (!expect_fields(m, 1, 1, "button%<name>")) return;
+  if (!valid_name(m.fields[0]))
+    return reply_error(protocol::malformed, "button name '" + excerpt(m.fields[0]) +
+                                                "' must be 1 to 63 letters, digits, '_', '.' or '-'");
+  server_.loop.press_button(m.fields[0]);
+  server_.log("client " + std::to_string(id) + " pressed button " + m.fields[0]);
+  send("ok%button");
+}
+
+void Session::cmd_sim_hand(const Message& m) {
+  if (!server_.loop.supports_hand())
+    return reply_error(protocol::not_supported,
+                       "sim_hand needs the sim backend (this server runs " + server_.options.backend + ")");
+  if (!expect_fields(m, 2, 3, "sim_hand%<joint>%<angle>[%<strength>]")) return;
+  const auto& robot = server_.loop.robot();
+  int j = robot.index_of(m.fields[0]);
+  if (j < 0)
+    return reply_error(protocol::malformed, "unknown joint '" + excerpt(m.fields[0]) + "' (" + robot.name + " has " +
+                                                known_list(robot.joint_names()) + ")");
+  Error e;
+  auto angle = protocol::parse_number(m.fields[1], "angle", &e);
+  if (!angle) return reply_error(e);
+  double strength = 1;
+  if (m.fields.size() == 3) {
+    auto s = protocol::parse_number(m.fields[2], "strength", &e);
+    if (!s) return reply_error(e);
+    if (*s < 0 || *s > 1) return reply_error(protocol::out_of_range, "strength " + excerpt(m.fields[2]) + " is outside 0..1");
+    strength = *s;
+  }
+  if (!commanding_allowed()) return;
+  server_.loop.hand_hold(j, *angle, strength);
+  send("ok%sim_hand");
+}
+
+void Session::cmd_sim_release(const Message& m) {
+  if (!server_.loop.supports_hand())
+    return reply_error(protocol::not_supported,
+                       "sim_release needs the sim backend (this server runs " + server_.options.backend + ")");
+  if (!expect_fields(m, 1, 1, "sim_release%<joint> or sim_release%all")) return;
+  const auto& robot = server_.loop.robot();
+  int j = -1;
+  if (m.fields[0] != "all") {
+    j = robot.index_of(m.fields[0]);
+    if (j < 0)
+      return reply_error(protocol::malformed, "unknown joint '" + excerpt(m.fields[0]) + "' (" + robot.name +
+                                                  " has all, " + known_list(robot.joint_names()) + ")");
+  }
+  if (!commanding_allowed()) return;
+  server_.loop.hand_release(j);
+  send("ok%sim_release");
+}
+
+void Session::cmd_status(const Message& m) {
+  if (!expect_fields(m, 0, 0, "no fields")) return;
+  auto s = server_.loop.snapshot();
+  send("status%time=" + seconds_text(s.time) + "%cycle=" + std::to_string(s.cycle) +
+       "%rate=" + format_double(server_.options.rate_hz) + "%backend=" + server_.options.backend +
+       "%moving=" + (s.moving ? "1" : "0") + "%overruns=" + std::to_string(s.overruns));
+}
+
+}  // namespace kme::server

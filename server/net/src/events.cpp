@@ -1,0 +1,105 @@
+// Every 10 ms: what changed in the control loop becomes events for the sessions.
+#include "kme/numbers.hpp"
+#include "net_internal.hpp"
+
+namespace kme::server {
+
+namespace {
+
+const char* end_word(PlanEnd how) {
+  switch (how) {
+    case PlanEnd::completed: return "completed";
+    case PlanEnd::stopped: return "stopped";
+    case PlanEnd::preempted: return "preempted";
+  }
+  return "completed";
+}
+
+std::chrono::nanoseconds period(double hz) {
+  return std::chrono::nanoseconds(static_cast<long long>(1e9 / hz));
+}
+
+}  // namespace
+
+void NetServer::Impl::tick() {
+  const Snapshot s = loop.snapshot();
+  const auto now = Clock::now();
+  // copy: a send may close a session, which erases it from `sessions`
+  std::vector<std::shared_ptr<Session>> all;
+  all.reserve(sessions.size());
+  for (auto& [id, p] : sessions) all.push_back(p);
+
+  if (s.hardware_failed && !seen_failure) log("the robot backend failed: commands are refused (503)");
+  seen_failure = s.hardware_failed;
+
+  // a robot-side button: original clients store their pose, extended ones get an event
+  if (s.button_count != seen_buttons) {
+    std::uint64_t presses = s.button_count > seen_buttons ? s.button_count - seen_buttons : 1;
+    if (presses > 10) presses = 10;
+    seen_buttons = s.button_count;
+    for (std::uint64_t i = 0; i < presses; ++i)
+      for (auto& p : all) p->send(p->extended ? "event%button%" + s.last_button : std::string("store%"));
+  }
+
+  // plan ends, oldest first; ends[k % size] is the k-th end (0-based)
+  const std::uint64_t ring = s.ends.size();
+  bool lost = s.end_count - seen_ends > ring;  // more ended than the ring keeps since the last tick
+  std::uint64_t first = lost ? s.end_count - ring : seen_ends;
+  for (std::uint64_t k = first; k < s.end_count; ++k) {
+    const auto& rec = s.ends[k % ring];
+    for (auto& p : all) {
+      for (auto it = p->plans.begin(); it != p->plans.end(); ++it) {
+        if (it->id != rec.plan_id) continue;
+        p->send(std::string("event%done%") + end_word(rec.how));
+        p->plans.erase(it);
+        break;
+      }
+    }
+  }
+  seen_ends = s.end_count;
+
+  for (auto& p : all) {
+    if (p->closed()) continue;
+    // a tracked plan older than the one running has ended; when its record was not seen (the ring
+    // overflowed, or it was replaced before it began), report it as preempted after a few ticks
+    for (auto it = p->plans.begin(); it != p->plans.end();) {
+      if (it->id < s.plan_id && (lost || ++it->unseen_ticks > 5)) {
+        p->send("event%done%preempted");
+        it = p->plans.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    // progress of a motion this session started: at each new pose and at most 10 times a second
+    if (s.moving) {
+      for (auto& t : p->plans) {
+        if (!t.motion || t.id != s.plan_id) continue;
+        if (t.last_index != s.pose_index || now - t.last_progress >= std::chrono::milliseconds(100)) {
+          t.last_index = s.pose_index;
+          t.last_progress = now;
+          p->send("event%progress%" + std::to_string(s.pose_index) + "%" + seconds_text(s.elapsed) + "%" +
+                  seconds_text(s.duration));
+        }
+      }
+    }
+    if (!p->extended) {
+      // the original client's idle pose: after 1 s of quiet, and every second while it lasts
+      if (now - p->quiet_since >= std::chrono::seconds(1)) {
+        p->quiet_since = now;
+        p->send_stream(legacy_pose_line(s.position));
+      }
+      continue;
+    }
+    for (Subscription* sub : {&p->pose_sub, &p->sensors_sub}) {
+      if (sub->hz <= 0 || now < sub->next) continue;
+      sub->next += period(sub->hz);
+      if (sub->next < now) sub->next = now + period(sub->hz);  // fell behind: no burst to catch up
+      if (sub == &p->pose_sub)
+        p->send_stream(protocol::pose_line("event%pose", s.position));
+      else
+        p->send_stream(sensors_line("event%sensors", loop.sensor_names(), s.sensors));
+    }
+  }
+}
+
+}  // namespace kme::server

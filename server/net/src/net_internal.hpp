@@ -1,0 +1,154 @@
+// Private: the server state and the sessions, shared by server.cpp, events.cpp, session.cpp and
+// commands*.cpp. Everything here runs on the one io_context thread, so nothing needs a lock.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <asio.hpp>
+
+#include "kme/motion.hpp"
+#include "kme/protocol/protocol.hpp"
+#include "kme/server/control_loop.hpp"
+#include "kme/server/net/server.hpp"
+
+namespace kme::server {
+
+using Clock = std::chrono::steady_clock;
+class Session;
+
+// a periodic stream a session subscribed to
+struct Subscription {
+  double hz = 0;  // 0 = off
+  Clock::time_point next{};
+};
+
+// a plan (goto/play/motion_run) a session started and gets events for
+struct TrackedPlan {
+  std::uint64_t id = 0;
+  bool motion = false;          // motion_run: progress events too
+  int last_index = -2;          // pose index of the last progress event
+  Clock::time_point last_progress{};
+  int unseen_ticks = 0;         // ticks since a newer plan runs and no end record was found
+};
+
+struct NetServer::Impl {
+  Impl(ControlLoop& loop, NetOptions options);
+
+  ControlLoop& loop;
+  NetOptions options;
+  asio::io_context io;
+  asio::ip::tcp::acceptor acceptor{io};
+  asio::steady_timer timer{io};
+  asio::steady_timer accept_retry{io};
+  std::optional<asio::signal_set> signals;
+  int bound_port = 0;
+  int stop_signal = 0;
+  bool stopping = false;
+
+  int next_id = 1;
+  std::map<int, std::shared_ptr<Session>> sessions;
+  int controller = 0;  // id of the session in control, 0 = none
+
+  // what the last tick saw
+  std::uint64_t seen_buttons = 0;
+  std::uint64_t seen_ends = 0;
+  bool seen_failure = false;
+  Clock::time_point next_tick{};
+
+  void log(const std::string& line) const;
+  void accept();
+  void start_ticks();
+  void tick();  // events.cpp
+  void shutdown();
+  void session_closed(Session& s, const std::string& why);
+
+  // control (see docs/protocol.md, Control): may `s` command the robot? takes control when free
+  // (and for original-dialect sessions always); else fills a 403
+  bool may_command(Session& s, protocol::Error* error);
+  void take_control(Session& s);
+  void release_control(Session& s);
+  Session* find(int id);
+};
+
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  Session(NetServer::Impl& server, asio::ip::tcp::socket socket, int id);
+  void start();
+  // queue a line (the terminator is added: "\n", or "\n\0" for original-dialect sessions)
+  void send(const std::string& line);
+  // queue a periodic line unless output is backed up (newest wins); false if skipped
+  bool send_stream(const std::string& line);
+  // close now (output not yet sent is dropped)
+  void close(const std::string& why);
+  // close once the queued output is sent (the `disconnect` request)
+  void close_after_flush();
+  bool closed() const { return closed_; }
+
+  const int id;
+  std::string peer;
+  std::string client_name;
+  bool extended = false;  // hello%1 received
+  Motion uploaded;
+  std::vector<TrackedPlan> plans;
+  Subscription pose_sub, sensors_sub;
+  Clock::time_point quiet_since;  // original dialect: last time a line came in or a pose went out
+
+ private:
+  void read();
+  void handle_bytes(std::size_t n);
+  void handle_line(const protocol::LineFramer::Line& line);
+  void flush_set();
+  void write();
+
+  // commands.cpp / commands_robot.cpp: one handler per request; each sends exactly one reply
+  void dispatch(const protocol::Message& m);
+  void cmd_hello(const protocol::Message& m);
+  void cmd_set(const protocol::Message& m);
+  void cmd_goto(const protocol::Message& m, const std::string& word);
+  void cmd_motion_add(const protocol::Message& m);
+  void cmd_motion_run(const protocol::Message& m);
+  void cmd_stiffness(const protocol::Message& m);
+  void cmd_stiffness_all(const protocol::Message& m, double value);
+  void cmd_subscribe(const protocol::Message& m);
+  void cmd_button(const protocol::Message& m);
+  void cmd_sim_hand(const protocol::Message& m);
+  void cmd_sim_release(const protocol::Message& m);
+  void cmd_status(const protocol::Message& m);
+  void cmd_control(const protocol::Message& m, const std::string& word);
+  bool commanding_allowed();  // control + backend health; sends the error when refused
+  void reply_error(const protocol::Error& e);
+  void reply_error(int code, const std::string& text);
+  bool expect_fields(const protocol::Message& m, std::size_t min, std::size_t max, const std::string& usage);
+  void track(std::uint64_t plan, bool motion);
+
+  NetServer::Impl& server_;
+  asio::ip::tcp::socket socket_;
+  protocol::LineFramer framer_;
+  std::array<char, 65536> buffer_{};
+  std::vector<protocol::LineFramer::Line> lines_;
+  std::string pending_;  // queued, not yet handed to the socket
+  std::string writing_;  // handed to async_write
+  bool write_busy_ = false;
+  bool close_when_flushed_ = false;
+  bool closed_ = false;
+  // `set` requests of one read are merged and sent to the loop once: a backlog is never replayed
+  PoseValues set_values_;
+  bool set_pending_ = false;
+  int errors_logged_ = 0;
+};
+
+// wire.cpp: formatting shared by the handlers and the events
+std::string seconds_text(double s);  // shortest text of s rounded to microseconds
+std::string sensors_line(const std::string& word, const std::vector<std::string>& names,
+                         const std::vector<double>& values);
+std::string legacy_pose_line(const std::vector<double>& values);  // "pose%0.253%..." (3 decimals)
+bool valid_name(const std::string& s);  // a short name that is safe to echo: [A-Za-z0-9_.-]{1,63}
+
+}  // namespace kme::server

@@ -1,0 +1,104 @@
+// Several clients: one controls, the others observe; a controller that vanishes leaves the pose held.
+#include "net_test_util.hpp"
+
+using namespace kme::testing;
+
+namespace {
+
+TEST(ServerNetControl, SecondClientObservesAndCanTakeControl) {
+  ServerProcess server({"--backend", "ideal"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext a(server.port(), "a");
+  Ext b(server.port(), "b");
+  EXPECT_EQ(split(a.hello_reply).back(), "1");
+  EXPECT_EQ(split(b.hello_reply).back(), "2");
+  auto goal = pose_at(0.5);
+  EXPECT_EQ(a.request(values_line("set", goal)), "ok%set");
+  auto refused = b.request(values_line("set", pose_at(0.3)));
+  EXPECT_EQ(refused.rfind("error 403 ", 0), 0u) << refused;
+  EXPECT_NE(refused.find("client 1"), std::string::npos) << refused;
+  EXPECT_EQ(b.request("stop").substr(0, 9), "error 403");
+  EXPECT_EQ(b.request("stiffness%all%0").substr(0, 9), "error 403");
+  // observing works
+  EXPECT_EQ(b.request("control"), "control%1");
+  EXPECT_EQ(a.request("control"), "control%you");
+  EXPECT_EQ(b.request("get_pose").substr(0, 5), "pose%");
+
+  EXPECT_EQ(b.request("take_control"), "ok%take_control");
+  EXPECT_EQ(a.event("event%control%", 2000).value_or(""), "event%control%lost%2");
+  EXPECT_EQ(a.request("control"), "control%2");
+  auto r = a.request(values_line("set", goal));
+  EXPECT_EQ(r.rfind("error 403 ", 0), 0u) << r;
+  EXPECT_NE(r.find("client 2"), std::string::npos) << r;
+  EXPECT_EQ(b.request(values_line("set", pose_at(0.3))), "ok%set");
+
+  // release: control is free, the next commanding client takes it
+  EXPECT_EQ(b.request("release_control"), "ok%release_control");
+  EXPECT_EQ(a.request("control"), "control%none");
+  EXPECT_EQ(a.request(values_line("set", goal)), "ok%set");
+  EXPECT_EQ(b.request("control"), "control%1");
+}
+
+TEST(ServerNetControl, ControllerVanishingMidMotionLeavesThePoseHeld) {
+  ServerProcess server({"--backend", "ideal"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  auto a = std::make_unique<Ext>(server.port(), "a");
+  Ext b(server.port(), "b");
+  auto start = b.target();
+  auto far = start;
+  far[0] += 1.5;
+  far[1] += 0.3;
+  ASSERT_EQ(a->request(values_line("motion_add", far, "3.00")), "ok%motion_add%0");
+  ASSERT_EQ(split(a->request("motion_run%1%0"))[0], "ok");
+  sleep_ms(500);
+  a->abort();  // the connection breaks mid-motion
+  EXPECT_TRUE(eventually([&] { return b.request("control") == "control%none"; }, 2000));
+  auto t1 = b.target();
+  EXPECT_GT(std::abs(t1[0] - start[0]), 0.05) << "it had not moved";
+  EXPECT_GT(std::abs(t1[0] - far[0]), 0.05) << "it had finished";
+  sleep_ms(1000);
+  auto t2 = b.target();
+  EXPECT_LT(max_diff(t1, t2), 0.01);
+  EXPECT_LT(max_diff(b.pose(), t2), 0.01);
+  EXPECT_NE(b.request("status").find("moving=0"), std::string::npos);
+
+  // a client that closes normally (EOF) mid-motion, likewise
+  TestClient c(server.port());
+  c.send_line("hello%1");
+  c.send_line(values_line("goto", start, "3.00"));
+  sleep_ms(500);
+  c.close();
+  EXPECT_TRUE(eventually([&] { return b.request("control") == "control%none"; }, 2000));
+  t1 = b.target();
+  sleep_ms(500);
+  EXPECT_LT(max_diff(t1, b.target()), 0.01);
+}
+
+TEST(ServerNetControl, OriginalClientTakesControlWithEveryCommand) {
+  ServerProcess server({"--backend", "ideal"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext a(server.port(), "a");
+  TestClient old(server.port());
+  EXPECT_EQ(a.request(values_line("set", pose_at(0.5))), "ok%set");
+  ASSERT_TRUE(old.send(values_line("play", pose_at(0.4), "1.00") + "\n"));
+  EXPECT_EQ(a.event("event%control%", 2000).value_or(""), "event%control%lost%2");
+  EXPECT_EQ(a.request("control"), "control%2");
+}
+
+TEST(ServerNetControl, ClientThatDoesNotReadIsDisconnected) {
+  ServerProcess server({"--backend", "ideal"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext b(server.port(), "b");
+  TestClient greedy(server.port());
+  // many requests, never a read: replies pile up beyond the server's cap
+  std::string lines;
+  for (int i = 0; i < 2000; ++i) lines += "get_pose\n";
+  greedy.send_line("hello%1");
+  bool cut = false;
+  for (int round = 0; round < 200 && !cut; ++round) cut = !greedy.send(lines);
+  sleep_ms(300);
+  EXPECT_TRUE(greedy.closed_within(5000)) << "the server kept a client that does not read";
+  EXPECT_EQ(b.request("ping%still"), "pong%still");
+}
+
+}  // namespace
