@@ -1,0 +1,254 @@
+// The typed requests of docs/protocol.md, on top of Connection's plumbing.
+#include <algorithm>
+#include <cmath>
+
+#include "client_internal.hpp"
+
+namespace kme::client {
+
+using namespace detail;
+
+// ---- Connection: requests -------------------------------------------------------------------
+
+Result<ServerInfo> Connection::hello(const std::string& client_name, Millis timeout) {
+  std::string name;
+  for (char c : client_name) name += (c == '%' || c == '\n' || c == '\r' || c == '\0') ? '_' : c;
+  if (name.size() > 200) name.resize(200);
+  auto reply = request(name.empty() ? "hello%1" : "hello%1%" + name, timeout);
+  if (!reply) return reply.error();
+  const auto& m = *reply;
+  if (m.is_error) return server_error(m);
+  if (m.word != "hello" || m.fields.size() < 5)
+    return make_error(Error::Kind::protocol, "the server did not answer hello as a kme-server does (got '" +
+                                                 reply_text(m) + "')");
+  ServerInfo info;
+  auto version = parse_double(m.fields[0]);
+  auto count = parse_double(m.fields[3]);
+  if (!version || !count || *count < 0 || *count > 10000 || m.fields.size() != 5 + static_cast<std::size_t>(*count))
+    return make_error(Error::Kind::protocol, "malformed hello reply '" + reply_text(m) + "'");
+  info.protocol_version = static_cast<int>(*version);
+  info.server_version = m.fields[1];
+  info.robot = m.fields[2];
+  const auto n = static_cast<std::size_t>(*count);
+  info.joints.assign(m.fields.begin() + 4, m.fields.begin() + 4 + static_cast<std::ptrdiff_t>(n));
+  info.client_id = m.fields[4 + n];
+  info_ = info;
+  extended_ = true;
+  return info;
+}
+
+Result<protocol::Message> Connection::expect(const std::string& line, std::string_view reply_word, Millis timeout) {
+  auto reply = request(line, timeout);
+  if (!reply) return reply.error();
+  if (reply->is_error) return server_error(*reply);
+  if (reply->word != reply_word)
+    return make_error(Error::Kind::protocol, "unexpected reply '" + reply_text(*reply) + "' to '" +
+                                                 excerpt(line, 40) + "'");
+  return reply;
+}
+
+Status Connection::expect_ok(const std::string& line, std::string_view word, Millis timeout) {
+  auto reply = expect(line, "ok", timeout);
+  if (!reply) return reply.error();
+  if (reply->fields.empty() || reply->fields[0] != word)
+    return make_error(Error::Kind::protocol, "unexpected reply '" + reply_text(*reply) + "' to '" +
+                                                 excerpt(line, 40) + "'");
+  return Done{};
+}
+
+Result<std::vector<double>> Connection::values_reply(const std::string& line, std::string_view reply_word,
+                                                     Millis timeout) {
+  auto reply = expect(line, reply_word, timeout);
+  if (!reply) return reply.error();
+  const std::size_t n = joint_count() ? joint_count() : reply->fields.size();
+  protocol::Error err;
+  auto values = protocol::parse_pose(reply->fields, 0, n, false, &err);
+  if (!values) return make_error(Error::Kind::protocol, "bad '" + std::string(reply_word) + "' reply: " + err.text);
+  std::vector<double> out;
+  out.reserve(n);
+  for (const auto& v : *values) out.push_back(*v);
+  return out;
+}
+
+Status Connection::check_pose(const PoseValues& values) const {
+  if (joint_count() && values.size() != joint_count())
+    return make_error(Error::Kind::invalid, "expected " + std::to_string(joint_count()) + " joint values for robot " +
+                                                info_.robot + ", got " + std::to_string(values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (values[i] && !std::isfinite(*values[i]))
+      return make_error(Error::Kind::invalid, "value " + std::to_string(i + 1) + " is not a finite number");
+  return Done{};
+}
+
+Result<double> Connection::ping(Millis timeout) {
+  const std::string token = std::to_string(++ping_counter_);
+  const auto start = Clock::now();
+  auto reply = expect("ping%" + token, "pong", timeout);
+  if (!reply) return reply.error();
+  if (reply->fields.empty() || reply->fields[0] != token)
+    return make_error(Error::Kind::protocol, "pong with the wrong token '" + reply_text(*reply) + "'");
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+Result<std::vector<double>> Connection::get_pose(Millis timeout) { return values_reply("get_pose", "pose", timeout); }
+Result<std::vector<double>> Connection::get_target(Millis timeout) {
+  return values_reply("get_target", "target", timeout);
+}
+Result<std::vector<double>> Connection::get_stiffness(Millis timeout) {
+  return values_reply("get_stiffness", "stiffness", timeout);
+}
+
+Status Connection::set_target(const PoseValues& values, Millis timeout) {
+  if (auto c = check_pose(values); !c) return c;
+  return expect_ok(protocol::pose_line("set", values), "set", timeout);
+}
+
+Status Connection::send_target(const PoseValues& values) {
+  if (auto c = check_pose(values); !c) return c;
+  return send(protocol::pose_line("set", values));
+}
+
+Result<double> Connection::go_to(const PoseValues& values, double seconds, Millis timeout) {
+  if (auto c = check_pose(values); !c) return c.error();
+  if (!std::isfinite(seconds) || seconds < 0)
+    return make_error(Error::Kind::invalid, "the time must be a finite number of seconds >= 0");
+  auto reply = expect(protocol::pose_line("goto", values) + "%" + number(seconds), "ok", timeout);
+  if (!reply) return reply.error();
+  if (reply->fields.size() < 2 || reply->fields[0] != "goto" || !parse_double(reply->fields[1]))
+    return make_error(Error::Kind::protocol, "unexpected reply '" + reply_text(*reply) + "' to goto");
+  return *parse_double(reply->fields[1]);
+}
+
+Status Connection::upload_motion(const Motion& motion, Millis timeout) {
+  if (!motion.joints.empty() && !info_.joints.empty() && motion.joints != info_.joints)
+    return make_error(Error::Kind::invalid, "the motion's joints are not the server robot's (" + info_.robot +
+                                                ") in its wire order");
+  if (motion.poses.size() > protocol::max_motion_poses)
+    return make_error(Error::Kind::invalid, "the motion has " + std::to_string(motion.poses.size()) +
+                                                " poses; the server takes at most " +
+                                                std::to_string(protocol::max_motion_poses));
+  std::vector<std::string> lines;
+  lines.reserve(motion.poses.size() + 1);
+  lines.push_back("motion_clear");
+  for (std::size_t i = 0; i < motion.poses.size(); ++i) {
+    const auto& p = motion.poses[i];
+    if (auto c = check_pose(p.values); !c)
+      return make_error(Error::Kind::invalid, "pose " + std::to_string(i + 1) + ": " + c.error().text);
+    if (!std::isfinite(p.time) || p.time < 0)
+      return make_error(Error::Kind::invalid, "pose " + std::to_string(i + 1) + ": the time is not a number >= 0");
+    lines.push_back(protocol::pose_line("motion_add", p.values) + "%" + number(p.time));
+  }
+  auto replies = request_all(lines, timeout);
+  if (!replies) return replies.error();
+  for (std::size_t i = 0; i < replies->size(); ++i) {
+    const auto& m = (*replies)[i];
+    const std::string what = i == 0 ? "motion_clear" : "motion_add";
+    if (m.is_error) {
+      auto e = server_error(m);
+      if (i > 0) e.text = "pose " + std::to_string(i) + ": " + e.text;
+      return e;
+    }
+    if (m.word != "ok" || m.fields.empty() || m.fields[0] != what)
+      return make_error(Error::Kind::protocol, "unexpected reply '" + reply_text(m) + "' to " + what);
+  }
+  return Done{};
+}
+
+Result<double> Connection::run_motion(double scale, std::size_t from, Millis timeout) {
+  if (!std::isfinite(scale) || scale <= 0) return make_error(Error::Kind::invalid, "the time scale must be > 0");
+  auto reply = expect("motion_run%" + number(scale) + "%" + std::to_string(from), "ok", timeout);
+  if (!reply) return reply.error();
+  if (reply->fields.size() < 2 || reply->fields[0] != "motion_run" || !parse_double(reply->fields[1]))
+    return make_error(Error::Kind::protocol, "unexpected reply '" + reply_text(*reply) + "' to motion_run");
+  return *parse_double(reply->fields[1]);
+}
+
+Status Connection::stop(Millis timeout) { return expect_ok("stop", "stop", timeout); }
+
+Status Connection::stiffness_all(double s, Millis timeout) {
+  if (!std::isfinite(s)) return make_error(Error::Kind::invalid, "stiffness must be a number from 0 to 1");
+  return expect_ok("stiffness%all%" + number(s), "stiffness", timeout);
+}
+
+Status Connection::stiffness_chain(const std::string& chain, double s, Millis timeout) {
+  if (!clean_field(chain)) return make_error(Error::Kind::invalid, "'" + excerpt(chain) + "' is not a chain name");
+  if (!std::isfinite(s)) return make_error(Error::Kind::invalid, "stiffness must be a number from 0 to 1");
+  return expect_ok("stiffness%chain%" + chain + "%" + number(s), "stiffness", timeout);
+}
+
+Status Connection::stiffness_joint(const std::string& joint, double s, Millis timeout) {
+  if (!clean_field(joint)) return make_error(Error::Kind::invalid, "'" + excerpt(joint) + "' is not a joint name");
+  if (!std::isfinite(s)) return make_error(Error::Kind::invalid, "stiffness must be a number from 0 to 1");
+  return expect_ok("stiffness%joint%" + joint + "%" + number(s), "stiffness", timeout);
+}
+
+Result<Sensors> Connection::sensors(Millis timeout) {
+  auto reply = expect("sensors", "sensors", timeout);
+  if (!reply) return reply.error();
+  auto values = parse_named_values(reply->fields, 0);
+  if (!values) return make_error(Error::Kind::protocol, "malformed sensors reply '" + reply_text(*reply) + "'");
+  return *values;
+}
+
+Result<ServerStatus> Connection::status(Millis timeout) {
+  auto reply = expect("status", "status", timeout);
+  if (!reply) return reply.error();
+  ServerStatus s;
+  for (const auto& f : reply->fields) {
+    auto eq = f.find('=');
+    if (eq == std::string::npos) continue;
+    s.fields[f.substr(0, eq)] = f.substr(eq + 1);
+  }
+  auto num = [&](const char* key) -> double {
+    auto it = s.fields.find(key);
+    if (it == s.fields.end()) return 0;
+    auto v = parse_double(it->second);
+    return v && std::isfinite(*v) ? *v : 0;
+  };
+  s.time = num("time");
+  s.cycle = static_cast<std::uint64_t>(std::max(0.0, num("cycle")));
+  s.rate = num("rate");
+  s.moving = num("moving") != 0;
+  s.overruns = static_cast<std::uint64_t>(std::max(0.0, num("overruns")));
+  if (auto it = s.fields.find("backend"); it != s.fields.end()) s.backend = it->second;
+  return s;
+}
+
+Status Connection::subscribe_pose(double hz, Millis timeout) {
+  if (!std::isfinite(hz) || hz < 0) return make_error(Error::Kind::invalid, "the rate must be a number >= 0");
+  return expect_ok("subscribe%pose%" + number(hz), "subscribe", timeout);
+}
+
+Status Connection::subscribe_sensors(double hz, Millis timeout) {
+  if (!std::isfinite(hz) || hz < 0) return make_error(Error::Kind::invalid, "the rate must be a number >= 0");
+  return expect_ok("subscribe%sensors%" + number(hz), "subscribe", timeout);
+}
+
+Result<std::string> Connection::control(Millis timeout) {
+  auto reply = expect("control", "control", timeout);
+  if (!reply) return reply.error();
+  if (reply->fields.empty()) return make_error(Error::Kind::protocol, "control reply without a holder");
+  return reply->fields[0];
+}
+
+Status Connection::take_control(Millis timeout) { return expect_ok("take_control", "take_control", timeout); }
+Status Connection::release_control(Millis timeout) { return expect_ok("release_control", "release_control", timeout); }
+
+Status Connection::button(const std::string& name, Millis timeout) {
+  if (!clean_field(name)) return make_error(Error::Kind::invalid, "'" + excerpt(name) + "' is not a button name");
+  return expect_ok("button%" + name, "button", timeout);
+}
+
+Status Connection::sim_hand(const std::string& joint, double angle, double strength, Millis timeout) {
+  if (!clean_field(joint)) return make_error(Error::Kind::invalid, "'" + excerpt(joint) + "' is not a joint name");
+  if (!std::isfinite(angle) || !std::isfinite(strength))
+    return make_error(Error::Kind::invalid, "angle and strength must be finite numbers");
+  return expect_ok("sim_hand%" + joint + "%" + number(angle) + "%" + number(strength), "sim_hand", timeout);
+}
+
+Status Connection::sim_release(const std::string& joint, Millis timeout) {
+  if (!clean_field(joint)) return make_error(Error::Kind::invalid, "'" + excerpt(joint) + "' is not a joint name");
+  return expect_ok("sim_release%" + joint, "sim_release", timeout);
+}
+
+}  // namespace kme::client
