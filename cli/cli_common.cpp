@@ -130,4 +130,14 @@ LoadedMotion load_motion(const std::string& path, const std::optional<RobotDescr
   return out;
 }
 
+std::string pad(std::string s, std::size_t width) {
+  if (s.size() < width) s.append(width - s.size(), ' ');
+  return s;
+}
+
+std::string pad_left(std::string s, std::size_t width) {
+  if (s.size() < width) s.insert(0, width - s.size(), ' ');
+  return s;
+}
+
 }  // namespace kme::cli

@@ -45,6 +45,9 @@ nlohmann::json to_json(const Diagnostics& diags, bool errors);  // the errors, o
 
 // a number for people: up to 6 decimals, no trailing zeros ("4.7", "0.1", "12")
 std::string human_number(double v);
+// table cells: pad on the right / on the left to `width`
+std::string pad(std::string s, std::size_t width);
+std::string pad_left(std::string s, std::size_t width);
 
 // --robot: a bundled name or a description file; nullopt when `name_or_path` is empty.
 // Fails with the description's first error; prints its warnings.

@@ -326,7 +326,9 @@ int run_capture(const ReadOptions& o) {
     for (std::size_t i = 0; i < pose->size(); ++i) doc[s->info.joints[i]] = (*pose)[i];
     std::cout << doc.dump(2) << "\n";
   } else {
-    for (std::size_t i = 0; i < pose->size(); ++i) std::cout << s->info.joints[i] << " " << format_double((*pose)[i]) << "\n";
+    // a table a person reads: names aligned, 4 decimals (--json keeps every digit)
+    for (std::size_t i = 0; i < pose->size(); ++i)
+      std::cout << pad(s->info.joints[i], 16) << " " << pad_left(format_fixed((*pose)[i], 4), 8) << "\n";
   }
   s->connection.disconnect();
   return exit_ok;
@@ -341,7 +343,7 @@ int run_sensors(const ReadOptions& o) {
     for (const auto& [name, v] : *values) doc[name] = v;
     std::cout << doc.dump(2) << "\n";
   } else {
-    for (const auto& [name, v] : *values) std::cout << name << " " << format_double(v) << "\n";
+    for (const auto& [name, v] : *values) std::cout << pad(name, 16) << " " << pad_left(format_fixed(v, 4), 10) << "\n";
     if (values->empty()) {
       auto st = s->connection.status(s->timeout);
       std::cerr << "kme: note: the server reports no sensors"

@@ -10,15 +10,6 @@ namespace kme::cli {
 
 namespace {
 
-std::string pad(std::string s, std::size_t width) {
-  if (s.size() < width) s.append(width - s.size(), ' ');
-  return s;
-}
-std::string pad_left(std::string s, std::size_t width) {
-  if (s.size() < width) s.insert(0, width - s.size(), ' ');
-  return s;
-}
-
 // ---- kme robots ---------------------------------------------------------------------------
 
 int run_robots(bool json) {
