@@ -436,5 +436,5 @@
 	</Joint>
 
 	<!-- one motor drives both HipYawPitch joints: coupled, left dominant, from the start -->
-	<DefaultCoupling left="LHipYawPitch" right="RHipYawPitch" type="coupled" dominant="left"/>
+	<DefaultCoupling left="LHipYawPitch" right="RHipYawPitch" type="coupled" dominant="left" mechanical="true"/>
 </Robot>

@@ -8,7 +8,8 @@ Couplings::Couplings(const RobotDescription& robot) {
     for (const auto& p : pairs_)
       if ((p.left == a && p.right == b) || (p.left == b && p.right == a)) return;
     const auto& name_b = robot.joints[b].name;
-    if (!name_b.empty() && name_b[0] == 'L' && robot.joints[a].name[0] != 'L') std::swap(a, b);
+    const auto& name_a = robot.joints[a].name;
+    if (!name_b.empty() && name_b[0] == 'L' && (name_a.empty() || name_a[0] != 'L')) std::swap(a, b);
     pairs_.push_back({a, b, offered});
     states_.push_back({});
   };
@@ -21,7 +22,11 @@ Couplings::Couplings(const RobotDescription& robot) {
   // defaults (Nao: HipYawPitch) are switched on
   for (const auto& d : robot.default_couplings) {
     add_pair(d.left, d.right, d.kind);
-    int k = pair_of(d.left);
+    // the pair holding both joints (a joint may be offered with another partner too)
+    std::size_t k = 0;
+    while (!((pairs_[k].left == d.left && pairs_[k].right == d.right) ||
+             (pairs_[k].left == d.right && pairs_[k].right == d.left)))
+      ++k;
     bool flipped = pairs_[k].left != d.left;
     states_[k] = {d.kind, flipped ? !d.left_dominant : d.left_dominant};
   }

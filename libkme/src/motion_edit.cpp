@@ -128,7 +128,7 @@ class RenamePose final : public MotionCommand {
 
 class RetimePose final : public MotionCommand {
  public:
-  RetimePose(int index, double time) : index_(index), time_(time) {}
+  RetimePose(int index, double time, bool merge) : index_(index), time_(time), merge_(merge) {}
   std::string check(const Motion& m) const override {
     if (auto e = check_index(m, index_, "retime pose"); !e.empty()) return e;
     return check_time(time_, "retime pose");
@@ -139,10 +139,10 @@ class RetimePose final : public MotionCommand {
   }
   void undo(Motion& m) override { m.poses[index_].time = old_; }
   std::string text() const override { return "Set time of pose " + std::to_string(index_ + 1); }
-  int merge_id() const override { return 1; }
+  int merge_id() const override { return merge_ ? 1 : -1; }
   bool merge_with(const MotionCommand& next) override {
     auto* other = dynamic_cast<const RetimePose*>(&next);
-    if (!other || other->index_ != index_) return false;
+    if (!other || other->index_ != index_ || !other->merge_) return false;
     time_ = other->time_;  // keep our old_ so one undo restores the original time
     return true;
   }
@@ -152,6 +152,7 @@ class RetimePose final : public MotionCommand {
  private:
   int index_;
   double time_;
+  bool merge_;
   double old_ = 0;
 };
 
@@ -177,8 +178,8 @@ std::unique_ptr<MotionCommand> move_pose_down(int index) {
 std::unique_ptr<MotionCommand> rename_pose(int index, std::string name) {
   return std::make_unique<RenamePose>(index, std::move(name));
 }
-std::unique_ptr<MotionCommand> retime_pose(int index, double time) {
-  return std::make_unique<RetimePose>(index, time);
+std::unique_ptr<MotionCommand> retime_pose(int index, double time, bool merge) {
+  return std::make_unique<RetimePose>(index, time, merge);
 }
 
 std::string UndoStack::push(std::unique_ptr<MotionCommand> command, Motion& motion) {

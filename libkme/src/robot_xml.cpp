@@ -299,6 +299,7 @@ void Reader::read_default_couplings(const pugi::xml_node& root, RobotDescription
     std::string dominant = c.attribute("dominant").as_string("left");
     if (dominant != "left" && dominant != "right") error(c, "<DefaultCoupling>: dominant must be left or right");
     d.left_dominant = dominant != "right";
+    d.mechanical = c.attribute("mechanical").as_bool(false);
     robot.default_couplings.push_back(d);
   }
 }

@@ -87,11 +87,22 @@ TEST(Editing, BadCommandsAreRefusedWithAReasonAndChangeNothing) {
   EXPECT_EQ(s.size(), 1u);
 }
 
+TEST(Editing, SeparateRetimesAreSeparateUndoSteps) {
+  Motion m = three_joint_motion();
+  UndoStack s;
+  s.push(store_pose(pose("a", 0.1)), m);
+  s.push(retime_pose(0, 2.0), m);
+  s.push(retime_pose(0, 3.0), m);
+  EXPECT_EQ(s.size(), 3u);
+  s.undo(m);
+  EXPECT_EQ(m.poses[0].time, 2.0);
+}
+
 TEST(Editing, SuccessiveRetimesOfOnePoseAreOneUndoStep) {
   Motion m = three_joint_motion();
   UndoStack s;
   s.push(store_pose(pose("a", 0.1)), m);
-  for (double t : {1.1, 1.2, 1.3}) s.push(retime_pose(0, t), m);
+  for (double t : {1.1, 1.2, 1.3}) s.push(retime_pose(0, t, true), m);
   EXPECT_EQ(m.poses[0].time, 1.3);
   EXPECT_EQ(s.size(), 2u);
   s.undo(m);
@@ -128,6 +139,24 @@ TEST(Couplings, HipYawPitchIsCoupledByDefaultOnNao) {
   EXPECT_EQ(values[r], -0.5);
   // 11 symmetric pairs offered on the 22-joint Nao; all but HipYawPitch off
   EXPECT_EQ(c.pairs().size(), 10u);
+}
+
+TEST(Couplings, DefaultCouplingFindsItsOwnPairAmongOthers) {
+  // LHip is offered with RHip by the description, and coupled by default with C
+  std::string joints;
+  auto joint = [](const std::string& name, int index, const std::string& partner) {
+    return "<Joint><name>" + name + "</name><minBound>-1</minBound><maxBound>1</maxBound><coupledWith>" + partner +
+           "</coupledWith><couplingType>" + (partner == "None" ? "None" : "coupled") + "</couplingType><indexOrder>" +
+           std::to_string(index) + "</indexOrder></Joint>";
+  };
+  std::string xml = "<Robot><JointNumber>3</JointNumber>" + joint("LHip", 0, "RHip") + joint("RHip", 1, "LHip") +
+                    joint("C", 2, "None") + "<DefaultCoupling left=\"LHip\" right=\"C\" type=\"mirrored\"/></Robot>";
+  auto loaded = load_robot_text(xml, "r.xml");
+  ASSERT_TRUE(loaded.robot) << loaded.diagnostics.to_string();
+  Couplings c(*loaded.robot);
+  ASSERT_EQ(c.pairs().size(), 2u);
+  EXPECT_EQ(c.state(0).kind, CouplingKind::none);      // LHip-RHip stays off
+  EXPECT_EQ(c.state(1).kind, CouplingKind::mirrored);  // LHip-C is on
 }
 
 TEST(Couplings, MatchingMirroredDominantRightAndClamping) {

@@ -160,6 +160,7 @@ TEST(BundledRobots, ChainsHaveColoursAndSides) {
   EXPECT_EQ(rc.chains[larm].joints.size(), 4u);
   ASSERT_EQ(rc.default_couplings.size(), 1u);
   EXPECT_EQ(rc.joints[rc.default_couplings[0].left].name, "LHipYawPitch");
+  EXPECT_TRUE(rc.default_couplings[0].mechanical);  // one motor for both hips
   // every rest value is inside its limits
   for (const auto& j : rc.joints) EXPECT_TRUE(j.within_limits(j.rest)) << j.name;
 }

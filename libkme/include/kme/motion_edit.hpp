@@ -37,8 +37,9 @@ std::unique_ptr<MotionCommand> swap_poses(int a, int b);
 std::unique_ptr<MotionCommand> move_pose_up(int index);
 std::unique_ptr<MotionCommand> move_pose_down(int index);
 std::unique_ptr<MotionCommand> rename_pose(int index, std::string name);
-// set the transition time; successive retimes of the same pose merge into one undo step
-std::unique_ptr<MotionCommand> retime_pose(int index, double time);
+// set the transition time; with `merge`, successive retimes of the same pose fold into one undo
+// step (a spin box being dragged), without it each is a step of its own
+std::unique_ptr<MotionCommand> retime_pose(int index, double time, bool merge = false);
 
 // a linear history of commands applied to one motion
 class UndoStack {

@@ -64,6 +64,8 @@ struct DefaultCoupling {
   int left = -1, right = -1;
   CouplingKind kind = CouplingKind::matching;
   bool left_dominant = true;
+  // one motor drives both joints: the server always commands the follower from the dominant
+  bool mechanical = false;
 };
 
 struct RobotDescription {

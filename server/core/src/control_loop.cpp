@@ -30,6 +30,16 @@ ControlLoop::Impl::Impl(const RobotDescription& robot_ref, std::unique_ptr<Robot
     limits.vmax[j] = (joint.max_velocity > 0 ? joint.max_velocity : fallback) * scale;
     rest[j] = joint.clamp(joint.rest);
   }
+  // joints that share one motor follow the dominant one
+  limits.follows.assign(n, -1);
+  limits.follow_sign.assign(n, 1.0);
+  for (const auto& c : robot.default_couplings) {
+    if (!c.mechanical || c.left < 0 || c.right < 0) continue;
+    const int dominant = c.left_dominant ? c.left : c.right;
+    const int follower = c.left_dominant ? c.right : c.left;
+    limits.follows[follower] = dominant;
+    limits.follow_sign[follower] = c.kind == CouplingKind::mirrored ? -1.0 : 1.0;
+  }
   const double s0 = std::isfinite(opt.initial_stiffness) ? std::clamp(opt.initial_stiffness, 0.0, 1.0) : 1.0;
   inbox_stiffness.assign(n, s0);
   inbox_hand.assign(n, HandCommand{});
@@ -246,6 +256,10 @@ void ControlLoop::press_button(const std::string& name) {
 Snapshot ControlLoop::snapshot() const {
   std::lock_guard lock(impl_->snap_mutex);
   return impl_->published;
+}
+
+bool ControlLoop::copy_sim_state(std::vector<double>& qpos, double& time) const {
+  return impl_->hw && impl_->hw->copy_sim_state(qpos, time);
 }
 
 void ControlLoop::wait_cycles(std::uint64_t count) const {

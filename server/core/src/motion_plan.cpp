@@ -46,14 +46,16 @@ void MotionPlan::resolve(std::span<const double> start, const JointLimits& limit
     const double v = j < start.size() ? start[j] : 0.0;
     row0[j] = limits.clamp(j, std::isfinite(v) ? v : limits.clamp(j, 0.0));
   }
+  limits.couple(row0);
   double t = 0;
   for (std::size_t s = 0; s < nominal_.size(); ++s) {
     const double* prev = &rows_[s * n];
     double* next = &rows_[(s + 1) * n];
     const double* want = &values_[s * n];
+    for (std::size_t j = 0; j < n; ++j) next[j] = std::isnan(want[j]) ? prev[j] : limits.clamp(j, want[j]);
+    limits.couple(next);
     double needed = 0;  // the time the slowest joint needs at its velocity limit
     for (std::size_t j = 0; j < n; ++j) {
-      next[j] = std::isnan(want[j]) ? prev[j] : limits.clamp(j, want[j]);
       const double vmax = limits.vmax[j];
       if (vmax > 0) {
         const double need = std::fabs(next[j] - prev[j]) / vmax;

@@ -3,7 +3,8 @@
 // thread needs later. When the loop picks it up, resolve() fixes it to the pose commanded at that
 // moment, without allocating:
 //  - segment 0 starts at the commanded pose (never a jump); unset joints hold the value reached;
-//  - every target is clamped to the joint's limits;
+//  - every target is clamped to the joint's limits, and joints sharing a motor follow their
+//    dominant joint (Nao: RHipYawPitch follows LHipYawPitch);
 //  - each segment lasts max(nominal, max_j |delta_j| / vmax_j), so no joint goes faster than vmax.
 // sample(t) then interpolates with kme::lerp_joint over the absolute segment starts.
 #pragma once
@@ -21,7 +22,15 @@ namespace kme::server::detail {
 // per joint, wire order; vmax already includes the server's velocity scale
 struct JointLimits {
   std::vector<double> min, max, vmax;
+  // joints driven by another joint's motor (mechanical couplings): follows[j] = dominant or -1
+  std::vector<int> follows;
+  std::vector<double> follow_sign;
   std::size_t size() const { return min.size(); }
+  // commanded values of followers taken from their dominant joint, clamped
+  void couple(double* row) const noexcept {
+    for (std::size_t j = 0; j < follows.size(); ++j)
+      if (follows[j] >= 0) row[j] = clamp(j, follow_sign[j] * row[follows[j]]);
+  }
   double clamp(std::size_t j, double v) const { return v < min[j] ? min[j] : (v > max[j] ? max[j] : v); }
 };
 

@@ -192,6 +192,21 @@ TEST(IdealLoop, TargetsBeyondLimitsAreClampedAndNonFiniteValuesIgnored) {
   for (std::size_t j = 0; j < n; ++j) EXPECT_EQ(rig.rec->outside_limits[j], 0u) << rig.robot.joints[j].name;
 }
 
+TEST(IdealLoop, JointsSharingAMotorFollowTheDominantOne) {
+  // nao-rc: one motor for both HipYawPitch joints, LHipYawPitch dominant
+  Rig rig("nao-rc", "ideal");
+  const std::size_t n = rig.robot.size();
+  const int l = rig.joint("LHipYawPitch"), r = rig.joint("RHipYawPitch");
+  rig.loop->set_target(only(n, {{l, -0.3}, {r, 0.2}}));
+  const Snapshot s = wait_for(*rig.loop, [&](const Snapshot& x) { return !x.moving && x.target[l] < -0.29; });
+  EXPECT_DOUBLE_EQ(s.target[l], -0.3);
+  EXPECT_DOUBLE_EQ(s.target[r], -0.3);  // what the client asked for the right joint is overridden
+  rig.loop->set_target(only(n, {{r, 0.5}}));
+  rig.loop->wait_cycles(50);
+  EXPECT_DOUBLE_EQ(rig.loop->snapshot().target[r], -0.3);
+  rig.finish();
+}
+
 TEST(IdealLoop, SetTargetBacklogOnlyTheNewestIsReached) {
   Rig rig("nao-rc", "ideal");
   const std::size_t n = rig.robot.size();

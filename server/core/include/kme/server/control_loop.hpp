@@ -96,6 +96,9 @@ class ControlLoop {
   void press_button(const std::string& name);
 
   Snapshot snapshot() const;
+  // the simulator's whole state for a viewer (RobotHardware::copy_sim_state); thread-safe, never
+  // slows the loop; false on backends without a simulator
+  bool copy_sim_state(std::vector<double>& qpos, double& time) const;
   // lock-step for tests: when time_factor == 0 the loop runs freely; wait_cycles blocks the caller
   // until n more cycles have run (and been published); returns at once when the loop is not
   // running or has stopped on a hardware failure

@@ -56,6 +56,12 @@ class RobotHardware {
   virtual bool supports_hand() const { return false; }
   // simulate a robot-side button press (reported by the next read)
   virtual void press_button(const std::string& /*name*/) {}
+
+  // simulator-only, for a viewer: copies the simulator's whole state (the physics model's qpos,
+  // root included) and its time, as of the latest cycle. Thread-safe, any thread; the control
+  // thread publishes it without blocking (a cycle whose publication finds a reader copying skips
+  // it). false where there is no simulator (ideal, real hardware) or nothing published yet.
+  virtual bool copy_sim_state(std::vector<double>& /*qpos*/, double& /*time*/) const { return false; }
 };
 
 // backends by name: "ideal" or "sim"; nullptr and a message for an unknown one

@@ -1,0 +1,58 @@
+# kme-editor: the Qt 6 graphical motion editor (docs: the KME paper, sections III.C and III.D).
+# kme_editor_lib holds everything but main.cpp so the tests drive the same code as the program.
+find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets Test Network)
+
+set(KME_EDITOR_SOURCES
+  src/document.cpp
+  src/undo_commands.cpp
+  src/pose_table_model.cpp
+  src/recovery.cpp
+  src/robot_link.cpp
+  src/robot_controller.cpp
+  src/main_window.cpp
+  src/file_actions.cpp
+  src/editor_actions.cpp
+  src/panels/slider_panel.cpp
+  src/panels/coupling_panel.cpp
+  src/panels/connection_panel.cpp
+  src/panels/stiffness_panel.cpp
+  src/panels/sensor_panel.cpp
+  src/panels/sequence_panel.cpp
+  src/panels/playback_panel.cpp
+  src/panels/message_panel.cpp
+  src/panels/flow_layout.cpp
+)
+
+add_library(kme_editor_lib STATIC ${KME_EDITOR_SOURCES})
+set_target_properties(kme_editor_lib PROPERTIES AUTOMOC ON)
+target_include_directories(kme_editor_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(kme_editor_lib PUBLIC kme::core kme::client Qt6::Widgets Qt6::Network)
+
+add_executable(kme-editor src/main.cpp)
+set_target_properties(kme-editor PROPERTIES AUTOMOC ON)
+target_link_libraries(kme-editor PRIVATE kme_editor_lib)
+install(TARGETS kme-editor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(KME_BUILD_TESTS)
+  add_executable(editor_test
+    tests/editor_test_main.cpp
+    tests/offline_test.cpp
+    tests/online_test.cpp
+    tests/test_util.cpp)
+  set_target_properties(editor_test PROPERTIES AUTOMOC ON)
+  target_include_directories(editor_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(editor_test PRIVATE kme_editor_lib kme::testing Qt6::Test)
+  target_compile_definitions(editor_test PRIVATE
+    KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+    KME_LEGACY_DIR="${CMAKE_SOURCE_DIR}/../shared/legacy/kouretes")
+  if(TARGET kme-server)
+    add_dependencies(editor_test kme-server)
+  else()
+    # the server is not built yet: the online tests skip themselves
+    target_compile_definitions(editor_test PRIVATE KME_SERVER_BINARY="kme-server-not-built")
+  endif()
+  add_test(NAME editor_test COMMAND editor_test)
+  set_tests_properties(editor_test PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+    TIMEOUT 300)
+endif()

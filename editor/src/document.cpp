@@ -1,0 +1,430 @@
+#include "document.hpp"
+
+#include <cmath>
+
+#include <QFileInfo>
+#include <QUndoStack>
+
+#include "kme/transform.hpp"
+#include "recovery.hpp"
+#include "undo_commands.hpp"
+
+namespace kme::editor {
+
+std::vector<std::string> jointNames(const kme::RobotDescription& robot) { return robot.joint_names(); }
+
+namespace {
+QStringList diagnosticLines(const kme::Diagnostics& d) {
+  QStringList out;
+  for (const auto& item : d.all()) out << QString::fromStdString(item.to_string());
+  return out;
+}
+}  // namespace
+
+Document::Document(QObject* parent) : QObject(parent), undo_(new QUndoStack(this)), recovery_(new Recovery) {
+  autosave_.setSingleShot(true);
+  autosave_.setInterval(10000);
+  connect(&autosave_, &QTimer::timeout, this, &Document::autosaveNow);
+  auto loaded = kme::find_robot("nao-rc");
+  if (loaded.robot) {
+    robot_ = std::move(*loaded.robot);
+  } else {
+    // no bundled robots found: a one-joint stand-in so the editor still opens
+    kme::Joint j;
+    j.name = "joint";
+    j.min = -1;
+    j.max = 1;
+    j.chain = "chain 1";
+    robot_.name = "none";
+    robot_.joints = {j};
+    robot_.layout = {0};
+    robot_.chains = {kme::Chain{"chain 1", {}, "centre", 0, {0}}};
+    robot_.mirror_index = {0};
+  }
+  couplings_ = kme::Couplings(robot_);
+  pose_ = robot_.rest_pose();
+  couplings_.apply_all(robot_, pose_);
+  newMotion();
+}
+
+Document::~Document() {
+  // closing normally: the user saved or chose to discard; nothing to recover
+  recovery_->remove();
+}
+
+QString Document::displayName() const {
+  return filePath_.isEmpty() ? QStringLiteral("untitled") : QFileInfo(filePath_).fileName();
+}
+
+// ---- robot ----------------------------------------------------------------------------------
+
+LoadReport Document::loadRobot(const QString& nameOrPath) {
+  LoadReport r;
+  auto loaded = kme::find_robot(nameOrPath.toStdString());
+  r.messages = diagnosticLines(loaded.diagnostics);
+  if (!loaded.robot) {
+    r.summary = QStringLiteral("Cannot load robot %1: %2")
+                    .arg(nameOrPath, QString::fromStdString(loaded.diagnostics.first_error()));
+    return r;
+  }
+  setRobot(*loaded.robot);
+  r.ok = true;
+  r.robotChanged = true;
+  r.summary = QStringLiteral("Robot %1 (%2 joints)").arg(QString::fromStdString(robot_.name)).arg(robot_.size());
+  return r;
+}
+
+void Document::setRobot(const kme::RobotDescription& robot) {
+  robot_ = robot;
+  couplings_ = kme::Couplings(robot_);
+  pose_ = robot_.rest_pose();
+  couplings_.apply_all(robot_, pose_);
+  undo_->clear();
+  if (motion_.joints != robot_.joint_names()) resetMotion({}, {}, true);
+  emit robotChanged();
+  emit couplingsChanged();
+  emit poseChanged();
+}
+
+// ---- file -----------------------------------------------------------------------------------
+
+void Document::resetMotion(kme::Motion motion, const QString& path, bool clean) {
+  if (motion.joints.empty()) {
+    motion.joints = robot_.joint_names();
+    motion.robot = robot_.name;
+  }
+  motion_ = std::move(motion);
+  saved_ = clean ? std::optional<kme::Motion>(motion_) : std::nullopt;
+  filePath_ = path;
+  fileFormat_ = path.isEmpty() ? std::nullopt : kme::format_from_path(path.toStdString());
+  undo_->clear();
+  currentRow_ = -1;
+  shownPoseCount_ = poseCount();
+  emit motionReset();
+  emit filePathChanged(filePath_);
+  emit currentRowChanged(currentRow_);
+  updateDirty();
+}
+
+void Document::newMotion() { resetMotion({}, {}, true); }
+
+LoadReport Document::open(const QString& path) {
+  LoadReport r;
+  const std::string file = path.toStdString();
+  auto format = kme::format_from_path(file);
+  if (!format) {
+    r.summary = QStringLiteral("%1: unknown file type (use .kme, .kmotion or .csv)").arg(path);
+    r.messages << r.summary;
+    return r;
+  }
+  // a native file names its robot; .kme and .csv are read for the current robot first
+  kme::MotionReadResult read;
+  if (*format == kme::MotionFormat::native) {
+    read = kme::read_motion_file(file, nullptr, format);
+    if (read.motion && !read.robot && !read.diagnostics.has_errors()) read = kme::read_motion_file(file, &robot_, format);
+  } else {
+    read = kme::read_motion_file(file, &robot_, format);
+    if (!read.motion || read.diagnostics.has_errors()) {
+      auto other = kme::read_motion_file(file, nullptr, format);
+      if (other.motion && !other.diagnostics.has_errors()) read = std::move(other);
+    }
+  }
+  r.messages = diagnosticLines(read.diagnostics);
+  if (!read.motion || read.diagnostics.has_errors()) {
+    r.summary = QStringLiteral("Cannot open %1: %2")
+                    .arg(QFileInfo(path).fileName(), QString::fromStdString(read.diagnostics.first_error()));
+    return r;
+  }
+  if (read.robot && read.robot->joint_names() != robot_.joint_names()) {
+    setRobot(*read.robot);
+    r.robotChanged = true;
+  } else if (read.robot && read.robot->name != robot_.name) {
+    setRobot(*read.robot);
+    r.robotChanged = true;
+  }
+  resetMotion(std::move(*read.motion), QFileInfo(path).absoluteFilePath(), true);
+  recovery_->remove();
+  r.ok = true;
+  r.summary = QStringLiteral("Opened %1: %2 poses for robot %3%4%5")
+                  .arg(displayName())
+                  .arg(poseCount())
+                  .arg(QString::fromStdString(robot_.name),
+                       r.robotChanged ? QStringLiteral(" (the editor switched to the file's robot)") : QString(),
+                       read.diagnostics.warning_count() ? QStringLiteral(", %1 warnings").arg(read.diagnostics.warning_count())
+                                                         : QString());
+  if (!read.robot_note.empty()) r.messages << QString::fromStdString(read.robot_note);
+  return r;
+}
+
+QString Document::save() {
+  if (filePath_.isEmpty()) return QStringLiteral("the motion has no file name yet: use Save As");
+  return saveAs(filePath_);
+}
+
+QString Document::saveAs(const QString& path) {
+  auto format = kme::format_from_path(path.toStdString());
+  if (!format) return QStringLiteral("%1: unknown file type (use .kmotion, .kme or .csv)").arg(path);
+  kme::Diagnostics warnings;
+  auto error = kme::write_motion_file(path.toStdString(), motion_, &robot_, *format, &warnings);
+  if (!error.empty()) return QString::fromStdString(error);
+  for (const auto& w : warnings.all()) emit message(QString::fromStdString(w.to_string()), false);
+  filePath_ = QFileInfo(path).absoluteFilePath();
+  fileFormat_ = format;
+  saved_ = motion_;
+  undo_->setClean();
+  recovery_->remove();
+  emit filePathChanged(filePath_);
+  updateDirty();
+  return {};
+}
+
+kme::Motion Document::exportedMotion(const ExportOptions& options, QString* error) const {
+  kme::Motion m = motion_;
+  if (options.mirrored) {
+    std::string why;
+    m = kme::mirror(m, robot_, &why);
+    if (!why.empty() && error) *error = QString::fromStdString(why);
+  }
+  if (options.timeScale != 1.0) m = kme::scale_time(m, options.timeScale);
+  return m;
+}
+
+QString Document::exportTo(const QString& path, const ExportOptions& options, QStringList* warnings) const {
+  auto format = options.format ? options.format : kme::format_from_path(path.toStdString());
+  if (!format) return QStringLiteral("%1: unknown file type (use .kme, .kmotion or .csv)").arg(path);
+  if (!(options.timeScale > 0) || !std::isfinite(options.timeScale)) return QStringLiteral("the time scale must be > 0");
+  QString error;
+  auto m = exportedMotion(options, &error);
+  if (!error.isEmpty()) return error;
+  kme::Diagnostics w;
+  auto e = kme::write_motion_file(path.toStdString(), m, &robot_, *format, &w);
+  if (warnings) *warnings = diagnosticLines(w);
+  return QString::fromStdString(e);
+}
+
+// ---- slider pose ----------------------------------------------------------------------------
+
+void Document::setJoint(int joint, double value) {
+  if (joint < 0 || joint >= static_cast<int>(pose_.size()) || !std::isfinite(value)) return;
+  value = robot_.joints[joint].clamp(value);
+  std::vector<double> next = pose_;
+  auto followers = couplings_.set_joint(robot_, next, joint, value);
+  SetJointCommand::Values before{{joint, pose_[joint]}}, after{{joint, next[joint]}};
+  for (int f : followers) {
+    before.emplace_back(f, pose_[f]);
+    after.emplace_back(f, next[f]);
+  }
+  if (before == after) return;
+  const QString name = QString::fromStdString(robot_.joints[joint].name);
+  undo_->push(new SetJointCommand(this, joint, before, after, drag_, QStringLiteral("Move %1").arg(name)));
+}
+
+void Document::beginDrag() { drag_ = ++dragCounter_; }
+void Document::endDrag() { drag_ = 0; }
+
+void Document::setPose(const std::vector<double>& values, const QString& text) {
+  if (values.size() != pose_.size()) return;
+  SetJointCommand::Values before, after;
+  for (std::size_t j = 0; j < values.size(); ++j) {
+    if (!std::isfinite(values[j]) || values[j] == pose_[j]) continue;
+    before.emplace_back(static_cast<int>(j), pose_[j]);
+    after.emplace_back(static_cast<int>(j), robot_.joints[j].clamp(values[j]));
+  }
+  if (after.empty()) return;
+  undo_->push(new SetJointCommand(this, -1, before, after, 0, text));
+}
+
+void Document::applyJointValues(const std::vector<std::pair<int, double>>& values) {
+  for (const auto& [j, v] : values) pose_.at(j) = v;
+  emit poseChanged();
+  emit poseEdited();
+}
+
+void Document::loadPoseIntoSliders(int row) {
+  if (row < 0 || row >= poseCount()) return;
+  const auto& values = motion_.poses[row].values;
+  for (std::size_t j = 0; j < pose_.size() && j < values.size(); ++j)
+    if (values[j]) pose_[j] = *values[j];
+  emit poseChanged();
+}
+
+kme::PoseValues Document::sliderValues() const {
+  kme::PoseValues v;
+  for (std::size_t j = 0; j < pose_.size(); ++j) v.push_back(robot_.joints[j].clamp(pose_[j]));
+  return v;
+}
+
+// ---- couplings ------------------------------------------------------------------------------
+
+void Document::setCoupling(int pair, kme::CouplingState state) {
+  if (pair < 0 || pair >= static_cast<int>(couplings_.pairs().size())) return;
+  auto before = couplings_.state(pair);
+  if (before.kind == state.kind && before.left_dominant == state.left_dominant) return;
+  // switching a coupling on aligns the follower with the dominant joint
+  kme::Couplings next = couplings_;
+  next.set_state(pair, state);
+  std::vector<double> values = pose_;
+  const auto& p = couplings_.pairs()[pair];
+  int dominant = state.left_dominant ? p.left : p.right;
+  next.set_joint(robot_, values, dominant, values[dominant]);
+  SetJointCommand::Values poseBefore, poseAfter;
+  for (int j : {p.left, p.right})
+    if (values[j] != pose_[j]) {
+      poseBefore.emplace_back(j, pose_[j]);
+      poseAfter.emplace_back(j, values[j]);
+    }
+  undo_->push(new SetCouplingCommand(this, pair, before, state, poseBefore, poseAfter));
+}
+
+void Document::applyCouplingState(int pair, kme::CouplingState state) {
+  couplings_.set_state(pair, state);
+  emit couplingsChanged();
+}
+
+// ---- sequence -------------------------------------------------------------------------------
+
+void Document::setCurrentRow(int row) {
+  if (row < -1 || row >= poseCount()) row = -1;
+  if (row == currentRow_) return;
+  currentRow_ = row;
+  emit currentRowChanged(row);
+}
+
+QString Document::push(std::unique_ptr<kme::MotionCommand> command) {
+  if (auto why = command->check(motion_); !why.empty()) {
+    emit message(QString::fromStdString(why), true);
+    return QString::fromStdString(why);
+  }
+  undo_->push(new MotionUndoCommand(this, std::move(command)));
+  return {};
+}
+
+void Document::notifyMotionEdited(int focusRow) {
+  bool structural = poseCount() != shownPoseCount_;
+  shownPoseCount_ = poseCount();
+  if (currentRow_ >= poseCount()) currentRow_ = poseCount() - 1;
+  emit motionEdited(focusRow, structural);
+  if (focusRow >= 0) setCurrentRow(std::min(focusRow, poseCount() - 1));
+  updateDirty();
+}
+
+QString Document::nextPoseName() const {
+  // "pose N" with N one more than the largest used
+  int n = poseCount() + 1;
+  for (const auto& p : motion_.poses) {
+    if (p.name.rfind("pose ", 0) == 0) {
+      bool ok = false;
+      int k = QString::fromStdString(p.name.substr(5)).toInt(&ok);
+      if (ok && k >= n) n = k + 1;
+    }
+  }
+  return QStringLiteral("pose %1").arg(n);
+}
+
+kme::Pose Document::makePose(const QString& name) const {
+  kme::Pose p;
+  p.name = (name.isEmpty() ? nextPoseName() : name).toStdString();
+  p.time = newPoseTime_;
+  p.values = sliderValues();
+  return p;
+}
+
+QString Document::storePose() { return push(kme::store_pose(makePose({}))); }
+
+QString Document::storeValues(const std::vector<double>& values, const QString& name) {
+  auto p = makePose(name);
+  p.values = kme::Pose::full(values);
+  return push(kme::store_pose(std::move(p)));
+}
+
+QString Document::insertPose() { return push(kme::insert_pose(currentRow_, makePose({}))); }
+
+QString Document::needSelection(const char* what) {
+  if (currentRow_ >= 0 && currentRow_ < poseCount()) return {};
+  QString why = QStringLiteral("%1: select a pose in the sequence first").arg(QLatin1String(what));
+  emit message(why, true);
+  return why;
+}
+
+QString Document::updatePose() {
+  if (auto why = needSelection("Update pose"); !why.isEmpty()) return why;
+  return push(kme::update_pose(currentRow_, sliderValues()));
+}
+
+QString Document::deletePose() {
+  if (auto why = needSelection("Delete pose"); !why.isEmpty()) return why;
+  return push(kme::delete_pose(currentRow_));
+}
+
+QString Document::swapPoses(int a, int b) { return push(kme::swap_poses(a, b)); }
+
+QString Document::movePoseUp() {
+  if (auto why = needSelection("Move up"); !why.isEmpty()) return why;
+  if (currentRow_ == 0) return QStringLiteral("the first pose cannot move up");
+  return push(kme::move_pose_up(currentRow_));
+}
+
+QString Document::movePoseDown() {
+  if (auto why = needSelection("Move down"); !why.isEmpty()) return why;
+  if (currentRow_ == poseCount() - 1) return QStringLiteral("the last pose cannot move down");
+  return push(kme::move_pose_down(currentRow_));
+}
+QString Document::renamePose(int row, const QString& name) { return push(kme::rename_pose(row, name.toStdString())); }
+QString Document::retimePose(int row, double seconds) { return push(kme::retime_pose(row, seconds)); }
+
+QString Document::setPoseValue(int row, int joint, double value) {
+  if (row < 0 || row >= poseCount() || joint < 0 || joint >= static_cast<int>(robot_.size()))
+    return QStringLiteral("no such cell");
+  auto values = motion_.poses[row].values;
+  values.at(joint) = value;
+  return push(kme::update_pose(row, values));
+}
+
+// ---- dirty state and autosave ---------------------------------------------------------------
+
+void Document::updateDirty() {
+  bool dirty = !saved_ || !(motion_ == *saved_);
+  if (dirty) scheduleAutosave();
+  else if (recovery_->hasAutosave()) recovery_->remove();  // back to the saved state
+  if (dirty == dirty_) return;
+  dirty_ = dirty;
+  emit dirtyChanged(dirty_);
+}
+
+void Document::setAutosaveInterval(int ms) { autosave_.setInterval(ms); }
+
+void Document::scheduleAutosave() {
+  if (!autosave_.isActive()) autosave_.start();
+}
+
+void Document::autosaveNow() {
+  autosave_.stop();
+  if (!dirty_) return;
+  auto error = recovery_->write(motion_, robot_, filePath_);
+  if (!error.isEmpty()) emit message(QStringLiteral("Autosave failed: %1").arg(error), true);
+}
+
+LoadReport Document::recover(const RecoveryEntry& entry) {
+  LoadReport r;
+  if (!entry.robot.isEmpty() && QString::fromStdString(robot_.name) != entry.robot) {
+    auto robotReport = loadRobot(entry.robot);
+    r.messages << robotReport.messages;
+    r.robotChanged = robotReport.ok;
+  }
+  auto read = kme::read_motion_file(entry.motionFile.toStdString(), &robot_, kme::MotionFormat::native);
+  r.messages << diagnosticLines(read.diagnostics);
+  if (!read.motion || read.diagnostics.has_errors()) {
+    r.summary = QStringLiteral("Cannot recover %1: %2")
+                    .arg(entry.motionFile, QString::fromStdString(read.diagnostics.first_error()));
+    return r;
+  }
+  // the recovered motion is unsaved work: dirty until saved
+  resetMotion(std::move(*read.motion), entry.originalPath, false);
+  Recovery::discard(entry);
+  autosaveNow();  // this session owns the work now
+  r.ok = true;
+  r.summary = QStringLiteral("Recovered %1: save it to keep it").arg(entry.describe());
+  return r;
+}
+
+}  // namespace kme::editor

@@ -1,0 +1,165 @@
+// The editor's model: the robot, the motion being edited, the slider pose, the couplings, the
+// undo history, the file it came from and its autosave. No widgets here: panels are views of it.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <QObject>
+#include <QString>
+#include <QStringList>
+#include <QTimer>
+
+#include "kme/coupling.hpp"
+#include "kme/formats/motion_file.hpp"
+#include "kme/motion.hpp"
+#include "kme/motion_edit.hpp"
+#include "kme/robot.hpp"
+
+class QUndoStack;
+
+namespace kme::editor {
+
+class Recovery;
+struct RecoveryEntry;
+
+// what opening a file or a robot said: ok, and every diagnostic as "file:line: error: ..."
+struct LoadReport {
+  bool ok = false;
+  QString summary;        // one line for the status bar
+  QStringList messages;   // diagnostics, one per line
+  bool robotChanged = false;
+};
+
+// how a motion is exported (paper III.D: the motion or its mirror, nominal or scaled times)
+struct ExportOptions {
+  bool mirrored = false;
+  double timeScale = 1.0;  // times in the file multiplied by this (1 = nominal)
+  std::optional<kme::MotionFormat> format;  // default: by the file's extension
+};
+
+class Document : public QObject {
+  Q_OBJECT
+ public:
+  explicit Document(QObject* parent = nullptr);
+  ~Document() override;
+
+  // ---- robot ----
+  const kme::RobotDescription& robot() const { return robot_; }
+  // loads a bundled robot by name or a description file by path
+  LoadReport loadRobot(const QString& nameOrPath);
+  // switches robot; the motion is kept when its joints are the robot's, else a new one starts
+  void setRobot(const kme::RobotDescription& robot);
+
+  // ---- motion and file ----
+  const kme::Motion& motion() const { return motion_; }
+  int poseCount() const { return static_cast<int>(motion_.poses.size()); }
+  QString filePath() const { return filePath_; }
+  QString displayName() const;  // file name or "untitled"
+  bool isDirty() const { return dirty_; }
+  QUndoStack* undoStack() const { return undo_; }
+
+  void newMotion();
+  LoadReport open(const QString& path);
+  // "" or the error; save() needs a path (the caller asks for one when filePath() is empty or
+  // the format cannot keep everything)
+  QString save();
+  QString saveAs(const QString& path);
+  // writes a transformed copy; the document itself is unchanged. warnings: libkme's notes
+  QString exportTo(const QString& path, const ExportOptions& options, QStringList* warnings = nullptr) const;
+  kme::Motion exportedMotion(const ExportOptions& options, QString* error = nullptr) const;
+
+  // ---- the slider pose (wire order) ----
+  const std::vector<double>& pose() const { return pose_; }
+  double jointValue(int joint) const { return pose_.at(joint); }
+  // a user edit of one joint (undoable); couplings propagate; merges while a drag is in progress
+  void setJoint(int joint, double value);
+  void beginDrag();
+  void endDrag();
+  bool dragging() const { return drag_ != 0; }
+  // a user edit of the whole pose (undoable), e.g. a captured pose
+  void setPose(const std::vector<double>& values, const QString& text);
+  // show pose `row` in the sliders (not an edit: no undo step; unset joints keep their value)
+  void loadPoseIntoSliders(int row);
+  // the pose for the robot: the slider values (complete, within limits)
+  kme::PoseValues sliderValues() const;
+
+  // ---- couplings ----
+  const kme::Couplings& couplings() const { return couplings_; }
+  void setCoupling(int pair, kme::CouplingState state);  // undoable
+
+  // ---- the sequence (every edit is one undo step; "" or why nothing was done) ----
+  int currentRow() const { return currentRow_; }
+  void setCurrentRow(int row);
+  double newPoseTime() const { return newPoseTime_; }
+  void setNewPoseTime(double seconds) { newPoseTime_ = seconds; }
+  QString storePose();                 // append the slider pose
+  QString storeValues(const std::vector<double>& values, const QString& name);  // append these
+  QString insertPose();                // after the current row (at the front if none)
+  QString updatePose();                // the current row gets the slider values
+  QString deletePose();                // the current row
+  QString swapPoses(int a, int b);
+  QString movePoseUp();
+  QString movePoseDown();
+  QString renamePose(int row, const QString& name);
+  QString retimePose(int row, double seconds);
+  QString setPoseValue(int row, int joint, double value);  // one cell of the table
+
+  // ---- autosave and recovery ----
+  void setAutosaveInterval(int ms);
+  int autosaveInterval() const { return autosave_.interval(); }
+  Recovery& recovery() { return *recovery_; }
+  void autosaveNow();
+  LoadReport recover(const RecoveryEntry& entry);
+
+  // ---- used by the undo commands ----
+  kme::Motion& motionForCommands() { return motion_; }
+  void notifyMotionEdited(int focusRow);
+  void applyJointValues(const std::vector<std::pair<int, double>>& values);  // undo/redo of slider edits
+  void applyCouplingState(int pair, kme::CouplingState state);
+  int dragSerial() const { return drag_; }
+
+ signals:
+  void robotChanged();
+  void motionReset();                        // a new motion replaced the old one
+  void motionEdited(int focusRow, bool structural);  // poses changed (structural: added/removed/moved)
+  void poseChanged();                        // slider values changed (any reason)
+  void poseEdited();                         // ... by a user edit: goes to the robot
+  void couplingsChanged();
+  void currentRowChanged(int row);
+  void dirtyChanged(bool dirty);
+  void filePathChanged(const QString& path);
+  void message(const QString& text, bool isError);
+
+ private:
+  QString push(std::unique_ptr<kme::MotionCommand> command);
+  QString needSelection(const char* what);
+  void resetMotion(kme::Motion motion, const QString& path, bool clean);
+  void updateDirty();
+  void scheduleAutosave();
+  kme::Pose makePose(const QString& name) const;
+  QString nextPoseName() const;
+
+  kme::RobotDescription robot_;
+  kme::Motion motion_;
+  std::optional<kme::Motion> saved_;  // as last saved / opened; nullopt = never (recovered)
+  std::optional<kme::MotionFormat> fileFormat_;
+  QString filePath_;
+  QUndoStack* undo_ = nullptr;
+  std::vector<double> pose_;
+  kme::Couplings couplings_;
+  int currentRow_ = -1;
+  int shownPoseCount_ = 0;  // pose count last announced (structural edits change it)
+  double newPoseTime_ = 1.0;
+  int drag_ = 0;
+  int dragCounter_ = 0;
+  bool dirty_ = false;
+  QTimer autosave_;
+  std::unique_ptr<Recovery> recovery_;
+};
+
+// joint names as the motion stores them
+std::vector<std::string> jointNames(const kme::RobotDescription& robot);
+
+}  // namespace kme::editor

@@ -1,0 +1,39 @@
+// The editor's actions (menus, tool buttons and keyboard shortcuts share them).
+#pragma once
+
+#include <QObject>
+
+class QAction;
+
+namespace kme::editor {
+
+struct EditorActions {
+  // file
+  QAction* newFile = nullptr;
+  QAction* open = nullptr;
+  QAction* save = nullptr;
+  QAction* saveAs = nullptr;
+  QAction* exportKme = nullptr;
+  QAction* exportMirrored = nullptr;
+  QAction* exportScaled = nullptr;
+  QAction* robotFile = nullptr;
+  QAction* quit = nullptr;
+  // sequence
+  QAction* store = nullptr;
+  QAction* insert = nullptr;
+  QAction* update = nullptr;
+  QAction* capture = nullptr;
+  QAction* remove = nullptr;
+  QAction* swap = nullptr;
+  QAction* up = nullptr;
+  QAction* down = nullptr;
+  // playback
+  QAction* play = nullptr;
+  QAction* step = nullptr;
+  QAction* stop = nullptr;
+};
+
+// creates every action (text, shortcut, tool tip, objectName "action<Name>") as children of parent
+EditorActions createEditorActions(QObject* parent);
+
+}  // namespace kme::editor

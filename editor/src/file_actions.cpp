@@ -1,0 +1,211 @@
+#include "file_actions.hpp"
+
+#include <QActionGroup>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QInputDialog>
+#include <QMenu>
+#include <QMessageBox>
+#include <QSettings>
+
+namespace kme::editor {
+
+namespace {
+const QString motionFilter = QStringLiteral(
+    "Motions (*.kmotion *.kme *.csv);;KME native (*.kmotion);;Original KME (*.kme);;CSV (*.csv);;All files (*)");
+const QString saveFilter = QStringLiteral("KME native (*.kmotion);;Original KME (*.kme);;CSV (*.csv)");
+const QString kmeFilter = QStringLiteral("Original KME (*.kme);;KME native (*.kmotion);;CSV (*.csv)");
+
+QString withSuffix(const QString& path, const QString& suffix) {
+  QFileInfo info(path);
+  if (!info.suffix().isEmpty()) return path;
+  return path + suffix;
+}
+}  // namespace
+
+FileActions::FileActions(Document* document, QWidget* window) : QObject(window), document_(document), window_(window) {
+  askPath = [this](const QString& caption, const QString& filter, bool save, const QString& suggestion) {
+    return save ? QFileDialog::getSaveFileName(window_, caption, suggestion, filter)
+                : QFileDialog::getOpenFileName(window_, caption, suggestion, filter);
+  };
+  askSave = [this](const QString& question) {
+    auto b = QMessageBox::question(window_, QStringLiteral("Unsaved changes"), question,
+                                   QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    return b == QMessageBox::Save ? Answer::save : b == QMessageBox::Discard ? Answer::discard : Answer::cancel;
+  };
+  askTimeScale = [this](double scale) -> std::optional<double> {
+    QStringList items{QStringLiteral("scaled: times × %1 (the playback time scale) written into the file").arg(scale, 0, 'f', 2),
+                      QStringLiteral("nominal: the times as designed (× 1)"),
+                      QStringLiteral("another factor…")};
+    bool ok = false;
+    auto choice = QInputDialog::getItem(window_, QStringLiteral("Export time-scaled"),
+                                        QStringLiteral("Which transition times go into the file?"), items, 0, false, &ok);
+    if (!ok) return std::nullopt;
+    if (choice == items[0]) return scale;
+    if (choice == items[1]) return 1.0;
+    double f = QInputDialog::getDouble(window_, QStringLiteral("Export time-scaled"),
+                                       QStringLiteral("Multiply every transition time by (2 = twice as slow):"), scale, 0.01, 100, 2, &ok);
+    return ok ? std::optional<double>(f) : std::nullopt;
+  };
+}
+
+bool FileActions::report(const LoadReport& r) {
+  emit message(r.summary, !r.ok);
+  if (!r.messages.isEmpty()) emit messageLines(r.messages, !r.ok);
+  emit status(r.summary);
+  return r.ok;
+}
+
+bool FileActions::maybeSave() {
+  if (!document_->isDirty()) return true;
+  switch (askSave(QStringLiteral("%1 has unsaved changes. Save them?").arg(document_->displayName()))) {
+    case Answer::save: return save();
+    case Answer::discard: return true;
+    case Answer::cancel: return false;
+  }
+  return false;
+}
+
+void FileActions::newFile() {
+  if (!maybeSave()) return;
+  document_->newMotion();
+  emit status(QStringLiteral("New motion for robot %1").arg(QString::fromStdString(document_->robot().name)));
+}
+
+bool FileActions::openDialog() {
+  if (!maybeSave()) return false;
+  QString dir = document_->filePath().isEmpty() ? QString() : QFileInfo(document_->filePath()).absolutePath();
+  QString path = askPath(QStringLiteral("Open motion"), motionFilter, false, dir);
+  if (path.isEmpty()) return false;
+  auto r = document_->open(path);
+  if (r.ok) addRecent(document_->filePath());
+  return report(r);
+}
+
+bool FileActions::openPath(const QString& path) {
+  if (!maybeSave()) return false;
+  auto r = document_->open(path);
+  if (r.ok) addRecent(document_->filePath());
+  return report(r);
+}
+
+bool FileActions::save() {
+  if (document_->filePath().isEmpty()) return saveAs();
+  return saveTo(document_->filePath());
+}
+
+bool FileActions::saveAs() {
+  QString suggestion = document_->filePath().isEmpty() ? QStringLiteral("motion.kmotion") : document_->filePath();
+  QString path = askPath(QStringLiteral("Save motion as"), saveFilter, true, suggestion);
+  if (path.isEmpty()) return false;
+  return saveTo(withSuffix(path, QStringLiteral(".kmotion")));
+}
+
+bool FileActions::saveTo(const QString& path) {
+  auto error = document_->saveAs(path);
+  if (!error.isEmpty()) {
+    emit message(QStringLiteral("Cannot save %1: %2").arg(path, error), true);
+    emit status(QStringLiteral("Save failed: %1").arg(error));
+    return false;
+  }
+  addRecent(document_->filePath());
+  emit status(QStringLiteral("Saved %1").arg(document_->filePath()));
+  return true;
+}
+
+bool FileActions::exportFile(ExportKind kind, const QString& givenPath, std::optional<double> scale) {
+  ExportOptions options;
+  QString caption;
+  if (kind == ExportKind::originalKme) {
+    options.format = kme::MotionFormat::legacy_kme;
+    caption = QStringLiteral("Export as original KME");
+  } else if (kind == ExportKind::mirrored) {
+    options.mirrored = true;
+    caption = QStringLiteral("Export mirrored motion");
+  } else {
+    if (!scale) scale = askTimeScale(playbackScale());
+    if (!scale) return false;
+    options.timeScale = *scale;
+    caption = QStringLiteral("Export time-scaled motion (× %1)").arg(*scale, 0, 'f', 2);
+  }
+  QString base = document_->filePath().isEmpty() ? QStringLiteral("motion") : QFileInfo(document_->filePath()).completeBaseName();
+  QString dir = document_->filePath().isEmpty() ? QString() : QFileInfo(document_->filePath()).absolutePath() + QLatin1Char('/');
+  QString suffix = kind == ExportKind::mirrored ? QStringLiteral("-mirrored") : kind == ExportKind::timeScaled ? QStringLiteral("-scaled") : QString();
+  QString path = givenPath.isEmpty() ? askPath(caption, kmeFilter, true, dir + base + suffix + QStringLiteral(".kme")) : givenPath;
+  if (path.isEmpty()) return false;
+  path = withSuffix(path, QStringLiteral(".kme"));
+  if (kind != ExportKind::originalKme) options.format.reset();  // by the chosen extension
+  QStringList warnings;
+  auto error = document_->exportTo(path, options, &warnings);
+  if (!warnings.isEmpty()) emit messageLines(warnings, false);
+  if (!error.isEmpty()) {
+    emit message(QStringLiteral("Cannot export %1: %2").arg(path, error), true);
+    return false;
+  }
+  emit message(QStringLiteral("%1: wrote %2").arg(caption, path), false);
+  emit status(QStringLiteral("Exported %1").arg(path));
+  return true;
+}
+
+bool FileActions::chooseRobot(const QString& nameOrPath) {
+  auto loaded = kme::find_robot(nameOrPath.toStdString());
+  if (!loaded.robot) {
+    LoadReport r;
+    r.summary = QStringLiteral("Cannot load robot %1: %2").arg(nameOrPath, QString::fromStdString(loaded.diagnostics.first_error()));
+    for (const auto& d : loaded.diagnostics.all()) r.messages << QString::fromStdString(d.to_string());
+    return report(r);
+  }
+  // the motion is kept when it has the new robot's joints; else it is replaced by a new one
+  if (document_->motion().joints != loaded.robot->joint_names() && !maybeSave()) return false;
+  document_->setRobot(*loaded.robot);
+  LoadReport r;
+  r.ok = true;
+  r.summary = QStringLiteral("Robot %1: %2 joints").arg(QString::fromStdString(loaded.robot->name)).arg(loaded.robot->size());
+  for (const auto& d : loaded.diagnostics.all()) r.messages << QString::fromStdString(d.to_string());
+  return report(r);
+}
+
+bool FileActions::chooseRobotFile() {
+  QString path = askPath(QStringLiteral("Robot description"), QStringLiteral("Robot descriptions (*.xml);;All files (*)"), false, {});
+  return !path.isEmpty() && chooseRobot(path);
+}
+
+QStringList FileActions::recentFiles() const {
+  return QSettings().value(QStringLiteral("recentFiles")).toStringList();
+}
+
+void FileActions::addRecent(const QString& path) {
+  QSettings settings;
+  QStringList files = settings.value(QStringLiteral("recentFiles")).toStringList();
+  files.removeAll(path);
+  files.prepend(path);
+  while (files.size() > 10) files.removeLast();
+  settings.setValue(QStringLiteral("recentFiles"), files);
+}
+
+void FileActions::fillRecentMenu(QMenu* menu) {
+  menu->clear();
+  const auto files = recentFiles();
+  for (const auto& f : files) {
+    auto* a = menu->addAction(QFileInfo(f).fileName() + QStringLiteral("  —  ") + QFileInfo(f).absolutePath());
+    connect(a, &QAction::triggered, this, [this, f] { openPath(f); });
+  }
+  if (files.isEmpty()) menu->addAction(QStringLiteral("(no recent files)"))->setEnabled(false);
+}
+
+void FileActions::fillRobotMenu(QMenu* menu) {
+  menu->clear();
+  auto* group = new QActionGroup(menu);
+  for (const auto& name : kme::bundled_robot_names()) {
+    auto loaded = kme::find_robot(name);
+    QString label = QString::fromStdString(name);
+    if (loaded.robot) label += QStringLiteral("  (%1 joints)").arg(loaded.robot->size());
+    auto* a = menu->addAction(label);
+    a->setCheckable(true);
+    a->setChecked(name == document_->robot().name);
+    group->addAction(a);
+    connect(a, &QAction::triggered, this, [this, name] { chooseRobot(QString::fromStdString(name)); });
+  }
+}
+
+}  // namespace kme::editor

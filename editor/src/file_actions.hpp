@@ -1,0 +1,66 @@
+// The File menu's work: new / open / save / save as / export / recent files / robot choice, the
+// unsaved-changes prompt and the dialogs. The questions go through replaceable hooks so tests
+// (and scripts) can answer them without modal dialogs.
+#pragma once
+
+#include <functional>
+#include <optional>
+
+#include <QObject>
+#include <QString>
+#include <QStringList>
+
+#include "document.hpp"
+
+class QMenu;
+class QWidget;
+
+namespace kme::editor {
+
+class FileActions final : public QObject {
+  Q_OBJECT
+ public:
+  enum class Answer { save, discard, cancel };
+  enum class ExportKind { originalKme, mirrored, timeScaled };
+
+  FileActions(Document* document, QWidget* window);
+
+  // ---- hooks (defaults: dialogs) ----
+  // a path to open (save=false) or to write (save=true); "" = cancelled
+  std::function<QString(const QString& caption, const QString& filter, bool save, const QString& suggestion)> askPath;
+  std::function<Answer(const QString& question)> askSave;
+  // time-scaled export: the factor to bake into the file, nullopt = cancelled
+  std::function<std::optional<double>(double playbackScale)> askTimeScale;
+  std::function<double()> playbackScale = [] { return 1.0; };
+
+  // ---- operations (true: done) ----
+  bool maybeSave();  // unsaved changes: save, discard or cancel
+  void newFile();
+  bool openDialog();
+  bool openPath(const QString& path);  // asks about unsaved changes first
+  bool save();
+  bool saveAs();
+  bool saveTo(const QString& path);
+  bool exportFile(ExportKind kind, const QString& path = {}, std::optional<double> scale = {});
+  bool chooseRobot(const QString& nameOrPath);
+  bool chooseRobotFile();
+
+  // recent files (QSettings "recentFiles"), newest first
+  QStringList recentFiles() const;
+  void fillRecentMenu(QMenu* menu);
+  void fillRobotMenu(QMenu* menu);
+
+ signals:
+  void message(const QString& text, bool isError);
+  void messageLines(const QStringList& lines, bool isError);
+  void status(const QString& text);
+
+ private:
+  void addRecent(const QString& path);
+  bool report(const LoadReport& r);
+
+  Document* document_;
+  QWidget* window_;
+};
+
+}  // namespace kme::editor

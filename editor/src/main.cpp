@@ -1,0 +1,44 @@
+// kme-editor [FILE] [--robot R] [--connect HOST:PORT]
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QStyleFactory>
+#include <QTimer>
+
+#include "document.hpp"
+#include "file_actions.hpp"
+#include "kme/client/client.hpp"
+#include "main_window.hpp"
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("kme-editor"));
+  QApplication::setOrganizationName(QStringLiteral("kme"));
+  QApplication::setApplicationVersion(QStringLiteral("0.1.0"));
+  QApplication::setStyle(QStyleFactory::create(QStringLiteral("Fusion")));
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QStringLiteral("KME motion editor: design robot motions as timed pose sequences"));
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("motion to open (.kmotion, original .kme, .csv)"));
+  QCommandLineOption robot(QStringLiteral("robot"), QStringLiteral("robot description: a bundled name (nao-rc) or a file"),
+                           QStringLiteral("R"));
+  QCommandLineOption connectTo(QStringLiteral("connect"), QStringLiteral("connect to a kme-server at start"),
+                               QStringLiteral("HOST:PORT"));
+  parser.addOption(robot);
+  parser.addOption(connectTo);
+  parser.process(app);
+
+  kme::editor::MainWindow window;
+  auto* files = window.files();
+  if (parser.isSet(robot)) files->chooseRobot(parser.value(robot));
+  if (!parser.positionalArguments().isEmpty()) files->openPath(parser.positionalArguments().first());
+  if (parser.isSet(connectTo)) {
+    std::string error;
+    auto endpoint = kme::client::parse_endpoint(parser.value(connectTo).toStdString(), &error);
+    if (endpoint) window.connectTo(QString::fromStdString(endpoint->host), endpoint->port);
+    else window.showMessage(QStringLiteral("--connect %1: %2").arg(parser.value(connectTo), QString::fromStdString(error)), true);
+  }
+  window.show();
+  return app.exec();
+}

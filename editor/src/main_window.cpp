@@ -1,0 +1,326 @@
+#include "main_window.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QGuiApplication>
+#include <QScreen>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QFileInfo>
+#include <QGroupBox>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QSplitter>
+#include <QStatusBar>
+#include <QUndoStack>
+#include <QVBoxLayout>
+
+#include "document.hpp"
+#include "file_actions.hpp"
+#include "panels/connection_panel.hpp"
+#include "panels/coupling_panel.hpp"
+#include "panels/message_panel.hpp"
+#include "panels/playback_panel.hpp"
+#include "panels/sensor_panel.hpp"
+#include "panels/sequence_panel.hpp"
+#include "panels/slider_panel.hpp"
+#include "panels/stiffness_panel.hpp"
+#include "robot_controller.hpp"
+#include "robot_link.hpp"
+
+namespace kme::editor {
+
+namespace {
+QGroupBox* group(const QString& title, QWidget* content) {
+  auto* box = new QGroupBox(title);
+  box->setStyleSheet(QStringLiteral("QGroupBox { font-weight: bold; } QGroupBox > * { font-weight: normal; }"));
+  auto* l = new QVBoxLayout(box);
+  l->setContentsMargins(2, 2, 2, 2);
+  l->addWidget(content);
+  return box;
+}
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent),
+      document_(new Document(this)),
+      link_(new RobotLink(this)),
+      controller_(new RobotController(document_, link_, this)),
+      files_(new FileActions(document_, this)),
+      actions_(createEditorActions(this)) {
+  setObjectName(QStringLiteral("kmeEditor"));
+  link_->setJointNames(document_->robot().joint_names());
+  buildLayout();
+  buildMenus();
+  wire();
+  setAcceptDrops(true);
+  const QRect screen = QGuiApplication::primaryScreen() ? QGuiApplication::primaryScreen()->availableGeometry() : QRect(0, 0, 1600, 1000);
+  resize(std::min(1600, screen.width()), std::min(1000, screen.height()));
+  updateTitle();
+  onLinkState(LinkState::disconnected, {});
+  checkRecovery();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildLayout() {
+  connection_ = new ConnectionPanel(link_);
+  stiffness_ = new StiffnessPanel(document_, link_, controller_);
+  sensors_ = new SensorPanel(link_);
+  auto* left = new QWidget;
+  auto* leftLayout = new QVBoxLayout(left);
+  leftLayout->setContentsMargins(4, 4, 4, 4);
+  leftLayout->addWidget(group(QStringLiteral("Connection"), connection_));
+  leftLayout->addWidget(group(QStringLiteral("Stiffness"), stiffness_));
+  leftLayout->addWidget(group(QStringLiteral("Sensors"), sensors_), 1);
+  left->setMinimumWidth(300);
+  left->setMaximumWidth(420);
+
+  sliders_ = new SliderPanel(document_);
+  couplings_ = new CouplingPanel(document_);
+  sliders_->setCentreWidget(couplings_);
+  sequence_ = new SequencePanel(document_, actions_);
+  playback_ = new PlaybackPanel(document_, controller_, actions_);
+  auto* bottom = new QWidget;
+  auto* bottomLayout = new QVBoxLayout(bottom);
+  bottomLayout->setContentsMargins(0, 0, 0, 0);
+  bottomLayout->setSpacing(0);
+  bottomLayout->addWidget(playback_);
+  bottomLayout->addWidget(sequence_, 1);
+
+  auto* right = rightSplit_ = new QSplitter(Qt::Vertical);
+  right->addWidget(group(QStringLiteral("Joints"), sliders_));
+  right->addWidget(group(QStringLiteral("Pose sequence"), bottom));
+  right->setStretchFactor(0, 0);  // the joints get their size, the sequence the rest
+  right->setStretchFactor(1, 1);
+  right->setChildrenCollapsible(false);
+
+  auto* split = new QSplitter(Qt::Horizontal);
+  split->addWidget(left);
+  split->addWidget(right);
+  split->setStretchFactor(1, 1);
+  split->setChildrenCollapsible(false);
+  setCentralWidget(split);
+
+  messages_ = new MessagePanel;
+  auto* dock = new QDockWidget(QStringLiteral("Messages"), this);
+  dock->setObjectName(QStringLiteral("messagesDock"));
+  dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+  dock->setWidget(messages_);
+  addDockWidget(Qt::BottomDockWidgetArea, dock);
+  resizeDocks({dock}, {110}, Qt::Vertical);
+
+  linkStatus_ = new QLabel;
+  fileStatus_ = new QLabel;
+  statusBar()->addPermanentWidget(fileStatus_);
+  statusBar()->addPermanentWidget(linkStatus_);
+}
+
+void MainWindow::buildMenus() {
+  auto& a = actions_;
+  auto* file = menuBar()->addMenu(QStringLiteral("&File"));
+  file->addAction(a.newFile);
+  file->addAction(a.open);
+  auto* recent = file->addMenu(QStringLiteral("Open &Recent"));
+  connect(recent, &QMenu::aboutToShow, this, [this, recent] { files_->fillRecentMenu(recent); });
+  file->addAction(a.save);
+  file->addAction(a.saveAs);
+  file->addSeparator();
+  auto* exportMenu = file->addMenu(QStringLiteral("&Export"));
+  exportMenu->addAction(a.exportKme);
+  exportMenu->addAction(a.exportMirrored);
+  exportMenu->addAction(a.exportScaled);
+  file->addSeparator();
+  auto* robots = file->addMenu(QStringLiteral("Ro&bot description"));
+  connect(robots, &QMenu::aboutToShow, this, [this, robots] {
+    files_->fillRobotMenu(robots);
+    robots->addSeparator();
+    robots->addAction(actions_.robotFile);
+  });
+  file->addSeparator();
+  file->addAction(a.quit);
+
+  auto* edit = menuBar()->addMenu(QStringLiteral("&Edit"));
+  auto* undo = document_->undoStack()->createUndoAction(this, QStringLiteral("&Undo"));
+  undo->setShortcut(QKeySequence::Undo);
+  undo->setObjectName(QStringLiteral("actionUndo"));
+  auto* redo = document_->undoStack()->createRedoAction(this, QStringLiteral("&Redo"));
+  redo->setShortcuts({QKeySequence::Redo, QKeySequence(QStringLiteral("Ctrl+Y"))});
+  redo->setObjectName(QStringLiteral("actionRedo"));
+  edit->addAction(undo);
+  edit->addAction(redo);
+  edit->addSeparator();
+  for (QAction* x : {a.store, a.insert, a.update, a.capture}) edit->addAction(x);
+  edit->addSeparator();
+  for (QAction* x : {a.remove, a.swap, a.up, a.down}) edit->addAction(x);
+
+  auto* robot = menuBar()->addMenu(QStringLiteral("&Robot"));
+  for (QAction* x : {a.play, a.step, a.stop}) robot->addAction(x);
+
+  auto* help = menuBar()->addMenu(QStringLiteral("&Help"));
+  help->addAction(QStringLiteral("Keyboard shortcuts"), this, [this] {
+    QString text;
+    for (QAction* x : {actions_.store, actions_.insert, actions_.update, actions_.capture, actions_.remove, actions_.up,
+                       actions_.down, actions_.play, actions_.step, actions_.stop})
+      text += QStringLiteral("%1\t%2\n").arg(x->text(), x->shortcut().toString(QKeySequence::NativeText));
+    QMessageBox::information(this, QStringLiteral("Keyboard shortcuts"), text);
+  });
+}
+
+void MainWindow::wire() {
+  auto& a = actions_;
+  connect(a.newFile, &QAction::triggered, files_, &FileActions::newFile);
+  connect(a.open, &QAction::triggered, files_, &FileActions::openDialog);
+  connect(a.save, &QAction::triggered, files_, &FileActions::save);
+  connect(a.saveAs, &QAction::triggered, files_, &FileActions::saveAs);
+  connect(a.exportKme, &QAction::triggered, this, [this] { files_->exportFile(FileActions::ExportKind::originalKme); });
+  connect(a.exportMirrored, &QAction::triggered, this, [this] { files_->exportFile(FileActions::ExportKind::mirrored); });
+  connect(a.exportScaled, &QAction::triggered, this, [this] { files_->exportFile(FileActions::ExportKind::timeScaled); });
+  connect(a.robotFile, &QAction::triggered, files_, &FileActions::chooseRobotFile);
+  connect(a.quit, &QAction::triggered, this, &QWidget::close);
+  connect(a.store, &QAction::triggered, document_, &Document::storePose);
+  connect(a.insert, &QAction::triggered, document_, &Document::insertPose);
+  connect(a.update, &QAction::triggered, document_, &Document::updatePose);
+  connect(a.remove, &QAction::triggered, document_, &Document::deletePose);
+  connect(a.up, &QAction::triggered, document_, &Document::movePoseUp);
+  connect(a.down, &QAction::triggered, document_, &Document::movePoseDown);
+  connect(a.swap, &QAction::triggered, this, &MainWindow::swapSelected);
+  connect(a.capture, &QAction::triggered, controller_, &RobotController::capturePose);
+  connect(a.play, &QAction::triggered, controller_, &RobotController::play);
+  connect(a.step, &QAction::triggered, controller_, &RobotController::step);
+  connect(a.stop, &QAction::triggered, controller_, &RobotController::stop);
+
+  files_->playbackScale = [this] { return controller_->timeScale(); };
+  connect(files_, &FileActions::message, this, &MainWindow::showMessage);
+  connect(files_, &FileActions::messageLines, messages_, &MessagePanel::addLines);
+  connect(files_, &FileActions::status, this, [this](const QString& t) { statusBar()->showMessage(t, 8000); });
+
+  connect(document_, &Document::message, this, &MainWindow::showMessage);
+  connect(document_, &Document::dirtyChanged, this, &MainWindow::updateTitle);
+  connect(document_, &Document::filePathChanged, this, &MainWindow::updateTitle);
+  connect(document_, &Document::motionEdited, this, &MainWindow::updateTitle);
+  connect(document_, &Document::motionReset, this, &MainWindow::updateTitle);
+  connect(document_, &Document::robotChanged, this, [this] {
+    link_->setJointNames(document_->robot().joint_names());
+    updateTitle();
+  });
+
+  connect(link_, &RobotLink::stateChanged, this, &MainWindow::onLinkState);
+  connect(link_, &RobotLink::errorMessage, this, [this](const QString& t) { showMessage(t, true); });
+  connect(link_, &RobotLink::infoMessage, this, [this](const QString& t) { showMessage(t, false); });
+  connect(link_, &RobotLink::latencyChanged, this, [this] { onLinkState(link_->state(), {}); });
+  connect(link_, &RobotLink::serverInfoChanged, this, [this](const QString& robot, const QStringList& joints) {
+    const auto& mine = document_->robot();
+    if (robot.toStdString() != mine.name)
+      showMessage(QStringLiteral("The server drives robot %1 (%2 joints) but the editor edits %3: joints are matched by "
+                                 "name. Choose File > Robot description > %1 to edit for it.")
+                      .arg(robot).arg(joints.size()).arg(QString::fromStdString(mine.name)),
+                  true);
+  });
+  connect(controller_, &RobotController::message, this, &MainWindow::showMessage);
+  connect(controller_, &RobotController::cursorChanged, sequence_, &SequencePanel::setCursorRow);
+  connect(sequence_, &SequencePanel::sendSelectedToggled, controller_, &RobotController::setSendSelected);
+
+  connect(messages_, &MessagePanel::recoverRequested, this, [this] {
+    if (orphans_.isEmpty() || !files_->maybeSave()) return;
+    auto entry = orphans_.takeFirst();
+    auto r = document_->recover(entry);
+    showMessage(r.summary, !r.ok);
+    messages_->addLines(r.messages, !r.ok);
+    messages_->hideRecovery();
+    if (!orphans_.isEmpty()) messages_->offerRecovery(orphans_.first().describe());
+  });
+  connect(messages_, &MessagePanel::discardRequested, this, [this] {
+    if (orphans_.isEmpty()) return;
+    Recovery::discard(orphans_.takeFirst());
+    messages_->hideRecovery();
+    if (!orphans_.isEmpty()) messages_->offerRecovery(orphans_.first().describe());
+  });
+}
+
+void MainWindow::connectTo(const QString& host, int port) {
+  connection_->setEndpoint(host, port);
+  link_->connectTo(host, port);
+  onLinkState(link_->state(), {});
+}
+
+void MainWindow::checkRecovery() {
+  orphans_ = Recovery::orphans();
+  if (orphans_.isEmpty()) return;
+  messages_->offerRecovery(orphans_.first().describe());
+  statusBar()->showMessage(QStringLiteral("Unsaved work from a crashed session can be recovered (see Messages)"), 15000);
+}
+
+void MainWindow::showMessage(const QString& text, bool isError) {
+  if (text.isEmpty()) return;
+  messages_->add(text, isError);
+  statusBar()->showMessage(text, isError ? 15000 : 6000);
+}
+
+void MainWindow::updateTitle() {
+  setWindowTitle(QStringLiteral("%1[*] — %2 — KME Motion Editor")
+                     .arg(document_->displayName(), QString::fromStdString(document_->robot().name)));
+  setWindowModified(document_->isDirty());
+  fileStatus_->setText(QStringLiteral("%1%2  ·  robot %3 (%4 joints)  ·  %5 poses")
+                           .arg(document_->displayName(), document_->isDirty() ? QStringLiteral(" (modified)") : QString(),
+                                QString::fromStdString(document_->robot().name))
+                           .arg(document_->robot().size())
+                           .arg(document_->poseCount()));
+}
+
+void MainWindow::onLinkState(LinkState state, const QString& text) {
+  const bool connected = state == LinkState::connected;
+  for (QAction* x : {actions_.capture, actions_.play, actions_.step, actions_.stop}) x->setEnabled(connected);
+  QString where = link_->endpoint().isEmpty() ? QString() : QStringLiteral(" ") + link_->endpoint();
+  linkStatus_->setText(QStringLiteral("  ●  %1%2  ").arg(toString(state), connected ? where : QString()));
+  linkStatus_->setStyleSheet(connected ? QStringLiteral("color: #108030;") : state == LinkState::disconnected ? QString() : QStringLiteral("color: #C03010;"));
+  if (!text.isEmpty()) showMessage(text, state == LinkState::reconnecting || (state == LinkState::disconnected && text.startsWith(QLatin1String("Cannot"))));
+  updateTitle();
+}
+
+void MainWindow::swapSelected() {
+  const auto rows = sequence_->selectedRows();
+  if (rows.size() == 2) {
+    document_->swapPoses(rows[0], rows[1]);
+  } else if (document_->currentRow() >= 0 && document_->currentRow() + 1 < document_->poseCount()) {
+    document_->swapPoses(document_->currentRow(), document_->currentRow() + 1);
+  } else {
+    showMessage(QStringLiteral("Swap: select two poses (Ctrl+click), or one pose that has a next one"), true);
+  }
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (sized_) return;
+  sized_ = true;
+  // the joints get their natural height unless the sequence would keep less than ~260 px
+  const int total = rightSplit_->height();
+  const int top = std::max(160, std::min(sliders_->sizeHint().height() + 30, total - 260));
+  rightSplit_->setSizes({top, std::max(100, total - top)});
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (files_->maybeSave()) event->accept();
+  else event->ignore();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  const auto urls = event->mimeData()->urls();
+  if (!urls.isEmpty() && urls.first().isLocalFile()) {
+    const QString suffix = QFileInfo(urls.first().toLocalFile()).suffix().toLower();
+    if (suffix == QLatin1String("kmotion") || suffix == QLatin1String("kme") || suffix == QLatin1String("csv") ||
+        suffix == QLatin1String("xml"))
+      event->acceptProposedAction();
+  }
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  const QString path = event->mimeData()->urls().first().toLocalFile();
+  event->acceptProposedAction();
+  if (path.endsWith(QLatin1String(".xml"), Qt::CaseInsensitive)) files_->chooseRobot(path);
+  else files_->openPath(path);
+}
+
+}  // namespace kme::editor

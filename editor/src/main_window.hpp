@@ -1,0 +1,91 @@
+// The main window: composes the panels over the Document, the RobotLink and the
+// RobotController, and owns the menus, shortcuts, status bar, drag and drop and the close
+// prompt. Logic lives in the objects it composes.
+#pragma once
+
+#include <QList>
+#include <QMainWindow>
+
+#include "editor_actions.hpp"
+#include "recovery.hpp"
+
+class QLabel;
+class QMenu;
+class QSplitter;
+
+namespace kme::editor {
+
+class Document;
+class RobotLink;
+class RobotController;
+class FileActions;
+class SliderPanel;
+class CouplingPanel;
+class ConnectionPanel;
+class StiffnessPanel;
+class SensorPanel;
+class SequencePanel;
+class PlaybackPanel;
+class MessagePanel;
+enum class LinkState;
+
+class MainWindow final : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  Document* document() const { return document_; }
+  RobotLink* link() const { return link_; }
+  RobotController* controller() const { return controller_; }
+  FileActions* files() const { return files_; }
+  const EditorActions& actions() const { return actions_; }
+  SliderPanel* sliders() const { return sliders_; }
+  CouplingPanel* couplings() const { return couplings_; }
+  ConnectionPanel* connection() const { return connection_; }
+  StiffnessPanel* stiffness() const { return stiffness_; }
+  SensorPanel* sensors() const { return sensors_; }
+  SequencePanel* sequence() const { return sequence_; }
+  PlaybackPanel* playback() const { return playback_; }
+  MessagePanel* messages() const { return messages_; }
+
+  void connectTo(const QString& host, int port);
+  // offers the autosaves of crashed sessions (called by the constructor)
+  void checkRecovery();
+  void showMessage(const QString& text, bool isError);
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+  void showEvent(QShowEvent* event) override;
+
+ private:
+  void buildLayout();
+  void buildMenus();
+  void wire();
+  void updateTitle();
+  void swapSelected();
+  void onLinkState(LinkState state, const QString& text);
+
+  Document* document_;
+  RobotLink* link_;
+  RobotController* controller_;
+  FileActions* files_;
+  EditorActions actions_;
+  SliderPanel* sliders_ = nullptr;
+  CouplingPanel* couplings_ = nullptr;
+  ConnectionPanel* connection_ = nullptr;
+  StiffnessPanel* stiffness_ = nullptr;
+  SensorPanel* sensors_ = nullptr;
+  SequencePanel* sequence_ = nullptr;
+  PlaybackPanel* playback_ = nullptr;
+  MessagePanel* messages_ = nullptr;
+  QSplitter* rightSplit_ = nullptr;
+  bool sized_ = false;
+  QLabel* linkStatus_ = nullptr;
+  QLabel* fileStatus_ = nullptr;
+  QList<RecoveryEntry> orphans_;
+};
+
+}  // namespace kme::editor

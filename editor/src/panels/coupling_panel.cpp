@@ -1,0 +1,115 @@
+#include "panels/coupling_panel.hpp"
+
+#include <QComboBox>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QLabel>
+#include <QVBoxLayout>
+
+#include "document.hpp"
+
+namespace kme::editor {
+
+namespace {
+// "LShoulderPitch"/"RShoulderPitch" -> "ShoulderPitch"; other pairs keep both names
+QString pairName(const std::string& a, const std::string& b) {
+  if (a.size() > 1 && a.size() == b.size() && a.substr(1) == b.substr(1)) return QString::fromStdString(a.substr(1));
+  return QString::fromStdString(a + " / " + b);
+}
+}  // namespace
+
+CouplingPanel::CouplingPanel(Document* document, QWidget* parent) : QWidget(parent), document_(document) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  connect(document_, &Document::robotChanged, this, &CouplingPanel::rebuild);
+  connect(document_, &Document::couplingsChanged, this, &CouplingPanel::refresh);
+  rebuild();
+}
+
+void CouplingPanel::rebuild() {
+  delete body_;
+  kinds_.clear();
+  dominants_.clear();
+  body_ = new QGroupBox(QStringLiteral("Couplings of symmetric joints"), this);
+  body_->setObjectName(QStringLiteral("couplings"));
+  body_->setToolTip(QStringLiteral("matching: the follower takes the same value; mirrored: the negated value.\n"
+                                   "The dominant (leading) side's slider drives its partner."));
+  layout()->addWidget(body_);
+  auto* grid = new QGridLayout(body_);
+  grid->setVerticalSpacing(2);
+  const auto& robot = document_->robot();
+  const auto& pairs = document_->couplings().pairs();
+  if (pairs.empty()) {
+    grid->addWidget(new QLabel(QStringLiteral("This robot offers no symmetric joint pairs.")), 0, 0);
+    return;
+  }
+  auto head = [&](const QString& t, int col) {
+    auto* l = new QLabel(t);
+    l->setStyleSheet(QStringLiteral("color: #505050;"));
+    grid->addWidget(l, 0, col);
+  };
+  head(QStringLiteral("pair (L / R)"), 0);
+  head(QStringLiteral("coupling"), 1);
+  head(QStringLiteral("leading side"), 2);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto& left = robot.joints[pairs[k].left].name;
+    const auto& right = robot.joints[pairs[k].right].name;
+    auto* label = new QLabel(pairName(left, right));
+    label->setToolTip(QString::fromStdString(left + " ↔ " + right + ", the description offers " +
+                                             std::string(kme::to_string(pairs[k].offered))));
+    auto* kind = new QComboBox;
+    kind->setObjectName(QStringLiteral("coupling_") + label->text());
+    kind->addItem(QStringLiteral("none"), static_cast<int>(kme::CouplingKind::none));
+    kind->addItem(QStringLiteral("matching"), static_cast<int>(kme::CouplingKind::matching));
+    kind->addItem(QStringLiteral("mirrored"), static_cast<int>(kme::CouplingKind::mirrored));
+    auto* dominant = new QComboBox;
+    dominant->setObjectName(QStringLiteral("dominant_") + label->text());
+    dominant->addItem(QStringLiteral("left leads"), true);
+    dominant->addItem(QStringLiteral("right leads"), false);
+    grid->addWidget(label, static_cast<int>(k) + 1, 0);
+    grid->addWidget(kind, static_cast<int>(k) + 1, 1);
+    grid->addWidget(dominant, static_cast<int>(k) + 1, 2);
+    kinds_.push_back(kind);
+    dominants_.push_back(dominant);
+    // joints sharing one motor (Nao HipYawPitch) cannot be decoupled: show it, lock it
+    for (const auto& d : robot.default_couplings) {
+      const bool same = (d.left == pairs[k].left && d.right == pairs[k].right) ||
+                        (d.left == pairs[k].right && d.right == pairs[k].left);
+      if (!same || !d.mechanical) continue;
+      const QString why = QStringLiteral("One motor drives both joints: the robot always moves them together.");
+      for (auto* box : {kind, dominant}) {
+        box->setToolTip(why);
+        box->setProperty("mechanical", true);
+      }
+      label->setText(label->text() + QStringLiteral(" (one motor)"));
+    }
+    const int pair = static_cast<int>(k);
+    connect(kind, &QComboBox::currentIndexChanged, this, [this, pair] { edited(pair); });
+    connect(dominant, &QComboBox::currentIndexChanged, this, [this, pair] { edited(pair); });
+  }
+  refresh();
+}
+
+void CouplingPanel::refresh() {
+  updating_ = true;
+  const auto& couplings = document_->couplings();
+  for (std::size_t k = 0; k < kinds_.size() && k < couplings.pairs().size(); ++k) {
+    const auto& s = couplings.state(k);
+    kinds_[k]->setCurrentIndex(kinds_[k]->findData(static_cast<int>(s.kind)));
+    dominants_[k]->setCurrentIndex(s.left_dominant ? 0 : 1);
+    const bool locked = kinds_[k]->property("mechanical").toBool();
+    kinds_[k]->setEnabled(!locked);
+    dominants_[k]->setEnabled(!locked && s.kind != kme::CouplingKind::none);
+  }
+  updating_ = false;
+}
+
+void CouplingPanel::edited(int pair) {
+  if (updating_) return;
+  kme::CouplingState s;
+  s.kind = static_cast<kme::CouplingKind>(kinds_[pair]->currentData().toInt());
+  s.left_dominant = dominants_[pair]->currentData().toBool();
+  document_->setCoupling(pair, s);
+}
+
+}  // namespace kme::editor

@@ -1,0 +1,75 @@
+#include "panels/playback_panel.hpp"
+
+#include <QAction>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QToolButton>
+
+#include "document.hpp"
+#include "editor_actions.hpp"
+#include "panels/flow_layout.hpp"
+#include "robot_controller.hpp"
+
+namespace kme::editor {
+
+PlaybackPanel::PlaybackPanel(Document* document, RobotController* controller, const EditorActions& a, QWidget* parent)
+    : QWidget(parent), document_(document), controller_(controller) {
+  auto* layout = new FlowLayout(this, 4);
+  layout->setContentsMargins(4, 2, 4, 2);
+  auto* title = new QLabel(QStringLiteral("Playback:"));
+  title->setStyleSheet(QStringLiteral("font-weight: bold;"));
+  title->setMinimumHeight(28);
+  layout->addWidget(title);
+  for (QAction* action : {a.play, a.step, a.stop}) {
+    auto* b = new QToolButton;
+    b->setDefaultAction(action);
+    b->setToolButtonStyle(Qt::ToolButtonTextOnly);
+    b->setMinimumSize(84, 28);
+    layout->addWidget(b);
+  }
+  auto* scaleBox = new QWidget;
+  auto* scaleLayout = new QHBoxLayout(scaleBox);
+  scaleLayout->setContentsMargins(12, 0, 12, 0);
+  scaleLayout->addWidget(new QLabel(QStringLiteral("time scale")));
+  scale_ = new QDoubleSpinBox;
+  scale_->setObjectName(QStringLiteral("timeScale"));
+  scale_->setRange(0.1, 10.0);
+  scale_->setDecimals(2);
+  scale_->setSingleStep(0.1);
+  scale_->setValue(controller_->timeScale());
+  scale_->setPrefix(QStringLiteral("× "));
+  scale_->setToolTip(QStringLiteral("every transition time is multiplied by this when playing: 2 = twice as slow"));
+  scaleLayout->addWidget(scale_);
+  layout->addWidget(scaleBox);
+  state_ = new QLabel;
+  state_->setObjectName(QStringLiteral("playbackState"));
+  state_->setMinimumHeight(28);
+  layout->addWidget(state_);
+
+  connect(scale_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+    controller_->setTimeScale(v);
+    refresh();
+  });
+  connect(controller_, &RobotController::cursorChanged, this, &PlaybackPanel::refresh);
+  connect(controller_, &RobotController::playingChanged, this, &PlaybackPanel::refresh);
+  connect(document_, &Document::motionEdited, this, &PlaybackPanel::refresh);
+  connect(document_, &Document::motionReset, this, &PlaybackPanel::refresh);
+  refresh();
+}
+
+void PlaybackPanel::refresh() {
+  const int n = document_->poseCount();
+  const int at = controller_->cursor();
+  const QString where = at >= 0 ? QStringLiteral("pose %1 of %2").arg(at + 1).arg(n) : QStringLiteral("%1 poses").arg(n);
+  switch (controller_->playing()) {
+    case RobotController::Playing::motion: state_->setText(QStringLiteral("playing… ") + where); break;
+    case RobotController::Playing::step: state_->setText(QStringLiteral("stepping to ") + where); break;
+    case RobotController::Playing::idle:
+      state_->setText(QStringLiteral("idle — %1 poses, %2 s at this time scale").arg(n).arg(document_->motion().duration() * controller_->timeScale(), 0, 'f', 2) +
+                      (at >= 0 ? QStringLiteral(" — cursor at pose %1").arg(at + 1) : QString()));
+      break;
+  }
+}
+
+}  // namespace kme::editor

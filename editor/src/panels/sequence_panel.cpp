@@ -1,0 +1,136 @@
+#include "panels/sequence_panel.hpp"
+
+#include <algorithm>
+
+#include <QAction>
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QFrame>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QItemSelectionModel>
+#include <QLabel>
+#include <QTableView>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include "document.hpp"
+#include "editor_actions.hpp"
+#include "panels/flow_layout.hpp"
+#include "pose_table_model.hpp"
+
+namespace kme::editor {
+
+SequencePanel::SequencePanel(Document* document, const EditorActions& a, QWidget* parent)
+    : QWidget(parent), document_(document), model_(new PoseTableModel(document, this)) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  // the buttons reflow onto more lines when the window is narrow
+  auto* bar = new QWidget;
+  auto* buttons = new FlowLayout(bar, 4);
+  buttons->setContentsMargins(0, 0, 0, 0);
+  auto button = [&](QAction* action, bool bold) {
+    auto* b = new QToolButton;
+    b->setDefaultAction(action);
+    b->setToolButtonStyle(Qt::ToolButtonTextOnly);
+    b->setMinimumHeight(28);
+    if (bold) b->setStyleSheet(QStringLiteral("font-weight: bold;"));
+    buttons->addWidget(b);
+  };
+  button(a.store, true);
+  button(a.insert, true);
+  button(a.update, true);
+  button(a.capture, true);
+  auto* sep = new QFrame;
+  sep->setFrameShape(QFrame::VLine);
+  sep->setFixedSize(10, 28);
+  buttons->addWidget(sep);
+  button(a.remove, false);
+  button(a.swap, false);
+  button(a.up, false);
+  button(a.down, false);
+  auto* timeBox = new QWidget;
+  auto* timeLayout = new QHBoxLayout(timeBox);
+  timeLayout->setContentsMargins(16, 0, 16, 0);
+  timeLayout->addWidget(new QLabel(QStringLiteral("new poses take")));
+  newTime_ = new QDoubleSpinBox;
+  newTime_->setObjectName(QStringLiteral("newPoseTime"));
+  newTime_->setRange(0.0, 60.0);
+  newTime_->setDecimals(2);
+  newTime_->setSingleStep(0.1);
+  newTime_->setSuffix(QStringLiteral(" s"));
+  newTime_->setValue(document_->newPoseTime());
+  newTime_->setToolTip(QStringLiteral("transition time given to stored, inserted and captured poses"));
+  timeLayout->addWidget(newTime_);
+  buttons->addWidget(timeBox);
+  sendSelected_ = new QCheckBox(QStringLiteral("send selected pose to robot"));
+  sendSelected_->setObjectName(QStringLiteral("sendSelected"));
+  sendSelected_->setToolTip(QStringLiteral("when checked, selecting a pose moves the robot there (in its transition time)"));
+  sendSelected_->setMinimumHeight(28);
+  buttons->addWidget(sendSelected_);
+  layout->addWidget(bar);
+
+  table_ = new QTableView;
+  table_->setObjectName(QStringLiteral("poseTable"));
+  table_->setModel(model_);
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::ExtendedSelection);
+  table_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed |
+                          QAbstractItemView::AnyKeyPressed);
+  table_->setAlternatingRowColors(true);
+  table_->verticalHeader()->setDefaultSectionSize(22);
+  table_->horizontalHeader()->setDefaultSectionSize(72);
+  table_->horizontalHeader()->setHighlightSections(false);
+  table_->setColumnWidth(PoseTableModel::nameColumn, 150);
+  layout->addWidget(table_, 1);
+
+  connect(newTime_, &QDoubleSpinBox::valueChanged, document_, &Document::setNewPoseTime);
+  connect(sendSelected_, &QCheckBox::toggled, this, &SequencePanel::sendSelectedToggled);
+  connect(table_->selectionModel(), &QItemSelectionModel::currentRowChanged, this, [this](const QModelIndex& current) {
+    if (!selecting_) document_->setCurrentRow(current.isValid() ? current.row() : -1);
+  });
+  connect(document_, &Document::currentRowChanged, this, &SequencePanel::selectRow);
+  connect(model_, &QAbstractItemModel::modelReset, this, [this] {
+    fitColumns();
+    selectRow(document_->currentRow());
+  });
+  fitColumns();
+}
+
+// joint columns as wide as their names, so no header is cut off
+void SequencePanel::fitColumns() {
+  const QFontMetrics fm(table_->horizontalHeader()->font());
+  for (int c = PoseTableModel::timeColumn; c < model_->columnCount(); ++c) {
+    int width = 0;
+    for (const auto& line : model_->headerData(c, Qt::Horizontal).toString().split(QLatin1Char('\n')))
+      width = std::max(width, fm.horizontalAdvance(line));
+    table_->setColumnWidth(c, std::max(58, width + 14));
+  }
+  table_->setColumnWidth(PoseTableModel::nameColumn, 150);
+}
+
+void SequencePanel::selectRow(int row) {
+  selecting_ = true;
+  auto* sel = table_->selectionModel();
+  if (row < 0) {
+    sel->clear();
+  } else if (sel->currentIndex().row() != row || !sel->isRowSelected(row, {})) {
+    sel->setCurrentIndex(model_->index(row, 0), QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+    table_->scrollTo(model_->index(row, 0));
+  }
+  selecting_ = false;
+}
+
+QList<int> SequencePanel::selectedRows() const {
+  QList<int> rows;
+  for (const auto& i : table_->selectionModel()->selectedRows()) rows << i.row();
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+void SequencePanel::setCursorRow(int row) {
+  model_->setCursorRow(row);
+  if (row >= 0) table_->scrollTo(model_->index(row, 0));
+}
+
+}  // namespace kme::editor

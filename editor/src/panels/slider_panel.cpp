@@ -1,0 +1,259 @@
+#include "panels/slider_panel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <QComboBox>
+#include <QCoreApplication>
+#include <QDoubleSpinBox>
+#include <QScrollBar>
+#include <QTimer>
+#include <QWheelEvent>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QLabel>
+#include <QScrollArea>
+#include <QSignalBlocker>
+#include <QSlider>
+#include <QVBoxLayout>
+
+#include "document.hpp"
+
+namespace kme::editor {
+
+namespace {
+QColor toQColor(const kme::Color& c) { return QColor(c.r, c.g, c.b); }
+
+// grid column of a chain: the robot faces the user, so its right side is on the screen's left
+int columnOf(const kme::Chain& chain) {
+  if (chain.side == "right") return 0;
+  if (chain.side == "left") return 2;
+  return 1;
+}
+
+QString sideText(const kme::Chain& chain) {
+  if (chain.side == "right") return QStringLiteral(" — robot's right");
+  if (chain.side == "left") return QStringLiteral(" — robot's left");
+  return {};
+}
+}  // namespace
+
+SliderPanel::SliderPanel(Document* document, QWidget* parent) : QWidget(parent), document_(document) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  scroll_ = new QScrollArea(this);
+  scroll_->setWidgetResizable(true);
+  scroll_->setFrameShape(QFrame::NoFrame);
+  layout->addWidget(scroll_);
+  connect(document_, &Document::robotChanged, this, &SliderPanel::rebuild);
+  connect(document_, &Document::poseChanged, this, &SliderPanel::refreshValues);
+  connect(document_, &Document::couplingsChanged, this, &SliderPanel::refreshCouplings);
+  rebuild();
+}
+
+QSize SliderPanel::sizeHint() const {
+  return body_ ? body_->sizeHint() + QSize(4, 4) : QWidget::sizeHint();
+}
+
+void SliderPanel::setCentreWidget(QWidget* widget) {
+  centre_ = widget;
+  rebuild();
+}
+
+QWidget* SliderPanel::makeChainBox(int c) {
+  const auto& robot = document_->robot();
+  const auto& chain = robot.chains[c];
+  const QColor colour = toQColor(chain.color);
+  auto* box = new QGroupBox(QString::fromStdString(chain.name) + sideText(chain));
+  box->setObjectName(QStringLiteral("chain_") + QString::fromStdString(chain.name));
+  box->setStyleSheet(QStringLiteral("QGroupBox { border: 2px solid %1; border-radius: 5px; margin-top: 1.3em;"
+                                    " background: rgba(%2, %3, %4, 28); font-weight: bold; }"
+                                    "QGroupBox::title { subcontrol-origin: margin; left: 8px; padding: 0 4px;"
+                                    " color: %5; }")
+                         .arg(colour.name())
+                         .arg(colour.red())
+                         .arg(colour.green())
+                         .arg(colour.blue())
+                         .arg(colour.darker(160).name()));
+  auto* grid = new QGridLayout(box);
+  grid->setContentsMargins(8, 6, 8, 6);
+  grid->setVerticalSpacing(3);
+  grid->setColumnStretch(1, 1);
+  int line = 0;
+  for (int j : chain.joints) {
+    const auto& joint = robot.joints[j];
+    Row row;
+    row.label = new QLabel(QString::fromStdString(joint.name));
+    row.label->setStyleSheet(QStringLiteral("font-weight: normal;"));
+    row.slider = new QSlider(Qt::Horizontal);
+    row.slider->setObjectName(QStringLiteral("slider_") + QString::fromStdString(joint.name));
+    row.slider->setRange(static_cast<int>(std::ceil(joint.min * sliderScale)),
+                         static_cast<int>(std::floor(joint.max * sliderScale)));
+    const int step = joint.step > 0 ? std::max(1, static_cast<int>(std::lround(joint.step * sliderScale))) : 10;
+    row.slider->setSingleStep(step);
+    row.slider->setPageStep(step * 10);
+    row.slider->setMinimumWidth(110);
+    QPalette pal = row.slider->palette();
+    pal.setColor(QPalette::Highlight, colour);
+    row.slider->setPalette(pal);
+    row.spin = new QDoubleSpinBox;
+    row.spin->setObjectName(QStringLiteral("value_") + QString::fromStdString(joint.name));
+    row.spin->setRange(joint.min, joint.max);
+    row.spin->setDecimals(3);
+    row.spin->setSingleStep(joint.step > 0 ? joint.step : 0.01);
+    row.spin->setKeyboardTracking(false);
+    row.spin->setAlignment(Qt::AlignRight);
+    row.spin->setStyleSheet(QStringLiteral("font-weight: normal;"));
+    const QString tip = QStringLiteral("%1: %2 … %3 rad").arg(QString::fromStdString(joint.name)).arg(joint.min, 0, 'f', 3).arg(joint.max, 0, 'f', 3);
+    for (QWidget* w : {static_cast<QWidget*>(row.label), static_cast<QWidget*>(row.slider), static_cast<QWidget*>(row.spin)})
+      w->setToolTip(tip);
+    grid->addWidget(row.label, line, 0);
+    grid->addWidget(row.slider, line, 1);
+    grid->addWidget(row.spin, line, 2);
+    ++line;
+
+    connect(row.slider, &QSlider::sliderPressed, document_, &Document::beginDrag);
+    connect(row.slider, &QSlider::sliderReleased, document_, &Document::endDrag);
+    connect(row.slider, &QSlider::valueChanged, this, [this, j](int v) {
+      if (!updating_) document_->setJoint(j, v / sliderScale);
+    });
+    connect(row.spin, &QDoubleSpinBox::valueChanged, this, [this, j](double v) {
+      if (!updating_) document_->setJoint(j, v);
+    });
+    rows_[j] = row;
+  }
+  return box;
+}
+
+void SliderPanel::rebuild() {
+  if (centre_) centre_->setParent(nullptr);  // survives the old body
+  if (body_) {
+    // the old widgets must not edit the new robot's joints while they wait to be deleted
+    for (auto* child : body_->findChildren<QWidget*>()) child->blockSignals(true);
+    scroll_->takeWidget();
+    body_->deleteLater();
+  }
+  const auto& robot = document_->robot();
+  rows_.assign(robot.size(), Row{});
+  body_ = new QWidget;
+  auto* grid = new QGridLayout(body_);
+  grid->setHorizontalSpacing(10);
+  grid->setVerticalSpacing(8);
+
+  bool sides = std::any_of(robot.chains.begin(), robot.chains.end(), [](const auto& c) { return c.side != "centre"; });
+  auto header = [&](const QString& text, int col, Qt::Alignment align) {
+    auto* l = new QLabel(text);
+    l->setAlignment(align);
+    l->setStyleSheet(QStringLiteral("font-weight: bold; color: #404040;"));
+    grid->addWidget(l, 0, col);
+  };
+  if (sides) {
+    header(QStringLiteral("◀  ROBOT'S RIGHT side"), 0, Qt::AlignLeft);
+    header(QStringLiteral("front view: the robot faces you"), 1, Qt::AlignHCenter);
+    header(QStringLiteral("ROBOT'S LEFT side  ▶"), 2, Qt::AlignRight);
+  } else {
+    header(QStringLiteral("%1 — %2 joints").arg(QString::fromStdString(robot.name)).arg(robot.size()), 1, Qt::AlignHCenter);
+  }
+
+  // one grid row per layout row of the description
+  std::set<int> layoutRows;
+  for (const auto& c : robot.chains) layoutRows.insert(c.row);
+  std::map<int, int> gridRow;
+  int next = 1;
+  for (int r : layoutRows) gridRow[r] = next++;
+  std::map<std::pair<int, int>, QVBoxLayout*> cells;
+  for (std::size_t c = 0; c < robot.chains.size(); ++c) {
+    if (robot.chains[c].joints.empty()) continue;
+    auto key = std::make_pair(gridRow[robot.chains[c].row], columnOf(robot.chains[c]));
+    if (!cells.count(key)) {
+      cells[key] = new QVBoxLayout;
+      grid->addLayout(cells[key], key.first, key.second, Qt::AlignTop);
+    }
+    cells[key]->addWidget(makeChainBox(static_cast<int>(c)));
+  }
+
+  // the centre widget goes where the torso is: the middle cells below the head that are free
+  if (centre_) {
+    int first = -1, span = 0;
+    for (int r = 1; r < next; ++r) {
+      if (cells.count({r, 1})) {
+        if (first >= 0) break;
+        continue;
+      }
+      if (first < 0) first = r;
+      ++span;
+    }
+    if (first < 0) {
+      first = next++;
+      span = 1;
+    }
+    grid->addWidget(centre_, first, 1, span, 1, Qt::AlignTop);
+    centre_->show();
+  }
+  grid->setRowStretch(next, 1);
+  for (int col = 0; col < 3; ++col) grid->setColumnStretch(col, sides || col == 1 ? 1 : 0);
+  scroll_->setWidget(body_);
+  QTimer::singleShot(0, this, &SliderPanel::guardWheel);  // after the coupling panel rebuilt too
+  refreshCouplings();
+  refreshValues();
+}
+
+void SliderPanel::guardWheel() {
+  if (!body_) return;
+  for (auto* w : body_->findChildren<QWidget*>()) {
+    if (qobject_cast<QAbstractSlider*>(w) || qobject_cast<QAbstractSpinBox*>(w) || qobject_cast<QComboBox*>(w)) {
+      w->setFocusPolicy(Qt::StrongFocus);
+      w->removeEventFilter(this);
+      w->installEventFilter(this);
+    }
+  }
+}
+
+bool SliderPanel::eventFilter(QObject* watched, QEvent* event) {
+  auto* w = qobject_cast<QWidget*>(watched);
+  if (event->type() == QEvent::Wheel && w && !w->hasFocus()) {
+    QCoreApplication::sendEvent(scroll_->verticalScrollBar(), event);
+    return true;
+  }
+  return QWidget::eventFilter(watched, event);
+}
+
+void SliderPanel::refreshValues() {
+  updating_ = true;
+  const auto& pose = document_->pose();
+  for (std::size_t j = 0; j < rows_.size() && j < pose.size(); ++j) {
+    if (!rows_[j].slider) continue;
+    if (!rows_[j].slider->isSliderDown()) rows_[j].slider->setValue(static_cast<int>(std::lround(pose[j] * sliderScale)));
+    rows_[j].spin->setValue(pose[j]);
+  }
+  updating_ = false;
+}
+
+void SliderPanel::refreshCouplings() {
+  const auto& robot = document_->robot();
+  const auto& couplings = document_->couplings();
+  for (std::size_t j = 0; j < rows_.size(); ++j) {
+    if (!rows_[j].slider) continue;
+    const int k = couplings.pair_of(static_cast<int>(j));
+    const bool active = k >= 0 && couplings.state(k).kind != kme::CouplingKind::none;
+    const bool follower = couplings.is_follower(static_cast<int>(j));
+    rows_[j].slider->setEnabled(!follower);
+    rows_[j].spin->setEnabled(!follower);
+    QString name = QString::fromStdString(robot.joints[j].name);
+    if (active) {
+      const auto& p = couplings.pairs()[k];
+      const int partner = p.left == static_cast<int>(j) ? p.right : p.left;
+      const QString how = couplings.state(k).kind == kme::CouplingKind::mirrored ? QStringLiteral("mirrored") : QStringLiteral("matching");
+      const QString other = QString::fromStdString(robot.joints[partner].name);
+      rows_[j].label->setText(name + (follower ? QStringLiteral(" ⇐") : QStringLiteral(" ⇄")));
+      rows_[j].label->setToolTip(follower ? QStringLiteral("%1 follows %2 (%3 coupling)").arg(name, other, how)
+                                          : QStringLiteral("%1 leads %2 (%3 coupling)").arg(name, other, how));
+    } else {
+      rows_[j].label->setText(name);
+    }
+  }
+}
+
+}  // namespace kme::editor

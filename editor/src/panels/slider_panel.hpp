@@ -1,0 +1,59 @@
+// One slider and numeric field per joint, laid out like the robot's body as seen from the front:
+// the robot faces you, so its left side is on the right of the screen (and labelled so). Each
+// chain is a box in its colour from the robot description. The area scrolls for big robots.
+#pragma once
+
+#include <vector>
+
+#include <QWidget>
+
+class QDoubleSpinBox;
+class QGridLayout;
+class QLabel;
+class QScrollArea;
+class QSlider;
+
+namespace kme::editor {
+
+class Document;
+
+class SliderPanel final : public QWidget {
+  Q_OBJECT
+ public:
+  explicit SliderPanel(Document* document, QWidget* parent = nullptr);
+
+  // shown in the middle of the body (between the arms and legs): the coupling panel
+  void setCentreWidget(QWidget* widget);
+
+  int sliderCount() const { return static_cast<int>(rows_.size()); }
+  QSlider* slider(int joint) const { return rows_.at(joint).slider; }
+  QDoubleSpinBox* spinBox(int joint) const { return rows_.at(joint).spin; }
+
+  static constexpr double sliderScale = 1000.0;  // slider units per radian
+  QSize sizeHint() const override;  // the whole body when it fits (the scroll area caps its hint)
+
+ protected:
+  // the mouse wheel scrolls the panel; it changes a slider, field or drop-down only when that has focus
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
+ private:
+  struct Row {
+    QLabel* label = nullptr;
+    QSlider* slider = nullptr;
+    QDoubleSpinBox* spin = nullptr;
+  };
+  void rebuild();
+  QWidget* makeChainBox(int chain);
+  void refreshValues();
+  void refreshCouplings();
+  void guardWheel();
+
+  Document* document_;
+  QScrollArea* scroll_ = nullptr;
+  QWidget* body_ = nullptr;
+  QWidget* centre_ = nullptr;
+  std::vector<Row> rows_;  // by joint (wire order)
+  bool updating_ = false;
+};
+
+}  // namespace kme::editor

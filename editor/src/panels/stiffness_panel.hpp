@@ -1,0 +1,45 @@
+// Stiffness on/off for the whole robot, and a check box per joint chain (paper III.C: design with
+// a single chain while the others are limp and can be moved by hand).
+#pragma once
+
+#include <vector>
+
+#include <QWidget>
+
+class QCheckBox;
+class QLabel;
+class QRadioButton;
+class QVBoxLayout;
+
+namespace kme::editor {
+
+class Document;
+class RobotLink;
+class RobotController;
+
+class StiffnessPanel final : public QWidget {
+  Q_OBJECT
+ public:
+  StiffnessPanel(Document* document, RobotLink* link, RobotController* controller, QWidget* parent = nullptr);
+  QRadioButton* onButton() const { return on_; }
+  QRadioButton* offButton() const { return off_; }
+  QCheckBox* chainBox(int chain) const { return chains_.at(chain); }
+
+ private:
+  void rebuild();
+  void refresh();
+  void setAll(bool on);
+  void setChain(int chain, bool on);
+
+  Document* document_;
+  RobotLink* link_;
+  RobotController* controller_;
+  QRadioButton* on_;
+  QRadioButton* off_;
+  QLabel* note_;
+  QWidget* chainArea_;
+  std::vector<QCheckBox*> chains_;
+  bool updating_ = false;
+};
+
+}  // namespace kme::editor

@@ -1,0 +1,141 @@
+#include "robot_controller.hpp"
+
+#include <cmath>
+
+#include <QUndoStack>
+
+#include "document.hpp"
+#include "robot_link.hpp"
+
+namespace kme::editor {
+
+RobotController::RobotController(Document* document, RobotLink* link, QObject* parent)
+    : QObject(parent), document_(document), link_(link) {
+  // with stiffness on, every slider edit goes to the robot at once (RobotLink coalesces)
+  connect(document_, &Document::poseEdited, this, [this] {
+    if (link_->isConnected() && link_->anyStiff()) link_->setTarget(document_->sliderValues());
+  });
+  connect(document_, &Document::currentRowChanged, this, &RobotController::onCurrentRowChanged);
+  connect(document_, &Document::motionReset, this, [this] { setCursor(-1); });
+  connect(link_, &RobotLink::poseReceived, this, &RobotController::onPoseReceived);
+  connect(link_, &RobotLink::progress, this, [this](int pose, double, double) {
+    if (playing_ == Playing::motion) setCursor(pose);
+  });
+  connect(link_, &RobotLink::motionDone, this, [this](const QString& how) {
+    if (playing_ == Playing::idle) return;
+    if (playing_ == Playing::motion && how == QLatin1String("completed")) setCursor(document_->poseCount() - 1);
+    if (how != QLatin1String("completed") && how != QLatin1String("preempted"))
+      emit message(QStringLiteral("Playback %1; the robot holds its pose").arg(how), false);
+    setPlaying(Playing::idle);
+  });
+  connect(link_, &RobotLink::buttonPressed, this, [this](const QString& name) {
+    emit message(QStringLiteral("Robot button %1 pressed: storing the robot's pose").arg(name), false);
+    link_->requestPose(buttonTag);
+  });
+  connect(link_, &RobotLink::stateChanged, this, [this](LinkState s, const QString&) {
+    if (s != LinkState::connected) setPlaying(Playing::idle);
+  });
+}
+
+bool RobotController::needLink(const char* what) {
+  if (link_->isConnected()) return true;
+  emit message(QStringLiteral("%1 needs a robot: connect to a kme-server first").arg(QLatin1String(what)), true);
+  return false;
+}
+
+void RobotController::setTimeScale(double scale) {
+  if (scale > 0 && std::isfinite(scale)) timeScale_ = scale;
+}
+
+void RobotController::setCursor(int row) {
+  if (row == cursor_) return;
+  cursor_ = row;
+  emit cursorChanged(row);
+}
+
+void RobotController::setPlaying(Playing p) {
+  if (p == playing_) return;
+  playing_ = p;
+  emit playingChanged(p);
+}
+
+void RobotController::play() {
+  if (!needLink("Play")) return;
+  if (document_->poseCount() == 0) return emit message(QStringLiteral("Play: the sequence has no poses"), true);
+  int from = std::max(0, document_->currentRow());
+  link_->playMotion(document_->motion(), from, timeScale_);
+  emit message(QStringLiteral("Playing from pose %1 of %2 at time scale × %3").arg(from + 1).arg(document_->poseCount()).arg(timeScale_, 0, 'f', 2), false);
+  setCursor(from);
+  setPlaying(Playing::motion);
+}
+
+void RobotController::step() {
+  if (!needLink("Step")) return;
+  const int count = document_->poseCount();
+  if (count == 0) return emit message(QStringLiteral("Step: the sequence has no poses"), true);
+  int next = document_->currentRow() + 1;
+  if (next >= count) {
+    emit message(QStringLiteral("Step: this is the last pose; select an earlier one to step from"), false);
+    return;
+  }
+  const auto& pose = document_->motion().poses[next];
+  link_->goTo(pose.values, pose.time * timeScale_);
+  selecting_ = true;
+  document_->setCurrentRow(next);
+  selecting_ = false;
+  setCursor(next);
+  setPlaying(Playing::step);
+}
+
+void RobotController::stop() {
+  if (!link_->isConnected()) return;
+  link_->stop();
+  setPlaying(Playing::idle);
+}
+
+void RobotController::sendPose(int row) {
+  if (row < 0 || row >= document_->poseCount() || !link_->isConnected()) return;
+  const auto& pose = document_->motion().poses[row];
+  link_->goTo(pose.values, std::max(0.2, pose.time * timeScale_));
+  setCursor(row);
+}
+
+void RobotController::onCurrentRowChanged(int row) {
+  if (row < 0) return;
+  document_->loadPoseIntoSliders(row);
+  if (sendSelected_ && !selecting_ && playing_ == Playing::idle) sendPose(row);
+}
+
+void RobotController::capturePose() {
+  if (!needLink("Capture Pose")) return;
+  link_->requestPose(captureTag);
+}
+
+void RobotController::onPoseReceived(int tag, const std::vector<double>& values) {
+  // joints the server does not have keep their slider value
+  std::vector<double> pose = document_->pose();
+  int known = 0;
+  for (std::size_t j = 0; j < pose.size() && j < values.size(); ++j)
+    if (std::isfinite(values[j])) {
+      pose[j] = values[j];
+      ++known;
+    }
+  if (known == 0) return emit message(QStringLiteral("Capture: the robot reported none of this robot's joints"), true);
+  auto* undo = document_->undoStack();
+  undo->beginMacro(tag == buttonTag ? QStringLiteral("Store pose (robot button)") : QStringLiteral("Capture pose"));
+  document_->setPose(pose, QStringLiteral("Capture pose"));
+  document_->storeValues(pose, {});
+  undo->endMacro();
+  emit message(QStringLiteral("Captured the robot's pose as pose %1").arg(document_->poseCount()), false);
+}
+
+void RobotController::syncAfterStiffness() {
+  if (!link_->isConnected() || !link_->anyStiff()) return;
+  auto values = document_->sliderValues();
+  const auto& stiff = link_->stiffness();
+  for (std::size_t j = 0; j < values.size(); ++j)
+    if (j >= stiff.size() || !(stiff[j] > 0)) values[j].reset();  // limp joints are left alone
+  link_->goTo(values, 1.0);
+}
+
+}  // namespace kme::editor

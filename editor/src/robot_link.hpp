@@ -1,0 +1,105 @@
+// The editor's connection to a kme-server. A worker thread owns the blocking
+// kme::client::Connection, so the window never waits for the network. Values are in the
+// document's joint order and mapped by joint name to the server's wire order.
+//
+// Slider targets are coalesced: setTarget() only replaces the newest target; the worker sends
+// it at most every targetInterval() ms, so a fast drag never builds a backlog.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <QObject>
+#include <QString>
+#include <QStringList>
+
+#include "kme/motion.hpp"
+
+class QThread;
+
+namespace kme::editor {
+
+class LinkWorker;
+
+enum class LinkState { disconnected, connecting, connected, reconnecting };
+QString toString(LinkState state);
+
+using SensorValues = std::vector<std::pair<QString, double>>;
+
+class RobotLink final : public QObject {
+  Q_OBJECT
+ public:
+  explicit RobotLink(QObject* parent = nullptr);
+  ~RobotLink() override;
+
+  LinkState state() const { return state_; }
+  bool isConnected() const { return state_ == LinkState::connected; }
+  QString endpoint() const { return endpoint_; }
+  QString serverRobot() const { return serverRobot_; }
+
+  // the document's joints (wire order of the editor's robot)
+  void setJointNames(const std::vector<std::string>& names);
+  void connectTo(const QString& host, int port);
+  void disconnectFrom();
+
+  // slider targets: only joints whose stiffness is on are sent; newest wins
+  void setTarget(const kme::PoseValues& values);
+  int targetInterval() const { return targetIntervalMs_; }
+  void setTargetInterval(int ms) { targetIntervalMs_ = ms; }
+  quint64 targetsSent() const { return targetsSent_; }
+
+  void goTo(const kme::PoseValues& values, double seconds);
+  void playMotion(const kme::Motion& motion, int from, double scale);
+  void stop();
+  void setStiffnessAll(bool on);
+  void setStiffnessChain(const QString& chain, const std::vector<int>& joints, bool on);
+  const std::vector<double>& stiffness() const { return stiffness_; }  // per document joint, NaN unknown
+  bool anyStiff() const;
+  // reads the robot's measured joints; the answer comes as poseReceived(tag, ...)
+  void requestPose(int tag);
+  void takeControl();
+  void pressButton(const QString& name);  // simulate a robot button (tests, demos)
+
+ signals:
+  void stateChanged(kme::editor::LinkState state, const QString& text);
+  void serverInfoChanged(const QString& robot, const QStringList& joints, const QString& version);
+  void latencyChanged(double ms);  // < 0: no answer
+  void sensorsChanged(const kme::editor::SensorValues& values);
+  void poseReceived(int tag, const std::vector<double>& values);  // NaN for joints the server lacks
+  void stiffnessChanged();
+  void motionStarted(double seconds);                 // playback or a step has begun
+  void progress(int pose, double elapsed, double duration);
+  void motionDone(const QString& how);                // completed, stopped, preempted, failed
+  void buttonPressed(const QString& name);
+  void controlChanged(const QString& holder);         // "you", "none", or another client's id
+  void errorMessage(const QString& text);             // the robot refused something, or the link failed
+  void infoMessage(const QString& text);
+
+ private:
+  friend class LinkWorker;
+  void post(std::function<void(LinkWorker&)> job);
+  void applyState(LinkState state, const QString& text);
+
+  QThread* thread_ = nullptr;
+  LinkWorker* worker_ = nullptr;
+  LinkState state_ = LinkState::disconnected;
+  QString endpoint_;
+  QString serverRobot_;
+  std::vector<std::string> joints_;
+  std::vector<double> stiffness_;
+
+  // the coalescing slot, shared with the worker
+  std::mutex targetMutex_;
+  std::optional<kme::PoseValues> pendingTarget_;
+  std::atomic<int> targetIntervalMs_{20};
+  std::atomic<quint64> targetsSent_{0};
+};
+
+}  // namespace kme::editor
+
+Q_DECLARE_METATYPE(kme::editor::LinkState)

@@ -1,0 +1,83 @@
+#include "undo_commands.hpp"
+
+#include "document.hpp"
+
+namespace kme::editor {
+
+MotionUndoCommand::MotionUndoCommand(Document* document, std::unique_ptr<kme::MotionCommand> command)
+    : document_(document), command_(std::move(command)) {
+  setText(QString::fromStdString(command_->text()));
+}
+
+void MotionUndoCommand::redo() {
+  command_->redo(document_->motionForCommands());
+  document_->notifyMotionEdited(command_->focus_after_redo());
+}
+
+void MotionUndoCommand::undo() {
+  command_->undo(document_->motionForCommands());
+  document_->notifyMotionEdited(command_->focus_after_undo());
+}
+
+int MotionUndoCommand::id() const {
+  int m = command_->merge_id();
+  return m < 0 ? -1 : motionCommandBase + m;
+}
+
+bool MotionUndoCommand::mergeWith(const QUndoCommand* other) {
+  auto* next = dynamic_cast<const MotionUndoCommand*>(other);
+  if (!next) return false;
+  // libkme keeps this command's "before" and takes the newer "after"; the newer command has
+  // already been applied to the motion by QUndoStack::push
+  return command_->merge_with(*next->command_);
+}
+
+SetJointCommand::SetJointCommand(Document* document, int joint, Values before, Values after, int drag,
+                                 const QString& text)
+    : document_(document), joint_(joint), before_(std::move(before)), after_(std::move(after)), drag_(drag) {
+  setText(text);
+}
+
+void SetJointCommand::redo() { document_->applyJointValues(after_); }
+void SetJointCommand::undo() { document_->applyJointValues(before_); }
+
+bool SetJointCommand::mergeWith(const QUndoCommand* other) {
+  auto* next = dynamic_cast<const SetJointCommand*>(other);
+  if (!next || drag_ == 0 || next->drag_ != drag_ || next->joint_ != joint_) return false;
+  // keep our "before" of every joint; take the newest "after", adding joints the drag reached
+  for (const auto& [j, v] : next->after_) {
+    bool found = false;
+    for (auto& a : after_)
+      if (a.first == j) {
+        a.second = v;
+        found = true;
+      }
+    if (!found) after_.emplace_back(j, v);
+  }
+  for (const auto& [j, v] : next->before_) {
+    bool found = false;
+    for (const auto& b : before_) found = found || b.first == j;
+    if (!found) before_.emplace_back(j, v);
+  }
+  return true;
+}
+
+SetCouplingCommand::SetCouplingCommand(Document* document, int pair, kme::CouplingState before,
+                                       kme::CouplingState after, SetJointCommand::Values poseBefore,
+                                       SetJointCommand::Values poseAfter)
+    : document_(document), pair_(pair), before_(before), after_(after), poseBefore_(std::move(poseBefore)),
+      poseAfter_(std::move(poseAfter)) {
+  setText(QStringLiteral("Change coupling"));
+}
+
+void SetCouplingCommand::redo() {
+  document_->applyCouplingState(pair_, after_);
+  if (!poseAfter_.empty()) document_->applyJointValues(poseAfter_);
+}
+
+void SetCouplingCommand::undo() {
+  document_->applyCouplingState(pair_, before_);
+  if (!poseBefore_.empty()) document_->applyJointValues(poseBefore_);
+}
+
+}  // namespace kme::editor

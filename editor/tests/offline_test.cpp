@@ -1,0 +1,373 @@
+// Offline: files, sequence edits through the UI actions, undo/redo, export, recovery, any robot.
+#include <memory>
+
+#include <QAction>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QLabel>
+#include <QFileInfo>
+#include <QMimeData>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QSlider>
+#include <QSpinBox>
+#include <QWheelEvent>
+#include <QStatusBar>
+#include <QTableView>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QUndoStack>
+#include <QUrl>
+
+#include "document.hpp"
+#include "file_actions.hpp"
+#include "kme/formats/motion_file.hpp"
+#include "kme/transform.hpp"
+#include "main_window.hpp"
+#include "panels/coupling_panel.hpp"
+#include "panels/message_panel.hpp"
+#include "panels/sequence_panel.hpp"
+#include "panels/slider_panel.hpp"
+#include "pose_table_model.hpp"
+#include "recovery.hpp"
+#include "test_util.hpp"
+
+namespace kme::editor::test {
+
+namespace {
+kme::Motion readFile(const QString& path, const kme::RobotDescription* robot = nullptr) {
+  auto r = kme::read_motion_file(path.toStdString(), robot);
+  return r.motion ? *r.motion : kme::Motion{};
+}
+
+QAction* action(MainWindow& w, const char* name) {
+  auto* a = w.findChild<QAction*>(QStringLiteral("action") + QLatin1String(name));
+  if (!a) qFatal("no action %s", name);
+  return a;
+}
+
+void selectRow(MainWindow& w, int row) {
+  auto* view = w.sequence()->table();
+  view->selectionModel()->setCurrentIndex(view->model()->index(row, 0),
+                                          QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+}
+
+std::unique_ptr<MainWindow> window() {
+  auto w = std::make_unique<MainWindow>();
+  w->files()->askSave = [](const QString&) { return FileActions::Answer::discard; };
+  return w;
+}
+}  // namespace
+
+class OfflineTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void init() { clearRecoveryDir(); }
+
+  void opensBundledMotions_data() {
+    QTest::addColumn<QString>("file");
+    QTest::newRow("wave") << dataFile(QStringLiteral("motions/wave.kmotion"));
+    QTest::newRow("squat") << dataFile(QStringLiteral("motions/squat.kmotion"));
+    QTest::newRow("bow") << dataFile(QStringLiteral("motions/bow.kmotion"));
+    QTest::newRow("legacy getup.kme") << legacyFile(QStringLiteral("getup.kme"));
+    QTest::newRow("legacy KickForwardLeft.kme") << legacyFile(QStringLiteral("KickForwardLeft.kme"));
+    QTest::newRow("legacy zeroPoseToSitPose.kme") << legacyFile(QStringLiteral("zeroPoseToSitPose.kme"));
+  }
+  void opensBundledMotions() {
+    QFETCH(QString, file);
+    auto w = window();
+    QVERIFY2(w->files()->openPath(file), qPrintable(w->messages()->text()));
+    auto expected = readFile(file);
+    QCOMPARE(w->document()->poseCount(), static_cast<int>(expected.poses.size()));
+    QVERIFY(w->document()->poseCount() > 0);
+    QCOMPARE(maxDifference(w->document()->motion(), expected), 0.0);
+    QCOMPARE(w->sequence()->model()->rowCount(), w->document()->poseCount());
+    QVERIFY(w->windowTitle().contains(QFileInfo(file).fileName()));
+    QCOMPARE(w->sliders()->sliderCount(), 22);
+    QVERIFY(!w->document()->isDirty());
+    QCOMPARE(w->findChild<QSpinBox*>(QStringLiteral("port"))->value(), 50000);
+  }
+
+  void sequenceEditsThroughActionsAndUndo() {
+    auto w = window();
+    auto* doc = w->document();
+    auto* spin = w->sliders()->spinBox(0);  // HeadYaw
+    spin->setValue(0.25);
+    action(*w, "Store")->trigger();
+    QCOMPARE(doc->poseCount(), 1);
+    QCOMPARE(*doc->motion().poses[0].values[0], 0.25);
+    spin->setValue(-0.5);
+    action(*w, "Store")->trigger();
+    QCOMPARE(doc->poseCount(), 2);
+    // selecting a row loads it into the sliders
+    selectRow(*w, 0);
+    QCOMPARE(doc->currentRow(), 0);
+    QCOMPARE(doc->jointValue(0), 0.25);
+    QCOMPARE(w->sliders()->slider(0)->value(), 250);
+    spin->setValue(0.75);
+    action(*w, "Insert")->trigger();  // after row 0
+    QCOMPARE(doc->poseCount(), 3);
+    QCOMPARE(*doc->motion().poses[1].values[0], 0.75);
+    QCOMPARE(doc->currentRow(), 1);
+    selectRow(*w, 2);
+    spin->setValue(1.0);
+    action(*w, "Update")->trigger();
+    QCOMPARE(*doc->motion().poses[2].values[0], 1.0);
+    // swap two selected rows
+    auto* view = w->sequence()->table();
+    selectRow(*w, 0);
+    view->selectionModel()->select(view->model()->index(2, 0), QItemSelectionModel::Select | QItemSelectionModel::Rows);
+    action(*w, "Swap")->trigger();
+    QCOMPARE(*doc->motion().poses[0].values[0], 1.0);
+    QCOMPARE(*doc->motion().poses[2].values[0], 0.25);
+    selectRow(*w, 0);
+    action(*w, "MoveDown")->trigger();
+    QCOMPARE(*doc->motion().poses[1].values[0], 1.0);
+    QCOMPARE(doc->currentRow(), 1);
+    action(*w, "MoveUp")->trigger();
+    QCOMPARE(*doc->motion().poses[0].values[0], 1.0);
+    // name and time edited in place (what the table's editor does)
+    auto* model = w->sequence()->model();
+    QVERIFY(model->setData(model->index(1, PoseTableModel::nameColumn), QStringLiteral("middle")));
+    QCOMPARE(doc->motion().poses[1].name, std::string("middle"));
+    QVERIFY(model->setData(model->index(1, PoseTableModel::timeColumn), 2.5));
+    QCOMPARE(doc->motion().poses[1].time, 2.5);
+    QVERIFY(model->setData(model->index(1, PoseTableModel::firstJointColumn + 3), 0.125));
+    QCOMPARE(*doc->motion().poses[1].values[3], 0.125);
+    selectRow(*w, 2);
+    action(*w, "Delete")->trigger();
+    QCOMPARE(doc->poseCount(), 2);
+    const kme::Motion final = doc->motion();
+    QVERIFY(doc->isDirty());
+
+    // undo everything, redo everything
+    auto* undo = doc->undoStack();
+    while (undo->canUndo()) action(*w, "Undo")->trigger();
+    QCOMPARE(doc->poseCount(), 0);
+    QVERIFY(!doc->isDirty());
+    while (undo->canRedo()) action(*w, "Redo")->trigger();
+    QVERIFY(doc->motion() == final);
+    QCOMPARE(w->sequence()->model()->rowCount(), 2);
+  }
+
+  void sliderDragIsOneUndoStep() {
+    auto w = window();
+    auto* doc = w->document();
+    const int j = doc->robot().index_of("LHipYawPitch");
+    const int partner = doc->robot().index_of("RHipYawPitch");
+    const double before = doc->jointValue(j);
+    auto* slider = w->sliders()->slider(j);
+    const int steps = doc->undoStack()->count();
+    slider->setSliderDown(true);  // the mouse grabs the handle
+    for (int i = 1; i <= 50; ++i) slider->setValue(-i * 10);
+    slider->setSliderDown(false);
+    QCOMPARE(doc->undoStack()->count(), steps + 1);
+    QCOMPARE(doc->jointValue(j), -0.5);
+    QCOMPARE(doc->jointValue(partner), -0.5);  // L/R HipYawPitch coupled by default
+    QVERIFY(!w->sliders()->slider(partner)->isEnabled());
+    doc->undoStack()->undo();
+    QCOMPARE(doc->jointValue(j), before);
+    QCOMPARE(doc->jointValue(partner), before);
+    // a second drag is its own step
+    slider->setSliderDown(true);
+    slider->setValue(100);
+    slider->setSliderDown(false);
+    slider->setSliderDown(true);
+    slider->setValue(200);
+    slider->setSliderDown(false);
+    QCOMPARE(doc->undoStack()->count(), steps + 2);
+    // the mouse wheel over an unfocused slider scrolls the panel, it does not move the joint
+    QCoreApplication::processEvents();
+    const double now = doc->jointValue(j);
+    QWheelEvent wheel(QPointF(5, 5), slider->mapToGlobal(QPointF(5, 5)), QPoint(), QPoint(0, 120), Qt::NoButton,
+                      Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(slider, &wheel);
+    QCOMPARE(doc->jointValue(j), now);
+  }
+
+  void couplingDropDowns() {
+    auto w = window();
+    auto* doc = w->document();
+    auto* kind = w->findChild<QComboBox*>(QStringLiteral("coupling_ShoulderRoll"));
+    auto* dominant = w->findChild<QComboBox*>(QStringLiteral("dominant_ShoulderRoll"));
+    QVERIFY(kind && dominant);
+    QCOMPARE(w->findChild<QComboBox*>(QStringLiteral("coupling_HipYawPitch"))->currentText(), QStringLiteral("matching"));
+    kind->setCurrentIndex(kind->findText(QStringLiteral("mirrored")));
+    dominant->setCurrentIndex(1);  // right leads
+    const int l = doc->robot().index_of("LShoulderRoll"), r = doc->robot().index_of("RShoulderRoll");
+    w->sliders()->spinBox(r)->setValue(-0.3);
+    QCOMPARE(doc->jointValue(l), 0.3);
+    QVERIFY(!w->sliders()->spinBox(l)->isEnabled());
+    doc->undoStack()->undo();  // the slider move
+    doc->undoStack()->undo();  // right leads
+    doc->undoStack()->undo();  // mirrored
+    QCOMPARE(kind->currentText(), QStringLiteral("none"));
+    QVERIFY(w->sliders()->spinBox(l)->isEnabled());
+  }
+
+  void keyboardShortcuts() {
+    auto w = window();
+    w->show();
+    QVERIFY(QTest::qWaitForWindowActive(w.get()));
+    QTest::keyClick(w.get(), Qt::Key_Return, Qt::ControlModifier);
+    QCOMPARE(w->document()->poseCount(), 1);
+    QTest::keyClick(w.get(), Qt::Key_I, Qt::ControlModifier);
+    QCOMPARE(w->document()->poseCount(), 2);
+    w->sliders()->spinBox(0)->setValue(0.4);
+    QTest::keyClick(w.get(), Qt::Key_U, Qt::ControlModifier);
+    QCOMPARE(*w->document()->motion().poses[w->document()->currentRow()].values[0], 0.4);
+    QCOMPARE(action(*w, "Play")->shortcut(), QKeySequence(Qt::Key_F5));
+    QCOMPARE(action(*w, "Step")->shortcut(), QKeySequence(Qt::Key_F6));
+    QCOMPARE(action(*w, "Stop")->shortcut(), QKeySequence(Qt::Key_Escape));
+    QVERIFY(!action(*w, "Capture")->shortcut().isEmpty());
+  }
+
+  void exportKmeAndReopen() {
+    QTemporaryDir dir;
+    auto w = window();
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    const QString out = dir.filePath(QStringLiteral("wave.kme"));
+    QVERIFY(w->files()->exportFile(FileActions::ExportKind::originalKme, out));
+    auto w2 = window();
+    QVERIFY(w2->files()->openPath(out));
+    QVERIFY(maxDifference(w2->document()->motion(), w->document()->motion()) < 1e-6);
+    QCOMPARE(w2->document()->robot().name, std::string("nao-rc"));
+    // save as and re-open in the native format keeps names and times exactly
+    QVERIFY(w->files()->saveTo(dir.filePath(QStringLiteral("copy.kmotion"))));
+    QVERIFY(!w->document()->isDirty());
+    auto copy = readFile(dir.filePath(QStringLiteral("copy.kmotion")));
+    QVERIFY(copy == w->document()->motion());
+  }
+
+  void mirroredAndTimeScaledExport() {
+    QTemporaryDir dir;
+    auto w = window();
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    const auto& robot = w->document()->robot();
+    const auto expected = kme::mirror(w->document()->motion(), robot);
+    QVERIFY(w->files()->exportFile(FileActions::ExportKind::mirrored, dir.filePath(QStringLiteral("m.kmotion"))));
+    QVERIFY(readFile(dir.filePath(QStringLiteral("m.kmotion"))) == expected);
+    QVERIFY(w->files()->exportFile(FileActions::ExportKind::mirrored, dir.filePath(QStringLiteral("m.kme"))));
+    QVERIFY(maxDifference(readFile(dir.filePath(QStringLiteral("m.kme")), &robot), expected) < 1e-6);
+    // scaled times written into the file, or the nominal ones
+    w->files()->askTimeScale = [](double) { return std::optional<double>(2.0); };
+    QVERIFY(w->files()->exportFile(FileActions::ExportKind::timeScaled, dir.filePath(QStringLiteral("s.kme"))));
+    auto scaled = readFile(dir.filePath(QStringLiteral("s.kme")), &robot);
+    QVERIFY(maxDifference(scaled, kme::scale_time(w->document()->motion(), 2.0)) < 1e-6);
+    QVERIFY(w->files()->exportFile(FileActions::ExportKind::timeScaled, dir.filePath(QStringLiteral("n.kme")), 1.0));
+    QVERIFY(maxDifference(readFile(dir.filePath(QStringLiteral("n.kme")), &robot), w->document()->motion()) < 1e-6);
+    QVERIFY(!w->document()->isDirty());  // exporting leaves the document as it is
+  }
+
+  void recoversAfterCrash() {
+    auto crashed = window();
+    QVERIFY(crashed->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    crashed->document()->setAutosaveInterval(50);
+    action(*crashed, "Store")->trigger();
+    const kme::Motion unsaved = crashed->document()->motion();
+    QVERIFY(waitFor([&] { return crashed->document()->recovery().hasAutosave(); }, 3000));
+    QVERIFY(QFile::exists(crashed->document()->recovery().sessionMotionFile()));
+    crashed->document()->recovery().abandon();  // the process "dies": files stay, the lock goes
+    crashed.reset();
+
+    auto w = window();
+    QVERIFY(w->messages()->recoveryOffered());
+    QVERIFY(w->messages()->findChild<QLabel*>() != nullptr);
+    w->messages()->recoverButton()->click();
+    QVERIFY(w->document()->motion() == unsaved);
+    QVERIFY(w->document()->isDirty());
+    QCOMPARE(QFileInfo(w->document()->filePath()).fileName(), QStringLiteral("wave.kmotion"));
+    QVERIFY(!w->messages()->recoveryOffered());
+    QVERIFY(w->messages()->text().contains(QStringLiteral("Recovered")));
+    // the recovered work is this session's now: a third editor is not offered it
+    auto third = window();
+    QVERIFY(!third->messages()->recoveryOffered());
+  }
+
+  void anyRobot() {
+    QTemporaryDir dir;
+    auto w = window();
+    QVERIFY(w->files()->chooseRobot(writeArmRobot(dir)));
+    QCOMPARE(w->document()->robot().size(), std::size_t(6));
+    QCOMPARE(w->sliders()->sliderCount(), 6);
+    QCOMPARE(w->sliders()->findChildren<QSlider*>().size(), 6);
+    QCOMPARE(w->couplings()->pairCount(), 0);
+    action(*w, "Store")->trigger();
+    QCOMPARE(w->document()->motion().poses[0].values.size(), std::size_t(6));
+    QCOMPARE(w->sequence()->model()->columnCount(), PoseTableModel::firstJointColumn + 6);
+    for (const char* name : {"nao-academics", "nao-v6", "nao-rc"}) {
+      QVERIFY(w->files()->chooseRobot(QLatin1String(name)));
+      auto found = kme::find_robot(name);
+      QCOMPARE(w->sliders()->sliderCount(), static_cast<int>(found.robot->size()));
+    }
+    // the slider area scrolls instead of growing the window
+    QVERIFY(w->sliders()->findChild<QScrollArea*>() != nullptr);
+  }
+
+  void badFileShowsDiagnostics() {
+    QTemporaryDir dir;
+    const QString bad = dir.filePath(QStringLiteral("bad.kme"));
+    QFile f(bad);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("play%1%2%oops\n");
+    f.close();
+    auto w = window();
+    QVERIFY(!w->files()->openPath(bad));
+    const QString text = w->messages()->text();
+    QVERIFY2(text.contains(QStringLiteral("bad.kme:1")), qPrintable(text));
+    QVERIFY(w->statusBar()->currentMessage().contains(QStringLiteral("Cannot open bad.kme")));
+    QCOMPARE(w->document()->poseCount(), 0);
+  }
+
+  void unsavedChangesPrompt() {
+    QTemporaryDir dir;
+    auto w = window();
+    action(*w, "Store")->trigger();
+    int asked = 0;
+    w->files()->askSave = [&](const QString&) {
+      ++asked;
+      return FileActions::Answer::cancel;
+    };
+    QVERIFY(!w->files()->openPath(dataFile(QStringLiteral("motions/bow.kmotion"))));
+    QCOMPARE(asked, 1);
+    QCOMPARE(w->document()->poseCount(), 1);
+    w->files()->askSave = [](const QString&) { return FileActions::Answer::save; };
+    w->files()->askPath = [&](const QString&, const QString&, bool, const QString&) { return dir.filePath(QStringLiteral("kept")); };
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/bow.kmotion"))));
+    QVERIFY(QFile::exists(dir.filePath(QStringLiteral("kept.kmotion"))));
+    QCOMPARE(readFile(dir.filePath(QStringLiteral("kept.kmotion"))).poses.size(), std::size_t(1));
+  }
+
+  void dropAFileToOpenIt() {
+    auto w = window();
+    QMimeData mime;
+    mime.setUrls({QUrl::fromLocalFile(dataFile(QStringLiteral("motions/squat.kmotion")))});
+    QDragEnterEvent enter(QPoint(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(w.get(), &enter);
+    QVERIFY(enter.isAccepted());
+    QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(w.get(), &drop);
+    QCOMPARE(QFileInfo(w->document()->filePath()).fileName(), QStringLiteral("squat.kmotion"));
+  }
+
+  void recentFiles() {
+    auto w = window();
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/bow.kmotion"))));
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    auto recent = w->files()->recentFiles();
+    QVERIFY(recent.size() >= 2);
+    QCOMPARE(QFileInfo(recent[0]).fileName(), QStringLiteral("wave.kmotion"));
+    QCOMPARE(QFileInfo(recent[1]).fileName(), QStringLiteral("bow.kmotion"));
+  }
+};
+
+int runOfflineTests(int argc, char** argv) {
+  OfflineTest t;
+  return QTest::qExec(&t, argc, argv);
+}
+
+}  // namespace kme::editor::test
+
+#include "offline_test.moc"

@@ -1,0 +1,308 @@
+// Online: the editor against a real kme-server (kme::testing::ServerProcess), observed through a
+// second kme::client::Connection.
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include <QAction>
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QProcess>
+#include <QRadioButton>
+#include <QSignalSpy>
+#include <QSlider>
+#include <QTableView>
+#include <QTableWidget>
+#include <QTcpServer>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QUndoStack>
+
+#include "document.hpp"
+#include "file_actions.hpp"
+#include "kme/client/client.hpp"
+#include "kme/testing/server_process.hpp"
+#include "main_window.hpp"
+#include "panels/message_panel.hpp"
+#include "panels/playback_panel.hpp"
+#include "panels/sensor_panel.hpp"
+#include "panels/sequence_panel.hpp"
+#include "panels/slider_panel.hpp"
+#include "panels/stiffness_panel.hpp"
+#include "pose_table_model.hpp"
+#include "robot_controller.hpp"
+#include "robot_link.hpp"
+#include "test_util.hpp"
+
+namespace kme::editor::test {
+
+namespace {
+using namespace std::chrono_literals;
+using kme::testing::ServerProcess;
+
+const std::vector<std::string> idealArgs = {"--robot", "nao-rc", "--backend", "ideal"};
+
+bool serverBuilt() { return QFileInfo::exists(QStringLiteral(KME_SERVER_BINARY)); }
+
+std::unique_ptr<MainWindow> editor() {
+  auto w = std::make_unique<MainWindow>();
+  w->files()->askSave = [](const QString&) { return FileActions::Answer::discard; };
+  return w;
+}
+
+bool connectEditor(MainWindow& w, int port) {
+  w.connectTo(QStringLiteral("127.0.0.1"), port);
+  if (!waitFor([&] { return w.link()->isConnected(); }, 10000)) return false;
+  if (!w.link()->anyStiff() || w.link()->stiffness().empty()) w.stiffness()->onButton()->click();
+  return waitFor([&] { return w.link()->anyStiff(); }, 3000);
+}
+
+QAction* action(MainWindow& w, const char* name) {
+  return w.findChild<QAction*>(QStringLiteral("action") + QLatin1String(name));
+}
+
+void selectRow(MainWindow& w, int row) {
+  auto* view = w.sequence()->table();
+  view->selectionModel()->setCurrentIndex(view->model()->index(row, 0),
+                                          QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+}
+
+double maxDiff(const std::vector<double>& a, const kme::PoseValues& b) {
+  if (a.size() != b.size()) return 1e9;
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (b[i]) d = std::max(d, std::abs(a[i] - *b[i]));
+  return d;
+}
+
+struct Observer {
+  kme::client::Connection c;
+  bool ok = false;
+  explicit Observer(int port) { ok = c.connect("127.0.0.1", port, 3s) && c.hello("editor_test observer"); }
+  std::vector<double> target() {
+    auto t = c.get_target();
+    return t ? *t : std::vector<double>();
+  }
+  std::vector<double> pose() {
+    auto t = c.get_pose();
+    return t ? *t : std::vector<double>();
+  }
+};
+
+#define NEED_SERVER(s)                                                                      \
+  if (!serverBuilt()) QSKIP("kme-server is not built");                                      \
+  QVERIFY2((s).ok(), ("kme-server did not start: " + (s).first_line()).c_str())
+}  // namespace
+
+class OnlineTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void init() { clearRecoveryDir(); }
+
+  void sliderChangesReachTheServerCoalesced() {
+    ServerProcess server(idealArgs);
+    NEED_SERVER(server);
+    auto w = editor();
+    QVERIFY(connectEditor(*w, server.port()));
+    Observer obs(server.port());
+    QVERIFY(obs.ok);
+    w->sliders()->spinBox(0)->setValue(0.5);  // HeadYaw
+    QVERIFY(waitFor([&] { auto t = obs.target(); return !t.empty() && std::abs(t[0] - 0.5) < 1e-6; }, 3000));
+
+    // a fast drag: 150 changes, 2 ms apart; the link sends the newest at most every 20 ms
+    const quint64 before = w->link()->targetsSent();
+    auto* slider = w->sliders()->slider(0);
+    QElapsedTimer clock;
+    clock.start();
+    slider->setSliderDown(true);
+    for (int i = 0; i < 150; ++i) {
+      slider->setValue(-i * 5);
+      QTest::qWait(2);
+    }
+    slider->setSliderDown(false);
+    const double last = -149 * 5 / SliderPanel::sliderScale;
+    QVERIFY(waitFor([&] { auto t = obs.target(); return !t.empty() && std::abs(t[0] - last) < 1e-6; }, 3000));
+    const quint64 sent = w->link()->targetsSent() - before;
+    const quint64 allowed = static_cast<quint64>(clock.elapsed() / w->link()->targetInterval()) + 3;
+    QVERIFY2(sent >= 2 && sent <= allowed, qPrintable(QStringLiteral("sent %1 targets, allowed %2").arg(sent).arg(allowed)));
+    QVERIFY(sent < 150);
+    QCOMPARE(w->document()->undoStack()->count(), 2);  // the spin box edit, and the drag as one step
+  }
+
+  void captureStoreInsertUpdateSendAndExport() {
+    ServerProcess server(idealArgs);
+    NEED_SERVER(server);
+    auto w = editor();
+    QVERIFY(connectEditor(*w, server.port()));
+    Observer obs(server.port());
+    QVERIFY(obs.ok);
+    // someone moves the robot (the observer, as a person holding it would)
+    auto robot = w->document()->robot();
+    kme::PoseValues moved = kme::Pose::full(robot.rest_pose());
+    moved[0] = 0.3;
+    moved[robot.index_of("LShoulderPitch")] = 0.8;
+    QVERIFY(obs.c.take_control());
+    QVERIFY(obs.c.go_to(moved, 0.3));
+    QVERIFY(waitFor([&] { return maxDiff(obs.pose(), moved) < 1e-3; }, 5000));
+    QVERIFY(obs.c.release_control());
+
+    action(*w, "Capture")->trigger();
+    QVERIFY(waitFor([&] { return w->document()->poseCount() == 1; }, 3000));
+    QVERIFY(maxDiff(w->document()->pose(), moved) < 1e-3);
+    QVERIFY(maxDiff(w->document()->pose(), w->document()->motion().poses[0].values) < 1e-12);
+    w->sliders()->spinBox(0)->setValue(-0.4);
+    action(*w, "Store")->trigger();
+    selectRow(*w, 0);
+    QCOMPARE(w->document()->jointValue(0), w->document()->motion().poses[0].values[0].value());
+    w->sliders()->spinBox(1)->setValue(0.2);
+    action(*w, "Insert")->trigger();
+    QCOMPARE(w->document()->poseCount(), 3);
+    QCOMPARE(w->document()->motion().poses[1].values[1].value(), 0.2);
+    w->sliders()->spinBox(1)->setValue(-0.25);
+    action(*w, "Update")->trigger();
+    QCOMPARE(w->document()->motion().poses[1].values[1].value(), -0.25);
+
+    // "send selected pose to robot"
+    w->sequence()->sendSelectedBox()->setChecked(true);
+    selectRow(*w, 2);
+    const auto want = w->document()->motion().poses[2].values;
+    QVERIFY(waitFor([&] { return maxDiff(obs.target(), want) < 1e-6; }, 5000));
+
+    QTemporaryDir dir;
+    const QString out = dir.filePath(QStringLiteral("captured.kme"));
+    QVERIFY(w->files()->exportFile(FileActions::ExportKind::originalKme, out));
+    auto w2 = editor();
+    QVERIFY(w2->files()->openPath(out));
+    QVERIFY(maxDifference(w2->document()->motion(), w->document()->motion()) < 1e-6);
+  }
+
+  void playContinuousStepAndStop() {
+    ServerProcess server(idealArgs);
+    NEED_SERVER(server);
+    auto w = editor();
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    QVERIFY(connectEditor(*w, server.port()));
+    Observer obs(server.port());
+    QVERIFY(obs.ok);
+    const int last = w->document()->poseCount() - 1;
+
+    // continuous, from the first pose, at time scale 0.5: the table cursor follows
+    w->playback()->timeScaleBox()->setValue(0.5);
+    selectRow(*w, 0);
+    QSignalSpy cursor(w->controller(), &RobotController::cursorChanged);
+    action(*w, "Play")->trigger();
+    QCOMPARE(w->controller()->playing(), RobotController::Playing::motion);
+    QVERIFY(waitFor([&] { return w->controller()->playing() == RobotController::Playing::idle; }, 20000));
+    QList<int> rows;
+    for (const auto& args : cursor) rows << args.at(0).toInt();
+    QVERIFY2(rows.size() >= 4, qPrintable(QStringLiteral("cursor rows: %1").arg(rows.size())));
+    for (int i = 1; i < rows.size(); ++i) QVERIFY(rows[i] >= rows[i - 1]);
+    QCOMPARE(rows.last(), last);
+    QCOMPARE(w->sequence()->model()->cursorRow(), last);
+    QVERIFY(maxDiff(obs.target(), w->document()->motion().poses[last].values) < 1e-6);
+
+    // step: one transition per click, the selection and the cursor move on
+    selectRow(*w, 1);
+    action(*w, "Step")->trigger();
+    QCOMPARE(w->document()->currentRow(), 2);
+    QCOMPARE(w->controller()->cursor(), 2);
+    QVERIFY(waitFor([&] { return w->controller()->playing() == RobotController::Playing::idle; }, 5000));
+    QVERIFY(waitFor([&] { return maxDiff(obs.pose(), w->document()->motion().poses[2].values) < 1e-3; }, 1000));
+    action(*w, "Step")->trigger();
+    QCOMPARE(w->document()->currentRow(), 3);
+    QVERIFY(waitFor([&] { return w->controller()->playing() == RobotController::Playing::idle; }, 5000));
+    QVERIFY(waitFor([&] { return maxDiff(obs.pose(), w->document()->motion().poses[3].values) < 1e-3; }, 1000));
+
+    // stop at any time: the robot holds where it is
+    w->playback()->timeScaleBox()->setValue(2.0);
+    selectRow(*w, 0);
+    action(*w, "Play")->trigger();
+    QTest::qWait(800);
+    action(*w, "Stop")->trigger();
+    QCOMPARE(w->controller()->playing(), RobotController::Playing::idle);
+    QTest::qWait(300);
+    const auto held = obs.pose();
+    QTest::qWait(500);
+    QVERIFY(maxDiff(obs.pose(), kme::Pose::full(held)) < 1e-6);
+    QVERIFY(maxDiff(held, w->document()->motion().poses[last].values) > 1e-3);  // stopped on the way
+  }
+
+  void robotButtonStoresThePose() {
+    ServerProcess server(idealArgs);
+    NEED_SERVER(server);
+    auto w = editor();
+    QVERIFY(connectEditor(*w, server.port()));
+    Observer obs(server.port());
+    QVERIFY(obs.ok);
+    QVERIFY(obs.c.button("chest"));
+    QVERIFY(waitFor([&] { return w->document()->poseCount() == 1; }, 3000));
+    QVERIFY(w->messages()->text().contains(QStringLiteral("button")));
+  }
+
+  void refusedValueIsShown() {
+    ServerProcess server(idealArgs);
+    NEED_SERVER(server);
+    auto w = editor();
+    QVERIFY(connectEditor(*w, server.port()));
+    Observer obs(server.port());
+    QVERIFY(obs.ok);
+    QVERIFY(obs.c.take_control());
+    w->sliders()->spinBox(0)->setValue(0.1);
+    QVERIFY(waitFor([&] { return w->messages()->text().contains(QStringLiteral("another client controls")); }, 3000));
+  }
+
+  void sensorsUpdateWithTheSimulator() {
+    ServerProcess server({"--robot", "nao-rc", "--backend", "sim"});
+    NEED_SERVER(server);
+    auto w = editor();
+    w->connectTo(QStringLiteral("127.0.0.1"), server.port());
+    QVERIFY(waitFor([&] { return w->link()->isConnected(); }, 10000));
+    QVERIFY(waitFor([&] { return w->sensors()->updates() >= 3 && w->sensors()->table()->rowCount() > 5; }, 5000));
+    QVERIFY(!w->sensors()->table()->findItems(QStringLiteral("accel.z"), Qt::MatchExactly).isEmpty());
+  }
+
+  void reconnectsAfterTheServerRestarts() {
+    if (!serverBuilt()) QSKIP("kme-server is not built");
+    QTcpServer probe;
+    QVERIFY(probe.listen(QHostAddress::LocalHost, 0));
+    const int port = probe.serverPort();
+    probe.close();
+    auto start = [&](QProcess& p) {
+      p.start(QStringLiteral(KME_SERVER_BINARY), {QStringLiteral("--robot"), QStringLiteral("nao-rc"), QStringLiteral("--backend"),
+                                                  QStringLiteral("ideal"), QStringLiteral("--port"), QString::number(port),
+                                                  QStringLiteral("--port-tries"), QStringLiteral("1")});
+      return p.waitForStarted() && waitFor([&] { return p.canReadLine() || p.state() != QProcess::Running; }, 10000) &&
+             p.readLine().startsWith("listening on");
+    };
+    QProcess first;
+    QVERIFY(start(first));
+    auto w = editor();
+    QVERIFY(connectEditor(*w, port));
+    first.terminate();
+    QVERIFY(first.waitForFinished(5000));
+    QVERIFY(waitFor([&] { return w->link()->state() == LinkState::reconnecting; }, 5000));
+    QVERIFY(w->messages()->text().contains(QStringLiteral("is gone")));
+    QProcess second;
+    QVERIFY(start(second));
+    QVERIFY(waitFor([&] { return w->link()->isConnected(); }, 10000));
+    if (!w->link()->anyStiff()) w->stiffness()->onButton()->click();
+    QVERIFY(waitFor([&] { return w->link()->anyStiff(); }, 3000));
+    Observer obs(port);
+    QVERIFY(obs.ok);
+    w->sliders()->spinBox(0)->setValue(-0.6);
+    QVERIFY(waitFor([&] { auto t = obs.target(); return !t.empty() && std::abs(t[0] + 0.6) < 1e-6; }, 3000));
+    second.terminate();
+    second.waitForFinished(5000);
+  }
+};
+
+int runOnlineTests(int argc, char** argv) {
+  OnlineTest t;
+  return QTest::qExec(&t, argc, argv);
+}
+
+}  // namespace kme::editor::test
+
+#include "online_test.moc"

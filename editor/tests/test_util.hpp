@@ -1,0 +1,27 @@
+// Helpers shared by the editor tests.
+#pragma once
+
+#include <functional>
+
+#include <QString>
+#include <QTemporaryDir>
+
+#include "kme/motion.hpp"
+
+namespace kme::editor::test {
+
+QString dataFile(const QString& relative);    // in data/ of the source tree
+QString legacyFile(const QString& relative);  // in /work/shared/legacy/kouretes
+// a 6-joint arm description (no Nao names, no chains) in dir; returns its path
+QString writeArmRobot(const QTemporaryDir& dir);
+// the largest |a-b| over every set value (and 1e9 when the shapes differ)
+double maxDifference(const kme::Motion& a, const kme::Motion& b);
+// spins the event loop until pred() or timeout
+bool waitFor(const std::function<bool()>& pred, int timeoutMs = 5000);
+// removes every autosave of earlier test runs
+void clearRecoveryDir();
+
+int runOfflineTests(int argc, char** argv);
+int runOnlineTests(int argc, char** argv);
+
+}  // namespace kme::editor::test
