@@ -20,7 +20,7 @@ have_display() { [ -n "${DISPLAY:-}" ] && { command -v xdpyinfo >/dev/null || re
 
 # the simulated Nao: MuJoCo physics behind kme-server, on the first free port from 50000
 view=()
-have_display && view=(--view)
+have_display && "$bin/kme-server" --help 2>/dev/null | grep -q -- '--view' && view=(--view)
 log "starting the simulated Nao: kme-server --robot nao-rc --backend sim ${view[*]}"
 "$bin/kme-server" --robot nao-rc --backend sim "${view[@]}" > "$out/server.out" 2> "$out/server.log" &
 server_pid=$!

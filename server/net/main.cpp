@@ -1,7 +1,11 @@
 // kme-server: owns the robot (a backend behind the control loop) and serves KME clients over TCP
-// (docs/protocol.md).
+// (docs/protocol.md). With --view the main thread shows the robot in a window (GLFW wants the main
+// thread) and the network runs in a second thread; closing the window leaves the server running.
+#include <atomic>
 #include <cmath>
 #include <iostream>
+#include <memory>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -9,12 +13,50 @@
 #include "kme/server/control_loop.hpp"
 #include "kme/server/hardware.hpp"
 #include "kme/server/net/server.hpp"
+#ifdef KME_HAVE_VIEWER
+#include "kme/server/viewer.hpp"
+#endif
+
+namespace {
+
+// serves until stopped (signal), with the viewer window on this thread when --view got one
+void serve(kme::server::NetServer& server, kme::server::ControlLoop& loop, const std::string& backend, bool view) {
+  if (!view) return (void)server.run();
+#ifdef KME_HAVE_VIEWER
+  std::string error;
+  auto viewer = kme::server::Viewer::open(loop, {backend, "kme-server: " + loop.robot().name + " (" + backend + ")"},
+                                          &error);
+  if (!viewer) {
+    std::cerr << "kme-server: " << error << "; running without the viewer" << std::endl;
+    return (void)server.run();
+  }
+  std::atomic<bool> served{false};
+  std::thread net([&] {
+    server.run();
+    served = true;
+  });
+  if (viewer->run([&] { return !served.load(); }))
+    std::cerr << "kme-server: viewer closed; still serving (stop with Ctrl+C)" << std::endl;
+  viewer.reset();
+  net.join();
+#else
+  (void)loop;
+  (void)backend;
+  std::cerr << "kme-server: --view: this kme-server was built without the viewer (GLFW not found at build time; "
+               "apt install libglfw3-dev and rebuild); running without the viewer"
+            << std::endl;
+  server.run();
+#endif
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::string robot_name = "nao-rc";
   std::string backend = "sim";
   kme::server::NetOptions net;
   kme::server::LoopOptions loop_options;
+  bool view = false;
 
   CLI::App app{"kme-server: drives a robot (simulated or ideal) for KME clients over TCP"};
   app.set_version_flag("--version", std::string(KME_SERVER_VERSION));
@@ -32,6 +74,9 @@ int main(int argc, char** argv) {
   app.add_option("--velocity-scale", loop_options.velocity_scale, "fraction of each joint's maximum velocity allowed")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
+  app.add_flag("--view", view,
+               "show the robot live in a window (sim: the physics; ideal: the kinematic pose); "
+               "closing it leaves the server running");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -71,7 +116,7 @@ int main(int argc, char** argv) {
   std::cerr << "kme-server: " << loaded.robot->name << " (" << loaded.robot->size() << " joints) on " << backend
             << " at " << loop_options.rate_hz << " Hz, listening on " << server.address() << std::endl;
 
-  server.run();
+  serve(server, loop, backend, view);
   // the robot holds where it is, then the hardware is deactivated
   loop.hold();
   if (!loop.snapshot().hardware_failed) loop.wait_cycles(2);

@@ -310,6 +310,7 @@ int MujocoSim::step(double seconds) {
 
 double MujocoSim::time() const { return d_->time; }
 double MujocoSim::timestep() const { return m_->opt.timestep; }
+std::span<const double> MujocoSim::qpos() const { return {d_->qpos, static_cast<std::size_t>(m_->nq)}; }
 
 void MujocoSim::refresh() {
     for (int j = 0; j < joint_count(); ++j) {

@@ -2,8 +2,11 @@
 // mapped to the sim's by name; sim joints the description lacks (hands and wrists of the 22-joint
 // nao-rc) are held at the sim's rest pose with full stiffness. write() sets targets and stiffness
 // and advances the simulation by one period (the sim carries the remainder of whole timesteps).
+// After each step the whole qpos is mirrored into a preallocated buffer for viewers (try_lock).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <vector>
 
 #include "backends.hpp"
@@ -48,6 +51,11 @@ class SimBackend final : public RobotHardware {
       map_[i] = s;
       mapped_[static_cast<std::size_t>(s)] = true;
     }
+    {
+      std::lock_guard lock(mirror_mutex_);
+      mirror_qpos_.assign(sim_->qpos().size(), 0.0);
+      mirror_valid_ = false;
+    }
     sensor_names_ = {"accel.x",  "accel.y",  "accel.z",  "gyro.x",   "gyro.y",   "gyro.z",
                      "angle.x",  "angle.y",  "fsr.l.fl", "fsr.l.fr", "fsr.l.rl", "fsr.l.rr",
                      "fsr.r.fl", "fsr.r.fr", "fsr.r.rl", "fsr.r.rr", "sim.torso_height",
@@ -64,6 +72,7 @@ class SimBackend final : public RobotHardware {
     // the description lacks stay like that
     sim_->reset();
     button_.clear();
+    publish();
     return ReturnType::ok;
   }
 
@@ -104,6 +113,7 @@ class SimBackend final : public RobotHardware {
       sim_->set_stiffness(map_[i], command.stiffness[i]);
     }
     sim_->step(period);
+    publish();
     return ReturnType::ok;
   }
 
@@ -129,12 +139,36 @@ class SimBackend final : public RobotHardware {
 
   void press_button(const std::string& name) override { button_.press(name); }
 
+  bool copy_sim_state(std::vector<double>& qpos, double& time) const override {
+    std::lock_guard lock(mirror_mutex_);
+    if (!mirror_valid_) return false;
+    qpos.assign(mirror_qpos_.begin(), mirror_qpos_.end());
+    time = mirror_time_;
+    return true;
+  }
+
  private:
   std::unique_ptr<MujocoSim> sim_;
   std::vector<int> map_;       // robot joint (wire order) -> sim joint
   std::vector<bool> mapped_;   // per sim joint
   std::vector<std::string> sensor_names_;
   PendingButton button_;
+  // the viewer's mirror: sized by on_configure, filled by the control thread (never waits)
+  mutable std::mutex mirror_mutex_;
+  std::vector<double> mirror_qpos_;
+  double mirror_time_ = 0;
+  bool mirror_valid_ = false;
+
+  // control thread: copy the state unless a reader is copying it right now (then skip a cycle)
+  void publish() noexcept {
+    std::unique_lock lock(mirror_mutex_, std::try_to_lock);
+    if (!lock.owns_lock()) return;
+    const auto q = sim_->qpos();
+    if (q.size() != mirror_qpos_.size()) return;
+    std::copy(q.begin(), q.end(), mirror_qpos_.begin());
+    mirror_time_ = sim_->time();
+    mirror_valid_ = true;
+  }
 };
 
 }  // namespace

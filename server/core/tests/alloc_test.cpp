@@ -68,8 +68,11 @@ void exercise(Rig& rig) {
     rig.loop->go_to(only(n, {{hy, -0.5}, {lsp, 0.5}}), 0.3, &planned);
     rig.loop->wait_cycles(10);
     rig.loop->run_motion(m, 1.5, 0, &planned);
+    std::vector<double> qpos;  // what a viewer copies, while the loop publishes it
+    double sim_time = 0;
     for (int k = 0; k < 20; ++k) {
       (void)rig.loop->snapshot();
+      (void)rig.loop->copy_sim_state(qpos, sim_time);
       rig.loop->wait_cycles(1);
     }
     rig.loop->hold();

@@ -139,6 +139,7 @@ class RecordingHardware final : public RobotHardware {
   bool hand_release(int j) override { return inner_->hand_release(j); }
   bool supports_hand() const override { return inner_->supports_hand(); }
   void press_button(const std::string& name) override { inner_->press_button(name); }
+  bool copy_sim_state(std::vector<double>& q, double& t) const override { return inner_->copy_sim_state(q, t); }
 
  private:
   std::unique_ptr<RobotHardware> inner_;

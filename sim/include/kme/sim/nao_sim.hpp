@@ -95,6 +95,10 @@ public:
     bool fallen() const;          // torso up axis more than 45 degrees from vertical
     double total_mass() const;    // kg
 
+    // The whole MuJoCo qpos (model nq values: root free joint, then the hinges in tree order),
+    // e.g. to mirror the state into a viewer's own mjData. Valid after load, reset and step.
+    std::span<const double> qpos() const;
+
     // Raw MuJoCo access (e.g. for a viewer). Do not change the model's structure.
     const mjModel_* model() const { return m_; }
     const mjData_* data() const { return d_; }

@@ -1,0 +1,18 @@
+# kme_server_viewer: kme-server --view, a window showing the robot the control loop drives (GLFW +
+# MuJoCo's own renderer). Optional: without GLFW (Debian: libglfw3-dev) or OpenGL, kme-server is
+# built without it and --view says so.
+find_package(glfw3 3.3 CONFIG QUIET)
+find_package(OpenGL QUIET)
+if(NOT glfw3_FOUND OR NOT TARGET OpenGL::GL OR NOT TARGET kme_sim_mujoco)
+  message(STATUS "server/viewer: GLFW 3 or OpenGL not found (Debian: apt install libglfw3-dev): "
+                 "kme-server is built without --view")
+  return()
+endif()
+
+add_library(kme_server_viewer STATIC src/viewer.cpp)
+add_library(kme::server_viewer ALIAS kme_server_viewer)
+target_include_directories(kme_server_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(kme_server_viewer PUBLIC kme::server_core PRIVATE glfw OpenGL::GL kme_sim_mujoco)
+target_compile_features(kme_server_viewer PUBLIC cxx_std_20)
+# programs linking it know they have the viewer
+target_compile_definitions(kme_server_viewer PUBLIC KME_HAVE_VIEWER=1)
