@@ -25,6 +25,7 @@
 #include "kme/client/client.hpp"
 #include "kme/formats/motion_file.hpp"
 #include "kme/robot.hpp"
+#include "kme/testing/process.hpp"
 #include "kme/testing/server_process.hpp"
 
 namespace {
@@ -44,30 +45,13 @@ std::vector<std::string> ideal(const std::string& time_factor) {
   return {"--robot", "nao-rc", "--backend", "ideal", "--time-factor", time_factor};
 }
 
+using kme::testing::free_port;
+using kme::testing::slurp;
+
 struct KmeRun {
   int code = -1;
   std::string out, err;
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int free_port() {
-  int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  int port = ntohs(a.sin_port);
-  close(fd);
-  return port;
-}
 
 // the last "ELAPSED/TOTAL s" of kme play's progress output
 double total_seconds(const std::string& err) {
@@ -111,44 +95,16 @@ class CliRobot : public ::testing::Test {
 
   // starts kme with these arguments (stdin /dev/null, stdout/stderr to files); returns its pid
   pid_t spawn(const std::vector<std::string>& args, const std::string& tag) const {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    const std::string out = path(tag + ".out"), err = path(tag + ".err");
-    posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<std::string> all = {KME_EXE};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = -1;
-    int rc = posix_spawn(&pid, KME_EXE, &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) ADD_FAILURE() << "cannot run " << KME_EXE << ": " << std::strerror(rc);
-    return rc == 0 ? pid : -1;
+    std::string error;
+    pid_t pid = kme::testing::spawn_program(KME_EXE, args, dir_, tag, &error);
+    if (pid < 0) ADD_FAILURE() << error;
+    return pid;
   }
   // waits for it (killing it after `limit`)
   KmeRun finish(pid_t pid, const std::string& tag, std::chrono::milliseconds limit = 30s) const {
-    KmeRun r;
-    if (pid <= 0) return r;
-    int status = 0;
-    auto end = Clock::now() + limit;
-    while (true) {
-      pid_t w = waitpid(pid, &status, WNOHANG);
-      if (w == pid) break;
-      if (Clock::now() > end) {
-        ADD_FAILURE() << "kme did not end in time; killed";
-        kill(pid, SIGKILL);
-        waitpid(pid, &status, 0);
-        break;
-      }
-      std::this_thread::sleep_for(5ms);
-    }
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(path(tag + ".out"));
-    r.err = slurp(path(tag + ".err"));
-    return r;
+    auto run = kme::testing::finish_program(pid, dir_, tag, limit);
+    if (run.timed_out) ADD_FAILURE() << "kme did not end in time; killed";
+    return KmeRun{run.code, run.out, run.err};
   }
   KmeRun kme(const std::vector<std::string>& args) const { return finish(spawn(args, "run"), "run"); }
 

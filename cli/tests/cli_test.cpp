@@ -16,6 +16,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "kme/testing/process.hpp"
 #include <nlohmann/json.hpp>
 
 #include "kme/formats/motion_file.hpp"
@@ -39,22 +41,13 @@ const std::vector<std::string> samples = {"getup.kme", "KickForwardLeft.kme", "z
   }                                                                              \
   static_assert(true)
 
+using kme::testing::slurp;
+using kme::testing::spit;
+
 struct Result {
   int code = -1;
   std::string out, err;
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void spit(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
 
 int count_lines(const std::string& text) {
   int n = 0;
@@ -96,32 +89,10 @@ class Cli : public ::testing::Test {
 
   // run kme with these arguments; stdin is /dev/null, stdout and stderr are captured
   Result kme(const std::vector<std::string>& args) const {
-    const std::string out_file = path(".stdout"), err_file = path(".stderr");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<std::string> all = {KME_EXE};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    Result r;
-    pid_t pid = 0;
-    int rc = posix_spawn(&pid, KME_EXE, &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) {
-      ADD_FAILURE() << "cannot run " << KME_EXE << ": " << std::strerror(rc);
-      return r;
-    }
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(out_file);
-    r.err = slurp(err_file);
-    return r;
+    std::string error;
+    auto run = kme::testing::finish_program(kme::testing::spawn_program(KME_EXE, args, dir_, "run", &error), dir_, "run");
+    if (!error.empty()) ADD_FAILURE() << error;
+    return Result{run.code, run.out, run.err};
   }
 
   json kme_json(const std::vector<std::string>& args, int expected_code = 0) const {

@@ -12,6 +12,7 @@
 
 #include "kme/client/client.hpp"
 #include "kme/robot.hpp"
+#include "kme/testing/process.hpp"
 #include "kme/testing/server_process.hpp"
 
 namespace {
@@ -65,20 +66,6 @@ bool reaches(Connection& c, const std::vector<double>& want, double tol = 0.01, 
     std::this_thread::sleep_for(10ms);
   }
   return false;
-}
-
-int free_port() {
-  int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  int port = ntohs(a.sin_port);
-  close(fd);
-  return port;
 }
 
 // ---- addresses ------------------------------------------------------------------------------
@@ -142,7 +129,7 @@ TEST(Events, TypedViews) {
 
 TEST(Client, ConnectionRefused) {
   Connection c;
-  auto r = c.connect("127.0.0.1", free_port(), 2s);
+  auto r = c.connect("127.0.0.1", kme::testing::free_port(), 2s);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().kind, Error::Kind::connect);
   EXPECT_EQ(r.error().text, "connection refused");
