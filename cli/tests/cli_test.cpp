@@ -479,7 +479,9 @@ TEST_F(Cli, CheckFindingsExitThree) {
   EXPECT_NE(r.out.find("RElbowRoll"), std::string::npos) << r.out;
   auto doc = kme_json({"check", "--json", legacy("getup.kme")}, 3);
   EXPECT_EQ(doc["robot"], "nao-rc");
-  EXPECT_EQ(doc["findings"].size(), 3u);
+  // 3 values beyond the documented limits, and pose 4 gives the two HipYawPitch joints (one motor)
+  // values 0.012 rad apart
+  EXPECT_EQ(doc["findings"].size(), 4u);
 }
 
 TEST_F(Cli, CheckCleanMotionExitsZero) {

@@ -144,6 +144,10 @@ TEST(ExecutorLoad, NamesTheFileInErrors) {
   EXPECT_FALSE(ex.load_file("m", "/nonexistent/dir/x.kme", &err));
   EXPECT_EQ(err, "/nonexistent/dir/x.kme: cannot open file");
 
+  // a directory is a message, not an exception into the controller
+  EXPECT_FALSE(ex.load_file("m", ::testing::TempDir(), &err));
+  EXPECT_NE(err.find(": cannot"), std::string::npos) << err;
+
   // an empty file
   const std::string empty_path = ::testing::TempDir() + "kme_executor_empty.kme";
   std::FILE* f = std::fopen(empty_path.c_str(), "wb");

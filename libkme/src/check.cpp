@@ -55,6 +55,17 @@ Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, co
                  format_fixed(robot.joints[worst_joint].max_velocity, 2) + "); the transition will be stretched");
     for (std::size_t j = 0; j < robot.size(); ++j)
       if (pose.values[j] && std::isfinite(*pose.values[j])) reached[j] = *pose.values[j];
+    // joints sharing one motor cannot take different values: the robot follows the dominant one
+    for (const auto& c : robot.default_couplings) {
+      if (!c.mechanical) continue;
+      const int dom = c.left_dominant ? c.left : c.right, fol = c.left_dominant ? c.right : c.left;
+      const double want = c.kind == CouplingKind::mirrored ? -reached[dom] : reached[dom];
+      if (pose.values[fol] && std::fabs(reached[fol] - want) > 0.01)  // more than sensor noise
+        d.warn(options.file, line,
+               where + ": " + robot.joints[fol].name + " = " + format_fixed(reached[fol], 4) + " but it shares a motor with " +
+                   robot.joints[dom].name + " (" + format_fixed(reached[dom], 4) + "); the robot follows " +
+                   robot.joints[dom].name);
+    }
   }
   return d;
 }

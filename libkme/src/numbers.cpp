@@ -23,7 +23,15 @@ std::optional<double> parse_double(std::string_view text) {
   }
   double value = 0;
   auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  if (end != text.data() + text.size()) return std::nullopt;
+  if (ec == std::errc::result_out_of_range) {
+    // a number too large for a double is infinite (callers refuse it as not finite); one too
+    // small is zero, as strtod makes it
+    const bool tiny = text.find("e-") != std::string_view::npos || text.find("E-") != std::string_view::npos;
+    if (tiny) return text.front() == '-' ? -0.0 : 0.0;
+    return text.front() == '-' ? -HUGE_VAL : HUGE_VAL;
+  }
+  if (ec != std::errc()) return std::nullopt;
   return value;
 }
 
@@ -35,7 +43,9 @@ std::string format_double(double value) {
 }
 
 std::string format_fixed(double value, int decimals) {
-  char buf[64];
+  if (!std::isfinite(value)) return format_double(value);
+  // 1e308 has 309 digits before the point
+  char buf[400];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);
   if (ec != std::errc()) return "nan";
   std::string out(buf, end);
@@ -48,8 +58,10 @@ std::string format_plain(double value) {
   std::string text;
   for (int decimals = 1; decimals <= 12; ++decimals) {
     text = format_fixed(value, decimals);
-    if (auto back = parse_double(text); back && *back == value) break;
+    if (auto back = parse_double(text); back && *back == value) return text;
   }
+  // no exact short form: 12 decimals without trailing zeros ("0.1" for 0.09999999999999998)
+  while (text.size() > 2 && text.back() == '0' && text[text.size() - 2] != '.') text.pop_back();
   return text;
 }
 

@@ -110,15 +110,27 @@ std::vector<std::string> RobotDescription::joint_names() const {
 }
 
 RobotLoadResult load_robot_file(const std::string& path) {
+  RobotLoadResult result;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    result.diagnostics.error(path, 0, "is a directory, not a robot description");
+    return result;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    RobotLoadResult result;
     result.diagnostics.error(path, 0, "cannot open robot description (check the path or use a bundled robot name)");
     return result;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  auto result = load_robot_text(text.str(), path);
+  // a description is a few kilobytes; refuse what cannot be one (/dev/zero, a disk image)
+  constexpr std::size_t limit = 16u << 20;
+  std::string text(limit + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > limit) {
+    result.diagnostics.error(path, 0, "is larger than 16 MiB; not a robot description");
+    return result;
+  }
+  result = load_robot_text(text, path);
   if (result.robot) {
     result.robot->source_file = path;
     if (result.robot->name.empty()) result.robot->name = fs::path(path).stem().string();

@@ -15,7 +15,10 @@ namespace {
 
 class Reader {
  public:
-  Reader(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {}
+  Reader(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {
+    for (std::size_t i = 0; i < text_.size(); ++i)
+      if (text_[i] == '\n') newlines_.push_back(i);
+  }
 
   RobotLoadResult read();
 
@@ -23,7 +26,8 @@ class Reader {
   int line_of(const pugi::xml_node& node) const { return line_at(static_cast<std::size_t>(node.offset_debug())); }
   int line_at(std::size_t offset) const {
     if (offset > text_.size()) return 0;
-    return 1 + static_cast<int>(std::count(text_.begin(), text_.begin() + static_cast<long>(offset), '\n'));
+    // newlines before the offset, by binary search (a large file stays fast)
+    return 1 + static_cast<int>(std::lower_bound(newlines_.begin(), newlines_.end(), offset) - newlines_.begin());
   }
   static std::string text_of(const pugi::xml_node& node) {
     std::string s = node.child_value();
@@ -44,6 +48,7 @@ class Reader {
 
   std::string_view text_;
   std::string file_;
+  std::vector<std::size_t> newlines_;
   Diagnostics diags_;
 };
 

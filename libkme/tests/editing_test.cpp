@@ -248,6 +248,17 @@ TEST(Checks, LimitsTimesAndSpeedsAreWarnings) {
   EXPECT_THAT(text, HasSubstr("m.kme:3: warning: pose 3: transition time is 0"));
 }
 
+TEST(Checks, JointsSharingAMotorMustAgree) {
+  auto rc = bundled("nao-rc");
+  Motion m = test::empty_motion(rc);
+  Pose p;
+  p.values = Pose::full(rc.rest_pose());
+  p.values[rc.index_of("RHipYawPitch")] = -0.6;
+  m.poses = {p};
+  EXPECT_THAT(check_motion(m, rc).to_string(),
+              HasSubstr("pose 1: RHipYawPitch = -0.6000 but it shares a motor with LHipYawPitch (0.0000); the robot follows LHipYawPitch"));
+}
+
 TEST(Checks, RobotTargetsAreClampedAndNeverNaN) {
   auto rc = bundled("nao-rc");
   PoseValues v(rc.size(), std::nullopt);

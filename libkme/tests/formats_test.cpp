@@ -56,6 +56,14 @@ TEST(NativeFormat, OnePosePerLineForDiffs) {
   EXPECT_EQ(text, test::read_text(test::testdata("golden/partial.kmotion")));
 }
 
+TEST(NativeFormat, WithoutARobotTheJointNamesChooseOne) {
+  std::string text = R"({"format": "kme-motion", "version": 1, "joints": ["HeadYaw", "LHand"], "poses": []})";
+  auto r = read_motion_text(text, MotionFormat::native, "m.kmotion", nullptr);
+  ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
+  EXPECT_EQ(r.motion->robot, "nao-academics");
+  EXPECT_EQ(r.robot_note, "robot nao-academics chosen by its joint names");
+}
+
 TEST(NativeFormat, JointsAreMatchedByName) {
   auto rc = bundled("nao-rc");
   std::string text = R"({"format": "kme-motion", "version": 1, "robot": "nao-rc", "joints": ["RElbowRoll", "HeadYaw"],
@@ -96,7 +104,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadNative{"unknown joint", R"({"format": "kme-motion", "version": 1, "robot": "nao-rc", "joints": ["Tail"], "poses": []})",
                   "joint 'Tail' is not a joint of robot 'nao-rc'"},
         BadNative{"unknown interpolation", head + R"([{"name": "a", "time": 1, "interpolation": "magic", "values": [1]}]})",
-                  "interpolation 'magic' unknown"}),
+                  "interpolation 'magic' unknown"},
+        BadNative{"interpolation not a name", head + R"([{"name": "a", "time": 1, "interpolation": 5, "values": [1]}]})",
+                  "\"interpolation\" must be a name"},
+        BadNative{"format not a string", R"({"format": null, "version": 1})", "\"format\": expected \"kme-motion\""},
+        BadNative{"version zero", R"({"format": "kme-motion", "version": 0, "joints": [], "poses": []})",
+                  "\"version\": must be 1 or more"},
+        BadNative{"huge version", R"({"format": "kme-motion", "version": 4294967297, "joints": [], "poses": []})",
+                  "file version 4294967297 is newer"},
+        BadNative{"number beyond a double", head + R"([{"name": "a", "time": 1e400, "values": [1]}]})",
+                  "not a valid .kmotion"}),
     test::LabelName());
 
 TEST(CsvFormat, HeaderAndCumulativeTimes) {
@@ -111,6 +128,21 @@ TEST(CsvFormat, HeaderAndCumulativeTimes) {
   EXPECT_NEAR(back.motion->poses[1].time, 0.001, 1e-12);
   EXPECT_EQ(back.motion->poses[0].values, m.poses[0].values);
   EXPECT_EQ(back.motion->poses[1].values, m.poses[1].values);
+}
+
+TEST(CsvFormat, SpreadsheetFilesWithBomAndQuotes) {
+  auto r = read_motion_text("\xEF\xBB\xBF\"time\",\"HeadYaw\",HeadPitch\r\n\"0.5\", \"0.25\" ,\"-1\"\r\n", MotionFormat::csv, "m.csv", nullptr);
+  ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
+  EXPECT_FALSE(r.diagnostics.has_errors()) << r.diagnostics.to_string();
+  EXPECT_EQ(r.motion->robot, "nao-rc");
+  ASSERT_EQ(r.motion->poses.size(), 1u);
+  EXPECT_EQ(r.motion->poses[0].time, 0.5);
+  EXPECT_EQ(r.motion->poses[0].values[0], 0.25);
+  EXPECT_EQ(r.motion->poses[0].values[1], -1.0);
+  auto comma = read_motion_text("time,HeadYaw\n1,\"0,5\"\n", MotionFormat::csv, "m.csv", nullptr);
+  EXPECT_THAT(comma.diagnostics.to_string(), HasSubstr("m.csv:2: error: column 2 (HeadYaw): '0,5' is not a number"));
+  auto unknown = read_motion_text("time,Tail\n1,0\n", MotionFormat::csv, "m.csv", nullptr);
+  EXPECT_THAT(unknown.diagnostics.to_string(), HasSubstr("no bundled robot has all of these joints"));
 }
 
 TEST(CsvFormat, ChoosesTheRobotByJointNames) {

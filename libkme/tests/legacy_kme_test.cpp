@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "kme/formats/motion_file.hpp"
+#include "kme/numbers.hpp"
 #include "test_util.hpp"
 
 namespace kme {
@@ -183,6 +184,18 @@ TEST(LegacyKme, ExportFillsPartialPosesWithTheValueReached) {
   auto back = read_kme(w.text, &rc);
   EXPECT_DOUBLE_EQ(*back.motion->poses[1].values[0], 1.0);
   EXPECT_DOUBLE_EQ(*back.motion->poses[1].values[1], 0.5);
+}
+
+TEST(Numbers, OverflowIsInfiniteUnderflowIsZeroAndHugeValuesPrintInFull) {
+  EXPECT_EQ(parse_double("1e400"), HUGE_VAL);
+  EXPECT_EQ(parse_double("-1e400"), -HUGE_VAL);
+  EXPECT_EQ(parse_double("1e-400"), 0.0);
+  EXPECT_FALSE(parse_double("1e4x"));
+  auto big = format_plain(1e308);
+  EXPECT_EQ(big.find("nan"), std::string::npos);
+  EXPECT_EQ(parse_double(big), 1e308);
+  EXPECT_EQ(format_plain(0.09999999999999998), "0.1");  // no exact short form: trailing zeros dropped
+  EXPECT_EQ(format_fixed(-1e300, 1).substr(0, 3), "-10");
 }
 
 TEST(LegacyKme, ExportLosesLessThanAMicroradian) {

@@ -279,8 +279,16 @@ class Executor {
   bool load_file(const std::string& motion_name, const std::string& path, std::string* error) {
     std::ifstream in(path, std::ios::binary);
     if (!in) return detail::fail(error, path + ": cannot open file");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) return detail::fail(error, path + ": cannot read file");
+    // read in chunks with stream exceptions off: a directory or a read error is a message, never a
+    // throw into the controller; a motion file is small, so more than 64 MiB is refused
+    constexpr std::size_t limit = std::size_t(64) << 20;
+    std::string text;
+    char chunk[4096];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+      text.append(chunk, static_cast<std::size_t>(in.gcount()));
+      if (text.size() > limit) return detail::fail(error, path + ": larger than 64 MiB, not a motion file");
+    }
+    if (in.bad()) return detail::fail(error, path + ": cannot read file (is it a directory?)");
     return load_text(motion_name, text, error, path);
   }
 

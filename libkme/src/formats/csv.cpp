@@ -8,16 +8,30 @@
 namespace kme::detail {
 
 namespace {
-std::vector<std::string_view> split_commas(std::string_view line) {
-  std::vector<std::string_view> cells;
-  while (true) {
-    auto comma = line.find(',');
-    auto cell = line.substr(0, comma);
-    while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
-    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t')) cell.remove_suffix(1);
-    cells.push_back(cell);
-    if (comma == std::string_view::npos) break;
-    line.remove_prefix(comma + 1);
+// cells of one CSV line: commas separate, a cell may be "quoted" (with "" for a quote inside, as
+// spreadsheets write it), blanks around a cell are dropped
+std::vector<std::string> split_commas(std::string_view line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false, was_quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cells.back() += '"', ++i;
+      else if (c == '"') quoted = false;
+      else cells.back() += c;
+    } else if (c == '"' && cells.back().find_first_not_of(" \t") == std::string::npos) {
+      cells.back().clear();
+      quoted = was_quoted = true;
+    } else if (c == ',') {
+      cells.emplace_back();
+      was_quoted = false;
+    } else if (!(was_quoted && (c == ' ' || c == '\t'))) {
+      cells.back() += c;
+    }
+  }
+  for (auto& cell : cells) {
+    auto b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
+    cell = b == std::string::npos ? std::string() : cell.substr(b, e - b + 1);
   }
   return cells;
 }
@@ -26,6 +40,8 @@ std::vector<std::string_view> split_commas(std::string_view line) {
 MotionReadResult read_csv(std::string_view text, const std::string& file, const RobotDescription* robot) {
   MotionReadResult result;
   auto& diags = result.diagnostics;
+  // spreadsheets start UTF-8 files with a byte order mark
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.remove_prefix(3);
   auto lines = split_lines(text);
 
   // the header: first non-empty line
@@ -56,6 +72,8 @@ MotionReadResult read_csv(std::string_view text, const std::string& file, const 
     if (chosen->size() != names.size())
       result.robot_note += " (the file has " + std::to_string(names.size()) + " of its " + std::to_string(chosen->size()) + " joints)";
   }
+  if (!chosen)
+    diags.warn(file, header_line.number, "no bundled robot has all of these joints; values kept by joint name (say --robot)");
   Motion motion;
   motion.robot = chosen ? chosen->name : "";
   motion.joints = chosen ? chosen->joint_names() : names;

@@ -64,10 +64,12 @@ MotionReadResult read_motion_file(const std::string& path, const RobotDescriptio
     result.diagnostics.error(path, 0, "cannot open for reading (does it exist? is it readable?)");
     return result;
   }
-  // read at most the size limit, plus one byte to notice an oversized file
-  std::string text(max_motion_file_bytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  // read at most the size limit, plus one byte to notice an oversized file, in chunks so that a
+  // small file costs a small buffer
+  std::string text;
+  char chunk[1 << 16];
+  while (text.size() <= max_motion_file_bytes && in.read(chunk, sizeof chunk).gcount() > 0)
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
   if (text.size() > max_motion_file_bytes) {
     result.diagnostics.error(path, 0, "file is larger than " + std::to_string(max_motion_file_bytes >> 20) +
                                           " MiB; not a motion file");

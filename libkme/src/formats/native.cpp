@@ -18,7 +18,30 @@ using json = nlohmann::json;
 std::string quoted(const std::string& s) { return json(s).dump(); }
 }  // namespace
 
+namespace {
+MotionReadResult read_native_document(std::string_view text, const std::string& file, const RobotDescription* robot);
+// a string member, or "" when absent or not a string
+std::string string_member(const json& object, const char* key) {
+  auto it = object.find(key);
+  return it != object.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+}  // namespace
+
 MotionReadResult read_native(std::string_view text, const std::string& file, const RobotDescription* robot) {
+  // nlohmann reports wrong types and out-of-range numbers by throwing: never let that escape
+  try {
+    return read_native_document(text, file, robot);
+  } catch (const json::exception& e) {
+    MotionReadResult result;
+    std::string what = e.what();
+    auto bracket = what.find("] ");
+    result.diagnostics.error(file, 0, "not a valid .kmotion file: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
+    return result;
+  }
+}
+
+namespace {
+MotionReadResult read_native_document(std::string_view text, const std::string& file, const RobotDescription* robot) {
   MotionReadResult result;
   auto& diags = result.diagnostics;
   json doc;
@@ -36,13 +59,15 @@ MotionReadResult read_native(std::string_view text, const std::string& file, con
     return result;
   };
   if (!doc.is_object()) return fail("top level", "expected a JSON object");
-  if (doc.value("format", "") != native_format_name)
+  if (string_member(doc, "format") != native_format_name)
     return fail("\"format\"", "expected \"kme-motion\"; is this a KME motion file?");
   if (!doc.contains("version") || !doc["version"].is_number_integer())
     return fail("\"version\"", "missing or not a whole number");
-  if (doc["version"].get<int>() > native_version)
-    return fail("\"version\"", "file version " + std::to_string(doc["version"].get<int>()) +
-                                   " is newer than this KME reads (" + std::to_string(native_version) + "); update KME");
+  const auto version = doc["version"].get<long long>();
+  if (version < 1) return fail("\"version\"", "must be 1 or more");
+  if (version > native_version)
+    return fail("\"version\"", "file version " + std::to_string(version) + " is newer than this KME reads (" +
+                                   std::to_string(native_version) + "); update KME");
   static const std::set<std::string> known = {"format", "version", "robot", "joints", "poses", "comment"};
   for (const auto& [key, value] : doc.items())
     if (!known.count(key)) diags.warn(file, 0, "unknown key \"" + key + "\" ignored");
@@ -64,6 +89,9 @@ MotionReadResult read_native(std::string_view text, const std::string& file, con
     auto found = find_robot(robot_name);
     if (found.robot) chosen = std::move(found.robot);
     else diags.warn(file, 0, "robot '" + robot_name + "' is not a bundled robot; values kept in the file's joint order");
+  } else if ((chosen = bundled_robot_with_joints(file_joints))) {
+    // no robot named: the bundled one with these joints, as for CSV
+    result.robot_note = "robot " + chosen->name + " chosen by its joint names";
   }
   Motion motion;
   motion.robot = chosen ? chosen->name : robot_name;
@@ -95,7 +123,9 @@ MotionReadResult read_native(std::string_view text, const std::string& file, con
     if (!jp.contains("time") || !jp["time"].is_number()) return fail(where, "\"time\" missing or not a number");
     pose.time = jp["time"].get<double>();
     if (!std::isfinite(pose.time) || pose.time < 0) return fail(where, "\"time\" must be >= 0");
-    auto interp = jp.value("interpolation", std::string("linear"));
+    if (jp.contains("interpolation") && !jp["interpolation"].is_string())
+      return fail(where, "\"interpolation\" must be a name such as \"linear\"");
+    auto interp = jp.contains("interpolation") ? jp["interpolation"].get<std::string>() : std::string("linear");
     if (auto kind = parse_interpolation(interp)) pose.interpolation = *kind;
     else return fail(where, "interpolation '" + interp + "' unknown (this KME knows: linear)");
     if (!jp.contains("values") || !jp["values"].is_array()) return fail(where, "\"values\" missing or not a list");
@@ -116,6 +146,8 @@ MotionReadResult read_native(std::string_view text, const std::string& file, con
   result.robot = std::move(chosen);
   return result;
 }
+
+}  // namespace
 
 WriteResult write_native(const Motion& motion) {
   WriteResult out;

@@ -27,8 +27,8 @@ class SimBackend final : public RobotHardware {
       return ReturnType::error;
     };
     if (robot.model_file.empty())
-      return fail("sim backend: robot '" + robot.name +
-                  "' names no physics model (<model> in its description " + robot.source_file + ")");
+      return fail("sim backend: robot '" + robot.name + "' names no physics model (<model> in its description " +
+                  robot.source_file + "); use a bundled robot such as --robot nao-rc, or --backend ideal");
     std::error_code ec;
     if (!std::filesystem::is_regular_file(robot.model_file, ec))
       return fail("sim backend: physics model " + robot.model_file + " of robot '" + robot.name +
