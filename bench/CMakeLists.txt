@@ -1,9 +1,14 @@
 # benchmarks; `cmake --build <dir> --target bench` runs them and updates docs/benchmarks.md
 
+# kme_bench_report: what the benchmarks share for their reports (formatting, machine and build,
+# write_section into docs/benchmarks.md)
+add_library(kme_bench_report STATIC report.cpp)
+target_include_directories(kme_bench_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(kme_bench_report PRIVATE KME_BENCH_CONFIG="$<CONFIG>")
+
 # bench_executor: Executor::tick against a bare 25-joint interpolation loop
 add_executable(bench_executor bench_executor.cpp)
-target_link_libraries(bench_executor PRIVATE kme::executor)
-target_compile_definitions(bench_executor PRIVATE KME_BENCH_CONFIG="$<CONFIG>")
+target_link_libraries(bench_executor PRIVATE kme::executor kme_bench_report)
 
 add_custom_target(bench
   COMMAND bench_executor --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
@@ -11,3 +16,19 @@ add_custom_target(bench
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
   COMMENT "running bench_executor, updating docs/benchmarks.md"
   USES_TERMINAL)
+
+# bench_server: kme-server's round trip, slider latency and backlog against a raw TCP echo baseline
+# in the same run (starts the real kme-server); `--target bench-server` updates docs/benchmarks.md
+if(TARGET kme-server AND TARGET kme_client)
+  find_package(Threads REQUIRED)
+  add_executable(bench_server bench_server.cpp server/processes.cpp server/measurements.cpp server/figures.cpp)
+  target_link_libraries(bench_server PRIVATE kme::client kme::protocol kme_bench_report Threads::Threads)
+  target_compile_definitions(bench_server PRIVATE KME_SERVER_BINARY="$<TARGET_FILE:kme-server>")
+  add_dependencies(bench_server kme-server)
+  add_custom_target(bench-server
+    COMMAND bench_server --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+    DEPENDS bench_server
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    COMMENT "running bench_server, updating docs/benchmarks.md"
+    USES_TERMINAL)
+endif()

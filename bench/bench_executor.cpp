@@ -8,14 +8,13 @@
 // are printed and, with --write, put into PATH between the bench:executor markers.
 #include <kme/executor.hpp>
 
+#include "report.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
-#include <fstream>
-#include <iterator>
 #include <locale>
 #include <sstream>
 #include <string>
@@ -24,12 +23,21 @@
 
 namespace {
 
+using kme::bench::begin_marker;
+using kme::bench::build_config;
+using kme::bench::compiler;
+using kme::bench::cpu_model;
+using kme::bench::end_marker;
+using kme::bench::fixed;
+using kme::bench::median;
+using kme::bench::today_utc;
+using kme::bench::write_section;
+
 constexpr std::size_t kJoints = 25;
 constexpr std::size_t kPoses = 20;
 constexpr double kDt = 0.01;
 
-const char* const kBegin = "<!-- bench:executor:begin -->";
-const char* const kEnd = "<!-- bench:executor:end -->";
+const char* const kSection = "executor";  // docs/benchmarks.md's bench:executor markers
 
 volatile double g_sink = 0.0;
 
@@ -88,50 +96,6 @@ double time_baseline(const double* a, const double* b, double start, double span
   return seconds_since(t0) * 1e9 / static_cast<double>(ticks);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const std::size_t colon = line.find(':');
-      if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
-    }
-  }
-  return "unknown";
-}
-
-std::string today_utc() {
-  const std::time_t now = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&now));
-  return buf;
-}
-
-std::string compiler() {
-#if defined(__clang__)
-  return std::string("Clang ") + __clang_version__;
-#elif defined(__GNUC__)
-  return std::string("GCC ") + __VERSION__;
-#else
-  return "unknown compiler";
-#endif
-}
-
-std::string fixed(double v, int digits) {
-  std::ostringstream out;
-  out.imbue(std::locale::classic());
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << v;
-  return out.str();
-}
-
 struct Figures {
   double exec_median, exec_min, exec_max;
   double base_median, base_min, base_max;
@@ -141,14 +105,8 @@ struct Figures {
 
 // the markdown section, markers included
 std::string section(const Figures& f, const std::string& command) {
-#ifdef KME_BENCH_CONFIG
-  std::string config = KME_BENCH_CONFIG;
-#else
-  std::string config;
-#endif
-  if (config.empty()) config = "no CMAKE_BUILD_TYPE";
   std::ostringstream out;
-  out << kBegin << "\n"
+  out << begin_marker(kSection) << "\n"
       << "## Motion executor (`kme::exec::Executor::tick`)\n\n"
       << "One `tick(0.01, out)` of a " << kJoints << "-joint, " << kPoses
       << "-pose motion loaded with `load_text` and replayed in a loop (restarted from its last "
@@ -159,7 +117,7 @@ std::string section(const Figures& f, const std::string& command) {
       << "- date: " << today_utc() << "\n"
       << "- machine: " << std::thread::hardware_concurrency() << " cores (nproc), " << cpu_model()
       << "\n"
-      << "- build: " << compiler() << ", " << config << "\n"
+      << "- build: " << compiler() << ", " << build_config() << "\n"
       << "- command: `" << command << "` (or `cmake --build build --target bench`)\n\n"
       << "| loop | median ns/tick | min | max |\n"
       << "|---|---:|---:|---:|\n"
@@ -168,36 +126,8 @@ std::string section(const Figures& f, const std::string& command) {
       << "| baseline lerp | " << fixed(f.base_median, 2) << " | " << fixed(f.base_min, 2) << " | "
       << fixed(f.base_max, 2) << " |\n"
       << "| ratio (medians) | " << fixed(f.exec_median / f.base_median, 2) << "× | | |\n"
-      << kEnd;
+      << end_marker(kSection);
   return out.str();
-}
-
-// replaces the marked section of path (or appends it, or creates the file)
-bool write_section(const std::string& path, const std::string& text) {
-  std::string doc;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (in) doc.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  const std::size_t begin = doc.find(kBegin);
-  const std::size_t end = begin == std::string::npos ? begin : doc.find(kEnd, begin);
-  if (doc.empty()) {
-    doc = "# Benchmarks\n\nMeasured costs of KME's hot paths. Each section is rewritten by the "
-          "program named in it; edit only outside the `bench:*` markers.\n\n" +
-          text + "\n";
-  } else if (begin != std::string::npos && end != std::string::npos) {
-    doc.replace(begin, end + std::char_traits<char>::length(kEnd) - begin, text);
-  } else {
-    if (doc.back() != '\n') doc += '\n';
-    doc += "\n" + text + "\n";
-  }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << doc;
-    if (!out.flush()) return false;
-  }
-  return std::rename(tmp.c_str(), path.c_str()) == 0;
 }
 
 }  // namespace
@@ -266,7 +196,7 @@ int main(int argc, char** argv) {
   std::printf("ratio executor / baseline: %.2f  (%d runs of %ld ticks)\n",
               f.exec_median / f.base_median, reps, ticks);
   if (!write_path.empty()) {
-    if (!write_section(write_path, section(f, command))) {
+    if (!write_section(write_path, kSection, section(f, command))) {
       std::fprintf(stderr, "error: cannot write %s\n", write_path.c_str());
       return 1;
     }

@@ -1,0 +1,133 @@
+// report.cpp - see report.hpp.
+#include "report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iterator>
+#include <locale>
+#include <sstream>
+
+namespace kme::bench {
+
+// ---- statistics and formatting ----------------------------------------------------------------
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out.setf(std::ios::fixed);
+  out.precision(digits);
+  out << v;
+  return out.str();
+}
+
+std::string pad(const std::string& s, std::size_t width) {
+  std::size_t chars = 0;
+  for (unsigned char c : s)
+    if ((c & 0xC0) != 0x80) ++chars;  // count every byte but UTF-8 continuation bytes
+  return chars >= width ? s + " " : s + std::string(width - chars, ' ');
+}
+
+// ---- the machine and the build ----------------------------------------------------------------
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const std::size_t colon = line.find(':');
+      if (colon == std::string::npos) continue;
+      const std::size_t start = line.find_first_not_of(" \t", colon + 1);
+      if (start != std::string::npos) return line.substr(start);
+    }
+  }
+  return "unknown";
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  if (!(in >> a >> b >> c)) return "unknown";
+  return a + " " + b + " " + c;
+}
+
+std::string today_utc(bool with_time) {
+  const std::time_t now = std::time(nullptr);
+  const std::tm* utc = std::gmtime(&now);
+  if (!utc) return "unknown date";
+  char buf[32];
+  const std::size_t n = std::strftime(buf, sizeof buf, with_time ? "%Y-%m-%d %H:%M UTC" : "%Y-%m-%d", utc);
+  return n > 0 ? std::string(buf, n) : "unknown date";
+}
+
+std::string compiler() {
+#if defined(__clang__)
+  return std::string("Clang ") + __clang_version__;
+#elif defined(__GNUC__)
+  return std::string("GCC ") + __VERSION__;
+#else
+  return "unknown compiler";
+#endif
+}
+
+std::string build_config() {
+#ifdef KME_BENCH_CONFIG
+  std::string config = KME_BENCH_CONFIG;
+#else
+  std::string config;
+#endif
+  return config.empty() ? "no CMAKE_BUILD_TYPE" : config;
+}
+
+// ---- docs/benchmarks.md -----------------------------------------------------------------------
+
+std::string begin_marker(const std::string& name) { return "<!-- bench:" + name + ":begin -->"; }
+std::string end_marker(const std::string& name) { return "<!-- bench:" + name + ":end -->"; }
+
+bool write_section(const std::string& path, const std::string& name, const std::string& text) {
+  const std::string begin_mark = begin_marker(name), end_mark = end_marker(name);
+  std::string doc;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (in) doc.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::size_t begin = doc.find(begin_mark);
+  const std::size_t end = begin == std::string::npos ? begin : doc.find(end_mark, begin);
+  if (doc.empty()) {
+    doc = "# Benchmarks\n\nMeasured costs of KME's hot paths. Each section is rewritten by the "
+          "program named in it; edit only outside the `bench:*` markers.\n\n" +
+          text + "\n";
+  } else if (begin != std::string::npos && end != std::string::npos) {
+    doc.replace(begin, end + end_mark.size() - begin, text);
+  } else {
+    if (doc.back() != '\n') doc += '\n';
+    doc += "\n" + text + "\n";
+  }
+  // a temporary file renamed over path: a reader never sees half a file
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << doc;
+    if (!out.flush()) {
+      std::remove(tmp.c_str());
+      return false;
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace kme::bench
