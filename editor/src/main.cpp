@@ -1,4 +1,6 @@
 // kme-editor [FILE] [--robot R] [--connect HOST:PORT]
+#include <cstdio>
+
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QStyleFactory>
@@ -28,6 +30,11 @@ int main(int argc, char** argv) {
   parser.addOption(robot);
   parser.addOption(connectTo);
   parser.process(app);
+  if (parser.positionalArguments().size() > 1) {
+    std::fprintf(stderr, "kme-editor: one motion file at a time (got %lld); see --help\n",
+                 static_cast<long long>(parser.positionalArguments().size()));
+    return 2;
+  }
 
   kme::editor::MainWindow window;
   auto* files = window.files();

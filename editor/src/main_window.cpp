@@ -1,5 +1,7 @@
 #include "main_window.hpp"
 
+#include <cstdio>
+
 #include <QAction>
 #include <QApplication>
 #include <QGuiApplication>
@@ -256,6 +258,8 @@ void MainWindow::checkRecovery() {
 void MainWindow::showMessage(const QString& text, bool isError) {
   if (text.isEmpty()) return;
   messages_->add(text, isError);
+  // errors also go to stderr, for whoever started the editor from a terminal or a script
+  if (isError) std::fprintf(stderr, "kme-editor: %s\n", text.toLocal8Bit().constData());
   statusBar()->showMessage(text, isError ? 15000 : 6000);
 }
 
