@@ -86,9 +86,12 @@ int main(int argc, char** argv) {
 
   auto loaded = kme::find_robot(robot_name);
   if (!loaded.robot) {
-    std::string text = loaded.diagnostics.to_string();
-    if (text.empty()) text = "cannot load robot '" + robot_name + "'";
-    std::cerr << text << (text.back() == '\n' ? "" : "\n");
+    // one line per finding, each saying who speaks: "kme-server: file:line: what"
+    if (loaded.diagnostics.empty()) std::cerr << "kme-server: cannot load robot '" << robot_name << "'\n";
+    for (const auto& d : loaded.diagnostics.all()) {
+      std::string where = d.file.empty() ? "" : d.file + (d.line > 0 ? ":" + std::to_string(d.line) : "") + ": ";
+      std::cerr << "kme-server: " << where << (d.severity == kme::Severity::warning ? "warning: " : "") << d.message << "\n";
+    }
     return 1;
   }
   std::string error;

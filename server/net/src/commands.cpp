@@ -12,7 +12,12 @@ using protocol::Message;
 
 namespace {
 
-// "v1%…%vN%t": joint values (partial allowed) and a time >= 0
+// bounds (docs/protocol.md, Errors): a transition's time, a motion's time scale, a motion's length
+constexpr double max_time_s = 3600;
+constexpr double max_scale = 100;
+constexpr double max_motion_s = 24 * 3600;
+
+// "v1%…%vN%t": joint values (partial allowed) and a time 0..max_time_s
 bool parse_timed_pose(const Message& m, std::size_t joints, PoseValues* values, double* seconds, Error* e) {
   if (m.fields.size() != joints + 1) {
     *e = {protocol::wrong_count, "expected " + std::to_string(joints) + " joint values and a time (" +
@@ -26,7 +31,11 @@ bool parse_timed_pose(const Message& m, std::size_t joints, PoseValues* values, 
   auto t = protocol::parse_number(m.fields.back(), "time", e);
   if (!t) return false;
   if (*t < 0) {
-    *e = {protocol::out_of_range, "time " + excerpt(m.fields.back()) + " is negative"};
+    *e = {protocol::out_of_range, "time " + format_double(*t) + " s is negative (allowed: 0..3600)"};
+    return false;
+  }
+  if (*t > max_time_s) {
+    *e = {protocol::out_of_range, "time " + format_double(*t) + " s is out of range 0..3600"};
     return false;
   }
   *values = std::move(*v);
@@ -76,7 +85,10 @@ void Session::track(std::uint64_t plan, bool motion) {
 void Session::dispatch(const Message& m) {
   const std::string& w = m.word;
   if (w == "hello") return cmd_hello(m);
-  if (w == "disconnect") return close_after_flush();
+  if (w == "disconnect") {
+    clear_plays();  // the robot holds once the session has closed (if it was in control)
+    return close_after_flush();
+  }
   if (!extended) {
     if (w == "play" || w == "pose") return cmd_goto(m, w);
     if (w == "stiffness_on_all" || w == "stiffness_off_all") return cmd_stiffness_all(m, w == "stiffness_on_all");
@@ -131,6 +143,7 @@ void Session::cmd_hello(const Message& m) {
     for (std::size_t i = 2; i < m.fields.size(); ++i) name += "%" + m.fields[i];
     client_name = excerpt(name, 60);
   }
+  if (!extended) clear_plays();  // the extended dialect has no play queue: newest wins
   if (!extended)
     server_.log("client " + std::to_string(id) + " speaks the extended dialect" +
                 (client_name.empty() ? std::string() : " (" + client_name + ")"));
@@ -163,9 +176,22 @@ void Session::cmd_goto(const Message& m, const std::string& word) {
   if (!parse_timed_pose(m, server_.loop.robot().size(), &values, &t, &e)) return reply_error(e);
   if (word != "goto" && t < 0.2) t = 1.0;  // the original server's rule
   if (!commanding_allowed()) return;
+  if (!extended) {
+    // the original client's Play sends every row at once and the original server played them one
+    // after the other: a pose waits for this session's previous one (events.cpp starts it)
+    if (play_plan != 0) {
+      if (play_queue.size() >= max_queued_plays)
+        return reply_error(protocol::conflict, "the play queue holds " + std::to_string(max_queued_plays) +
+                                                   " poses, the most a server keeps; this pose is dropped");
+      play_queue.push_back(QueuedPlay{std::move(values), t});
+      return;
+    }
+    play_plan = server_.loop.go_to(values, t);
+    play_unseen_ticks = 0;
+    return;  // the original server answered nothing
+  }
   double planned = t;
   auto plan = server_.loop.go_to(values, t, &planned);
-  if (!extended) return;  // the original server answered nothing
   track(plan, false);
   // `pose` is answered like `play` (docs/protocol.md)
   send(std::string("ok%") + (word == "goto" ? "goto" : "play") + "%" + seconds_text(planned));
@@ -196,7 +222,8 @@ void Session::cmd_motion_run(const Message& m) {
   Error e;
   auto scale = protocol::parse_number(m.fields[0], "scale", &e);
   if (!scale) return reply_error(e);
-  if (*scale <= 0) return reply_error(protocol::out_of_range, "scale " + excerpt(m.fields[0]) + " must be > 0");
+  if (*scale <= 0 || *scale > max_scale)
+    return reply_error(protocol::out_of_range, "scale " + format_double(*scale) + " is out of range (must be > 0 and at most 100)");
   auto from = protocol::parse_number(m.fields[1], "from", &e);
   if (!from) return reply_error(e);
   if (std::floor(*from) != *from)
@@ -208,12 +235,36 @@ void Session::cmd_motion_run(const Message& m) {
     return reply_error(protocol::conflict, "from " + excerpt(m.fields[1]) + " is beyond the motion's " +
                                                std::to_string(uploaded.poses.size()) + " poses (0.." +
                                                std::to_string(uploaded.poses.size() - 1) + ")");
+  double total = 0;
+  for (std::size_t i = static_cast<std::size_t>(*from); i < uploaded.poses.size(); ++i) total += uploaded.poses[i].time;
+  if (total * *scale > max_motion_s)
+    return reply_error(protocol::out_of_range, "the motion would take " + seconds_text(total * *scale) + " s (" +
+                                                   seconds_text(total) + " s x scale " + format_double(*scale) +
+                                                   "), more than 24 h (86400 s)");
   if (!commanding_allowed()) return;
   double planned = 0;
   auto plan = server_.loop.run_motion(uploaded, *scale, static_cast<std::size_t>(*from), &planned);
   track(plan, true);
   send("ok%motion_run%" + seconds_text(planned));
 }
+
+void Session::play_ended(bool completed) {
+  play_plan = 0;
+  play_unseen_ticks = 0;
+  // stopped or replaced (stop, another client's command), or nobody to play for any more: the rest
+  // is dropped and the robot holds where it is
+  if (!completed || closed_ || close_when_flushed_ || server_.controller != id || server_.seen_failure) {
+    clear_plays();
+    return;
+  }
+  if (play_queue.empty()) return;
+  QueuedPlay next = std::move(play_queue.front());
+  play_queue.pop_front();
+  // its own 0.2 s rule was applied when it came; velocity limits stretch it from the pose reached
+  play_plan = server_.loop.go_to(next.values, next.seconds);
+}
+
+void Session::clear_plays() { std::deque<QueuedPlay>().swap(play_queue); }
 
 void Session::cmd_control(const Message& m, const std::string& word) {
   if (!expect_fields(m, 0, 0, "no fields")) return;

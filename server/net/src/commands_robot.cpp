@@ -30,6 +30,12 @@ std::optional<double> parse_stiffness(const std::string& field, Error* e) {
 
 void Session::cmd_stiffness_all(const Message& m, double value) {
   if (!expect_fields(m, 0, 0, "no fields") || !commanding_allowed()) return;
+  if (value == 0 && play_plan != 0) {
+    // the original client's Play sequence ends here: nothing more is played, the robot holds
+    clear_plays();
+    play_plan = 0;
+    server_.loop.hold();
+  }
   server_.loop.set_stiffness(-1, value);
   if (extended) send("ok%" + m.word);
 }

@@ -48,6 +48,8 @@ void NetServer::Impl::tick() {
   for (std::uint64_t k = first; k < s.end_count; ++k) {
     const auto& rec = s.ends[k % ring];
     for (auto& p : all) {
+      // an original-dialect play ended: the next queued one starts (commands.cpp, play_ended)
+      if (p->play_plan == rec.plan_id) p->play_ended(rec.how == PlanEnd::completed);
       for (auto it = p->plans.begin(); it != p->plans.end(); ++it) {
         if (it->id != rec.plan_id) continue;
         p->send(std::string("event%done%") + end_word(rec.how));
@@ -60,6 +62,8 @@ void NetServer::Impl::tick() {
 
   for (auto& p : all) {
     if (p->closed()) continue;
+    // a play whose end record was not seen (the ring overflowed): it has ended, how is unknown
+    if (p->play_plan != 0 && p->play_plan < s.plan_id && (lost || ++p->play_unseen_ticks > 5)) p->play_ended(false);
     // a tracked plan older than the one running has ended; when its record was not seen (the ring
     // overflowed, or it was replaced before it began), report it as preempted after a few ticks
     for (auto it = p->plans.begin(); it != p->plans.end();) {

@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -28,6 +29,14 @@ struct Subscription {
   double hz = 0;  // 0 = off
   Clock::time_point next{};
 };
+
+// an original-dialect `play`/`pose` waiting for the one before it to end (docs/protocol.md: the
+// original client's Play sends every row at once and expects them played in turn)
+struct QueuedPlay {
+  PoseValues values;
+  double seconds = 0;  // after the 0.2 s rule
+};
+inline constexpr std::size_t max_queued_plays = 10000;
 
 // a plan (goto/play/motion_run) a session started and gets events for
 struct TrackedPlan {
@@ -99,6 +108,14 @@ class Session : public std::enable_shared_from_this<Session> {
   std::vector<TrackedPlan> plans;
   Subscription pose_sub, sensors_sub;
   Clock::time_point quiet_since;  // original dialect: last time a line came in or a pose went out
+  // original dialect: the play/pose of this session that runs (0 = none) and those waiting for it
+  std::uint64_t play_plan = 0;
+  int play_unseen_ticks = 0;  // ticks since a newer plan runs and play_plan's end was not seen
+  std::deque<QueuedPlay> play_queue;
+  // the tick saw play_plan end: start the next queued pose when it completed, else drop the queue
+  void play_ended(bool completed);
+  // forget the queued poses (the one running, if any, is left to the caller)
+  void clear_plays();
 
  private:
   void read();

@@ -40,6 +40,7 @@ void NetServer::Impl::accept() {
 
 void NetServer::Impl::session_closed(Session& s, const std::string& why) {
   log("client " + std::to_string(s.id) + " disconnected (" + why + ")");
+  s.clear_plays();
   if (controller == s.id) {
     loop.hold();
     controller = 0;
@@ -66,6 +67,9 @@ void NetServer::Impl::take_control(Session& s) {
   if (controller == s.id) return;
   int previous = controller;
   controller = s.id;
+  // the previous holder's queued plays are dropped (a pose in progress ends as a motion would:
+  // taking control does not stop it)
+  if (Session* p = find(previous)) p->clear_plays();
   if (previous != 0) {
     log("client " + std::to_string(s.id) + " took control from client " + std::to_string(previous));
     if (Session* p = find(previous); p && p->extended) p->send("event%control%lost%" + std::to_string(s.id));
@@ -76,6 +80,7 @@ void NetServer::Impl::take_control(Session& s) {
 
 void NetServer::Impl::release_control(Session& s) {
   if (controller != s.id) return;
+  s.clear_plays();
   loop.hold();
   controller = 0;
   log("client " + std::to_string(s.id) + " released control: holding the pose");

@@ -7,7 +7,10 @@
 namespace kme::server {
 
 std::string seconds_text(double s) {
+  // never a non-finite number on the wire (the handlers bound every time, so this is a last guard)
   if (!std::isfinite(s)) return "0";
+  // beyond 1e9 s microseconds do not matter, and s * 1e6 could overflow to inf
+  if (std::abs(s) >= 1e9) return format_double(s);
   double r = std::round(s * 1e6) / 1e6;
   if (r == 0) r = 0;  // no "-0"
   return format_double(r);
