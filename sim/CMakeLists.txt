@@ -15,7 +15,7 @@ if(NOT TARGET kme_sim_mujoco)
     INTERFACE_INCLUDE_DIRECTORIES "${KME_MUJOCO_INCLUDE_DIR}")
 endif()
 
-add_library(kme_sim STATIC src/nao_sim.cpp)
+add_library(kme_sim STATIC src/nao_sim.cpp src/geometry.cpp)
 add_library(kme::sim ALIAS kme_sim)
 target_include_directories(kme_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -5,6 +5,7 @@
 // implement stiffness (actuator gainprm[0], biasprm[1], forcerange and the joint's dof_damping),
 // written by scale_servo().
 #include "kme/sim/nao_sim.hpp"
+#include "kme/sim/geometry.hpp"
 
 #include <mujoco/mujoco.h>
 
@@ -65,21 +66,6 @@ void scale_servo(mjModel* m, const Servo& sv, double s) {
     m->actuator_forcerange[a * 2 + 0] = -s * sv.effort;
     m->actuator_forcerange[a * 2 + 1] = s * sv.effort;
     m->dof_damping[sv.dof] = sv.damping_off + s * (sv.damping_on - sv.damping_off);
-}
-
-// Lowest world z of a box/sphere/capsule geom after kinematics.
-double geom_lowest_z(const mjModel* m, const mjData* d, int g) {
-    const mjtNum* r = d->geom_xmat + 9 * g;
-    const mjtNum* s = m->geom_size + 3 * g;
-    const double z = d->geom_xpos[3 * g + 2];
-    switch (m->geom_type[g]) {
-        case mjGEOM_BOX:
-            return z - (std::fabs(r[6]) * s[0] + std::fabs(r[7]) * s[1] + std::fabs(r[8]) * s[2]);
-        case mjGEOM_CAPSULE:
-            return z - std::fabs(r[8]) * s[1] - s[0];
-        default:
-            return z - s[0];
-    }
 }
 
 // Torso up axis (body z) dotted with world z, from a unit quaternion (w, x, y, z).

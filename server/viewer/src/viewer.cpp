@@ -1,6 +1,7 @@
 // kme-server --view: GLFW window + MuJoCo renderer (mjv_/mjr_), fed from the control loop's
 // thread-safe accessors each frame (see viewer.hpp).
 #include "kme/server/viewer.hpp"
+#include "kme/sim/geometry.hpp"
 
 #include <GLFW/glfw3.h>
 #include <mujoco/mujoco.h>
@@ -29,23 +30,6 @@ void throw_mujoco_error(const char* text) { throw std::runtime_error(text ? text
 bool has_env(const char* name) {
   const char* v = std::getenv(name);
   return v && *v;
-}
-
-// z of the lowest point of geom g (boxes and capsules exactly, others by their bounding sphere)
-double lowest_z(const mjModel* m, const mjData* d, int g) {
-  const mjtNum* r = d->geom_xmat + 9 * g;
-  const mjtNum* s = m->geom_size + 3 * g;
-  const double z = d->geom_xpos[3 * g + 2];
-  switch (m->geom_type[g]) {
-    case mjGEOM_BOX:
-      return z - (std::fabs(r[6]) * s[0] + std::fabs(r[7]) * s[1] + std::fabs(r[8]) * s[2]);
-    case mjGEOM_CAPSULE:
-      return z - std::fabs(r[8]) * s[1] - s[0];
-    case mjGEOM_SPHERE:
-      return z - s[0];
-    default:
-      return z - m->geom_rbound[g];
-  }
 }
 
 }  // namespace
@@ -158,7 +142,7 @@ void Viewer::Impl::update(Snapshot& s, bool& simulated, double& time) {
       mj_kinematics(m, d);
       double lowest = 1e9;
       for (int g = 0; g < m->ngeom; ++g)
-        if (m->geom_bodyid[g] != 0) lowest = std::min(lowest, lowest_z(m, d, g));
+        if (m->geom_bodyid[g] != 0) lowest = std::min(lowest, kme::sim::geom_lowest_z(m, d, g));
       if (lowest < 1e9) d->qpos[root_adr + 2] -= lowest;
     }
   }
