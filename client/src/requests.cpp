@@ -251,4 +251,6 @@ Status Connection::sim_release(const std::string& joint, Millis timeout) {
   return expect_ok("sim_release%" + joint, "sim_release", timeout);
 }
 
+Status Connection::sim_reset(Millis timeout) { return expect_ok("sim_reset", "sim_reset", timeout); }
+
 }  // namespace kme::client

@@ -255,6 +255,9 @@ TEST(Client, ErrorReplies) {
   auto hand = s.c.sim_hand(s.info.joints[0], 0.1);
   ASSERT_FALSE(hand);
   EXPECT_EQ(hand.error().code, 501);
+  auto reset = s.c.sim_reset();
+  ASSERT_FALSE(reset);
+  EXPECT_EQ(reset.error().code, 501);
   auto chain = s.c.stiffness_chain("NoSuchChain", 1);
   ASSERT_FALSE(chain);
   EXPECT_EQ(chain.error().kind, Error::Kind::server);

@@ -98,6 +98,7 @@ bool ControlLoop::start(std::string* error) {
   }
   m.applied_stiffness = m.desired_stiffness;
   m.hand_work.assign(n, Impl::HandCommand{});
+  m.reset_work = false;
   m.button_work.reserve(detail::PendingButton::kMax + 1);
   m.state.button.clear();
   m.time = 0;
@@ -137,6 +138,8 @@ void ControlLoop::stop() {
 const std::vector<std::string>& ControlLoop::sensor_names() const { return impl_->sensor_names; }
 
 bool ControlLoop::supports_hand() const { return impl_->hw && impl_->hw->supports_hand(); }
+
+bool ControlLoop::supports_sim_reset() const { return impl_->hw && impl_->hw->supports_sim_reset(); }
 
 std::thread::id ControlLoop::loop_thread_id() const { return impl_->loop_id.load(); }
 
@@ -249,6 +252,15 @@ void ControlLoop::press_button(const std::string& name) {
   if (m.button_count == m.buttons.size()) return;  // a burst beyond the queue: dropped
   m.buttons[(m.button_head + m.button_count) % m.buttons.size()].press(name);
   ++m.button_count;
+}
+
+bool ControlLoop::reset_sim() {
+  Impl& m = *impl_;
+  if (!supports_sim_reset()) return false;
+  hold();  // ends what runs or waits, like stop
+  std::lock_guard lock(m.cmd_mutex);
+  m.reset_dirty = true;
+  return true;
 }
 
 // --- observing ---

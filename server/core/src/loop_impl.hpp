@@ -53,6 +53,7 @@ struct ControlLoop::Impl {
   bool stiffness_dirty = false;
   std::vector<HandCommand> inbox_hand;
   bool hand_dirty = false;
+  bool reset_dirty = false;  // a simulator reset asked for
   std::array<detail::PendingButton, kButtonQueue> buttons;
   std::size_t button_head = 0, button_count = 0;
   std::atomic<std::uint64_t> next_id{1};
@@ -68,6 +69,7 @@ struct ControlLoop::Impl {
   std::vector<double> desired_stiffness, applied_stiffness;
   std::vector<HandCommand> hand_work;
   bool hand_work_dirty = false;
+  bool reset_work = false;         // reset the simulator before the next read
   std::string button_work;         // capacity reserved
   bool button_work_pressed = false;
   double time = 0;

@@ -1,5 +1,6 @@
-// The loop thread. Per cycle: hardware.read -> take the inbox (try_lock; the newest plan wins) ->
-// advance the plan -> safety -> hardware.write -> publish a Snapshot (try_lock, skipped if busy).
+// The loop thread. Per cycle: (a simulator reset, if asked for) -> hardware.read -> take the inbox
+// (try_lock; the newest plan wins) -> advance the plan -> safety -> hardware.write -> publish a
+// Snapshot (try_lock, skipped if busy).
 // Nothing here allocates, throws or blocks on a lock: every buffer is sized before the thread
 // starts and plans arrive fully allocated.
 #include <chrono>
@@ -49,6 +50,13 @@ void ControlLoop::Impl::record_end(std::uint64_t id, PlanEnd how) noexcept {
 // true when a new plan was picked up: then `active` is it, not yet resolved
 bool ControlLoop::Impl::take_inbox() noexcept {
   if (!cmd_mutex.try_lock()) return false;  // a caller is posting: next cycle
+  if (reset_dirty) {
+    // taken alone: what came with it waits for the next cycle, after the reset
+    reset_dirty = false;
+    reset_work = true;
+    cmd_mutex.unlock();
+    return false;
+  }
   bool picked = false;
   // the newest plan; the one it replaces goes back through `retired` and is freed by a caller.
   // Each post empties `retired`, so it is free whenever a plan is pending; if not, wait a cycle.
@@ -86,8 +94,21 @@ bool ControlLoop::Impl::take_inbox() noexcept {
 }
 
 bool ControlLoop::Impl::cycle() noexcept {
+  // 0. a simulator reset, between cycles: the robot stands at rest again
+  const bool was_reset = reset_work && hw->reset_sim();
+  reset_work = false;
+
   // 1. measure
   if (hw->read(time, period, state) != ReturnType::ok) return false;
+  if (was_reset) {
+    // command the pose it stands in now (no ramp back to the fallen one); what ran is over
+    for (std::size_t j = 0; j < n; ++j)
+      if (std::isfinite(state.position[j])) target[j] = limits.clamp(j, state.position[j]);
+    if (plan_running) {
+      plan_running = false;
+      if (active->reports_end()) record_end(active->id(), PlanEnd::stopped);
+    }
+  }
 
   // 2. commands
   if (take_inbox()) {

@@ -139,6 +139,16 @@ class SimBackend final : public RobotHardware {
 
   void press_button(const std::string& name) override { button_.press(name); }
 
+  // standing rest pose again, as on_activate (the hand lets go, the sim's clock restarts); the
+  // loop writes its stiffness before the next step
+  bool reset_sim() override {
+    if (!sim_) return false;
+    sim_->reset();
+    publish();
+    return true;
+  }
+  bool supports_sim_reset() const override { return true; }
+
   bool copy_sim_state(std::vector<double>& qpos, double& time) const override {
     std::lock_guard lock(mirror_mutex_);
     if (!mirror_valid_) return false;

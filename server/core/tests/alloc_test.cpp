@@ -85,6 +85,8 @@ void exercise(Rig& rig) {
     rig.loop->set_stiffness(-1, 1.0);
     rig.loop->run_motion(m, 0.5, 1, &planned);
     rig.loop->wait_cycles(60);  // completes
+    rig.loop->reset_sim();  // sim: stands up again between cycles
+    rig.loop->wait_cycles(3);
   }
 }
 

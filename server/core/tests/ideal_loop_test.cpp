@@ -51,6 +51,8 @@ TEST(IdealLoop, StartsAtRestWithSizedSnapshotAndNoSensors) {
   EXPECT_TRUE(s.sensors.empty());
   EXPECT_TRUE(rig.loop->sensor_names().empty());
   EXPECT_FALSE(rig.loop->supports_hand());
+  EXPECT_FALSE(rig.loop->supports_sim_reset());
+  EXPECT_FALSE(rig.loop->reset_sim());  // no simulator: nothing to reset
   EXPECT_FALSE(s.moving);
   EXPECT_EQ(s.pose_index, -1);
   const auto rest = rig.robot.rest_pose();

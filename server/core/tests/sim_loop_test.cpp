@@ -1,5 +1,6 @@
 // The control loop on the MuJoCo backend with the bundled Nao robots: standing, collapsing,
-// sensors, a person's hand moving a limp arm, configuration errors, cycle cost.
+// sensors, standing up again after a reset, a person's hand moving a limp arm, configuration errors,
+// cycle cost.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -80,6 +81,70 @@ TEST(SimLoop, CollapsesWhenStiffnessIsSwitchedOff) {
   rig.loop->set_stiffness(-1, 0.0);  // ramps down in 0.5 s
   rig.loop->wait_cycles(300);
   const Snapshot s = rig.loop->snapshot();
+  const double h = sensor(*rig.loop, s, "sim.torso_height");
+  EXPECT_TRUE(sensor(*rig.loop, s, "sim.fallen") == 1.0 || h0 - h > 0.10) << "height " << h << " from " << h0;
+}
+
+TEST(SimLoop, ResetStandsAFallenRobotUpAgain) {
+  Rig rig("nao-rc", "sim", Rig::fast(), /*lockstep=*/true);
+  ASSERT_TRUE(rig.started);
+  EXPECT_TRUE(rig.loop->supports_sim_reset());
+  const std::size_t n = rig.robot.size();
+  const int hy = rig.joint("HeadYaw");
+  const Snapshot s0 = rig.loop->snapshot();
+  const double h0 = sensor(*rig.loop, s0, "sim.torso_height");
+  rig.loop->set_stiffness(-1, 0.0);
+  rig.run(200);  // limp for 2 s
+  Snapshot s = rig.loop->snapshot();
+  ASSERT_EQ(sensor(*rig.loop, s, "sim.fallen"), 1.0) << "height " << sensor(*rig.loop, s, "sim.torso_height");
+  // stiff again while lying, a long transition running
+  rig.loop->set_stiffness(-1, 1.0);
+  rig.run(60);
+  const auto id = rig.loop->go_to(only(n, {{hy, 1.0}}), 10.0);
+  rig.run(5);
+  ASSERT_TRUE(rig.loop->snapshot().moving);
+  const auto ends = rig.loop->snapshot().end_count;
+
+  EXPECT_TRUE(rig.loop->reset_sim());
+  rig.run(3);
+  s = rig.loop->snapshot();
+  EXPECT_EQ(sensor(*rig.loop, s, "sim.fallen"), 0.0);
+  EXPECT_NEAR(sensor(*rig.loop, s, "sim.torso_height"), h0, 0.01);
+  EXPECT_FALSE(s.moving);
+  ASSERT_EQ(s.end_count, ends + 1);
+  EXPECT_EQ(s.ends[ends % s.ends.size()].plan_id, id);
+  EXPECT_EQ(s.ends[ends % s.ends.size()].how, PlanEnd::stopped);
+  for (std::size_t j = 0; j < n; ++j) {
+    // the targets are the rest pose it stands in, stiffness as it was
+    EXPECT_NEAR(s.target[j], s0.position[j], 0.02) << rig.robot.joints[j].name;
+    EXPECT_NEAR(s.position[j], s0.position[j], 0.02) << rig.robot.joints[j].name;
+    EXPECT_DOUBLE_EQ(s.stiffness[j], 1.0);
+  }
+  rig.run(300);  // stays up
+  s = rig.loop->snapshot();
+  EXPECT_EQ(sensor(*rig.loop, s, "sim.fallen"), 0.0);
+  EXPECT_NEAR(sensor(*rig.loop, s, "sim.torso_height"), h0, 0.03);
+  for (std::size_t j = 0; j < n; ++j) EXPECT_NEAR(s.position[j], s.target[j], 0.05) << rig.robot.joints[j].name;
+  // and the next command starts from there
+  rig.loop->go_to(only(n, {{hy, 0.5}}), 0.5);
+  rig.run(80);
+  EXPECT_NEAR(rig.loop->snapshot().position[hy], 0.5, 0.05);
+}
+
+TEST(SimLoop, ResetKeepsALimpRobotLimp) {
+  Rig rig("nao-rc", "sim", Rig::fast(), /*lockstep=*/true);
+  ASSERT_TRUE(rig.started);
+  const double h0 = sensor(*rig.loop, rig.loop->snapshot(), "sim.torso_height");
+  rig.loop->set_stiffness(-1, 0.0);
+  rig.run(200);
+  rig.loop->reset_sim();
+  rig.run(3);
+  Snapshot s = rig.loop->snapshot();
+  EXPECT_EQ(sensor(*rig.loop, s, "sim.fallen"), 0.0);
+  EXPECT_NEAR(sensor(*rig.loop, s, "sim.torso_height"), h0, 0.02);
+  for (double v : s.stiffness) EXPECT_EQ(v, 0.0);
+  rig.run(200);  // nothing holds it
+  s = rig.loop->snapshot();
   const double h = sensor(*rig.loop, s, "sim.torso_height");
   EXPECT_TRUE(sensor(*rig.loop, s, "sim.fallen") == 1.0 || h0 - h > 0.10) << "height " << h << " from " << h0;
 }

@@ -138,6 +138,8 @@ class RecordingHardware final : public RobotHardware {
   bool hand_hold(int j, double a, double s) override { return inner_->hand_hold(j, a, s); }
   bool hand_release(int j) override { return inner_->hand_release(j); }
   bool supports_hand() const override { return inner_->supports_hand(); }
+  bool reset_sim() override { return inner_->reset_sim(); }
+  bool supports_sim_reset() const override { return inner_->supports_sim_reset(); }
   void press_button(const std::string& name) override { inner_->press_button(name); }
   bool copy_sim_state(std::vector<double>& q, double& t) const override { return inner_->copy_sim_state(q, t); }
 

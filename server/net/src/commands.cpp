@@ -128,6 +128,7 @@ void Session::dispatch(const Message& m) {
   if (w == "button") return cmd_button(m);
   if (w == "sim_hand") return cmd_sim_hand(m);
   if (w == "sim_release") return cmd_sim_release(m);
+  if (w == "sim_reset") return cmd_sim_reset(m);
   reply_error(protocol::unknown_command, "unknown command '" + excerpt(w) + "'");
 }
 

@@ -1,4 +1,4 @@
-// Request handlers: stiffness, subscriptions, buttons, the simulator's hand, status.
+// Request handlers: stiffness, subscriptions, buttons, the simulator's hand and reset, status.
 #include "kme/numbers.hpp"
 #include "net_internal.hpp"
 
@@ -148,6 +148,16 @@ void Session::cmd_sim_release(const Message& m) {
   if (!commanding_allowed()) return;
   server_.loop.hand_release(j);
   send("ok%sim_release");
+}
+
+void Session::cmd_sim_reset(const Message& m) {
+  if (!server_.loop.supports_sim_reset())
+    return reply_error(protocol::not_supported,
+                       "sim_reset needs the sim backend (this server runs " + server_.options.backend + ")");
+  if (!expect_fields(m, 0, 0, "no fields") || !commanding_allowed()) return;
+  server_.loop.reset_sim();
+  server_.log("client " + std::to_string(id) + " reset the simulator");
+  send("ok%sim_reset");
 }
 
 void Session::cmd_status(const Message& m) {

@@ -137,6 +137,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void cmd_button(const protocol::Message& m);
   void cmd_sim_hand(const protocol::Message& m);
   void cmd_sim_release(const protocol::Message& m);
+  void cmd_sim_reset(const protocol::Message& m);
   void cmd_status(const protocol::Message& m);
   void cmd_control(const protocol::Message& m, const std::string& word);
   bool commanding_allowed();  // control + backend health; sends the error when refused

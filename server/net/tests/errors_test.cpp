@@ -75,6 +75,7 @@ TEST(ServerNetErrors, EveryBadMessageGetsItsCode) {
 
   EXPECT_TRUE(is_error(c.request("sim_hand%LShoulderPitch%0.5"), 501, "sim"));
   EXPECT_TRUE(is_error(c.request("sim_release%all"), 501));
+  EXPECT_TRUE(is_error(c.request("sim_reset"), 501, "sim"));
 
   EXPECT_TRUE(is_error(c.request("subscribe%pose%101"), 422, "0..100"));
   EXPECT_TRUE(is_error(c.request("subscribe%pose%-1"), 422));

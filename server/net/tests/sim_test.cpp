@@ -1,4 +1,5 @@
-// The sim backend through the network: standing, collapsing, and a hand moving a limp arm.
+// The sim backend through the network: standing, collapsing, standing up again after a reset, and
+// a hand moving a limp arm.
 #include "net_test_util.hpp"
 
 using namespace kme::testing;
@@ -27,6 +28,26 @@ TEST(ServerNetSim, StandsWithStiffnessAndCollapsesWithout) {
   double after = field_value(sensors, "sim.torso_height");
   EXPECT_TRUE(field_value(sensors, "sim.fallen") == 1 || after < 0.7 * height)
       << "height " << height << " -> " << after << ": " << sensors;
+}
+
+TEST(ServerNetSim, ResetStandsTheFallenRobotUp) {
+  ServerProcess server({"--backend", "sim", "--time-factor", "0"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext c(server.port());
+  const double height = c.sensor("sim.torso_height");
+  EXPECT_EQ(c.request("stiffness%all%0"), "ok%stiffness");
+  ASSERT_TRUE(c.wait_loop_time(3.0, 30000));
+  ASSERT_EQ(c.sensor("sim.fallen"), 1) << c.request("sensors");
+  // stiff again, then up: it stays up
+  EXPECT_EQ(c.request("stiffness%all%1"), "ok%stiffness");
+  ASSERT_TRUE(c.wait_loop_time(1.0, 30000));
+  EXPECT_EQ(c.request("sim_reset"), "ok%sim_reset");
+  EXPECT_TRUE(eventually([&] { return c.sensor("sim.fallen") == 0; }, 5000, 5)) << c.request("sensors");
+  ASSERT_TRUE(c.wait_loop_time(1.0, 30000));
+  auto sensors = c.request("sensors");
+  EXPECT_EQ(field_value(sensors, "sim.fallen"), 0) << sensors;
+  EXPECT_NEAR(field_value(sensors, "sim.torso_height"), height, 0.03) << sensors;
+  EXPECT_EQ(c.request("sim_reset%now").substr(0, 10), "error 400 ");
 }
 
 TEST(ServerNetSim, HandMovesALimpArmAndTheCaptureShowsIt) {

@@ -212,6 +212,7 @@ class Connection {
   Status button(const std::string& name, Millis timeout = default_timeout);
   Status sim_hand(const std::string& joint, double angle, double strength = 1.0, Millis timeout = default_timeout);
   Status sim_release(const std::string& joint = "all", Millis timeout = default_timeout);
+  Status sim_reset(Millis timeout = default_timeout);  // stand the simulated robot up again
 
   // at most this many events are kept for poll_events (the oldest go first)
   static constexpr std::size_t max_queued_events = 100000;

@@ -76,6 +76,7 @@ class ControlLoop {
   const RobotDescription& robot() const { return robot_; }
   const std::vector<std::string>& sensor_names() const;
   bool supports_hand() const;
+  bool supports_sim_reset() const;
 
   // commands; each returns the id of the plan it created (for plan_ended events).
   // values are partial poses in wire order; non-finite values must be refused by the caller.
@@ -94,6 +95,10 @@ class ControlLoop {
   void hand_hold(int joint, double angle, double strength);
   void hand_release(int joint);  // -1: all
   void press_button(const std::string& name);
+  // simulator: stand the robot up at its rest pose again (between cycles, soon); what runs stops
+  // as with hold(), the targets become the measured rest pose, stiffness stays. false (nothing
+  // done) when the backend has no simulator
+  bool reset_sim();
 
   Snapshot snapshot() const;
   // the simulator's whole state for a viewer (RobotHardware::copy_sim_state); thread-safe, never

@@ -54,6 +54,10 @@ class RobotHardware {
   virtual bool hand_hold(int /*joint*/, double /*angle*/, double /*strength*/) { return false; }
   virtual bool hand_release(int /*joint*/) { return false; }  // -1: all joints
   virtual bool supports_hand() const { return false; }
+  // simulator-only: the robot stands at its rest pose again (after a fall), called from the
+  // control thread between cycles, before read(); no allocation. false where unsupported
+  virtual bool reset_sim() { return false; }
+  virtual bool supports_sim_reset() const { return false; }
   // simulate a robot-side button press (reported by the next read)
   virtual void press_button(const std::string& /*name*/) {}
 
