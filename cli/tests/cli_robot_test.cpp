@@ -48,10 +48,7 @@ std::vector<std::string> ideal(const std::string& time_factor) {
 using kme::testing::free_port;
 using kme::testing::slurp;
 
-struct KmeRun {
-  int code = -1;
-  std::string out, err;
-};
+using KmeRun = kme::testing::ProgramRun;
 
 // the last "ELAPSED/TOTAL s" of kme play's progress output
 double total_seconds(const std::string& err) {
@@ -104,7 +101,7 @@ class CliRobot : public ::testing::Test {
   KmeRun finish(pid_t pid, const std::string& tag, std::chrono::milliseconds limit = 30s) const {
     auto run = kme::testing::finish_program(pid, dir_, tag, limit);
     if (run.timed_out) ADD_FAILURE() << "kme did not end in time; killed";
-    return KmeRun{run.code, run.out, run.err};
+    return run;
   }
   KmeRun kme(const std::vector<std::string>& args) const { return finish(spawn(args, "run"), "run"); }
 

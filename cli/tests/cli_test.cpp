@@ -44,10 +44,7 @@ const std::vector<std::string> samples = {"getup.kme", "KickForwardLeft.kme", "z
 using kme::testing::slurp;
 using kme::testing::spit;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = kme::testing::ProgramRun;
 
 int count_lines(const std::string& text) {
   int n = 0;
@@ -92,7 +89,7 @@ class Cli : public ::testing::Test {
     std::string error;
     auto run = kme::testing::finish_program(kme::testing::spawn_program(KME_EXE, args, dir_, "run", &error), dir_, "run");
     if (!error.empty()) ADD_FAILURE() << error;
-    return Result{run.code, run.out, run.err};
+    return run;
   }
 
   json kme_json(const std::vector<std::string>& args, int expected_code = 0) const {

@@ -204,24 +204,9 @@ void ControlLoop::Impl::publish(bool block) noexcept {
     snap_mutex.lock();
   else if (!snap_mutex.try_lock())
     return;  // a reader copies the previous one: skip this cycle
-  Snapshot& p = published;
-  p.cycle = work.cycle;
-  p.time = work.time;
-  p.position = work.position;  // same sizes: assignment reuses the storage
-  p.target = work.target;
-  p.stiffness = work.stiffness;
-  p.sensors = work.sensors;
-  p.moving = work.moving;
-  p.plan_id = work.plan_id;
-  p.pose_index = work.pose_index;
-  p.elapsed = work.elapsed;
-  p.duration = work.duration;
-  p.overruns = work.overruns;
-  p.hardware_failed = work.hardware_failed;
-  p.ends = work.ends;
-  p.end_count = work.end_count;
-  p.button_count = work.button_count;
-  if (p.last_button != work.last_button) p.last_button.assign(work.last_button);
+  // same sizes: every vector and string assignment reuses the published storage, so this does not
+  // allocate, and a field added to Snapshot is never forgotten
+  published = work;
   snap_mutex.unlock();
   published_cycle.store(work.cycle, std::memory_order_release);
 }
