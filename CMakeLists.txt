@@ -41,7 +41,8 @@ install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kme)
 add_subdirectory(executor)      # dependency-free header for robot controllers
 add_subdirectory(libkme)        # toolkit-free core
 if(KME_WITH_MUJOCO)
-  add_subdirectory(sim)         # MuJoCo simulation of the Nao (physics; no other KME code)
+  add_subdirectory(body)        # the robot's body: kinematics, balance, IK on its MuJoCo model
+  add_subdirectory(sim)         # MuJoCo physics of the robot's model (stands on body)
 endif()
 add_subdirectory(protocol)      # the wire protocol, no sockets
 add_subdirectory(devices)       # bytes of real hardware: servo buses, LoLA

@@ -1,8 +1,9 @@
-// sim: the MuJoCo Nao (kme::sim::MujocoSim) behind the hardware interface. The robot's joints are
-// mapped to the sim's by name; sim joints the description lacks (hands and wrists of the 22-joint
-// nao-rc) are held at the sim's rest pose with full stiffness. write() sets targets and stiffness
-// and advances the simulation by one period (the sim carries the remainder of whole timesteps).
-// After each step the whole qpos is mirrored into a preallocated buffer for viewers (try_lock).
+// sim: MuJoCo physics of the robot's model (kme::sim::MujocoSim) behind the hardware interface.
+// The sim's joints are the description's, in wire order (mapped into the model by the body
+// layer); model joints the description lacks (hands and wrists of the 22-joint nao-rc) are held
+// at the model's rest pose with full stiffness. write() sets targets and stiffness and advances
+// the simulation by one period (the sim carries the remainder of whole timesteps). After each
+// step the whole qpos is mirrored into a preallocated buffer for viewers (try_lock).
 // A simulator: SimulatorControls (hand, reset, viewer copy); simulated time, so any time factor.
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,7 @@
 #include <vector>
 
 #include "kme/server/hardware_registry.hpp"
-#include "kme/sim/nao_sim.hpp"
+#include "kme/sim/mujoco_sim.hpp"
 
 namespace kme::server {
 namespace {
@@ -36,32 +37,17 @@ class SimBackend final : public RobotHardware, public SimulatorControls {
       return fail("sim backend: physics model " + robot.model_file + " of robot '" + robot.name +
                   "' not found");
     std::string load_error;
-    sim_ = MujocoSim::load(robot.model_file, &load_error);
-    if (!sim_) return fail("sim backend: cannot load " + robot.model_file + ": " + load_error);
-
-    const int count = sim_->joint_count();
-    map_.assign(robot.size(), -1);
-    mapped_.assign(static_cast<std::size_t>(count), false);
-    for (std::size_t i = 0; i < robot.size(); ++i) {
-      const int s = sim_->index_of(robot.joints[i].name);
-      if (s < 0)
-        return fail("sim backend: joint '" + robot.joints[i].name + "' of robot '" + robot.name +
-                    "' is not in the model " + robot.model_file);
-      if (mapped_[static_cast<std::size_t>(s)])
-        return fail("sim backend: joint '" + robot.joints[i].name + "' appears twice in robot '" +
-                    robot.name + "'");
-      map_[i] = s;
-      mapped_[static_cast<std::size_t>(s)] = true;
-    }
+    sim_ = MujocoSim::load(robot, &load_error);
+    if (!sim_) return fail("sim backend: " + load_error);
+    if (static_cast<std::size_t>(sim_->joint_count()) != robot.size())
+      return fail("sim backend: the simulator has " + std::to_string(sim_->joint_count()) + " joints for " +
+                  std::to_string(robot.size()) + " in robot '" + robot.name + "'");
     {
       std::lock_guard lock(mirror_mutex_);
       mirror_qpos_.assign(sim_->qpos().size(), 0.0);
       mirror_valid_ = false;
     }
-    sensor_names_ = {"accel.x",  "accel.y",  "accel.z",  "gyro.x",   "gyro.y",   "gyro.z",
-                     "angle.x",  "angle.y",  "fsr.l.fl", "fsr.l.fr", "fsr.l.rl", "fsr.l.rr",
-                     "fsr.r.fl", "fsr.r.fr", "fsr.r.rl", "fsr.r.rr", "sim.torso_height",
-                     "sim.fallen"};
+    sensor_names_ = sim_->sensor_names();
     return ReturnType::ok;
   }
 
@@ -85,32 +71,26 @@ class SimBackend final : public RobotHardware, public SimulatorControls {
   const std::vector<std::string>& sensor_names() const override { return sensor_names_; }
 
   ReturnType read(double /*time*/, double /*period*/, HardwareState& state) override {
-    const std::size_t n = map_.size();
-    if (!sim_ || state.position.size() != n || state.velocity.size() != n ||
-        state.sensors.size() != sensor_names_.size())
+    if (!sim_) return ReturnType::error;
+    const std::size_t n = static_cast<std::size_t>(sim_->joint_count());
+    if (state.position.size() != n || state.velocity.size() != n || state.sensors.size() != sensor_names_.size())
       return ReturnType::error;
     const auto q = sim_->positions();
     const auto qd = sim_->velocities();
-    for (std::size_t i = 0; i < n; ++i) {
-      state.position[i] = q[static_cast<std::size_t>(map_[i])];
-      state.velocity[i] = qd[static_cast<std::size_t>(map_[i])];
-    }
-    double* s = state.sensors.data();
-    for (double v : sim_->accelerometer()) *s++ = v;
-    for (double v : sim_->gyroscope()) *s++ = v;
-    for (double v : sim_->torso_angles()) *s++ = v;
-    for (double v : sim_->foot_pressures()) *s++ = v;
-    *s++ = sim_->torso_height();
-    *s++ = sim_->fallen() ? 1.0 : 0.0;
+    std::copy(q.begin(), q.end(), state.position.begin());
+    std::copy(qd.begin(), qd.end(), state.velocity.begin());
+    sim_->read_sensors(state.sensors);
     return ReturnType::ok;
   }
 
   ReturnType write(double /*time*/, double period, const HardwareCommand& command) override {
-    const std::size_t n = map_.size();
-    if (!sim_ || command.position.size() != n || command.stiffness.size() != n) return ReturnType::error;
-    for (std::size_t i = 0; i < n; ++i) {
-      sim_->set_target(map_[i], command.position[i]);  // clamped to the model's range, NaN ignored
-      sim_->set_stiffness(map_[i], command.stiffness[i]);
+    if (!sim_) return ReturnType::error;
+    const int n = sim_->joint_count();
+    if (command.position.size() != static_cast<std::size_t>(n) || command.stiffness.size() != static_cast<std::size_t>(n))
+      return ReturnType::error;
+    for (int i = 0; i < n; ++i) {
+      sim_->set_target(i, command.position[static_cast<std::size_t>(i)]);  // clamped to the range, NaN ignored
+      sim_->set_stiffness(i, command.stiffness[static_cast<std::size_t>(i)]);
     }
     sim_->step(period);
     publish();
@@ -118,9 +98,9 @@ class SimBackend final : public RobotHardware, public SimulatorControls {
   }
 
   bool hand_hold(int joint, double angle, double strength) override {
-    if (!sim_ || joint < 0 || static_cast<std::size_t>(joint) >= map_.size()) return false;
+    if (!sim_ || joint < 0 || joint >= sim_->joint_count()) return false;
     if (!std::isfinite(angle) || !std::isfinite(strength)) return false;
-    sim_->set_external_hold(map_[static_cast<std::size_t>(joint)], angle, strength);
+    sim_->set_external_hold(joint, angle, strength);
     return true;
   }
 
@@ -130,8 +110,8 @@ class SimBackend final : public RobotHardware, public SimulatorControls {
       sim_->clear_external_holds();
       return true;
     }
-    if (joint < 0 || static_cast<std::size_t>(joint) >= map_.size()) return false;
-    sim_->clear_external_hold(map_[static_cast<std::size_t>(joint)]);
+    if (joint < 0 || joint >= sim_->joint_count()) return false;
+    sim_->clear_external_hold(joint);
     return true;
   }
 
@@ -154,8 +134,6 @@ class SimBackend final : public RobotHardware, public SimulatorControls {
 
  private:
   std::unique_ptr<MujocoSim> sim_;
-  std::vector<int> map_;       // robot joint (wire order) -> sim joint
-  std::vector<bool> mapped_;   // per sim joint
   std::vector<std::string> sensor_names_;
   // the viewer's mirror: sized by on_configure, filled by the control thread (never waits)
   mutable std::mutex mirror_mutex_;

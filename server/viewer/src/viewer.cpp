@@ -1,7 +1,9 @@
 // kme-server --view: GLFW window + MuJoCo renderer (mjv_/mjr_), fed from the control loop's
 // thread-safe accessors each frame (see viewer.hpp).
 #include "kme/server/viewer.hpp"
-#include "kme/sim/geometry.hpp"
+#include "kme/body/balance.hpp"
+#include "kme/body/scene.hpp"
+#include "kme/body/state.hpp"
 
 #include <GLFW/glfw3.h>
 #include <mujoco/mujoco.h>
@@ -48,7 +50,9 @@ struct Viewer::Impl {
   ViewerOptions options;
   bool glfw_up = false, scene_made = false;
   GLFWwindow* window = nullptr;
-  mjModel* m = nullptr;
+  // the robot's body (kme::body): the model drawn and the pose shown; m and d are its
+  std::unique_ptr<body::BodyState> state;
+  const mjModel* m = nullptr;
   mjData* d = nullptr;
   mjvCamera cam;
   mjvOption opt;
@@ -56,12 +60,8 @@ struct Viewer::Impl {
   mjvScene scn;
   mjrContext con;
 
-  // the kinematic pose (ideal backend): per robot joint its qpos address (-1: not in the model),
-  // the qpos the other joints keep, the free root's qpos address (-1: none)
-  std::vector<int> joint_adr;
-  std::vector<double> base_qpos;
-  int root_adr = -1;
   std::vector<double> qpos;  // copy buffer
+  body::Balance balance;     // of the pose shown
 
   // mouse
   bool left = false, right = false, middle = false;
@@ -85,32 +85,20 @@ Viewer::Impl::~Impl() {
   }
   if (scene_made) mjv_freeScene(&scn);
   if (window) glfwDestroyWindow(window);
-  if (d) mj_deleteData(d);
-  if (m) mj_deleteModel(m);
   if (glfw_up) glfwTerminate();
 }
 
-// maps the robot's joints into the model, picks the rest keyframe
+// the robot's body from its description (joints mapped by the body layer)
 bool Viewer::Impl::prepare(std::string* error) {
-  const RobotDescription& robot = loop.robot();
-  char text[1024] = "";
-  m = mj_loadXML(robot.model_file.c_str(), nullptr, text, sizeof text);
-  if (!m) {
-    if (error) *error = "--view: cannot load " + robot.model_file + ": " + text;
+  std::string why;
+  auto model = body::BodyModel::load(loop.robot(), &why);
+  if (!model) {
+    if (error) *error = "--view: " + why;
     return false;
   }
-  d = mj_makeData(m);
-  joint_adr.assign(robot.size(), -1);
-  for (std::size_t j = 0; j < robot.size(); ++j) {
-    const int id = mj_name2id(m, mjOBJ_JOINT, robot.joints[j].name.c_str());
-    if (id >= 0 && (m->jnt_type[id] == mjJNT_HINGE || m->jnt_type[id] == mjJNT_SLIDE))
-      joint_adr[j] = m->jnt_qposadr[id];
-  }
-  if (m->njnt > 0 && m->jnt_type[0] == mjJNT_FREE) root_adr = m->jnt_qposadr[0];
-  int key = mj_name2id(m, mjOBJ_KEY, "rest");
-  if (key < 0 && m->nkey > 0) key = 0;
-  const mjtNum* base = key >= 0 ? m->key_qpos + static_cast<std::size_t>(key) * m->nq : m->qpos0;
-  base_qpos.assign(base, base + m->nq);
+  state = std::make_unique<body::BodyState>(model);
+  m = state->model();
+  d = state->data();
   return true;
 }
 
@@ -132,23 +120,18 @@ void Viewer::Impl::update(Snapshot& s, bool& simulated, double& time) {
   time = s.time;
   simulated = loop.copy_sim_state(qpos, time) && qpos.size() == static_cast<std::size_t>(m->nq);
   if (simulated) {
-    std::copy(qpos.begin(), qpos.end(), d->qpos);
+    state->set_qpos(qpos);
+    body::SupportOptions floor;
+    floor.ground_z = 0;  // the simulator's floor
+    balance = body::balance(*state, floor);
   } else {
-    std::copy(base_qpos.begin(), base_qpos.end(), d->qpos);
-    for (std::size_t j = 0; j < joint_adr.size() && j < s.position.size(); ++j)
-      if (joint_adr[j] >= 0 && std::isfinite(s.position[j])) d->qpos[joint_adr[j]] = s.position[j];
-    if (root_adr >= 0) {
-      // the lower foot on the floor (z = 0): lowest point of the robot's geoms
-      mj_kinematics(m, d);
-      double lowest = 1e9;
-      for (int g = 0; g < m->ngeom; ++g)
-        if (m->geom_bodyid[g] != 0) lowest = std::min(lowest, kme::sim::geom_lowest_z(m, d, g));
-      if (lowest < 1e9) d->qpos[root_adr + 2] -= lowest;
-    }
+    // the kinematic pose from the measured angles, resting on its soles
+    state->set_pose(s.position);
+    body::rest_on_ground(*state);
+    balance = body::balance(*state);
   }
   mju_zero(d->qvel, m->nv);
   d->time = time;
-  mj_forward(m, d);
 }
 
 void Viewer::Impl::draw() {
@@ -161,6 +144,7 @@ void Viewer::Impl::draw() {
   glfwGetFramebufferSize(window, &width, &height);
   const mjrRect viewport{0, 0, width, height};
   mjv_updateScene(m, d, &opt, &pert, &cam, mjCAT_ALL, &scn);
+  body::add_balance_overlay(&scn, balance);
   mjr_render(viewport, &scn, &con);
 
   // overlay: what is shown, and what the loop does
@@ -171,27 +155,29 @@ void Viewer::Impl::draw() {
     frames = 0;
     fps_since = Clock::now();
   }
-  std::string state;
+  std::string state_text;
   char buf[160];
   if (s.hardware_failed) {
-    state = "hardware failed";
+    state_text = "hardware failed";
   } else if (s.moving) {
     // poses numbered from 1, as kme play and the editor show them
     std::snprintf(buf, sizeof buf, "moving: pose %d, %.1f / %.1f s", s.pose_index + 1, s.elapsed, s.duration);
-    state = buf;
+    state_text = buf;
   } else {
-    state = "holding";
+    state_text = "holding";
   }
   const auto& names = loop.sensor_names();
   for (std::size_t i = 0; i < names.size() && i < s.sensors.size(); ++i)
-    if (names[i] == "sim.fallen" && s.sensors[i] > 0.5) state += ", fallen";
+    if (names[i] == "sim.fallen" && s.sensors[i] > 0.5) state_text += ", fallen";
   const RobotDescription& robot = loop.robot();
   const std::string backend =
       options.backend + (simulated ? " (MuJoCo physics)" : " (kinematic pose, no physics)");
   std::snprintf(buf, sizeof buf, "%.2f s", time);
+  char margin[64] = "no support";
+  if (balance.supported()) std::snprintf(margin, sizeof margin, "%+.0f mm", 1000 * balance.margin);
   const std::string values = robot.name + " (" + std::to_string(robot.size()) + " joints)\n" + backend + "\n" +
-                             buf + "\n" + state + "\n" + std::to_string(static_cast<int>(std::lround(fps)));
-  mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, "robot\nbackend\ntime\nstate\nfps", values.c_str(), &con);
+                             buf + "\n" + state_text + "\n" + margin + "\n" + std::to_string(static_cast<int>(std::lround(fps)));
+  mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, "robot\nbackend\ntime\nstate\nCoM margin\nfps", values.c_str(), &con);
   mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, viewport, "left drag\nright drag\nscroll",
               "rotate\nmove\nzoom", &con);
 }

@@ -1,5 +1,6 @@
-// Tests of kme_sim against the Nao model (KME_SIM_MODEL_PATH = data/models/nao.xml).
-#include <kme/sim/nao_sim.hpp>
+// Tests of kme_sim on the bundled Nao (nao-academics: the 26 joints in NAOqi "Body" order, model
+// data/models/nao.xml) and on the test arm of the body layer.
+#include <kme/sim/mujoco_sim.hpp>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -9,17 +10,20 @@
 #include <string>
 #include <vector>
 
-#ifndef KME_SIM_MODEL_PATH
-#error "KME_SIM_MODEL_PATH must name data/models/nao.xml"
-#endif
 
 namespace {
 
 using kme::sim::MujocoSim;
 
+kme::RobotDescription robot(const std::string& path = std::string(KME_DATA_DIR) + "/robots/nao-academics.robot.xml") {
+    auto loaded = kme::load_robot_file(path);
+    EXPECT_TRUE(loaded.robot) << loaded.diagnostics.to_string();
+    return loaded.robot ? *loaded.robot : kme::RobotDescription{};
+}
+
 std::unique_ptr<MujocoSim> load_model() {
     std::string error;
-    auto sim = MujocoSim::load(KME_SIM_MODEL_PATH, &error);
+    auto sim = MujocoSim::load(robot(), &error);
     EXPECT_NE(sim, nullptr) << error;
     return sim;
 }
@@ -219,10 +223,72 @@ TEST(NaoSim, ViewerKeyframeMatchesTheRestState) {
 TEST(NaoSim, BadPathGivesNullAndAMessageWithThePath) {
     std::string error;
     const std::string path = "/nonexistent/dir/no_such_nao.xml";
-    auto sim = MujocoSim::load(path, &error);
+    auto r = robot();
+    r.model_file = path;
+    auto sim = MujocoSim::load(r, &error);
     EXPECT_EQ(sim, nullptr);
     EXPECT_NE(error.find(path), std::string::npos) << error;
-    EXPECT_EQ(MujocoSim::load(path, nullptr), nullptr);  // error pointer optional
+    EXPECT_EQ(MujocoSim::load(r, nullptr), nullptr);  // error pointer optional
+}
+
+TEST(NaoSim, TwentyTwoJointRobotHoldsTheOthersAtRest) {
+    std::string error;
+    auto sim = MujocoSim::load(robot(std::string(KME_DATA_DIR) + "/robots/nao-rc.robot.xml"), &error);
+    ASSERT_TRUE(sim) << error;
+    EXPECT_EQ(sim->joint_count(), 22);
+    EXPECT_EQ(sim->index_of("LHand"), -1);
+    // the wrists and hands the description lacks are servoed at the model's rest keyframe
+    const mjModel* m = sim->model();
+    const int wrist = mj_name2id(m, mjOBJ_JOINT, "LWristYaw");
+    sim->step(2.0);
+    EXPECT_NEAR(sim->data()->qpos[m->jnt_qposadr[wrist]], 0.0, 0.02);
+    EXPECT_FALSE(sim->fallen());
+}
+
+TEST(NaoSim, SensorsAreNamedForTheServer) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const std::vector<std::string> expected = {"accel.x",  "accel.y",  "accel.z",  "gyro.x",   "gyro.y",   "gyro.z",
+                                               "angle.x",  "angle.y",  "fsr.l.fl", "fsr.l.fr", "fsr.l.rl", "fsr.l.rr",
+                                               "fsr.r.fl", "fsr.r.fr", "fsr.r.rl", "fsr.r.rr", "sim.torso_height",
+                                               "sim.fallen"};
+    EXPECT_EQ(sim->sensor_names(), expected);
+    sim->step(0.5);
+    std::vector<double> values(expected.size());
+    sim->read_sensors(values);
+    EXPECT_NEAR(values[2], 9.81, 0.5);
+    EXPECT_DOUBLE_EQ(values[16], sim->torso_height());
+    EXPECT_EQ(values[17], 0.0);
+    EXPECT_DOUBLE_EQ(values[8], sim->foot_pressures()[0]);
+}
+
+TEST(NaoSim, LaysFaceUpAndFaceDown) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const double standing = sim->torso_height();
+    for (auto how : {MujocoSim::Lying::face_up, MujocoSim::Lying::face_down}) {
+        sim->reset();
+        const std::vector<double> before(sim->positions().begin(), sim->positions().end());
+        sim->lay(how);
+        EXPECT_TRUE(sim->fallen());
+        for (std::size_t j = 0; j < before.size(); ++j) EXPECT_NEAR(sim->positions()[j], before[j], 1e-12);
+        sim->step(2.0);
+        // still lying, low, on its back (torso x axis up) or its front (down)
+        EXPECT_TRUE(sim->fallen());
+        EXPECT_LT(sim->torso_height(), 0.5 * standing);
+        const mjtNum* xmat = sim->data()->xmat + 9 * sim->body().root_body();
+        const double forward_up = xmat[6];  // world z component of the torso's x axis
+        if (how == MujocoSim::Lying::face_up) EXPECT_GT(forward_up, 0.7);
+        else EXPECT_LT(forward_up, -0.7);
+    }
+}
+
+TEST(ArmSim, AFixedBaseArmServosItsJoints) {
+    // the body layer's test arm has no actuators: the simulator says what is missing
+    std::string error;
+    auto r = robot(std::string(KME_SIM_TESTDATA) + "/arm.robot.xml");
+    EXPECT_FALSE(MujocoSim::load(r, &error));
+    EXPECT_NE(error.find("joint 'shoulder_yaw' has no force-limited <position> actuator"), std::string::npos) << error;
 }
 
 TEST(NaoSim, StepCarriesRemaindersAndResetRestores) {
