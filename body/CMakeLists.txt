@@ -27,6 +27,8 @@ add_library(kme_body STATIC
   src/distance.cpp
   src/ik.cpp
   src/scene.cpp
+  src/import.cpp
+  src/import_sim.cpp
 )
 add_library(kme::body ALIAS kme_body)
 target_include_directories(kme_body PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -14,9 +14,15 @@ add_executable(kme
   commands_robots.cpp
   commands_robot.cpp
   commands_servo.cpp
+  commands_body.cpp
 )
 target_link_libraries(kme PRIVATE kme::core kme::client kme::servo_bus CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(kme PRIVATE KME_VERSION="${KME_CLI_VERSION}")
+# kme ik, balance, robot import need the body layer (MuJoCo); without it they say so
+if(TARGET kme_body)
+  target_link_libraries(kme PRIVATE kme::body)
+  target_compile_definitions(kme PRIVATE KME_HAVE_BODY=1)
+endif()
 install(TARGETS kme)
 
 if(KME_BUILD_TESTS)

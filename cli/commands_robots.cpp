@@ -149,12 +149,14 @@ void add_robot_commands(CLI::App& app, std::vector<Command>& commands) {
     };
     auto o = std::make_shared<Options>();
     auto* sub = app.add_subcommand("robot", "show a robot's joints, limits, chains and mirror map");
-    sub->add_option("ROBOT", o->robot, "a bundled robot name (see 'kme robots') or a robot description file")
-        ->required();
+    sub->add_option("ROBOT", o->robot, "a bundled robot name (see 'kme robots') or a robot description file");
     sub->add_flag("--json", o->json, "print JSON: the description, its joints and its warnings");
     sub->footer("Warnings about the description go to stderr. Exit status: 0 read, 1 the description has "
                 "errors (file:line shown), 2 usage error.");
-    commands.push_back({sub, [o] { return run_robot(o->robot, o->json); }});
+    commands.push_back({sub, [o] {
+                          if (o->robot.empty()) fail("kme robot: ROBOT is required (or: kme robot import MODEL)", exit_usage);
+                          return run_robot(o->robot, o->json);
+                        }});
   }
 }
 

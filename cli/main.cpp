@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "commands_body.hpp"
 #include "commands_robot.hpp"
 #include "commands_servo.hpp"
 
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
   add_robot_commands(app, commands);
   add_server_commands(app, commands);
   add_servo_commands(app, commands);
+  add_body_commands(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -17,3 +17,14 @@ if(TARGET kme-server)
     KME_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../data")
   gtest_discover_tests(kme_cli_robot_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS client)
 endif()
+
+# kme_cli_body_test: kme ik, balance and robot import (the body layer through the CLI)
+if(TARGET kme_body)
+add_executable(kme_cli_body_test cli_body_test.cpp)
+target_link_libraries(kme_cli_body_test PRIVATE kme::core kme::testing nlohmann_json::nlohmann_json GTest::gmock
+  GTest::gtest GTest::gtest_main)
+add_dependencies(kme_cli_body_test kme)
+target_compile_definitions(kme_cli_body_test PRIVATE KME_EXE="$<TARGET_FILE:kme>"
+  KME_DATA_DIR="${PROJECT_SOURCE_DIR}/data" KME_BODY_TESTDATA="${PROJECT_SOURCE_DIR}/body/tests/testdata")
+gtest_discover_tests(kme_cli_body_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS body)
+endif()

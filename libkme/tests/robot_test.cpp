@@ -294,6 +294,96 @@ TEST(BundledRobots, NaoFeetAreTheSoles) {
   }
 }
 
+// what a description says, field by field, for comparing a written and re-read one
+void expect_same_robot(const RobotDescription& a, const RobotDescription& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.manufacturer, b.manufacturer);
+  EXPECT_EQ(a.type, b.type);
+  EXPECT_EQ(a.description, b.description);
+  EXPECT_EQ(a.limits_note, b.limits_note);
+  EXPECT_EQ(a.layout, b.layout);
+  EXPECT_EQ(a.mirror_index, b.mirror_index);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Joint &x = a.joints[i], &y = b.joints[i];
+    EXPECT_EQ(x.name, y.name);
+    EXPECT_EQ(x.min, y.min) << x.name;
+    EXPECT_EQ(x.max, y.max) << x.name;
+    EXPECT_EQ(x.legacy_min, y.legacy_min) << x.name;
+    EXPECT_EQ(x.legacy_max, y.legacy_max) << x.name;
+    EXPECT_EQ(x.step, y.step);
+    EXPECT_EQ(x.color, y.color);
+    EXPECT_EQ(x.chain, y.chain);
+    EXPECT_EQ(x.coupling_partner, y.coupling_partner);
+    EXPECT_EQ(x.coupling_kind, y.coupling_kind);
+    EXPECT_EQ(x.mirror_partner, y.mirror_partner);
+    EXPECT_EQ(x.mirror_sign, y.mirror_sign);
+    EXPECT_EQ(x.rest, y.rest);
+    EXPECT_EQ(x.max_velocity, y.max_velocity);
+    EXPECT_EQ(x.max_effort, y.max_effort);
+    EXPECT_EQ(x.model_joint, y.model_joint);
+    EXPECT_EQ(x.model_sign, y.model_sign);
+    EXPECT_EQ(x.model_offset, y.model_offset);
+  }
+  ASSERT_EQ(a.chains.size(), b.chains.size());
+  for (std::size_t c = 0; c < a.chains.size(); ++c) {
+    EXPECT_EQ(a.chains[c].name, b.chains[c].name);
+    EXPECT_EQ(a.chains[c].color, b.chains[c].color);
+    EXPECT_EQ(a.chains[c].side, b.chains[c].side);
+    EXPECT_EQ(a.chains[c].row, b.chains[c].row);
+    EXPECT_EQ(a.chains[c].joints, b.chains[c].joints);
+  }
+  ASSERT_EQ(a.default_couplings.size(), b.default_couplings.size());
+  for (std::size_t c = 0; c < a.default_couplings.size(); ++c) {
+    EXPECT_EQ(a.default_couplings[c].left, b.default_couplings[c].left);
+    EXPECT_EQ(a.default_couplings[c].right, b.default_couplings[c].right);
+    EXPECT_EQ(a.default_couplings[c].kind, b.default_couplings[c].kind);
+    EXPECT_EQ(a.default_couplings[c].left_dominant, b.default_couplings[c].left_dominant);
+    EXPECT_EQ(a.default_couplings[c].mechanical, b.default_couplings[c].mechanical);
+  }
+  ASSERT_EQ(a.feet.size(), b.feet.size());
+  for (std::size_t f = 0; f < a.feet.size(); ++f) {
+    EXPECT_EQ(a.feet[f].body, b.feet[f].body);
+    EXPECT_EQ(a.feet[f].geom, b.feet[f].geom);
+  }
+}
+
+TEST(RobotWriter, BundledRobotsReadBackTheSame) {
+  for (const char* name : {"nao-rc", "nao-v6", "nao-academics"}) {
+    auto loaded = find_robot(name);
+    ASSERT_TRUE(loaded.robot) << name;
+    RobotDescription robot = *loaded.robot;
+    robot.model_file = "../models/nao.xml";  // written as given
+    const std::string text = write_robot_text(robot);
+    auto back = load_robot_text(text, "written.xml");
+    ASSERT_TRUE(back.robot) << name << ": " << back.diagnostics.to_string() << "\n" << text;
+    EXPECT_TRUE(back.diagnostics.all().empty()) << back.diagnostics.to_string();
+    EXPECT_EQ(back.robot->model_file, "../models/nao.xml");
+    expect_same_robot(robot, *back.robot);
+  }
+}
+
+TEST(RobotWriter, ModelJointAndHardwareSurvive) {
+  auto loaded = load_robot_text(native("<modelJoint sign=\"-1\" offset=\"0.125\">hip_a</modelJoint>\n",
+                                       "<hardware backend=\"dynamixel\" device=\"/dev/ttyUSB0\" baud=\"1000000\">\n"
+                                       "<param name=\"returnDelay\">0</param>\n"
+                                       "<joint name=\"A\" id=\"3\" sign=\"-1\" offset=\"0.5\"/>\n</hardware>\n"),
+                                "a.xml");
+  ASSERT_TRUE(loaded.robot) << loaded.diagnostics.to_string();
+  auto back = load_robot_text(write_robot_text(*loaded.robot), "b.xml");
+  ASSERT_TRUE(back.robot) << back.diagnostics.to_string();
+  expect_same_robot(*loaded.robot, *back.robot);
+  ASSERT_EQ(back.robot->hardware.size(), 1u);
+  const HardwareInfo& h = back.robot->hardware[0];
+  EXPECT_EQ(h.device, "/dev/ttyUSB0");
+  EXPECT_EQ(h.baud, 1000000);
+  EXPECT_EQ(h.parameter("returnDelay"), "0");
+  ASSERT_EQ(h.joints.size(), 1u);
+  EXPECT_EQ(h.joints[0].id, 3);
+  EXPECT_EQ(h.joints[0].sign, -1);
+  EXPECT_EQ(h.joints[0].offset, 0.5);
+}
+
 TEST(Colors, HexAndFltkIndices) {
   EXPECT_EQ(Color::parse("#3F5EA3"), (Color{0x3F, 0x5E, 0xA3}));
   EXPECT_EQ(Color::parse("#3f5ea3"), (Color{0x3F, 0x5E, 0xA3}));

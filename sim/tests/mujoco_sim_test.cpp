@@ -1,12 +1,14 @@
 // Tests of kme_sim on the bundled Nao (nao-academics: the 26 joints in NAOqi "Body" order, model
 // data/models/nao.xml) and on the test arm of the body layer.
 #include <kme/sim/mujoco_sim.hpp>
+#include <kme/body/import.hpp>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -309,6 +311,57 @@ TEST(NaoSim, StepCarriesRemaindersAndResetRestores) {
         EXPECT_EQ(sim->stiffness(j), 1.0);
         EXPECT_DOUBLE_EQ(sim->positions()[j], sim->rest_pose()[j]);
     }
+}
+
+// a robot kme robot import wrote from a model of the body layer's tests, simulated
+std::unique_ptr<MujocoSim> imported(const std::string& model, const std::string& name) {
+    const auto dir = std::filesystem::temp_directory_path() / ("kme_sim_import_" + name);
+    kme::body::ImportOptions o;
+    o.name = name;
+    o.out_dir = dir.string();
+    auto r = kme::body::import_robot(std::string(KME_SIM_TESTDATA) + "/" + model, o);
+    EXPECT_TRUE(r.robot) << r.error;
+    std::string error;
+    auto sim = MujocoSim::load(robot(r.description_path), &error);
+    EXPECT_TRUE(sim) << error;
+    return sim;
+}
+
+TEST(ImportedSim, UrdfBipedStandsAndCollapsesWhenLimp) {
+    auto sim = imported("biped.urdf", "biped");
+    ASSERT_TRUE(sim);
+    EXPECT_EQ(sim->joint_count(), 12);
+    const double h0 = sim->torso_height();
+    sim->step(3.0);
+    EXPECT_FALSE(sim->fallen());
+    EXPECT_NEAR(sim->torso_height(), h0, 0.02);
+    for (int j = 0; j < sim->joint_count(); ++j) EXPECT_NEAR(sim->positions()[j], sim->rest_pose()[j], 0.05) << sim->joint_names()[j];
+    // knees bent (a straight-legged robot balances on locked knees), then limp: it sinks
+    std::vector<double> crouch(sim->rest_pose().begin(), sim->rest_pose().end());
+    for (const char* side : {"l_", "r_"}) {
+        crouch[joint(*sim, (std::string(side) + "hip_pitch").c_str())] = -0.4;
+        crouch[joint(*sim, (std::string(side) + "knee").c_str())] = 0.8;
+        crouch[joint(*sim, (std::string(side) + "ankle_pitch").c_str())] = -0.4;
+    }
+    sim->set_targets(crouch.data());
+    sim->step(1.5);
+    EXPECT_FALSE(sim->fallen());
+    const double crouched = sim->torso_height();
+    EXPECT_LT(crouched, h0 - 0.01);
+    sim->set_all_stiffness(0.0);
+    sim->step(3.0);
+    EXPECT_TRUE(sim->fallen() || sim->torso_height() < crouched - 0.05) << sim->torso_height();
+}
+
+TEST(ImportedSim, ArmHoldsItsPoseAgainstGravity) {
+    auto sim = imported("arm.xml", "arm");
+    ASSERT_TRUE(sim);
+    std::vector<double> targets(sim->rest_pose().begin(), sim->rest_pose().end());
+    targets[1] = 0.8;  // the shoulder forward: gravity pulls on it
+    sim->set_targets(targets.data());
+    sim->step(2.0);
+    EXPECT_NEAR(sim->positions()[1], 0.8, 0.05);
+    EXPECT_FALSE(sim->fallen());  // a fixed base never falls
 }
 
 }  // namespace

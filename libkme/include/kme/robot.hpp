@@ -156,6 +156,9 @@ struct RobotLoadResult {
 // read a description from a file / from XML text (display_name is used in messages)
 RobotLoadResult load_robot_file(const std::string& path);
 RobotLoadResult load_robot_text(std::string_view xml, const std::string& display_name);
+// a description as KME's own format (kmeFormat 1) that load_robot_text reads back to the same
+// description; model_file is written as it is (make it relative to where the file goes first)
+std::string write_robot_text(const RobotDescription& robot);
 
 // where bundled robots are looked up: $KME_ROBOT_PATH (':'-separated), then <exe>/../share/kme/robots,
 // then the source tree's data/robots

@@ -1,0 +1,145 @@
+// kme robot import on the bundled Nao, the test arm (MJCF without servos) and a small biped (URDF).
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <gmock/gmock.h>
+
+#include "fixture.hpp"
+#include "kme/body/balance.hpp"
+#include "kme/body/import.hpp"
+#include "kme/body/state.hpp"
+
+namespace kme::body {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+class Import : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("kme_body_import_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  // imports, then reads the description back from disk as every tool does
+  RobotDescription imported(const std::string& model, const std::string& name, ImportResult* out = nullptr) {
+    ImportOptions o;
+    o.name = name;
+    o.out_dir = dir_.string();
+    ImportResult r = import_robot(model, o);
+    EXPECT_TRUE(r.robot) << r.error;
+    EXPECT_EQ(r.description_path, (dir_ / (name + ".robot.xml")).string());
+    if (out) *out = r;
+    return test::robot_file(r.description_path);
+  }
+  fs::path dir_;
+};
+
+TEST_F(Import, NaoGivesTheBundledDescriptionsMap) {
+  ImportResult r;
+  const RobotDescription got = imported(test::kDataDir + "/models/nao.xml", "nao-imported", &r);
+  const RobotDescription want = test::nao("nao-academics");
+  EXPECT_TRUE(r.sim_model_path.empty());  // the model has servos, a free root and a floor
+  EXPECT_EQ(fs::path(got.model_file).filename(), "nao.xml");
+  // the actuators' order, which is NAOqi's "Body" order
+  ASSERT_EQ(got.joint_names(), want.joint_names());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const Joint &g = got.joints[i], &w = want.joints[i];
+    EXPECT_DOUBLE_EQ(g.min, w.min) << g.name;
+    EXPECT_DOUBLE_EQ(g.max, w.max) << g.name;
+    EXPECT_DOUBLE_EQ(g.max_effort, w.max_effort) << g.name;
+    EXPECT_EQ(g.chain, w.chain) << g.name;
+    EXPECT_EQ(g.mirror_partner, w.mirror_partner) << g.name;
+    EXPECT_EQ(g.mirror_sign, w.mirror_sign) << g.name;
+    EXPECT_NEAR(g.rest, w.rest, 1e-9) << g.name;  // the model's rest keyframe
+  }
+  std::vector<std::string> chains;
+  for (const Chain& c : got.chains) chains.push_back(c.name);
+  EXPECT_EQ(chains, (std::vector<std::string>{"Head", "LArm", "RArm", "LLeg", "RLeg"}));
+  EXPECT_EQ(got.chains[1].side, "left");
+  ASSERT_EQ(got.default_couplings.size(), 1u);
+  EXPECT_TRUE(got.default_couplings[0].mechanical);
+  EXPECT_EQ(got.joints[static_cast<std::size_t>(got.default_couplings[0].left)].name, "LHipYawPitch");
+  EXPECT_EQ(got.joints[static_cast<std::size_t>(got.default_couplings[0].right)].name, "RHipYawPitch");
+  ASSERT_EQ(got.feet.size(), 2u);
+  EXPECT_EQ(got.feet[0].body, "LFoot");
+  EXPECT_EQ(got.feet[0].geom, "l_sole");
+  // and it is a body at once
+  EXPECT_TRUE(test::load_or_fail(got));
+}
+
+TEST_F(Import, ArmWithoutServosGetsASimulatorCopy) {
+  ImportResult r;
+  const RobotDescription got = imported(test::kTestData + "/arm.xml", "arm", &r);
+  ASSERT_EQ(got.size(), 6u);
+  EXPECT_EQ(got.joints[2].name, "elbow");
+  EXPECT_DOUBLE_EQ(got.joints[2].min, -2.6);
+  ASSERT_EQ(got.chains.size(), 1u);
+  EXPECT_EQ(got.chains[0].name, "Arm");
+  for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got.mirror_index[i], static_cast<int>(i));  // all central
+  // yaw joints change sign in the mirror, pitch joints keep it
+  EXPECT_EQ(got.joints[0].mirror_sign, -1);
+  EXPECT_EQ(got.joints[1].mirror_sign, +1);
+  EXPECT_TRUE(got.feet.empty());
+  EXPECT_EQ(r.sim_model_path, (dir_ / "arm.sim.xml").string());
+  EXPECT_EQ(got.model_file, (dir_ / "arm.sim.xml").string());  // resolved by the loader
+  auto model = test::load_or_fail(got);
+  ASSERT_TRUE(model);
+  EXPECT_EQ(model->root_qpos(), -1);  // still a fixed base
+  EXPECT_EQ(model->model()->nu, 6);   // a servo per joint
+}
+
+TEST_F(Import, UrdfBipedStandsOnItsFeet) {
+  ImportResult r;
+  const RobotDescription got = imported(test::kTestData + "/biped.urdf", "biped", &r);
+  ASSERT_EQ(got.size(), 12u);
+  std::set<std::string> chains;
+  for (const Chain& c : got.chains) chains.insert(c.name);
+  EXPECT_EQ(chains, (std::set<std::string>{"LLeg", "RLeg"}));
+  const auto j = [&](const char* n) { return got.joints[static_cast<std::size_t>(got.index_of(n))]; };
+  EXPECT_EQ(j("l_hip_yaw").mirror_partner, "r_hip_yaw");
+  EXPECT_EQ(j("l_hip_yaw").mirror_sign, -1);
+  EXPECT_EQ(j("l_hip_roll").mirror_sign, -1);
+  EXPECT_EQ(j("l_hip_pitch").mirror_sign, +1);
+  EXPECT_EQ(j("l_knee").coupling_partner, "r_knee");
+  EXPECT_EQ(j("l_knee").coupling_kind, CouplingKind::matching);
+  EXPECT_DOUBLE_EQ(j("l_knee").max_effort, 6.0);   // URDF <limit effort>
+  EXPECT_DOUBLE_EQ(j("l_knee").max_velocity, 6.0);  // URDF <limit velocity>
+  ASSERT_EQ(got.feet.size(), 2u);
+  EXPECT_EQ(got.feet[0].body, "l_foot");
+  EXPECT_FALSE(r.sim_model_path.empty());
+  // the simulator copy floats: it stands on its soles with the CoM between them
+  auto model = test::load_or_fail(got);
+  ASSERT_TRUE(model);
+  EXPECT_GE(model->root_qpos(), 0);
+  BodyState s(model);
+  s.set_pose(got.rest_pose());
+  rest_on_ground(s);
+  const Balance b = balance(s);
+  EXPECT_EQ(b.support.feet.size(), 2u);
+  EXPECT_GT(b.margin, 0.02);
+}
+
+TEST_F(Import, BadModelSaysWhy) {
+  ImportOptions o;
+  o.out_dir = dir_.string();
+  auto r = import_robot((dir_ / "missing.xml").string(), o);
+  EXPECT_FALSE(r.robot);
+  EXPECT_THAT(r.error, HasSubstr("missing.xml: no such file"));
+  fs::create_directories(dir_);
+  std::ofstream(dir_ / "broken.xml") << "<mujoco><worldbody><body><joint type='hinge'/></body></worldbody>";
+  r = import_robot((dir_ / "broken.xml").string(), o);
+  EXPECT_FALSE(r.robot);
+  EXPECT_THAT(r.error, HasSubstr("broken.xml"));
+  EXPECT_FALSE(fs::exists(dir_ / "broken.robot.xml"));
+}
+
+}  // namespace
+}  // namespace kme::body
