@@ -29,7 +29,7 @@
 #include "kme/lola/lola.hpp"
 #include "kme/robot.hpp"
 #ifdef KME_EMU_HAVE_MUJOCO
-#include "kme/sim/nao_sim.hpp"
+#include "kme/sim/mujoco_sim.hpp"
 #endif
 
 namespace kme::emu {
@@ -162,7 +162,7 @@ int run_lola(const LolaOptions& o) {
   if (physics == "auto") physics = robot.model_file.empty() ? "kinematic" : "mujoco";
   if (physics == "mujoco") {
     std::string error;
-    auto sim = kme::sim::MujocoSim::load(robot.model_file, &error);
+    auto sim = kme::sim::MujocoSim::load(robot, &error);
     if (!sim) {
       std::cerr << "kme-emu: cannot load the physics model of '" << robot.name << "': " << error << "\n";
       return 1;

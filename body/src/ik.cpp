@@ -171,6 +171,8 @@ IkResult IkSolver::solve(std::span<const double> start, std::span<const IkTarget
       if (s.dominant == static_cast<int>(i))
         v.dofs.push_back({body.joint(static_cast<std::size_t>(s.follower)).dof,
                           static_cast<double>(body.joint(static_cast<std::size_t>(s.follower)).sign * s.sign)});
+    for (const ModelFollower& f : body.model_followers())
+      if (f.leader == static_cast<int>(i)) v.dofs.push_back({f.dof, f.ratio * body.joint(i).sign});
     vars.push_back(std::move(v));
   }
   const int n = static_cast<int>(vars.size());

@@ -168,6 +168,25 @@ struct ModelLoader {
     }
   }
 
+  // model joints outside the description tied to one of its joints by q1 = c * q2
+  void model_followers() {
+    const mjModel* m = b.m_;
+    for (int e = 0; e < m->neq; ++e) {
+      if (m->eq_type[e] != mjEQ_JOINT || m->eq_obj2id[e] < 0) continue;
+      const mjtNum* c = m->eq_data + static_cast<std::size_t>(e) * mjNEQDATA;
+      if (std::fabs(c[0]) > 1e-12 || std::fabs(c[1]) < 1e-9 || std::fabs(c[2]) > 1e-12 || std::fabs(c[3]) > 1e-12 ||
+          std::fabs(c[4]) > 1e-12)
+        continue;
+      const int j1 = m->eq_obj1id[e], j2 = m->eq_obj2id[e];
+      const int d1 = b.joint_of_mj_[static_cast<std::size_t>(j1)], d2 = b.joint_of_mj_[static_cast<std::size_t>(j2)];
+      ModelFollower f;
+      if (d1 < 0 && d2 >= 0) f = {j1, m->jnt_qposadr[j1], m->jnt_dofadr[j1], d2, c[1]};
+      else if (d1 >= 0 && d2 < 0) f = {j2, m->jnt_qposadr[j2], m->jnt_dofadr[j2], d1, 1.0 / c[1]};
+      else continue;
+      b.followers_.push_back(f);
+    }
+  }
+
   void reference_poses() {
     const mjModel* m = b.m_;
     int key = mj_name2id(m, mjOBJ_KEY, "rest");
@@ -188,6 +207,8 @@ struct ModelLoader {
       const JointMap& j = b.joints_[i];
       b.reference_[static_cast<std::size_t>(j.qpos)] = b.to_model(i, std::clamp(rest[i], j.min, j.max));
     }
+    for (const ModelFollower& f : b.followers_)
+      b.reference_[static_cast<std::size_t>(f.qpos)] = f.ratio * b.reference_[static_cast<std::size_t>(b.joints_[static_cast<std::size_t>(f.leader)].qpos)];
     // each foot's up direction when flat: world z in the foot's frame in the flat pose
     mjData* d = mj_makeData(m);
     std::copy(b.flat_.begin(), b.flat_.end(), d->qpos);
@@ -220,6 +241,7 @@ std::shared_ptr<const BodyModel> BodyModel::load(const RobotDescription& robot, 
   ModelLoader loader{*b, {}};
   if (!loader.map_joints() || !loader.find_root() || !loader.find_feet()) return fail(loader.error);
   loader.shared_motors();
+  loader.model_followers();
   loader.reference_poses();
   return b;
 }

@@ -51,6 +51,9 @@ void BodyState::set_pose(std::span<const double> values) {
     const JointMap& f = b.joint(fi);
     d_->qpos[f.qpos] = b.to_model(fi, std::clamp(s.sign * v, f.min, f.max));
   }
+  // model joints an equality ties to a description joint move with it
+  for (const ModelFollower& f : b.model_followers())
+    d_->qpos[f.qpos] = f.ratio * d_->qpos[b.joint(static_cast<std::size_t>(f.leader)).qpos];
   update();
 }
 

@@ -168,6 +168,23 @@ TEST(Ik, WholeBodyReachKeepsFeetAndCom) {
   EXPECT_NEAR(distance(l, rr), distance(feet[0], feet[1]), 1e-4);
 }
 
+TEST(Ik, NaoV6LegMovesBothHipsThroughItsOneMotor) {
+  auto model = test::load_or_fail(test::nao("nao-v6"));
+  ASSERT_TRUE(model);
+  IkSolver ik(model);
+  const auto rest = model->robot().rest_pose();
+  BodyState s(model);
+  s.set_pose(rest);
+  Vec3 goal = s.to_root(s.body_position(model->body_id("LFoot")));
+  goal[1] += 0.04;  // sideways: the HipYawPitch helps
+  auto target = make_target(*model, "LFoot", goal, nullptr);
+  const IkResult r = ik.solve(rest, std::span(&*target, 1), {});
+  EXPECT_TRUE(r.converged);
+  // checked on a fresh state: the right hip turned with the left (the Jacobian knew it)
+  s.set_pose(r.pose);
+  EXPECT_LT(distance(s.to_root(s.body_position(model->body_id("LFoot"))), goal), 1e-4);
+}
+
 TEST(Ik, KeepFeetWithoutTargetsChangesNothing) {
   IkSolver ik(nao_model());
   const auto rest = nao_model()->robot().rest_pose();

@@ -48,6 +48,19 @@ TEST(BodyState, PoseIsClampedAndTheHipFollowerFollows) {
   EXPECT_DOUBLE_EQ(back[static_cast<std::size_t>(r.index_of("HeadPitch"))], r.joints[static_cast<std::size_t>(r.index_of("HeadPitch"))].rest);
 }
 
+TEST(BodyState, ModelJointTiedByAnEqualityFollowsItsLeader) {
+  // nao-v6 names one LHipYawPitch; the model's RHipYawPitch follows it (equality constraint)
+  auto model = test::load_or_fail(test::nao("nao-v6"));
+  ASSERT_TRUE(model);
+  ASSERT_EQ(model->model_followers().size(), 1u);
+  BodyState s(model);
+  auto v = model->robot().rest_pose();
+  v[static_cast<std::size_t>(model->robot().index_of("LHipYawPitch"))] = -0.4;
+  s.set_pose(v);
+  const mjModel* m = s.model();
+  EXPECT_DOUBLE_EQ(s.data()->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "RHipYawPitch")]], -0.4);
+}
+
 TEST(BodyState, CentreOfMassIsTheMassWeightedMean) {
   BodyState s(nao_model());
   s.set_pose(s.body().robot().rest_pose());

@@ -114,6 +114,13 @@ struct SimLoader {
       if (a < 0) continue;
       s.extra_.push_back(servo(jid, a));
       s.extra_rest_.push_back(ref[static_cast<std::size_t>(m->jnt_qposadr[jid])]);
+      s.extra_leader_.push_back(-1);
+      s.extra_ratio_.push_back(1.0);
+      for (const body::ModelFollower& f : b.model_followers())
+        if (f.joint == jid) {
+          s.extra_leader_.back() = f.leader;
+          s.extra_ratio_.back() = f.ratio;
+        }
     }
     s.follower_of_.assign(s.names_.size(), -1);
     for (std::size_t k = 0; k < b.shared_motors().size(); ++k)
@@ -214,6 +221,9 @@ void MujocoSim::apply_joint(int j) {
     stiffness_[f] = stiffness_[i];
     apply(servo_[f], stiffness_[f], body_->to_model(f, target_[f]));
   }
+  // model joints the description lacks that an equality ties to this one (nao-v6's RHipYawPitch)
+  for (std::size_t k = 0; k < extra_.size(); ++k)
+    if (extra_leader_[k] == j) apply(extra_[k], stiffness_[i], extra_ratio_[k] * body_->to_model(i, target_[i]));
 }
 
 void MujocoSim::set_target(int j, double target) {
@@ -286,7 +296,11 @@ void MujocoSim::reset() {
     holds_[i] = Hold{};
     apply(servo_[i], 1.0, body_->to_model(i, target_[i]));
   }
-  for (std::size_t k = 0; k < extra_.size(); ++k) apply(extra_[k], 1.0, extra_rest_[k]);
+  for (std::size_t k = 0; k < extra_.size(); ++k)
+    apply(extra_[k], 1.0,
+          extra_leader_[k] >= 0 ? extra_ratio_[k] * body_->to_model(static_cast<std::size_t>(extra_leader_[k]),
+                                                                     target_[static_cast<std::size_t>(extra_leader_[k])])
+                                : extra_rest_[k]);
   pending_ = 0.0;
   mj_forward(m_, d_);
   refresh();

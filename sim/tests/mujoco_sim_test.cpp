@@ -247,6 +247,22 @@ TEST(NaoSim, TwentyTwoJointRobotHoldsTheOthersAtRest) {
     EXPECT_FALSE(sim->fallen());
 }
 
+TEST(NaoSim, OneHipMotorOfNaoV6DrivesBothHips) {
+    // nao-v6 has one LHipYawPitch (LoLA's); the model's RHipYawPitch is tied to it by an equality
+    std::string error;
+    auto sim = MujocoSim::load(robot(std::string(KME_DATA_DIR) + "/robots/nao-v6.robot.xml"), &error);
+    ASSERT_TRUE(sim) << error;
+    ASSERT_EQ(sim->joint_count(), 25);
+    EXPECT_EQ(sim->index_of("RHipYawPitch"), -1);
+    sim->set_target(sim->index_of("LHipYawPitch"), -0.3);
+    sim->step(1.0);
+    const mjModel* m = sim->model();
+    const double right = sim->data()->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "RHipYawPitch")]];
+    EXPECT_NEAR(sim->positions()[sim->index_of("LHipYawPitch")], -0.3, 0.05);
+    EXPECT_NEAR(right, sim->positions()[sim->index_of("LHipYawPitch")], 0.01);
+    EXPECT_FALSE(sim->fallen());
+}
+
 TEST(NaoSim, SensorsAreNamedForTheServer) {
     auto sim = load_model();
     ASSERT_TRUE(sim);

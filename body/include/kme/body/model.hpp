@@ -36,6 +36,15 @@ struct SharedMotor {
   int sign = +1;
 };
 
+// a model joint the description lacks that a joint equality constraint ties to one of its joints
+// (the Nao model's RHipYawPitch for the 25-joint nao-v6): model value = ratio * the leader's model
+// value. Poses, the IK and the simulator move it with its leader.
+struct ModelFollower {
+  int joint = -1, qpos = -1, dof = -1;  // the model joint
+  int leader = -1;                      // description joint index
+  double ratio = 1;
+};
+
 // a foot for the support polygon: a body and the geoms that are its sole
 struct FootGeoms {
   std::string name;  // the body's name in the model
@@ -66,6 +75,7 @@ class BodyModel {
   double to_model(std::size_t i, double value) const { return joints_[i].offset + joints_[i].sign * value; }
   double from_model(std::size_t i, double q) const { return (q - joints_[i].offset) * joints_[i].sign; }
   const std::vector<SharedMotor>& shared_motors() const { return shared_; }
+  const std::vector<ModelFollower>& model_followers() const { return followers_; }
   // description joint of a MuJoCo joint id, -1 if it is none of the description's
   int joint_of_model_joint(int mj_joint) const;
 
@@ -100,6 +110,7 @@ class BodyModel {
   std::vector<int> joint_of_mj_;  // per MuJoCo joint
   std::vector<int> chain_of_body_;
   std::vector<SharedMotor> shared_;
+  std::vector<ModelFollower> followers_;
   std::vector<FootGeoms> feet_;
   std::vector<double> reference_, flat_;
   int root_body_ = -1, root_qpos_ = -1;

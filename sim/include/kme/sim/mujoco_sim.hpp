@@ -141,7 +141,9 @@ class MujocoSim {
   std::vector<std::string> names_;
   std::vector<Servo> servo_;              // per description joint
   std::vector<Servo> extra_;              // actuated model joints the description lacks
-  std::vector<double> extra_rest_;        // their model values
+  std::vector<double> extra_rest_;        // their model values (held there unless they follow)
+  std::vector<int> extra_leader_;         // description joint an equality ties them to, or -1
+  std::vector<double> extra_ratio_;       // model value = ratio * the leader's model value
   std::vector<int> follower_of_;          // per joint: index into body().shared_motors(), or -1
   std::vector<double> lo_, hi_, rest_, target_, stiffness_, q_, qd_, touch_;
   std::vector<Hold> holds_;
