@@ -14,8 +14,9 @@ add_library(kme_core STATIC
   src/coupling.cpp
   src/transform.cpp
   src/check.cpp
-  src/interpolation/linear.cpp
-  src/interpolation/motion_trajectory.cpp
+  src/interpolation/joint_limits.cpp
+  src/interpolation/prepared_motion.cpp
+  src/interpolation/trajectory.cpp
   src/formats/motion_file.cpp
   src/formats/legacy_kme.cpp
   src/formats/native.cpp

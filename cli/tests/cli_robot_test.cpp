@@ -24,6 +24,7 @@
 
 #include "kme/client/client.hpp"
 #include "kme/formats/motion_file.hpp"
+#include "kme/interpolation/trajectory.hpp"
 #include "kme/robot.hpp"
 #include "kme/testing/fixtures.hpp"
 #include "kme/testing/process.hpp"
@@ -198,8 +199,14 @@ TEST_F(CliRobot, FromStartsAtThatPose) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("pose 8/9"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("pose 7/9"), std::string::npos) << r.err;
-  // poses 8 and 9 only: 0.4 + 1.2 s
-  EXPECT_NEAR(total_seconds(r.err), 1.6, 0.15) << r.err;
+  // poses 8 and 9 only: the ease-in from pose 9 (where the first play ended) to pose 8 at half the
+  // velocity limits (RShoulderPitch: 2.6 rad; longer than pose 8's 0.4 s), then 1.2 s
+  const auto motion = read_motion(wave);
+  const auto at_end = final_pose(motion);
+  const auto robot = kme::find_robot("nao-rc");
+  const auto model = kme::resolve(motion, kme::joint_limits(*robot.robot), {.start = &at_end, .first = 7});
+  EXPECT_GT(model.duration(), 1.6 + 0.1);
+  EXPECT_NEAR(total_seconds(r.err), model.duration(), 0.15) << r.err;
   expect_pose(capture(server), final_pose(read_motion(wave)));
 
   for (const char* n : {"0", "10", "-1"}) {
@@ -222,10 +229,12 @@ TEST_F(CliRobot, CtrlCStopsAndTheRobotHolds) {
   EXPECT_NE(r.err.find("kme: interrupted"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("holds"), std::string::npos) << r.err;
 
-  // the target does not change any more, and nothing is moving
+  // once the robot has decelerated (within 0.2 s), the target does not change any more, and
+  // nothing is moving
   kme::client::Connection c;
   ASSERT_TRUE(c.connect("127.0.0.1", server.port(), 5s));
   ASSERT_TRUE(c.hello("cli_robot_test"));
+  std::this_thread::sleep_for(300ms);
   auto a = c.get_target();
   ASSERT_TRUE(a) << a.error().message();
   std::this_thread::sleep_for(400ms);

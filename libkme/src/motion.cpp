@@ -5,13 +5,26 @@ namespace kme {
 std::string_view to_string(Interpolation kind) {
   switch (kind) {
     case Interpolation::linear: return "linear";
+    case Interpolation::cubic: return "cubic";
+    case Interpolation::minimum_jerk: return "minimum-jerk";
+    case Interpolation::sine: return "sine";
+    case Interpolation::spline: return "spline";
+    case Interpolation::bezier: return "bezier";
   }
   return "linear";
 }
 
 std::optional<Interpolation> parse_interpolation(std::string_view text) {
-  if (text == "linear") return Interpolation::linear;
+  for (Interpolation kind : all_interpolations)
+    if (text == to_string(kind)) return kind;
+  if (text == "minimum_jerk" || text == "min-jerk") return Interpolation::minimum_jerk;
   return std::nullopt;
+}
+
+std::string interpolation_names() {
+  std::string out;
+  for (Interpolation kind : all_interpolations) out += (out.empty() ? "" : ", ") + std::string(to_string(kind));
+  return out;
 }
 
 bool Pose::complete() const {
@@ -20,11 +33,18 @@ bool Pose::complete() const {
   return true;
 }
 
+bool Pose::has_handles() const {
+  for (const auto& h : handles)
+    if (h) return true;
+  return false;
+}
+
 PoseValues Pose::full(const std::vector<double>& values) { return PoseValues(values.begin(), values.end()); }
 
 bool operator==(const Pose& a, const Pose& b) {
   // source_line is where a pose came from, not what it is
-  return a.name == b.name && a.time == b.time && a.interpolation == b.interpolation && a.values == b.values;
+  return a.name == b.name && a.time == b.time && a.interpolation == b.interpolation && a.values == b.values &&
+         a.has_handles() == b.has_handles() && (!a.has_handles() || a.handles == b.handles);
 }
 
 double Motion::duration() const {
@@ -36,6 +56,12 @@ double Motion::duration() const {
 bool Motion::complete() const {
   for (const auto& p : poses)
     if (!p.complete()) return false;
+  return true;
+}
+
+bool Motion::all_linear() const {
+  for (const auto& p : poses)
+    if (p.interpolation != Interpolation::linear || p.has_handles()) return false;
   return true;
 }
 

@@ -47,6 +47,30 @@ TEST(NativeFormat, LosslessRoundTripWithPartialPoses) {
   EXPECT_EQ(back.robot->name, "nao-rc");
 }
 
+TEST(NativeFormat, KindsAndBezierHandlesRoundTripAndPlainMotionsStayVersionOne) {
+  auto rc = bundled("nao-rc");
+  auto m = partial_motion(rc);
+  auto plain = write_motion_text(m, &rc, MotionFormat::native);
+  EXPECT_THAT(plain.text, HasSubstr("\"version\": 1,"));  // the first KME reads it
+  for (std::size_t p = 0; p < m.poses.size(); ++p) m.poses[p].interpolation = all_interpolations[p % 6];
+  m.poses[0].interpolation = Interpolation::bezier;
+  m.poses[0].handles.resize(rc.size());
+  m.poses[0].handles[2] = JointHandles{{-0.1, 0.05}, {0.3333333333333333, -0.25}};  // Choregraphe's [3, dt, da] pairs
+  auto w = write_motion_text(m, &rc, MotionFormat::native);
+  ASSERT_FALSE(w.diagnostics.has_errors());
+  EXPECT_THAT(w.text, HasSubstr("\"version\": 2,"));
+  EXPECT_THAT(w.text, HasSubstr("\"interpolation\": \"cubic\""));
+  EXPECT_THAT(w.text, HasSubstr("\"handles\": [null, null, [-0.1, 0.05, 0.3333333333333333, -0.25], null"));
+  auto back = read_motion_text(w.text, MotionFormat::native, "m.kmotion", nullptr);
+  ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
+  EXPECT_EQ(*back.motion, m);
+  // handles pointing the wrong way are refused, with where
+  std::string bad = w.text;
+  bad.replace(bad.find("[-0.1, 0.05"), 5, "[0.1");
+  auto refused = read_motion_text(bad, MotionFormat::native, "m.kmotion", nullptr);
+  EXPECT_THAT(refused.diagnostics.first_error(), HasSubstr("poses[0]: handles for 'LShoulderPitch': the in handle's dt must be <= 0"));
+}
+
 TEST(NativeFormat, OnePosePerLineForDiffs) {
   auto rc = bundled("nao-rc");
   auto text = write_motion_text(partial_motion(rc), &rc, MotionFormat::native).text;
@@ -96,7 +120,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadNative{"binary", std::string("\x89PNG\r\n\x1a\n\0\0", 10), "not a valid .kmotion (JSON) file"},
         BadNative{"not kme", R"({"format": "other"})", "\"format\": expected \"kme-motion\""},
         BadNative{"newer version", R"({"format": "kme-motion", "version": 9, "joints": [], "poses": []})",
-                  "file version 9 is newer than this KME reads (1); update KME"},
+                  "file version 9 is newer than this KME reads (2); update KME"},
         BadNative{"wrong count", head + R"([{"name": "a", "time": 1, "values": [1, 2]}]})", "poses[0]: has 2 values for 1 joints"},
         BadNative{"non-numeric", head + R"([{"name": "a", "time": 1, "values": ["x"]}]})",
                   "poses[0]: value for 'HeadYaw' is not a number or null"},

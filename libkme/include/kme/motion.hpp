@@ -8,10 +8,40 @@
 
 namespace kme {
 
-// how a joint travels from the previous pose to this one
-enum class Interpolation { linear };
+// how the joints travel from the previous pose to this one (docs/formats.md, "Interpolation"):
+//   linear        constant speed (the original KME's only kind; the default)
+//   cubic         ease in and out: cubic Hermite with zero velocity at both ends
+//   minimum_jerk  quintic with zero velocity and acceleration at both ends (Flash & Hogan)
+//   sine          0.5 - 0.5 cos(pi r), B-Human's SinusMinToMax
+//   spline        C1 monotone cubic through the keyframes of consecutive spline poses, no overshoot
+//   bezier        per-joint handles (Choregraphe's keys); see PoseHandles
+// the numbering is the executor's (kme::kernel::Kind); keep them in step
+enum class Interpolation { linear = 0, cubic = 1, minimum_jerk = 2, sine = 3, spline = 4, bezier = 5 };
+inline constexpr Interpolation all_interpolations[] = {Interpolation::linear, Interpolation::cubic,
+                                                       Interpolation::minimum_jerk, Interpolation::sine,
+                                                       Interpolation::spline, Interpolation::bezier};
+// "linear", "cubic", "minimum-jerk", "sine", "spline", "bezier"
 std::string_view to_string(Interpolation kind);
+// the names above (also "minimum_jerk" and "min-jerk"); nullopt for anything else
 std::optional<Interpolation> parse_interpolation(std::string_view text);
+// "linear, cubic, minimum-jerk, sine, spline, bezier" for messages
+std::string interpolation_names();
+
+// one Bezier handle of a joint at a keyframe, relative to it: dt seconds (of the motion's nominal
+// times), dvalue radians. Choregraphe's key [angle, [3, dt_in, da_in], [3, dt_out, da_out]] is
+// value = angle, in = {dt_in, da_in}, out = {dt_out, da_out}, exactly
+struct Handle {
+  double dt = 0, dvalue = 0;
+  bool operator==(const Handle&) const = default;
+};
+struct JointHandles {
+  Handle in;   // towards the previous keyframe: dt <= 0
+  Handle out;  // towards the next keyframe: dt >= 0
+  bool operator==(const JointHandles&) const = default;
+};
+// per joint in wire order; empty, or nullopt for a joint: the default handles (a third of the
+// neighbouring gap, flat), with which a bezier segment is a cubic ease
+using PoseHandles = std::vector<std::optional<JointHandles>>;
 
 // one value per joint in wire order; an unset joint (nullopt) is not commanded by this pose
 // and holds whatever value it had reached
@@ -22,9 +52,11 @@ struct Pose {
   double time = 1.0;  // transition time from the previous pose, seconds
   Interpolation interpolation = Interpolation::linear;
   PoseValues values;
+  PoseHandles handles;  // Bezier handles of this keyframe (used by bezier segments next to it)
   int source_line = 0;  // line in the file it was read from, 0 if none
 
   bool complete() const;  // every joint set
+  bool has_handles() const;  // some joint has handles
   static PoseValues full(const std::vector<double>& values);
 };
 
@@ -36,6 +68,7 @@ struct Motion {
 
   double duration() const;  // sum of transition times
   bool complete() const;    // every pose complete
+  bool all_linear() const;  // every pose linear, no handles: what the original .kme format holds
   bool operator==(const Motion& other) const;
 };
 

@@ -11,7 +11,9 @@
 namespace kme::detail {
 
 namespace {
-constexpr int native_version = 1;
+// version 2 adds interpolation kinds besides linear and Bezier handles; a file that uses neither is
+// written as version 1, which the first KME reads too
+constexpr int native_version = 2;
 constexpr const char* native_format_name = "kme-motion";
 using json = nlohmann::json;
 
@@ -127,7 +129,7 @@ MotionReadResult read_native_document(std::string_view text, const std::string& 
       return fail(where, "\"interpolation\" must be a name such as \"linear\"");
     auto interp = jp.contains("interpolation") ? jp["interpolation"].get<std::string>() : std::string("linear");
     if (auto kind = parse_interpolation(interp)) pose.interpolation = *kind;
-    else return fail(where, "interpolation '" + interp + "' unknown (this KME knows: linear)");
+    else return fail(where, "interpolation '" + interp + "' unknown (this KME knows: " + interpolation_names() + ")");
     if (!jp.contains("values") || !jp["values"].is_array()) return fail(where, "\"values\" missing or not a list");
     const auto& values = jp["values"];
     if (values.size() != file_joints.size())
@@ -139,6 +141,28 @@ MotionReadResult read_native_document(std::string_view text, const std::string& 
       if (!values[c].is_number())
         return fail(where, "value for '" + file_joints[c] + "' is not a number or null");
       pose.values[column_to_joint[c]] = values[c].get<double>();
+    }
+    // Bezier handles, one [in dt, in dvalue, out dt, out dvalue] or null per joint
+    if (jp.contains("handles")) {
+      const auto& handles = jp["handles"];
+      if (!handles.is_array() || handles.size() != file_joints.size())
+        return fail(where, "\"handles\" must be a list with one entry per joint (" + std::to_string(file_joints.size()) +
+                               "): [in dt, in dvalue, out dt, out dvalue] or null");
+      for (std::size_t c = 0; c < handles.size(); ++c) {
+        const auto& h = handles[c];
+        if (h.is_null()) continue;
+        const std::string what = "handles for '" + file_joints[c] + "'";
+        if (!h.is_array() || h.size() != 4) return fail(where, what + " must be [in dt, in dvalue, out dt, out dvalue]");
+        double v[4];
+        for (std::size_t i = 0; i < 4; ++i) {
+          if (!h[i].is_number() || !std::isfinite(h[i].get<double>())) return fail(where, what + " must be four numbers");
+          v[i] = h[i].get<double>();
+        }
+        if (v[0] > 0) return fail(where, what + ": the in handle's dt must be <= 0 (it points back in time)");
+        if (v[2] < 0) return fail(where, what + ": the out handle's dt must be >= 0");
+        pose.handles.resize(motion.joints.size());
+        pose.handles[column_to_joint[c]] = JointHandles{{v[0], v[1]}, {v[2], v[3]}};
+      }
     }
     motion.poses.push_back(std::move(pose));
   }
@@ -154,7 +178,7 @@ WriteResult write_native(const Motion& motion) {
   std::string& t = out.text;
   t += "{\n";
   t += "  \"format\": \"kme-motion\",\n";
-  t += "  \"version\": " + std::to_string(native_version) + ",\n";
+  t += "  \"version\": " + std::to_string(motion.all_linear() ? 1 : native_version) + ",\n";
   t += "  \"robot\": " + quoted(motion.robot) + ",\n";
   if (!motion.comment.empty()) t += "  \"comment\": " + quoted(motion.comment) + ",\n";
   t += "  \"joints\": [";
@@ -182,7 +206,27 @@ WriteResult write_native(const Motion& motion) {
         t += format_double(*pose.values[j]);
       }
     }
-    t += "]}";
+    t += "]";
+    if (pose.has_handles()) {
+      t += ", \"handles\": [";
+      for (std::size_t j = 0; j < motion.joints.size(); ++j) {
+        if (j) t += ", ";
+        const auto* h = j < pose.handles.size() && pose.handles[j] ? &*pose.handles[j] : nullptr;
+        if (!h) {
+          t += "null";
+          continue;
+        }
+        for (double v : {h->in.dt, h->in.dvalue, h->out.dt, h->out.dvalue})
+          if (!std::isfinite(v)) {
+            out.diagnostics.error("", 0, "pose " + std::to_string(p + 1) + ": a handle of " + motion.joints[j] + " is not a number");
+            return out;
+          }
+        t += "[" + format_double(h->in.dt) + ", " + format_double(h->in.dvalue) + ", " + format_double(h->out.dt) + ", " +
+             format_double(h->out.dvalue) + "]";
+      }
+      t += "]";
+    }
+    t += "}";
   }
   t += motion.poses.empty() ? "]\n}\n" : "\n  ]\n}\n";
   return out;

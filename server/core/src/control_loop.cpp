@@ -22,30 +22,9 @@ ControlLoop::Impl::Impl(const RobotDescription& robot_ref, std::unique_ptr<Robot
                         LoopOptions options)
     : robot(robot_ref), hw(std::move(hardware)), opt(options), n(robot_ref.size()) {
   period = opt.rate_hz > 0 && std::isfinite(opt.rate_hz) ? 1.0 / opt.rate_hz : 0.01;
-  const double scale = opt.velocity_scale > 0 && std::isfinite(opt.velocity_scale) ? opt.velocity_scale : 1.0;
-  const double fallback =
-      opt.default_max_velocity > 0 && std::isfinite(opt.default_max_velocity) ? opt.default_max_velocity : 2.0;
-  limits.min.resize(n);
-  limits.max.resize(n);
-  limits.vmax.resize(n);
-  rest.resize(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const Joint& joint = robot.joints[j];
-    limits.min[j] = joint.min;
-    limits.max[j] = joint.max;
-    limits.vmax[j] = (joint.max_velocity > 0 ? joint.max_velocity : fallback) * scale;
-    rest[j] = joint.clamp(joint.rest);
-  }
-  // joints that share one motor follow the dominant one
-  limits.follows.assign(n, -1);
-  limits.follow_sign.assign(n, 1.0);
-  for (const auto& c : robot.default_couplings) {
-    if (!c.mechanical || c.left < 0 || c.right < 0) continue;
-    const int dominant = c.left_dominant ? c.left : c.right;
-    const int follower = c.left_dominant ? c.right : c.left;
-    limits.follows[follower] = dominant;
-    limits.follow_sign[follower] = c.kind == CouplingKind::mirrored ? -1.0 : 1.0;
-  }
+  // limits, velocity limits (the velocity scale applied) and shared motors, as libkme plays them
+  limits = joint_limits(robot, opt.velocity_scale > 0 && std::isfinite(opt.velocity_scale) ? opt.velocity_scale : 1.0);
+  rest = limits.rest;
   const double s0 = std::isfinite(opt.initial_stiffness) ? std::clamp(opt.initial_stiffness, 0.0, 1.0) : 1.0;
   inbox_stiffness.assign(n, s0);
   inbox_hand.assign(n, HandCommand{});
@@ -106,6 +85,7 @@ bool ControlLoop::start(std::string* error) {
     m.target[j] = m.limits.clamp(j, std::isfinite(q) ? q : m.rest[j]);
   }
   m.planned = m.target;
+  m.velocity.assign(n, 0.0);
   {
     std::lock_guard lock(m.cmd_mutex);
     m.desired_stiffness = m.inbox_stiffness;  // applied from the start, not ramped from 0
@@ -246,43 +226,53 @@ std::vector<double> ControlLoop::Impl::estimate_start() const {
   return rest;
 }
 
+namespace {
+
+// a motion of one pose, reached from wherever the robot is (set_target, go_to)
+Motion one_pose(const PoseValues& values, double seconds) {
+  Motion m;
+  Pose p;
+  p.values = values;
+  p.time = seconds;
+  m.poses.push_back(std::move(p));
+  return m;
+}
+
+}  // namespace
+
+std::unique_ptr<MotionPlan> ControlLoop::Impl::transition(const PoseValues& values, double seconds, bool reports_end) {
+  return MotionPlan::move(next_id++, PreparedMotion(one_pose(values, seconds), limits), reports_end);
+}
+
 std::uint64_t ControlLoop::set_target(const PoseValues& values) {
   Impl& m = *impl_;
-  auto plan = MotionPlan::move(m.next_id++, m.n, 1, false, 0);
-  plan->set_segment(0, values, 0.0);  // as fast as the velocity limits allow
-  return m.post(std::move(plan));
+  return m.post(m.transition(values, 0.0, false));  // as fast as the velocity limits allow
 }
 
 std::uint64_t ControlLoop::go_to(const PoseValues& values, double seconds, double* planned) {
   Impl& m = *impl_;
-  auto plan = MotionPlan::move(m.next_id++, m.n, 1, true, 0);
-  plan->set_segment(0, values, seconds);
-  if (planned) {
-    plan->resolve(m.estimate_start(), m.limits);
-    *planned = plan->duration();
-  }
+  auto plan = m.transition(values, seconds, true);
+  if (planned) *planned = plan->estimate_duration(m.estimate_start());
   return m.post(std::move(plan));
 }
 
-std::uint64_t ControlLoop::run_motion(const Motion& motion, double scale, std::size_t from, double* planned) {
+std::uint64_t ControlLoop::run_motion(const Motion& motion, double scale, std::size_t from, double* planned,
+                                      double approach_scale) {
   Impl& m = *impl_;
   if (!(scale > 0) || !std::isfinite(scale)) scale = 1.0;
-  const std::size_t count = from < motion.poses.size() ? motion.poses.size() - from : 0;
-  auto plan = MotionPlan::move(m.next_id++, m.n, count, true, static_cast<int>(from));
-  for (std::size_t s = 0; s < count; ++s) {
-    const Pose& pose = motion.poses[from + s];
-    plan->set_segment(s, pose.values, pose.time * scale);
-  }
-  if (planned) {
-    plan->resolve(m.estimate_start(), m.limits);
-    *planned = plan->duration();
-  }
+  if (!(approach_scale > 0) || !std::isfinite(approach_scale) || approach_scale > 1) approach_scale = default_approach_scale;
+  PrepareOptions o;
+  o.first = from;
+  o.time_scale = scale;
+  o.first_scale = approach_scale;
+  auto plan = MotionPlan::move(m.next_id++, PreparedMotion(motion, m.limits, o), true);
+  if (planned) *planned = plan->estimate_duration(m.estimate_start());
   return m.post(std::move(plan));
 }
 
 std::uint64_t ControlLoop::hold() {
   Impl& m = *impl_;
-  return m.post(MotionPlan::hold(m.next_id++, m.n));
+  return m.post(MotionPlan::stop(m.next_id++, m.n, m.opt.stop_time_s));
 }
 
 void ControlLoop::set_stiffness(int joint, double value) {

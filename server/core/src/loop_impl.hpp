@@ -32,7 +32,7 @@ struct ControlLoop::Impl {
   LoopOptions opt;
   std::size_t n = 0;
   double period = 0.01;
-  detail::JointLimits limits;
+  JointLimits limits;
   std::vector<std::string> sensor_names;  // fixed by start()
   std::vector<double> rest;               // clamped rest pose (estimates before start)
   HardwareTiming timing;                  // fixed by start()
@@ -70,6 +70,7 @@ struct ControlLoop::Impl {
   bool plan_running = false;
   std::uint64_t plan_cycles = 0;
   std::vector<double> target;      // commanded, after safety (= the previous target in safety)
+  std::vector<double> velocity;    // of the commanded target, over the last cycle (a stop decelerates it)
   std::vector<double> planned;     // what the plan asks for this cycle
   std::vector<double> desired_stiffness, applied_stiffness;
   std::vector<HandCommand> hand_work;
@@ -109,6 +110,7 @@ struct ControlLoop::Impl {
 
   // callers (control_loop.cpp)
   std::uint64_t post(std::unique_ptr<detail::MotionPlan> plan);
+  std::unique_ptr<detail::MotionPlan> transition(const PoseValues& values, double seconds, bool reports_end);
   std::vector<double> estimate_start() const;
 };
 

@@ -105,7 +105,7 @@ bool ControlLoop::Impl::take_inbox() noexcept {
     for (std::size_t i = 0; i < dropped_count; ++i) record_end(dropped[i], PlanEnd::preempted);
     dropped_count = 0;
     if (active && plan_running && active->reports_end())
-      record_end(active->id(), pending->kind() == detail::MotionPlan::Kind::hold ? PlanEnd::stopped
+      record_end(active->id(), pending->kind() == detail::MotionPlan::Kind::stop ? PlanEnd::stopped
                                                                                  : PlanEnd::preempted);
     retired = std::move(active);
     active = std::move(pending);
@@ -169,8 +169,10 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
   }
   if (was_reset) {
     // command the pose it stands in now (no ramp back to the fallen one); what ran is over
-    for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t j = 0; j < n; ++j) {
       if (std::isfinite(state.position[j])) target[j] = limits.clamp(j, state.position[j]);
+      velocity[j] = 0.0;
+    }
     if (plan_running) {
       plan_running = false;
       if (active->reports_end()) record_end(active->id(), PlanEnd::stopped);
@@ -179,9 +181,9 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
 
   // 2. commands
   if (take_inbox()) {
-    active->resolve(target, limits);  // from the pose commanded now: never a jump
+    active->begin(target, velocity, limits);  // from the pose commanded now: never a jump
     plan_cycles = 0;
-    plan_running = active->kind() == detail::MotionPlan::Kind::move;
+    plan_running = true;
     work.plan_id = active->id();
     work.elapsed = 0;
     work.duration = active->duration();
@@ -249,6 +251,7 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
     const double step = limits.vmax[j] * period * (1 + 1e-9);  // last defence
     if (v > previous + step) v = previous + step;
     if (v < previous - step) v = previous - step;
+    velocity[j] = (v - previous) / period;
     target[j] = v;
     command.position[j] = v;
     command.stiffness[j] = s;

@@ -1,89 +1,71 @@
 #include "motion_plan.hpp"
 
 #include <cmath>
-#include <limits>
-
-#include "kme/interpolation/linear.hpp"
 
 namespace kme::server::detail {
 
-MotionPlan::MotionPlan(std::uint64_t id, Kind kind, std::size_t joints, std::size_t segments,
-                       bool reports_end, int first_pose)
-    : id_(id),
-      kind_(kind),
-      joints_(joints),
-      reports_end_(reports_end),
-      first_pose_(first_pose),
-      values_(segments * joints, std::numeric_limits<double>::quiet_NaN()),
-      nominal_(segments, 0.0),
-      rows_((segments + 1) * joints, 0.0),
-      start_(segments, 0.0),
-      length_(segments, 0.0) {}
-
-std::unique_ptr<MotionPlan> MotionPlan::hold(std::uint64_t id, std::size_t joints) {
-  return std::unique_ptr<MotionPlan>(new MotionPlan(id, Kind::hold, joints, 0, false, 0));
+std::unique_ptr<MotionPlan> MotionPlan::stop(std::uint64_t id, std::size_t joints, double stop_time) {
+  std::unique_ptr<MotionPlan> plan(new MotionPlan(id, Kind::stop, false));
+  plan->from_.assign(joints, 0.0);
+  plan->speed_.assign(joints, 0.0);
+  plan->stop_time_ = std::isfinite(stop_time) && stop_time > 0 ? stop_time : 0.0;
+  return plan;
 }
 
-std::unique_ptr<MotionPlan> MotionPlan::move(std::uint64_t id, std::size_t joints, std::size_t segments,
-                                             bool reports_end, int first_pose) {
-  return std::unique_ptr<MotionPlan>(new MotionPlan(id, Kind::move, joints, segments, reports_end, first_pose));
+std::unique_ptr<MotionPlan> MotionPlan::move(std::uint64_t id, PreparedMotion prepared, bool reports_end) {
+  std::unique_ptr<MotionPlan> plan(new MotionPlan(id, Kind::move, reports_end));
+  plan->scratch_.assign(3 * prepared.joints(), 0.0);
+  plan->prepared_ = std::move(prepared);
+  return plan;
 }
 
-void MotionPlan::set_segment(std::size_t s, const PoseValues& values, double nominal) {
-  if (s >= nominal_.size()) return;
-  nominal_[s] = std::isfinite(nominal) && nominal > 0 ? nominal : 0.0;
-  double* row = &values_[s * joints_];
-  for (std::size_t j = 0; j < joints_; ++j) {
-    const bool set = j < values.size() && values[j].has_value() && std::isfinite(*values[j]);
-    row[j] = set ? *values[j] : std::numeric_limits<double>::quiet_NaN();
-  }
+double MotionPlan::estimate_duration(std::span<const double> start) const {
+  if (kind_ == Kind::stop) return stop_time_;
+  std::vector<double> scratch(3 * prepared_.joints()), pose(prepared_.joints(), 0.0);
+  for (std::size_t j = 0; j < pose.size() && j < start.size(); ++j) pose[j] = start[j];
+  kernel::Playhead head;
+  head.begin(prepared_.view(), pose.data(), scratch.data());
+  return head.duration();
 }
 
-void MotionPlan::resolve(std::span<const double> start, const JointLimits& limits) noexcept {
-  const std::size_t n = joints_;
-  double* row0 = rows_.data();
-  for (std::size_t j = 0; j < n; ++j) {
-    const double v = j < start.size() ? start[j] : 0.0;
-    row0[j] = limits.clamp(j, std::isfinite(v) ? v : limits.clamp(j, 0.0));
+void MotionPlan::begin(std::span<const double> start, std::span<const double> velocity,
+                       const JointLimits& limits) noexcept {
+  if (kind_ == Kind::move) {
+    // the start pose has one value per joint (the loop's commanded pose)
+    head_.begin(prepared_.view(), start.data(), scratch_.data());
+    duration_ = head_.duration();
+    return;
   }
-  limits.couple(row0);
-  double t = 0;
-  for (std::size_t s = 0; s < nominal_.size(); ++s) {
-    const double* prev = &rows_[s * n];
-    double* next = &rows_[(s + 1) * n];
-    const double* want = &values_[s * n];
-    for (std::size_t j = 0; j < n; ++j) next[j] = std::isnan(want[j]) ? prev[j] : limits.clamp(j, want[j]);
-    limits.couple(next);
-    double needed = 0;  // the time the slowest joint needs at its velocity limit
-    for (std::size_t j = 0; j < n; ++j) {
-      const double vmax = limits.vmax[j];
-      if (vmax > 0) {
-        const double need = std::fabs(next[j] - prev[j]) / vmax;
-        if (need > needed) needed = need;
-      }
-    }
-    start_[s] = t;
-    length_[s] = nominal_[s] > needed ? nominal_[s] : needed;
-    t += length_[s];
+  limits_ = &limits;
+  bool moving = false;
+  for (std::size_t j = 0; j < from_.size(); ++j) {
+    const double p = j < start.size() && std::isfinite(start[j]) ? start[j] : 0.0;
+    double v = j < velocity.size() && std::isfinite(velocity[j]) ? velocity[j] : 0.0;
+    const double vmax = limits.vmax[j];
+    v = v > vmax ? vmax : (v < -vmax ? -vmax : v);
+    from_[j] = limits.clamp(j, p);
+    speed_[j] = v;
+    moving = moving || v != 0.0;
   }
-  total_ = t;
-  cursor_ = 0;
+  duration_ = moving ? stop_time_ : 0.0;
 }
 
 bool MotionPlan::sample(double t, std::span<double> out) noexcept {
-  const std::size_t n = joints_ < out.size() ? joints_ : out.size();
-  const std::size_t count = nominal_.size();
-  while (cursor_ < count && t >= start_[cursor_] + length_[cursor_]) ++cursor_;
-  if (cursor_ >= count) {
-    const double* last = &rows_[count * joints_];
-    for (std::size_t j = 0; j < n; ++j) out[j] = last[j];
-    if (count > 0) cursor_ = count - 1;  // pose_index() stays on the last pose
-    return true;
-  }
-  const double* a = &rows_[cursor_ * joints_];
-  const double* b = &rows_[(cursor_ + 1) * joints_];
-  for (std::size_t j = 0; j < n; ++j) out[j] = kme::lerp_joint(a[j], b[j], t, start_[cursor_], length_[cursor_]);
-  return false;
+  if (kind_ == Kind::move) return head_.sample(t, out.data());
+  // constant deceleration: p(t) = p0 + v0 (t - t^2 / 2T) up to T, then p0 + v0 T / 2
+  const double T = duration_;
+  const double tau = t < T ? t : T;
+  const double travelled = T > 0 ? tau - tau * tau / (2.0 * T) : 0.0;
+  for (std::size_t j = 0; j < from_.size() && j < out.size(); ++j)
+    out[j] = limits_->clamp(j, from_[j] + speed_[j] * travelled);
+  limits_->couple(out.data());
+  return t >= T;
+}
+
+int MotionPlan::pose_index() const {
+  if (kind_ != Kind::move || prepared_.segments() == 0) return static_cast<int>(prepared_.first_pose());
+  const std::size_t s = head_.segment() < prepared_.segments() ? head_.segment() : prepared_.segments() - 1;
+  return static_cast<int>(prepared_.first_pose() + s);
 }
 
 }  // namespace kme::server::detail

@@ -1,12 +1,12 @@
-// Private: what one command becomes. A plan is a list of partial target poses with nominal
-// durations, built in the caller's thread (where allocating is fine) with every buffer the loop
-// thread needs later. When the loop picks it up, resolve() fixes it to the pose commanded at that
-// moment, without allocating:
-//  - segment 0 starts at the commanded pose (never a jump); unset joints hold the value reached;
-//  - every target is clamped to the joint's limits, and joints sharing a motor follow their
-//    dominant joint (Nao: RHipYawPitch follows LHipYawPitch);
-//  - each segment lasts max(nominal, max_j |delta_j| / vmax_j), so no joint goes faster than vmax.
-// sample(t) then interpolates with kme::lerp_joint over the absolute segment starts.
+// Private: what one command becomes. A plan is built in the caller's thread (where allocating is
+// fine) with every buffer the loop thread needs later; the loop begins it at pick-up from the pose
+// commanded at that moment and samples it once per cycle, without allocating:
+//  - move: a prepared motion (kme/interpolation/prepared_motion.hpp: partial poses, clamping,
+//    shared motors, kinds, handles) played by the playhead (kme/interpolation/playhead.hpp), the
+//    one rule kme sample, libkme's Trajectory and the executor follow too. Beginning costs
+//    O(segments + joints x the segments where a joint is first set), each cycle O(joints);
+//  - stop: every joint decelerates from the velocity commanded at pick-up to rest at a constant
+//    rate within stop_time seconds (no fast joint is frozen), then holds.
 #pragma once
 
 #include <cstddef>
@@ -15,74 +15,54 @@
 #include <span>
 #include <vector>
 
-#include "kme/motion.hpp"
+#include "kme/interpolation/joint_limits.hpp"
+#include "kme/interpolation/prepared_motion.hpp"
 
 namespace kme::server::detail {
-
-// per joint, wire order; vmax already includes the server's velocity scale
-struct JointLimits {
-  std::vector<double> min, max, vmax;
-  // joints driven by another joint's motor (mechanical couplings): follows[j] = dominant or -1
-  std::vector<int> follows;
-  std::vector<double> follow_sign;
-  std::size_t size() const { return min.size(); }
-  // commanded values of followers taken from their dominant joint, clamped
-  void couple(double* row) const noexcept {
-    for (std::size_t j = 0; j < follows.size(); ++j)
-      if (follows[j] >= 0) row[j] = clamp(j, follow_sign[j] * row[follows[j]]);
-  }
-  double clamp(std::size_t j, double v) const { return v < min[j] ? min[j] : (v > max[j] ? max[j] : v); }
-};
 
 class MotionPlan {
  public:
   enum class Kind {
-    move,  // segments towards targets
-    hold,  // keep the commanded target; stops what runs
+    move,  // a motion, a transition or a slider target
+    stop,  // decelerate to rest and hold; stops what runs
   };
 
   // --- building (caller thread) ---
-  static std::unique_ptr<MotionPlan> hold(std::uint64_t id, std::size_t joints);
-  // reports_end: the loop records how it ended (go_to, run_motion; not set_target);
-  // first_pose: what pose_index() adds to the segment number (run_motion's `from`)
-  static std::unique_ptr<MotionPlan> move(std::uint64_t id, std::size_t joints, std::size_t segments,
-                                          bool reports_end, int first_pose);
-  // values in wire order; missing, unset or non-finite values leave the joint where it is;
-  // nominal seconds (negative or non-finite = 0)
-  void set_segment(std::size_t s, const PoseValues& values, double nominal);
+  static std::unique_ptr<MotionPlan> stop(std::uint64_t id, std::size_t joints, double stop_time);
+  // reports_end: the loop records how it ended (go_to, run_motion; not set_target)
+  static std::unique_ptr<MotionPlan> move(std::uint64_t id, PreparedMotion prepared, bool reports_end);
+  // the duration begin() would give from `start` (allocates: caller thread only)
+  double estimate_duration(std::span<const double> start) const;
 
-  // --- loop thread (also usable by the caller before handing the plan over): no allocation ---
-  void resolve(std::span<const double> start, const JointLimits& limits) noexcept;
-  // targets at plan time t (seconds since pick-up); true when t reached the end (out = last pose)
+  // --- loop thread: no allocation ---
+  // start: the pose commanded now; velocity: its velocity (stop plans decelerate it)
+  void begin(std::span<const double> start, std::span<const double> velocity, const JointLimits& limits) noexcept;
+  // targets at plan time t (seconds since pick-up, never going back); true once t reached the
+  // end (out: the final pose)
   bool sample(double t, std::span<double> out) noexcept;
 
   std::uint64_t id() const { return id_; }
   Kind kind() const { return kind_; }
   bool reports_end() const { return reports_end_; }
-  std::size_t segments() const { return nominal_.size(); }
-  double duration() const { return total_; }  // after resolve()
-  int pose_index() const { return first_pose_ + static_cast<int>(cursor_); }  // segment being sampled
-  // resolved target pose s (0 = start), after resolve()
-  std::span<const double> resolved(std::size_t s) const { return {&rows_[s * joints_], joints_}; }
-  double segment_start(std::size_t s) const { return start_[s]; }
-  double segment_duration(std::size_t s) const { return length_[s]; }
+  double duration() const { return duration_; }  // after begin()
+  int pose_index() const;                         // pose being played (move)
+  const PreparedMotion& prepared() const { return prepared_; }
 
  private:
-  MotionPlan(std::uint64_t id, Kind kind, std::size_t joints, std::size_t segments, bool reports_end,
-             int first_pose);
+  MotionPlan(std::uint64_t id, Kind kind, bool reports_end) : id_(id), kind_(kind), reports_end_(reports_end) {}
 
   std::uint64_t id_;
   Kind kind_;
-  std::size_t joints_;
   bool reports_end_;
-  int first_pose_;
-  std::vector<double> values_;   // segments x joints, NaN = unset
-  std::vector<double> nominal_;  // per segment
-  // resolved
-  std::vector<double> rows_;     // (segments + 1) x joints; row 0 = start
-  std::vector<double> start_, length_;
-  double total_ = 0;
-  std::size_t cursor_ = 0;       // current segment (sample() only moves it forward)
+  double duration_ = 0;
+  // move
+  PreparedMotion prepared_;
+  kernel::Playhead head_;
+  std::vector<double> scratch_;  // the playhead's 3 x joints
+  // stop
+  const JointLimits* limits_ = nullptr;
+  std::vector<double> from_, speed_;
+  double stop_time_ = 0;
 };
 
 }  // namespace kme::server::detail

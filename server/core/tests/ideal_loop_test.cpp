@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "kme/formats/motion_file.hpp"
-#include "kme/interpolation/linear.hpp"
+#include "kme/interpolation/linear.hpp"  // the kernel formula the loop commands
 #include "test_support.hpp"
 
 namespace kme::server::test {
@@ -106,7 +106,7 @@ TEST(IdealLoop, GoToStartsFromTheCommandedPoseEvenMidTransition) {
   Snapshot s = rig.loop->snapshot();
   EXPECT_TRUE(s.moving);
   EXPECT_EQ(s.plan_id, first);
-  EXPECT_DOUBLE_EQ(s.target[hy], kme::lerp_joint(0.0, 1.0, kPeriod, 0.0, 1.0));  // one period in
+  EXPECT_DOUBLE_EQ(s.target[hy], kme::kernel::Linear::value(0.0, 1.0, kPeriod / 1.0));  // one period in
   rig.run(49);
   s = rig.loop->snapshot();
   const double mid = s.target[hy];
@@ -117,7 +117,7 @@ TEST(IdealLoop, GoToStartsFromTheCommandedPoseEvenMidTransition) {
   rig.run(1);
   s = rig.loop->snapshot();
   EXPECT_EQ(s.plan_id, second);
-  EXPECT_DOUBLE_EQ(s.target[hy], kme::lerp_joint(mid, -1.0, kPeriod, 0.0, 1.0));
+  EXPECT_DOUBLE_EQ(s.target[hy], kme::kernel::Linear::value(mid, -1.0, kPeriod / 1.0));
   PlanEnd how{};
   ASSERT_TRUE(ended(s, first, &how));
   EXPECT_EQ(how, PlanEnd::preempted);
@@ -242,23 +242,40 @@ TEST(IdealLoop, SetTargetBacklogWhileTheLoopWaitsIsOneCommand) {
   EXPECT_FALSE(s.moving);
 }
 
-TEST(IdealLoop, HoldStopsMidMotionAndThePoseStays) {
+TEST(IdealLoop, StopDeceleratesWithinTheStopTimeAndThePoseStays) {
   Rig rig("nao-rc", "ideal", Rig::fast(), /*lockstep=*/true);
   const int hy = rig.joint("HeadYaw");
   const auto id = rig.loop->go_to(only(rig.robot.size(), {{hy, 1.0}}), 1.0);
   rig.run(30);
   EXPECT_TRUE(rig.loop->snapshot().moving);
+  const double at_stop = rig.loop->snapshot().target[hy];
+  EXPECT_NEAR(at_stop, 0.30, 1e-9);  // moving at 1 rad/s
   const auto stop = rig.loop->hold();
+  rig.run(1);
+  const Snapshot first = rig.loop->snapshot();
+  EXPECT_TRUE(first.moving);  // decelerating, not frozen
+  EXPECT_EQ(first.plan_id, stop);
+  PlanEnd how{};
+  ASSERT_TRUE(ended(first, id, &how));
+  EXPECT_EQ(how, PlanEnd::stopped);
+  // constant deceleration from 1 rad/s to rest in stop_time_s (0.2 s): 0.1 rad further
+  const double T = LoopOptions{}.stop_time_s;
+  EXPECT_NEAR(first.target[hy], at_stop + (kPeriod - kPeriod * kPeriod / (2 * T)), 1e-9);
+  double previous = first.target[hy], step = first.target[hy] - at_stop;
+  for (int c = 0; c < 19; ++c) {
+    rig.run(1);
+    const double now = rig.loop->snapshot().target[hy];
+    EXPECT_LE(now - previous, step + 1e-12);  // slower every cycle
+    EXPECT_GE(now - previous, 0.0);
+    step = now - previous;
+    previous = now;
+  }
   rig.run(1);
   const Snapshot held = rig.loop->snapshot();
   EXPECT_FALSE(held.moving);
-  EXPECT_EQ(held.plan_id, stop);
   EXPECT_EQ(held.pose_index, -1);
-  EXPECT_NEAR(held.target[hy], 0.30, 1e-9);
-  PlanEnd how{};
-  ASSERT_TRUE(ended(held, id, &how));
-  EXPECT_EQ(how, PlanEnd::stopped);
-  EXPECT_EQ(held.end_count, 1u);  // the hold itself reports nothing
+  EXPECT_NEAR(held.target[hy], at_stop + 0.5 * 1.0 * T, 1e-9);
+  EXPECT_EQ(held.end_count, 1u);  // the stop itself reports nothing
   rig.run(100);
   const Snapshot later = rig.loop->snapshot();
   EXPECT_DOUBLE_EQ(later.target[hy], held.target[hy]);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "kme/robot.hpp"
+#include "kme/interpolation/joint_limits.hpp"
 #include "kme/server/control_loop.hpp"
 #include "kme/server/hardware.hpp"
 #include "kme/server/hardware_backends.hpp"
@@ -200,8 +201,7 @@ struct Rig {
 };
 
 inline double vmax(const RobotDescription& robot, std::size_t j, const LoopOptions& o = {}) {
-  const double v = robot.joints[j].max_velocity > 0 ? robot.joints[j].max_velocity : o.default_max_velocity;
-  return v * o.velocity_scale;
+  return kme::max_velocity(robot.joints[j]) * o.velocity_scale;
 }
 
 inline PoseValues only(std::size_t joints, std::initializer_list<std::pair<int, double>> values) {

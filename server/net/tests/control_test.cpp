@@ -53,6 +53,7 @@ TEST(ServerNetControl, ControllerVanishingMidMotionLeavesThePoseHeld) {
   sleep_ms(500);
   a->abort();  // the connection breaks mid-motion
   EXPECT_TRUE(eventually([&] { return b.request("control") == "control%none"; }, 2000));
+  sleep_ms(300);  // the stop decelerates within 0.2 s, then holds
   auto t1 = b.target();
   EXPECT_GT(std::abs(t1[0] - start[0]), 0.05) << "it had not moved";
   EXPECT_GT(std::abs(t1[0] - far[0]), 0.05) << "it had finished";
@@ -69,6 +70,7 @@ TEST(ServerNetControl, ControllerVanishingMidMotionLeavesThePoseHeld) {
   sleep_ms(500);
   c.close();
   EXPECT_TRUE(eventually([&] { return b.request("control") == "control%none"; }, 2000));
+  sleep_ms(300);
   t1 = b.target();
   sleep_ms(500);
   EXPECT_LT(max_diff(t1, b.target()), 0.01);

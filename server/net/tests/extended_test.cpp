@@ -161,6 +161,7 @@ TEST(ServerNetExtended, StopHoldsThePose) {
   sleep_ms(400);
   EXPECT_EQ(c.request("stop"), "ok%stop");
   EXPECT_EQ(c.event("event%done%", 3000).value_or(""), "event%done%stopped");
+  sleep_ms(300);  // it decelerates within 0.2 s, then holds
   auto t1 = c.target();
   sleep_ms(300);
   auto t2 = c.target();

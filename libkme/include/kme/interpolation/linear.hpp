@@ -1,30 +1,25 @@
-// Linear interpolation between two poses over one transition.
+// Linear interpolation: constant speed from one keyframe to the next (the original KME's only
+// kind, and the default).
+//
+//   value(r) = a + (b - a) r,  r = (t - t0) / T in [0, 1]
+//   peak speed = the mean speed |b - a| / T
+//
+// Interpolation kernel: dependency-free C++17 that kme/executor.hpp carries verbatim between the
+// kernel:begin/end marks (tools/sync_executor_kernel.cmake copies it, a test checks it), so that
+// libkme, kme-server and a robot controller compute the same values bit for bit. Build without
+// floating-point contraction (-ffp-contract=off).
 #pragma once
 
-#include <span>
-#include <vector>
+namespace kme::kernel {
 
-#include "kme/interpolation/trajectory.hpp"
-
-namespace kme {
-
-// the one formula shared with the executor: a + (b - a) * u, u = (t - t0) / duration
-inline double lerp_joint(double a, double b, double t, double t0, double duration) {
-  if (duration <= 0) return b;
-  return a + (b - a) * ((t - t0) / duration);
-}
-
-class LinearSegment final : public Trajectory {
- public:
-  LinearSegment(std::vector<double> from, std::vector<double> to, double t0, double duration);
-  double start_time() const override { return t0_; }
-  double end_time() const override { return t0_ + duration_; }
-  std::size_t size() const override { return from_.size(); }
-  void value(double t, std::span<double> out) const override;
-
- private:
-  std::vector<double> from_, to_;
-  double t0_, duration_;
+// kernel:begin linear
+struct Linear {
+  static constexpr double peak_factor = 1.0;  // peak speed / mean speed
+  static double value(double a, double b, double r) { return a + (b - a) * r; }
+  // d value / d r, d2 value / d r2
+  static double rate(double a, double b, double) { return b - a; }
+  static double rate2(double, double, double) { return 0.0; }
 };
+// kernel:end linear
 
-}  // namespace kme
+}  // namespace kme::kernel

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "kme/interpolation/joint_limits.hpp"
 #include "kme/motion.hpp"
 #include "kme/robot.hpp"
 #include "kme/server/hardware.hpp"
@@ -26,7 +27,8 @@ struct LoopOptions {
   double rate_hz = 100.0;         // control rate
   double time_factor = 1.0;       // 1 = real time, 4 = four times faster, 0 = as fast as possible
   double velocity_scale = 1.0;    // fraction of each joint's max velocity the server allows
-  double default_max_velocity = 2.0;  // rad/s for joints whose description gives none
+                                  // (a joint without a rating: kme::default_max_velocity)
+  double stop_time_s = 0.2;       // a stop brings every joint to rest within this time
   double stiffness_ramp_s = 0.5;  // seconds for a 0 -> 1 stiffness change
   double initial_stiffness = 1.0;
   // SCHED_FIFO priority of the loop thread (1..99), 0 = normal scheduling (kme-server --rt)
@@ -110,9 +112,11 @@ class ControlLoop {
   // go_to: reach values in `seconds` (stretched by velocity limits); *planned gets the duration
   // estimated from the latest snapshot
   std::uint64_t go_to(const PoseValues& values, double seconds, double* planned = nullptr);
-  // play poses [from, end) of a motion with a time scale, from the pose reached now
-  std::uint64_t run_motion(const Motion& motion, double scale, std::size_t from, double* planned = nullptr);
-  // stop whatever runs: the robot holds the pose it has reached
+  // play poses [from, end) of a motion (its kinds and handles) with a time scale, from the pose
+  // reached now: an ease-in to pose `from` within approach_scale x the velocity limits, then on
+  std::uint64_t run_motion(const Motion& motion, double scale, std::size_t from, double* planned = nullptr,
+                           double approach_scale = kme::default_approach_scale);
+  // stop whatever runs: every joint decelerates to rest within stop_time_s, then holds
   std::uint64_t hold();
   // stiffness targets (ramped): joint index, or -1 for all
   void set_stiffness(int joint, double value);
