@@ -17,6 +17,19 @@ add_custom_target(bench
   COMMENT "running bench_executor, updating docs/benchmarks.md"
   USES_TERMINAL)
 
+# bench_motion: the motion model per kind against a plain lerp, the server's cycle with a 10000-pose
+# spline motion against idle, resolving 100000 poses against copying them
+if(TARGET kme_server_core)
+  add_executable(bench_motion bench_motion.cpp)
+  target_link_libraries(bench_motion PRIVATE kme::core kme::server_core kme_bench_report)
+  add_custom_target(bench-motion
+    COMMAND bench_motion --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+    DEPENDS bench_motion
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    COMMENT "running bench_motion, updating docs/benchmarks.md"
+    USES_TERMINAL)
+endif()
+
 # bench_server: kme-server's round trip, slider latency and backlog against a raw TCP echo baseline
 # in the same run (starts the real kme-server); `--target bench-server` updates docs/benchmarks.md
 if(TARGET kme-server AND TARGET kme_client)

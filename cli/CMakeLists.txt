@@ -15,6 +15,7 @@ add_executable(kme
   commands_robot.cpp
   commands_servo.cpp
   commands_body.cpp
+  commands_sample.cpp
 )
 target_link_libraries(kme PRIVATE kme::core kme::client kme::servo_bus CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(kme PRIVATE KME_VERSION="${KME_CLI_VERSION}")

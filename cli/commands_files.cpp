@@ -4,6 +4,7 @@
 
 #include "cli_common.hpp"
 #include "kme/check.hpp"
+#include "kme/interpolation/resample.hpp"
 #include "kme/transform.hpp"
 
 namespace kme::cli {
@@ -115,6 +116,7 @@ struct ConvertOptions {
   std::string in, out, robot, to, from;
   bool mirror = false;
   double scale = 1;
+  double resample_ms = default_resample_period * 1000;
   bool keep_going = false, verbose = false;
 };
 
@@ -144,6 +146,12 @@ int run_convert(const ConvertOptions& o) {
   if (out_format == MotionFormat::legacy_kme && !r)
     fail(o.out + ": a .kme file has no joint names, so writing one needs the robot, which is not known; say --robot");
   Diagnostics written;
+  // the original format holds linear poses: other kinds are resampled (and the deviation said)
+  if (out_format == MotionFormat::legacy_kme && !motion.all_linear() && motion.joints == r->joint_names()) {
+    const Resampled resampled = resample_linear(motion, joint_limits(*r), o.resample_ms / 1000);
+    written.warn("", 0, resample_note(resampled, motion, *r, o.resample_ms / 1000));
+    motion = resampled.motion;
+  }
   auto error = write_motion_file(o.out, motion, r, out_format, &written);
   if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);
   print_warnings(written, o.out);
@@ -161,6 +169,11 @@ void add_io_options(CLI::App* sub, ConvertOptions& o) {
       ->check(format_validator())
       ->option_text("FORMAT");
   sub->add_option("--from", o.from, from_help)->check(format_validator())->option_text("FORMAT");
+  sub->add_option("--resample-ms", o.resample_ms,
+                  "writing .kme (linear poses only): cut other interpolation kinds into steps of at most MS "
+                  "milliseconds (default 50); the largest deviation is reported")
+      ->check(CLI::PositiveNumber)
+      ->option_text("MS");
   sub->add_flag("--keep-going", o.keep_going,
                 "write the poses that could be read even if some could not (errors shown as warnings)");
   sub->add_flag("-v,--verbose", o.verbose, "say what was written");

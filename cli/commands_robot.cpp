@@ -11,6 +11,7 @@
 #include <iostream>
 #include <memory>
 
+#include "commands_sample.hpp"
 #include "kme/client/client.hpp"
 #include "kme/numbers.hpp"
 
@@ -129,13 +130,12 @@ class SignalGuard {
 struct PlayOptions {
   ServerOptions server;
   std::string file, robot, format;
-  double speed = 1;
-  int from = 1;
-  bool quiet = false, take_control = false;
+  PlaybackCli play;
+  bool quiet = false, take_control = false, release = false;
 };
 
-// the motion read for the server's robot
-Motion load_for_server(const PlayOptions& o, const Session& s) {
+// the motion read for the server's robot, and that robot's description when it is known here
+Motion load_for_server(const PlayOptions& o, const Session& s, std::optional<RobotDescription>* known) {
   const MotionFormat format = format_of(o.file, format_option(o.format, "--format"), "--format");
   std::optional<RobotDescription> robot = robot_option(o.robot);
   if (!robot && format == MotionFormat::legacy_kme) {
@@ -175,6 +175,9 @@ Motion load_for_server(const PlayOptions& o, const Session& s) {
     fail(o.file + ": its joints do not match the server's robot " + s.info.robot + " (" + detail + ")");
   }
   if (motion.poses.empty()) fail(o.file + ": the motion has no poses; nothing to play");
+  if (robot) *known = std::move(robot);
+  else if (auto found = find_robot(s.info.robot); found.robot && found.robot->joint_names() == s.info.joints)
+    *known = std::move(found.robot);
   return motion;
 }
 
@@ -182,16 +185,18 @@ Motion load_for_server(const PlayOptions& o, const Session& s) {
 class ProgressBar {
  public:
   ProgressBar(std::size_t poses, bool quiet) : poses_(poses), quiet_(quiet), tty_(::isatty(2) == 1) {}
+  // pose: the file's pose (0-based) being played; -1 for the return to the rest pose
   void update(int pose, double elapsed, double duration) {
     last_pose_ = pose;
     if (quiet_) return;
     const int width = 20;
     double fraction = duration > 0 ? std::clamp(elapsed / duration, 0.0, 1.0) : 1.0;
     int filled = static_cast<int>(std::lround(fraction * width));
-    const std::size_t shown = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(pose, 0)) + 1, 1, poses_);
+    const std::size_t shown = pose < 0 ? poses_ + 1 : std::clamp<std::size_t>(static_cast<std::size_t>(pose) + 1, 1, poses_);
     line_ = "[" + std::string(static_cast<std::size_t>(filled), '#') +
-            std::string(static_cast<std::size_t>(width - filled), '.') + "] pose " + std::to_string(shown) + "/" +
-            std::to_string(poses_) + " " + format_fixed(elapsed, 1) + "/" + format_fixed(duration, 1) + " s";
+            std::string(static_cast<std::size_t>(width - filled), '.') + "] " +
+            (pose < 0 ? std::string("rest pose") : "pose " + std::to_string(shown) + "/" + std::to_string(poses_)) + " " +
+            format_fixed(elapsed, 1) + "/" + format_fixed(duration, 1) + " s";
     if (tty_) {
       std::cerr << "\r" << line_ << "\033[K" << std::flush;
       open_ = true;
@@ -208,8 +213,8 @@ class ProgressBar {
     open_ = false;
     if (!quiet_ && !tty_ && !line_.empty() && line_ != printed_) print_line();
   }
-  // 1-based pose last reported
-  std::size_t pose() const { return static_cast<std::size_t>(std::max(last_pose_, 0)) + 1; }
+  // 1-based pose last reported (the last pose during the return to rest)
+  std::size_t pose() const { return last_pose_ < 0 ? poses_ : static_cast<std::size_t>(last_pose_) + 1; }
 
  private:
   void print_line() {
@@ -228,25 +233,36 @@ int run_play(const PlayOptions& o) {
   if (!std::ifstream(o.file)) fail(o.file + ": cannot open for reading (does it exist? is it readable?)");
   (void)format_of(o.file, format_option(o.format, "--format"), "--format");
   auto s = open_session(o.server, "kme play");
-  Motion motion = load_for_server(o, *s);
-  if (o.from < 1 || static_cast<std::size_t>(o.from) > motion.poses.size())
-    fail("--from " + std::to_string(o.from) + ": " + o.file + " has " + std::to_string(motion.poses.size()) +
-             " poses (1 to " + std::to_string(motion.poses.size()) + ")",
+  std::optional<RobotDescription> robot;
+  Motion motion = load_for_server(o, *s, &robot);
+  // what is played: the range, reversed, looped, back to rest (the same motion `kme sample` resolves)
+  const PlaybackMotion played = played_motion(motion, robot ? &*robot : nullptr, o.play, o.file);
+  if (played.motion.poses.size() > protocol::max_motion_poses)
+    fail(o.file + ": " + std::to_string(played.motion.poses.size()) + " poses to play (with --loop), more than the " +
+             std::to_string(protocol::max_motion_poses) + " a server takes",
          exit_usage);
+  // the file's pose number of each played pose (-1: the rest pose)
+  const auto file_pose = [&](int played_index) {
+    if (played_index < 0 || static_cast<std::size_t>(played_index) >= played.source.size()) return 0;
+    const std::size_t src = played.source[static_cast<std::size_t>(played_index)];
+    return src == static_cast<std::size_t>(-1) ? -1 : static_cast<int>(src);
+  };
 
   SignalGuard guard;
   auto& c = s->connection;
   take_control_if(*s, o.take_control);
-  if (auto up = c.upload_motion(motion, s->timeout); !up) s->fail_with(up.error(), "uploading the motion");
+  if (auto up = c.upload_motion(played.motion, s->timeout); !up) s->fail_with(up.error(), "uploading the motion");
   // whatever ended before this run must not be taken for its end
   if (auto drained = c.poll_events(Millis(0)); !drained) s->fail_with(drained.error());
   if (g_signal) return error_exit("interrupted before the motion started", exit_interrupted);
 
-  auto planned = c.run_motion(1.0 / o.speed, static_cast<std::size_t>(o.from - 1), s->timeout);
+  // a server of protocol 1 has no approach field: its own ease-in applies
+  auto planned = s->info.protocol_version >= 2 ? c.run_motion(1.0 / o.play.speed, 0, o.play.approach, s->timeout)
+                                               : c.run_motion(1.0 / o.play.speed, 0, s->timeout);
   if (!planned) s->fail_with(planned.error(), "motion_run");
 
   ProgressBar bar(motion.poses.size(), o.quiet);
-  bar.update(o.from - 1, 0, *planned);
+  bar.update(file_pose(0), 0, *planned);
   double duration = *planned;
   auto quiet_since = std::chrono::steady_clock::now();
   int idle_checks = 0;
@@ -272,12 +288,17 @@ int run_play(const PlayOptions& o) {
     for (const auto& e : *events) {
       if (auto p = client::as_progress(e)) {
         if (p->duration > 0) duration = p->duration;
-        bar.update(p->pose, p->elapsed, duration);
+        bar.update(file_pose(p->pose), p->elapsed, duration);
       } else if (auto how = client::as_done(e)) {
         const std::string where = "at pose " + std::to_string(bar.pose()) + "/" + std::to_string(motion.poses.size());
         if (*how == "completed") {
-          bar.update(static_cast<int>(motion.poses.size()) - 1, duration, duration);
+          bar.update(file_pose(static_cast<int>(played.motion.poses.size()) - 1), duration, duration);
           bar.finish();
+          if (o.release) {
+            // limp at the end, on request (ramped by the server)
+            if (auto off = c.stiffness_all(0.0, s->timeout); !off) s->fail_with(off.error(), "releasing stiffness");
+            std::cerr << "kme: stiffness released: the robot is limp (it falls unless it lies or is held)\n";
+          }
           return exit_ok;
         }
         bar.finish();
@@ -407,17 +428,14 @@ void add_server_commands(CLI::App& app, std::vector<Command>& commands) {
     sub->add_option("--format", o->format, "input format kme|kmotion|csv (default: by FILE's extension)")
         ->check(format_validator())
         ->option_text("FORMAT");
-    sub->add_option("--speed", o->speed, "play F times as fast (2: twice as fast, 0.5: half as fast; default 1)")
-        ->check(positive_factor_validator())
-        ->option_text("F>0")
-        ;
-    sub->add_option("--from", o->from, "start at pose N (1 = the first, as the editor numbers them; default 1)")
-        ->option_text("N")
-        ;
+    add_playback_options(sub, o->play);
+    sub->add_flag("--release", o->release, "release the stiffness at the end (the robot goes limp: it falls unless held)");
     sub->add_flag("--take-control", o->take_control, take_control_help);
     sub->add_flag("-q,--quiet", o->quiet, "no progress bar on stderr");
     sub->footer(
-        "The robot goes from its current pose to pose N, then plays on to the end. A progress line\n"
+        "The robot goes from its current pose to pose N by an ease-in (each joint at most at --approach-speed x its\n"
+        "velocity limit), then plays on to the end (--to); joints a pose leaves unset stay where they are. 'kme sample'\n"
+        "with the same options and --start-pose prints exactly what the server commands. A progress line\n"
         "'[#####.....] pose K/M ELAPSED/TOTAL s' is shown on stderr. Ctrl-C stops the motion (the robot\n"
         "holds the pose it has reached). The file's joints must be the server robot's, in its order.\n"
         "Exit status: 0 the motion completed, 1 the file could not be read or does not fit the server's\n"

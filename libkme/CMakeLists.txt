@@ -17,6 +17,9 @@ add_library(kme_core STATIC
   src/interpolation/joint_limits.cpp
   src/interpolation/prepared_motion.cpp
   src/interpolation/trajectory.cpp
+  src/interpolation/executor_file.cpp
+  src/interpolation/playback.cpp
+  src/interpolation/resample.cpp
   src/formats/motion_file.cpp
   src/formats/legacy_kme.cpp
   src/formats/native.cpp

@@ -216,6 +216,79 @@ TEST_F(CliRobot, FromStartsAtThatPose) {
   }
 }
 
+// what the ideal backend commands during `kme play`, watched through the protocol, is what `kme
+// sample` prints for the same start pose: every kind, Bezier handles, a partial pose, the ease-in
+TEST_F(CliRobot, PlayCommandsWhatSampleSays) {
+  START_SERVER(server, "1");
+  auto robot = *kme::find_robot("nao-rc").robot;
+  // the wave with every kind, handles on the right elbow, the head left alone by one pose
+  auto motion = read_motion(wave);
+  for (std::size_t p = 0; p < motion.poses.size(); ++p) motion.poses[p].interpolation = kme::all_interpolations[p % 6];
+  const int elbow = robot.index_of("RElbowRoll");
+  for (auto& p : motion.poses) {
+    p.handles.resize(robot.size());
+    p.handles[static_cast<std::size_t>(elbow)] = kme::JointHandles{{-0.1, 0.1}, {0.12, -0.05}};
+  }
+  motion.poses[3].values[static_cast<std::size_t>(robot.index_of("HeadYaw"))] = std::nullopt;
+  motion.poses[2].values[static_cast<std::size_t>(robot.index_of("HeadYaw"))] = 0.6;
+  const std::string file = path("kinds.kmotion");
+  ASSERT_EQ(kme::write_motion_file(file, motion, &robot, kme::MotionFormat::native), "");
+
+  // the robot somewhere else first, so that the ease-in has work to do
+  kme::client::Connection c;
+  ASSERT_TRUE(c.connect("127.0.0.1", server.port(), 5s));
+  ASSERT_TRUE(c.hello("observer"));
+  kme::PoseValues away(robot.size());
+  away[static_cast<std::size_t>(robot.index_of("RShoulderPitch"))] = 0.4;
+  away[static_cast<std::size_t>(robot.index_of("HeadPitch"))] = -0.3;
+  auto moved = c.go_to(away, 0.5);
+  ASSERT_TRUE(moved) << moved.error().message();
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(*moved * 1000) + 400));
+  ASSERT_TRUE(c.release_control());
+  std::this_thread::sleep_for(300ms);
+  auto start = c.get_target();
+  ASSERT_TRUE(start) << start.error().message();
+  json pose = json::object();
+  for (std::size_t j = 0; j < robot.size(); ++j) pose[robot.joints[j].name] = (*start)[j];
+  std::ofstream(path("start.json")) << pose.dump();
+
+  auto sampled = kme({"sample", file, "--start-pose", path("start.json"), "--json"});
+  ASSERT_EQ(sampled.code, 0) << sampled.err;
+  const auto rows = json::parse(sampled.out)["samples"];
+  ASSERT_GT(rows.size(), 300u);
+
+  // watch the commanded pose while kme play runs
+  auto pid = spawn({"play", file, "-q", "--server", server_arg(server)}, "play");
+  const double duration = rows.back()[0].get<double>();
+  std::vector<std::vector<double>> seen;
+  const auto until = Clock::now() + std::chrono::milliseconds(static_cast<int>(duration * 1000) + 2500);
+  while (Clock::now() < until) {
+    auto t = c.get_target();
+    ASSERT_TRUE(t) << t.error().message();
+    if (seen.empty() || *t != seen.back()) seen.push_back(*t);
+  }
+  auto played = finish(pid, "play");
+  ASSERT_EQ(played.code, 0) << played.err;
+
+  // every commanded pose is a row of the sample, in the sample's order
+  std::size_t row = 0, matched = 0;
+  for (const auto& t : seen) {
+    std::size_t r = row;
+    const auto equal = [&](std::size_t i) {
+      for (std::size_t j = 0; j < t.size(); ++j)
+        if (rows[i][j + 1].get<double>() != t[j]) return false;
+      return true;
+    };
+    while (r < rows.size() && !equal(r)) ++r;
+    ASSERT_LT(r, rows.size()) << "a commanded pose that is not in kme sample's trajectory (after row " << row << ")";
+    row = r;
+    ++matched;
+  }
+  EXPECT_EQ(row, rows.size() - 1) << "it ends at the sample's last row";
+  // the server commands a new pose each cycle: most rows were seen (the others between two polls)
+  EXPECT_GT(matched, rows.size() / 2) << matched << " of " << rows.size();
+}
+
 TEST_F(CliRobot, CtrlCStopsAndTheRobotHolds) {
   START_SERVER(server, "1");
   // the rest pose is the wave's first: 3 s in at half speed, the right arm is rising (pose 2)

@@ -137,25 +137,56 @@ Status Connection::upload_motion(const Motion& motion, Millis timeout) {
     return make_error(Error::Kind::invalid, "the motion has " + std::to_string(motion.poses.size()) +
                                                 " poses; the server takes at most " +
                                                 std::to_string(protocol::max_motion_poses));
+  if (!motion.all_linear() && info_.protocol_version < 2)
+    return make_error(Error::Kind::invalid, "the server speaks protocol " + std::to_string(info_.protocol_version) +
+                                                ", which plays linear poses only; this motion has other kinds or "
+                                                "Bezier handles (update kme-server)");
+  // one motion_add per pose; handles that would make a line too long follow as motion_handles
   std::vector<std::string> lines;
+  std::vector<std::size_t> pose_of;  // the pose each line is about (after motion_clear)
   lines.reserve(motion.poses.size() + 1);
   lines.push_back("motion_clear");
+  pose_of.push_back(0);
   for (std::size_t i = 0; i < motion.poses.size(); ++i) {
     const auto& p = motion.poses[i];
     if (auto c = check_pose(p.values); !c)
       return make_error(Error::Kind::invalid, "pose " + std::to_string(i + 1) + ": " + c.error().text);
     if (!std::isfinite(p.time) || p.time < 0)
       return make_error(Error::Kind::invalid, "pose " + std::to_string(i + 1) + ": the time is not a number >= 0");
-    lines.push_back(protocol::pose_line("motion_add", p.values) + "%" + number(p.time));
+    const std::string head = protocol::pose_line("motion_add", p.values) + "%" + number(p.time);
+    const auto shape = protocol::pose_shape_fields(p);
+    std::string line = protocol::join(head, shape);
+    std::vector<std::string> extra;
+    if (line.size() + 1 > protocol::max_line_bytes && shape.size() > 1) {
+      line = head + "%" + shape[0];  // the kind, then the handles in as many lines as they need
+      std::string more = "motion_handles%" + std::to_string(i);
+      for (std::size_t k = 1; k < shape.size(); ++k) {
+        if (more.size() + 1 + shape[k].size() + 1 > protocol::max_line_bytes) {
+          extra.push_back(more);
+          more = "motion_handles%" + std::to_string(i);
+        }
+        more += "%" + shape[k];
+      }
+      extra.push_back(more);
+    }
+    if (line.size() + 1 > protocol::max_line_bytes)
+      return make_error(Error::Kind::invalid, "pose " + std::to_string(i + 1) + " does not fit in a " +
+                                                  std::to_string(protocol::max_line_bytes) + "-byte line");
+    lines.push_back(line);
+    pose_of.push_back(i + 1);
+    for (auto& e : extra) {
+      lines.push_back(std::move(e));
+      pose_of.push_back(i + 1);
+    }
   }
   auto replies = request_all(lines, timeout);
   if (!replies) return replies.error();
   for (std::size_t i = 0; i < replies->size(); ++i) {
     const auto& m = (*replies)[i];
-    const std::string what = i == 0 ? "motion_clear" : "motion_add";
+    const std::string what = i == 0 ? "motion_clear" : lines[i].rfind("motion_handles", 0) == 0 ? "motion_handles" : "motion_add";
     if (m.is_error) {
       auto e = server_error(m);
-      if (i > 0) e.text = "pose " + std::to_string(i) + ": " + e.text;
+      if (i > 0) e.text = "pose " + std::to_string(pose_of[i]) + ": " + e.text;
       return e;
     }
     if (m.word != "ok" || m.fields.empty() || m.fields[0] != what)
@@ -165,8 +196,20 @@ Status Connection::upload_motion(const Motion& motion, Millis timeout) {
 }
 
 Result<double> Connection::run_motion(double scale, std::size_t from, Millis timeout) {
+  return run_motion(scale, from, std::nan(""), timeout);
+}
+
+Result<double> Connection::run_motion(double scale, std::size_t from, double approach, Millis timeout) {
   if (!std::isfinite(scale) || scale <= 0) return make_error(Error::Kind::invalid, "the time scale must be > 0");
-  auto reply = expect("motion_run%" + number(scale) + "%" + std::to_string(from), "ok", timeout);
+  std::string line = "motion_run%" + number(scale) + "%" + std::to_string(from);
+  if (!std::isnan(approach)) {
+    if (!(approach > 0) || approach > 1)
+      return make_error(Error::Kind::invalid, "the approach fraction must be > 0 and at most 1");
+    if (info_.protocol_version < 2)
+      return make_error(Error::Kind::invalid, "the server speaks protocol 1, which has no approach speed (update kme-server)");
+    line += "%" + number(approach);
+  }
+  auto reply = expect(line, "ok", timeout);
   if (!reply) return reply.error();
   if (reply->fields.size() < 2 || reply->fields[0] != "motion_run" || !parse_double(reply->fields[1]))
     return make_error(Error::Kind::protocol, "unexpected reply '" + reply_text(*reply) + "' to motion_run");

@@ -439,6 +439,32 @@ TEST(Client, UploadAndRunMotion) {
   EXPECT_EQ(refused.error().kind, Error::Kind::invalid);
 }
 
+TEST(Client, UploadCarriesKindsAndHandles) {
+  START(s, std::vector<std::string>{"--robot", "nao-rc", "--backend", "ideal", "--time-factor", "0"});
+  EXPECT_GE(s.info.protocol_version, 2);  // kinds and handles since version 2
+  auto rest = rest_pose();
+  kme::Motion m;
+  m.joints = s.info.joints;
+  for (int i = 0; i < 6; ++i) {
+    kme::Pose p;
+    p.time = 0.4;
+    p.interpolation = kme::all_interpolations[i];
+    auto v = rest;
+    v[0] = 0.2 * (i % 2 ? -1 : 1);
+    p.values = kme::Pose::full(v);
+    p.handles.resize(v.size());
+    for (auto& h : p.handles) h = kme::JointHandles{{-0.123456789012345678, 0.0987654321}, {0.111111111111111, -0.05}};
+    m.poses.push_back(p);
+  }
+  ASSERT_TRUE(s.c.upload_motion(m));
+  auto planned = s.c.run_motion(1.0, 0, 0.8);
+  ASSERT_TRUE(planned) << planned.error().message();
+  auto last = rest;
+  last[0] = -0.2;
+  EXPECT_TRUE(reaches(s.c, last));
+  EXPECT_FALSE(s.c.run_motion(1.0, 0, 1.5));  // the approach fraction is checked before sending
+}
+
 TEST(Client, LargeUploadDoesNotDeadlock) {
   START(s);
   auto rest = rest_pose();

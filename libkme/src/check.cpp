@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "kme/interpolation/trajectory.hpp"
 #include "kme/numbers.hpp"
 
 namespace kme {
@@ -13,6 +14,17 @@ Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, co
     return d;
   }
   std::vector<double> reached = options.start_pose ? *options.start_pose : robot.rest_pose();
+  // speeds as the robot will play the motion (the one resolver): each kind's peak speed against
+  // each joint's velocity limit (the default one for a joint without a rating)
+  std::vector<const SegmentInfo*> segment_of(motion.poses.size(), nullptr);
+  Trajectory played;
+  if (options.check_speed) {
+    ResolveOptions ro;
+    ro.start = options.start_pose;
+    ro.approach_scale = 1.0;  // the pose's own time is checked, not the player's ease-in
+    played = resolve(motion, joint_limits(robot), ro);
+    for (std::size_t s = 0; s < played.segments(); ++s) segment_of[played.segment(s).pose] = &played.segment(s);
+  }
   for (std::size_t p = 0; p < motion.poses.size(); ++p) {
     const auto& pose = motion.poses[p];
     const int line = pose.source_line;
@@ -24,8 +36,6 @@ Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, co
     else if (pose.time == 0)
       d.warn(options.file, line, where + ": transition time is 0 (the robot is asked to jump)");
 
-    double worst_ratio = 0;
-    int worst_joint = -1;
     for (std::size_t j = 0; j < robot.size(); ++j) {
       if (!pose.values[j]) continue;
       const double v = *pose.values[j];
@@ -38,21 +48,17 @@ Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, co
         d.warn(options.file, line,
                where + ": " + joint.name + " = " + format_fixed(v, 4) + " is outside its limits [" +
                    format_fixed(joint.min, 4) + ", " + format_fixed(joint.max, 4) + "]; it will be clamped on the robot");
-      // speed needed for this transition, against the joint's rating
-      if (options.check_speed && joint.max_velocity > 0 && pose.time > 0 && (p > 0 || options.start_pose)) {
-        double speed = std::fabs(v - reached[j]) / pose.time;
-        double ratio = speed / joint.max_velocity;
-        if (ratio > worst_ratio) {
-          worst_ratio = ratio;
-          worst_joint = static_cast<int>(j);
-        }
-      }
     }
-    if (worst_ratio > 1)
+    // a transition too fast for a joint's velocity limit at its kind's peak speed
+    if (const SegmentInfo* seg = segment_of[p]; seg && seg->stretched() && seg->limiting_joint >= 0 && seg->nominal > 0) {
+      const auto j = static_cast<std::size_t>(seg->limiting_joint);
+      const double vmax = max_velocity(robot.joints[j]);
       d.warn(options.file, line,
-             where + ": " + robot.joints[worst_joint].name + " would need " +
-                 format_fixed(worst_ratio * robot.joints[worst_joint].max_velocity, 2) + " rad/s (max " +
-                 format_fixed(robot.joints[worst_joint].max_velocity, 2) + "); the transition will be stretched");
+             where + ": " + robot.joints[j].name + " would need " + format_fixed(vmax * seg->duration / seg->nominal, 2) +
+                 " rad/s (max " + format_fixed(vmax, 2) + ") at the peak of its " + std::string(to_string(seg->kind)) +
+                 " transition; the transition will be stretched from " + format_fixed(seg->nominal, 2) + " to " +
+                 format_fixed(seg->duration, 2) + " s");
+    }
     for (std::size_t j = 0; j < robot.size(); ++j)
       if (pose.values[j] && std::isfinite(*pose.values[j])) reached[j] = *pose.values[j];
     // joints sharing one motor cannot take different values: the robot follows the dominant one

@@ -244,7 +244,7 @@ TEST(Checks, LimitsTimesAndSpeedsAreWarnings) {
   EXPECT_FALSE(d.has_errors());
   auto text = d.to_string();
   EXPECT_THAT(text, HasSubstr("m.kme:2: warning: pose 2: HeadYaw = 3.0000 is outside its limits [-2.0857, 2.0857]; it will be clamped on the robot"));
-  EXPECT_THAT(text, HasSubstr("m.kme:2: warning: pose 2: HeadYaw would need 30.00 rad/s (max 8.27)"));
+  EXPECT_THAT(text, HasSubstr("m.kme:2: warning: pose 2: HeadYaw would need 20.86 rad/s (max 8.27) at the peak of its linear transition; the transition will be stretched from 0.10 to 0.25 s"));
   EXPECT_THAT(text, HasSubstr("m.kme:3: warning: pose 3: transition time is 0"));
 }
 

@@ -126,6 +126,70 @@ std::string legacy_play_line(const std::vector<double>& values, double seconds) 
   return out + "%" + format_fixed(seconds, 2);
 }
 
+std::vector<std::string> pose_shape_fields(const Pose& pose) {
+  std::vector<std::string> out;
+  if (pose.interpolation == Interpolation::linear && !pose.has_handles()) return out;
+  out.emplace_back(to_string(pose.interpolation));
+  for (std::size_t j = 0; j < pose.handles.size(); ++j) {
+    const auto& h = pose.handles[j];
+    if (!h) continue;
+    out.push_back(std::to_string(j) + ":" + format_double(h->in.dt) + ":" + format_double(h->in.dvalue) + ":" +
+                  format_double(h->out.dt) + ":" + format_double(h->out.dvalue));
+  }
+  return out;
+}
+
+bool parse_handle_fields(const std::vector<std::string>& fields, std::size_t first, std::size_t joints, Pose* pose,
+                         Error* error) {
+  for (std::size_t i = first; i < fields.size(); ++i) {
+    const std::string& f = fields[i];
+    const std::string what = "handle '" + excerpt(f) + "'";
+    std::vector<std::string> parts;
+    for (std::size_t cut = 0;;) {
+      const auto next = f.find(':', cut);
+      parts.push_back(f.substr(cut, next == std::string::npos ? std::string::npos : next - cut));
+      if (next == std::string::npos) break;
+      cut = next + 1;
+    }
+    if (parts.size() != 5) {
+      if (error) *error = {malformed, what + " is not <joint>:<in dt>:<in dvalue>:<out dt>:<out dvalue>"};
+      return false;
+    }
+    const auto joint = parse_double(parts[0]);
+    if (!joint || *joint < 0 || *joint >= static_cast<double>(joints) || *joint != static_cast<double>(static_cast<long>(*joint))) {
+      if (error) *error = {malformed, what + ": the joint must be an index 0.." + std::to_string(joints - 1)};
+      return false;
+    }
+    double v[4];
+    for (int k = 0; k < 4; ++k) {
+      auto n = parse_number(parts[static_cast<std::size_t>(k) + 1], what, error);
+      if (!n) return false;
+      v[k] = *n;
+    }
+    if (v[0] > 0 || v[2] < 0) {
+      if (error) *error = {out_of_range, what + ": the in handle's dt must be <= 0 and the out handle's >= 0"};
+      return false;
+    }
+    pose->handles.resize(joints);
+    pose->handles[static_cast<std::size_t>(*joint)] = JointHandles{{v[0], v[1]}, {v[2], v[3]}};
+  }
+  return true;
+}
+
+bool parse_pose_shape(const std::vector<std::string>& fields, std::size_t first, std::size_t joints, Pose* pose,
+                      Error* error) {
+  pose->interpolation = Interpolation::linear;
+  if (first >= fields.size()) return true;
+  auto kind = parse_interpolation(fields[first]);
+  if (!kind) {
+    if (error)
+      *error = {malformed, "interpolation '" + excerpt(fields[first]) + "' unknown (" + interpolation_names() + ")"};
+    return false;
+  }
+  pose->interpolation = *kind;
+  return parse_handle_fields(fields, first + 1, joints, pose, error);
+}
+
 std::string join(std::string_view word, const std::vector<std::string>& fields) {
   std::string out(word);
   for (const auto& f : fields) out += "%" + f;

@@ -1,17 +1,26 @@
-// kme/executor.hpp - embeddable replay of KME motion files (C++17, standard library only).
+// kme/executor.hpp - embeddable replay of KME motions (C++17, standard library only).
 //
-// A robot controller loads its .kme motions once at start-up, then in its control loop calls
-// start() with the name of a motion, a time-scaling factor and the pose the robot is in now, and
-// tick() once per cycle to get the joint targets. KME itself is not needed (paper, III.E).
+// A robot controller loads its motions once at start-up, then in its control loop calls start()
+// with the name of a motion, a time-scaling factor and the pose the robot is in now, and tick()
+// once per cycle to get the joint targets. KME itself is not needed (paper, III.E).
 //
 //   kme::exec::Executor ex(22);                       // joints per pose, in wire order
 //   std::string err;
-//   if (!ex.load_file("getup", "/motions/getup.kme", &err)) { log(err); }
+//   if (!ex.load_file("getup", "/motions/getup.kmx", &err)) { log(err); }
 //   ...
 //   ex.start("getup", 1.0, measured_angles);          // allocation-free
 //   while (ex.tick(0.01, targets)) send(targets);     // allocation-free, no I/O
 //
-// File format (one pose per line, as written by the original KME):
+// Two file formats (docs/formats.md):
+//  - .kmx, written by `kme compile FILE --robot R`: a motion prepared for one robot, every
+//    interpolation kind and Bezier handle, partial poses, the robot's limits, velocity limits and
+//    shared motors. The executor plays it exactly as kme-server does: same ease-in from the pose
+//    given to start(), same stretching, same values bit for bit (`kme sample` prints them). A file
+//    is taken for .kmx when its first line is "kmx%1"; its errors read "<source>:<line>: <reason>"
+//    (a wrong number of fields, a value that is not a number or not finite, an unknown kind, a
+//    robot of another joint count, a file without poses).
+//  - .kme, the original KME format, played linearly and without limits.
+// The .kme format (one pose per line, as written by the original KME):
 //   play%v1%v2%...%vN%t
 // v1..vN are joint angles in radians in the robot's wire order (N = joint_count), t is the
 // transition time in seconds from the previous pose. Every KME reader takes .kme text by one rule,
@@ -29,25 +38,22 @@
 // infinity, a value beyond the double range (one below the smallest double reads as 0), a
 // negative time, and a file without poses.
 //
-// Interpolation rule (the core library implements the same formula; results are bit-identical):
-//   poses p_1..p_n with times d_1..d_n, time scale s, and p_0 = the current pose given to start().
-//   segment k (k = 1..n) goes from p_{k-1} to p_k and lasts T_k = d_k * s.
-//   cumulative starts: c_1 = 0, c_{k+1} = c_k + T_k (in double, in exactly this order);
-//   the duration is c_{n+1}.
-//   elapsed time e starts at 0; every tick first does e = e + dt, then evaluates at e:
-//     if e >= c_{n+1}: every joint = p_n and the motion has finished;
-//     else take the k with c_k <= e < c_{k+1}:
-//       if T_k <= 0: value = p_k
-//       else:        u = (e - c_k) / T_k;  value_j = a_j + (b_j - a_j) * u,  a = p_{k-1}, b = p_k.
-//   segments with T_k == 0 are passed over instantly (no e satisfies c_k <= e < c_{k+1} == c_k).
-//   bit-identity needs both sides built without floating-point contraction: GCC fuses
-//   a + (b - a) * u into one FMA under its C++ default -ffp-contract=fast when the target has FMA
-//   (aarch64, or x86-64 with -march=haswell and later), which changes the last bits. the CMake
-//   target kme::executor adds -ffp-contract=off; if you copy this header, add it yourself.
+// Interpolation rule: KME's playhead (libkme kme/interpolation/playhead.hpp), copied below verbatim
+// between the kernel:copy marks. In short, for poses p_1..p_n with nominal times d_k, time scale s
+// and p_0 = the pose given to start(): segment k goes from p_(k-1) to p_k with pose k's kind and
+// lasts T_k = max(d_k * s, the time its joints need within their velocity limits at the kind's peak
+// speed; the first segment within approach x the limits); c_1 = 0, c_(k+1) = c_k + T_k, summed in
+// this order; every tick first does e = e + dt, then takes the segment with c_k <= e < c_(k+1) at
+// r = (e - c_k) / T_k, or p_n from c_(n+1) on. For a .kme file (all linear, no limits) that is
+// value_j = a_j + (b_j - a_j) * r. Bit-identity needs no floating-point contraction: GCC fuses
+// a + (b - a) * r into one FMA under its C++ default -ffp-contract=fast where the target has FMA
+// (aarch64, or x86-64 with -march=haswell and later). The CMake target kme::executor adds
+// -ffp-contract=off; if you copy this header, add it yourself.
 //
 // Real-time contract: start() and tick() (and stop(), the queries, find()) never allocate, never
-// lock and do no I/O; all buffers are sized at construction and load time. Loading may allocate.
-// An Executor is not thread-safe: load and run it from one thread, or guard it yourself.
+// lock and do no I/O; all buffers are sized at construction and load time. start() costs
+// O(poses x joints), tick() O(joints). Loading may allocate. An Executor is not thread-safe: load
+// and run it from one thread, or guard it yourself.
 
 #ifndef KME_EXECUTOR_HPP
 #define KME_EXECUTOR_HPP
@@ -92,6 +98,435 @@
 #endif
 
 namespace kme::exec {
+
+// KME's interpolation kernel, verbatim from libkme (tools/sync_executor_kernel.cmake copies it,
+// executor/tests/kernel_copy_test.cpp checks it): edit it there, not here
+namespace kernel {
+// kernel:copy begin
+
+// kernel:begin linear
+struct Linear {
+  static constexpr double peak_factor = 1.0;  // peak speed / mean speed
+  static double value(double a, double b, double r) { return a + (b - a) * r; }
+  // d value / d r, d2 value / d r2
+  static double rate(double a, double b, double) { return b - a; }
+  static double rate2(double, double, double) { return 0.0; }
+};
+// kernel:end linear
+
+// kernel:begin cubic
+struct Cubic {
+  static constexpr double peak_factor = 1.5;
+  static double value(double a, double b, double r) { return a + (b - a) * (r * r * (3.0 - 2.0 * r)); }
+  static double rate(double a, double b, double r) { return (b - a) * (6.0 * r * (1.0 - r)); }
+  static double rate2(double a, double b, double r) { return (b - a) * (6.0 - 12.0 * r); }
+};
+// kernel:end cubic
+
+// kernel:begin minimum_jerk
+struct MinimumJerk {
+  static constexpr double peak_factor = 1.875;
+  static double value(double a, double b, double r) {
+    return a + (b - a) * (r * r * r * (10.0 + r * (-15.0 + 6.0 * r)));
+  }
+  static double rate(double a, double b, double r) {
+    const double w = 1.0 - r;
+    return (b - a) * (30.0 * r * r * w * w);
+  }
+  static double rate2(double a, double b, double r) {
+    return (b - a) * (60.0 * r * (1.0 - r) * (1.0 - 2.0 * r));
+  }
+};
+// kernel:end minimum_jerk
+
+// kernel:begin sine
+struct Sine {
+  static constexpr double pi = 3.14159265358979323846;
+  static constexpr double peak_factor = pi / 2.0;
+  static double value(double a, double b, double r) { return a + (b - a) * (0.5 - 0.5 * std::cos(pi * r)); }
+  static double rate(double a, double b, double r) { return (b - a) * (0.5 * pi * std::sin(pi * r)); }
+  static double rate2(double a, double b, double r) { return (b - a) * (0.5 * pi * pi * std::cos(pi * r)); }
+};
+// kernel:end sine
+
+// kernel:begin spline
+struct Spline {
+  static constexpr double peak_factor = 2.0;  // a bound, see above
+  // velocity at keyframe y between segments of durations h_in and h_out (Steffen)
+  static double tangent(double y_prev, double y, double y_next, double h_in, double h_out) {
+    if (!(h_in > 0.0) || !(h_out > 0.0)) return 0.0;
+    const double s1 = (y - y_prev) / h_in, s2 = (y_next - y) / h_out;
+    if (!(s1 * s2 > 0.0)) return 0.0;  // a turning point, a hold (or NaN): at rest
+    const double p = (s1 * h_out + s2 * h_in) / (h_in + h_out);
+    double m = s1 < 0.0 ? -s1 : s1;
+    const double b = s2 < 0.0 ? -s2 : s2, c = 0.5 * (p < 0.0 ? -p : p);
+    if (b < m) m = b;
+    if (c < m) m = c;
+    return s1 > 0.0 ? 2.0 * m : -2.0 * m;
+  }
+  // Hermite basis: value at r in [0, 1] of a segment of duration T with end velocities ma, mb
+  static double value(double a, double b, double ma, double mb, double T, double r) {
+    const double w = 1.0 - r;
+    return a + (b - a) * (r * r * (3.0 - 2.0 * r)) + T * (ma * (r * w * w) - mb * (r * r * w));
+  }
+  static double rate(double a, double b, double ma, double mb, double T, double r) {
+    const double w = 1.0 - r;
+    return (b - a) * (6.0 * r * w) + T * (ma * (w * (1.0 - 3.0 * r)) + mb * (r * (3.0 * r - 2.0)));
+  }
+  static double rate2(double a, double b, double ma, double mb, double T, double r) {
+    return (b - a) * (6.0 - 12.0 * r) + T * (ma * (6.0 * r - 4.0) + mb * (6.0 * r - 2.0));
+  }
+};
+// kernel:end spline
+
+// kernel:begin bezier
+struct Bezier {
+  // h: xa, xb, dva, dvb for one joint of one segment (normalize() writes them)
+  static constexpr int size = 4;
+
+  // handles of nominal segment duration T; a dt that is NaN means "no handle" (the default)
+  static void normalize(double T, double out_dt, double out_dv, double in_dt, double in_dv, double* h) {
+    double xa = 1.0 / 3.0, xb = 2.0 / 3.0;
+    if (T > 0.0 && out_dt == out_dt) xa = out_dt / T;
+    if (T > 0.0 && in_dt == in_dt) xb = 1.0 + in_dt / T;
+    if (!(xa >= 0.0)) xa = 0.0;
+    if (xa > 0.5) xa = 0.5;
+    if (!(xb <= 1.0)) xb = 1.0;
+    if (xb < 0.5) xb = 0.5;
+    h[0] = xa;
+    h[1] = xb;
+    h[2] = xa > 0.0 && out_dt == out_dt && out_dv == out_dv ? out_dv : 0.0;
+    h[3] = xb < 1.0 && in_dt == in_dt && in_dv == in_dv ? in_dv : 0.0;
+  }
+  // the time curve and its derivative at parameter u
+  static double x_at(double xa, double xb, double u) {
+    const double w = 1.0 - u;
+    return 3.0 * xa * u * w * w + 3.0 * xb * u * u * w + u * u * u;
+  }
+  static double x_rate(double xa, double xb, double u) {
+    const double w = 1.0 - u;
+    return 3.0 * (xa * w * w + 2.0 * (xb - xa) * u * w + (1.0 - xb) * u * u);
+  }
+  // the parameter u where x(u) = r
+  static double solve(double xa, double xb, double r) {
+    if (!(r > 0.0)) return 0.0;
+    if (!(r < 1.0)) return 1.0;
+    double lo = 0.0, hi = 1.0, u = r;
+    for (int i = 0; i < 64; ++i) {
+      const double f = x_at(xa, xb, u) - r;
+      if (f == 0.0) return u;
+      if (f > 0.0) hi = u;
+      else lo = u;
+      const double d = x_rate(xa, xb, u);
+      double next = d > 0.0 ? u - f / d : lo;
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket: bisect
+      const double step = next - u;
+      u = next;
+      if (step < 1e-14 && step > -1e-14) break;
+    }
+    return u;
+  }
+  static double value(double a, double b, const double* h, double r) {
+    // relative to a, so that a joint that holds (a == b, no handle values) stays exactly at a
+    const double u = solve(h[0], h[1], r), w = 1.0 - u, d = b - a;
+    return a + (3.0 * w * u * (w * h[2] + u * (d + h[3])) + u * u * u * d);
+  }
+  // d value / d r
+  static double rate(double a, double b, const double* h, double r) {
+    const double u = solve(h[0], h[1], r), w = 1.0 - u;
+    const double n0 = h[2], n1 = (b + h[3]) - (a + h[2]), n2 = -h[3];
+    const double dy = 3.0 * (n0 * w * w + 2.0 * n1 * u * w + n2 * u * u);
+    const double dx = x_rate(h[0], h[1], u);
+    if (dx > 0.0) return dy / dx;
+    return u < 0.5 ? n1 / h[1] : n1 / (1.0 - h[0]);  // at an end with a handle of no duration
+  }
+  // d2 value / d r2 (at an end with a handle of no duration: just inside it)
+  static double rate2(double a, double b, const double* h, double r) {
+    double u = solve(h[0], h[1], r);
+    if (x_rate(h[0], h[1], u) <= 0.0) u = u < 0.5 ? 1e-9 : 1.0 - 1e-9;
+    const double w = 1.0 - u;
+    const double n0 = h[2], n1 = (b + h[3]) - (a + h[2]), n2 = -h[3];
+    const double d0 = h[0], d1 = h[1] - h[0], d2 = 1.0 - h[1];
+    const double dy = 3.0 * (n0 * w * w + 2.0 * n1 * u * w + n2 * u * u);
+    const double dx = 3.0 * (d0 * w * w + 2.0 * d1 * u * w + d2 * u * u);
+    const double ddy = 6.0 * (n1 - n0 + u * (n0 - 2.0 * n1 + n2));
+    const double ddx = 6.0 * (d1 - d0 + u * (d0 - 2.0 * d1 + d2));
+    return (ddy * dx - dy * ddx) / (dx * dx * dx);
+  }
+  // max |d value / d r| over the segment
+  static double peak_rate(double a, double b, const double* h) {
+    const double n0 = h[2], n1 = (b + h[3]) - (a + h[2]), n2 = -h[3];
+    const double d0 = h[0], d1 = h[1] - h[0], d2 = 1.0 - h[1];
+    const auto ratio = [&](double u) {
+      const double w = 1.0 - u;
+      const double n = n0 * w * w + 2.0 * n1 * u * w + n2 * u * u;
+      const double d = d0 * w * w + 2.0 * d1 * u * w + d2 * u * u;
+      const double q = n / d;
+      return q < 0.0 ? -q : q;
+    };
+    const auto fabs_ = [](double v) { return v < 0.0 ? -v : v; };
+    double peak = d0 > 0.0 ? fabs_(n0) / d0 : fabs_(n1) / d1;  // u = 0
+    const double end = d2 > 0.0 ? fabs_(n2) / d2 : fabs_(n1) / (1.0 - h[0]);  // u = 1
+    if (end > peak) peak = end;
+    // inside: where (N/D)' = 0, i.e. q2 u^2 + q1 u + q0 = 0 (N, D in the power basis)
+    const double an = n0 - 2.0 * n1 + n2, bn = 2.0 * (n1 - n0), cn = n0;
+    const double ad = d0 - 2.0 * d1 + d2, bd = 2.0 * (d1 - d0), cd = d0;
+    const double q2 = an * bd - bn * ad, q1 = 2.0 * (an * cd - cn * ad), q0 = bn * cd - cn * bd;
+    double roots[2];
+    int count = 0;
+    if (q2 == 0.0) {
+      if (q1 != 0.0) roots[count++] = -q0 / q1;
+    } else {
+      const double disc = q1 * q1 - 4.0 * q2 * q0;
+      if (disc >= 0.0) {
+        const double t = -0.5 * (q1 + (q1 < 0.0 ? -std::sqrt(disc) : std::sqrt(disc)));
+        roots[count++] = t / q2;
+        if (t != 0.0) roots[count++] = q0 / t;
+      }
+    }
+    for (int i = 0; i < count; ++i) {
+      if (!(roots[i] > 0.0 && roots[i] < 1.0)) continue;
+      const double v = ratio(roots[i]);
+      if (v > peak) peak = v;
+    }
+    return peak;
+  }
+};
+// kernel:end bezier
+
+// kernel:begin playhead
+enum class Kind : unsigned char { linear = 0, cubic = 1, minimum_jerk = 2, sine = 3, spline = 4, bezier = 5 };
+inline constexpr int kind_count = 6;
+
+// a prepared motion; the arrays belong to whoever prepared it and outlive the playhead
+struct MotionView {
+  std::size_t joints = 0, segments = 0;
+  const double* knots = nullptr;          // segments x joints: keyframe s; NaN = the start value
+  const unsigned char* kinds = nullptr;   // per segment, a Kind
+  const double* nominal = nullptr;        // per segment: seconds (time scale applied), >= 0
+  const double* fixed = nullptr;          // per segment: T_s if it does not depend on the start, else NaN
+  const std::size_t* handle_at = nullptr; // per segment: first of its joints x 4 handle values (bezier)
+  const double* handles = nullptr;
+  const double* vmax = nullptr;           // per joint: rad/s > 0 (infinity: no limit)
+  const double* lo = nullptr;             // per joint: limits
+  const double* hi = nullptr;
+  const int* follows = nullptr;           // per joint: dominant joint or -1 (null: none)
+  const double* follow_sign = nullptr;    // +1 or -1
+  double first_scale = 1.0;               // factor on the first segment's velocity limits
+};
+
+inline double clamp_joint(const MotionView& m, std::size_t j, double v) {
+  return v < m.lo[j] ? m.lo[j] : (v > m.hi[j] ? m.hi[j] : v);
+}
+
+// followers take their dominant joint's value (and velocity), clamped
+inline void couple_joints(const MotionView& m, double* row, double* velocity) {
+  if (m.follows == nullptr) return;
+  for (std::size_t j = 0; j < m.joints; ++j) {
+    const int d = m.follows[j];
+    if (d < 0) continue;
+    row[j] = clamp_joint(m, j, m.follow_sign[j] * row[d]);
+    if (velocity != nullptr) velocity[j] = m.follow_sign[j] * velocity[d];
+  }
+}
+
+// the start pose as the playhead uses it: clamped (a non-finite value becomes 0, clamped) and coupled
+inline void prepare_start(const MotionView& m, const double* in, double* out) {
+  for (std::size_t j = 0; j < m.joints; ++j) {
+    const double v = in[j];
+    out[j] = clamp_joint(m, j, v - v == 0.0 ? v : 0.0);
+  }
+  couple_joints(m, out, nullptr);
+}
+
+inline double peak_factor(unsigned char kind) {
+  switch (static_cast<Kind>(kind)) {
+    case Kind::linear: return Linear::peak_factor;
+    case Kind::cubic: return Cubic::peak_factor;
+    case Kind::minimum_jerk: return MinimumJerk::peak_factor;
+    case Kind::sine: return Sine::peak_factor;
+    case Kind::spline: return Spline::peak_factor;
+    case Kind::bezier: return 0.0;  // per joint: Bezier::peak_rate
+  }
+  return 1.0;
+}
+
+// the shortest time segment s may last (no joint above its limit), and the joint that needs it
+// (-1: none). start is read only where a joint is first set (or with s = 0)
+inline double segment_need(const MotionView& m, std::size_t s, const double* start, int* limiting) {
+  const std::size_t n = m.joints;
+  const double* b = m.knots + s * n;
+  const double* a = s == 0 ? nullptr : b - n;
+  const unsigned char kind = m.kinds[s];
+  const double factor = peak_factor(kind);
+  const double* h = kind == static_cast<unsigned char>(Kind::bezier) ? m.handles + m.handle_at[s] : nullptr;
+  const double scale = s == 0 ? m.first_scale : 1.0;
+  double need = 0.0;
+  int who = -1;
+  for (std::size_t j = 0; j < n; ++j) {
+    double vb = b[j];
+    double va = a == nullptr ? start[j] : a[j];
+    if (vb != vb) {
+      if (a == nullptr || va != va) continue;  // holds its start value
+      vb = start[j];
+    } else if (va != va) {
+      va = start[j];
+    }
+    const double d = vb > va ? vb - va : va - vb;
+    const double peak = h != nullptr ? Bezier::peak_rate(va, vb, h + Bezier::size * j) : factor * d;
+    if (!(peak > 0.0)) continue;
+    const double t = peak / (m.vmax[j] * scale);
+    if (t > need) {
+      need = t;
+      who = static_cast<int>(j);
+    }
+  }
+  if (limiting != nullptr) *limiting = who;
+  return need;
+}
+
+inline double segment_time(const MotionView& m, std::size_t s, const double* start, int* limiting) {
+  const double need = segment_need(m, s, start, limiting);
+  return m.nominal[s] > need ? m.nominal[s] : need;
+}
+
+// value (order 0) or its derivative d/dr, d2/dr2 (order 1, 2) of one joint of one segment
+inline double segment_value(unsigned char kind, double a, double b, double ma, double mb, double T,
+                            const double* h, double r, int order) {
+  switch (static_cast<Kind>(kind)) {
+    case Kind::linear:
+      return order == 0 ? Linear::value(a, b, r) : order == 1 ? Linear::rate(a, b, r) : Linear::rate2(a, b, r);
+    case Kind::cubic:
+      return order == 0 ? Cubic::value(a, b, r) : order == 1 ? Cubic::rate(a, b, r) : Cubic::rate2(a, b, r);
+    case Kind::minimum_jerk:
+      return order == 0 ? MinimumJerk::value(a, b, r)
+                        : order == 1 ? MinimumJerk::rate(a, b, r) : MinimumJerk::rate2(a, b, r);
+    case Kind::sine:
+      return order == 0 ? Sine::value(a, b, r) : order == 1 ? Sine::rate(a, b, r) : Sine::rate2(a, b, r);
+    case Kind::spline:
+      return order == 0 ? Spline::value(a, b, ma, mb, T, r)
+                        : order == 1 ? Spline::rate(a, b, ma, mb, T, r) : Spline::rate2(a, b, ma, mb, T, r);
+    case Kind::bezier:
+      return order == 0 ? Bezier::value(a, b, h, r) : order == 1 ? Bezier::rate(a, b, h, r) : Bezier::rate2(a, b, h, r);
+  }
+  return b;
+}
+
+// spline velocities at the keyframe ending segment s, given its duration and the next one's
+inline void keyframe_tangents(const MotionView& m, std::size_t s, const double* start, double t_in, double t_out,
+                              double* out) {
+  const std::size_t n = m.joints;
+  const unsigned char spline = static_cast<unsigned char>(Kind::spline);
+  if (s + 1 >= m.segments || m.kinds[s] != spline || m.kinds[s + 1] != spline) {
+    for (std::size_t j = 0; j < n; ++j) out[j] = 0.0;
+    return;
+  }
+  const double* y = m.knots + s * n;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double yp = s == 0 ? start[j] : y[j - n];
+    const double v = y[j], vn = y[j + n];
+    out[j] = Spline::tangent(yp == yp ? yp : start[j], v == v ? v : start[j], vn == vn ? vn : start[j], t_in, t_out);
+  }
+}
+
+class Playhead {
+ public:
+  // scratch: 3 x joints doubles the caller keeps while the playhead runs; start: the pose it
+  // starts from (copied, clamped and coupled). The arrays of the view must outlive the playhead.
+  void begin(const MotionView& m, const double* start, double* scratch) {
+    m_ = m;
+    const std::size_t n = m.joints;
+    start_ = scratch;
+    lo_ = scratch + n;
+    hi_ = scratch + 2 * n;
+    prepare_start(m, start, start_);
+    s_ = 0;
+    c_ = 0.0;
+    t_ = m.segments > 0 ? duration_of(0) : 0.0;
+    c_next_ = c_ + t_;
+    t_next_ = m.segments > 1 ? duration_of(1) : 0.0;
+    for (std::size_t j = 0; j < n; ++j) lo_[j] = 0.0;
+    if (m.segments > 0) keyframe_tangents(m, 0, start_, t_, t_next_, hi_);
+    // the whole duration, summed in the order the segments will be
+    double c = 0.0;
+    for (std::size_t s = 0; s < m.segments; ++s) c = c + (s == 0 ? t_ : s == 1 ? t_next_ : duration_of(s));
+    total_ = c;
+  }
+
+  // targets (and velocities, if asked) at elapsed time e, which never goes back; true once e
+  // reached the end (out: the last keyframe, velocity 0)
+  bool sample(double e, double* out, double* velocity = nullptr) {
+    const MotionView& m = m_;
+    const std::size_t n = m.joints;
+    while (s_ < m.segments && e >= c_next_) next_segment();
+    if (s_ >= m.segments) {
+      const double* last = m.segments > 0 ? m.knots + (m.segments - 1) * n : start_;
+      for (std::size_t j = 0; j < n; ++j) {
+        const double v = last[j];
+        out[j] = v == v ? v : start_[j];
+        if (velocity != nullptr) velocity[j] = 0.0;
+      }
+      return true;
+    }
+    const bool timed = t_ > 0.0;  // false only before the start of a first segment of no duration
+    double r = timed ? (e - c_) / t_ : 1.0;
+    if (!(r > 0.0)) r = 0.0;
+    if (r > 1.0) r = 1.0;
+    const unsigned char kind = m.kinds[s_];
+    const double* b = m.knots + s_ * n;
+    const double* a = s_ == 0 ? start_ : b - n;
+    const double* h = kind == static_cast<unsigned char>(Kind::bezier) ? m.handles + m.handle_at[s_] : nullptr;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double va = a[j] == a[j] ? a[j] : start_[j];
+      const double vb = b[j] == b[j] ? b[j] : start_[j];
+      const double* hj = h != nullptr ? h + Bezier::size * j : nullptr;
+      out[j] = clamp_joint(m, j, segment_value(kind, va, vb, lo_[j], hi_[j], t_, hj, r, 0));
+      if (velocity != nullptr)
+        velocity[j] = timed ? segment_value(kind, va, vb, lo_[j], hi_[j], t_, hj, r, 1) / t_ : 0.0;
+    }
+    couple_joints(m, out, velocity);
+    return false;
+  }
+
+  // moves on to the next segment (sample() does it by itself)
+  void next_segment() {
+    const MotionView& m = m_;
+    ++s_;
+    c_ = c_next_;
+    t_ = t_next_;
+    c_next_ = c_ + t_;
+    t_next_ = s_ + 1 < m.segments ? duration_of(s_ + 1) : 0.0;
+    double* swap = lo_;
+    lo_ = hi_;
+    hi_ = swap;
+    if (s_ < m.segments) keyframe_tangents(m, s_, start_, t_, t_next_, hi_);
+  }
+
+  std::size_t segment() const { return s_; }          // being played; segments when finished
+  double segment_start() const { return c_; }         // c_s
+  double segment_duration() const { return t_; }      // T_s
+  double duration() const { return total_; }         // c_S
+  const double* start() const { return start_; }      // the start pose as used
+  const double* tangents_in() const { return lo_; }   // spline velocities at keyframe s - 1
+  const double* tangents_out() const { return hi_; }  // and at keyframe s
+
+ private:
+  double duration_of(std::size_t s) const {
+    if (m_.fixed != nullptr && m_.fixed[s] == m_.fixed[s]) return m_.fixed[s];
+    return segment_time(m_, s, start_, nullptr);
+  }
+
+  MotionView m_;
+  double* start_ = nullptr;
+  double* lo_ = nullptr;
+  double* hi_ = nullptr;
+  std::size_t s_ = 0;
+  double c_ = 0.0, t_ = 0.0, c_next_ = 0.0, t_next_ = 0.0, total_ = 0.0;
+};
+// kernel:end playhead
+
+// kernel:copy end
+}  // namespace kernel
 
 namespace detail {
 
@@ -423,6 +858,168 @@ inline bool parse_motion(std::string_view text, const std::string& source, std::
   return true;
 }
 
+// a motion as the playhead plays it (a .kme file becomes one: linear, without limits)
+struct Prepared {
+  std::vector<double> knots;               // pose-major, joint_count per pose; NaN: holds the start value
+  std::vector<double> times;               // nominal transition time into each pose (unscaled)
+  std::vector<unsigned char> kinds;        // kernel::Kind per pose
+  std::vector<std::size_t> handle_at;      // per pose: first of its 4 x joint_count Bezier values
+  std::vector<double> handles;
+  std::vector<char> depends;               // per pose: its duration depends on the start pose
+  std::vector<double> vmax, lo, hi, follow_sign;
+  std::vector<int> follows;
+  double first_scale = 1.0;
+  std::vector<double> nominal, fixed;      // per pose: scaled times and start-independent durations of a run
+};
+
+// which segments' durations depend on the start pose: where a joint is first set
+inline void mark_dependent(Prepared* m, std::size_t n) {
+  const std::size_t count = m->times.size();
+  m->depends.assign(count, 0);
+  m->nominal.assign(count, 0.0);  // the run-time buffers of start()
+  m->fixed.assign(count, 0.0);
+  for (std::size_t s = 0; s < count; ++s) {
+    const double* row = m->knots.data() + s * n;
+    for (std::size_t j = 0; j < n && !m->depends[s]; ++j)
+      m->depends[s] = row[j] == row[j] && (s == 0 || row[j - n] != row[j - n]);
+  }
+}
+
+// a .kme motion: complete poses, linear, no limits
+inline void prepare_linear(Prepared* m, std::size_t n) {
+  const double inf = std::numeric_limits<double>::infinity();
+  m->kinds.assign(m->times.size(), 0);
+  m->handle_at.assign(m->times.size(), 0);
+  m->vmax.assign(n, inf);
+  m->lo.assign(n, -inf);
+  m->hi.assign(n, inf);
+  m->follows.assign(n, -1);
+  m->follow_sign.assign(n, 1.0);
+  mark_dependent(m, n);
+}
+
+inline bool is_kmx(std::string_view text) noexcept {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  const std::string_view first = trim(text.substr(0, text.find('\n')));
+  return first == "kmx%1" || first.substr(0, 4) == "kmx%";
+}
+
+// parses a .kmx text (kme compile): a prepared motion for joint_count joints
+inline bool parse_kmx(std::string_view text, const std::string& source, std::size_t joint_count, Prepared* m,
+                      std::string* error) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  static const char* const kinds[] = {"linear", "cubic", "minimum-jerk", "sine", "spline", "bezier"};
+  std::size_t line_number = 0, joints_seen = 0;
+  bool header = false, pending_handles = false;
+  std::vector<std::string_view> f;
+  while (!text.empty()) {
+    const std::size_t eol = text.find('\n');
+    std::string_view line = trim(text.substr(0, eol));
+    text.remove_prefix(eol == std::string_view::npos ? text.size() : eol + 1);
+    ++line_number;
+    const auto where = [&] { return source + ":" + std::to_string(line_number) + ": "; };
+    if (line.empty() || line.front() == '#') continue;
+    f.clear();
+    for (std::size_t cut = 0;;) {
+      const std::size_t next = line.find('%', cut);
+      f.push_back(trim(line.substr(cut, next == std::string_view::npos ? std::string_view::npos : next - cut)));
+      if (next == std::string_view::npos) break;
+      cut = next + 1;
+    }
+    const std::string_view word = f[0];
+    const auto number = [&](std::size_t i, const char* what, double* v) {
+      switch (parse_number(f[i], v)) {
+        case NumberStatus::ok: return true;
+        case NumberStatus::not_a_number: return fail(error, where() + what + " is not a number: " + quote(f[i]));
+        case NumberStatus::not_finite: return fail(error, where() + what + " is not finite: " + quote(f[i]));
+        case NumberStatus::out_of_range: return fail(error, where() + what + " is out of range: " + quote(f[i]));
+      }
+      return false;
+    };
+    if (!header) {
+      if (word != "kmx" || f.size() < 2 || f[1] != "1")
+        return fail(error, where() + "not a KME executor motion of version 1 ('kmx%1' expected; written by a newer "
+                                     "kme? update the executor)");
+      header = true;
+      continue;
+    }
+    if (pending_handles && word != "handles")
+      return fail(error, where() + "a bezier pose needs a 'handles%...' line right after it");
+    if (word == "robot") continue;  // informational
+    if (word == "approach") {
+      if (f.size() != 2) return fail(error, where() + "expected 'approach%<fraction>'");
+      if (!number(1, "the approach fraction", &m->first_scale)) return false;
+      if (!(m->first_scale > 0.0)) return fail(error, where() + "the approach fraction must be > 0");
+      continue;
+    }
+    if (word == "joint") {
+      if (f.size() != 7) return fail(error, where() + "expected 'joint%<name>%<min>%<max>%<vmax>%<follows>%<sign>'");
+      if (joints_seen == joint_count)
+        return fail(error, where() + "more joints than the executor's " + std::to_string(joint_count));
+      double lo = 0, hi = 0, vmax = 0, follows = 0, sign = 0;
+      if (!number(2, "min", &lo) || !number(3, "max", &hi) || !number(4, "vmax", &vmax) ||
+          !number(5, "follows", &follows) || !number(6, "sign", &sign))
+        return false;
+      if (!(lo <= hi) || !(vmax > 0.0) || (sign != 1.0 && sign != -1.0) || follows < -1.0 ||
+          follows >= static_cast<double>(joint_count) || follows != static_cast<double>(static_cast<long>(follows)))
+        return fail(error, where() + "a joint needs min <= max, vmax > 0, follows -1 or a joint index, sign 1 or -1");
+      m->lo.push_back(lo);
+      m->hi.push_back(hi);
+      m->vmax.push_back(vmax);
+      m->follows.push_back(static_cast<int>(follows));
+      m->follow_sign.push_back(sign);
+      ++joints_seen;
+      continue;
+    }
+    if (word == "pose") {
+      if (joints_seen != joint_count)
+        return fail(error, where() + "the motion is for a robot of " + std::to_string(joints_seen) +
+                               " joints, this executor has " + std::to_string(joint_count));
+      if (f.size() != joint_count + 3)
+        return fail(error, where() + "wrong value count: expected 'pose%<kind>%<time>%v1%...%v" +
+                               std::to_string(joint_count) + "' (" + std::to_string(joint_count + 3) + " fields), found " +
+                               std::to_string(f.size()) + " fields");
+      unsigned char kind = 255;
+      for (unsigned char k = 0; k < 6; ++k)
+        if (f[1] == kinds[k]) kind = k;
+      if (kind == 255)
+        return fail(error, where() + "unknown interpolation " + quote(f[1]) +
+                               " (linear, cubic, minimum-jerk, sine, spline, bezier)");
+      double t = 0;
+      if (!number(2, "transition time", &t)) return false;
+      if (t < 0.0) return fail(error, where() + "transition time is negative: " + quote(f[2]));
+      for (std::size_t j = 0; j < joint_count; ++j) {
+        double v = std::numeric_limits<double>::quiet_NaN();  // empty: holds the start value
+        if (!f[3 + j].empty() && !number(3 + j, ("joint value " + std::to_string(j + 1)).c_str(), &v)) return false;
+        m->knots.push_back(v);
+      }
+      m->times.push_back(t);
+      m->kinds.push_back(kind);
+      m->handle_at.push_back(m->handles.size());
+      pending_handles = kind == 5;
+      continue;
+    }
+    if (word == "handles") {
+      if (!pending_handles) return fail(error, where() + "handles belong right after a bezier pose");
+      if (f.size() != 4 * joint_count + 1)
+        return fail(error, where() + "expected 4 handle values per joint (" + std::to_string(4 * joint_count) + ")");
+      for (std::size_t i = 1; i < f.size(); ++i) {
+        double v = 0;
+        if (!number(i, "handle value", &v)) return false;
+        m->handles.push_back(v);
+      }
+      pending_handles = false;
+      continue;
+    }
+    return fail(error, where() + "unknown line " + quote(line) + " (kmx, robot, approach, joint, pose, handles)");
+  }
+  if (!header) return fail(error, source + ": empty file (not a KME executor motion)");
+  if (pending_handles) return fail(error, source + ": the last bezier pose has no 'handles%...' line");
+  if (m->times.empty()) return fail(error, source + ": no poses (the motion is empty)");
+  mark_dependent(m, joint_count);
+  return true;
+}
+
 }  // namespace detail
 
 class Executor {
@@ -431,10 +1028,9 @@ class Executor {
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
 
   // joint_count: values per pose, in the robot's wire order
-  explicit Executor(std::size_t joint_count)
-      : joint_count_(joint_count), from_(joint_count, 0.0), starts_(1, 0.0) {}
+  explicit Executor(std::size_t joint_count) : joint_count_(joint_count), scratch_(3 * joint_count, 0.0) {}
 
-  // loads (or replaces) a motion from a .kme file; on failure nothing changes and *error
+  // loads (or replaces) a motion from a .kmx or .kme file; on failure nothing changes and *error
   // (if not null) holds "<path>:<line>: <reason>"
   bool load_file(const std::string& motion_name, const std::string& path, std::string* error) {
     std::ifstream in(path, std::ios::binary);
@@ -452,8 +1048,8 @@ class Executor {
     return load_text(motion_name, text, error, path);
   }
 
-  // loads (or replaces) a motion from .kme text; source names it in errors (default: the name).
-  // replacing the running motion stops the executor
+  // loads (or replaces) a motion from .kmx or .kme text; source names it in errors (default: the
+  // name). replacing the running motion stops the executor
   bool load_text(const std::string& motion_name, std::string_view text, std::string* error,
                  const std::string& source = std::string()) {
     const std::string& label = source.empty() ? motion_name : source;
@@ -463,8 +1059,11 @@ class Executor {
 #endif
       Motion motion;
       motion.name = motion_name;
-      if (!detail::parse_motion(text, label, joint_count_, &motion.values, &motion.times, error)) {
-        return false;
+      if (detail::is_kmx(text)) {
+        if (!detail::parse_kmx(text, label, joint_count_, &motion.m, error)) return false;
+      } else {
+        if (!detail::parse_motion(text, label, joint_count_, &motion.m.knots, &motion.m.times, error)) return false;
+        detail::prepare_linear(&motion.m, joint_count_);
       }
       store(std::move(motion));
       return true;
@@ -491,17 +1090,18 @@ class Executor {
     return motion < motions_.size() ? motions_[motion].name : none;
   }
   std::size_t pose_count(std::size_t motion) const noexcept {
-    return motion < motions_.size() ? motions_[motion].times.size() : 0;
+    return motion < motions_.size() ? motions_[motion].m.times.size() : 0;
   }
-  // the joint_count values of pose k (0-based)
+  // the joint_count values of pose k (0-based); in a .kmx motion NaN where a joint still holds
+  // the value it had at the start (a partial pose), and values clamped to the robot's limits
   const double* pose(std::size_t motion, std::size_t k) const noexcept {
     if (k >= pose_count(motion)) return nullptr;
-    return motions_[motion].values.data() + k * joint_count_;
+    return motions_[motion].m.knots.data() + k * joint_count_;
   }
   // the nominal (unscaled) transition time into pose k, seconds
   double pose_time(std::size_t motion, std::size_t k) const noexcept {
     if (k >= pose_count(motion)) return std::numeric_limits<double>::quiet_NaN();
-    return motions_[motion].times[k];
+    return motions_[motion].m.times[k];
   }
 
   // begins a motion from current_pose (joint_count values): the first transition interpolates
@@ -522,27 +1122,41 @@ class Executor {
     }
 
     // check that the scaled duration stays finite before touching any state
-    const Motion& m = motions_[motion_index];
+    detail::Prepared& m = motions_[motion_index].m;
     const std::size_t n = m.times.size();
     double end = 0.0;
     for (std::size_t k = 0; k < n; ++k) end = end + m.times[k] * time_scale;
     if (!std::isfinite(end)) return false;
 
-    // cumulative segment starts c_1..c_{n+1}, same order as above
-    double c = 0.0;
-    starts_[0] = c;
+    // the scaled nominal times, and the durations that do not depend on the start pose
     for (std::size_t k = 0; k < n; ++k) {
-      c = c + m.times[k] * time_scale;
-      starts_[k + 1] = c;
+      const double t = m.times[k] * time_scale;
+      m.nominal[k] = std::isfinite(t) && t > 0.0 ? t : 0.0;
     }
+    view_ = kernel::MotionView{};
+    view_.joints = joint_count_;
+    view_.segments = n;
+    view_.knots = m.knots.data();
+    view_.kinds = m.kinds.data();
+    view_.nominal = m.nominal.data();
+    view_.fixed = m.fixed.data();
+    view_.handle_at = m.handle_at.data();
+    view_.handles = m.handles.data();
+    view_.vmax = m.vmax.data();
+    view_.lo = m.lo.data();
+    view_.hi = m.hi.data();
+    view_.follows = m.follows.data();
+    view_.follow_sign = m.follow_sign.data();
+    view_.first_scale = m.first_scale;
+    for (std::size_t k = 0; k < n; ++k)
+      m.fixed[k] = m.depends[k] ? std::numeric_limits<double>::quiet_NaN()
+                               : kernel::segment_time(view_, k, nullptr, nullptr);
 
-    // remember the pose the first segment starts from
-    std::copy(current_pose, current_pose + joint_count_, from_.begin());
+    // from the pose the robot is in
+    head_.begin(view_, current_pose, scratch_.data());
     active_ = motion_index;
-    scale_ = time_scale;
     elapsed_ = 0.0;
-    duration_ = c;
-    segment_ = 0;
+    duration_ = head_.duration();
     state_ = State::running;
     return true;
   }
@@ -552,64 +1166,37 @@ class Executor {
   // on this and every later tick) or when nothing was started (out untouched).
   bool tick(double dt, double* out) noexcept {
     if (state_ == State::idle) return false;
-    const Motion& m = motions_[active_];
-    const std::size_t n = m.times.size();
-    const double* poses = m.values.data();
-    const double* last = poses + (n - 1) * joint_count_;
-
-    // hold the last pose after the end
-    if (state_ == State::finished) {
-      std::copy(last, last + joint_count_, out);
-      return false;
+    // advance the absolute time first (not after the end), then evaluate
+    if (state_ == State::running) {
+      if (!(dt >= 0.0)) dt = 0.0;
+      elapsed_ = elapsed_ + dt;
     }
-
-    // advance the absolute time first, then evaluate
-    if (!(dt >= 0.0)) dt = 0.0;
-    elapsed_ = elapsed_ + dt;
-    const double* c = starts_.data();
-    if (elapsed_ >= c[n]) {
-      std::copy(last, last + joint_count_, out);
-      state_ = State::finished;
-      return false;
-    }
-
-    // walk forward to the segment with c_k <= e < c_{k+1} (time never goes back)
-    while (elapsed_ >= c[segment_ + 1]) ++segment_;
-    const double span = m.times[segment_] * scale_;
-    const double* b = poses + segment_ * joint_count_;
-    if (!(span > 0.0)) {
-      std::copy(b, b + joint_count_, out);
-      return true;
-    }
-
-    // interpolate linearly from the previous pose (or the start pose) to this one
-    const double* a = segment_ == 0 ? from_.data() : b - joint_count_;
-    const double u = (elapsed_ - c[segment_]) / span;
-    for (std::size_t j = 0; j < joint_count_; ++j) out[j] = a[j] + (b[j] - a[j]) * u;
-    return true;
+    const bool done = head_.sample(elapsed_, out);
+    if (done) state_ = State::finished;
+    return !done;
   }
 
   // abandons the motion; tick() returns false and leaves out untouched until the next start()
   void stop() noexcept { state_ = State::idle; }
   bool running() const noexcept { return state_ == State::running; }
   // seconds since start(): the sum of the ticks' dt up to the tick that finished the motion;
-  // duration() = c_{n+1} of the last successful start()
+  // duration() = c_(n+1) of the last successful start()
   double elapsed() const noexcept { return elapsed_; }
   double duration() const noexcept { return duration_; }
   // index of the last started motion, or npos
   std::size_t current_motion() const noexcept { return active_; }
+  // the pose being played (0-based; pose_count when finished)
+  std::size_t current_pose() const noexcept { return state_ == State::idle ? 0 : head_.segment(); }
 
  private:
   struct Motion {
     std::string name;
-    std::vector<double> values;  // pose-major, joint_count_ per pose
-    std::vector<double> times;   // nominal transition time into each pose
+    detail::Prepared m;
   };
   enum class State { idle, running, finished };
 
-  // inserts or replaces a parsed motion and grows the run-time buffers to fit it
+  // inserts or replaces a parsed motion (its run-time buffers come with it)
   void store(Motion motion) {
-    if (starts_.size() < motion.times.size() + 1) starts_.resize(motion.times.size() + 1, 0.0);
     const auto it = index_.find(motion.name);
     if (it != index_.end()) {
       if (it->second == active_) stop();
@@ -625,11 +1212,10 @@ class Executor {
   std::size_t joint_count_;
   std::vector<Motion> motions_;
   std::map<std::string, std::size_t, std::less<>> index_;  // transparent: no temporaries
-  std::vector<double> from_;    // p_0, the pose the running motion started from
-  std::vector<double> starts_;  // c_1..c_{n+1} of the running motion (sized for the longest)
+  std::vector<double> scratch_;  // the playhead's 3 x joint_count
+  kernel::MotionView view_;
+  kernel::Playhead head_;
   std::size_t active_ = npos;
-  std::size_t segment_ = 0;  // current k - 1
-  double scale_ = 1.0;
   double elapsed_ = 0.0;
   double duration_ = 0.0;
   State state_ = State::idle;

@@ -11,6 +11,7 @@
 
 #include "formats_internal.hpp"
 #include "kme/executor.hpp"
+#include "kme/interpolation/resample.hpp"
 #include "kme/numbers.hpp"
 
 namespace kme::detail {
@@ -200,6 +201,13 @@ WriteResult write_legacy_kme(const Motion& motion, const RobotDescription& robot
   if (motion.joints != robot.joint_names()) {
     out.diagnostics.error("", 0, "the motion's joints are not those of robot '" + robot.name +
                                      "'; a .kme file has no joint names, so it must be written for its robot");
+    return out;
+  }
+  // the original executor knows linear poses only: other kinds are resampled (kme/interpolation/resample.hpp)
+  if (!motion.all_linear()) {
+    const Resampled r = resample_linear(motion, joint_limits(robot));
+    out = write_legacy_kme(r.motion, robot);
+    out.diagnostics.warn("", 0, resample_note(r, motion, robot, default_resample_period));
     return out;
   }
   // a .kme pose is complete: unset joints take the value reached so far (the rest pose at first)

@@ -98,7 +98,8 @@ void Trajectory::evaluate(double t, int order, std::span<double> out) const {
   const double* h = kind == static_cast<unsigned char>(kernel::Kind::bezier) ? m.handles + m.handle_at[s] : nullptr;
   const double* lo = !tangents_.empty() && s > 0 ? &tangents_[(s - 1) * n] : nullptr;
   const double* hi = !tangents_.empty() ? &tangents_[s * n] : nullptr;
-  std::vector<double> row(n), velocity(order == 1 ? n : 0);
+  if (out.size() < n) return;  // the caller's buffer holds a value per joint
+  double* row = out.data();
   for (std::size_t j = 0; j < n; ++j) {
     const double va = std::isnan(a[j]) ? start_[j] : a[j];
     const double vb = std::isnan(b[j]) ? start_[j] : b[j];
@@ -111,11 +112,12 @@ void Trajectory::evaluate(double t, int order, std::span<double> out) const {
       row[j] = order == 1 ? (timed ? d / T : 0.0) : (timed ? d / (T * T) : 0.0);
     }
   }
-  if (order == 0) kernel::couple_joints(m, row.data(), nullptr);
-  else if (order == 1 || order == 2)
+  if (order == 0) {
+    kernel::couple_joints(m, row, nullptr);
+  } else {
     for (std::size_t j = 0; j < n; ++j)
       if (m.follows && m.follows[j] >= 0) row[j] = m.follow_sign[j] * row[static_cast<std::size_t>(m.follows[j])];
-  std::copy(row.begin(), row.begin() + static_cast<std::ptrdiff_t>(std::min(n, out.size())), out.begin());
+  }
 }
 
 Samples Trajectory::samples(double rate_hz) const {

@@ -108,6 +108,7 @@ void Session::dispatch(const Message& m) {
   if (w == "goto" || w == "play" || w == "pose") return cmd_goto(m, w);
   if (w == "motion_add") return cmd_motion_add(m);
   if (w == "motion_run") return cmd_motion_run(m);
+  if (w == "motion_handles") return cmd_motion_handles(m);
   if (w == "motion_clear") {
     if (!expect_fields(m, 0, 0, "no fields")) return;
     clear_upload();
@@ -223,7 +224,12 @@ void Session::cmd_motion_add(const Message& m) {
   double t = 0;
   Error e;
   const auto& robot = server_.loop.robot();
-  if (!parse_timed_pose(m, robot.size(), &values, &t, &e)) return reply_error(e);
+  // version 2: the pose's kind and Bezier handles may follow the values and the time
+  Message timed = m;
+  if (timed.fields.size() > robot.size() + 1) timed.fields.resize(robot.size() + 1);
+  if (!parse_timed_pose(timed, robot.size(), &values, &t, &e)) return reply_error(e);
+  Pose p;
+  if (!protocol::parse_pose_shape(m.fields, robot.size() + 1, robot.size(), &p, &e)) return reply_error(e);
   if (uploaded.poses.size() >= protocol::max_motion_poses)
     return reply_error(protocol::conflict, "the motion has " + std::to_string(protocol::max_motion_poses) +
                                                " poses, the most a server keeps (send motion_clear)");
@@ -235,7 +241,6 @@ void Session::cmd_motion_add(const Message& m) {
     uploaded.robot = robot.name;
     uploaded.joints = robot.joint_names();
   }
-  Pose p;
   p.time = t;
   p.values = std::move(values);
   uploaded.poses.push_back(std::move(p));
@@ -243,8 +248,24 @@ void Session::cmd_motion_add(const Message& m) {
   send("ok%motion_add%" + std::to_string(uploaded.poses.size() - 1));
 }
 
+void Session::cmd_motion_handles(const Message& m) {
+  if (m.fields.empty()) return reply_error(protocol::malformed, "expected motion_handles%<index>%<handle>...");
+  Error e;
+  auto index = protocol::parse_number(m.fields[0], "index", &e);
+  if (!index) return reply_error(e);
+  if (std::floor(*index) != *index || *index < 0 || *index >= static_cast<double>(uploaded.poses.size()))
+    return reply_error(protocol::conflict, "index " + excerpt(m.fields[0]) + " is not an uploaded pose" +
+                                               (uploaded.poses.empty() ? std::string(" (send motion_add first)")
+                                                                       : " (0.." + std::to_string(uploaded.poses.size() - 1) + ")"));
+  Pose& pose = uploaded.poses[static_cast<std::size_t>(*index)];
+  Pose added = pose;
+  if (!protocol::parse_handle_fields(m.fields, 1, server_.loop.robot().size(), &added, &e)) return reply_error(e);
+  pose = std::move(added);
+  send("ok%motion_handles");
+}
+
 void Session::cmd_motion_run(const Message& m) {
-  if (!expect_fields(m, 2, 2, "motion_run%<scale>%<from>")) return;
+  if (!expect_fields(m, 2, 3, "motion_run%<scale>%<from>[%<approach>]")) return;
   Error e;
   auto scale = protocol::parse_number(m.fields[0], "scale", &e);
   if (!scale) return reply_error(e);
@@ -268,8 +289,17 @@ void Session::cmd_motion_run(const Message& m) {
                                                    seconds_text(total) + " s x scale " + format_double(*scale) +
                                                    "), more than 24 h (86400 s)");
   if (!commanding_allowed()) return;
+  // version 2: the ease-in's fraction of the velocity limits
+  double approach = kme::default_approach_scale;
+  if (m.fields.size() > 2) {
+    auto a = protocol::parse_number(m.fields[2], "approach", &e);
+    if (!a) return reply_error(e);
+    if (*a <= 0 || *a > 1)
+      return reply_error(protocol::out_of_range, "approach " + format_double(*a) + " is out of range (must be > 0 and at most 1)");
+    approach = *a;
+  }
   double planned = 0;
-  auto plan = server_.loop.run_motion(uploaded, *scale, static_cast<std::size_t>(*from), &planned);
+  auto plan = server_.loop.run_motion(uploaded, *scale, static_cast<std::size_t>(*from), &planned, approach);
   track(plan, true);
   send("ok%motion_run%" + seconds_text(planned));
 }

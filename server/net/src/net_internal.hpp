@@ -167,6 +167,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void cmd_goto(const protocol::Message& m, const std::string& word);
   void cmd_motion_add(const protocol::Message& m);
   void cmd_motion_run(const protocol::Message& m);
+  void cmd_motion_handles(const protocol::Message& m);
   void cmd_stiffness(const protocol::Message& m);
   void cmd_stiffness_all(const protocol::Message& m, double value);
   void cmd_subscribe(const protocol::Message& m);

@@ -211,12 +211,16 @@ class Connection {
   Status set_target(const PoseValues& values, Millis timeout = default_timeout);  // waits for ok%set
   Status send_target(const PoseValues& values);  // slider stream: `set` without waiting
   Result<double> go_to(const PoseValues& values, double seconds, Millis timeout = default_timeout);  // real s
-  // motion_clear, then one motion_add per pose (pipelined). The motion's values must be in the
-  // server's wire order (joint names are checked when the motion names them).
+  // motion_clear, then one motion_add per pose (pipelined) with its kind and Bezier handles
+  // (protocol version 2; a server of version 1 takes linear motions only). The motion's values
+  // must be in the server's wire order (joint names are checked when the motion names them).
   Status upload_motion(const Motion& motion, Millis timeout = default_timeout);
   // play the uploaded motion from pose `from` (0-based) with time scale `scale` (2 = twice as
-  // slow); returns the planned duration in s. Progress and the end come as events.
+  // slow); returns the planned duration in s. Progress and the end come as events. approach
+  // (0 < a <= 1, protocol version 2) is the ease-in's fraction of the velocity limits (the
+  // server's default: kme::default_approach_scale)
   Result<double> run_motion(double scale, std::size_t from, Millis timeout = default_timeout);
+  Result<double> run_motion(double scale, std::size_t from, double approach, Millis timeout = default_timeout);
   Status stop(Millis timeout = default_timeout);
   Status stiffness_all(double stiffness, Millis timeout = default_timeout);
   Status stiffness_chain(const std::string& chain, double stiffness, Millis timeout = default_timeout);

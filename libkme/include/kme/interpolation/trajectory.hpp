@@ -59,7 +59,8 @@ class Trajectory {
   std::span<const double> start_pose() const { return start_; }
   void keyframe(std::size_t s, std::span<double> out) const;
 
-  // targets at time t (before 0: the start pose, from the end on: the last keyframe)
+  // targets at time t (before 0: the start pose, from the end on: the last keyframe); out holds
+  // joints() values (a shorter span is left as it is). Allocation-free
   void value(double t, std::span<double> out) const;
   // order 1: velocities (rad/s), 2: accelerations (rad/s^2); 0 = value()
   void derivative(double t, int order, std::span<double> out) const;

@@ -81,6 +81,19 @@ std::string pose_line(std::string_view word, const std::vector<double>& values);
 std::string pose_line(std::string_view word, const PoseValues& values);
 // the original client's format: values with 3 decimals, the time with 2 ("play%0.253%...%1.00")
 std::string legacy_play_line(const std::vector<double>& values, double seconds);
+// version 2: a pose's interpolation kind and Bezier handles after motion_add's values and time:
+//   motion_add%v1%...%vN%t[%<kind>[%<joint>:<in dt>:<in dvalue>:<out dt>:<out dvalue>]...]
+// (joint: 0-based wire index); a linear pose without handles is written as in version 1.
+// the fields after the time, for pose's kind and handles ("" fields when linear without handles)
+std::vector<std::string> pose_shape_fields(const Pose& pose);
+// reads fields[first, end) into pose.interpolation and pose.handles (joints: the robot's count);
+// no fields leave the pose linear without handles. false and *error on a bad field
+bool parse_pose_shape(const std::vector<std::string>& fields, std::size_t first, std::size_t joints, Pose* pose,
+                      Error* error);
+// handle fields alone (motion_handles%<index>%<handle>...): appended to pose.handles
+bool parse_handle_fields(const std::vector<std::string>& fields, std::size_t first, std::size_t joints, Pose* pose,
+                         Error* error);
+
 // "word%f1%f2..." joining fields
 std::string join(std::string_view word, const std::vector<std::string>& fields);
 

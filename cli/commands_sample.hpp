@@ -1,0 +1,33 @@
+// kme sample, kme compile, and the playback options they share with kme play: one motion model
+// (libkme kme/interpolation) for what the robot is commanded.
+#pragma once
+
+#include <string>
+
+#include "cli_common.hpp"
+#include "kme/interpolation/joint_limits.hpp"
+#include "kme/interpolation/playback.hpp"
+
+namespace kme::cli {
+
+// what of a motion is played, and how fast (kme play, kme sample, kme compile)
+struct PlaybackCli {
+  int from = 1, to = 0;  // 1-based poses, to = 0: the last
+  bool reverse = false;
+  int loops = 1;
+  bool rest = false;       // return to the robot's rest pose at the end
+  double rest_time = 2.0;  // s
+  double speed = 1.0;      // 2: twice as fast
+  double approach = kme::default_approach_scale;
+};
+// --from, --to, --reverse, --loop, --rest, --rest-time, --speed, --approach-speed (with_speed:
+// compile has no --speed, the executor takes a time scale)
+void add_playback_options(CLI::App* sub, PlaybackCli& o, bool with_speed = true);
+// the motion as played; fails (usage error) for a range outside the motion, naming `file`.
+// robot: for --rest (nullptr: --rest fails)
+PlaybackMotion played_motion(const Motion& motion, const RobotDescription* robot, const PlaybackCli& o,
+                             const std::string& file);
+
+void add_model_commands(CLI::App& app, std::vector<Command>& commands);  // sample, compile
+
+}  // namespace kme::cli

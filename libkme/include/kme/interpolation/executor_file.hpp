@@ -1,0 +1,31 @@
+// The executor's motion format (.kmx): a motion prepared for one robot, written by `kme compile`
+// and played by kme/executor.hpp exactly as kme-server plays the motion (docs/formats.md).
+//
+//   kmx%1
+//   robot%nao-rc
+//   approach%0.5                                   ease-in: fraction of the velocity limits
+//   joint%HeadYaw%-2.0857%2.0857%8.26797%-1%1      name, min, max, vmax (rad/s), follows, sign
+//   ...                                            one line per joint, wire order
+//   pose%bezier%1.2%0.1%%-0.3%...                  kind, nominal time, keyframe (empty: holds)
+//   handles%0.333%0.667%0%0%...                    after a bezier pose: xa, xb, dva, dvb per joint
+//
+// Keyframes are the resolver's (clamped, coupled, unset joints holding), numbers in their shortest
+// exact form, so the executor's values are libkme's bit for bit. The executor's parser reads it.
+#pragma once
+
+#include <string>
+
+#include "kme/motion.hpp"
+#include "kme/robot.hpp"
+
+namespace kme {
+
+struct ExecutorFileOptions {
+  double velocity_scale = 1.0;  // kme-server's --velocity-scale
+  double approach_scale = 0.5;  // the ease-in's fraction of the velocity limits (default_approach_scale)
+};
+
+// motion.joints must be the robot's (wire order); every pose, from the first
+std::string executor_file_text(const Motion& motion, const RobotDescription& robot, const ExecutorFileOptions& options = {});
+
+}  // namespace kme

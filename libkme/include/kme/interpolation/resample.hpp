@@ -1,0 +1,31 @@
+// A motion of any kinds as linear poses, for formats and executors that know only linear motion
+// (the original .kme): every non-linear segment of the resolved trajectory is cut into equal steps
+// of at most `period` seconds; keyframes are kept exactly, linear segments stay one pose.
+#pragma once
+
+#include <string>
+
+#include "kme/interpolation/joint_limits.hpp"
+#include "kme/motion.hpp"
+#include "kme/robot.hpp"
+
+namespace kme {
+
+inline constexpr double default_resample_period = 0.05;  // s
+
+struct Resampled {
+  Motion motion;         // complete, linear poses; the first pose keeps the first pose's time
+  double deviation = 0;  // the largest |linear - resolved| of a joint, rad
+  int joint = -1;        // where it is (-1: no deviation)
+  double time = 0;       // s after the first pose
+};
+
+// as played from the first pose (the resolver without a start pose: unset joints of the first pose
+// at the robot's rest pose, velocity limits stretching segments)
+Resampled resample_linear(const Motion& motion, const JointLimits& limits, double period = default_resample_period);
+
+// "resampled every 50 ms for linear playback: 9 poses became 61; largest deviation 0.0021 rad
+// (LShoulderPitch, 1.23 s after the first pose)"
+std::string resample_note(const Resampled& r, const Motion& original, const RobotDescription& robot, double period);
+
+}  // namespace kme

@@ -1,0 +1,74 @@
+// Protocol version 2: motion_add carries each pose's kind and Bezier handles; motion_run's ease-in.
+#include <gtest/gtest.h>
+
+#include "kme/interpolation/trajectory.hpp"
+#include "kme/protocol/protocol.hpp"
+#include "kme/testing/server_process.hpp"
+#include "net_test_util.hpp"
+
+namespace kme::testing {
+namespace {
+
+TEST(ServerNetMotionKinds, MotionAddTakesKindsAndHandlesAndTheServerPlaysThem) {
+  ServerProcess server({"--robot", "nao-rc", "--backend", "ideal", "--time-factor", "0"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext c(server.port());
+  EXPECT_GE(std::stoi(split(c.hello_reply)[1]), 2);
+  const auto start = c.target();
+  auto far = start;
+  far[0] = 1.0;
+  // a sine pose and a bezier pose with handles on HeadYaw (joint 0)
+  ASSERT_EQ(c.request(values_line("motion_add", far, "1.00") + "%sine"), "ok%motion_add%0");
+  far[0] = -0.5;
+  ASSERT_EQ(c.request(values_line("motion_add", far, "2.00") + "%bezier%0:-0.5:0.2:0:0"), "ok%motion_add%1");
+  ASSERT_EQ(c.request("motion_handles%1%1:-0.4:0.1:0.4:-0.1"), "ok%motion_handles");
+  // what libkme resolves for the same motion from the same start
+  Motion m;
+  m.joints = nao().joint_names();
+  for (int p = 0; p < 2; ++p) {
+    Pose pose;
+    pose.values = Pose::full(far);
+    (*pose.values[0]) = p == 0 ? 1.0 : -0.5;
+    pose.time = p == 0 ? 1.0 : 2.0;
+    pose.interpolation = p == 0 ? Interpolation::sine : Interpolation::bezier;
+    m.poses.push_back(pose);
+  }
+  for (std::size_t j = 0; j < far.size(); ++j) {
+    m.poses[0].values[j] = std::round(*m.poses[0].values[j] * 1000) / 1000;
+    m.poses[1].values[j] = std::round(*m.poses[1].values[j] * 1000) / 1000;
+  }
+  m.poses[1].handles.resize(far.size());
+  m.poses[1].handles[0] = JointHandles{{-0.5, 0.2}, {0, 0}};
+  m.poses[1].handles[1] = JointHandles{{-0.4, 0.1}, {0.4, -0.1}};
+  const auto model = resolve(m, joint_limits(nao()), {.start = &start, .approach_scale = 0.3});
+  const auto reply = split(c.request("motion_run%1%0%0.3"));
+  ASSERT_EQ(reply[0], "ok");
+  EXPECT_NEAR(std::stod(reply[2]), model.duration(), 1e-9);
+  EXPECT_TRUE(c.event("event%done%", 20000).has_value());
+  const auto rows = model.samples(100).values;
+  EXPECT_LT(max_diff(c.target(), std::vector<double>(rows.end() - static_cast<std::ptrdiff_t>(far.size()), rows.end())), 1e-12);
+}
+
+TEST(ServerNetMotionKinds, BadKindsAndHandlesAreRefusedWithWhatIsWrong) {
+  ServerProcess server({"--robot", "nao-rc", "--backend", "ideal", "--time-factor", "0"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext c(server.port());
+  const auto pose = c.target();
+  const auto is = [&](const std::string& line, const std::string& start) {
+    const auto r = c.request(line);
+    EXPECT_EQ(r.substr(0, start.size()), start) << line << " -> " << r;
+  };
+  is(values_line("motion_add", pose, "1") + "%wobbly", "error 400 interpolation 'wobbly' unknown (linear, cubic, minimum-jerk");
+  is(values_line("motion_add", pose, "1") + "%bezier%0:1:0:0:0", "error 422 handle '0:1:0:0:0': the in handle's dt must be <= 0");
+  is(values_line("motion_add", pose, "1") + "%bezier%99:-1:0:0:0", "error 400 handle '99:-1:0:0:0': the joint must be an index 0..21");
+  is(values_line("motion_add", pose, "1") + "%bezier%0:-1:nan:0:0", "error 402");
+  is(values_line("motion_add", pose, "1") + "%bezier%0:-1", "error 400 handle '0:-1' is not");
+  is("motion_handles%0%0:-1:0:0:0", "error 409 index 0 is not an uploaded pose (send motion_add first)");
+  is(values_line("motion_add", pose, "1") + "%minimum-jerk", "ok%motion_add%0");
+  is("motion_run%1%0%0", "error 422 approach 0 is out of range");
+  is("motion_run%1%0%1.5", "error 422 approach 1.5 is out of range");
+  is("motion_run%1%0%1", "ok%motion_run%");
+}
+
+}  // namespace
+}  // namespace kme::testing
