@@ -90,7 +90,7 @@ TEST(Agreement, OriginalKmeFilesPlayAsLibkmeWithoutLimits) {
   free.max.assign(rc.size(), inf);
   free.vmax.assign(rc.size(), inf);
   free.rest = rc.rest_pose();
-  for (const char* name : {"editor-3-decimals.kme", "recorded-10hz.kme", "script-written.kme"}) {
+  for (const auto& name : test::readable_kme_fixtures()) {
     auto motion = *read_motion_file(test::legacy(name), &rc).motion;
     exec::Executor ex(rc.size());
     std::string error;
