@@ -214,6 +214,10 @@ std::uint64_t ControlLoop::Impl::post(std::unique_ptr<MotionPlan> plan) {
       }
       dropped[dropped_count++] = dropped_plan->id();
     }
+    // a move commanded after a safe-state request that the loop has not taken yet supersedes it:
+    // else both land in one cycle and the hold would stop the move just accepted (a shutdown's
+    // release is never superseded)
+    if (plan->kind() == MotionPlan::Kind::move && !release_dirty) safe_dirty = false;
     pending = std::move(plan);
     old = std::move(retired);
   }

@@ -267,6 +267,42 @@ TEST(LoopPolicy, AReleasePolicyLetsGoAfterTheHoldTimeWithoutAJump) {
   EXPECT_LE(largest, 0.01 / 0.5 + 1e-12);
 }
 
+// issue 12: a client in control leaves (safe state) and the next one's goto comes before the loop's
+// next cycle: the goto, accepted after the safe state was asked for, runs; it was stopped at once
+TEST(LoopPolicy, AMoveCommandedAfterTheSafeStateInTheSameCycleRuns) {
+  Gate gate;
+  RealHardware::Config c;
+  c.timing = {Pacing::hardware, 0, false};
+  c.safe = {SafeState::Kind::hold, 0.2, true};
+  c.gate = &gate;
+  const RobotDescription robot = bundled_robot("nao-rc");
+  ControlLoop loop(robot, std::make_unique<RealHardware>(c), Rig::fast());
+  std::string error;
+  ASSERT_TRUE(loop.start(&error)) << error;
+  auto run = [&](std::uint64_t cycles) {
+    const std::uint64_t goal = gate.arrivals() + cycles;
+    gate.allow(cycles);
+    gate.wait_arrivals(goal);
+  };
+  gate.wait_arrivals(1);
+  run(5);
+  // both between two cycles, as the network thread posts them
+  loop.enter_safe_state();
+  PoseValues p(robot.size());
+  p[0] = 0.5;
+  const auto id = loop.go_to(p, 0.1);
+  run(40);
+  const Snapshot s = loop.snapshot();
+  ASSERT_GE(s.end_count, 1u);
+  const auto& last = s.ends[(s.end_count - 1) % s.ends.size()];
+  EXPECT_EQ(last.plan_id, id);
+  EXPECT_EQ(last.how, kme::server::PlanEnd::completed);
+  EXPECT_DOUBLE_EQ(s.target[0], 0.5);
+  EXPECT_FALSE(s.safe_state);
+  gate.open();
+  loop.stop();
+}
+
 TEST(LoopPolicy, ShutdownOfHardwareThatCannotHoldAloneReleasesFirst) {
   RealHardware::Config c;
   c.timing.real_time = false;
