@@ -266,6 +266,7 @@ int run_play(const PlayOptions& o) {
   double duration = *planned;
   auto quiet_since = std::chrono::steady_clock::now();
   int idle_checks = 0;
+  std::string held_for;  // why the server held the robot (event%held%<why>), if it did
   while (true) {
     if (g_signal) {
       const int sig = g_signal;
@@ -302,12 +303,22 @@ int run_play(const PlayOptions& o) {
           return exit_ok;
         }
         bar.finish();
+        if (*how == "stopped" && held_for == "heartbeat")
+          return error_exit("the motion was stopped " + where + ": this client sent no heartbeat in time (was it "
+                            "stopped or too busy?); the robot holds its pose", exit_not_completed);
         if (*how == "stopped") return error_exit("the motion was stopped " + where + " (by a stop or a disconnect)",
                                                  exit_not_completed);
         if (*how == "preempted")
           return error_exit("the motion was replaced by a newer command " + where + " (another client?)",
                             exit_not_completed);
         return error_exit("the motion ended " + where + ": " + *how, exit_not_completed);
+      } else if (client::event_kind(e) == "fault") {
+        bar.finish();
+        return error_exit("a hardware fault stopped the motion at pose " + std::to_string(bar.pose()) + "/" +
+                          std::to_string(motion.poses.size()) + ": " + (e.fields.size() > 1 ? e.fields[1] : std::string("?")) +
+                          " (the robot is in its safe state)");
+      } else if (client::event_kind(e) == "held") {
+        held_for = e.fields.size() > 1 ? e.fields[1] : std::string("?");
       } else if (client::event_kind(e) == "control" && e.fields.size() >= 2 && e.fields[1] == "lost") {
         bar.finish();
         return error_exit("another client (" + (e.fields.size() > 2 ? e.fields[2] : std::string("?")) +

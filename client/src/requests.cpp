@@ -44,6 +44,12 @@ Result<ServerInfo> Connection::hello(const std::string& client_name, Millis time
   info.client_id = m.fields[4 + n];
   info_ = info;
   extended_ = true;
+  // a server that knows heartbeats watches this session from the first one on: send it now, so a
+  // client stopped right after its first command is held too
+  if (heartbeats()) {
+    last_write_ = {};
+    if (auto h = heartbeat(); !h) return h.error();
+  }
   return info;
 }
 

@@ -123,9 +123,13 @@ RobotLoadResult load_robot_file(const std::string& path) {
   }
   // a description is a few kilobytes; refuse what cannot be one (/dev/zero, a disk image)
   constexpr std::size_t limit = 16u << 20;
-  std::string text(limit + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<std::size_t>(in.gcount()));
+  // sized by the file where it has a size (a 13 KB description costs 13 KB, not 16 MiB of zeros);
+  // a pipe or device grows in chunks up to the limit
+  std::string text;
+  if (auto size = fs::file_size(path, ec); !ec) text.reserve(static_cast<std::size_t>(std::min<std::uintmax_t>(size, limit)) + 1);
+  char chunk[1 << 16];
+  while (text.size() <= limit && in.read(chunk, sizeof chunk).gcount() > 0)
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
   if (text.size() > limit) {
     result.diagnostics.error(path, 0, "is larger than 16 MiB; not a robot description");
     return result;

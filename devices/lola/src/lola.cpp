@@ -2,7 +2,10 @@
 // of the MessagePack LoLA uses (maps, strings, arrays, floats, integers, booleans).
 #include "kme/lola/lola.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
+#include <type_traits>
 #include <cstring>
 
 #include <msgpack.hpp>
@@ -196,12 +199,23 @@ void say(std::span<char> error, const char* what, std::string_view k) {
   if (!error.empty()) std::snprintf(error.data(), error.size(), "%s %.*s", what, static_cast<int>(k.size()), k.data());
 }
 
+// true when d converts to T without undefined behaviour (a float takes any double but a finite one
+// beyond its range; an integer only what it can hold, never NaN)
+template <class T>
+bool fits(double d) {
+  if constexpr (std::is_floating_point_v<T>)
+    return !std::isfinite(d) || std::abs(d) <= static_cast<double>(std::numeric_limits<T>::max());
+  else
+    return d >= static_cast<double>(std::numeric_limits<T>::min()) && d <= static_cast<double>(std::numeric_limits<T>::max());
+}
+
 template <class T, std::size_t N>
 bool read_array(Reader& r, std::array<T, N>& out, std::string_view k, std::span<char> error) {
   if (r.array_size() != static_cast<long>(N)) return say(error, "wrong size or kind of", k), false;
   for (auto& v : out) {
     double d;
     if (!r.number(&d)) return say(error, "a value that is no number in", k), false;
+    if (!fits<T>(d)) return say(error, "a value out of range in", k), false;
     v = static_cast<T>(d);
   }
   return true;

@@ -35,9 +35,40 @@ void NetServer::Impl::tick() {
   all.reserve(sessions.size());
   for (auto& [id, p] : sessions) all.push_back(p);
 
-  if (s.hardware_failed && !seen_failure)
+  const bool failed_now = s.hardware_failed && !seen_failure;
+  if (failed_now)
     log("the robot backend failed" + (s.last_fault.empty() ? std::string() : " (" + s.last_fault + ")") +
         ": commands are refused (503)");
+  seen_failure = s.hardware_failed;
+  // hardware faults the robot survives (a lost servo, overheating): the loop is in its safe state.
+  // A new fault is logged and told at once; one that lasts (reported every cycle), every 5 s with
+  // its count
+  bool tell = failed_now;
+  if (s.fault_count != seen_faults && !s.hardware_failed) {
+    const bool fresh = now - fault_seen_at > std::chrono::seconds(1);
+    if (fresh || now - fault_logged_at > std::chrono::seconds(5)) {
+      log("hardware fault: " + s.last_fault + " (" + std::to_string(s.fault_count) + " so far); " +
+          loop.safe_state().describe());
+      fault_logged_at = now;
+      tell = true;
+    }
+    seen_faults = s.fault_count;
+    fault_seen_at = now;
+  }
+  // every extended session learns it before the end of the plan it stopped; a failed backend ends
+  // every plan a session waits for
+  if (tell) {
+    std::string why = s.last_fault.empty() ? std::string("the robot backend failed") : excerpt(s.last_fault, 200);
+    for (auto& c : why)
+      if (c == '%') c = ' ';
+    for (auto& p : all) {
+      if (!p->extended) continue;
+      p->send("event%fault%" + why);
+      if (!s.hardware_failed) continue;
+      for (std::size_t k = 0; k < p->plans.size(); ++k) p->send("event%done%stopped");
+      p->plans.clear();
+    }
+  }
   seen_failure = s.hardware_failed;
   // hardware faults the robot survives (a lost servo, overheating): the loop is in its safe state.
   // A new fault is logged at once; one that lasts (reported every cycle), every 5 s with its count

@@ -199,6 +199,7 @@ int NetServer::run() {
   auto s = d.loop.snapshot();
   d.seen_buttons = s.button_count;
   d.seen_ends = s.end_count;
+  d.seen_faults = s.fault_count;
   d.accept();
   d.start_ticks();
   d.io.run();
