@@ -18,6 +18,25 @@ option(KME_BUILD_BENCH "build the benchmarks in bench/" ON)
 # without MuJoCo (e.g. on a robot's own computer): no sim backend, no viewer, kinematic emulators
 option(KME_WITH_MUJOCO "build the MuJoCo simulation (sim backend, viewer, physics in kme-emu)" ON)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer (with float-cast-overflow, which GCC's "undefined"
+# leaves out) on everything, editor included; the first finding ends the program (preset "sanitize",
+# tools/test.sh --sanitize)
+option(KME_SANITIZE "build everything with ASan and UBSan" OFF)
+# libFuzzer targets in fuzz/ (clang only; tools/fuzz.sh): the code under test gets coverage too
+option(KME_FUZZ "build the fuzz targets as libFuzzer programs (clang)" OFF)
+set(KME_SANITIZERS -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=undefined,float-cast-overflow
+                   -fno-omit-frame-pointer)
+if(KME_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "KME_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14, or use tools/fuzz.sh")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link ${KME_SANITIZERS})
+  add_link_options(${KME_SANITIZERS})
+elseif(KME_SANITIZE)
+  add_compile_options(${KME_SANITIZERS})
+  add_link_options(${KME_SANITIZERS})
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic)
 # no fused multiply-add contraction: libkme and the executor must interpolate bit for bit alike
 add_compile_options($<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
@@ -58,7 +77,11 @@ add_subdirectory(cli)           # kme command line tool
 if(EXISTS ${CMAKE_SOURCE_DIR}/editor/CMakeLists.txt)
   add_subdirectory(editor)      # kme-editor (Qt 6)
 endif()
+add_subdirectory(fuzz)          # fuzz targets for every parser (replayed as tests, or libFuzzer)
 add_subdirectory(examples/controller)
+if(KME_BUILD_TESTS)
+  add_subdirectory(testing/faults)  # the fault suite: killed, stopped, cut, hardware gone, disk full
+endif()
 if(KME_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -3,6 +3,7 @@ set -euo pipefail
 
 KME_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 KME_BUILD="${KME_BUILD:-$KME_ROOT/build}"
+KME_CMAKE_ARGS=()  # more cache settings for build_all (tools/test.sh --sanitize adds -DKME_SANITIZE=ON)
 
 log() { printf '\033[1mkme:\033[0m %s\n' "$*" >&2; }
 
@@ -24,6 +25,6 @@ ensure_packages() {
 # configure and build everything into $KME_BUILD
 build_all() {
   log "building in $KME_BUILD"
-  cmake -S "$KME_ROOT" -B "$KME_BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  cmake -S "$KME_ROOT" -B "$KME_BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${KME_CMAKE_ARGS[@]}" >/dev/null
   cmake --build "$KME_BUILD" -j"$(nproc 2>/dev/null || echo 2)"
 }

@@ -482,6 +482,51 @@ class OnlineTest : public QObject {
     second.terminate();
     second.waitForFinished(5000);
   }
+
+  // fault suite (issue 12): the server is killed (SIGKILL) with the editor connected after its
+  // sliders moved the robot, and a new one starts; the editor reconnects and commands nothing:
+  // the new robot stays exactly where it started
+  void serverKilledTheEditorReconnectsWithoutMovingTheRobot() {
+    if (!serverBuilt()) QSKIP("kme-server is not built");
+    QTcpServer probe;
+    QVERIFY(probe.listen(QHostAddress::LocalHost, 0));
+    const int port = probe.serverPort();
+    probe.close();
+    auto start = [&](QProcess& p) {
+      p.start(QStringLiteral(KME_SERVER_BINARY), {QStringLiteral("--robot"), QStringLiteral("nao-rc"), QStringLiteral("--backend"),
+                                                  QStringLiteral("ideal"), QStringLiteral("--port"), QString::number(port),
+                                                  QStringLiteral("--port-tries"), QStringLiteral("1")});
+      return p.waitForStarted() && waitFor([&] { return p.canReadLine() || p.state() != QProcess::Running; }, 10000) &&
+             p.readLine().startsWith("listening on");
+    };
+    QProcess first;
+    QVERIFY(start(first));
+    auto w = editor();
+    QVERIFY(connectEditor(*w, port));
+    if (!w->link()->anyStiff()) w->stiffness()->onButton()->click();
+    QVERIFY(waitFor([&] { return w->link()->anyStiff(); }, 3000));
+    {
+      Observer obs(port);
+      QVERIFY(obs.ok);
+      w->sliders()->spinBox(0)->setValue(-0.6);
+      QVERIFY(waitFor([&] { auto t = obs.target(); return !t.empty() && std::abs(t[0] + 0.6) < 1e-6; }, 3000));
+    }
+    first.kill();  // SIGKILL: no goodbye
+    QVERIFY(first.waitForFinished(5000));
+    QVERIFY(waitFor([&] { return w->link()->state() == LinkState::reconnecting; }, 5000));
+    QProcess second;
+    QVERIFY(start(second));
+    Observer obs(port);
+    QVERIFY(obs.ok);
+    const auto started = obs.target();
+    QVERIFY(!started.empty());
+    QVERIFY(waitFor([&] { return w->link()->isConnected(); }, 10000));
+    QTest::qWait(1500);  // the editor's reconnect, subscriptions and first events have all happened
+    QCOMPARE(obs.target(), started);
+    QCOMPARE(obs.c.control().value(), std::string("none"));  // it did not even take control
+    second.terminate();
+    second.waitForFinished(5000);
+  }
 };
 
 int runOnlineTests(int argc, char** argv) {

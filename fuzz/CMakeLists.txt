@@ -1,0 +1,31 @@
+# Fuzz targets, one per parser (docs/fuzzing.md). With KME_FUZZ=ON (clang, see tools/fuzz.sh) each
+# is a libFuzzer program; otherwise each replays its seed corpus (fuzz/corpus/<target>) as a test,
+# under the sanitizers in the sanitizer build.
+set(KME_FUZZ_CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+
+function(kme_fuzz_target name)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE ${ARGN})
+  target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(KME_FUZZ)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    target_sources(fuzz_${name} PRIVATE replay_main.cpp)
+    if(KME_BUILD_TESTS)
+      add_test(NAME fuzz_replay_${name} COMMAND fuzz_${name} ${KME_FUZZ_CORPUS}/${name})
+      set_tests_properties(fuzz_replay_${name} PROPERTIES LABELS fuzz TIMEOUT 300)
+    endif()
+  endif()
+endfunction()
+
+kme_fuzz_target(kme kme::core kme::executor)
+kme_fuzz_target(kmotion kme::core)
+kme_fuzz_target(csv kme::core)
+kme_fuzz_target(robot_xml kme::core)
+kme_fuzz_target(protocol kme::protocol kme::core)
+if(TARGET kme::servo_protocol)
+  kme_fuzz_target(servo kme::servo_protocol kme::core)
+endif()
+if(TARGET kme::lola_protocol)
+  kme_fuzz_target(lola kme::lola_protocol kme::core)
+endif()

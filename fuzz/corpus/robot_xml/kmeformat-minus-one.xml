@@ -1,0 +1,1 @@
+<Robot kmeFormat="-1"><Chain name="Head" color="#102030" side="centre" row="0"/><JointNumber>1</JointNumber><Joint><name>HeadYaw</name><minBound>-1</minBound><maxBound>1</maxBound><indexOrder>0</indexOrder><chain>Head</chain><mirrorPartner>HeadYaw</mirrorPartner><mirrorSign>-1</mirrorSign><rest>0</rest></Joint></Robot>

@@ -1,0 +1,1 @@
+<Robot kmeFormat="1"><name>r</name><JointNumber>1</JointNumber><Joint><name>A</name><minBound>-1</minBound><maxBound>1</maxBound><indexOrder>0</indexOrder><mirrorPartner>A</mirrorPartner><mirrorSign>1</mirrorSign><chain>Nowhere</chain></Joint></Robot>
