@@ -13,6 +13,8 @@ add_executable(kme
   commands_files.cpp
   commands_robots.cpp
   commands_robot.cpp
+  commands_sim.cpp
+  server_session.cpp
   commands_servo.cpp
   commands_body.cpp
   commands_sample.cpp

@@ -7,6 +7,7 @@
 #include "commands_robot.hpp"
 #include "commands_servo.hpp"
 #include "commands_sample.hpp"
+#include "commands_sim.hpp"
 
 #ifndef KME_VERSION
 #define KME_VERSION "0.1.0"
@@ -52,6 +53,7 @@ int main(int argc, char** argv) {
   add_robot_commands(app, commands);
   add_server_commands(app, commands);
   add_servo_commands(app, commands);
+  add_sim_commands(app, commands);
   add_body_commands(app, commands);
   add_model_commands(app, commands);
 

@@ -28,3 +28,13 @@ target_compile_definitions(kme_cli_body_test PRIVATE KME_EXE="$<TARGET_FILE:kme>
   KME_DATA_DIR="${PROJECT_SOURCE_DIR}/data" KME_BODY_TESTDATA="${PROJECT_SOURCE_DIR}/body/tests/testdata")
 gtest_discover_tests(kme_cli_body_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS body)
 endif()
+
+# kme_cli_sim_test: kme sim against the real kme-server on the MuJoCo Nao
+if(TARGET kme-server AND KME_WITH_MUJOCO)
+  add_executable(kme_cli_sim_test cli_sim_test.cpp)
+  target_link_libraries(kme_cli_sim_test PRIVATE kme::client kme::testing nlohmann_json::nlohmann_json
+    GTest::gtest GTest::gtest_main)
+  add_dependencies(kme_cli_sim_test kme kme-server)
+  target_compile_definitions(kme_cli_sim_test PRIVATE KME_EXE="$<TARGET_FILE:kme>")
+  gtest_discover_tests(kme_cli_sim_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS client)
+endif()

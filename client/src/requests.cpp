@@ -269,6 +269,10 @@ Result<ServerStatus> Connection::status(Millis timeout) {
   s.rate = num("rate");
   s.moving = num("moving") != 0;
   s.overruns = static_cast<std::uint64_t>(std::max(0.0, num("overruns")));
+  s.paused = num("paused") != 0;
+  s.time_factor = s.fields.count("time_factor") ? num("time_factor") : 1.0;
+  s.fallen = num("fallen") != 0;
+  s.falls = static_cast<std::uint64_t>(std::max(0.0, num("falls")));
   if (auto it = s.fields.find("backend"); it != s.fields.end()) s.backend = it->second;
   return s;
 }
@@ -309,5 +313,22 @@ Status Connection::sim_release(const std::string& joint, Millis timeout) {
 }
 
 Status Connection::sim_reset(Millis timeout) { return expect_ok("sim_reset", "sim_reset", timeout); }
+
+Status Connection::sim_reset(SimPlacement placement, Millis timeout) {
+  const char* how = placement == SimPlacement::face_up     ? "face_up"
+                    : placement == SimPlacement::face_down ? "face_down"
+                                                           : "standing";
+  return expect_ok(std::string("sim_reset%") + how, "sim_reset", timeout);
+}
+
+Status Connection::sim_pause(bool pause, Millis timeout) {
+  return pause ? expect_ok("sim_pause", "sim_pause", timeout) : expect_ok("sim_resume", "sim_resume", timeout);
+}
+
+Status Connection::sim_time_factor(double factor, Millis timeout) {
+  if (!std::isfinite(factor) || !(factor > 0))
+    return make_error(Error::Kind::invalid, "the time factor must be a number > 0");
+  return expect_ok("sim_time_factor%" + number(factor), "sim_time_factor", timeout);
+}
 
 }  // namespace kme::client

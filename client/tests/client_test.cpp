@@ -212,6 +212,8 @@ TEST(Client, Requests) {
   ASSERT_TRUE(st) << st.error().message();
   EXPECT_EQ(st->backend, "ideal");
   EXPECT_GT(st->rate, 0);
+  EXPECT_FALSE(st->paused);
+  EXPECT_EQ(st->fields.count("time_factor"), 1u);
 
   auto holder = s.c.control();
   ASSERT_TRUE(holder) << holder.error().message();
@@ -219,6 +221,25 @@ TEST(Client, Requests) {
   ASSERT_TRUE(s.c.take_control());
   EXPECT_EQ(s.c.control().value(), "you");
   ASSERT_TRUE(s.c.release_control());
+  // simulated time: pause and pace
+  ASSERT_TRUE(s.c.sim_pause(true));
+  ASSERT_TRUE(s.c.sim_time_factor(0.5));
+  st = s.c.status();
+  ASSERT_TRUE(st);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);  // the next cycle shows it
+  while (!(st && st->paused && st->time_factor == 0.5) && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    st = s.c.status();
+  }
+  ASSERT_TRUE(st);
+  EXPECT_TRUE(st->paused);
+  EXPECT_EQ(st->time_factor, 0.5);
+  ASSERT_TRUE(s.c.sim_pause(false));
+  EXPECT_EQ(s.c.sim_time_factor(-1).error().kind, Error::Kind::invalid);
+  EXPECT_EQ(s.c.sim_time_factor(200).error().code, 422);
+  EXPECT_EQ(s.c.sim_reset(kme::client::SimPlacement::face_up).error().code, 501);
+  ASSERT_TRUE(s.c.sim_time_factor(1));
+  ASSERT_TRUE(s.c.release_control());  // the commands above took it
 
   auto sensors = s.c.sensors();
   ASSERT_TRUE(sensors) << sensors.error().message();

@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 65535))
       ->capture_default_str();
   app.add_option("--rate", loop_options.rate_hz, "control rate (Hz)")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
-  app.add_option("--time-factor", loop_options.time_factor, "1 = real time, 4 = four times faster, 0 = as fast as possible")
+  app.add_option("--time-factor", loop_options.time_factor, "1 = real time, 4 = four times faster, 0 = as fast as possible (clients change it with sim_time_factor)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   app.add_option("--velocity-scale", loop_options.velocity_scale, "fraction of each joint's maximum velocity allowed")

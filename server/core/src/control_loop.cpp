@@ -28,6 +28,7 @@ ControlLoop::Impl::Impl(const RobotDescription& robot_ref, std::unique_ptr<Robot
   const double s0 = std::isfinite(opt.initial_stiffness) ? std::clamp(opt.initial_stiffness, 0.0, 1.0) : 1.0;
   inbox_stiffness.assign(n, s0);
   inbox_hand.assign(n, HandCommand{});
+  time_factor.store(opt.time_factor);
 }
 
 ControlLoop::ControlLoop(RobotDescription robot, std::unique_ptr<RobotHardware> hardware, LoopOptions options)
@@ -97,6 +98,12 @@ bool ControlLoop::start(std::string* error) {
   m.button_work.reserve(detail::PendingButton::kMax + 1);
   m.state.button.clear();
   m.time = 0;
+  m.advanced = 0;
+  m.time_factor.store(m.opt.time_factor);
+  {
+    const SimulatorControls* sim = m.hw->simulator();
+    m.was_fallen = sim && sim->fallen();
+  }
   m.safe_active = m.safe_work = m.force_release = false;
   m.release_at = std::numeric_limits<double>::infinity();
 
@@ -106,6 +113,9 @@ bool ControlLoop::start(std::string* error) {
   w.target = m.target;
   w.stiffness = m.applied_stiffness;
   w.sensors = m.state.sensors;
+  w.paused = m.paused.load();
+  w.time_factor = m.opt.time_factor;
+  w.fallen = m.was_fallen;
   w.last_button.reserve(detail::PendingButton::kMax + 1);
   w.last_fault.reserve(HardwareFault::kMax + 1);
   {
@@ -188,6 +198,8 @@ const std::vector<std::string>& ControlLoop::sensor_names() const { return impl_
 bool ControlLoop::supports_hand() const { return impl_->hw && impl_->hw->simulator(); }
 
 bool ControlLoop::supports_sim_reset() const { return impl_->hw && impl_->hw->simulator(); }
+
+bool ControlLoop::supports_sim_time() const { return impl_->hw && !impl_->hw->timing().real_time; }
 
 double ControlLoop::period() const { return impl_->period; }
 
@@ -324,12 +336,26 @@ void ControlLoop::press_button(const std::string& name) {
   ++m.button_count;
 }
 
-bool ControlLoop::reset_sim() {
+bool ControlLoop::reset_sim(SimulatorControls::Placement placement) {
   Impl& m = *impl_;
   if (!supports_sim_reset()) return false;
   hold();  // ends what runs or waits, like stop
   std::lock_guard lock(m.cmd_mutex);
   m.reset_dirty = true;
+  m.reset_placement = placement;
+  return true;
+}
+
+bool ControlLoop::set_paused(bool paused) {
+  if (!supports_sim_time()) return false;
+  impl_->paused.store(paused, std::memory_order_release);
+  return true;
+}
+
+bool ControlLoop::set_time_factor(double factor) {
+  if (!supports_sim_time() || impl_->hw->timing().pacing == Pacing::hardware) return false;
+  if (!(factor > 0) || !(factor <= kMaxTimeFactor)) return false;
+  impl_->time_factor.store(factor, std::memory_order_release);
   return true;
 }
 

@@ -57,11 +57,15 @@ struct ControlLoop::Impl {
   std::vector<HandCommand> inbox_hand;
   bool hand_dirty = false;
   bool reset_dirty = false;  // a simulator reset asked for
+  SimulatorControls::Placement reset_placement = SimulatorControls::Placement::standing;
   bool safe_dirty = false;   // the safe state asked for (controller disconnect, shutdown)
   bool release_dirty = false;  // ... and released even where the policy is to hold (shutdown)
   std::array<detail::PendingButton, kButtonQueue> buttons;
   std::size_t button_head = 0, button_count = 0;
   std::atomic<std::uint64_t> next_id{1};
+  // simulated time's controls, read by the loop every cycle
+  std::atomic<bool> paused{false};
+  std::atomic<double> time_factor{1.0};
 
   // --- loop thread only ---
   HardwareState state;
@@ -76,6 +80,9 @@ struct ControlLoop::Impl {
   std::vector<HandCommand> hand_work;
   bool hand_work_dirty = false;
   bool reset_work = false;         // reset the simulator before the next read
+  SimulatorControls::Placement reset_placement_work = SimulatorControls::Placement::standing;
+  std::uint64_t advanced = 0;      // cycles that advanced the clock (not paused)
+  bool was_fallen = false;
   std::string button_work;         // capacity reserved
   bool button_work_pressed = false;
   double time = 0;

@@ -2,7 +2,9 @@
 // the safe state) -> take the inbox (try_lock; the newest plan wins) -> advance the plan -> safety
 // -> hardware.write -> publish a Snapshot (try_lock, skipped if busy). Timing: the wall clock
 // paces the loop (a late cycle is one late cycle, never a burst), or the hardware does (read()
-// blocks until its packet: lock-step); the measured period goes to the hardware.
+// blocks until its packet: lock-step); the measured period goes to the hardware. Simulated time
+// can change its pace at run time (time_factor) and pause: a paused cycle runs with a zero time
+// step, so commands are taken and snapshots published while nothing moves.
 // Nothing here allocates, throws or blocks on a lock: every buffer is sized before the thread
 // starts and plans arrive fully allocated.
 #include <chrono>
@@ -20,22 +22,35 @@ void ControlLoop::Impl::run() noexcept {
   // who sets the pace: the hardware (read() blocks until its next packet), the wall clock (scaled
   // by the time factor), or nobody (time factor 0: cycles back to back)
   const bool hardware_paced = timing.pacing == Pacing::hardware;
-  const bool paced = !hardware_paced && opt.time_factor > 0;
-  const double factor = paced ? opt.time_factor : 1.0;
-  const auto wall_period = std::chrono::duration_cast<clock::duration>(
-      std::chrono::duration<double>(paced ? period / opt.time_factor : 0.0));
+  // the time factor may change at run time (set_time_factor): read every cycle
+  double factor = hardware_paced ? 1.0 : time_factor.load(std::memory_order_acquire);
+  auto wall_period_of = [this](double f) {
+    return std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(f > 0 ? period / f : 0.0));
+  };
+  auto wall_period = wall_period_of(factor);
   auto deadline = clock::now();
   auto last_start = deadline;
   bool first = true;
   bool ok = true;
   while (running.load(std::memory_order_acquire)) {
+    if (!hardware_paced) {
+      const double want = time_factor.load(std::memory_order_acquire);
+      if (want != factor) {  // a new pace: the time grid restarts now
+        factor = want;
+        wall_period = wall_period_of(factor);
+        deadline = clock::now();
+      }
+    }
+    const bool paced = !hardware_paced && factor > 0;
+    const double scale = paced ? factor : 1.0;
+    work.time_factor = factor;
     // the period this cycle covers. Real hardware gets it as measured since the previous cycle
     // began; a simulator (or ideal) gets the nominal period, so its time stays the loop's time
     // whatever the machine's load or the time factor
     const auto started = clock::now();
     double measured = period;
     if (!first) {
-      const double wall = std::chrono::duration<double>(started - last_start).count() * factor;
+      const double wall = std::chrono::duration<double>(started - last_start).count() * scale;
       if (timing.real_time) measured = wall < 10 * period ? wall : 10 * period;  // a stall is not integrated at once
       work.last_period = wall;
       if (wall > work.max_period) work.max_period = wall;
@@ -45,7 +60,11 @@ void ControlLoop::Impl::run() noexcept {
 
     ok = cycle(measured);
     if (!ok) break;
-    if (!paced) continue;
+    if (!paced) {
+      // paused and running as fast as possible: nothing advances, so do not spin
+      if (work.paused && !hardware_paced) std::this_thread::sleep_for(std::chrono::duration<double>(period));
+      continue;
+    }
     deadline += wall_period;
     const auto now = clock::now();
     if (now > deadline) {
@@ -95,6 +114,7 @@ bool ControlLoop::Impl::take_inbox() noexcept {
     // taken alone: what came with it waits for the next cycle, after the reset
     reset_dirty = false;
     reset_work = true;
+    reset_placement_work = reset_placement;
     cmd_mutex.unlock();
     return false;
   }
@@ -150,9 +170,14 @@ void ControlLoop::Impl::end_safe_state() noexcept {
 }
 
 bool ControlLoop::Impl::cycle(double measured) noexcept {
-  // 0. a simulator reset, between cycles: the robot stands at rest again
+  // paused (simulated time only): the cycle runs, but its clock, plans, ramps and physics stand still
+  const bool paused_now = paused.load(std::memory_order_acquire);
+  const double dt = paused_now ? 0.0 : period;
+  work.paused = paused_now;
+
+  // 0. a simulator reset, between cycles: the robot stands at rest again, or lies down
   SimulatorControls* sim = hw->simulator();
-  const bool was_reset = reset_work && sim && sim->reset();
+  const bool was_reset = reset_work && sim && sim->reset(reset_placement_work);
   reset_work = false;
 
   // 1. measure; a fault the hardware survives puts the robot in its safe state
@@ -166,6 +191,13 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
     ++work.fault_count;
     work.last_fault.assign(state.fault.view());  // capacity reserved: no allocation
     begin_safe_state();
+  }
+  // a fall: upright before, fallen now (lying down on request is none)
+  if (sim) {
+    const bool fallen = sim->fallen();
+    if (fallen && !was_fallen && !was_reset) ++work.fall_count;
+    was_fallen = fallen;
+    work.fallen = fallen;
   }
   if (was_reset) {
     // command the pose it stands in now (no ramp back to the fallen one); what ran is over
@@ -217,7 +249,7 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
 
   // 3. advance the plan
   bool commanding = false;
-  if (plan_running) {
+  if (plan_running && !paused_now) {
     ++plan_cycles;
     const double t = static_cast<double>(plan_cycles) * period;  // the first step is one period in
     const bool done = active->sample(t, planned);
@@ -233,7 +265,7 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
   work.moving = plan_running;
 
   // 4. safety, whatever the plan says
-  const double ramp_step = opt.stiffness_ramp_s > 0 ? period / opt.stiffness_ramp_s : 1.0;
+  const double ramp_step = paused_now ? 0.0 : opt.stiffness_ramp_s > 0 ? dt / opt.stiffness_ramp_s : 1.0;
   for (std::size_t j = 0; j < n; ++j) {
     // stiffness ramps towards the desired value
     double s = applied_stiffness[j];
@@ -248,7 +280,7 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
     if (s <= 0 && std::isfinite(state.position[j])) v = state.position[j];
     if (!std::isfinite(v)) v = previous;
     v = limits.clamp(j, v);
-    const double step = limits.vmax[j] * period * (1 + 1e-9);  // last defence
+    const double step = limits.vmax[j] * dt * (1 + 1e-9);  // last defence (paused: none moves)
     if (v > previous + step) v = previous + step;
     if (v < previous - step) v = previous - step;
     velocity[j] = (v - previous) / period;
@@ -258,7 +290,7 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
   }
 
   // 5. command
-  if (hw->write(time, measured, command) != ReturnType::ok) return false;
+  if (hw->write(time, paused_now ? 0.0 : measured, command) != ReturnType::ok) return false;
 
   // 6. publish
   ++work.cycle;
@@ -274,7 +306,8 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
     ++work.button_count;
     work.last_button.assign(state.button);  // capacity reserved: no allocation
   }
-  time = static_cast<double>(work.cycle) * period;  // no drift from summing periods
+  if (!paused_now) ++advanced;
+  time = static_cast<double>(advanced) * period;  // no drift from summing periods
   publish(false);
   return true;
 }

@@ -166,6 +166,20 @@ TEST(LoopPolicy, RealMotorsRefuseATimeFactor) {
   EXPECT_NE(error.find("time factor must be 1"), std::string::npos) << error;
 }
 
+TEST(LoopPolicy, RealMotorsCannotBePausedNorSlowedAtRunTime) {
+  ControlLoop loop(bundled_robot("nao-rc"), std::make_unique<RealHardware>(RealHardware::Config{}), real_time());
+  std::string error;
+  ASSERT_TRUE(loop.start(&error)) << error;
+  EXPECT_FALSE(loop.supports_sim_time());
+  EXPECT_FALSE(loop.set_paused(true));
+  EXPECT_FALSE(loop.set_time_factor(0.5));
+  loop.wait_cycles(3);
+  const Snapshot s = loop.snapshot();
+  EXPECT_FALSE(s.paused);
+  EXPECT_EQ(s.time_factor, 1.0);
+  loop.stop();
+}
+
 TEST(LoopPolicy, HardwareThatPacesTheLoopSetsItsPeriod) {
   RealHardware::Config c;
   c.timing = {Pacing::hardware, 0.012, true};

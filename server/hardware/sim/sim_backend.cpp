@@ -4,7 +4,7 @@
 // at the model's rest pose with full stiffness. write() sets targets and stiffness and advances
 // the simulation by one period (the sim carries the remainder of whole timesteps). After each
 // step the whole qpos is mirrored into a preallocated buffer for viewers (try_lock).
-// A simulator: SimulatorControls (hand, reset, viewer copy); simulated time, so any time factor.
+// A simulator: SimulatorControls (hand, reset or lying down, falls, viewer copy); simulated time, so any time factor.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -115,14 +115,20 @@ class SimBackend final : public RobotHardware, public SimulatorControls {
     return true;
   }
 
-  // standing rest pose again, as on_activate (the hand lets go, the sim's clock restarts); the
-  // loop writes its stiffness before the next step
-  bool reset() override {
+  // standing rest pose again, as on_activate (the hand lets go, the sim's clock restarts), or
+  // lying on its back or front with the joints as they are (the clock runs on); the loop writes
+  // its stiffness before the next step
+  bool reset(Placement placement) override {
     if (!sim_) return false;
-    sim_->reset();
+    if (placement == Placement::standing)
+      sim_->reset();
+    else
+      sim_->lay(placement == Placement::face_up ? MujocoSim::Lying::face_up : MujocoSim::Lying::face_down);
     publish();
     return true;
   }
+
+  bool fallen() const override { return sim_ && sim_->fallen(); }
 
   bool copy_state(std::vector<double>& qpos, double& time) const override {
     std::lock_guard lock(mirror_mutex_);

@@ -136,6 +136,7 @@ void Session::dispatch(const Message& m) {
   if (w == "sim_hand") return cmd_sim_hand(m);
   if (w == "sim_release") return cmd_sim_release(m);
   if (w == "sim_reset") return cmd_sim_reset(m);
+  if (w == "sim_pause" || w == "sim_resume" || w == "sim_time_factor") return cmd_sim_time(m);
   reply_error(protocol::unknown_command, "unknown command '" + excerpt(w) + "'");
 }
 

@@ -1,4 +1,5 @@
-// Request handlers: stiffness, subscriptions, buttons, the simulator's hand and reset, status.
+// Request handlers: stiffness, subscriptions, buttons, the simulator's hand, reset, pause and pace,
+// status.
 #include "kme/numbers.hpp"
 #include "net_internal.hpp"
 
@@ -154,13 +155,51 @@ void Session::cmd_sim_release(const Message& m) {
 }
 
 void Session::cmd_sim_reset(const Message& m) {
+  using Placement = SimulatorControls::Placement;
   if (!server_.loop.supports_sim_reset())
     return reply_error(protocol::not_supported,
                        "sim_reset needs the sim backend (this server runs " + server_.options.backend + ")");
-  if (!expect_fields(m, 0, 0, "no fields") || !commanding_allowed()) return;
-  server_.loop.reset_sim();
-  server_.log("client " + std::to_string(id) + " reset the simulator");
+  if (!expect_fields(m, 0, 1, "sim_reset[%standing|face_up|face_down]")) return;
+  Placement placement = Placement::standing;
+  const std::string how = m.fields.empty() ? "standing" : m.fields[0];
+  if (how == "face_up") {
+    placement = Placement::face_up;
+  } else if (how == "face_down") {
+    placement = Placement::face_down;
+  } else if (how != "standing") {
+    return reply_error(protocol::malformed,
+                       "unknown placement '" + excerpt(how) + "' (standing, face_up, face_down)");
+  }
+  if (!commanding_allowed()) return;
+  server_.loop.reset_sim(placement);
+  server_.log("client " + std::to_string(id) +
+              (placement == Placement::standing ? std::string(" reset the simulator (standing)")
+                                                : " laid the simulated robot " + how));
   send("ok%sim_reset");
+}
+
+void Session::cmd_sim_time(const Message& m) {
+  const std::string& w = m.word;
+  if (!server_.loop.supports_sim_time())
+    return reply_error(protocol::not_supported, w + " needs simulated time (the sim or ideal backend; this server runs " +
+                                                    server_.options.backend + ", which moves in real time)");
+  if (w == "sim_time_factor") {
+    if (!expect_fields(m, 1, 1, "sim_time_factor%<factor> (1 = real time, 0.25 = four times slower)")) return;
+    Error e;
+    auto f = protocol::parse_number(m.fields[0], "time factor", &e);
+    if (!f) return reply_error(e);
+    if (!(*f > 0) || *f > ControlLoop::kMaxTimeFactor)
+      return reply_error(protocol::out_of_range, "time factor " + excerpt(m.fields[0]) + " is outside (0, 100]");
+    if (!commanding_allowed()) return;
+    server_.loop.set_time_factor(*f);
+    server_.log("client " + std::to_string(id) + " set the time factor to " + format_double(*f));
+    return send("ok%sim_time_factor%" + format_double(*f));
+  }
+  if (!expect_fields(m, 0, 0, "no fields") || !commanding_allowed()) return;
+  const bool pause = w == "sim_pause";
+  server_.loop.set_paused(pause);
+  server_.log("client " + std::to_string(id) + (pause ? " paused" : " resumed") + " the simulation");
+  send("ok%" + w);
 }
 
 void Session::cmd_status(const Message& m) {
@@ -168,7 +207,11 @@ void Session::cmd_status(const Message& m) {
   auto s = server_.loop.snapshot();
   send("status%time=" + seconds_text(s.time) + "%cycle=" + std::to_string(s.cycle) +
        "%rate=" + format_double(server_.options.rate_hz) + "%backend=" + server_.options.backend +
-       "%moving=" + (s.moving ? "1" : "0") + "%overruns=" + std::to_string(s.overruns));
+       "%moving=" + (s.moving ? "1" : "0") + "%overruns=" + std::to_string(s.overruns) +
+       "%paused=" + (s.paused ? "1" : "0") + "%time_factor=" + format_double(s.time_factor) +
+       (server_.loop.supports_sim_reset()
+            ? "%fallen=" + std::string(s.fallen ? "1" : "0") + "%falls=" + std::to_string(s.fall_count)
+            : std::string()));
 }
 
 }  // namespace kme::server

@@ -92,6 +92,14 @@ void NetServer::Impl::tick() {
       for (auto& p : all) p->send(p->extended ? "event%button%" + s.last_button : std::string("store%"));
   }
 
+  // a fall in the simulator: every extended session is told (once per fall), and the log
+  if (s.fall_count != seen_falls) {
+    seen_falls = s.fall_count;
+    log("the simulated robot fell (time " + seconds_text(s.time) + " s); sim_reset stands it up again");
+    for (auto& p : all)
+      if (p->extended) p->send("event%fell%" + seconds_text(s.time));
+  }
+
   // plan ends, oldest first; ends[k % size] is the k-th end (0-based)
   const std::uint64_t ring = s.ends.size();
   bool lost = s.end_count - seen_ends > ring;  // more ended than the ring keeps since the last tick

@@ -74,6 +74,7 @@ struct NetServer::Impl {
 
   // what the last tick saw
   std::uint64_t seen_buttons = 0;
+  std::uint64_t seen_falls = 0;
   std::uint64_t seen_ends = 0;
   bool seen_failure = false;
   std::uint64_t seen_faults = 0;
@@ -175,6 +176,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void cmd_sim_hand(const protocol::Message& m);
   void cmd_sim_release(const protocol::Message& m);
   void cmd_sim_reset(const protocol::Message& m);
+  void cmd_sim_time(const protocol::Message& m);  // sim_pause, sim_resume, sim_time_factor
   void cmd_status(const protocol::Message& m);
   void cmd_control(const protocol::Message& m, const std::string& word);
   bool commanding_allowed();  // control + backend health; sends the error when refused

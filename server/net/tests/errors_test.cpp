@@ -76,6 +76,13 @@ TEST(ServerNetErrors, EveryBadMessageGetsItsCode) {
   EXPECT_TRUE(is_error(c.request("sim_hand%LShoulderPitch%0.5"), 501, "sim"));
   EXPECT_TRUE(is_error(c.request("sim_release%all"), 501));
   EXPECT_TRUE(is_error(c.request("sim_reset"), 501, "sim"));
+  EXPECT_TRUE(is_error(c.request("sim_reset%face_up"), 501, "sim"));
+  // ideal has simulated time: it pauses and changes pace, within range
+  EXPECT_TRUE(is_error(c.request("sim_time_factor%0"), 422, "(0, 100]"));
+  EXPECT_TRUE(is_error(c.request("sim_time_factor%1e999"), 402));
+  EXPECT_TRUE(is_error(c.request("sim_time_factor%x"), 400));
+  EXPECT_EQ(c.request("sim_pause"), "ok%sim_pause");
+  EXPECT_EQ(c.request("sim_resume"), "ok%sim_resume");
 
   EXPECT_TRUE(is_error(c.request("subscribe%pose%101"), 422, "0..100"));
   EXPECT_TRUE(is_error(c.request("subscribe%pose%-1"), 422));

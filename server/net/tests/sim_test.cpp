@@ -1,5 +1,5 @@
-// The sim backend through the network: standing, collapsing, standing up again after a reset, and
-// a hand moving a limp arm.
+// The sim backend through the network: standing, collapsing, standing up again after a reset, a
+// hand moving a limp arm, lying face up / face down, the fall event, pause / resume, slow motion.
 #include "net_test_util.hpp"
 
 using namespace kme::testing;
@@ -67,6 +67,82 @@ TEST(ServerNetSim, HandMovesALimpArmAndTheCaptureShowsIt) {
   EXPECT_LT(std::abs(moved - goal), 0.25) << before << " -> " << moved;
   EXPECT_EQ(c.request("sim_release%all"), "ok%sim_release");
   EXPECT_EQ(c.request("sensors").substr(0, 8), "sensors%");
+}
+
+TEST(ServerNetSim, AFallIsAnEventForEverySessionAndLyingDownIsNone) {
+  ServerProcess server({"--backend", "sim", "--time-factor", "0"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext c(server.port());
+  Ext observer(server.port(), "observer");
+  EXPECT_EQ(field_value(c.request("status"), "fallen"), 0);
+  EXPECT_EQ(field_value(c.request("status"), "falls"), 0);
+  // lying down on request: fallen, but no fall
+  EXPECT_EQ(c.request("sim_reset%face_up"), "ok%sim_reset");
+  EXPECT_TRUE(eventually([&] { return c.sensor("sim.fallen") == 1; }, 5000, 5)) << c.request("sensors");
+  ASSERT_TRUE(c.wait_loop_time(1.0, 30000));
+  EXPECT_EQ(field_value(c.request("status"), "fallen"), 1);
+  EXPECT_EQ(field_value(c.request("status"), "falls"), 0);
+  EXPECT_FALSE(observer.event("event%fell", 200));
+  // standing again, then limp: one fall, one event each
+  EXPECT_EQ(c.request("sim_reset%standing"), "ok%sim_reset");
+  EXPECT_TRUE(eventually([&] { return c.sensor("sim.fallen") == 0; }, 5000, 5));
+  EXPECT_EQ(c.request("stiffness%all%0"), "ok%stiffness");
+  auto fell = observer.event("event%fell%", 30000);
+  ASSERT_TRUE(fell) << c.request("status");
+  EXPECT_GT(kme::parse_double(fell->substr(11)).value_or(-1), 0) << *fell;
+  EXPECT_TRUE(c.event("event%fell%", 5000));
+  EXPECT_EQ(field_value(c.request("status"), "falls"), 1);
+  EXPECT_EQ(c.request("sim_reset%face_down"), "ok%sim_reset");
+  EXPECT_EQ(c.request("sim_reset%sideways").substr(0, 10), "error 400 ");
+  EXPECT_EQ(c.request("sim_reset%face_up%now").substr(0, 10), "error 400 ");
+}
+
+TEST(ServerNetSim, PauseStopsTheSimulatedClockAndResumeGoesOn) {
+  ServerProcess server({"--backend", "sim"});  // real time
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext c(server.port());
+  auto status = c.request("status");
+  EXPECT_EQ(field_value(status, "paused"), 0) << status;
+  EXPECT_EQ(field_value(status, "time_factor"), 1) << status;
+  EXPECT_EQ(c.request("sim_pause"), "ok%sim_pause");
+  ASSERT_TRUE(eventually([&] { return field_value(c.request("status"), "paused") == 1; }, 2000, 5));
+  const double t0 = c.time();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(c.time(), t0);
+  EXPECT_EQ(c.request("sim_pause"), "ok%sim_pause");  // again: still paused
+  EXPECT_EQ(c.request("sim_resume"), "ok%sim_resume");
+  EXPECT_TRUE(c.wait_loop_time(0.2, 5000));
+  EXPECT_EQ(c.request("sim_pause%now").substr(0, 10), "error 400 ");
+}
+
+TEST(ServerNetSim, TheTimeFactorChangesAtRunTime) {
+  ServerProcess server({"--backend", "sim"});  // real time
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext c(server.port());
+  EXPECT_EQ(c.request("sim_time_factor%0.25"), "ok%sim_time_factor%0.25");
+  ASSERT_TRUE(eventually([&] { return field_value(c.request("status"), "time_factor") == 0.25; }, 2000, 5));
+  const double t0 = c.time();
+  const auto w0 = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  const double sim_s = c.time() - t0;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  EXPECT_LE(sim_s, 0.25 * wall + 0.03) << sim_s << " s simulated in " << wall << " s";
+  EXPECT_GT(sim_s, 0.0);
+  for (const char* bad : {"0", "-1", "101", "nan", "fast"})
+    EXPECT_EQ(c.request(std::string("sim_time_factor%") + bad).substr(0, 6), "error ") << bad;
+  EXPECT_EQ(c.request("sim_time_factor%101").substr(0, 10), "error 422 ");
+  EXPECT_EQ(c.request("sim_time_factor").substr(0, 10), "error 400 ");
+  EXPECT_EQ(c.request("sim_time_factor%1"), "ok%sim_time_factor%1");
+}
+
+TEST(ServerNetSim, ObserversCannotPauseTheSimulator) {
+  ServerProcess server({"--backend", "sim", "--time-factor", "0"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext holder(server.port(), "holder");
+  Ext other(server.port(), "other");
+  EXPECT_EQ(holder.request("take_control"), "ok%take_control");
+  for (const char* line : {"sim_pause", "sim_resume", "sim_time_factor%0.5", "sim_reset%face_up"})
+    EXPECT_EQ(other.request(line).substr(0, 10), "error 403 ") << line;
 }
 
 }  // namespace

@@ -105,6 +105,9 @@ struct ServerInfo {  // the hello reply
   std::string client_id;            // this session's id (control events name clients by it)
 };
 
+// where sim_reset puts the simulated robot
+enum class SimPlacement { standing, face_up, face_down };
+
 struct ServerStatus {  // the status reply
   double time = 0;     // loop clock, s (simulated time on sim)
   std::uint64_t cycle = 0;
@@ -112,6 +115,10 @@ struct ServerStatus {  // the status reply
   std::string backend;
   bool moving = false;
   std::uint64_t overruns = 0;
+  bool paused = false;      // simulated time stands still (sim_pause)
+  double time_factor = 1;   // the simulated time's pace
+  bool fallen = false;      // sim: the robot lies fallen now
+  std::uint64_t falls = 0;  // sim: falls so far
   std::map<std::string, std::string> fields;  // every key=value, including ones not above
 };
 
@@ -237,6 +244,10 @@ class Connection {
   Status sim_hand(const std::string& joint, double angle, double strength = 1.0, Millis timeout = default_timeout);
   Status sim_release(const std::string& joint = "all", Millis timeout = default_timeout);
   Status sim_reset(Millis timeout = default_timeout);  // stand the simulated robot up again
+  // stand it up again, or lay it on its back / front with its joints as they are (a stand-up)
+  Status sim_reset(SimPlacement placement, Millis timeout = default_timeout);
+  Status sim_pause(bool pause, Millis timeout = default_timeout);  // sim_pause / sim_resume
+  Status sim_time_factor(double factor, Millis timeout = default_timeout);  // 1 real time, 0.25 slow
 
   // at most this many events are kept for poll_events (the oldest go first)
   static constexpr std::size_t max_queued_events = 100000;

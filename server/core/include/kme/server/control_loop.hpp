@@ -73,6 +73,13 @@ struct Snapshot {
   // the robot is in its safe state (after a fault or a controller disconnect) until a new command
   bool safe_state = false;
   bool released = false;           // the safe state's release has begun (stiffness ramps to 0)
+  // simulated time: paused (the clock, plans, ramps and physics stand still) and its pace
+  bool paused = false;
+  double time_factor = 1.0;
+  // a simulator: the robot lies fallen now; falls so far (a fall is a change from upright to
+  // fallen; lying down on request is none)
+  bool fallen = false;
+  std::uint64_t fall_count = 0;
 };
 
 class ControlLoop {
@@ -98,6 +105,9 @@ class ControlLoop {
   const std::vector<std::string>& sensor_names() const;
   bool supports_hand() const;       // a simulator: hand_hold / hand_release work
   bool supports_sim_reset() const;  // a simulator: reset_sim works
+  // simulated time (a simulator or ideal, not real motors): set_paused and, unless the hardware
+  // sets the pace, set_time_factor work
+  bool supports_sim_time() const;
   double period() const;            // the loop's period in s (the hardware's own when it paces the loop)
   HardwareTiming timing() const;
   SafeState safe_state() const;
@@ -124,10 +134,19 @@ class ControlLoop {
   void hand_hold(int joint, double angle, double strength);
   void hand_release(int joint);  // -1: all
   void press_button(const std::string& name);
-  // simulator: stand the robot up at its rest pose again (between cycles, soon); what runs stops
-  // as with hold(), the targets become the measured rest pose, stiffness stays. false (nothing
-  // done) when the backend has no simulator
-  bool reset_sim();
+  // simulator: stand the robot up at its rest pose again, or lay it face up / face down with its
+  // joints as they are (between cycles, soon); what runs stops as with hold(), the targets become
+  // the measured pose, stiffness stays. false (nothing done) when the backend has no simulator
+  bool reset_sim(SimulatorControls::Placement placement = SimulatorControls::Placement::standing);
+  // simulated time: paused, the loop keeps cycling (commands are taken, snapshots published) but
+  // its clock, the plans, the stiffness ramps and the physics stand still until resumed. false
+  // (nothing done) where !supports_sim_time()
+  bool set_paused(bool paused);
+  // simulated time: the pace at run time, 1 = real time, 0.25 = four times slower; 0 < factor <=
+  // 100. false (nothing done) where !supports_sim_time(), the hardware sets the pace, or the
+  // factor is outside that range
+  bool set_time_factor(double factor);
+  static constexpr double kMaxTimeFactor = 100.0;
 
   Snapshot snapshot() const;
   // the simulator's whole state for a viewer (RobotHardware::copy_sim_state); thread-safe, never

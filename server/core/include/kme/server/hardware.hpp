@@ -84,8 +84,13 @@ class SimulatorControls {
   // a person's hand pulling a joint towards an angle with a strength 0..1 (false: refused)
   virtual bool hand_hold(int joint, double angle, double strength) = 0;
   virtual bool hand_release(int joint) = 0;  // -1: all joints
-  // the robot stands at its rest pose again (after a fall), before the next read()
-  virtual bool reset() = 0;
+  // where a reset puts the robot: standing at its rest pose, or lying on its back or its front
+  // with the joints as they are (to design a stand-up)
+  enum class Placement { standing, face_up, face_down };
+  // the robot stands at its rest pose again (after a fall), or lies down; before the next read()
+  virtual bool reset(Placement placement) = 0;
+  // the robot has fallen (its torso more than 45 degrees from upright); read after read()
+  virtual bool fallen() const = 0;
   // for a viewer: the simulator's whole state (qpos, root included) and its time as of the latest
   // cycle. Thread-safe, any thread; the control thread publishes without blocking. false when
   // nothing has been published yet.

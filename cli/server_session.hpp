@@ -1,0 +1,41 @@
+// The kme commands that talk to a kme-server share these: --server / --timeout, a connected and
+// greeted session whose failures end the command with the server's words, --take-control.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "kme/client/client.hpp"
+
+namespace kme::cli {
+
+extern const char* const take_control_help;
+
+struct ServerOptions {
+  std::string server = "127.0.0.1:50000";
+  double timeout = 5;  // seconds, connect and each reply
+  client::Millis timeout_ms() const;
+};
+
+void add_server_options(CLI::App* sub, ServerOptions& o);
+
+struct Session {
+  client::Endpoint endpoint;
+  client::Connection connection;
+  client::ServerInfo info;
+  client::Millis timeout{5000};
+  std::string where() const { return endpoint.to_string(); }
+  // "kme: 127.0.0.1:50000: <what the error says>"
+  [[noreturn]] void fail_with(const client::Error& e, const std::string& doing = "") const;
+};
+
+// connects and says hello; fails (exit 1) naming the server when it cannot
+std::unique_ptr<Session> open_session(const ServerOptions& o, const std::string& client_name);
+void take_control_if(Session& s, bool take);
+
+// "a, b, c, ..." (at most `max` names)
+std::string joined(const std::vector<std::string>& names, std::size_t max = 8);
+
+}  // namespace kme::cli
