@@ -24,6 +24,7 @@ add_library(kme_body STATIC
   src/state.cpp
   src/geometry.cpp
   src/balance.cpp
+  src/motion_balance.cpp
   src/distance.cpp
   src/ik.cpp
   src/scene.cpp

@@ -23,6 +23,7 @@ target_link_libraries(kme PRIVATE kme::core kme::client kme::servo_bus CLI11::CL
 target_compile_definitions(kme PRIVATE KME_VERSION="${KME_CLI_VERSION}")
 # kme ik, balance, robot import need the body layer (MuJoCo); without it they say so
 if(TARGET kme_body)
+  target_sources(kme PRIVATE commands_balance.cpp)
   target_link_libraries(kme PRIVATE kme::body)
   target_compile_definitions(kme PRIVATE KME_HAVE_BODY=1)
 endif()

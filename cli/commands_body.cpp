@@ -1,4 +1,5 @@
-// kme ik: Cartesian posing for scripts, on the robot's body model (kme::body::IkSolver).
+// kme ik: Cartesian posing for scripts, on the robot's body model (kme::body::IkSolver); kme
+// robot import; kme balance (commands_balance.cpp).
 #include "commands_body.hpp"
 
 #include <cmath>
@@ -256,12 +257,13 @@ void add_body_commands(CLI::App& app, std::vector<Command>& commands) {
                 "mass could not be kept); the nearest pose found is printed.");
     commands.push_back({sub, [o] { return run_ik(*o); }});
   }
+  add_balance_command(app, commands);
 }
 
 #else   // built without MuJoCo (KME_WITH_MUJOCO=OFF): the commands exist and say so
 
 void add_body_commands(CLI::App& app, std::vector<Command>& commands) {
-  for (const char* name : {"ik"}) {
+  for (const char* name : {"ik", "balance"}) {
     auto* sub = app.add_subcommand(name, "(not available: this kme was built without MuJoCo)");
     sub->allow_extras();
     commands.push_back({sub, [name] {

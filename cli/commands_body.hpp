@@ -6,5 +6,8 @@
 namespace kme::cli {
 
 void add_body_commands(CLI::App& app, std::vector<Command>& commands);  // ik, balance, robot import
+#if KME_HAVE_BODY
+void add_balance_command(CLI::App& app, std::vector<Command>& commands);  // commands_balance.cpp
+#endif
 
 }  // namespace kme::cli

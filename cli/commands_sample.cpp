@@ -59,6 +59,25 @@ PlaybackMotion played_motion(const Motion& motion, const RobotDescription* robot
   return playback_motion(motion, p);
 }
 
+ModelInput load_for_model(const std::string& file, const std::string& robot_name, const std::string& format,
+                          const char* command) {
+  ModelInput in;
+  in.loaded = load_motion(file, robot_option(robot_name), format_option(format, "--format"));
+  const auto& read = in.loaded.read.diagnostics;
+  if (!in.loaded.read.motion) fail(error_line(read, file));
+  if (read.has_errors()) {
+    print_warnings(read, file);
+    fail(error_line(read, file) + "; not " + command);
+  }
+  print_warnings(read, file);
+  if (!in.loaded.robot())
+    fail(file + ": the robot is not known (" + in.loaded.robot_note + "); its limits and velocities decide the motion, "
+                "say --robot NAME|FILE");
+  if (in.motion().joints != in.robot().joint_names())
+    fail(file + ": the motion's joints are not those of robot " + in.robot().name);
+  return in;
+}
+
 namespace {
 
 // --start-pose: a JSON object joint name -> radians (what `kme capture --json` prints), or a list
@@ -101,31 +120,6 @@ std::vector<double> read_start_pose(const std::string& path, const RobotDescript
   return pose;
 }
 
-// the motion and its robot, which these commands cannot do without
-struct ModelInput {
-  LoadedMotion loaded;
-  const Motion& motion() const { return *loaded.read.motion; }
-  const RobotDescription& robot() const { return *loaded.robot(); }
-};
-
-ModelInput load_for_model(const std::string& file, const std::string& robot_name, const std::string& format,
-                          const char* command) {
-  ModelInput in;
-  in.loaded = load_motion(file, robot_option(robot_name), format_option(format, "--format"));
-  const auto& read = in.loaded.read.diagnostics;
-  if (!in.loaded.read.motion) fail(error_line(read, file));
-  if (read.has_errors()) {
-    print_warnings(read, file);
-    fail(error_line(read, file) + "; not " + command);
-  }
-  print_warnings(read, file);
-  if (!in.loaded.robot())
-    fail(file + ": the robot is not known (" + in.loaded.robot_note + "); its limits and velocities decide the motion, "
-                "say --robot NAME|FILE");
-  if (in.motion().joints != in.robot().joint_names())
-    fail(file + ": the motion's joints are not those of robot " + in.robot().name);
-  return in;
-}
 
 // ---- kme sample -------------------------------------------------------------------------------
 

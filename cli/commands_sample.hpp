@@ -28,6 +28,17 @@ void add_playback_options(CLI::App* sub, PlaybackCli& o, bool with_speed = true)
 PlaybackMotion played_motion(const Motion& motion, const RobotDescription* robot, const PlaybackCli& o,
                              const std::string& file);
 
+// the motion and its robot, which the commands on a motion's trajectory cannot do without
+struct ModelInput {
+  LoadedMotion loaded;
+  const Motion& motion() const { return *loaded.read.motion; }
+  const RobotDescription& robot() const { return *loaded.robot(); }
+};
+// reads FILE for the robot (--robot, else the one it names or matches); fails when it cannot be
+// read, has errors, names no known robot or not that robot's joints ("...; not <command>")
+ModelInput load_for_model(const std::string& file, const std::string& robot_name, const std::string& format,
+                          const char* command);
+
 void add_model_commands(CLI::App& app, std::vector<Command>& commands);  // sample, compile
 
 }  // namespace kme::cli

@@ -157,4 +157,48 @@ TEST_F(CliBody, RobotImportOfAMissingFileSaysSo) {
   EXPECT_THAT(usage.err, HasSubstr("ROBOT is required"));
 }
 
+// ---- kme balance --------------------------------------------------------------------------
+
+TEST_F(CliBody, BalanceOfEveryPoseAndAlongPlayback) {
+  const std::string squat = std::string(KME_DATA_DIR) + "/motions/squat.kmotion";
+  auto r = kme({"balance", squat, "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json doc = parse(r.out);
+  EXPECT_EQ(doc["robot"], "nao-rc");
+  ASSERT_EQ(doc["poses"].size(), 4u);
+  for (const auto& p : doc["poses"]) {
+    EXPECT_GT(p["margin"].get<double>(), 0.03) << p.dump();
+    EXPECT_EQ(p["support"].size(), 2u) << p.dump();
+  }
+  EXPECT_EQ(doc["poses"][1]["name"], "squat down");
+  EXPECT_DOUBLE_EQ(doc["poses"][1]["time"].get<double>(), 1.5);
+  EXPECT_EQ(doc["playback"]["rate"], 50.0);
+  EXPECT_EQ(doc["playback"]["outside_s"], 0.0);
+  EXPECT_LE(doc["playback"]["lowest_margin"].get<double>(), doc["poses"][1]["margin"].get<double>() + 1e-12);
+
+  auto text = kme({"balance", squat});
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("squat down"));
+  EXPECT_THAT(text.out, HasSubstr("LFoot + RFoot"));
+  EXPECT_THAT(text.out, HasSubstr("along playback (50 Hz, 3.50 s): lowest"));
+  // a pose standing on one leg with the CoM outside the sole: exit 3 below the margin asked for
+  json motion = parse(kme::testing::slurp(squat));
+  auto& values = motion["poses"][1]["values"];
+  values[14] = -0.9;  // RHipPitch, RKneePitch, RAnklePitch: the right foot lifted
+  values[15] = 1.8;
+  values[16] = -0.9;
+  values[8] = -0.45;  // the left leg straight
+  values[9] = 0.9;
+  values[10] = -0.45;
+  spit(path("lift.kmotion"), motion.dump());
+  auto lift = kme({"balance", path("lift.kmotion"), "--min-margin", "10"});
+  EXPECT_EQ(lift.code, 3) << lift.err;
+  EXPECT_THAT(lift.err, HasSubstr("the margin falls below 10 mm at pose 2 (lowest "));
+  EXPECT_THAT(lift.out, HasSubstr("RFoot"));
+  auto usage = kme({"balance", squat, "--rate", "0"});
+  EXPECT_EQ(usage.code, 2);
+  auto missing = kme({"balance", path("nothing.kmotion")});
+  EXPECT_EQ(missing.code, 1);
+}
+
 }  // namespace
