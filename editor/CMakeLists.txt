@@ -14,6 +14,7 @@ set(KME_EDITOR_SOURCES
   src/main_window.cpp
   src/file_actions.cpp
   src/editor_actions.cpp
+  src/simulator_menu.cpp
   src/panels/slider_panel.cpp
   src/panels/coupling_panel.cpp
   src/panels/connection_panel.cpp
@@ -31,9 +32,31 @@ set_target_properties(kme_editor_lib PROPERTIES AUTOMOC ON)
 target_include_directories(kme_editor_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(kme_editor_lib PUBLIC kme::core kme::client Qt6::Widgets Qt6::Network)
 
+# the 3D view (the body layer: MuJoCo's model and renderer) in its own library, so the editor's
+# core never depends on MuJoCo; the program has it when the body layer is built
+if(TARGET kme_body)
+  find_package(Qt6 6.2 COMPONENTS OpenGL OpenGLWidgets)
+endif()
+if(TARGET kme_body AND NOT Qt6OpenGLWidgets_FOUND)
+  message(WARNING "kme-editor: no 3D view (Qt's OpenGL module is missing: apt install libqt6opengl6-dev)")
+elseif(TARGET kme_body)
+  add_library(kme_editor_body STATIC
+    src/body_view/body_scene.cpp
+    src/body_view/body_view.cpp
+    src/body_view/body_dock.cpp
+  )
+  set_target_properties(kme_editor_body PROPERTIES AUTOMOC ON)
+  target_include_directories(kme_editor_body PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(kme_editor_body PUBLIC kme_editor_lib kme::body Qt6::OpenGL Qt6::OpenGLWidgets)
+endif()
+
 add_executable(kme-editor src/main.cpp)
 set_target_properties(kme-editor PROPERTIES AUTOMOC ON)
 target_link_libraries(kme-editor PRIVATE kme_editor_lib)
+if(TARGET kme_editor_body)
+  target_link_libraries(kme-editor PRIVATE kme_editor_body)
+  target_compile_definitions(kme-editor PRIVATE KME_HAVE_BODY_VIEW=1)
+endif()
 install(TARGETS kme-editor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(KME_BUILD_TESTS)
@@ -57,4 +80,27 @@ if(KME_BUILD_TESTS)
   set_tests_properties(editor_test PROPERTIES
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
     TIMEOUT 300)
+endif()
+
+# the 3D view's tests: its scene and dock on the offscreen platform, and (editor_body_gl_test) the
+# picture MuJoCo renders with software OpenGL under a virtual X server
+if(KME_BUILD_TESTS AND TARGET kme_editor_body)
+  add_executable(editor_body_test tests/body_view_test.cpp tests/test_util.cpp)
+  set_target_properties(editor_body_test PROPERTIES AUTOMOC ON)
+  target_include_directories(editor_body_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(editor_body_test PRIVATE kme_editor_body kme::testing Qt6::Test)
+  target_compile_definitions(editor_body_test PRIVATE KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+  if(TARGET kme-server)
+    add_dependencies(editor_body_test kme-server)
+  endif()
+  add_test(NAME editor_body_test COMMAND editor_body_test)
+  set_tests_properties(editor_body_test PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300 LABELS body)
+  find_program(KME_XVFB_RUN xvfb-run)
+  if(KME_XVFB_RUN)
+    add_test(NAME editor_body_gl_test
+             COMMAND ${KME_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:editor_body_test> rendersTheRobotWithSoftwareOpenGL)
+    set_tests_properties(editor_body_gl_test PROPERTIES ENVIRONMENT "KME_EDITOR_GL=1" TIMEOUT 120 LABELS body)
+  else()
+    message(WARNING "editor_body_gl_test needs xvfb-run (apt install xvfb): the 3D view's rendering is not tested")
+  endif()
 endif()

@@ -10,6 +10,9 @@
 #include "file_actions.hpp"
 #include "kme/client/client.hpp"
 #include "main_window.hpp"
+#if KME_HAVE_BODY_VIEW
+#include "body_view/body_dock.hpp"
+#endif
 
 int main(int argc, char** argv) {
   QApplication app(argc, argv);
@@ -37,6 +40,9 @@ int main(int argc, char** argv) {
   }
 
   kme::editor::MainWindow window;
+#if KME_HAVE_BODY_VIEW
+  kme::editor::installBodyView(&window);
+#endif
   auto* files = window.files();
   if (parser.isSet(robot)) files->chooseRobot(parser.value(robot));
   if (!parser.positionalArguments().isEmpty()) files->openPath(parser.positionalArguments().first());

@@ -32,6 +32,7 @@
 #include "panels/sync_bar.hpp"
 #include "robot_controller.hpp"
 #include "robot_link.hpp"
+#include "simulator_menu.hpp"
 
 namespace kme::editor {
 
@@ -173,6 +174,9 @@ void MainWindow::buildMenus() {
   robot->addSeparator();
   for (QAction* x : {a.sendSliders, a.showRobot}) robot->addAction(x);
 
+  simulator_ = new SimulatorMenu(link_, this);
+  menuBar()->addMenu(simulator_->menu());
+
   auto* help = menuBar()->addMenu(QStringLiteral("&Help"));
   help->addAction(QStringLiteral("Keyboard shortcuts"), this, [this] {
     QString text;
@@ -234,6 +238,9 @@ void MainWindow::wire() {
                                  "name. Choose File > Robot description > %1 to edit for it.")
                       .arg(robot).arg(joints.size()).arg(QString::fromStdString(mine.name)),
                   true);
+  });
+  connect(simulator_, &SimulatorMenu::fellChanged, this, [this](bool fallen, const QString& text) {
+    if (fallen) showMessage(text, true);
   });
   connect(controller_, &RobotController::message, this, &MainWindow::showMessage);
   connect(controller_, &RobotController::cursorChanged, sequence_, &SequencePanel::setCursorRow);

@@ -28,6 +28,7 @@ class SequencePanel;
 class PlaybackPanel;
 class MessagePanel;
 class SyncBar;
+class SimulatorMenu;
 enum class LinkState;
 
 class MainWindow final : public QMainWindow {
@@ -50,6 +51,7 @@ class MainWindow final : public QMainWindow {
   PlaybackPanel* playback() const { return playback_; }
   MessagePanel* messages() const { return messages_; }
   SyncBar* syncBar() const { return syncBar_; }
+  SimulatorMenu* simulator() const { return simulator_; }
 
   void connectTo(const QString& host, int port);
   // offers the autosaves of crashed sessions (called by the constructor)
@@ -84,6 +86,7 @@ class MainWindow final : public QMainWindow {
   PlaybackPanel* playback_ = nullptr;
   MessagePanel* messages_ = nullptr;
   SyncBar* syncBar_ = nullptr;
+  SimulatorMenu* simulator_ = nullptr;
   QSplitter* rightSplit_ = nullptr;
   bool sized_ = false;
   QLabel* linkStatus_ = nullptr;

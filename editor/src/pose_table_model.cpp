@@ -20,6 +20,7 @@ PoseTableModel::PoseTableModel(Document* document, QObject* parent)
   connect(document_, &Document::motionReset, this, [this] {
     beginResetModel();
     cursor_ = -1;
+    balance_ = provider_ ? provider_(document_->motion()) : std::vector<PoseBalance>{};
     endResetModel();
   });
   connect(document_, &Document::robotChanged, this, [this] {
@@ -29,7 +30,22 @@ PoseTableModel::PoseTableModel(Document* document, QObject* parent)
   connect(document_, &Document::motionEdited, this, &PoseTableModel::onMotionEdited);
 }
 
+void PoseTableModel::setBalanceProvider(BalanceProvider provider) {
+  beginResetModel();  // the view shows the column only with a provider
+  provider_ = std::move(provider);
+  balance_ = provider_ ? provider_(document_->motion()) : std::vector<PoseBalance>{};
+  if (balance_.size() != static_cast<std::size_t>(rowCount())) balance_.clear();
+  endResetModel();
+}
+
+void PoseTableModel::refreshBalance() {
+  balance_ = provider_ ? provider_(document_->motion()) : std::vector<PoseBalance>{};
+  if (balance_.size() != static_cast<std::size_t>(rowCount())) balance_.clear();
+  if (rowCount() > 0) emit dataChanged(index(0, balanceColumn), index(rowCount() - 1, balanceColumn));
+}
+
 void PoseTableModel::onMotionEdited(int, bool structural) {
+  if (provider_) balance_ = provider_(document_->motion());
   if (structural) {
     beginResetModel();
     if (cursor_ >= rowCount()) cursor_ = -1;
@@ -64,6 +80,7 @@ QVariant PoseTableModel::data(const QModelIndex& index, int role) const {
   const auto& motion = document_->motion();
   const auto& pose = motion.poses[index.row()];
   const int c = index.column();
+  if (c == balanceColumn) return balanceData(index.row(), role);
   const int j = jointOf(c);
   if (c >= firstJointColumn && (j < 0 || j >= static_cast<int>(pose.values.size()))) return {};
   if (role == Qt::DisplayRole || role == Qt::EditRole) {
@@ -98,6 +115,33 @@ QVariant PoseTableModel::data(const QModelIndex& index, int role) const {
   return {};
 }
 
+QVariant PoseTableModel::balanceData(int row, int role) const {
+  const bool known = row >= 0 && row < static_cast<int>(balance_.size());
+  if (role == Qt::TextAlignmentRole) return int(Qt::AlignRight | Qt::AlignVCenter);
+  if (role == Qt::ToolTipRole) {
+    if (!provider_) return QStringLiteral("the static stability margin needs the robot's body model (its <model>)");
+    if (!known) return {};
+    const auto& b = balance_[row];
+    if (!std::isfinite(b.margin)) return QStringLiteral("no foot touches the ground in this pose");
+    return QStringLiteral("static stability margin standing on its soles: %1 mm (%2, carried by %3)")
+        .arg(1000 * b.margin, 0, 'f', 1)
+        .arg(b.margin >= 0 ? QStringLiteral("the centre of mass is inside the support polygon")
+                           : QStringLiteral("the centre of mass is OUTSIDE the support polygon: it would fall"))
+        .arg(b.support);
+  }
+  if (!known) return role == Qt::DisplayRole ? QVariant(QStringLiteral("–")) : QVariant();
+  const auto& b = balance_[row];
+  if (role == Qt::DisplayRole)
+    return std::isfinite(b.margin) ? QStringLiteral("%1").arg(1000 * b.margin, 0, 'f', 0) : QStringLiteral("none");
+  if (role == Qt::ForegroundRole) return QBrush(b.colour.darker(170));
+  if (role == Qt::BackgroundRole && row != cursor_) {
+    QColor c = b.colour;
+    c.setAlpha(70);
+    return QBrush(c);
+  }
+  return {};
+}
+
 QVariant PoseTableModel::headerData(int section, Qt::Orientation orientation, int role) const {
   if (orientation == Qt::Vertical) {
     if (role == Qt::DisplayRole) return section == cursor_ ? QStringLiteral("▶ %1").arg(section + 1) : QString::number(section + 1);
@@ -117,6 +161,10 @@ QVariant PoseTableModel::headerData(int section, Qt::Orientation orientation, in
   if (role != Qt::DisplayRole && role != Qt::ToolTipRole) return {};
   if (section == nameColumn) return QStringLiteral("Name");
   if (section == timeColumn) return role == Qt::ToolTipRole ? QStringLiteral("transition time from the previous pose") : QStringLiteral("Time (s)");
+  if (section == balanceColumn)
+    return role == Qt::ToolTipRole ? QStringLiteral("static stability margin (mm): the centre of mass over the feet's "
+                                                    "support polygon, standing on its soles; < 0: it would fall")
+                                   : QStringLiteral("Margin\n(mm)");
   if (j < 0 || j >= static_cast<int>(joints.size())) return {};
   const QString name = QString::fromStdString(joints[j]);
   if (role == Qt::ToolTipRole)
@@ -133,6 +181,7 @@ QVariant PoseTableModel::headerData(int section, Qt::Orientation orientation, in
 
 Qt::ItemFlags PoseTableModel::flags(const QModelIndex& index) const {
   if (!index.isValid()) return Qt::NoItemFlags;
+  if (index.column() == balanceColumn) return Qt::ItemIsSelectable | Qt::ItemIsEnabled;
   return Qt::ItemIsSelectable | Qt::ItemIsEnabled | Qt::ItemIsEditable;
 }
 

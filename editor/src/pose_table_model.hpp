@@ -1,10 +1,17 @@
 // The pose sequence as a table: name, transition time, one column per joint shown (JointColumns:
 // the user's choice and order). Name, time and values are edited in place; every edit goes
 // through the Document (one undo step each). Values a pose changes against the pose before it
-// are tinted, and so are the headers of joints that move in the motion.
+// are tinted, and so are the headers of joints that move in the motion. A balance column shows each
+// pose's static stability margin where a provider computes it (the 3D view's body model).
 #pragma once
 
+#include <functional>
+#include <vector>
+
 #include <QAbstractTableModel>
+#include <QColor>
+
+#include "kme/motion.hpp"
 
 namespace kme::editor {
 
@@ -14,7 +21,20 @@ class JointColumns;
 class PoseTableModel final : public QAbstractTableModel {
   Q_OBJECT
  public:
-  enum Column { nameColumn = 0, timeColumn = 1, firstJointColumn = 2 };
+  enum Column { nameColumn = 0, timeColumn = 1, balanceColumn = 2, firstJointColumn = 3 };
+
+  // a pose's balance as the body model measures it (motion_balance.hpp)
+  struct PoseBalance {
+    double margin = 0;     // m, < 0: the CoM outside the support polygon; -inf: no support
+    QColor colour;         // the 3D view's colour for it
+    QString support;       // the feet that carry it
+  };
+  // per pose of the motion (one value each, or none when it cannot tell)
+  using BalanceProvider = std::function<std::vector<PoseBalance>(const kme::Motion&)>;
+  void setBalanceProvider(BalanceProvider provider);
+  bool hasBalance() const { return static_cast<bool>(provider_); }
+  const std::vector<PoseBalance>& balance() const { return balance_; }
+  void refreshBalance();
 
   explicit PoseTableModel(Document* document, QObject* parent = nullptr);
   JointColumns* columns() const { return columns_; }
@@ -35,10 +55,13 @@ class PoseTableModel final : public QAbstractTableModel {
 
  private:
   void onMotionEdited(int focusRow, bool structural);
+  QVariant balanceData(int row, int role) const;
 
   Document* document_;
   JointColumns* columns_;
   int cursor_ = -1;
+  BalanceProvider provider_;
+  std::vector<PoseBalance> balance_;
 };
 
 }  // namespace kme::editor

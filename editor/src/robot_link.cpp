@@ -10,6 +10,7 @@
 #include <QTimer>
 
 #include "kme/client/client.hpp"
+#include "kme/numbers.hpp"
 
 namespace kme::editor {
 
@@ -134,6 +135,34 @@ class LinkWorker final : public QObject {
     if (auto s = conn_.button(name); !s) fail("press the button", s.error());
   }
 
+  // a simulator control; once the server took it, `done` updates what the editor knows of the
+  // simulator (the server's status shows it only from its next cycle on)
+  void simulator(const std::function<kme::client::Status(kme::client::Connection&)>& call, const std::string& what,
+                 const std::function<void(SimStatus&)>& done) {
+    if (!ready()) return;
+    flushTarget();
+    if (auto s = call(conn_); !s) {
+      fail(what, s.error());
+      return readSimStatus();
+    }
+    post([done](RobotLink& l) {
+      done(l.simStatus_);
+      emit l.simStatusChanged(l.simStatus_);
+    });
+  }
+
+  void hand(std::vector<std::pair<std::string, double>> joints, double strength) {
+    if (!ready()) return;
+    for (const auto& [name, angle] : joints)
+      if (auto s = conn_.sim_hand(name, angle, strength); !s) return fail("hold " + name + " by hand", s.error());
+  }
+
+  void release(std::vector<std::string> joints) {
+    if (!ready()) return;
+    for (const auto& name : joints)
+      if (auto s = conn_.sim_release(name); !s) return fail("let go of " + name, s.error());
+  }
+
  private:
   using Clock = std::chrono::steady_clock;
 
@@ -226,6 +255,10 @@ class LinkWorker final : public QObject {
                   .arg(conn_.info().protocol_version),
               true);
     }
+    // the measured pose, for the 3D view's ghost of the live robot
+    if (auto s = conn_.subscribe_pose(measuredHz); !s && s.error().kind != kme::client::Error::Kind::server)
+      return fail("subscribe to the measured pose", s.error());
+    readSimStatus();
     readStiffness();
     if (auto holder = conn_.control()) {
       QString h = QString::fromStdString(*holder);
@@ -234,6 +267,19 @@ class LinkWorker final : public QObject {
     dropped_ = conn_.dropped_errors();
     report(LinkState::connected, QStringLiteral("Connected to %1 (robot %2, server %3)").arg(endpoint(), robot, version));
     ping();
+  }
+
+  // what kind of robot this is (a simulator?) and how its simulated time runs
+  void readSimStatus() {
+    auto st = conn_.status();
+    if (!st) return;
+    const bool simulated = st->fields.count("fallen") > 0;
+    const bool simTime = st->fields.count("paused") > 0 && (st->backend == "sim" || st->backend == "ideal");
+    SimStatus status{simulated, simTime, st->paused, st->time_factor, st->fallen, QString::fromStdString(st->backend)};
+    post([status](RobotLink& l) {
+      l.simStatus_ = status;
+      emit l.simStatusChanged(status);
+    });
   }
 
   void readStiffness() {
@@ -294,6 +340,16 @@ class LinkWorker final : public QObject {
       SensorValues out;
       for (const auto& [k, v] : *values) out.emplace_back(QString::fromStdString(k), v);
       post([out](RobotLink& l) { emit l.sensorsChanged(out); });
+    } else if (auto measured = kme::client::as_joint_values(m, "pose")) {
+      if (measured->size() != conn_.info().joints.size()) return;
+      auto values = fromServer(*measured);
+      post([values](RobotLink& l) { emit l.measuredPoseReceived(values); });
+    } else if (kind == "fell") {
+      const double t = m.fields.size() > 1 ? kme::parse_double(m.fields[1]).value_or(NAN) : NAN;
+      post([t](RobotLink& l) {
+        l.simStatus_.fallen = true;
+        emit l.robotFell(t);
+      });
     } else if (kind == "button") {
       QString name = m.fields.size() > 1 ? QString::fromStdString(m.fields[1]) : QString();
       post([name](RobotLink& l) { emit l.buttonPressed(name); });
@@ -365,12 +421,14 @@ class LinkWorker final : public QObject {
   std::vector<int> toServer_;  // document joint -> server index, -1 absent
   std::vector<double> serverTarget_;  // the last commanded pose streamed (server order)
   static constexpr double targetHz = 25;  // sliders follow a playback smoothly enough
+  static constexpr double measuredHz = 20;  // the 3D view's ghost of the live robot
   std::uint64_t dropped_ = 0;
   Clock::time_point lastAttempt_{}, lastPing_{}, lastSend_{};
 };
 
 RobotLink::RobotLink(QObject* parent) : QObject(parent), thread_(new QThread(this)), worker_(new LinkWorker(this)) {
   qRegisterMetaType<kme::editor::LinkState>();
+  qRegisterMetaType<kme::editor::SimStatus>();
   thread_->setObjectName(QStringLiteral("kme-robot-link"));
   worker_->moveToThread(thread_);
   thread_->start();
@@ -402,6 +460,10 @@ void RobotLink::applyState(LinkState state, const QString& text) {
   if (state != LinkState::connected) {
     stiffness_.assign(joints_.size(), std::numeric_limits<double>::quiet_NaN());
     emit stiffnessChanged();
+    if (simStatus_.simulated || simStatus_.simTime) {
+      simStatus_ = SimStatus{};
+      emit simStatusChanged(simStatus_);
+    }
   }
   emit stateChanged(state, text);
 }
@@ -484,6 +546,45 @@ void RobotLink::takeControl() {
 
 void RobotLink::pressButton(const QString& name) {
   post([n = name.toStdString()](LinkWorker& w) { w.button(n); });
+}
+
+void RobotLink::simReset(SimPlacement placement) {
+  const auto how = placement == SimPlacement::faceUp     ? kme::client::SimPlacement::face_up
+                   : placement == SimPlacement::faceDown ? kme::client::SimPlacement::face_down
+                                                         : kme::client::SimPlacement::standing;
+  post([how](LinkWorker& w) {
+    w.simulator([how](kme::client::Connection& c) { return c.sim_reset(how); }, "reset the simulator",
+                [how](SimStatus& s) { s.fallen = how != kme::client::SimPlacement::standing; });
+  });
+}
+
+void RobotLink::simPause(bool pause) {
+  post([pause](LinkWorker& w) {
+    w.simulator([pause](kme::client::Connection& c) { return c.sim_pause(pause); },
+                pause ? "pause the simulation" : "resume the simulation", [pause](SimStatus& s) { s.paused = pause; });
+  });
+}
+
+void RobotLink::simTimeFactor(double factor) {
+  post([factor](LinkWorker& w) {
+    w.simulator([factor](kme::client::Connection& c) { return c.sim_time_factor(factor); },
+                "change the simulation's pace", [factor](SimStatus& s) { s.timeFactor = factor; });
+  });
+}
+
+void RobotLink::simHand(const std::vector<std::pair<int, double>>& joints, double strength) {
+  std::vector<std::pair<std::string, double>> named;
+  for (const auto& [j, angle] : joints)
+    if (j >= 0 && j < static_cast<int>(joints_.size()) && std::isfinite(angle)) named.emplace_back(joints_[j], angle);
+  post([named, strength](LinkWorker& w) { w.hand(named, strength); });
+}
+
+void RobotLink::simRelease(const std::vector<int>& joints) {
+  std::vector<std::string> named;
+  for (int j : joints)
+    if (j >= 0 && j < static_cast<int>(joints_.size())) named.push_back(joints_[j]);
+  if (joints.empty()) named.push_back("all");
+  post([named](LinkWorker& w) { w.release(named); });
 }
 
 }  // namespace kme::editor

@@ -37,6 +37,18 @@ QString toString(LinkState state);
 
 using SensorValues = std::vector<std::pair<QString, double>>;
 
+// what the server said of its simulator at connect and after each simulator control
+struct SimStatus {
+  bool simulated = false;  // the sim backend: physics, falls, hands, lying down
+  bool simTime = false;    // simulated time (sim or ideal): pause and pace
+  bool paused = false;
+  double timeFactor = 1;
+  bool fallen = false;
+  QString backend;
+};
+
+enum class SimPlacement { standing, faceUp, faceDown };
+
 class RobotLink final : public QObject {
   Q_OBJECT
  public:
@@ -73,6 +85,16 @@ class RobotLink final : public QObject {
   void takeControl();
   void pressButton(const QString& name);  // simulate a robot button (tests, demos)
 
+  // ---- the simulator (docs/protocol.md: sim_reset, sim_pause, sim_time_factor, sim_hand) ----
+  const SimStatus& simStatus() const { return simStatus_; }
+  void simReset(SimPlacement placement);
+  void simPause(bool pause);
+  void simTimeFactor(double factor);
+  // a person's hand pulls these joints (document order) towards their angles; release lets go
+  // (no joints: of every joint)
+  void simHand(const std::vector<std::pair<int, double>>& joints, double strength = 1.0);
+  void simRelease(const std::vector<int>& joints);
+
  signals:
   void stateChanged(kme::editor::LinkState state, const QString& text);
   void serverInfoChanged(const QString& robot, const QStringList& joints, const QString& version);
@@ -80,6 +102,9 @@ class RobotLink final : public QObject {
   void sensorsChanged(const kme::editor::SensorValues& values);
   void poseReceived(int tag, const std::vector<double>& values);  // NaN for joints the server lacks
   void targetReceived(const std::vector<double>& values);         // the commanded pose (NaN: the server lacks it)
+  void measuredPoseReceived(const std::vector<double>& values);   // the measured pose, streamed (20 Hz)
+  void simStatusChanged(const kme::editor::SimStatus& status);
+  void robotFell(double time);                                    // the simulator reports a fall (loop time, s)
   void stiffnessChanged();
   void motionStarted(double seconds);                 // playback or a step has begun
   void progress(int pose, double elapsed, double duration);
@@ -101,6 +126,7 @@ class RobotLink final : public QObject {
   QString serverRobot_;
   std::vector<std::string> joints_;
   std::vector<double> stiffness_;
+  SimStatus simStatus_;
 
   // the coalescing slot, shared with the worker
   std::mutex targetMutex_;
@@ -116,3 +142,4 @@ class RobotLink final : public QObject {
 }  // namespace kme::editor
 
 Q_DECLARE_METATYPE(kme::editor::LinkState)
+Q_DECLARE_METATYPE(kme::editor::SimStatus)

@@ -178,6 +178,7 @@ void SequencePanel::fitColumns() {
     table_->setColumnWidth(c, std::max(58, width + 14));
   }
   table_->setColumnWidth(PoseTableModel::nameColumn, 150);
+  table_->setColumnHidden(PoseTableModel::balanceColumn, !model_->hasBalance());  // no body model: no margins
 }
 
 void SequencePanel::selectRow(int row) {

@@ -100,21 +100,42 @@ void SliderPanel::setCentreWidget(QWidget* widget) {
   rebuild();
 }
 
+// a chain's box in its colour; the selected one (from the 3D view) with a thicker, darker frame
+QString SliderPanel::chainStyle(const QColor& colour, bool selected) {
+  return QStringLiteral("QGroupBox { border: %6px solid %1; border-radius: 5px; margin-top: 1.3em;"
+                        " background: rgba(%2, %3, %4, %7); font-weight: bold; }"
+                        "QGroupBox::title { subcontrol-origin: margin; left: 8px; padding: 0 4px;"
+                        " color: %5; }")
+      .arg(selected ? colour.darker(140).name() : colour.name())
+      .arg(colour.red())
+      .arg(colour.green())
+      .arg(colour.blue())
+      .arg(colour.darker(160).name())
+      .arg(selected ? 4 : 2)
+      .arg(selected ? 70 : 28);
+}
+
+void SliderPanel::selectChain(int chain) {
+  const auto& robot = document_->robot();
+  if (chain >= static_cast<int>(robot.chains.size())) chain = -1;
+  selectedChain_ = chain;
+  for (std::size_t c = 0; c < robot.chains.size(); ++c) {
+    auto* box = body_ ? body_->findChild<QWidget*>(QStringLiteral("chain_") + QString::fromStdString(robot.chains[c].name))
+                      : nullptr;
+    if (!box) continue;
+    box->setStyleSheet(chainStyle(toQColor(robot.chains[c].color), static_cast<int>(c) == chain));
+    if (static_cast<int>(c) == chain) scroll_->ensureWidgetVisible(box, 8, 8);
+  }
+  emit chainSelected(chain);
+}
+
 QWidget* SliderPanel::makeChainBox(int c) {
   const auto& robot = document_->robot();
   const auto& chain = robot.chains[c];
   const QColor colour = toQColor(chain.color);
   auto* box = new QGroupBox(QString::fromStdString(chain.name) + sideText(chain));
   box->setObjectName(QStringLiteral("chain_") + QString::fromStdString(chain.name));
-  box->setStyleSheet(QStringLiteral("QGroupBox { border: 2px solid %1; border-radius: 5px; margin-top: 1.3em;"
-                                    " background: rgba(%2, %3, %4, 28); font-weight: bold; }"
-                                    "QGroupBox::title { subcontrol-origin: margin; left: 8px; padding: 0 4px;"
-                                    " color: %5; }")
-                         .arg(colour.name())
-                         .arg(colour.red())
-                         .arg(colour.green())
-                         .arg(colour.blue())
-                         .arg(colour.darker(160).name()));
+  box->setStyleSheet(chainStyle(colour, false));
   auto* grid = new QGridLayout(box);
   grid->setContentsMargins(8, 6, 8, 6);
   grid->setVerticalSpacing(3);
@@ -175,6 +196,7 @@ void SliderPanel::rebuild() {
   }
   const auto& robot = document_->robot();
   rows_.assign(robot.size(), Row{});
+  selectedChain_ = -1;
   body_ = new QWidget;
   auto* grid = new QGridLayout(body_);
   grid->setHorizontalSpacing(10);

@@ -9,6 +9,7 @@
 
 #include <QWidget>
 
+class QColor;
 class QDoubleSpinBox;
 class QGridLayout;
 class QLabel;
@@ -37,6 +38,12 @@ class SliderPanel final : public QWidget {
 
   static constexpr double sliderScale = 1000.0;  // slider units per radian
   QSize sizeHint() const override;  // the whole body when it fits (the scroll area caps its hint)
+  // a chain picked in the 3D view: its box stands out and scrolls into view (-1: none)
+  void selectChain(int chain);
+  int selectedChain() const { return selectedChain_; }
+
+ signals:
+  void chainSelected(int chain);
 
  protected:
   // the mouse wheel scrolls the panel; it changes a slider, field or drop-down only when that has focus
@@ -51,6 +58,7 @@ class SliderPanel final : public QWidget {
   };
   void rebuild();
   QWidget* makeChainBox(int chain);
+  static QString chainStyle(const QColor& colour, bool selected);
   void refreshValues();
   void refreshCouplings();
   void refreshMarks();
@@ -63,6 +71,7 @@ class SliderPanel final : public QWidget {
   QWidget* centre_ = nullptr;
   std::vector<Row> rows_;  // by joint (wire order)
   bool updating_ = false;
+  int selectedChain_ = -1;
 };
 
 }  // namespace kme::editor

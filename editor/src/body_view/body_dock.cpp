@@ -1,0 +1,262 @@
+// body_dock.cpp - the 3D view's dock: scene, view, toolbar, and what they follow.
+#include "body_dock.hpp"
+
+#include <cmath>
+
+#include <QAction>
+#include <QMenuBar>
+#include <QToolBar>
+#include <QVBoxLayout>
+
+#include "body_scene.hpp"
+#include "body_view.hpp"
+#include "document.hpp"
+#include "kme/body/motion_balance.hpp"
+#include "kme/body/scene.hpp"
+#include "kme/interpolation/trajectory.hpp"
+#include "main_window.hpp"
+#include "panels/sequence_panel.hpp"
+#include "panels/slider_panel.hpp"
+#include "pose_table_model.hpp"
+#include "robot_link.hpp"
+#include "simulator_menu.hpp"
+
+namespace kme::editor {
+
+namespace {
+
+constexpr double kLiveChange = 1e-4;  // rad: a live pose closer than this to the last is not redrawn
+
+QColor to_qcolor(const std::array<float, 4>& c) { return QColor::fromRgbF(c[0], c[1], c[2]); }
+
+QString support_text(const body::BodyModel& model, const body::Balance& b) {
+  QStringList feet;
+  for (int f : b.support.feet) feet << QString::fromStdString(model.feet()[static_cast<std::size_t>(f)].name);
+  return feet.isEmpty() ? QStringLiteral("no foot on the ground") : feet.join(QStringLiteral(" + "));
+}
+
+// the pose table's balance column: every pose as the robot holds it, standing on its soles
+PoseTableModel::BalanceProvider balance_provider(body::BodyModelPtr model) {
+  return [model](const kme::Motion& motion) {
+    std::vector<PoseTableModel::PoseBalance> out;
+    const RobotDescription& robot = model->robot();
+    if (motion.poses.empty() || motion.joints != robot.joint_names()) return out;
+    const Trajectory t = resolve(motion, joint_limits(robot));
+    const body::MotionBalance b = body::motion_balance(model, t, 0);
+    out.assign(motion.poses.size(), {});
+    std::vector<bool> seen(motion.poses.size(), false);
+    for (std::size_t s = 0; s < b.poses.size(); ++s) {
+      const std::size_t p = b.pose[s];
+      if (p >= out.size()) continue;
+      out[p] = {b.poses[s].margin, to_qcolor(body::margin_colour(b.poses[s].margin)), support_text(*model, b.poses[s])};
+      seen[p] = true;
+    }
+    for (bool s : seen)
+      if (!s) return std::vector<PoseTableModel::PoseBalance>{};
+    return out;
+  };
+}
+
+}  // namespace
+
+BodyDock::BodyDock(MainWindow* window) : QDockWidget(QStringLiteral("3D View"), window), window_(window) {
+  setObjectName(QStringLiteral("bodyDock"));
+  setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable | QDockWidget::DockWidgetClosable);
+  auto* content = new QWidget;
+  auto* layout = new QVBoxLayout(content);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->setSpacing(2);
+  tools_ = new QToolBar;
+  tools_->setIconSize(QSize(16, 16));
+  tools_->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  auto preset = [this](const QString& text, BodyScene::Preset p, const QString& tip) {
+    auto* a = tools_->addAction(text, this, [this, p] { applyPreset(static_cast<int>(p)); });
+    a->setToolTip(tip);
+    a->setObjectName(QStringLiteral("actionView") + text);
+  };
+  preset(QStringLiteral("Front"), BodyScene::Preset::front, QStringLiteral("from the front: its left side on your right"));
+  preset(QStringLiteral("Side"), BodyScene::Preset::side, QStringLiteral("from its left side"));
+  preset(QStringLiteral("Top"), BodyScene::Preset::top, QStringLiteral("from above"));
+  preset(QStringLiteral("3/4"), BodyScene::Preset::three_quarter, QStringLiteral("from its front right, a little above"));
+  tools_->addSeparator();
+  ghost_ = tools_->addAction(QStringLiteral("Live ghost"));
+  ghost_->setObjectName(QStringLiteral("actionGhost"));
+  ghost_->setCheckable(true);
+  ghost_->setChecked(true);
+  ghost_->setToolTip(QStringLiteral("show the connected robot's measured pose as a blue ghost"));
+  connect(ghost_, &QAction::toggled, this, [this] {
+    if (scene_ && !ghost_->isChecked()) scene_->clearLive();
+    if (ghost_->isChecked() && !live_.empty()) showLive(live_);
+    refreshInfo();
+    view_->update();
+  });
+  layout->addWidget(tools_);
+  view_ = new BodyView;
+  view_->setToolTip(QStringLiteral("left drag: turn (on the robot: move that body) · right drag: move · wheel: zoom · "
+                                   "click a body: its chain's sliders · Shift+drag: turn"));
+  layout->addWidget(view_, 1);
+  setWidget(content);
+
+  Document* doc = window_->document();
+  RobotLink* link = window_->link();
+  connect(doc, &Document::poseChanged, this, &BodyDock::showPose);
+  connect(doc, &Document::robotChanged, this, &BodyDock::rebuildScene);
+  connect(link, &RobotLink::measuredPoseReceived, this, [this](const std::vector<double>& v) {
+    live_ = v;
+    if (ghost_->isChecked()) showLive(v);
+  });
+  connect(link, &RobotLink::sensorsChanged, this, [this](const SensorValues& values) {
+    double roll = NAN, pitch = NAN;
+    for (const auto& [name, v] : values) {
+      if (name == QLatin1String("angle.x")) roll = v;
+      if (name == QLatin1String("angle.y")) pitch = v;
+    }
+    if (std::isfinite(roll) && std::isfinite(pitch)) torso_ = std::array<double, 2>{roll, pitch};
+  });
+  connect(link, &RobotLink::stateChanged, this, [this](LinkState state) {
+    if (state == LinkState::connected) return;
+    live_.clear();
+    torso_.reset();
+    if (scene_) scene_->clearLive();
+    view_->setBanner({});
+    refreshInfo();
+    view_->update();
+  });
+  connect(window_->simulator(), &SimulatorMenu::fellChanged, this, [this](bool fallen) {
+    view_->setBanner(fallen ? QStringLiteral("⚠ The robot fell<br><span style=\"font-weight:normal\">Simulator ▸ Stand Up</span>")
+                            : QString());
+  });
+  connect(view_, &BodyView::bodyClicked, this, &BodyDock::selectBody);
+  connect(view_, &BodyView::viewChanged, this, [this] { cameraMoved_ = true; });
+  // a new size keeps the whole robot in view until the user moves the camera
+  connect(view_, &BodyView::resized, this, [this] {
+    if (!cameraMoved_) applyPreset(preset_);
+  });
+  connect(window_->sliders(), &SliderPanel::chainSelected, this, [this](int chain) {
+    if (!scene_ || scene_->highlightChain() == chain) return;
+    scene_->setHighlightChain(chain);
+    view_->update();
+  });
+  rebuildScene();
+}
+
+BodyDock::~BodyDock() { view_->setScene(nullptr); }
+
+void BodyDock::rebuildScene() {
+  const RobotDescription& robot = window_->document()->robot();
+  view_->setScene(nullptr);
+  std::string error;
+  scene_ = BodyScene::create(robot, &error);
+  auto* table = window_->sequence()->model();
+  if (!scene_) {
+    const QString why = robot.model_file.empty()
+                            ? QStringLiteral("Robot %1 has no body model: its description names no <model> (MJCF or URDF). "
+                                             "'kme robot import MODEL.xml' writes a description with one.")
+                                  .arg(QString::fromStdString(robot.name))
+                            : QStringLiteral("The body model of robot %1 did not load: %2")
+                                  .arg(QString::fromStdString(robot.name), QString::fromStdString(error));
+    view_->setScene(nullptr, why);
+    table->setBalanceProvider({});
+    refreshInfo();
+    return;
+  }
+  view_->setScene(scene_.get());
+  table->setBalanceProvider(balance_provider(scene_->model()));
+  showPose();
+  applyPreset(static_cast<int>(BodyScene::Preset::front));
+  if (!live_.empty() && ghost_->isChecked() && live_.size() == robot.size()) showLive(live_);
+}
+
+void BodyDock::applyPreset(int preset) {
+  preset_ = preset;
+  cameraMoved_ = false;
+  if (!scene_) return;
+  scene_->setPreset(static_cast<BodyScene::Preset>(preset), view_->aspect());
+  view_->update();
+}
+
+void BodyDock::showPose() {
+  if (!scene_) return;
+  shown_ = window_->document()->pose();
+  scene_->setPose(shown_);
+  refreshInfo();
+  view_->update();
+}
+
+void BodyDock::showLive(const std::vector<double>& values) {
+  if (!scene_ || values.size() != scene_->model()->robot().size()) return;
+  // an idle robot streams the same pose: no new picture
+  if (scene_->hasLive()) {
+    const std::vector<double> now = scene_->live().pose();
+    bool same = now.size() == values.size() && torso_.has_value() == shownTorso_.has_value();
+    for (std::size_t j = 0; same && j < values.size(); ++j)
+      same = !std::isfinite(values[j]) || std::fabs(values[j] - now[j]) < kLiveChange;
+    for (std::size_t k = 0; same && torso_ && k < 2; ++k) same = std::fabs((*torso_)[k] - (*shownTorso_)[k]) < 0.01;
+    if (same) return;
+  }
+  shownTorso_ = torso_;
+  scene_->setLive(values, torso_);
+  refreshInfo();
+  view_->update();
+}
+
+void BodyDock::refreshInfo() {
+  if (!scene_) {
+    view_->setInfo({});
+    return;
+  }
+  const body::Balance& b = scene_->balance();
+  QString text;
+  if (!scene_->model()->feet().empty()) {
+    const QColor c = to_qcolor(body::margin_colour(b.margin)).darker(140);
+    const QString margin = std::isfinite(b.margin) ? QStringLiteral("%1%2 mm").arg(b.margin >= 0 ? "+" : "").arg(1000 * b.margin, 0, 'f', 0)
+                                                   : QStringLiteral("no support");
+    text = QStringLiteral("Margin <b style=\"color:%1\">%2</b> <span style=\"color:#606060\">(%3)</span>")
+               .arg(c.name(), margin, support_text(*scene_->model(), b));
+  }
+  if (scene_->hasLive())
+    text += scene_->liveDiffers()
+                ? QStringLiteral("<br><span style=\"color:#2060D0\">■</span> live robot, where it differs")
+                : QStringLiteral("<br><span style=\"color:#2060D0\">■</span> live robot: as shown");
+  if (!chainText_.isEmpty()) text += QStringLiteral("<br>") + chainText_;
+  view_->setInfo(text);
+}
+
+void BodyDock::selectBody(int body) {
+  if (!scene_) return;
+  const int chain = body > 0 ? scene_->model()->chain_of_body(body) : -1;
+  const auto& robot = scene_->model()->robot();
+  chainText_ = chain >= 0 ? QStringLiteral("chain <b>%1</b> (%2)")
+                                .arg(QString::fromStdString(robot.chains[static_cast<std::size_t>(chain)].name),
+                                     QString::fromStdString(scene_->model()->body_name(body)))
+                          : QString();
+  scene_->setHighlightChain(chain);
+  window_->sliders()->selectChain(chain);
+  refreshInfo();
+  view_->update();
+}
+
+BodyDock* installBodyView(MainWindow* window) {
+  auto* dock = new BodyDock(window);
+  window->addDockWidget(Qt::RightDockWidgetArea, dock);
+  window->resizeDocks({dock}, {275}, Qt::Horizontal);
+  // its toggle in the View menu (made here if the window has none yet)
+  QMenu* view = nullptr;
+  for (QAction* a : window->menuBar()->actions())
+    if (a->menu() && a->text().remove(QLatin1Char('&')) == QLatin1String("View")) view = a->menu();
+  if (!view) {
+    QAction* before = nullptr;
+    for (QAction* a : window->menuBar()->actions())
+      if (a->text().remove(QLatin1Char('&')) == QLatin1String("Help")) before = a;
+    view = new QMenu(QStringLiteral("&View"), window);
+    window->menuBar()->insertMenu(before, view);
+  }
+  QAction* toggle = dock->toggleViewAction();
+  toggle->setText(QStringLiteral("&3D View"));
+  toggle->setShortcut(QKeySequence(QStringLiteral("F3")));
+  toggle->setObjectName(QStringLiteral("action3DView"));
+  view->addAction(toggle);
+  return dock;
+}
+
+}  // namespace kme::editor

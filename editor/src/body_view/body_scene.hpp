@@ -1,0 +1,98 @@
+// What the editor's 3D view draws, without Qt or OpenGL: the robot's body model (kme::body) in the
+// edited pose, the live robot as a ghost, the ground, the centre of mass projected on it and the
+// support polygon coloured by the stability margin; a camera with presets, picking a body under
+// the mouse and the ray through a pixel (for dragging). BodyView renders it with MuJoCo's
+// renderer; the tests use it alone (mjv_ functions need no OpenGL).
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "kme/body/balance.hpp"
+#include "kme/body/state.hpp"
+
+namespace kme::editor {
+
+class BodyScene {
+ public:
+  // nullptr and why when the robot has no model (<model>) or it does not load
+  static std::unique_ptr<BodyScene> create(const RobotDescription& robot, std::string* error);
+  ~BodyScene();
+  BodyScene(const BodyScene&) = delete;
+  BodyScene& operator=(const BodyScene&) = delete;
+
+  const body::BodyModelPtr& model() const { return model_; }
+  const body::BodyState& edited() const { return edited_; }
+  const body::Balance& balance() const { return balance_; }
+
+  // the edited pose (description values, wire order), standing on its soles
+  void setPose(std::span<const double> values);
+  // the live robot (its measured joints; NaN keeps the reference pose's), standing on its soles or,
+  // given the torso's roll and pitch (the IMU's angle.x / angle.y), tilted so and lying on the ground
+  void setLive(std::span<const double> values, std::optional<std::array<double, 2>> torso_roll_pitch = {});
+  void clearLive();
+  bool hasLive() const { return live_shown_; }
+  // some body of the live robot is elsewhere than in the edited pose (then the ghost shows it)
+  bool liveDiffers() const { return live_differs_; }
+  const body::BodyState& live() const { return live_; }
+
+  // the bodies of a chain drawn highlighted (-1: none)
+  void setHighlightChain(int chain) { highlight_ = chain; }
+  int highlightChain() const { return highlight_; }
+
+  // ---- camera ----
+  enum class Preset { front, side, top, three_quarter };
+  // aspect: the view's width / height, so the whole robot fits across too
+  void setPreset(Preset preset, double aspect = 1.0);
+  // mouse moves as fractions of the view's height (MuJoCo's mjv_moveCamera)
+  void rotate(double dx, double dy);
+  void pan(double dx, double dy);
+  void zoom(double amount);  // > 0: closer
+  const mjvCamera& camera() const { return camera_; }
+
+  // ---- the scene for mjr_render: the edited pose, then the ghost, then the balance decor ----
+  void update();
+  mjvScene* scene() { return &scene_; }
+  const mjvScene* scene() const { return &scene_; }
+  const mjvOption& options() const { return options_; }
+  // geoms of the scene that belong to the ghost: [ghostBegin, ghostEnd); only bodies of the live
+  // robot that are elsewhere than the edited pose has them (> 4 mm or 0.04 rad) have one
+  int ghostBegin() const { return ghost_begin_; }
+  int ghostEnd() const { return ghost_end_; }
+
+  // ---- picking (after update(); relx, rely from the bottom left, 0..1; aspect = width / height) ----
+  struct Pick {
+    int body = -1;           // the model's body, -1: none (the ground, or nothing)
+    body::Vec3 point{};      // where the ray met it (world)
+  };
+  Pick pick(double relx, double rely, double aspect) const;
+  // the ray through a pixel: origin and unit direction (world)
+  void ray(double relx, double rely, double aspect, body::Vec3& origin, body::Vec3& direction) const;
+  // where the ray through a pixel meets the plane through `point` facing the camera
+  body::Vec3 onViewPlane(double relx, double rely, double aspect, const body::Vec3& point) const;
+
+  static constexpr std::array<float, 4> kGhostColour{0.25f, 0.55f, 1.0f, 0.35f};
+  static constexpr std::array<float, 4> kHighlightEmission{0.45f, 0.35f, 0.0f, 0.0f};
+
+ private:
+  BodyScene(body::BodyModelPtr model);
+  body::BodyModelPtr model_;
+  body::BodyState edited_, live_;
+  body::Balance balance_;
+  bool live_shown_ = false, live_differs_ = false;
+  std::vector<bool> differs_;  // per body: the live one is elsewhere
+  void compareLive();
+  int highlight_ = -1;
+  mjvCamera camera_;
+  mjvOption options_;
+  mjvScene scene_;
+  int ghost_begin_ = 0, ghost_end_ = 0;
+};
+
+}  // namespace kme::editor

@@ -1,0 +1,248 @@
+// body_view.cpp - MuJoCo's renderer in a QOpenGLWidget.
+#include "body_view.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <QLabel>
+#include <QMouseEvent>
+#include <QOpenGLContext>
+#include <QVBoxLayout>
+#include <QWheelEvent>
+
+#include "body_scene.hpp"
+
+namespace kme::editor {
+
+namespace {
+
+constexpr int kOffscreenStep = 256;  // the offscreen buffer grows in steps of this many pixels
+constexpr double kClickSlop = 4;     // px a click may move and stay a click
+
+// MuJoCo's default error handler ends the program: ours throws, so the view can say what failed
+void throw_mujoco_error(const char* text) { throw std::runtime_error(text ? text : "MuJoCo error"); }
+
+int rounded_up(int v) { return std::max(kOffscreenStep, (v + kOffscreenStep - 1) / kOffscreenStep * kOffscreenStep); }
+
+QLabel* overlay_label(QWidget* parent, const QString& style) {
+  auto* l = new QLabel(parent);
+  l->setAttribute(Qt::WA_TransparentForMouseEvents);
+  l->setStyleSheet(style);
+  l->setTextFormat(Qt::RichText);
+  l->hide();
+  return l;
+}
+
+}  // namespace
+
+BodyView::BodyView(QWidget* parent) : QOpenGLWidget(parent) {
+  setObjectName(QStringLiteral("bodyView"));
+  setMinimumSize(240, 200);
+  setFocusPolicy(Qt::StrongFocus);
+  mjr_defaultContext(&con_);
+  info_ = overlay_label(this, QStringLiteral("QLabel { background: rgba(255,255,255,200); border-radius: 4px; padding: 3px 6px; }"));
+  banner_ = overlay_label(this, QStringLiteral("QLabel { background: rgba(190,20,10,230); color: white; font-weight: bold;"
+                                               " border-radius: 5px; padding: 6px 10px; }"));
+  placeholder_ = overlay_label(this, QStringLiteral("QLabel { color: #404040; padding: 16px; }"));
+  placeholder_->setWordWrap(true);
+  placeholder_->setAlignment(Qt::AlignCenter);
+}
+
+BodyView::~BodyView() {
+  if (context_made_ && context()) {
+    makeCurrent();
+    freeMujocoContext();
+    doneCurrent();
+  }
+}
+
+void BodyView::setScene(BodyScene* scene, const QString& why) {
+  if (context_made_ && context()) {
+    makeCurrent();
+    freeMujocoContext();
+    doneCurrent();
+  }
+  scene_ = scene;
+  context_ready_ = false;
+  placeholder_->setText(why);
+  placeholder_->setVisible(!scene_ && !why.isEmpty());
+  layoutLabels();
+  update();
+}
+
+void BodyView::setInfo(const QString& html) {
+  info_->setText(html);
+  info_->setVisible(!html.isEmpty());
+  layoutLabels();
+}
+
+void BodyView::setBanner(const QString& text) {
+  banner_->setText(text);
+  banner_->setVisible(!text.isEmpty());
+  layoutLabels();
+}
+
+QString BodyView::bannerText() const { return banner_->isHidden() ? QString() : banner_->text(); }
+
+void BodyView::layoutLabels() {
+  info_->adjustSize();
+  info_->move(6, 6);
+  banner_->adjustSize();
+  banner_->move(std::max(6, (width() - banner_->width()) / 2), height() - banner_->height() - 10);
+  placeholder_->setGeometry(rect());
+}
+
+QPointF BodyView::relative(const QPointF& p) const {
+  return {p.x() / std::max(1, width()), 1.0 - p.y() / std::max(1, height())};
+}
+
+double BodyView::aspect() const { return static_cast<double>(std::max(1, width())) / std::max(1, height()); }
+
+void BodyView::initializeGL() {
+  initializeOpenGLFunctions();
+  gl_initialized_ = true;
+  const QSurfaceFormat f = context()->format();
+  // MuJoCo 2.2 draws with the fixed-function pipeline and framebuffer objects
+  if (f.profile() == QSurfaceFormat::CoreProfile)
+    glProblem_ = QStringLiteral("OpenGL core profile: MuJoCo's renderer needs a compatibility context");
+  else if (f.majorVersion() < 3 && !context()->hasExtension("GL_ARB_framebuffer_object"))
+    glProblem_ = QStringLiteral("OpenGL %1.%2 without framebuffer objects: MuJoCo's renderer cannot draw here")
+                     .arg(f.majorVersion())
+                     .arg(f.minorVersion());
+  if (!glProblem_.isEmpty()) {
+    placeholder_->setText(QStringLiteral("The 3D view cannot draw: %1").arg(glProblem_));
+    placeholder_->show();
+  }
+}
+
+void BodyView::makeMujocoContext(int width, int height) {
+  freeMujocoContext();
+  // the offscreen buffer's size comes from the model: a copy with ours
+  mjModel* copy = mj_copyModel(nullptr, scene_->model()->model());
+  if (!copy) return;
+  copy->vis.global.offwidth = off_width_ = rounded_up(width);
+  copy->vis.global.offheight = off_height_ = rounded_up(height);
+  copy->vis.quality.offsamples = 4;
+  auto* previous = mju_user_error;
+  mju_user_error = throw_mujoco_error;
+  try {
+    mjr_makeContext(copy, &con_, mjFONTSCALE_100);
+    context_made_ = true;
+    context_ready_ = true;
+  } catch (const std::exception& e) {
+    glProblem_ = QString::fromUtf8(e.what());
+    placeholder_->setText(QStringLiteral("The 3D view cannot draw: %1").arg(glProblem_));
+    placeholder_->show();
+    context_made_ = true;  // partly made: free it
+    context_ready_ = false;
+  }
+  mju_user_error = previous;
+  mj_deleteModel(copy);
+}
+
+void BodyView::freeMujocoContext() {
+  if (!context_made_) return;
+  mjr_freeContext(&con_);
+  mjr_defaultContext(&con_);
+  context_made_ = context_ready_ = false;
+  off_width_ = off_height_ = 0;
+}
+
+void BodyView::resizeGL(int, int) {
+  layoutLabels();
+  emit resized();
+}
+
+void BodyView::paintGL() {
+  const qreal ratio = devicePixelRatioF();
+  const int w = std::max(1, static_cast<int>(std::lround(width() * ratio)));
+  const int h = std::max(1, static_cast<int>(std::lround(height() * ratio)));
+  if (!scene_ || !glProblem_.isEmpty()) {
+    glClearColor(0.93f, 0.93f, 0.93f, 1);
+    glClear(GL_COLOR_BUFFER_BIT);
+    return;
+  }
+  if (!context_made_ || w > off_width_ || h > off_height_) makeMujocoContext(w, h);
+  if (!context_ready_) return;
+  // MuJoCo renders offscreen, then the picture goes into the widget's framebuffer
+  scene_->update();
+  const mjrRect viewport{0, 0, w, h};
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+  mjr_render(viewport, scene_->scene(), &con_);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, con_.offFBO);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
+  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, defaultFramebufferObject());
+  glViewport(0, 0, w, h);
+  ++frames_;
+}
+
+// ---- the mouse ----------------------------------------------------------------------------------
+
+void BodyView::mousePressEvent(QMouseEvent* event) {
+  if (!scene_) return;
+  pressed_at_ = last_ = event->position();
+  moved_ = false;
+  press_body_ = -1;
+  if (event->button() == Qt::LeftButton) {
+    const QPointF r = relative(event->position());
+    const auto picked = scene_->pick(r.x(), r.y(), aspect());
+    press_body_ = picked.body;
+    grab_ = picked.point;
+    gesture_ = picked.body > 0 && !(event->modifiers() & Qt::ShiftModifier) ? Gesture::drag : Gesture::orbit;
+  } else if (event->button() == Qt::RightButton) {
+    gesture_ = Gesture::pan;
+  } else {
+    gesture_ = Gesture::none;
+  }
+}
+
+void BodyView::mouseMoveEvent(QMouseEvent* event) {
+  if (!scene_ || gesture_ == Gesture::none) return;
+  const QPointF p = event->position();
+  const bool first_move = !moved_ && (std::fabs(p.x() - pressed_at_.x()) + std::fabs(p.y() - pressed_at_.y()) > kClickSlop);
+  if (!moved_ && !first_move) return;
+  moved_ = true;
+  const double dx = (p.x() - last_.x()) / std::max(1, height());
+  const double dy = (p.y() - last_.y()) / std::max(1, height());
+  last_ = p;
+  switch (gesture_) {
+    case Gesture::orbit:
+      scene_->rotate(dx, dy);
+      emit viewChanged();
+      break;
+    case Gesture::pan:
+      scene_->pan(dx, dy);
+      emit viewChanged();
+      break;
+    case Gesture::drag: {
+      if (first_move) emit dragStarted(press_body_, grab_);
+      const QPointF r = relative(p);
+      emit dragMoved(scene_->onViewPlane(r.x(), r.y(), aspect(), grab_));
+      break;
+    }
+    case Gesture::none:
+      break;
+  }
+  update();
+}
+
+void BodyView::mouseReleaseEvent(QMouseEvent* event) {
+  if (!scene_) return;
+  const Gesture g = gesture_;
+  gesture_ = Gesture::none;
+  if (event->button() == Qt::LeftButton && !moved_) {
+    emit bodyClicked(press_body_);
+    return;
+  }
+  if (g == Gesture::drag && moved_) emit dragFinished();
+}
+
+void BodyView::wheelEvent(QWheelEvent* event) {
+  if (!scene_) return;
+  scene_->zoom(0.05 * event->angleDelta().y() / 120.0);
+  emit viewChanged();
+  update();
+}
+
+}  // namespace kme::editor

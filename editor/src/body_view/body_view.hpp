@@ -1,0 +1,88 @@
+// The 3D view's widget: MuJoCo's renderer (mjr_) inside a QOpenGLWidget. MuJoCo draws into its
+// own offscreen framebuffer (its window path would bind framebuffer 0, which is not Qt's), which
+// is then blitted into the widget's; works with software OpenGL (Mesa llvmpipe under Xvfb).
+//
+// Mouse: left drag on the robot drags that body (signals; CartesianDrag turns them into poses),
+// left drag elsewhere (or with Shift) orbits, right drag pans, the wheel zooms; a click on a body
+// selects its chain. Renders only when asked (update()), so an idle editor costs nothing.
+#pragma once
+
+#include <QOpenGLExtraFunctions>
+#include <QOpenGLWidget>
+
+#include <mujoco/mujoco.h>
+
+#include "kme/body/state.hpp"
+
+class QLabel;
+
+namespace kme::editor {
+
+class BodyScene;
+
+class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
+  Q_OBJECT
+ public:
+  explicit BodyView(QWidget* parent = nullptr);
+  ~BodyView() override;
+
+  // the scene drawn (not owned; nullptr: none, with `why` shown instead)
+  void setScene(BodyScene* scene, const QString& why = {});
+  BodyScene* scene() const { return scene_; }
+
+  // a line over the picture's top left (the margin, what is shown), and a banner (a fall; empty: none)
+  void setInfo(const QString& html);
+  void setBanner(const QString& text);
+  QString bannerText() const;
+
+  // OpenGL state: "" while fine, else what went wrong (no OpenGL, a renderer MuJoCo cannot use)
+  QString glProblem() const { return glProblem_; }
+  bool rendering() const { return context_ready_; }
+  quint64 framesRendered() const { return frames_; }
+  // the picture in the widget's coordinates for (relx, rely) as MuJoCo wants them
+  QPointF relative(const QPointF& widgetPos) const;
+  double aspect() const;
+
+ signals:
+  void bodyClicked(int body);
+  // a drag of a robot body: grabbed at `point` (world); moved: where the grab point should go
+  void dragStarted(int body, const kme::body::Vec3& point);
+  void dragMoved(const kme::body::Vec3& target);
+  void dragFinished();
+  void viewChanged();  // the camera moved
+  void resized();
+
+ protected:
+  void initializeGL() override;
+  void resizeGL(int w, int h) override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+
+ private:
+  void makeMujocoContext(int width, int height);
+  void freeMujocoContext();
+  void layoutLabels();
+
+  BodyScene* scene_ = nullptr;
+  mjrContext con_;
+  bool context_made_ = false, context_ready_ = false, gl_initialized_ = false;
+  int off_width_ = 0, off_height_ = 0;
+  QString glProblem_;
+  quint64 frames_ = 0;
+  QLabel* info_ = nullptr;
+  QLabel* banner_ = nullptr;
+  QLabel* placeholder_ = nullptr;
+
+  // the mouse
+  enum class Gesture { none, orbit, pan, drag };
+  Gesture gesture_ = Gesture::none;
+  QPointF pressed_at_, last_;
+  bool moved_ = false;
+  int press_body_ = -1;
+  kme::body::Vec3 grab_{};
+};
+
+}  // namespace kme::editor

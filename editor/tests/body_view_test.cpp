@@ -1,0 +1,367 @@
+// editor_body_test: the 3D view. Its scene without OpenGL (poses, ghost, presets, picking), the
+// dock in the main window (following the document, scrubbing, the balance column, chain
+// selection, robots without a model), the simulator menu against a real kme-server on the MuJoCo
+// Nao (lying down, the ghost, the fall alert), and, with KME_EDITOR_GL=1 (under Xvfb: ctest runs
+// it so), the picture MuJoCo renders into the widget with software OpenGL.
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QImage>
+#include <QStandardPaths>
+#include <QStyleFactory>
+#include <QTableView>
+#include <QTest>
+
+#include "body_view/body_dock.hpp"
+#include "body_view/body_scene.hpp"
+#include "body_view/body_view.hpp"
+#include "document.hpp"
+#include "file_actions.hpp"
+#include "kme/body/geometry.hpp"
+#include "kme/body/motion_balance.hpp"
+#include "kme/client/client.hpp"
+#include "kme/interpolation/trajectory.hpp"
+#include "kme/testing/server_process.hpp"
+#include "main_window.hpp"
+#include "panels/message_panel.hpp"
+#include "panels/sequence_panel.hpp"
+#include "panels/slider_panel.hpp"
+#include "pose_table_model.hpp"
+#include "robot_link.hpp"
+#include "simulator_menu.hpp"
+#include "test_util.hpp"
+
+namespace kme::editor::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+kme::RobotDescription nao() { return *kme::find_robot("nao-rc").robot; }
+
+std::unique_ptr<BodyScene> naoScene() {
+  std::string error;
+  auto s = BodyScene::create(nao(), &error);
+  if (!s) qWarning("%s", error.c_str());
+  return s;
+}
+
+// where a world point appears: (relx, rely) from the bottom left, as MuJoCo's picking wants them
+QPointF project(const BodyScene& s, const body::Vec3& p, double aspect) {
+  mjtNum head[3], forward[3], up[3];
+  mjv_cameraInModel(head, forward, up, s.scene());
+  const double right[3] = {forward[1] * up[2] - forward[2] * up[1], forward[2] * up[0] - forward[0] * up[2],
+                           forward[0] * up[1] - forward[1] * up[0]};
+  double x = 0, y = 0, z = 0;
+  for (int k = 0; k < 3; ++k) {
+    x += (p[k] - head[k]) * right[k];
+    y += (p[k] - head[k]) * up[k];
+    z += (p[k] - head[k]) * forward[k];
+  }
+  const mjvGLCamera& c = s.scene()->camera[0];
+  const double halfwidth = 0.5 * aspect * (c.frustum_top - c.frustum_bottom);
+  const double sx = x * c.frustum_near / z, sy = y * c.frustum_near / z;
+  return {0.5 * ((sx - c.frustum_center) / halfwidth + 1), (sy - c.frustum_bottom) / (c.frustum_top - c.frustum_bottom)};
+}
+
+std::unique_ptr<MainWindow> editorWithView(BodyDock** dock) {
+  auto w = std::make_unique<MainWindow>();
+  w->files()->askSave = [](const QString&) { return FileActions::Answer::discard; };
+  *dock = installBodyView(w.get());
+  return w;
+}
+
+void selectRow(MainWindow& w, int row) {
+  auto* view = w.sequence()->table();
+  view->selectionModel()->setCurrentIndex(view->model()->index(row, 0),
+                                          QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+}
+
+bool glWanted() { return qEnvironmentVariable("KME_EDITOR_GL") == QLatin1String("1"); }
+
+}  // namespace
+
+class BodyViewTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void init() { clearRecoveryDir(); }
+
+  void sceneShowsTheEditedPoseStandingWithItsMargin() {
+    auto s = naoScene();
+    QVERIFY(s);
+    const auto robot = nao();
+    s->setPose(robot.rest_pose());
+    body::BodyState alone(s->model());
+    QCOMPARE(s->balance().margin, body::standing_balance(alone, robot.rest_pose()).margin);
+    QVERIFY(s->balance().margin > 0.03);
+    QCOMPARE(s->balance().support.feet.size(), std::size_t(2));
+    s->update();
+    QVERIFY(s->scene()->ngeom > s->model()->model()->ngeom / 2);
+    QCOMPARE(s->ghostEnd() - s->ghostBegin(), 0);
+  }
+
+  void ghostOnlyWhereTheLiveRobotDiffers() {
+    auto s = naoScene();
+    QVERIFY(s);
+    const auto robot = nao();
+    s->setPose(robot.rest_pose());
+    s->setLive(robot.rest_pose());
+    QVERIFY(s->hasLive());
+    QVERIFY(!s->liveDiffers());
+    s->update();
+    QCOMPARE(s->ghostEnd() - s->ghostBegin(), 0);
+    // the live left arm raised: only its bodies get a ghost, translucent blue
+    auto live = robot.rest_pose();
+    live[robot.index_of("LShoulderPitch")] = -1.0;
+    s->setLive(live);
+    QVERIFY(s->liveDiffers());
+    s->update();
+    QVERIFY(s->ghostEnd() > s->ghostBegin());
+    const mjModel* m = s->model()->model();
+    const int larm = robot.chain_index("LArm");
+    for (int i = s->ghostBegin(); i < s->ghostEnd(); ++i) {
+      const mjvGeom& g = s->scene()->geoms[i];
+      QCOMPARE(g.objtype, static_cast<int>(mjOBJ_GEOM));
+      QCOMPARE(s->model()->chain_of_body(m->geom_bodyid[g.objid]), larm);
+      QCOMPARE(g.rgba[3], BodyScene::kGhostColour[3]);
+    }
+    s->clearLive();
+    s->update();
+    QCOMPARE(s->ghostEnd() - s->ghostBegin(), 0);
+  }
+
+  void aFallenLiveRobotLiesOnTheGround() {
+    auto s = naoScene();
+    QVERIFY(s);
+    const auto robot = nao();
+    // on its back: the torso pitched a quarter turn (the IMU's angle.y)
+    s->setLive(robot.rest_pose(), std::array<double, 2>{0.0, -M_PI / 2});
+    const int root = s->model()->root_body();
+    const body::Mat3 r = s->live().body_rotation(root);
+    QVERIFY2(std::fabs(r[8]) < 0.05, "the torso's up axis lies flat");
+    QVERIFY2(r[6] > 0.95, "and its front faces up");
+    double lowest = INFINITY;
+    const mjModel* m = s->model()->model();
+    for (int g = 0; g < m->ngeom; ++g)
+      if (m->geom_bodyid[g] != 0) lowest = std::min(lowest, body::geom_lowest_z(m, s->live().data(), g));
+    QVERIFY(std::fabs(lowest) < 1e-6);
+    QVERIFY(s->liveDiffers());
+    // a small tilt is only the robot standing: drawn on its soles
+    s->setLive(robot.rest_pose(), std::array<double, 2>{0.02, 0.03});
+    QVERIFY(!s->liveDiffers());
+  }
+
+  void presetsFrameTheWholeRobot() {
+    auto s = naoScene();
+    QVERIFY(s);
+    const mjModel* m = s->model()->model();
+    for (double aspect : {0.35, 1.0, 1.8}) {
+      for (auto preset : {BodyScene::Preset::front, BodyScene::Preset::side, BodyScene::Preset::top,
+                          BodyScene::Preset::three_quarter}) {
+        s->setPreset(preset, aspect);
+        s->update();
+        for (int b = 1; b < m->nbody; ++b) {
+          const QPointF p = project(*s, s->edited().body_position(b), aspect);
+          QVERIFY2(p.x() > 0.02 && p.x() < 0.98 && p.y() > 0.02 && p.y() < 0.98,
+                   qPrintable(QStringLiteral("body %1 at %2, %3 (preset %4, aspect %5)")
+                                  .arg(QString::fromStdString(s->model()->body_name(b)))
+                                  .arg(p.x())
+                                  .arg(p.y())
+                                  .arg(static_cast<int>(preset))
+                                  .arg(aspect)));
+        }
+      }
+    }
+    // from the front the robot faces you: its left hand on the right of the picture
+    s->setPreset(BodyScene::Preset::front, 1.0);
+    s->update();
+    const int lhand = s->model()->body_id("LWrist");
+    const int rhand = s->model()->body_id("RWrist");
+    QVERIFY(lhand > 0 && rhand > 0);
+    QVERIFY(project(*s, s->edited().body_position(lhand), 1.0).x() > 0.5);
+    QVERIFY(project(*s, s->edited().body_position(rhand), 1.0).x() < 0.5);
+  }
+
+  void picksTheBodyUnderTheMouseAndDragsOnTheViewPlane() {
+    auto s = naoScene();
+    QVERIFY(s);
+    s->setPreset(BodyScene::Preset::front, 1.0);
+    s->update();
+    const int head = s->model()->body_id("Head");
+    QVERIFY(head > 0);
+    const QPointF at = project(*s, s->edited().body_position(head), 1.0);
+    const auto picked = s->pick(at.x(), at.y(), 1.0);
+    QCOMPARE(picked.body, head);
+    // nothing but sky above the head
+    QCOMPARE(s->pick(at.x(), 0.99, 1.0).body, -1);
+    // a point on the view plane through the grab point projects back to the mouse
+    const body::Vec3 q = s->onViewPlane(0.3, 0.6, 1.0, picked.point);
+    const QPointF back = project(*s, q, 1.0);
+    QVERIFY(std::fabs(back.x() - 0.3) < 1e-6 && std::fabs(back.y() - 0.6) < 1e-6);
+  }
+
+  void theDockFollowsTheSlidersAndTheScrubbedPose() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    QVERIFY(dock->scene());
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/squat.kmotion"))));
+    // scrubbing the pose table: the row's pose in 3D at once
+    selectRow(*w, 1);
+    const auto& pose = w->document()->motion().poses[1];
+    for (std::size_t j = 0; j < pose.values.size(); ++j)
+      if (pose.values[j]) QCOMPARE(dock->shownPose()[j], *pose.values[j]);
+    QCOMPARE(dock->scene()->edited().pose()[w->document()->robot().index_of("LKneePitch")], *pose.values[9]);
+    // a slider moves the 3D pose too
+    const int hy = w->document()->robot().index_of("HeadYaw");
+    w->document()->setJoint(hy, 0.5);
+    QCOMPARE(dock->shownPose()[hy], 0.5);
+    // the pose table's margins: the body layer's motion_balance
+    auto* model = w->sequence()->model();
+    QVERIFY(model->hasBalance());
+    QVERIFY(!w->sequence()->table()->isColumnHidden(PoseTableModel::balanceColumn));
+    const auto& robot = w->document()->robot();
+    const auto b = body::motion_balance(dock->scene()->model(), resolve(w->document()->motion(), joint_limits(robot)), 0);
+    QCOMPARE(model->balance().size(), b.poses.size());
+    for (int row = 0; row < model->rowCount(); ++row) {
+      const QString shown = model->data(model->index(row, PoseTableModel::balanceColumn)).toString();
+      QCOMPARE(shown, QString::number(1000 * b.poses[static_cast<std::size_t>(row)].margin, 'f', 0));
+      QVERIFY(model->data(model->index(row, PoseTableModel::balanceColumn), Qt::ToolTipRole).toString().contains("LFoot"));
+    }
+    // an edit of a pose recomputes its margin
+    const double before = model->balance()[1].margin;
+    QVERIFY(w->document()->setPoseValue(1, robot.index_of("LShoulderPitch"), -1.5).isEmpty());
+    QVERIFY(model->balance()[1].margin != before);
+  }
+
+  void aClickOnABodySelectsItsChainsSliders() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    const auto& robot = w->document()->robot();
+    const int knee = dock->scene()->model()->body_id("LTibia");
+    QVERIFY(knee > 0);
+    emit dock->view()->bodyClicked(knee);
+    QCOMPARE(w->sliders()->selectedChain(), robot.chain_index("LLeg"));
+    QCOMPARE(dock->scene()->highlightChain(), robot.chain_index("LLeg"));
+    dock->scene()->update();
+    bool tinted = false;
+    for (int i = 0; i < dock->scene()->scene()->ngeom; ++i) tinted = tinted || dock->scene()->scene()->geoms[i].emission > 0.3f;
+    QVERIFY(tinted);
+    emit dock->view()->bodyClicked(-1);  // the ground: nothing selected
+    QCOMPARE(w->sliders()->selectedChain(), -1);
+  }
+
+  void aRobotWithoutAModelSaysSoAndHidesTheMargins() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    QVERIFY(w->files()->chooseRobot(QStringLiteral("op3")));
+    QVERIFY(!dock->scene());
+    QVERIFY(!w->sequence()->model()->hasBalance());
+    QVERIFY(w->sequence()->table()->isColumnHidden(PoseTableModel::balanceColumn));
+    QVERIFY(w->files()->chooseRobot(QStringLiteral("nao-v6")));
+    QVERIFY(dock->scene());
+    QCOMPARE(dock->scene()->model()->robot().name, std::string("nao-v6"));
+    QVERIFY(w->sequence()->model()->hasBalance());
+  }
+
+  void theSimulatorMenuLaysTheRobotDownAndTheFallIsShown() {
+    if (!QFileInfo::exists(QStringLiteral(KME_SERVER_BINARY))) QSKIP("kme-server is not built");
+    kme::testing::ServerProcess server({"--robot", "nao-rc", "--backend", "sim"});
+    QVERIFY2(server.ok(), server.first_line().c_str());
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    auto* sim = w->simulator();
+    QVERIFY(!sim->layFaceUp->isEnabled());
+    w->connectTo(QStringLiteral("127.0.0.1"), server.port());
+    QVERIFY(waitFor([&] { return w->link()->isConnected() && sim->layFaceUp->isEnabled(); }, 10000));
+    QVERIFY(sim->pause->isEnabled());
+    QVERIFY(waitFor([&] { return dock->scene()->hasLive(); }, 5000));
+    // lying on its back: the ghost lies too (from the IMU's angles)
+    sim->layFaceUp->trigger();
+    const int root = dock->scene()->model()->root_body();
+    QVERIFY(waitFor([&] { return std::fabs(dock->scene()->live().body_rotation(root)[8]) < 0.3; }, 8000));
+    QVERIFY(dock->view()->bannerText().isEmpty());  // lying down on request is no fall
+    // pause and pace reach the server
+    kme::client::Connection observer;
+    QVERIFY(observer.connect("127.0.0.1", server.port(), 3s) && observer.hello("observer"));
+    sim->pause->trigger();
+    QVERIFY(waitFor([&] { auto st = observer.status(); return st && st->paused; }, 5000));
+    QVERIFY(waitFor([&] { return sim->pause->isChecked(); }, 3000));
+    sim->pause->trigger();
+    for (QAction* a : sim->pace->actions())
+      if (a->data().toDouble() == 0.5) a->trigger();
+    QVERIFY(waitFor([&] { auto st = observer.status(); return st && !st->paused && st->time_factor == 0.5; }, 5000));
+    // standing, then limp: it falls, and the editor says so
+    sim->standUp->trigger();
+    QVERIFY(waitFor([&] { return std::fabs(dock->scene()->live().body_rotation(root)[8]) > 0.9; }, 8000));
+    QVERIFY(observer.take_control());
+    QVERIFY(observer.stiffness_all(0));
+    QVERIFY(waitFor([&] { return dock->view()->bannerText().contains(QStringLiteral("fell")); }, 15000));
+    QVERIFY(w->messages()->findChild<QWidget*>() != nullptr);
+    sim->standUp->trigger();  // the editor stands it up again: the alert goes
+    QVERIFY(dock->view()->bannerText().isEmpty());
+  }
+
+  void rendersTheRobotWithSoftwareOpenGL() {
+    if (!glWanted()) QSKIP("set KME_EDITOR_GL=1 and run under Xvfb (ctest does: editor_body_gl_test)");
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    w->resize(1600, 1000);
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    QVERIFY(waitFor([&] { return dock->view()->framesRendered() > 0 || !dock->view()->glProblem().isEmpty(); }, 10000));
+    QVERIFY2(dock->view()->glProblem().isEmpty(), qPrintable(dock->view()->glProblem()));
+    QImage image = dock->view()->grabFramebuffer();
+    QVERIFY(!image.isNull());
+    // the white robot in the middle, dark sky around it
+    int bright = 0, dark = 0;
+    for (int y = 0; y < image.height(); y += 4)
+      for (int x = 0; x < image.width(); x += 4) {
+        const QColor c = image.pixelColor(x, y);
+        bright += c.lightness() > 200;
+        dark += c.lightness() < 40;
+      }
+    const int samples = (image.width() / 4) * (image.height() / 4);
+    QVERIFY2(bright > samples / 50, qPrintable(QStringLiteral("%1 bright of %2").arg(bright).arg(samples)));
+    QVERIFY2(dark > samples / 10, qPrintable(QStringLiteral("%1 dark of %2").arg(dark).arg(samples)));
+    // the ghost: blue where the live arm is
+    auto live = w->document()->robot().rest_pose();
+    live[w->document()->robot().index_of("LShoulderPitch")] = -1.2;
+    dock->scene()->setLive(live);
+    const quint64 frames = dock->view()->framesRendered();
+    dock->view()->update();
+    QVERIFY(waitFor([&] { return dock->view()->framesRendered() > frames; }, 5000));
+    image = dock->view()->grabFramebuffer();
+    int blue = 0;
+    for (int y = 0; y < image.height(); y += 2)
+      for (int x = 0; x < image.width(); x += 2) {
+        const QColor c = image.pixelColor(x, y);
+        blue += c.blue() > 120 && c.blue() > c.red() + 50 && c.blue() > c.green() + 20;
+      }
+    QVERIFY2(blue > 30, qPrintable(QStringLiteral("%1 blue pixels").arg(blue)));
+    // frames on demand: an idle view draws nothing
+    const quint64 idle = dock->view()->framesRendered();
+    QTest::qWait(300);
+    QCOMPARE(dock->view()->framesRendered(), idle);
+  }
+};
+
+}  // namespace kme::editor::test
+
+int main(int argc, char** argv) {
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM") && qEnvironmentVariable("KME_EDITOR_GL") != QLatin1String("1"))
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+  QStandardPaths::setTestModeEnabled(true);
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("kme-editor-body-test"));
+  QApplication::setOrganizationName(QStringLiteral("kme-test"));
+  QApplication::setStyle(QStyleFactory::create(QStringLiteral("Fusion")));
+  kme::editor::test::BodyViewTest t;
+  return QTest::qExec(&t, argc, argv);
+}
+
+#include "body_view_test.moc"
