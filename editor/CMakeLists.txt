@@ -44,6 +44,7 @@ elseif(TARGET kme_body)
     src/body_view/body_scene.cpp
     src/body_view/body_view.cpp
     src/body_view/body_dock.cpp
+    src/body_view/cartesian_drag.cpp
   )
   set_target_properties(kme_editor_body PROPERTIES AUTOMOC ON)
   target_include_directories(kme_editor_body PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

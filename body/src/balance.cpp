@@ -38,7 +38,11 @@ double lowest_robot_point(const BodyState& s) {
 
 SupportPolygon support_polygon(const BodyState& state, const SupportOptions& options) {
   SupportPolygon out;
-  const auto points = sole_points(state);
+  auto points = sole_points(state);
+  if (!options.only_feet.empty())
+    for (std::size_t f = 0; f < points.size(); ++f)
+      if (std::find(options.only_feet.begin(), options.only_feet.end(), static_cast<int>(f)) == options.only_feet.end())
+        points[f].clear();
   double ground = INFINITY;
   for (const auto& foot : points) ground = std::min(ground, lowest_of(foot));
   if (options.ground_z) ground = *options.ground_z;

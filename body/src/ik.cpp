@@ -137,8 +137,14 @@ IkResult IkSolver::solve(std::span<const double> start, std::span<const IkTarget
 
   // pinned bodies and where they stay
   std::vector<int> pins = options.pinned;
+  std::vector<int> kept_feet;  // indices into feet(): the feet that keep their place
   if (keep_feet)
-    for (const FootGeoms& f : body.feet()) pins.push_back(f.body);
+    for (std::size_t k = 0; k < body.feet().size(); ++k) {
+      const int b = body.feet()[k].body;
+      if (std::find(options.free_feet.begin(), options.free_feet.end(), b) != options.free_feet.end()) continue;
+      pins.push_back(b);
+      kept_feet.push_back(static_cast<int>(k));
+    }
   std::sort(pins.begin(), pins.end());
   pins.erase(std::unique(pins.begin(), pins.end()), pins.end());
   std::vector<Vec3> pin_pos;
@@ -158,12 +164,42 @@ IkResult IkSolver::solve(std::span<const double> start, std::span<const IkTarget
   const std::size_t nj = body.joint_count();
   std::vector<bool> locked(nj, false);
   for (std::size_t i = 0; i < nj && i < options.locked.size(); ++i) locked[i] = options.locked[i];
-  std::vector<bool> follower(nj, false);
+  std::vector<bool> follower(nj, false), shares(nj, false);
   for (const SharedMotor& s : body.shared_motors()) {
     const auto di = static_cast<std::size_t>(s.dominant), fi = static_cast<std::size_t>(s.follower);
     follower[fi] = true;
+    shares[di] = shares[fi] = true;
     if (locked[di] || locked[fi]) locked[di] = locked[fi] = true;
   }
+  // the caller's ties, and each variable's range (a dominant keeps its followers within theirs)
+  std::vector<SharedMotor> ties;
+  std::vector<double> lo(nj), hi(nj);
+  for (std::size_t i = 0; i < nj; ++i) {
+    lo[i] = body.joint(i).min;
+    hi[i] = body.joint(i).max;
+  }
+  for (const SharedMotor& t : options.ties) {
+    if (t.dominant < 0 || t.follower < 0 || t.dominant == t.follower) continue;
+    const auto di = static_cast<std::size_t>(t.dominant), fi = static_cast<std::size_t>(t.follower);
+    if (di >= nj || fi >= nj || shares[di] || shares[fi] || follower[fi] || follower[di]) continue;
+    follower[fi] = true;
+    if (locked[di] || locked[fi]) locked[di] = locked[fi] = true;
+    const double a = t.sign > 0 ? body.joint(fi).min : -body.joint(fi).max;
+    const double b = t.sign > 0 ? body.joint(fi).max : -body.joint(fi).min;
+    if (std::max(lo[di], a) <= std::min(hi[di], b)) {
+      lo[di] = std::max(lo[di], a);
+      hi[di] = std::min(hi[di], b);
+    }
+    ties.push_back(t);
+  }
+  // the followers take their dominant's value
+  auto apply_ties = [&](std::vector<double>& v) {
+    for (const SharedMotor& t : ties) {
+      const auto di = static_cast<std::size_t>(t.dominant), fi = static_cast<std::size_t>(t.follower);
+      v[di] = std::clamp(v[di], lo[di], hi[di]);
+      v[fi] = std::clamp(t.sign * v[di], body.joint(fi).min, body.joint(fi).max);
+    }
+  };
   for (std::size_t i = 0; i < nj; ++i) {
     if (locked[i] || follower[i]) continue;
     Var v{static_cast<int>(i), {{body.joint(i).dof, static_cast<double>(body.joint(i).sign)}}};
@@ -173,15 +209,30 @@ IkResult IkSolver::solve(std::span<const double> start, std::span<const IkTarget
                           static_cast<double>(body.joint(static_cast<std::size_t>(s.follower)).sign * s.sign)});
     for (const ModelFollower& f : body.model_followers())
       if (f.leader == static_cast<int>(i)) v.dofs.push_back({f.dof, f.ratio * body.joint(i).sign});
+    for (const SharedMotor& t : ties) {
+      if (t.dominant != static_cast<int>(i)) continue;
+      const auto fi = static_cast<std::size_t>(t.follower);
+      v.dofs.push_back({body.joint(fi).dof, static_cast<double>(body.joint(fi).sign * t.sign)});
+      for (const ModelFollower& f : body.model_followers())
+        if (f.leader == t.follower) v.dofs.push_back({f.dof, f.ratio * body.joint(fi).sign * t.sign});
+    }
     vars.push_back(std::move(v));
   }
   const int n = static_cast<int>(vars.size());
 
   // the support polygon stays where the kept feet are
   SupportPolygon support;
-  if (options.keep_com) support = support_polygon(state_);
+  if (options.keep_com && !kept_feet.empty()) {
+    SupportOptions only;
+    only.only_feet = kept_feet;
+    support = support_polygon(state_, only);
+  }
 
   std::vector<double> values = state_.pose();
+  if (!ties.empty()) {
+    apply_ties(values);
+    state_.set_pose(values);
+  }
   const std::vector<double> start_values = values;
   IkResult result;
 
@@ -334,9 +385,9 @@ IkResult IkSolver::solve(std::span<const double> start, std::span<const IkTarget
       for (int k = 0; k < n; ++k) {
         const int j = vars[static_cast<std::size_t>(k)].joint;
         if (j < 0 || blocked[static_cast<std::size_t>(k)]) continue;
-        const JointMap& jm = body.joint(static_cast<std::size_t>(j));
         const double v = values[static_cast<std::size_t>(j)];
-        if ((v <= jm.min + 1e-12 && dx(k) < 0) || (v >= jm.max - 1e-12 && dx(k) > 0)) {
+        const double vmin = lo[static_cast<std::size_t>(j)], vmax = hi[static_cast<std::size_t>(j)];
+        if ((v <= vmin + 1e-12 && dx(k) < 0) || (v >= vmax - 1e-12 && dx(k) > 0)) {
           blocked[static_cast<std::size_t>(k)] = true;
           more = true;
         }
@@ -362,9 +413,10 @@ IkResult IkSolver::solve(std::span<const double> start, std::span<const IkTarget
     for (int k = 0; k < n; ++k) {
       const int j = vars[static_cast<std::size_t>(k)].joint;
       if (j < 0) continue;
-      const JointMap& jm = body.joint(static_cast<std::size_t>(j));
-      values[static_cast<std::size_t>(j)] = std::clamp(values[static_cast<std::size_t>(j)] + dx(k), jm.min, jm.max);
+      const auto ji = static_cast<std::size_t>(j);
+      values[ji] = std::clamp(values[ji] + dx(k), lo[ji], hi[ji]);
     }
+    apply_ties(values);
     state_.set_pose(values);
   }
 

@@ -195,5 +195,93 @@ TEST(Ik, KeepFeetWithoutTargetsChangesNothing) {
   for (std::size_t i = 0; i < rest.size(); ++i) EXPECT_NEAR(r.pose[i], rest[i], 1e-9);
 }
 
+// mirror mode: every left leg joint ties its right partner (sagittal mirror signs); dragging the
+// left foot moves the right one mirrored, exactly
+TEST(Ik, TiedJointsFollowTheirDominantExactly) {
+  IkSolver ik(nao_model());
+  const BodyModel& b = *nao_model();
+  const RobotDescription& robot = b.robot();
+  const auto rest = robot.rest_pose();
+  IkOptions o;
+  for (std::size_t i = 0; i < robot.size(); ++i) {
+    if (robot.joints[i].chain != "LLeg") continue;
+    const int partner = robot.mirror_index[i];
+    if (partner < 0 || partner == static_cast<int>(i)) continue;
+    o.ties.push_back({static_cast<int>(i), partner, robot.joints[i].mirror_sign});
+  }
+  ASSERT_GE(o.ties.size(), 5u);
+  BodyState s(nao_model());
+  s.set_pose(rest);
+  Vec3 goal = s.to_root(s.body_position(b.body_id("LFoot")));
+  goal[0] += 0.03;
+  goal[2] += 0.03;
+  auto target = make_target(b, "LFoot", goal, nullptr);
+  const IkResult r = ik.solve(rest, std::span(&*target, 1), o);
+  EXPECT_TRUE(r.converged) << r.error;
+  EXPECT_LT(r.error, 1e-4);
+  expect_within_limits(b, r.pose);
+  for (const SharedMotor& t : o.ties)
+    EXPECT_DOUBLE_EQ(r.pose[static_cast<std::size_t>(t.follower)], t.sign * r.pose[static_cast<std::size_t>(t.dominant)])
+        << robot.joints[static_cast<std::size_t>(t.follower)].name;
+  // the right foot went the mirrored way: forward and up by the same amount
+  s.set_pose(rest);
+  const Vec3 right0 = s.to_root(s.body_position(b.body_id("RFoot")));
+  s.set_pose(r.pose);
+  const Vec3 right1 = s.to_root(s.body_position(b.body_id("RFoot")));
+  EXPECT_NEAR(right1[0] - right0[0], 0.03, 2e-3);
+  EXPECT_NEAR(right1[2] - right0[2], 0.03, 2e-3);
+}
+
+TEST(Ik, ATieKeepsTheFollowerWithinItsLimits) {
+  IkSolver ik(nao_model());
+  const BodyModel& b = *nao_model();
+  const RobotDescription& robot = b.robot();
+  const int lsr = robot.index_of("LShoulderRoll"), rsr = robot.index_of("RShoulderRoll");
+  IkOptions o;
+  o.ties.push_back({lsr, rsr, -1});
+  BodyState s(nao_model());
+  const auto rest = robot.rest_pose();
+  s.set_pose(rest);
+  // the left hand far out to the side: LShoulderRoll wants its maximum, which the mirrored right
+  // one cannot take beyond its own limit
+  Vec3 goal = s.to_root(s.site_position(b.site_id("l_hand_tip")));
+  goal[1] += 0.3;
+  auto target = make_target(b, "l_hand_tip", goal, nullptr);
+  const IkResult r = ik.solve(rest, std::span(&*target, 1), o);
+  expect_within_limits(b, r.pose);
+  EXPECT_DOUBLE_EQ(r.pose[static_cast<std::size_t>(rsr)], -r.pose[static_cast<std::size_t>(lsr)]);
+}
+
+// a dragged foot is free while the other stays, and the CoM stays over the foot that carries
+TEST(Ik, AFreeFootMovesWhileTheOtherCarriesTheCom) {
+  IkSolver ik(nao_model());
+  const BodyModel& b = *nao_model();
+  const auto rest = b.robot().rest_pose();
+  BodyState s(nao_model());
+  s.set_pose(rest);
+  rest_on_ground(s);
+  const int lfoot = b.body_id("LFoot"), rfoot = b.body_id("RFoot");
+  const Vec3 r0 = s.body_position(rfoot);
+  Vec3 goal = s.to_root(s.body_position(lfoot));
+  goal[2] += 0.04;  // lift the left foot
+  auto target = make_target(b, "LFoot", goal, nullptr);
+  IkOptions o;
+  o.keep_feet = o.keep_com = true;
+  o.free_feet = {lfoot};
+  const IkResult r = ik.solve(rest, std::span(&*target, 1), o);
+  EXPECT_TRUE(r.converged) << "error " << r.error << " pins " << r.pin_error << " margin " << r.com_margin;
+  EXPECT_LT(r.error, 1e-3);
+  EXPECT_LT(r.pin_error, 1e-4);
+  EXPECT_GE(r.com_margin, o.com_margin - 1e-3);
+  // measured alone: standing on the right sole only, the CoM inside it
+  s.set_pose(r.pose);
+  rest_on_ground(s);
+  const Balance bal = balance(s);
+  ASSERT_EQ(bal.support.feet.size(), 1u);
+  EXPECT_EQ(b.feet()[static_cast<std::size_t>(bal.support.feet[0])].body, rfoot);
+  EXPECT_GT(bal.margin, 0.0);
+  (void)r0;
+}
+
 }  // namespace
 }  // namespace kme::body

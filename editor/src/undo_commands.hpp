@@ -16,7 +16,7 @@ namespace kme::editor {
 class Document;
 
 // ids for QUndoCommand::id(): commands with the same id may merge
-enum CommandId : int { setJointId = 1, motionCommandBase = 100 };
+enum CommandId : int { setJointId = 1, cartesianDragId = 2, motionCommandBase = 100 };
 
 // one libkme MotionCommand on the document's motion
 class MotionUndoCommand final : public QUndoCommand {

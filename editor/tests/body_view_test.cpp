@@ -17,8 +17,10 @@
 #include <QStyleFactory>
 #include <QTableView>
 #include <QTest>
+#include <QUndoStack>
 
 #include "body_view/body_dock.hpp"
+#include "body_view/cartesian_drag.hpp"
 #include "body_view/body_scene.hpp"
 #include "body_view/body_view.hpp"
 #include "document.hpp"
@@ -81,6 +83,21 @@ void selectRow(MainWindow& w, int row) {
   view->selectionModel()->setCurrentIndex(view->model()->index(row, 0),
                                           QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
 }
+
+// a drag through the view's signals, as the mouse makes it: grab `body` where it is, move the
+// grab point by `delta` (world) in `steps`, let go
+void dragBody(BodyDock& dock, int body, const body::Vec3& delta, int steps = 5) {
+  const body::Vec3 p = dock.scene()->edited().body_position(body);
+  emit dock.view()->dragStarted(body, p);
+  for (int i = 1; i <= steps; ++i) {
+    const double f = static_cast<double>(i) / steps;
+    emit dock.view()->dragMoved({p[0] + f * delta[0], p[1] + f * delta[1], p[2] + f * delta[2]});
+    QCoreApplication::processEvents();  // the drag solves the newest target when the events are handled
+  }
+  emit dock.view()->dragFinished();
+}
+
+double dist(const body::Vec3& a, const body::Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
 
 bool glWanted() { return qEnvironmentVariable("KME_EDITOR_GL") == QLatin1String("1"); }
 
@@ -304,6 +321,153 @@ class BodyViewTest : public QObject {
     QVERIFY(w->messages()->findChild<QWidget*>() != nullptr);
     sim->standUp->trigger();  // the editor stands it up again: the alert goes
     QVERIFY(dock->view()->bannerText().isEmpty());
+  }
+
+  void aDragOfAFootIsOneUndoStepAndTheOtherFootStays() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    auto* scene = dock->scene();
+    const auto& model = *scene->model();
+    const int lfoot = model.body_id("LFoot"), rfoot = model.body_id("RFoot");
+    const auto start = w->document()->pose();
+    const body::Vec3 l0 = scene->edited().body_position(lfoot), r0 = scene->edited().body_position(rfoot);
+    const int steps = w->document()->undoStack()->count();
+    // lift the left foot 3 cm and put it 2 cm forward, feet and CoM kept
+    dragBody(*dock, lfoot, {0.02, 0, 0.03});
+    QCOMPARE(w->document()->undoStack()->count(), steps + 1);
+    QVERIFY(dock->drag()->lastResult().error < 0.001);
+    // the right foot stays on the ground where it was; the left one went where it was dragged
+    QVERIFY(dist(scene->edited().body_position(rfoot), r0) < 0.001);
+    QVERIFY(dist(scene->edited().body_position(lfoot), {l0[0] + 0.02, l0[1], l0[2] + 0.03}) < 0.002);
+    QVERIFY(scene->balance().margin > 0);  // the CoM over the right sole
+    QCOMPARE(scene->balance().support.feet.size(), std::size_t(1));
+    // one undo brings the whole drag back
+    w->document()->undoStack()->undo();
+    QCOMPARE(w->document()->pose(), start);
+    w->document()->undoStack()->redo();
+    QVERIFY(w->document()->pose() != start);
+  }
+
+  void mirrorModeMovesTheOtherSideMirrored() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    dock->mirrorAction()->setChecked(true);
+    dock->keepComAction()->setChecked(false);
+    dock->keepFeetAction()->setChecked(false);
+    const auto& robot = w->document()->robot();
+    dragBody(*dock, dock->scene()->model()->body_id("LWrist"), {0.03, 0.02, 0.05});
+    const auto& pose = w->document()->pose();
+    int checked = 0;
+    for (int j : robot.chains[static_cast<std::size_t>(robot.chain_index("LArm"))].joints) {
+      const int p = robot.mirror_index[static_cast<std::size_t>(j)];
+      QCOMPARE(pose[static_cast<std::size_t>(p)], robot.joints[static_cast<std::size_t>(j)].mirror_sign * pose[static_cast<std::size_t>(j)]);
+      ++checked;
+    }
+    QVERIFY(checked >= 4);
+    QVERIFY(dock->drag()->lastResult().error < 0.001);
+  }
+
+  void couplingsAndLockedChainsApplyToADrag() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    auto* doc = w->document();
+    const auto& robot = doc->robot();
+    // ShoulderPitch coupled (matching, left leads)
+    int pair = -1;
+    for (std::size_t k = 0; k < doc->couplings().pairs().size(); ++k)
+      if (doc->couplings().pairs()[k].left == robot.index_of("LShoulderPitch")) pair = static_cast<int>(k);
+    QVERIFY(pair >= 0);
+    doc->setCoupling(pair, {kme::CouplingKind::matching, true});
+    dragBody(*dock, dock->scene()->model()->body_id("LWrist"), {0.04, 0, 0.06});
+    QCOMPARE(doc->pose()[robot.index_of("RShoulderPitch")], doc->pose()[robot.index_of("LShoulderPitch")]);
+    // the left arm locked: a drag of its hand moves none of its joints
+    const auto before = doc->pose();
+    dock->drag()->lockedChains.insert(robot.chain_index("LArm"));
+    dragBody(*dock, dock->scene()->model()->body_id("LWrist"), {0.0, 0.03, 0.03});
+    for (int j : robot.chains[static_cast<std::size_t>(robot.chain_index("LArm"))].joints)
+      QCOMPARE(doc->pose()[static_cast<std::size_t>(j)], before[static_cast<std::size_t>(j)]);
+  }
+
+  void aTypedTargetIsOneStepAndSaysWhenItIsOutOfReach() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    auto* scene = dock->scene();
+    const int tip = scene->model()->site_id("r_hand_tip");
+    body::Vec3 p = scene->edited().to_root(scene->edited().site_position(tip));
+    p[0] += 0.03;
+    p[2] += 0.04;
+    // the target is in the torso's frame as it is now: where that is on the ground (the feet stay)
+    const body::Vec3 world = scene->edited().from_root(p);
+    const int steps = w->document()->undoStack()->count();
+    QCOMPARE(dock->reachTarget(QStringLiteral("r_hand_tip"), p, false), QString());
+    QCOMPARE(w->document()->undoStack()->count(), steps + 1);
+    QVERIFY(dist(scene->edited().site_position(tip), world) < 0.001);
+    const QString far = dock->reachTarget(QStringLiteral("r_hand_tip"), {1.0, -1.0, 0.0}, false);
+    QVERIFY2(far.contains(QStringLiteral("cannot reach")), qPrintable(far));
+    QVERIFY(dock->reachTarget(QStringLiteral("NoSuchBody"), p, false).contains(QStringLiteral("no body or site")));
+  }
+
+  void aDragMovesTheConnectedRobotsStiffJointsOnly() {
+    if (!QFileInfo::exists(QStringLiteral(KME_SERVER_BINARY))) QSKIP("kme-server is not built");
+    kme::testing::ServerProcess server({"--robot", "nao-rc", "--backend", "ideal"});
+    QVERIFY2(server.ok(), server.first_line().c_str());
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    w->connectTo(QStringLiteral("127.0.0.1"), server.port());
+    QVERIFY(waitFor([&] { return w->link()->isConnected() && w->link()->stiffness().size() == w->document()->robot().size(); }, 10000));
+    const auto& robot = w->document()->robot();
+    // the right arm limp: a drag cannot move it (the hand's, not the IK's)
+    w->link()->setStiffnessAll(true);
+    const int rarm = robot.chain_index("RArm");
+    w->link()->setStiffnessChain(QStringLiteral("RArm"), robot.chains[static_cast<std::size_t>(rarm)].joints, false);
+    QVERIFY(waitFor([&] { return !w->link()->isStiff(robot.index_of("RShoulderPitch")) && w->link()->isStiff(0); }, 5000));
+    const auto before = w->document()->pose();
+    dock->keepFeetAction()->setChecked(false);
+    dock->keepComAction()->setChecked(false);
+    dragBody(*dock, dock->scene()->model()->body_id("RWrist"), {0.04, 0, 0.04});
+    for (int j : robot.chains[static_cast<std::size_t>(rarm)].joints)
+      QCOMPARE(w->document()->pose()[static_cast<std::size_t>(j)], before[static_cast<std::size_t>(j)]);
+    // the left arm's drag reaches the robot
+    dragBody(*dock, dock->scene()->model()->body_id("LWrist"), {0.04, 0, 0.05});
+    const int lsp = robot.index_of("LShoulderPitch");
+    QVERIFY(w->document()->pose()[lsp] != before[lsp]);
+    kme::client::Connection observer;
+    QVERIFY(observer.connect("127.0.0.1", server.port(), 3s) && observer.hello("observer"));
+    QVERIFY(waitFor([&] {
+      auto t = observer.get_target();
+      return t && std::fabs((*t)[lsp] - w->document()->pose()[lsp]) < 1e-6;
+    }, 8000));
+  }
+
+  void theHandMovesTheSimulatedRobotsLimpArm() {
+    if (!QFileInfo::exists(QStringLiteral(KME_SERVER_BINARY))) QSKIP("kme-server is not built");
+    kme::testing::ServerProcess server({"--robot", "nao-rc", "--backend", "sim"});
+    QVERIFY2(server.ok(), server.first_line().c_str());
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    w->connectTo(QStringLiteral("127.0.0.1"), server.port());
+    QVERIFY(waitFor([&] { return w->link()->isConnected() && dock->handAction()->isEnabled(); }, 10000));
+    QVERIFY(waitFor([&] { return dock->scene()->hasLive(); }, 5000));
+    const auto& robot = w->document()->robot();
+    const int larm = robot.chain_index("LArm");
+    w->link()->setStiffnessChain(QStringLiteral("LArm"), robot.chains[static_cast<std::size_t>(larm)].joints, false);
+    QTest::qWait(800);  // the stiffness ramps down in 0.5 s
+    dock->handAction()->setChecked(true);
+    const int steps = w->document()->undoStack()->count();
+    const int lsp = robot.index_of("LShoulderPitch");
+    const double was = dock->scene()->live().pose()[static_cast<std::size_t>(lsp)];
+    // the hand lifts the limp left arm forward
+    auto* scene = dock->scene();
+    const int wrist = scene->model()->body_id("LWrist");
+    const body::Vec3 p = scene->live().body_position(wrist);
+    emit dock->view()->dragStarted(wrist, p);
+    emit dock->view()->dragMoved({p[0] + 0.08, p[1], p[2] + 0.12});
+    QCoreApplication::processEvents();
+    emit dock->view()->dragFinished();
+    QVERIFY2(waitFor([&] { return std::fabs(dock->scene()->live().pose()[static_cast<std::size_t>(lsp)] - was) > 0.3; }, 10000),
+             qPrintable(QStringLiteral("LShoulderPitch %1 -> %2").arg(was).arg(dock->scene()->live().pose()[static_cast<std::size_t>(lsp)])));
+    QCOMPARE(w->document()->undoStack()->count(), steps);  // the hand edits nothing
+    dock->handAction()->setChecked(false);  // lets go
   }
 
   void rendersTheRobotWithSoftwareOpenGL() {

@@ -4,11 +4,20 @@
 #include <cmath>
 
 #include <QAction>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QMenu>
+#include <QToolButton>
 #include <QMenuBar>
 #include <QToolBar>
 #include <QVBoxLayout>
 
 #include "body_scene.hpp"
+#include "cartesian_drag.hpp"
 #include "body_view.hpp"
 #include "document.hpp"
 #include "kme/body/motion_balance.hpp"
@@ -91,6 +100,9 @@ BodyDock::BodyDock(MainWindow* window) : QDockWidget(QStringLiteral("3D View"), 
     view_->update();
   });
   layout->addWidget(tools_);
+  drag_ = new CartesianDrag(window_->document(), window_->link(), this);
+  buildPoseTools();
+  layout->addWidget(pose_);
   view_ = new BodyView;
   view_->setToolTip(QStringLiteral("left drag: turn (on the robot: move that body) · right drag: move · wheel: zoom · "
                                    "click a body: its chain's sliders · Shift+drag: turn"));
@@ -101,6 +113,12 @@ BodyDock::BodyDock(MainWindow* window) : QDockWidget(QStringLiteral("3D View"), 
   RobotLink* link = window_->link();
   connect(doc, &Document::poseChanged, this, &BodyDock::showPose);
   connect(doc, &Document::robotChanged, this, &BodyDock::rebuildScene);
+  // another motion: the robot back in the middle of the view
+  connect(doc, &Document::motionReset, this, [this] {
+    if (!scene_) return;
+    scene_->resetPlacement();
+    applyPreset(preset_);
+  });
   connect(link, &RobotLink::measuredPoseReceived, this, [this](const std::vector<double>& v) {
     live_ = v;
     if (ghost_->isChecked()) showLive(v);
@@ -127,6 +145,21 @@ BodyDock::BodyDock(MainWindow* window) : QDockWidget(QStringLiteral("3D View"), 
                             : QString());
   });
   connect(view_, &BodyView::bodyClicked, this, &BodyDock::selectBody);
+  connect(view_, &BodyView::dragStarted, this, [this](int body, const body::Vec3& p) {
+    selectBody(body);
+    drag_->begin(body, p);
+  });
+  connect(view_, &BodyView::dragMoved, drag_, &CartesianDrag::move);
+  connect(view_, &BodyView::dragFinished, drag_, &CartesianDrag::finish);
+  connect(drag_, &CartesianDrag::solved, this, [this](const QString& text) {
+    chainText_ = text;
+    refreshInfo();
+  });
+  connect(drag_, &CartesianDrag::message, window_, &MainWindow::showMessage);
+  connect(link, &RobotLink::simStatusChanged, this, [this](const SimStatus& s) {
+    hand_->setEnabled(s.simulated);
+    if (!s.simulated && hand_->isChecked()) hand_->setChecked(false);
+  });
   connect(view_, &BodyView::viewChanged, this, [this] { cameraMoved_ = true; });
   // a new size keeps the whole robot in view until the user moves the camera
   connect(view_, &BodyView::resized, this, [this] {
@@ -140,11 +173,134 @@ BodyDock::BodyDock(MainWindow* window) : QDockWidget(QStringLiteral("3D View"), 
   rebuildScene();
 }
 
-BodyDock::~BodyDock() { view_->setScene(nullptr); }
+BodyDock::~BodyDock() {
+  view_->setScene(nullptr);
+  drag_->setScene(nullptr);
+}
+
+// the second row: how a drag poses the robot
+void BodyDock::buildPoseTools() {
+  pose_ = new QToolBar;
+  pose_->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  auto toggle = [this](const QString& text, const QString& name, bool on, const QString& tip) {
+    auto* a = pose_->addAction(text);
+    a->setObjectName(name);
+    a->setCheckable(true);
+    a->setChecked(on);
+    a->setToolTip(tip);
+    return a;
+  };
+  keepFeet_ = toggle(QStringLiteral("Feet"), QStringLiteral("actionKeepFeet"), drag_->keepFeet,
+                     QStringLiteral("keep feet: while you drag, the feet stay flat where they are (but a foot you drag)"));
+  keepCom_ = toggle(QStringLiteral("CoM"), QStringLiteral("actionKeepCom"), drag_->keepCom,
+                    QStringLiteral("keep the centre of mass over the feet that stay (implies Feet)"));
+  mirror_ = toggle(QStringLiteral("Mirror"), QStringLiteral("actionMirrorDrag"), drag_->mirror,
+                   QStringLiteral("mirror mode: the other side follows the dragged chain mirrored"));
+  connect(keepFeet_, &QAction::toggled, this, [this](bool on) {
+    drag_->keepFeet = on;
+    if (!on && keepCom_->isChecked()) keepCom_->setChecked(false);
+  });
+  connect(keepCom_, &QAction::toggled, this, [this](bool on) {
+    drag_->keepCom = on;
+    if (on && !keepFeet_->isChecked()) keepFeet_->setChecked(true);
+  });
+  connect(mirror_, &QAction::toggled, this, [this](bool on) { drag_->mirror = on; });
+  auto* lock = new QToolButton;
+  lock->setText(QStringLiteral("Lock"));
+  lock->setObjectName(QStringLiteral("lockButton"));
+  lock->setToolTip(QStringLiteral("chains a drag must not move (a chain whose stiffness is off is locked too)"));
+  lock->setPopupMode(QToolButton::InstantPopup);
+  lockMenu_ = new QMenu(lock);
+  lock->setMenu(lockMenu_);
+  pose_->addWidget(lock);
+  hand_ = toggle(QStringLiteral("Hand"), QStringLiteral("actionHand"), false,
+                 QStringLiteral("the simulator: a drag moves the live robot's limp chain by hand (sim_hand), so you can "
+                                "capture the pose; Let go releases it"));
+  hand_->setEnabled(false);
+  connect(hand_, &QAction::toggled, this, [this](bool on) {
+    drag_->handMode = on;
+    if (scene_) scene_->setPickLive(on);
+    letGo_->setEnabled(on);
+    if (!on) drag_->letGo();
+  });
+  letGo_ = pose_->addAction(QStringLiteral("Let go"), this, [this] { drag_->letGo(); });
+  letGo_->setObjectName(QStringLiteral("actionLetGo"));
+  letGo_->setEnabled(false);
+  auto* target = pose_->addAction(QStringLiteral("Target…"), this, &BodyDock::askTarget);
+  target->setObjectName(QStringLiteral("actionIkTarget"));
+  target->setToolTip(QStringLiteral("put a body at a position you type (metres, the torso's frame)"));
+}
+
+void BodyDock::fillLockMenu() {
+  lockMenu_->clear();
+  if (!scene_) return;
+  const auto& robot = scene_->model()->robot();
+  for (std::size_t c = 0; c < robot.chains.size(); ++c) {
+    auto* a = lockMenu_->addAction(QString::fromStdString(robot.chains[c].name));
+    a->setCheckable(true);
+    a->setChecked(drag_->lockedChains.count(static_cast<int>(c)) > 0);
+    connect(a, &QAction::toggled, this, [this, c](bool on) {
+      if (on) drag_->lockedChains.insert(static_cast<int>(c));
+      else drag_->lockedChains.erase(static_cast<int>(c));
+    });
+  }
+}
+
+QString BodyDock::reachTarget(const QString& body, const std::array<double, 3>& position, bool keepOrientation) {
+  const QString why = drag_->reach(body, position, keepOrientation);
+  if (why.isEmpty()) {
+    chainText_ = QStringLiteral("%1: on target").arg(body);
+    refreshInfo();
+  }
+  return why;
+}
+
+void BodyDock::askTarget() {
+  if (!scene_) return;
+  const auto& model = *scene_->model();
+  const mjModel* m = model.model();
+  QDialog dialog(this);
+  dialog.setWindowTitle(QStringLiteral("Move a body to a position"));
+  auto* form = new QFormLayout(&dialog);
+  auto* which = new QComboBox;
+  for (int b = 1; b < m->nbody; ++b) which->addItem(QString::fromStdString(model.body_name(b)));
+  for (int s = 0; s < m->nsite; ++s)
+    if (const char* n = mj_id2name(m, mjOBJ_SITE, s)) which->addItem(QString::fromUtf8(n));
+  form->addRow(QStringLiteral("Body or site"), which);
+  QDoubleSpinBox* xyz[3];
+  for (int k = 0; k < 3; ++k) {
+    xyz[k] = new QDoubleSpinBox;
+    xyz[k]->setRange(-5, 5);
+    xyz[k]->setDecimals(3);
+    xyz[k]->setSingleStep(0.005);
+    xyz[k]->setSuffix(QStringLiteral(" m"));
+    form->addRow(QStringLiteral("%1 (torso frame)").arg(QChar('x' + k)), xyz[k]);
+  }
+  auto fill = [&] {
+    const std::string name = which->currentText().toStdString();
+    body::Vec3 p{};
+    const int b = model.body_id(name), s = model.site_id(name);
+    if (b > 0) p = scene_->edited().to_root(scene_->edited().body_position(b));
+    else if (s >= 0) p = scene_->edited().to_root(scene_->edited().site_position(s));
+    for (int k = 0; k < 3; ++k) xyz[k]->setValue(p[static_cast<std::size_t>(k)]);
+  };
+  connect(which, &QComboBox::currentIndexChanged, &dialog, fill);
+  fill();
+  auto* orient = new QCheckBox(QStringLiteral("keep its orientation"));
+  form->addRow(orient);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  form->addRow(buttons);
+  connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  if (dialog.exec() != QDialog::Accepted) return;
+  const QString why = reachTarget(which->currentText(), {xyz[0]->value(), xyz[1]->value(), xyz[2]->value()}, orient->isChecked());
+  if (!why.isEmpty()) window_->showMessage(why, true);
+}
 
 void BodyDock::rebuildScene() {
   const RobotDescription& robot = window_->document()->robot();
   view_->setScene(nullptr);
+  drag_->setScene(nullptr);
   std::string error;
   scene_ = BodyScene::create(robot, &error);
   auto* table = window_->sequence()->model();
@@ -161,6 +317,9 @@ void BodyDock::rebuildScene() {
     return;
   }
   view_->setScene(scene_.get());
+  drag_->setScene(scene_.get());
+  drag_->lockedChains.clear();
+  fillLockMenu();
   table->setBalanceProvider(balance_provider(scene_->model()));
   showPose();
   applyPreset(static_cast<int>(BodyScene::Preset::front));

@@ -1,7 +1,8 @@
 // The 3D view as a dock of the main window: the robot's body in the edited pose (the sliders),
 // the live robot as a ghost when connected, the centre of mass and the support polygon coloured
-// by the margin; camera presets; a click on a body selects its chain's sliders. It also gives the
-// pose table its balance column.
+// by the margin; camera presets; a click on a body selects its chain's sliders; dragging a body
+// poses the robot (CartesianDrag: IK, each drag one undo step), or on the simulator moves a limp
+// chain by hand. It also gives the pose table its balance column.
 //
 // installBodyView(window) is all the main window needs: the editor's core knows nothing of
 // MuJoCo, the program links this part when the body layer is built.
@@ -15,12 +16,14 @@
 #include <QDockWidget>
 
 class QAction;
+class QMenu;
 class QToolBar;
 
 namespace kme::editor {
 
 class BodyScene;
 class BodyView;
+class CartesianDrag;
 class MainWindow;
 
 class BodyDock final : public QDockWidget {
@@ -32,6 +35,13 @@ class BodyDock final : public QDockWidget {
   BodyView* view() const { return view_; }
   BodyScene* scene() const { return scene_.get(); }
   QAction* ghostAction() const { return ghost_; }
+  CartesianDrag* drag() const { return drag_; }
+  QAction* keepFeetAction() const { return keepFeet_; }
+  QAction* keepComAction() const { return keepCom_; }
+  QAction* mirrorAction() const { return mirror_; }
+  QAction* handAction() const { return hand_; }
+  // Target…: a body at a typed position (root frame), one undo step; "" or why not
+  QString reachTarget(const QString& body, const std::array<double, 3>& position, bool keepOrientation);
   // the edited pose shown was last set from the document (for tests)
   const std::vector<double>& shownPose() const { return shown_; }
 
@@ -47,6 +57,13 @@ class BodyDock final : public QDockWidget {
   BodyView* view_ = nullptr;
   QToolBar* tools_ = nullptr;
   QAction* ghost_ = nullptr;
+  QToolBar* pose_ = nullptr;
+  CartesianDrag* drag_ = nullptr;
+  QAction *keepFeet_ = nullptr, *keepCom_ = nullptr, *mirror_ = nullptr, *hand_ = nullptr, *letGo_ = nullptr;
+  QMenu* lockMenu_ = nullptr;
+  void buildPoseTools();
+  void fillLockMenu();
+  void askTarget();
   std::vector<double> shown_, live_;
   std::optional<std::array<double, 2>> torso_;  // the live robot's roll and pitch (IMU)
   std::optional<std::array<double, 2>> shownTorso_;

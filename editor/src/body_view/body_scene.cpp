@@ -25,6 +25,24 @@ body::Vec3 cross(const double a[3], const double b[3]) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
+
+double heading(const body::Mat3& r) { return std::atan2(r[3], r[0]); }  // of the x axis, about z
+
+// turn the state's free root about z by `turn` around the point (px, py), then shift it by (dx, dy)
+void move_placement(body::BodyState& s, double px, double py, double turn, double dx, double dy) {
+  const int root = s.body().root_body();
+  const body::Vec3 r = s.body_position(root);
+  const body::Quat q = s.body_quaternion(root);
+  const double c = std::cos(turn), sn = std::sin(turn);
+  const double rx = r[0] - px, ry = r[1] - py;
+  const mjtNum qz[4] = {std::cos(turn / 2), 0, 0, std::sin(turn / 2)};
+  const mjtNum qq[4] = {q[0], q[1], q[2], q[3]};
+  mjtNum out[4];
+  mju_mulQuat(out, qz, qq);
+  s.set_root({px + c * rx - sn * ry + dx, py + sn * rx + c * ry + dy, r[2]}, {out[0], out[1], out[2], out[3]});
+}
+
+
 }  // namespace
 
 std::unique_ptr<BodyScene> BodyScene::create(const RobotDescription& robot, std::string* error) {
@@ -48,11 +66,47 @@ BodyScene::BodyScene(body::BodyModelPtr model) : model_(std::move(model)), edite
 
 BodyScene::~BodyScene() { mjv_freeScene(&scene_); }
 
+
+bool BodyScene::anchorTo(body::BodyState& state, int foot) const {
+  if (foot < 0 || model_->root_qpos() < 0 || static_cast<std::size_t>(foot) >= places_.size()) return false;
+  const FootPlace& place = places_[static_cast<std::size_t>(foot)];
+  if (!place.carries) return false;
+  const int b = model_->feet()[static_cast<std::size_t>(foot)].body;
+  const body::Vec3 p = state.body_position(b);
+  const double turn = place.yaw - heading(state.body_rotation(b));
+  move_placement(state, p[0], p[1], turn, place.x - p[0], place.y - p[1]);
+  return true;
+}
+
+void BodyScene::resetPlacement() {
+  places_.clear();
+  anchor_ = -1;
+  setPose(edited_.pose());
+}
+
 void BodyScene::setPose(std::span<const double> values) {
   if (model_->root_qpos() >= 0) edited_.set_root({0, 0, 0}, {1, 0, 0, 0});  // as the IK's start
   edited_.set_pose(values);
   body::rest_on_ground(edited_);
   balance_ = model_->feet().empty() ? body::Balance{} : body::balance(edited_);
+  // a foot that carried the last pose and carries this one stays where it was
+  const auto& feet = balance_.support.feet;
+  places_.resize(model_->feet().size());
+  int by = -1;
+  auto carries = [&](int f) { return std::find(feet.begin(), feet.end(), f) != feet.end(); };
+  if (anchor_ >= 0 && carries(anchor_) && places_[static_cast<std::size_t>(anchor_)].carries) by = anchor_;
+  for (int f : feet)
+    if (by < 0 && places_[static_cast<std::size_t>(f)].carries) by = f;
+  if (by >= 0 && anchorTo(edited_, by)) balance_ = body::balance(edited_);
+  anchor_ = by >= 0 ? by : (feet.empty() ? -1 : feet.front());
+  // the places for the next pose: the feet that carry this one
+  for (std::size_t f = 0; f < places_.size(); ++f) {
+    places_[f].carries = carries(static_cast<int>(f)) && model_->root_qpos() >= 0;
+    if (!places_[f].carries) continue;
+    const int b = model_->feet()[f].body;
+    const body::Vec3 p = edited_.body_position(b);
+    places_[f] = {true, p[0], p[1], heading(edited_.body_rotation(b))};
+  }
   compareLive();
 }
 
@@ -63,6 +117,9 @@ void BodyScene::setLive(std::span<const double> values, std::optional<std::array
   const bool tilted = torso_roll_pitch && std::hypot((*torso_roll_pitch)[0], (*torso_roll_pitch)[1]) > kTiltShown;
   if (!tilted || model_->root_qpos() < 0) {
     body::rest_on_ground(live_);
+    // standing: on the foot the edited pose keeps in place, where it is (the same pose coincides)
+    const auto feet = body::support_polygon(live_).feet;
+    if (std::find(feet.begin(), feet.end(), anchor_) != feet.end()) anchorTo(live_, anchor_);
     compareLive();
     return;
   }
@@ -77,7 +134,9 @@ void BodyScene::setLive(std::span<const double> values, std::optional<std::array
   double lowest = INFINITY;
   for (int g = 0; g < m->ngeom; ++g)
     if (m->geom_bodyid[g] != 0) lowest = std::min(lowest, body::geom_lowest_z(m, live_.data(), g));
-  if (std::isfinite(lowest)) live_.set_root({0, 0, -lowest}, {q[0], q[1], q[2], q[3]});
+  // lying where the edited robot stands
+  const body::Vec3 at = edited_.body_position(model_->root_body());
+  if (std::isfinite(lowest)) live_.set_root({at[0], at[1], -lowest}, {q[0], q[1], q[2], q[3]});
   compareLive();
 }
 
@@ -203,7 +262,8 @@ BodyScene::Pick BodyScene::pick(double relx, double rely, double aspect) const {
   Pick p;
   mjtNum point[3] = {0, 0, 0};
   int geom = -1, skin = -1;
-  const int body = mjv_select(model_->model(), edited_.data(), &options_, aspect, relx, rely, &scene_, point, &geom, &skin);
+  const mjData* d = pick_live_ && live_shown_ ? live_.data() : edited_.data();
+  const int body = mjv_select(model_->model(), d, &options_, aspect, relx, rely, &scene_, point, &geom, &skin);
   if (body <= 0) return p;
   p.body = body;
   p.point = {point[0], point[1], point[2]};

@@ -31,8 +31,11 @@ class BodyScene {
   const body::BodyState& edited() const { return edited_; }
   const body::Balance& balance() const { return balance_; }
 
-  // the edited pose (description values, wire order), standing on its soles
+  // the edited pose (description values, wire order), standing on its soles. From one pose to the
+  // next a foot that carries in both stays where it was on the ground (its place and heading), so
+  // the robot does not slide under a drag that keeps its feet; resetPlacement() recentres it
   void setPose(std::span<const double> values);
+  void resetPlacement();
   // the live robot (its measured joints; NaN keeps the reference pose's), standing on its soles or,
   // given the torso's roll and pitch (the IMU's angle.x / angle.y), tilted so and lying on the ground
   void setLive(std::span<const double> values, std::optional<std::array<double, 2>> torso_roll_pitch = {});
@@ -72,6 +75,8 @@ class BodyScene {
     body::Vec3 point{};      // where the ray met it (world)
   };
   Pick pick(double relx, double rely, double aspect) const;
+  // pick the live robot's bodies instead of the edited pose's (the hand on the simulator)
+  void setPickLive(bool live) { pick_live_ = live; }
   // the ray through a pixel: origin and unit direction (world)
   void ray(double relx, double rely, double aspect, body::Vec3& origin, body::Vec3& direction) const;
   // where the ray through a pixel meets the plane through `point` facing the camera
@@ -85,10 +90,20 @@ class BodyScene {
   body::BodyModelPtr model_;
   body::BodyState edited_, live_;
   body::Balance balance_;
+  // where each foot that carried the last pose shown is on the ground (xy, heading); a foot that
+  // carries the next one too keeps that place (the one that held it before first)
+  struct FootPlace {
+    bool carries = false;
+    double x = 0, y = 0, yaw = 0;
+  };
+  std::vector<FootPlace> places_;
+  int anchor_ = -1;  // the foot (index into feet()) the edited pose was placed by
+  bool anchorTo(body::BodyState& state, int foot) const;
   bool live_shown_ = false, live_differs_ = false;
   std::vector<bool> differs_;  // per body: the live one is elsewhere
   void compareLive();
   int highlight_ = -1;
+  bool pick_live_ = false;
   mjvCamera camera_;
   mjvOption options_;
   mjvScene scene_;

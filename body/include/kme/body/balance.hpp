@@ -19,6 +19,8 @@ struct SupportOptions {
   double contact_tolerance = 0.005;  // m above the ground that still counts as touching
   // the ground's height; unset = the lowest sole point (a kinematic pose resting on its feet)
   std::optional<double> ground_z;
+  // only these feet (indices into BodyModel::feet()) can carry; empty: every foot
+  std::vector<int> only_feet;
 };
 
 struct SupportPolygon {

@@ -11,7 +11,8 @@
 //   3. the posture: the start pose, so joints no task needs do not move.
 // Joint limits are enforced every iteration (a joint at its limit stops pushing on it), locked
 // joints and the followers of shared motors are not variables of their own. Couplings and the
-// mirror mode are the caller's (libkme): the solver moves only what it is asked to.
+// mirror mode are the caller's: it passes them as ties (follower = sign * dominant), which the
+// solver keeps exactly; it moves only what it is asked to.
 //
 // Frames: targets are in the root body's frame at the start pose. With keep_feet or keep_com the
 // start pose first rests on the ground (balance.hpp), so "down" is the ground's normal.
@@ -45,7 +46,14 @@ struct IkOptions {
   bool keep_feet = false;      // both (every) feet keep their pose; the root floats
   bool keep_com = false;       // the CoM stays over the support polygon (implies keep_feet)
   std::vector<int> pinned;     // more bodies that keep their pose
+  // feet (bodies) keep_feet leaves free, e.g. the foot being dragged; keep_com then keeps the CoM
+  // over the polygon of the feet that stay
+  std::vector<int> free_feet;
   std::vector<bool> locked;    // per description joint: stays at its start value
+  // joints tied to others by the caller (the editor's couplings and mirror mode): follower =
+  // sign * dominant, description joints. The follower is no variable of its own; the dominant
+  // keeps both within their limits. Ties on joints that share a motor are ignored.
+  std::vector<SharedMotor> ties;
   int max_iterations = 100;
   double tolerance = 1e-5;     // m and rad: converged
   double damping = 1e-2;       // lambda of the damped pseudo-inverses

@@ -1,0 +1,264 @@
+// cartesian_drag.cpp - IK drags and typed targets in the 3D view, as undo steps or a hand.
+#include "cartesian_drag.hpp"
+
+#include <cmath>
+
+#include <QTimer>
+#include <QUndoStack>
+
+#include "body_scene.hpp"
+#include "document.hpp"
+#include "robot_link.hpp"
+#include "undo_commands.hpp"
+
+namespace kme::editor {
+
+namespace {
+
+constexpr double kReached = 0.001;  // m: a target nearer than this counts as reached
+
+body::Quat conjugate(const body::Quat& q) { return {q[0], -q[1], -q[2], -q[3]}; }
+
+body::Quat multiply(const body::Quat& a, const body::Quat& b) {
+  mjtNum qa[4] = {a[0], a[1], a[2], a[3]}, qb[4] = {b[0], b[1], b[2], b[3]}, r[4];
+  mju_mulQuat(r, qa, qb);
+  return {r[0], r[1], r[2], r[3]};
+}
+
+// R^T (p - o) with R of quaternion q
+body::Vec3 into_frame(const body::Vec3& p, const body::Vec3& o, const body::Quat& q) {
+  const mjtNum v[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]};
+  const mjtNum qc[4] = {q[0], -q[1], -q[2], -q[3]};
+  mjtNum r[3];
+  mju_rotVecQuat(r, v, qc);
+  return {r[0], r[1], r[2]};
+}
+
+}  // namespace
+
+// ---- the undo step --------------------------------------------------------------------------
+
+CartesianDragCommand::CartesianDragCommand(Document* document, Values before, Values after, int drag, const QString& text)
+    : document_(document), before_(std::move(before)), after_(std::move(after)), drag_(drag) {
+  setText(text);
+}
+
+void CartesianDragCommand::redo() { document_->applyJointValues(after_, true); }
+void CartesianDragCommand::undo() { document_->applyJointValues(before_, true); }
+int CartesianDragCommand::id() const { return cartesianDragId; }
+
+bool CartesianDragCommand::mergeWith(const QUndoCommand* other) {
+  auto* next = dynamic_cast<const CartesianDragCommand*>(other);
+  if (!next || drag_ == 0 || next->drag_ != drag_) return false;
+  // our "before" of every joint; the newest "after", with the joints the drag reached since
+  for (const auto& [j, v] : next->after_) {
+    bool found = false;
+    for (auto& a : after_)
+      if (a.first == j) {
+        a.second = v;
+        found = true;
+      }
+    if (!found) after_.emplace_back(j, v);
+  }
+  for (const auto& [j, v] : next->before_) {
+    bool found = false;
+    for (const auto& b : before_) found = found || b.first == j;
+    if (!found) before_.emplace_back(j, v);
+  }
+  return true;
+}
+
+// ---- the drag -------------------------------------------------------------------------------
+
+CartesianDrag::CartesianDrag(Document* document, RobotLink* link, QObject* parent)
+    : QObject(parent), document_(document), link_(link), pending_(new QTimer(this)) {
+  pending_->setSingleShot(true);
+  pending_->setInterval(0);
+  connect(pending_, &QTimer::timeout, this, &CartesianDrag::solveNow);
+}
+
+CartesianDrag::~CartesianDrag() = default;
+
+void CartesianDrag::setScene(BodyScene* scene) {
+  if (active()) finish();
+  scene_ = scene;
+  if (!scene_) {
+    solver_.reset();
+    model_.reset();
+    return;
+  }
+  if (model_ != scene_->model()) {
+    model_ = scene_->model();
+    solver_ = std::make_unique<body::IkSolver>(model_);
+  }
+}
+
+std::vector<bool> CartesianDrag::lockedJoints() const {
+  const RobotDescription& robot = model_->robot();
+  std::vector<bool> locked(robot.size(), false);
+  for (int c : lockedChains)
+    if (c >= 0 && c < static_cast<int>(robot.chains.size()))
+      for (int j : robot.chains[static_cast<std::size_t>(c)].joints) locked[static_cast<std::size_t>(j)] = true;
+  // connected: a limp joint is the hand's, not the IK's
+  if (link_ && link_->isConnected() && link_->stiffness().size() == robot.size())
+    for (std::size_t j = 0; j < robot.size(); ++j)
+      if (link_->stiffness()[j] == 0) locked[j] = true;
+  return locked;
+}
+
+body::IkOptions CartesianDrag::optionsFor(int body) const {
+  body::IkOptions o;
+  if (!model_) return o;
+  const RobotDescription& robot = model_->robot();
+  const int chain = model_->chain_of_body(body);
+  bool isFoot = false;
+  for (const auto& f : model_->feet()) isFoot = isFoot || f.body == body;
+  if (handMode) {
+    // only the grabbed chain moves; the root and the rest stay as the robot has them
+    o.locked.assign(robot.size(), true);
+    if (chain >= 0)
+      for (int j : robot.chains[static_cast<std::size_t>(chain)].joints) o.locked[static_cast<std::size_t>(j)] = false;
+    return o;
+  }
+  o.keep_feet = keepFeet || keepCom;
+  o.keep_com = keepCom;
+  o.locked = lockedJoints();
+  if (isFoot) o.free_feet.push_back(body);
+  // mirror mode: the dragged chain's joints lead their mirror partners
+  std::vector<bool> tied(robot.size(), false);
+  if (mirror && chain >= 0) {
+    for (int j : robot.chains[static_cast<std::size_t>(chain)].joints) {
+      const int p = robot.mirror_index.size() > static_cast<std::size_t>(j) ? robot.mirror_index[static_cast<std::size_t>(j)] : -1;
+      if (p < 0 || p == j) continue;
+      o.ties.push_back({j, p, robot.joints[static_cast<std::size_t>(j)].mirror_sign});
+      tied[static_cast<std::size_t>(j)] = tied[static_cast<std::size_t>(p)] = true;
+    }
+    // the mirrored foot follows: it cannot stay
+    if (isFoot)
+      for (const auto& f : model_->feet()) o.free_feet.push_back(f.body);
+  }
+  // the couplings the user switched on (the mirror mode's ties win where both tie a joint)
+  const Couplings& couplings = document_->couplings();
+  for (std::size_t k = 0; k < couplings.pairs().size(); ++k) {
+    const CouplingState& s = couplings.state(k);
+    if (s.kind == CouplingKind::none) continue;
+    const JointPair& pair = couplings.pairs()[k];
+    const int dominant = s.left_dominant ? pair.left : pair.right;
+    const int follower = s.left_dominant ? pair.right : pair.left;
+    if (dominant < 0 || follower < 0 || tied[static_cast<std::size_t>(dominant)] || tied[static_cast<std::size_t>(follower)])
+      continue;
+    o.ties.push_back({dominant, follower, s.kind == CouplingKind::mirrored ? -1 : 1});
+  }
+  return o;
+}
+
+void CartesianDrag::begin(int body, const body::Vec3& point) {
+  if (!scene_ || !solver_ || body <= 0) return;
+  if (handMode && !scene_->hasLive()) {
+    emit message(QStringLiteral("Hand: the live robot is not shown (connect to a simulated robot, Live ghost on)"), true);
+    return;
+  }
+  const body::BodyState& st = handMode ? scene_->live() : scene_->edited();
+  body_ = body;
+  start_ = handMode ? st.pose() : document_->pose();
+  const int root = model_->root_body();
+  rootPos_ = st.body_position(root);
+  rootQuat_ = st.body_quaternion(root);
+  local_ = into_frame(point, st.body_position(body), st.body_quaternion(body));
+  target_ = into_frame(point, *rootPos_, rootQuat_);
+  keepQuat_.reset();
+  for (const auto& f : model_->feet())
+    if (f.body == body) keepQuat_ = multiply(conjugate(rootQuat_), st.body_quaternion(body));  // a foot stays level
+  if (!handMode) {
+    document_->beginDrag();
+    serial_ = document_->dragSerial();
+  }
+}
+
+void CartesianDrag::move(const body::Vec3& target) {
+  if (!active() || !rootPos_) return;
+  target_ = into_frame(target, *rootPos_, rootQuat_);
+  pending_->start();  // the newest target is solved once the events queued now are handled
+}
+
+void CartesianDrag::finish() {
+  if (!active()) return;
+  if (pending_->isActive()) {
+    pending_->stop();
+    solveNow();
+  }
+  if (!handMode) document_->endDrag();
+  body_ = -1;
+  rootPos_.reset();
+}
+
+void CartesianDrag::solveNow() {
+  if (!active() || !solver_) return;
+  body::IkTarget t;
+  t.body = body_;
+  t.point = local_;
+  t.position = target_;
+  t.orientation = keepQuat_;
+  const body::IkOptions o = optionsFor(body_);
+  last_ = solver_->solve(start_, std::span(&t, 1), o);
+  const RobotDescription& robot = model_->robot();
+  if (handMode) {
+    const int chain = model_->chain_of_body(body_);
+    std::vector<std::pair<int, double>> held;
+    if (chain >= 0)
+      for (int j : robot.chains[static_cast<std::size_t>(chain)].joints) held.emplace_back(j, last_.pose[static_cast<std::size_t>(j)]);
+    for (const auto& [j, v] : held)
+      if (std::find(handJoints_.begin(), handJoints_.end(), j) == handJoints_.end()) handJoints_.push_back(j);
+    if (link_) link_->simHand(held);
+  } else {
+    applyEdit(last_.pose);
+  }
+  QString text = QStringLiteral("%1: %2")
+                     .arg(QString::fromStdString(model_->body_name(body_)))
+                     .arg(last_.error <= kReached ? QStringLiteral("on target")
+                                                  : QStringLiteral("%1 mm short (out of reach)").arg(1000 * last_.error, 0, 'f', 1));
+  if (handMode) text += QStringLiteral(" (hand)");
+  emit solved(text);
+}
+
+void CartesianDrag::applyEdit(const std::vector<double>& pose) {
+  const std::vector<double>& now = document_->pose();
+  if (pose.size() != now.size()) return;
+  CartesianDragCommand::Values before, after;
+  for (std::size_t j = 0; j < pose.size(); ++j) {
+    if (!std::isfinite(pose[j]) || pose[j] == now[j]) continue;
+    before.emplace_back(static_cast<int>(j), start_.size() == pose.size() ? start_[j] : now[j]);
+    after.emplace_back(static_cast<int>(j), model_->robot().joints[j].clamp(pose[j]));
+  }
+  if (after.empty()) return;
+  const QString name = QString::fromStdString(model_->body_name(body_ > 0 ? body_ : model_->root_body()));
+  document_->undoStack()->push(new CartesianDragCommand(document_, before, after, serial_, QStringLiteral("Move %1").arg(name)));
+}
+
+QString CartesianDrag::reach(const QString& name, const body::Vec3& position, bool keepOrientation) {
+  if (!scene_ || !solver_) return QStringLiteral("no body model");
+  std::string error;
+  auto t = body::make_target(*model_, name.toStdString(), position, &error);
+  if (!t) return QString::fromStdString(error);
+  const body::BodyState& st = scene_->edited();
+  if (keepOrientation) {
+    const int root = model_->root_body();
+    t->orientation = multiply(conjugate(st.body_quaternion(root)), st.body_quaternion(t->body));
+  }
+  start_ = document_->pose();
+  body_ = t->body;
+  serial_ = 0;  // one step of its own
+  last_ = solver_->solve(start_, std::span(&*t, 1), optionsFor(t->body));
+  applyEdit(last_.pose);
+  body_ = -1;
+  if (last_.error > kReached)
+    return QStringLiteral("%1 cannot reach there: the nearest pose is %2 mm short").arg(name).arg(1000 * last_.error, 0, 'f', 1);
+  return {};
+}
+
+void CartesianDrag::letGo() {
+  if (!handJoints_.empty() && link_) link_->simRelease(handJoints_);
+  handJoints_.clear();
+}
+
+}  // namespace kme::editor
