@@ -156,6 +156,80 @@ class RetimePose final : public MotionCommand {
   double old_ = 0;
 };
 
+std::string check_pose(const Motion& m, const Pose& pose, const char* what) {
+  if (auto e = check_values(m, pose.values, what); !e.empty()) return e;
+  if (!pose.handles.empty() && pose.handles.size() != m.joints.size())
+    return std::string(what) + ": the pose has handles for " + std::to_string(pose.handles.size()) +
+           " joints, the motion has " + std::to_string(m.joints.size());
+  return check_time(pose.time, what);
+}
+
+class ReplacePoses final : public MotionCommand {
+ public:
+  ReplacePoses(std::vector<std::pair<int, Pose>> poses, std::string text, int merge_key)
+      : poses_(std::move(poses)), text_(std::move(text)), merge_key_(merge_key) {}
+  std::string check(const Motion& m) const override {
+    if (poses_.empty()) return text_ + ": no pose to change";
+    for (std::size_t i = 0; i < poses_.size(); ++i) {
+      if (auto e = check_index(m, poses_[i].first, text_.c_str()); !e.empty()) return e;
+      for (std::size_t k = 0; k < i; ++k)
+        if (poses_[k].first == poses_[i].first)
+          return text_ + ": pose " + std::to_string(poses_[i].first + 1) + " is given twice";
+      if (auto e = check_pose(m, poses_[i].second, text_.c_str()); !e.empty()) return e;
+    }
+    return {};
+  }
+  void redo(Motion& m) override {
+    for (auto& [index, pose] : poses_) std::swap(m.poses[index], pose);
+  }
+  void undo(Motion& m) override { redo(m); }
+  std::string text() const override { return text_; }
+  int merge_id() const override { return merge_key_ >= 0 ? 2 : -1; }
+  bool merge_with(const MotionCommand& next) override {
+    auto* other = dynamic_cast<const ReplacePoses*>(&next);
+    if (!other || other->merge_key_ != merge_key_ || merge_key_ < 0 || other->poses_.size() != poses_.size())
+      return false;
+    for (std::size_t i = 0; i < poses_.size(); ++i)
+      if (other->poses_[i].first != poses_[i].first) return false;
+    // both have been applied: this one holds the poses before the drag, the motion the newest;
+    // nothing to take over (undo swaps ours back in)
+    return true;
+  }
+  int focus_after_redo() const override { return poses_.front().first; }
+  int focus_after_undo() const override { return poses_.front().first; }
+
+ private:
+  std::vector<std::pair<int, Pose>> poses_;  // after redo: the poses before it (swapped)
+  std::string text_;
+  int merge_key_;
+};
+
+class InsertPoses final : public MotionCommand {
+ public:
+  InsertPoses(int after, std::vector<Pose> poses) : after_(after), poses_(std::move(poses)) {}
+  std::string check(const Motion& m) const override {
+    if (poses_.empty()) return "paste poses: no pose to insert";
+    if (after_ < -1 || after_ >= static_cast<int>(m.poses.size()))
+      return "paste poses: cannot insert after pose " + std::to_string(after_ + 1);
+    for (const auto& p : poses_)
+      if (auto e = check_pose(m, p, "paste poses"); !e.empty()) return e;
+    return {};
+  }
+  void redo(Motion& m) override { m.poses.insert(m.poses.begin() + after_ + 1, poses_.begin(), poses_.end()); }
+  void undo(Motion& m) override {
+    m.poses.erase(m.poses.begin() + after_ + 1, m.poses.begin() + after_ + 1 + static_cast<long>(poses_.size()));
+  }
+  std::string text() const override {
+    return poses_.size() == 1 ? "Paste pose" : "Paste " + std::to_string(poses_.size()) + " poses";
+  }
+  int focus_after_redo() const override { return after_ + 1; }
+  int focus_after_undo() const override { return after_; }
+
+ private:
+  int after_;
+  std::vector<Pose> poses_;
+};
+
 }  // namespace
 
 std::unique_ptr<MotionCommand> store_pose(Pose pose) { return std::make_unique<InsertPose>(-1, std::move(pose), true); }
@@ -180,6 +254,12 @@ std::unique_ptr<MotionCommand> rename_pose(int index, std::string name) {
 }
 std::unique_ptr<MotionCommand> retime_pose(int index, double time, bool merge) {
   return std::make_unique<RetimePose>(index, time, merge);
+}
+std::unique_ptr<MotionCommand> replace_poses(std::vector<std::pair<int, Pose>> poses, std::string text, int merge_key) {
+  return std::make_unique<ReplacePoses>(std::move(poses), std::move(text), merge_key);
+}
+std::unique_ptr<MotionCommand> insert_poses(int after, std::vector<Pose> poses) {
+  return std::make_unique<InsertPoses>(after, std::move(poses));
 }
 
 std::string UndoStack::push(std::unique_ptr<MotionCommand> command, Motion& motion) {

@@ -126,6 +126,83 @@ TEST(Editing, CleanStateTracksSaves) {
   EXPECT_FALSE(s.is_clean());
 }
 
+TEST(Editing, ReplacePosesIsOneStepAndADragFoldsIntoIt) {
+  Motion m = three_joint_motion();
+  UndoStack undo;
+  ASSERT_EQ(undo.push(store_pose(pose("a", 0.0)), m), "");
+  ASSERT_EQ(undo.push(store_pose(pose("b", 0.5)), m), "");
+  const Motion before = m;
+  // two poses at once (a mirror of both, say)
+  Pose a2 = m.poses[0], b2 = m.poses[1];
+  a2.values[1] = 0.25;
+  a2.interpolation = Interpolation::cubic;
+  b2.time = 2.0;
+  b2.handles.assign(3, std::nullopt);
+  b2.handles[2] = JointHandles{{-0.3, 0.1}, {0.3, -0.1}};
+  ASSERT_EQ(undo.push(replace_poses({{0, a2}, {1, b2}}, "Mirror 2 poses"), m), "");
+  EXPECT_EQ(m.poses[0], a2);
+  EXPECT_EQ(m.poses[1], b2);
+  EXPECT_EQ(undo.undo_text(), "Mirror 2 poses");
+  undo.undo(m);
+  EXPECT_EQ(m, before);
+  undo.redo(m);
+  EXPECT_EQ(m.poses[1], b2);
+  // a drag (merge key 7): every move folds into the first; another key or index is a new step
+  const Motion dragStart = m;
+  for (double v : {0.1, 0.2, 0.3}) {
+    Pose p = m.poses[1];
+    p.values[0] = v;
+    ASSERT_EQ(undo.push(replace_poses({{1, p}}, "Drag", 7), m), "");
+  }
+  EXPECT_EQ(*m.poses[1].values[0], 0.3);
+  const auto steps = undo.size();
+  Pose other = m.poses[1];
+  other.values[0] = 0.4;
+  ASSERT_EQ(undo.push(replace_poses({{1, other}}, "Drag", 8), m), "");
+  EXPECT_EQ(undo.size(), steps + 1);
+  undo.undo(m);
+  EXPECT_EQ(*m.poses[1].values[0], 0.3);
+  undo.undo(m);
+  EXPECT_EQ(m, dragStart);
+  undo.redo(m);
+  EXPECT_EQ(*m.poses[1].values[0], 0.3);
+}
+
+TEST(Editing, ReplaceAndInsertPosesRefuseBadPosesAndChangeNothing) {
+  Motion m = three_joint_motion();
+  m.poses = {pose("a", 0.0), pose("b", 0.5)};
+  const Motion before = m;
+  EXPECT_THAT(replace_poses({{2, pose("x", 0)}}, "Mirror")->check(m), HasSubstr("there is no pose 3"));
+  EXPECT_THAT(replace_poses({{0, pose("x", 0)}, {0, pose("y", 0)}}, "Mirror")->check(m), HasSubstr("given twice"));
+  EXPECT_THAT(replace_poses({{0, pose("x", 0, 2)}}, "Mirror")->check(m), HasSubstr("has 2 values"));
+  Pose nan = pose("x", 0);
+  nan.values[1] = std::nan("");
+  EXPECT_THAT(replace_poses({{0, nan}}, "Mirror")->check(m), HasSubstr("'B' is not a finite number"));
+  Pose handles = pose("x", 0);
+  handles.handles.resize(2);
+  EXPECT_THAT(replace_poses({{0, handles}}, "Mirror")->check(m), HasSubstr("handles for 2 joints"));
+  EXPECT_THAT(replace_poses({}, "Mirror")->check(m), HasSubstr("no pose"));
+  EXPECT_THAT(insert_poses(5, {pose("x", 0)})->check(m), HasSubstr("cannot insert after pose 6"));
+  EXPECT_THAT(insert_poses(0, {pose("x", 0, 4)})->check(m), HasSubstr("has 4 values"));
+  UndoStack undo;
+  EXPECT_NE(undo.push(insert_poses(0, {pose("x", 0, 4)}), m), "");
+  EXPECT_EQ(m, before);
+}
+
+TEST(Editing, InsertPosesPastesInOrderAsOneStep) {
+  Motion m = three_joint_motion();
+  m.poses = {pose("a", 0.0), pose("b", 0.5)};
+  UndoStack undo;
+  ASSERT_EQ(undo.push(insert_poses(0, {pose("x", 0.1), pose("y", 0.2)}), m), "");
+  EXPECT_EQ(names(m), (std::vector<std::string>{"a", "x", "y", "b"}));
+  EXPECT_EQ(undo.undo_text(), "Paste 2 poses");
+  ASSERT_EQ(undo.push(insert_poses(-1, {pose("z", 0.3)}), m), "");
+  EXPECT_EQ(names(m), (std::vector<std::string>{"z", "a", "x", "y", "b"}));
+  undo.undo(m);
+  undo.undo(m);
+  EXPECT_EQ(names(m), (std::vector<std::string>{"a", "b"}));
+}
+
 TEST(Couplings, HipYawPitchIsCoupledByDefaultOnNao) {
   auto rc = bundled("nao-rc");
   Couplings c(rc);
@@ -215,6 +292,41 @@ TEST(Mirror, DoesNotClampAndRefusesAnotherRobotsMotion) {
   std::string error;
   mirror(m, bundled("nao-v6"), &error);
   EXPECT_EQ(error, "cannot mirror: the motion's joints are not those of robot 'nao-v6'");
+}
+
+TEST(CopySide, LeftOntoRightSignedAsMirrorAndBack) {
+  auto rc = bundled("nao-rc");
+  Motion m = test::empty_motion(rc);
+  Pose p;
+  for (std::size_t j = 0; j < rc.size(); ++j) p.values.push_back(0.01 * static_cast<double>(j + 1));
+  p.values[rc.index_of("LElbowYaw")] = std::nullopt;
+  p.handles.assign(rc.size(), std::nullopt);
+  p.handles[rc.index_of("LShoulderRoll")] = JointHandles{{-0.2, 0.05}, {0.3, -0.1}};
+  m.poses = {p};
+  auto v = [&](const Motion& x, const char* n) { return x.poses[0].values[rc.index_of(n)]; };
+  auto lr = copy_side(m, rc, true);
+  EXPECT_EQ(v(lr, "RShoulderPitch"), *v(m, "LShoulderPitch"));
+  EXPECT_EQ(v(lr, "RShoulderRoll"), -*v(m, "LShoulderRoll"));
+  EXPECT_EQ(v(lr, "RAnkleRoll"), -*v(m, "LAnkleRoll"));
+  EXPECT_FALSE(v(lr, "RElbowYaw"));  // unset goes across as unset
+  EXPECT_EQ(v(lr, "LShoulderPitch"), v(m, "LShoulderPitch"));  // the source side is kept
+  EXPECT_EQ(v(lr, "HeadYaw"), v(m, "HeadYaw"));                // and the centre
+  const auto& h = lr.poses[0].handles[rc.index_of("RShoulderRoll")];
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->in, (Handle{-0.2, -0.05}));
+  EXPECT_EQ(h->out, (Handle{0.3, 0.1}));
+  // left onto right is mirror's right half: the same values as mirroring and keeping the left
+  auto mirrored = mirror(m, rc);
+  for (std::size_t j = 0; j < rc.size(); ++j) {
+    if (rc.chains[rc.chain_index(rc.joints[j].chain)].side == "right") {
+      EXPECT_EQ(lr.poses[0].values[j], mirrored.poses[0].values[j]) << rc.joints[j].name;
+    }
+  }
+  auto rl = copy_side(lr, rc, false);
+  EXPECT_EQ(v(rl, "LShoulderRoll"), v(m, "LShoulderRoll"));
+  std::string error;
+  copy_side(m, bundled("nao-v6"), true, &error);
+  EXPECT_THAT(error, HasSubstr("not those of robot 'nao-v6'"));
 }
 
 TEST(ScaleTime, MultipliesEveryTransition) {

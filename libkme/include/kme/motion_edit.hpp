@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kme/motion.hpp"
@@ -40,6 +41,13 @@ std::unique_ptr<MotionCommand> rename_pose(int index, std::string name);
 // set the transition time; with `merge`, successive retimes of the same pose fold into one undo
 // step (a spin box being dragged), without it each is a step of its own
 std::unique_ptr<MotionCommand> retime_pose(int index, double time, bool merge = false);
+// replace whole poses (name, time, kind, values, handles) at these indices, in one step: a pose
+// operation (mirror, copy a side, change a kind) or one move of a drag. With merge_key >= 0 a
+// later replace of the same indices with the same key folds into this one (one drag, one step)
+std::unique_ptr<MotionCommand> replace_poses(std::vector<std::pair<int, Pose>> poses, std::string text,
+                                             int merge_key = -1);
+// insert these poses right after `after` (-1: at the front), in one step (paste)
+std::unique_ptr<MotionCommand> insert_poses(int after, std::vector<Pose> poses);
 
 // a linear history of commands applied to one motion
 class UndoStack {

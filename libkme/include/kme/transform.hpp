@@ -14,6 +14,13 @@ namespace kme {
 // `error` is set and the motion returned unchanged when the motion's joints are not the robot's
 Motion mirror(const Motion& motion, const RobotDescription& robot, std::string* error = nullptr);
 
+// the robot's left side copied onto its right (from_left) or the right onto the left: every
+// joint of a chain on that side gives its value (and Bezier handles) to its mirror partner, signed
+// as mirror() signs them; the other side's values are replaced, central joints are kept. An unset
+// value is copied as unset. `error` is set and the motion returned unchanged when the motion's
+// joints are not the robot's or the robot has no joint on that side with a mirror partner
+Motion copy_side(const Motion& motion, const RobotDescription& robot, bool from_left, std::string* error = nullptr);
+
 // every transition time multiplied by factor (> 0): 2 plays twice as slow
 Motion scale_time(const Motion& motion, double factor);
 
