@@ -15,6 +15,10 @@ set(KME_EDITOR_SOURCES
   src/file_actions.cpp
   src/editor_actions.cpp
   src/simulator_menu.cpp
+  src/curves_model.cpp
+  src/curves_view.cpp
+  src/scrubber.cpp
+  src/pose_operations.cpp
   src/panels/slider_panel.cpp
   src/panels/coupling_panel.cpp
   src/panels/connection_panel.cpp
@@ -25,6 +29,9 @@ set(KME_EDITOR_SOURCES
   src/panels/sync_bar.cpp
   src/panels/message_panel.cpp
   src/panels/flow_layout.cpp
+  src/panels/curves_panel.cpp
+  src/panels/kind_delegate.cpp
+  src/panels/store_scope_button.cpp
 )
 
 add_library(kme_editor_lib STATIC ${KME_EDITOR_SOURCES})
@@ -65,6 +72,8 @@ if(KME_BUILD_TESTS)
     tests/editor_test_main.cpp
     tests/offline_test.cpp
     tests/online_test.cpp
+    tests/curves_test.cpp
+    tests/curves_online_test.cpp
     tests/test_util.cpp)
   set_target_properties(editor_test PROPERTIES AUTOMOC ON)
   target_include_directories(editor_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)

@@ -1,5 +1,6 @@
 #include "document.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <QFileInfo>
@@ -247,11 +248,14 @@ void Document::applyJointValues(const std::vector<std::pair<int, double>>& value
 
 void Document::loadPoseIntoSliders(int row) {
   if (row < 0 || row >= poseCount()) return;
-  const auto& values = motion_.poses[row].values;
+  showValues(motion_.poses[row].values);
+}
+
+void Document::showValues(const kme::PoseValues& values) {
   std::vector<int> joints;
   for (std::size_t j = 0; j < pose_.size() && j < values.size(); ++j)
-    if (values[j]) {
-      pose_[j] = *values[j];
+    if (values[j] && std::isfinite(*values[j])) {
+      pose_[j] = robot_.joints[j].clamp(*values[j]);
       joints.push_back(static_cast<int>(j));
     }
   emit poseChanged();
@@ -341,23 +345,49 @@ QString Document::nextPoseName() const {
   return QStringLiteral("pose %1").arg(n);
 }
 
+kme::PoseValues Document::masked(const kme::PoseValues& values, const kme::PoseValues* others) const {
+  if (storeMask_.size() != values.size()) return values;
+  kme::PoseValues out = values;
+  for (std::size_t j = 0; j < out.size(); ++j)
+    if (!storeMask_[j]) out[j] = others && j < others->size() ? (*others)[j] : std::nullopt;
+  return out;
+}
+
+void Document::setStoreMask(std::vector<bool> mask) {
+  if (mask.size() != robot_.size() || std::find(mask.begin(), mask.end(), false) == mask.end()) mask.clear();
+  storeMask_ = std::move(mask);
+}
+
+bool Document::storesNothing() {
+  if (storeMask_.empty() || std::find(storeMask_.begin(), storeMask_.end(), true) != storeMask_.end()) return false;
+  emit message(QStringLiteral("The store scope has no joints: choose chains (Store: menu) or all joints"), true);
+  return true;
+}
+
 kme::Pose Document::makePose(const QString& name) const {
   kme::Pose p;
   p.name = (name.isEmpty() ? nextPoseName() : name).toStdString();
   p.time = newPoseTime_;
-  p.values = sliderValues();
+  p.values = masked(sliderValues(), nullptr);
   return p;
 }
 
-QString Document::storePose() { return push(kme::store_pose(makePose({}))); }
+QString Document::storePose() {
+  if (storesNothing()) return QStringLiteral("nothing to store");
+  return push(kme::store_pose(makePose({})));
+}
 
 QString Document::storeValues(const std::vector<double>& values, const QString& name) {
+  if (storesNothing()) return QStringLiteral("nothing to store");
   auto p = makePose(name);
-  p.values = kme::Pose::full(values);
+  p.values = masked(kme::Pose::full(values), nullptr);
   return push(kme::store_pose(std::move(p)));
 }
 
-QString Document::insertPose() { return push(kme::insert_pose(currentRow_, makePose({}))); }
+QString Document::insertPose() {
+  if (storesNothing()) return QStringLiteral("nothing to store");
+  return push(kme::insert_pose(currentRow_, makePose({})));
+}
 
 QString Document::needSelection(const char* what) {
   if (currentRow_ >= 0 && currentRow_ < poseCount()) return {};
@@ -368,7 +398,8 @@ QString Document::needSelection(const char* what) {
 
 QString Document::updatePose() {
   if (auto why = needSelection("Update pose"); !why.isEmpty()) return why;
-  return push(kme::update_pose(currentRow_, sliderValues()));
+  if (storesNothing()) return QStringLiteral("nothing to store");
+  return push(kme::update_pose(currentRow_, masked(sliderValues(), &motion_.poses[currentRow_].values)));
 }
 
 QString Document::deletePose() {
@@ -392,12 +423,31 @@ QString Document::movePoseDown() {
 QString Document::renamePose(int row, const QString& name) { return push(kme::rename_pose(row, name.toStdString())); }
 QString Document::retimePose(int row, double seconds) { return push(kme::retime_pose(row, seconds)); }
 
-QString Document::setPoseValue(int row, int joint, double value) {
+QString Document::setPoseValue(int row, int joint, std::optional<double> value) {
   if (row < 0 || row >= poseCount() || joint < 0 || joint >= static_cast<int>(robot_.size()))
     return QStringLiteral("no such cell");
   auto values = motion_.poses[row].values;
+  if (values.at(joint) == value) return {};
   values.at(joint) = value;
   return push(kme::update_pose(row, values));
+}
+
+QString Document::setPoseKind(int row, kme::Interpolation kind) {
+  if (row < 0 || row >= poseCount()) return QStringLiteral("no such pose");
+  if (motion_.poses[row].interpolation == kind) return {};
+  kme::Pose pose = motion_.poses[row];
+  pose.interpolation = kind;
+  return replacePoses({{row, std::move(pose)}}, QStringLiteral("Pose %1: %2 transition")
+                                                    .arg(row + 1)
+                                                    .arg(QString::fromStdString(std::string(kme::to_string(kind)))));
+}
+
+QString Document::replacePoses(std::vector<std::pair<int, kme::Pose>> poses, const QString& text, bool merge) {
+  return push(kme::replace_poses(std::move(poses), text.toStdString(), merge && drag_ != 0 ? drag_ : -1));
+}
+
+QString Document::insertPoses(int after, std::vector<kme::Pose> poses) {
+  return push(kme::insert_poses(after, std::move(poses)));
 }
 
 // ---- dirty state and autosave ---------------------------------------------------------------

@@ -82,6 +82,9 @@ class Document : public QObject {
   void setPose(const std::vector<double>& values, const QString& text);
   // show pose `row` in the sliders (not an edit: no undo step; unset joints keep their value)
   void loadPoseIntoSliders(int row);
+  // show these values in the sliders, e.g. the motion at the curves view's playhead (not an edit;
+  // unset joints keep their value)
+  void showValues(const kme::PoseValues& values);
   // the sliders take the robot's commanded values (not an edit: no undo step, nothing is sent)
   void followRobot(const std::vector<std::pair<int, double>>& values);
   // the pose for the robot: the slider values (complete, within limits)
@@ -106,7 +109,18 @@ class Document : public QObject {
   QString movePoseDown();
   QString renamePose(int row, const QString& name);
   QString retimePose(int row, double seconds);
-  QString setPoseValue(int row, int joint, double value);  // one cell of the table
+  QString setPoseValue(int row, int joint, std::optional<double> value);  // one cell (nullopt: unset)
+  QString setPoseKind(int row, kme::Interpolation kind);   // how the transition into `row` travels
+  // whole poses at once (mirror, copy a side, a curves-view edit); `merge`: while a drag is in
+  // progress (beginDrag), successive replaces of the same rows fold into one undo step
+  QString replacePoses(std::vector<std::pair<int, kme::Pose>> poses, const QString& text, bool merge = false);
+  QString insertPoses(int after, std::vector<kme::Pose> poses);  // paste: after `after` (-1: front)
+
+  // ---- partial poses ----
+  // the joints Store, Insert, Capture and Update write (empty: every joint); the others are left
+  // unset by a new pose and as they were by Update (StoreScope keeps it up to date)
+  const std::vector<bool>& storeMask() const { return storeMask_; }
+  void setStoreMask(std::vector<bool> mask);
 
   // ---- autosave and recovery ----
   void setAutosaveInterval(int ms);
@@ -147,6 +161,8 @@ class Document : public QObject {
   void updateDirty();
   void scheduleAutosave();
   kme::Pose makePose(const QString& name) const;
+  kme::PoseValues masked(const kme::PoseValues& values, const kme::PoseValues* others) const;
+  bool storesNothing();
   QString nextPoseName() const;
 
   kme::RobotDescription robot_;
@@ -160,6 +176,7 @@ class Document : public QObject {
   int currentRow_ = -1;
   int shownPoseCount_ = 0;  // pose count last announced (structural edits change it)
   double newPoseTime_ = 1.0;
+  std::vector<bool> storeMask_;
   int drag_ = 0;
   int dragCounter_ = 0;
   bool dirty_ = false;

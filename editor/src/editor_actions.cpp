@@ -49,6 +49,16 @@ EditorActions createEditorActions(QObject* p) {
   a.up = make(p, "MoveUp", QStringLiteral("Move Up"), {QKeySequence(QStringLiteral("Ctrl+Up"))}, QStringLiteral("Move the selected pose one place up"));
   a.down = make(p, "MoveDown", QStringLiteral("Move Down"), {QKeySequence(QStringLiteral("Ctrl+Down"))},
                 QStringLiteral("Move the selected pose one place down"));
+  a.mirrorPoses = make(p, "MirrorPoses", QStringLiteral("&Mirror Poses"), {QKeySequence(QStringLiteral("Ctrl+M"))},
+                       QStringLiteral("Mirror the selected poses in place (left and right exchanged)"));
+  a.leftToRight = make(p, "LeftToRight", QStringLiteral("Copy &Left Side onto Right"), {},
+                       QStringLiteral("In the selected poses, the robot's right joints take the left ones' values, mirrored"));
+  a.rightToLeft = make(p, "RightToLeft", QStringLiteral("Copy &Right Side onto Left"), {},
+                       QStringLiteral("In the selected poses, the robot's left joints take the right ones' values, mirrored"));
+  a.copyPoses = make(p, "CopyPoses", QStringLiteral("&Copy Poses"), {QKeySequence::Copy},
+                     QStringLiteral("Copy the selected poses to the clipboard (paste them into any open motion)"));
+  a.pastePoses = make(p, "PastePoses", QStringLiteral("&Paste Poses"), {QKeySequence::Paste},
+                      QStringLiteral("Insert the poses of the clipboard after the selected pose (joints matched by name)"));
 
   a.play = make(p, "Play", QStringLiteral("▶ Play"), {QKeySequence(Qt::Key_F5)},
                 QStringLiteral("Play the sequence on the robot from the selected pose"));

@@ -27,6 +27,12 @@ struct EditorActions {
   QAction* swap = nullptr;
   QAction* up = nullptr;
   QAction* down = nullptr;
+  // pose operations on the selected poses (pose_operations.hpp)
+  QAction* mirrorPoses = nullptr;
+  QAction* leftToRight = nullptr;
+  QAction* rightToLeft = nullptr;
+  QAction* copyPoses = nullptr;
+  QAction* pastePoses = nullptr;
   // playback
   QAction* play = nullptr;
   QAction* step = nullptr;

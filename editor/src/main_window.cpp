@@ -17,11 +17,15 @@
 #include <QSplitter>
 #include <QStatusBar>
 #include <QUndoStack>
+#include <QHBoxLayout>
 #include <QVBoxLayout>
 
 #include "document.hpp"
 #include "file_actions.hpp"
 #include "panels/connection_panel.hpp"
+#include "panels/curves_panel.hpp"
+#include "panels/store_scope_button.hpp"
+#include "pose_operations.hpp"
 #include "panels/coupling_panel.hpp"
 #include "panels/message_panel.hpp"
 #include "panels/playback_panel.hpp"
@@ -98,7 +102,14 @@ void MainWindow::buildLayout() {
   couplings_ = new CouplingPanel(document_);
   sliders_->setCentreWidget(couplings_);
   syncBar_ = new SyncBar(controller_, actions_);
-  auto* joints = stacked(syncBar_, sliders_, 2);
+  // which joints a stored pose holds (partial poses) sits over the sliders it takes
+  storeScope_ = new StoreScopeButton(document_, link_);
+  auto* bar = new QWidget;
+  auto* barLayout = new QHBoxLayout(bar);
+  barLayout->setContentsMargins(0, 0, 0, 0);
+  barLayout->addWidget(syncBar_, 1);
+  barLayout->addWidget(storeScope_);
+  auto* joints = stacked(bar, sliders_, 2);
   sequence_ = new SequencePanel(document_, actions_);
   playback_ = new PlaybackPanel(document_, controller_, actions_);
   auto* bottom = stacked(playback_, sequence_, 0);
@@ -124,6 +135,15 @@ void MainWindow::buildLayout() {
   dock->setWidget(messages_);
   addDockWidget(Qt::BottomDockWidgetArea, dock);
   resizeDocks({dock}, {110}, Qt::Vertical);
+
+  // the curves of the selected joints (issue 8): a tab beside the messages, in front
+  curves_ = new CurvesPanel(document_, link_, controller_);
+  auto* curvesDock = new QDockWidget(QStringLiteral("Curves"), this);
+  curvesDock->setObjectName(QStringLiteral("curvesDock"));
+  curvesDock->setWidget(curves_);
+  tabifyDockWidget(dock, curvesDock);
+  curvesDock->raise();
+  poseOps_ = new PoseOperations(document_, this);
 
   linkStatus_ = new QLabel;
   fileStatus_ = new QLabel;
@@ -168,6 +188,8 @@ void MainWindow::buildMenus() {
   for (QAction* x : {a.store, a.insert, a.update, a.capture}) edit->addAction(x);
   edit->addSeparator();
   for (QAction* x : {a.remove, a.swap, a.up, a.down}) edit->addAction(x);
+  edit->addSeparator();
+  for (QAction* x : {a.copyPoses, a.pastePoses, a.mirrorPoses, a.leftToRight, a.rightToLeft}) edit->addAction(x);
 
   auto* robot = menuBar()->addMenu(QStringLiteral("&Robot"));
   for (QAction* x : {a.play, a.step, a.stop}) robot->addAction(x);
@@ -176,6 +198,12 @@ void MainWindow::buildMenus() {
 
   simulator_ = new SimulatorMenu(link_, this);
   menuBar()->addMenu(simulator_->menu());
+  auto* view = menuBar()->addMenu(QStringLiteral("&View"));
+  for (auto* d : findChildren<QDockWidget*>()) {
+    QAction* toggle = d->toggleViewAction();
+    toggle->setObjectName(QStringLiteral("action") + d->objectName());
+    view->addAction(toggle);
+  }
 
   auto* help = menuBar()->addMenu(QStringLiteral("&Help"));
   help->addAction(QStringLiteral("Keyboard shortcuts"), this, [this] {
@@ -206,6 +234,13 @@ void MainWindow::wire() {
   connect(a.down, &QAction::triggered, document_, &Document::movePoseDown);
   connect(a.swap, &QAction::triggered, this, &MainWindow::swapSelected);
   connect(a.capture, &QAction::triggered, controller_, &RobotController::capturePose);
+  connect(a.mirrorPoses, &QAction::triggered, this, [this] { poseOps_->mirror(sequence_->selectedRows()); });
+  connect(a.leftToRight, &QAction::triggered, this, [this] { poseOps_->copySide(sequence_->selectedRows(), true); });
+  connect(a.rightToLeft, &QAction::triggered, this, [this] { poseOps_->copySide(sequence_->selectedRows(), false); });
+  connect(a.copyPoses, &QAction::triggered, this, [this] { poseOps_->copy(sequence_->selectedRows()); });
+  connect(a.pastePoses, &QAction::triggered, poseOps_, &PoseOperations::paste);
+  connect(poseOps_, &PoseOperations::message, this, &MainWindow::showMessage);
+  connect(curves_, &CurvesPanel::message, this, &MainWindow::showMessage);
   connect(a.play, &QAction::triggered, controller_, &RobotController::play);
   connect(a.step, &QAction::triggered, controller_, &RobotController::step);
   connect(a.stop, &QAction::triggered, controller_, &RobotController::stop);
@@ -273,6 +308,7 @@ void MainWindow::checkRecovery() {
   orphans_ = Recovery::orphans();
   if (orphans_.isEmpty()) return;
   messages_->offerRecovery(orphans_.first().describe());
+  if (auto* dock = findChild<QDockWidget*>(QStringLiteral("messagesDock"))) dock->raise();
   statusBar()->showMessage(QStringLiteral("Unsaved work from a crashed session can be recovered (see Messages)"), 15000);
 }
 
@@ -322,6 +358,10 @@ void MainWindow::showEvent(QShowEvent* event) {
   if (sized_) return;
   sized_ = true;
   // the joints get their natural height unless the sequence would keep less than ~260 px
+  if (auto* curves = findChild<QDockWidget*>(QStringLiteral("curvesDock"))) {
+    resizeDocks({curves}, {300}, Qt::Vertical);
+    layout()->activate();
+  }
   const int total = rightSplit_->height();
   const int top = std::max(160, std::min(sliders_->sizeHint().height() + syncBar_->sizeHint().height() + 32, total - 260));
   rightSplit_->setSizes({top, std::max(100, total - top)});

@@ -29,6 +29,9 @@ class PlaybackPanel;
 class MessagePanel;
 class SyncBar;
 class SimulatorMenu;
+class CurvesPanel;
+class PoseOperations;
+class StoreScopeButton;
 enum class LinkState;
 
 class MainWindow final : public QMainWindow {
@@ -52,6 +55,9 @@ class MainWindow final : public QMainWindow {
   MessagePanel* messages() const { return messages_; }
   SyncBar* syncBar() const { return syncBar_; }
   SimulatorMenu* simulator() const { return simulator_; }
+  CurvesPanel* curves() const { return curves_; }
+  PoseOperations* poseOperations() const { return poseOps_; }
+  StoreScopeButton* storeScope() const { return storeScope_; }
 
   void connectTo(const QString& host, int port);
   // offers the autosaves of crashed sessions (called by the constructor)
@@ -87,6 +93,9 @@ class MainWindow final : public QMainWindow {
   MessagePanel* messages_ = nullptr;
   SyncBar* syncBar_ = nullptr;
   SimulatorMenu* simulator_ = nullptr;
+  CurvesPanel* curves_ = nullptr;
+  PoseOperations* poseOps_ = nullptr;
+  StoreScopeButton* storeScope_ = nullptr;
   QSplitter* rightSplit_ = nullptr;
   bool sized_ = false;
   QLabel* linkStatus_ = nullptr;

@@ -7,6 +7,7 @@
 #include <QFont>
 
 #include "document.hpp"
+#include "kme/motion.hpp"
 #include "joint_columns.hpp"
 
 namespace kme::editor {
@@ -86,10 +87,16 @@ QVariant PoseTableModel::data(const QModelIndex& index, int role) const {
   if (role == Qt::DisplayRole || role == Qt::EditRole) {
     if (c == nameColumn) return QString::fromStdString(pose.name);
     if (c == timeColumn) return role == Qt::EditRole ? QVariant(pose.time) : QVariant(QString::number(pose.time, 'f', 2));
+    if (c == kindColumn) {
+      if (role == Qt::EditRole) return static_cast<int>(pose.interpolation);
+      return QString::fromStdString(std::string(kme::to_string(pose.interpolation))) +
+             (pose.has_handles() ? QStringLiteral(" ⌇") : QString());
+    }
     const auto& v = pose.values[j];
-    if (!v) return role == Qt::EditRole ? QVariant() : QVariant(QStringLiteral("–"));
+    if (!v) return role == Qt::EditRole ? QVariant(QString()) : QVariant(QString());
     return role == Qt::EditRole ? QVariant(*v) : QVariant(QString::number(*v, 'f', 3));
   }
+  if (role == Qt::TextAlignmentRole && c == kindColumn) return int(Qt::AlignLeft | Qt::AlignVCenter);
   if (role == Qt::TextAlignmentRole && c >= timeColumn) return int(Qt::AlignRight | Qt::AlignVCenter);
   // values this pose changes (against the pose before it) stand out
   const bool changed = [&] {
@@ -100,6 +107,10 @@ QVariant PoseTableModel::data(const QModelIndex& index, int role) const {
   }();
   if (role == Qt::ForegroundRole && changed && index.row() != cursor_) return QBrush(QColor(0x10, 0x40, 0xC0));
   if (role == Qt::BackgroundRole && index.row() == cursor_) return QBrush(QColor(0xFF, 0xE0, 0x70));
+  // an unset value is an empty, greyed cell: the pose does not command that joint
+  if (role == Qt::BackgroundRole && j >= 0 && !pose.values[j]) return QBrush(QColor(0xEC, 0xEC, 0xEE));
+  if (role == Qt::ForegroundRole && c == kindColumn && pose.interpolation != kme::Interpolation::linear)
+    return QBrush(QColor(0x60, 0x30, 0xA0));
   if (role == Qt::BackgroundRole && changed) return QBrush(QColor(0xDC, 0xE8, 0xFF));
   if (role == Qt::FontRole && index.row() == cursor_) {
     QFont f;
@@ -109,8 +120,13 @@ QVariant PoseTableModel::data(const QModelIndex& index, int role) const {
   if (role == Qt::ToolTipRole && j >= 0) {
     const auto& v = pose.values[j];
     return QStringLiteral("%1: %2").arg(QString::fromStdString(motion.joints[j]),
-                                        v ? QString::number(*v, 'f', 6) + QStringLiteral(" rad") : QStringLiteral("not set (holds)"));
+                                        v ? QString::number(*v, 'f', 6) + QStringLiteral(" rad")
+                                          : QStringLiteral("not set: the joint holds where it is (type a value to set it)"));
   }
+  if (role == Qt::ToolTipRole && c == kindColumn)
+    return QStringLiteral("how the joints travel from the previous pose to this one (%1)%2")
+        .arg(QString::fromStdString(kme::interpolation_names()),
+             pose.has_handles() ? QStringLiteral("; ⌇: the pose has Bezier handles (drag them in the Curves view)") : QString());
   if (role == Qt::ToolTipRole && c == timeColumn) return QStringLiteral("transition time from the previous pose (s)");
   return {};
 }
@@ -165,6 +181,7 @@ QVariant PoseTableModel::headerData(int section, Qt::Orientation orientation, in
     return role == Qt::ToolTipRole ? QStringLiteral("static stability margin (mm): the centre of mass over the feet's "
                                                     "support polygon, standing on its soles; < 0: it would fall")
                                    : QStringLiteral("Margin\n(mm)");
+  if (section == kindColumn) return role == Qt::ToolTipRole ? QStringLiteral("interpolation: how the joints travel from the previous pose") : QStringLiteral("Kind");
   if (j < 0 || j >= static_cast<int>(joints.size())) return {};
   const QString name = QString::fromStdString(joints[j]);
   if (role == Qt::ToolTipRole)
@@ -193,6 +210,22 @@ bool PoseTableModel::setData(const QModelIndex& index, const QVariant& value, in
     if (name == QString::fromStdString(document_->motion().poses[row].name)) return false;
     return document_->renamePose(row, name).isEmpty();
   }
+  if (c == kindColumn) {
+    std::optional<kme::Interpolation> kind;
+    bool isNumber = false;
+    const int k = value.toInt(&isNumber);
+    if (isNumber && value.typeId() != QMetaType::QString) {
+      for (auto x : kme::all_interpolations)
+        if (static_cast<int>(x) == k) kind = x;
+    } else {
+      kind = kme::parse_interpolation(value.toString().trimmed().toStdString());
+    }
+    return kind && document_->setPoseKind(row, *kind).isEmpty();
+  }
+  const int joint = jointOf(c);
+  // an emptied cell unsets the joint
+  if (joint >= 0 && value.typeId() == QMetaType::QString && value.toString().trimmed().isEmpty())
+    return document_->setPoseValue(row, joint, std::nullopt).isEmpty();
   bool ok = false;
   double v = value.toDouble(&ok);
   if (!ok) return false;

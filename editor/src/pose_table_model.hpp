@@ -1,8 +1,10 @@
-// The pose sequence as a table: name, transition time, one column per joint shown (JointColumns:
-// the user's choice and order). Name, time and values are edited in place; every edit goes
+// The pose sequence as a table: name, transition time, interpolation kind, one column per joint
+// shown (JointColumns: the user's choice and order). Name, time, kind and values are edited in
+// place (an empty value unsets the joint: the pose leaves it where it is); every edit goes
 // through the Document (one undo step each). Values a pose changes against the pose before it
-// are tinted, and so are the headers of joints that move in the motion. A balance column shows each
-// pose's static stability margin where a provider computes it (the 3D view's body model).
+// are tinted, and so are the headers of joints that move in the motion; unset cells are empty. A
+// balance column shows each pose's static stability margin where a provider computes it (the 3D
+// view's body model).
 #pragma once
 
 #include <functional>
@@ -21,7 +23,7 @@ class JointColumns;
 class PoseTableModel final : public QAbstractTableModel {
   Q_OBJECT
  public:
-  enum Column { nameColumn = 0, timeColumn = 1, balanceColumn = 2, firstJointColumn = 3 };
+  enum Column { nameColumn = 0, timeColumn = 1, kindColumn = 2, balanceColumn = 3, firstJointColumn = 4 };
 
   // a pose's balance as the body model measures it (motion_balance.hpp)
   struct PoseBalance {
@@ -38,7 +40,7 @@ class PoseTableModel final : public QAbstractTableModel {
 
   explicit PoseTableModel(Document* document, QObject* parent = nullptr);
   JointColumns* columns() const { return columns_; }
-  // the joint shown in a column, -1 for name and time
+  // the joint shown in a column, -1 for name, time, kind and balance
   int jointOf(int column) const;
   int columnOf(int joint) const;  // -1 when hidden
 

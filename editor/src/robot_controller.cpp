@@ -42,7 +42,9 @@ bool RobotController::needLink(const char* what) {
 }
 
 void RobotController::setTimeScale(double scale) {
-  if (scale > 0 && std::isfinite(scale)) timeScale_ = scale;
+  if (!(scale > 0) || !std::isfinite(scale) || scale == timeScale_) return;
+  timeScale_ = scale;
+  emit timeScaleChanged(scale);
 }
 
 void RobotController::setCursor(int row) {

@@ -50,6 +50,7 @@ class RobotController final : public QObject {
 
  signals:
   void cursorChanged(int row);
+  void timeScaleChanged(double scale);
   void playingChanged(kme::editor::RobotController::Playing playing);
   void message(const QString& text, bool isError);
 

@@ -77,17 +77,21 @@ void RobotSync::release() {
 
 void RobotSync::sendSliders(double seconds) {
   if (!link_->isConnected()) return;
-  const auto values = document_->sliderValues();
-  kme::PoseValues stiff(values.size());
+  sendPose(document_->sliderValues(), std::max(minimumTransition, seconds));
+}
+
+void RobotSync::sendPose(const kme::PoseValues& pose, double seconds) {
+  if (!link_->isConnected()) return;
+  kme::PoseValues stiff(pose.size());
   bool any = false;
-  for (std::size_t j = 0; j < values.size(); ++j)
-    if (link_->isStiff(static_cast<int>(j))) {
-      stiff[j] = values[j];
+  for (std::size_t j = 0; j < pose.size() && j < held_.size(); ++j)
+    if (pose[j] && link_->isStiff(static_cast<int>(j))) {
+      stiff[j] = pose[j];
       held_[j] = true;  // until the transition gets there
       any = true;
     }
   if (!any) return;
-  link_->goTo(stiff, std::max(minimumTransition, seconds));
+  link_->goTo(stiff, seconds);
   emit changed();
 }
 

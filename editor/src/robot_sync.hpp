@@ -45,6 +45,9 @@ class RobotSync final : public QObject {
   void release();
   // the robot goes to the slider pose in `seconds` (at least minimumTransition), stiff joints only
   void sendSliders(double seconds);
+  // the robot goes to the set values of `pose` in `seconds` (a timed goto), stiff joints only; they
+  // are held until it gets there
+  void sendPose(const kme::PoseValues& pose, double seconds);
 
  signals:
   void changed();  // robot values or held joints changed: redraw marks

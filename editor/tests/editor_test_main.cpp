@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   const QByteArray which = qgetenv("KME_EDITOR_TESTS");
   int failed = 0;
   if (which != "online") failed += kme::editor::test::runOfflineTests(argc, argv);
+  if (which != "online") failed += kme::editor::test::runCurvesTests(argc, argv);
   if (which != "offline") failed += kme::editor::test::runOnlineTests(argc, argv);
+  if (which != "offline") failed += kme::editor::test::runCurvesOnlineTests(argc, argv);
   return failed == 0 ? 0 : 1;
 }

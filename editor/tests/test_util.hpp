@@ -23,5 +23,7 @@ void clearRecoveryDir();
 
 int runOfflineTests(int argc, char** argv);
 int runOnlineTests(int argc, char** argv);
+int runCurvesTests(int argc, char** argv);        // curves_test.cpp
+int runCurvesOnlineTests(int argc, char** argv);  // curves_online_test.cpp
 
 }  // namespace kme::editor::test

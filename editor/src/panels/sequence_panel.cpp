@@ -20,6 +20,7 @@
 #include "editor_actions.hpp"
 #include "joint_columns.hpp"
 #include "panels/flow_layout.hpp"
+#include "panels/kind_delegate.hpp"
 #include "pose_table_model.hpp"
 
 namespace kme::editor {
@@ -102,6 +103,9 @@ SequencePanel::SequencePanel(Document* document, const EditorActions& a, QWidget
     menu.exec(table_->horizontalHeader()->mapToGlobal(at));
   });
   table_->setColumnWidth(PoseTableModel::nameColumn, 150);
+  table_->setItemDelegateForColumn(PoseTableModel::kindColumn, new KindDelegate(table_));
+  table_->setContextMenuPolicy(Qt::CustomContextMenu);
+  connect(table_, &QWidget::customContextMenuRequested, this, &SequencePanel::showCellMenu);
   layout->addWidget(table_, 1);
 
   connect(newTime_, &QDoubleSpinBox::valueChanged, document_, &Document::setNewPoseTime);
@@ -117,6 +121,44 @@ SequencePanel::SequencePanel(Document* document, const EditorActions& a, QWidget
   });
   fitColumns();
   refreshColumnsButton();
+}
+
+// right-click: the kind of the selected poses, or unset the joint under the mouse in them
+void SequencePanel::showCellMenu(const QPoint& at) {
+  const QModelIndex index = table_->indexAt(at);
+  if (!index.isValid()) return;
+  auto rows = selectedRows();
+  if (!rows.contains(index.row())) rows = {index.row()};
+  QMenu menu;
+  auto* kinds = menu.addMenu(rows.size() == 1 ? QStringLiteral("Kind of pose %1").arg(rows.first() + 1)
+                                              : QStringLiteral("Kind of the %1 selected poses").arg(rows.size()));
+  for (auto kind : kme::all_interpolations) {
+    const QString name = QString::fromStdString(std::string(kme::to_string(kind)));
+    kinds->addAction(name, this, [this, rows, kind, name] {
+      std::vector<std::pair<int, kme::Pose>> poses;
+      for (int r : rows) {
+        kme::Pose p = document_->motion().poses[r];
+        p.interpolation = kind;
+        poses.emplace_back(r, std::move(p));
+      }
+      document_->replacePoses(std::move(poses), QStringLiteral("Kind %1 for %2 pose(s)").arg(name).arg(rows.size()));
+    });
+  }
+  const int joint = model_->jointOf(index.column());
+  if (joint >= 0) {
+    const QString name = QString::fromStdString(document_->robot().joints[joint].name);
+    menu.addAction(QStringLiteral("Unset %1 in %2 pose(s) (playback leaves it where it is)").arg(name).arg(rows.size()), this,
+                   [this, rows, joint, name] {
+                     std::vector<std::pair<int, kme::Pose>> poses;
+                     for (int r : rows) {
+                       kme::Pose p = document_->motion().poses[r];
+                       p.values[joint] = std::nullopt;
+                       poses.emplace_back(r, std::move(p));
+                     }
+                     document_->replacePoses(std::move(poses), QStringLiteral("Unset %1 in %2 pose(s)").arg(name).arg(rows.size()));
+                   });
+  }
+  menu.exec(table_->viewport()->mapToGlobal(at));
 }
 
 void SequencePanel::refreshColumnsButton() {
@@ -179,6 +221,7 @@ void SequencePanel::fitColumns() {
   }
   table_->setColumnWidth(PoseTableModel::nameColumn, 150);
   table_->setColumnHidden(PoseTableModel::balanceColumn, !model_->hasBalance());  // no body model: no margins
+  table_->setColumnWidth(PoseTableModel::kindColumn, std::max(96, fm.horizontalAdvance(QStringLiteral("minimum-jerk ⌇")) + 18));
 }
 
 void SequencePanel::selectRow(int row) {

@@ -41,6 +41,7 @@ class SequencePanel final : public QWidget {
   void fitColumns();
   void onSectionMoved(int logical, int from, int to);
   void refreshColumnsButton();
+  void showCellMenu(const QPoint& at);
 
   Document* document_;
   PoseTableModel* model_;
