@@ -92,13 +92,17 @@ CurvesPanel::CurvesPanel(Document* document, RobotLink* link, RobotController* c
     showPlayheadStatus();
   });
   connect(controller_, &RobotController::playingChanged, this, [this](RobotController::Playing p) {
-    if (p == RobotController::Playing::motion) playStart_ = view_->model().keyTime(std::max(0, controller_->cursor() - 1));
+    if (p == RobotController::Playing::motion) progressPose_ = -1;
   });
   connect(link, &RobotLink::progress, this, [this](int pose, double elapsed, double) {
     if (controller_->playing() != RobotController::Playing::motion) return;
     const auto& m = view_->model();
-    // the ease-in from where the robot is may take longer than designed: stay within the segment
-    view_->setPlayhead(std::clamp(playStart_ + elapsed, m.keyTime(pose - 1), m.keyTime(pose)));
+    // the server's clock includes the ease-in from where the robot was: re-align at every new pose
+    if (pose != progressPose_) {
+      progressPose_ = pose;
+      progressOffset_ = m.keyTime(pose - 1) - elapsed;
+    }
+    view_->setPlayhead(std::clamp(elapsed + progressOffset_, m.keyTime(pose - 1), m.keyTime(pose)));
     showPlayheadStatus();
   });
   fillList();
@@ -120,6 +124,9 @@ void CurvesPanel::fillList() {
     item->setCheckState(std::find(shown.begin(), shown.end(), j) != shown.end() ? Qt::Checked : Qt::Unchecked);
     listed[j] = true;
   };
+  auto chainOf = [&](int j) { return QString::fromStdString(robot.joints[j].chain); };
+  // the joints plotted first (in the legend's order), then the others by chain
+  for (int j : shown) add(j, chainOf(j));
   for (const auto& chain : robot.chains)
     for (int j : chain.joints)
       if (!listed[j]) add(j, QString::fromStdString(chain.name));
@@ -133,20 +140,9 @@ std::vector<int> CurvesPanel::shownJoints() const { return view_->model().joints
 
 void CurvesPanel::showJoints(const std::vector<int>& joints) {
   view_->setJoints(joints);
-  filling_ = true;
-  for (int i = 0; i < list_->count(); ++i) {
-    auto* item = list_->item(i);
-    const int j = item->data(Qt::UserRole).toInt();
-    item->setCheckState(std::find(joints.begin(), joints.end(), j) != joints.end() ? Qt::Checked : Qt::Unchecked);
-  }
-  filling_ = false;
-  refreshSwatches();
+  fillList();
+  list_->scrollToTop();
   showPlayheadStatus();
-  for (int i = 0; i < list_->count(); ++i)
-    if (list_->item(i)->checkState() == Qt::Checked) {
-      list_->scrollToItem(list_->item(i), QAbstractItemView::PositionAtTop);
-      break;
-    }
 }
 
 void CurvesPanel::showMovingJoints(int count) {

@@ -48,7 +48,8 @@ class CurvesPanel final : public QWidget {
   QListWidget* list_;
   QLabel* status_;
   bool filling_ = false;
-  double playStart_ = 0;
+  int progressPose_ = -1;       // the pose the playback approached at its last progress event
+  double progressOffset_ = 0;  // playhead time - server elapsed time
 };
 
 }  // namespace kme::editor
