@@ -227,7 +227,7 @@ class CurvesOnlineTest : public QObject {
 
 int runCurvesOnlineTests(int argc, char** argv) {
   CurvesOnlineTest t;
-  return QTest::qExec(&t, argc, argv);
+  return runTestClass(t, argc, argv);
 }
 
 }  // namespace kme::editor::test

@@ -480,7 +480,7 @@ class CurvesTest : public QObject {
 
 int runCurvesTests(int argc, char** argv) {
   CurvesTest t;
-  return QTest::qExec(&t, argc, argv);
+  return runTestClass(t, argc, argv);
 }
 
 }  // namespace kme::editor::test

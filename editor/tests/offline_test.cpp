@@ -472,7 +472,7 @@ class OfflineTest : public QObject {
 
 int runOfflineTests(int argc, char** argv) {
   OfflineTest t;
-  return QTest::qExec(&t, argc, argv);
+  return runTestClass(t, argc, argv);
 }
 
 }  // namespace kme::editor::test

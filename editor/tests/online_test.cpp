@@ -531,7 +531,7 @@ class OnlineTest : public QObject {
 
 int runOnlineTests(int argc, char** argv) {
   OnlineTest t;
-  return QTest::qExec(&t, argc, argv);
+  return runTestClass(t, argc, argv);
 }
 
 }  // namespace kme::editor::test

@@ -6,6 +6,8 @@
 #include <QFile>
 #include <QTest>
 
+#include <vector>
+
 #include "recovery.hpp"
 
 namespace kme::editor::test {
@@ -47,6 +49,28 @@ double maxDifference(const kme::Motion& a, const kme::Motion& b) {
 }
 
 bool waitFor(const std::function<bool()>& pred, int timeoutMs) { return QTest::qWaitFor(pred, timeoutMs); }
+
+int runTestClass(QObject& tests, int argc, char** argv) {
+  std::vector<char*> args{argv[0]};
+  bool named = false, mine = false;
+  for (int i = 1; i < argc; ++i) {
+    const QByteArray a(argv[i]);
+    // a test function name (QTest options start with '-'; "name:data" selects a data row)
+    const bool isName = !a.startsWith('-') && (i == 1 || !QByteArray(argv[i - 1]).startsWith("-o"));
+    if (!isName) {
+      args.push_back(argv[i]);
+      continue;
+    }
+    named = true;
+    const QByteArray function = a.left(a.indexOf(':') < 0 ? a.size() : a.indexOf(':'));
+    if (tests.metaObject()->indexOfMethod(function + "()") >= 0) {
+      args.push_back(argv[i]);
+      mine = true;
+    }
+  }
+  if (named && !mine) return 0;
+  return QTest::qExec(&tests, static_cast<int>(args.size()), args.data());
+}
 
 void clearRecoveryDir() { QDir(Recovery::defaultDir()).removeRecursively(); }
 

@@ -3,6 +3,7 @@
 
 #include <functional>
 
+#include <QObject>
 #include <QString>
 #include <QTemporaryDir>
 
@@ -20,6 +21,10 @@ double maxDifference(const kme::Motion& a, const kme::Motion& b);
 bool waitFor(const std::function<bool()>& pred, int timeoutMs = 5000);
 // removes every autosave of earlier test runs
 void clearRecoveryDir();
+
+// QTest::qExec for one test class; test function names among the arguments that the class does not
+// have are left out, and when names were given but none is the class's, it does not run (returns 0)
+int runTestClass(QObject& tests, int argc, char** argv);
 
 int runOfflineTests(int argc, char** argv);
 int runOnlineTests(int argc, char** argv);
