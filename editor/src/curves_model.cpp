@@ -284,6 +284,11 @@ PoseChanges moveKey(const kme::Motion& origin, const CurvesModel& model, int pos
   const int count = static_cast<int>(origin.poses.size());
   if (pose < 0 || pose >= count || joint < 0 || joint >= static_cast<int>(origin.joints.size())) return out;
   kme::Pose p = origin.poses[pose];
+  const auto& limits = model.limits();
+  if (joint < static_cast<int>(limits.size()) && limits.follows[joint] >= 0) {
+    value *= limits.follow_sign[joint];
+    joint = limits.follows[joint];
+  }
   if (moveValue && std::isfinite(value)) p.values[joint] = model.robot().joints.at(joint).clamp(value);
   // the poses a key drag changes are the same all along (the key's pose and, unless it is the first
   // or the last, the next one), so that the moves of one drag fold into one undo step

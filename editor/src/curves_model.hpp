@@ -88,6 +88,7 @@ class CurvesModel {
   const kme::Motion& motion() const { return motion_; }
   const kme::RobotDescription& robot() const { return robot_; }
   const kme::Trajectory& trajectory() const { return trajectory_; }
+  const kme::JointLimits& limits() const { return limits_; }
   const std::vector<int>& joints() const { return joints_; }
   double timeScale() const { return timeScale_; }
   int poseCount() const { return static_cast<int>(motion_.poses.size()); }
@@ -141,7 +142,8 @@ inline constexpr double minimumPoseTime = 0.02;
 // key (pose, joint) moved: its value to `value` (clamped to the joint's limits) when moveValue; the
 // pose to time `time` when moveTime (the pose's time and the next pose's change so that every other
 // key stays where it is; pose 0 does not move in time). Always the key's pose and (unless it is the
-// first or the last) the next one, changed or not, so the moves of one drag fold into one step
+// first or the last) the next one, changed or not, so the moves of one drag fold into one step. The
+// key of a joint that shares its dominant's motor moves the dominant (the robot plays it so)
 PoseChanges moveKey(const kme::Motion& origin, const CurvesModel& originModel, int pose, int joint, double time,
                     double value, bool moveTime, bool moveValue);
 // a Bezier handle dragged to (time, value): stored as Choregraphe's (dt, dvalue) of the pose's

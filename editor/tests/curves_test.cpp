@@ -207,6 +207,11 @@ class CurvesTest : public QObject {
     changes = moveKey(doc->motion(), model, last, rsp, -5.0, 0.0, true, false);
     QCOMPARE(changes.size(), std::size_t(1));
     QCOMPARE(changes[0].second.time, minimumPoseTime);
+    // RHipYawPitch shares LHipYawPitch's motor: its key moves the dominant, as the robot plays it
+    const int rhyp = joint(*w, "RHipYawPitch"), lhyp = joint(*w, "LHipYawPitch");
+    changes = moveKey(doc->motion(), model, 0, rhyp, 0.0, -0.3, false, true);
+    QCOMPARE(*changes[0].second.values[lhyp], -0.3);
+    QVERIFY(changes[0].second.values[rhyp] == doc->motion().poses[0].values[rhyp]);
   }
 
   // a Bezier handle dragged: explicit handles, the curve changes, one step; undo: default again
