@@ -63,3 +63,34 @@ if(TARGET kme-server AND TARGET kme-emu)
     COMMENT "running bench_hardware, updating docs/benchmarks.md"
     USES_TERMINAL)
 endif()
+
+# bench_body: a pose's kinematics, CoM and margin against bare mj_kinematics, and the IK solve of a
+# drag step (a leg; the whole body with feet and CoM kept); `--target bench-body`
+if(TARGET kme_body)
+  add_executable(bench_body bench_body.cpp)
+  target_link_libraries(bench_body PRIVATE kme::body kme_bench_report)
+  add_custom_target(bench-body
+    COMMAND bench_body --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+    DEPENDS bench_body
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    COMMENT "running bench_body, updating docs/benchmarks.md"
+    USES_TERMINAL)
+endif()
+
+# bench_view: the editor's 3D view frames per second at 1600x1000 with software GL (under Xvfb),
+# against MuJoCo's bare mjr_render; and the editor idle and playing; `--target bench-view`
+if(TARGET kme_editor_body AND TARGET kme-server AND TARGET kme_testing)
+  add_executable(bench_view bench_view.cpp)
+  target_link_libraries(bench_view PRIVATE kme_editor_body kme::testing kme_bench_report)
+  target_compile_definitions(bench_view PRIVATE KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+  add_dependencies(bench_view kme-server)
+  find_program(KME_BENCH_XVFB_RUN xvfb-run)
+  if(KME_BENCH_XVFB_RUN)
+    add_custom_target(bench-view
+      COMMAND ${KME_BENCH_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:bench_view> --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+      DEPENDS bench_view
+      WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+      COMMENT "running bench_view under Xvfb, updating docs/benchmarks.md"
+      USES_TERMINAL)
+  endif()
+endif()

@@ -101,6 +101,11 @@ double BodyView::aspect() const { return static_cast<double>(std::max(1, width()
 void BodyView::initializeGL() {
   initializeOpenGLFunctions();
   gl_initialized_ = true;
+  const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  renderer_ = QString::fromUtf8(name ? name : "");
+  software_ = renderer_.contains(QLatin1String("llvmpipe"), Qt::CaseInsensitive) ||
+              renderer_.contains(QLatin1String("softpipe"), Qt::CaseInsensitive) ||
+              renderer_.contains(QLatin1String("software"), Qt::CaseInsensitive);
   const QSurfaceFormat f = context()->format();
   // MuJoCo 2.2 draws with the fixed-function pipeline and framebuffer objects
   if (f.profile() == QSurfaceFormat::CoreProfile)
@@ -122,7 +127,7 @@ void BodyView::makeMujocoContext(int width, int height) {
   if (!copy) return;
   copy->vis.global.offwidth = off_width_ = rounded_up(width);
   copy->vis.global.offheight = off_height_ = rounded_up(height);
-  copy->vis.quality.offsamples = 4;
+  copy->vis.quality.offsamples = software_ ? 0 : 4;
   auto* previous = mju_user_error;
   mju_user_error = throw_mujoco_error;
   try {
@@ -166,6 +171,7 @@ void BodyView::paintGL() {
   if (!context_ready_) return;
   // MuJoCo renders offscreen, then the picture goes into the widget's framebuffer
   scene_->update();
+  scene_->scene()->flags[mjRND_SHADOW] = software_ ? 0 : 1;
   const mjrRect viewport{0, 0, w, h};
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
   mjr_render(viewport, scene_->scene(), &con_);

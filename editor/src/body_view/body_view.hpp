@@ -38,6 +38,10 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   // OpenGL state: "" while fine, else what went wrong (no OpenGL, a renderer MuJoCo cannot use)
   QString glProblem() const { return glProblem_; }
   bool rendering() const { return context_ready_; }
+  // a software rasteriser (Mesa's llvmpipe under Xvfb, ...): the view draws without shadows and
+  // multisampling then, about three times faster (docs/benchmarks.md)
+  bool softwareRenderer() const { return software_; }
+  QString renderer() const { return renderer_; }
   quint64 framesRendered() const { return frames_; }
   // the picture in the widget's coordinates for (relx, rely) as MuJoCo wants them
   QPointF relative(const QPointF& widgetPos) const;
@@ -71,6 +75,8 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   bool context_made_ = false, context_ready_ = false, gl_initialized_ = false;
   int off_width_ = 0, off_height_ = 0;
   QString glProblem_;
+  QString renderer_;
+  bool software_ = false;
   quint64 frames_ = 0;
   QLabel* info_ = nullptr;
   QLabel* banner_ = nullptr;
