@@ -16,6 +16,7 @@
 #include <QStandardPaths>
 #include <QStyleFactory>
 #include <QTableView>
+#include <QSignalSpy>
 #include <QTest>
 #include <QUndoStack>
 
@@ -346,6 +347,34 @@ class BodyViewTest : public QObject {
     QCOMPARE(w->document()->pose(), start);
     w->document()->undoStack()->redo();
     QVERIFY(w->document()->pose() != start);
+  }
+
+  void aHandDragMovesTheArmAloneWhereItCan() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    const auto& robot = w->document()->robot();
+    const auto start = w->document()->pose();
+    QSignalSpy sent(w->document(), &Document::jointsMoved);
+    dragBody(*dock, dock->scene()->model()->body_id("LWrist"), {0.03, 0.0, 0.05});
+    QVERIFY(dock->drag()->lastResult().error < 0.001);
+    const int larm = robot.chain_index("LArm");
+    // only the arm's joints go to the robot (as a slider's would)
+    QVERIFY(sent.count() > 0);
+    for (const auto& args : sent)
+      for (int j : args.at(0).value<std::vector<int>>())
+        QCOMPARE(robot.joints[static_cast<std::size_t>(j)].chain, robot.chains[static_cast<std::size_t>(larm)].name);
+    int moved = 0;
+    for (std::size_t j = 0; j < robot.size(); ++j) {
+      if (robot.joints[j].chain == robot.chains[static_cast<std::size_t>(larm)].name) {
+        moved += w->document()->pose()[j] != start[j];
+        continue;
+      }
+      QCOMPARE(w->document()->pose()[j], start[j]);  // the legs and the other arm stay
+    }
+    QVERIFY(moved >= 2);
+    // and only the arm's joints were edited (so only they go to a robot): the undo step holds them
+    w->document()->undoStack()->undo();
+    QCOMPARE(w->document()->pose(), start);
   }
 
   void mirrorModeMovesTheOtherSideMirrored() {

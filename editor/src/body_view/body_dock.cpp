@@ -11,6 +11,7 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QMenu>
+#include <QTimer>
 #include <QToolButton>
 #include <QMenuBar>
 #include <QToolBar>
@@ -151,6 +152,14 @@ BodyDock::BodyDock(MainWindow* window) : QDockWidget(QStringLiteral("3D View"), 
   });
   connect(view_, &BodyView::dragMoved, drag_, &CartesianDrag::move);
   connect(view_, &BodyView::dragFinished, drag_, &CartesianDrag::finish);
+  // the drag's summary stays a moment after it, then the info line is the pose's again
+  connect(view_, &BodyView::dragFinished, this, [this] {
+    QTimer::singleShot(3000, this, [this] {
+      if (drag_->active()) return;
+      chainText_.clear();
+      refreshInfo();
+    });
+  });
   connect(drag_, &CartesianDrag::solved, this, [this](const QString& text) {
     chainText_ = text;
     refreshInfo();
@@ -213,22 +222,33 @@ void BodyDock::buildPoseTools() {
   lockMenu_ = new QMenu(lock);
   lock->setMenu(lockMenu_);
   pose_->addWidget(lock);
-  hand_ = toggle(QStringLiteral("Hand"), QStringLiteral("actionHand"), false,
-                 QStringLiteral("the simulator: a drag moves the live robot's limp chain by hand (sim_hand), so you can "
-                                "capture the pose; Let go releases it"));
+  auto* target = pose_->addAction(QStringLiteral("Target…"), this, &BodyDock::askTarget);
+  target->setObjectName(QStringLiteral("actionIkTarget"));
+  target->setToolTip(QStringLiteral("put a body at a position you type (metres, the torso's frame)"));
+  // the simulator's hand: a toggle, with Let go in its menu
+  hand_ = new QAction(QStringLiteral("Hand"), this);
+  hand_->setObjectName(QStringLiteral("actionHand"));
+  hand_->setCheckable(true);
+  hand_->setToolTip(QStringLiteral("the simulator: a drag moves the live robot's limp chain by hand (sim_hand), so you "
+                                   "can capture the pose; the arrow: Let go"));
   hand_->setEnabled(false);
+  letGo_ = new QAction(QStringLiteral("Let go"), this);
+  letGo_->setObjectName(QStringLiteral("actionLetGo"));
+  letGo_->setEnabled(false);
+  connect(letGo_, &QAction::triggered, this, [this] { drag_->letGo(); });
+  auto* handButton = new QToolButton;
+  handButton->setDefaultAction(hand_);
+  handButton->setPopupMode(QToolButton::MenuButtonPopup);
+  auto* handMenu = new QMenu(handButton);
+  handMenu->addAction(letGo_);
+  handButton->setMenu(handMenu);
+  pose_->addWidget(handButton);
   connect(hand_, &QAction::toggled, this, [this](bool on) {
     drag_->handMode = on;
     if (scene_) scene_->setPickLive(on);
     letGo_->setEnabled(on);
     if (!on) drag_->letGo();
   });
-  letGo_ = pose_->addAction(QStringLiteral("Let go"), this, [this] { drag_->letGo(); });
-  letGo_->setObjectName(QStringLiteral("actionLetGo"));
-  letGo_->setEnabled(false);
-  auto* target = pose_->addAction(QStringLiteral("Target…"), this, &BodyDock::askTarget);
-  target->setObjectName(QStringLiteral("actionIkTarget"));
-  target->setToolTip(QStringLiteral("put a body at a position you type (metres, the torso's frame)"));
 }
 
 void BodyDock::fillLockMenu() {

@@ -7,6 +7,7 @@
 #include <QUndoStack>
 
 #include "body_scene.hpp"
+#include "kme/body/motion_balance.hpp"
 #include "document.hpp"
 #include "robot_link.hpp"
 #include "undo_commands.hpp"
@@ -16,6 +17,7 @@ namespace kme::editor {
 namespace {
 
 constexpr double kReached = 0.001;  // m: a target nearer than this counts as reached
+constexpr double kUnmoved = 1e-9;   // rad: a joint the solve changed by less than this did not move
 
 body::Quat conjugate(const body::Quat& q) { return {q[0], -q[1], -q[2], -q[3]}; }
 
@@ -199,8 +201,7 @@ void CartesianDrag::solveNow() {
   t.point = local_;
   t.position = target_;
   t.orientation = keepQuat_;
-  const body::IkOptions o = optionsFor(body_);
-  last_ = solver_->solve(start_, std::span(&t, 1), o);
+  last_ = solveTarget(t);
   const RobotDescription& robot = model_->robot();
   if (handMode) {
     const int chain = model_->chain_of_body(body_);
@@ -218,17 +219,62 @@ void CartesianDrag::solveNow() {
                      .arg(last_.error <= kReached ? QStringLiteral("on target")
                                                   : QStringLiteral("%1 mm short (out of reach)").arg(1000 * last_.error, 0, 'f', 1));
   if (handMode) text += QStringLiteral(" (hand)");
+  else if (wholeBody_) text += QStringLiteral(" (whole body)");
   emit solved(text);
+}
+
+// The dragged chain first: what a person expects of dragging a hand is the arm moving, not the
+// body leaning. Only when that chain (with what is tied to it) cannot reach the target, or the
+// centre of mass would leave the feet it stood on, the whole body helps (feet, CoM kept).
+body::IkResult CartesianDrag::solveTarget(const body::IkTarget& target) {
+  const body::IkOptions whole = optionsFor(target.body);
+  wholeBody_ = false;
+  if (handMode) return solver_->solve(start_, std::span(&target, 1), whole);
+  const RobotDescription& robot = model_->robot();
+  const int chain = model_->chain_of_body(target.body);
+  if (chain >= 0) {
+    std::vector<bool> moves(robot.size(), false);
+    for (int j : robot.chains[static_cast<std::size_t>(chain)].joints) moves[static_cast<std::size_t>(j)] = true;
+    for (const body::SharedMotor& t : whole.ties)
+      if (moves[static_cast<std::size_t>(t.dominant)] || moves[static_cast<std::size_t>(t.follower)])
+        moves[static_cast<std::size_t>(t.dominant)] = moves[static_cast<std::size_t>(t.follower)] = true;
+    body::IkOptions alone = whole;
+    alone.keep_feet = alone.keep_com = false;
+    alone.free_feet.clear();
+    for (std::size_t j = 0; j < robot.size(); ++j)
+      if (!moves[j]) alone.locked[j] = true;
+    body::IkResult r = solver_->solve(start_, std::span(&target, 1), alone);
+    bool good = r.error <= kReached;
+    if (good && keepCom && !model_->feet().empty()) {
+      // standing as the result would, the CoM still over the feet it had
+      body::BodyState s(model_);
+      const double before = body::standing_balance(s, start_).margin;
+      const double after = body::standing_balance(s, r.pose).margin;
+      good = after >= std::min(before, whole.com_margin) - 1e-4;
+    }
+    if (good) {
+      wholeBody_ = false;
+      return r;
+    }
+  }
+  wholeBody_ = true;
+  return solver_->solve(start_, std::span(&target, 1), whole);
 }
 
 void CartesianDrag::applyEdit(const std::vector<double>& pose) {
   const std::vector<double>& now = document_->pose();
   if (pose.size() != now.size()) return;
   CartesianDragCommand::Values before, after;
+  const bool started = start_.size() == pose.size();
   for (std::size_t j = 0; j < pose.size(); ++j) {
-    if (!std::isfinite(pose[j]) || pose[j] == now[j]) continue;
-    before.emplace_back(static_cast<int>(j), start_.size() == pose.size() ? start_[j] : now[j]);
-    after.emplace_back(static_cast<int>(j), model_->robot().joints[j].clamp(pose[j]));
+    if (!std::isfinite(pose[j])) continue;
+    // what the solve left alone comes back through the model a few ulps off: it keeps its value
+    // exactly, so it is neither edited nor sent to the robot
+    const double from = started ? start_[j] : now[j];
+    const double value = std::fabs(pose[j] - from) <= kUnmoved ? from : model_->robot().joints[j].clamp(pose[j]);
+    if (value == now[j]) continue;
+    before.emplace_back(static_cast<int>(j), from);
+    after.emplace_back(static_cast<int>(j), value);
   }
   if (after.empty()) return;
   const QString name = QString::fromStdString(model_->body_name(body_ > 0 ? body_ : model_->root_body()));
@@ -248,7 +294,7 @@ QString CartesianDrag::reach(const QString& name, const body::Vec3& position, bo
   start_ = document_->pose();
   body_ = t->body;
   serial_ = 0;  // one step of its own
-  last_ = solver_->solve(start_, std::span(&*t, 1), optionsFor(t->body));
+  last_ = solveTarget(*t);
   applyEdit(last_.pose);
   body_ = -1;
   if (last_.error > kReached)

@@ -1,5 +1,7 @@
 // Cartesian posing in the 3D view: dragging a body (a hand, a foot, the torso) or typing a target
-// poses the robot by damped least-squares IK on its model (kme::body::IkSolver), with
+// poses the robot by damped least-squares IK on its model (kme::body::IkSolver). The dragged
+// chain moves alone where it can; where it cannot reach, or the CoM would leave the feet, the
+// whole body helps, with
 //   - keep feet: the feet stay where they are (but the one dragged), the body rides on them;
 //   - keep CoM: the centre of mass stays over the polygon of the feet that stay;
 //   - locked chains: the ones chosen, and while connected every chain whose stiffness is off;
@@ -74,6 +76,8 @@ class CartesianDrag final : public QObject {
 
   // what the last solve did, for the view's info line
   const body::IkResult& lastResult() const { return last_; }
+  // the last solve needed the whole body (the dragged chain alone could not do it)
+  bool usedWholeBody() const { return wholeBody_; }
   // the options a drag of `body` gets now (locks, ties, free feet), for tests and the info line
   body::IkOptions optionsFor(int body) const;
 
@@ -83,6 +87,7 @@ class CartesianDrag final : public QObject {
 
  private:
   void solveNow();
+  body::IkResult solveTarget(const body::IkTarget& target);
   std::vector<bool> lockedJoints() const;
   void applyEdit(const std::vector<double>& pose);
 
@@ -103,6 +108,7 @@ class CartesianDrag final : public QObject {
   int serial_ = 0;
   std::vector<int> handJoints_;        // joints the hand holds
   body::IkResult last_;
+  bool wholeBody_ = false;
 };
 
 }  // namespace kme::editor
