@@ -191,7 +191,9 @@ void Session::cmd_sim_time(const Message& m) {
     if (!(*f > 0) || *f > ControlLoop::kMaxTimeFactor)
       return reply_error(protocol::out_of_range, "time factor " + excerpt(m.fields[0]) + " is outside (0, 100]");
     if (!commanding_allowed()) return;
-    server_.loop.set_time_factor(*f);
+    if (!server_.loop.set_time_factor(*f))
+      return reply_error(protocol::not_supported, "sim_time_factor: the " + server_.options.backend +
+                                                      " backend sets the loop's pace itself");
     server_.log("client " + std::to_string(id) + " set the time factor to " + format_double(*f));
     return send("ok%sim_time_factor%" + format_double(*f));
   }
