@@ -554,6 +554,21 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName(QStringLiteral("kme-test"));
   QApplication::setStyle(QStyleFactory::create(QStringLiteral("Fusion")));
   kme::editor::test::BodyViewTest t;
+  // without a GL display (the offscreen run), run every test but the rendering one, which
+  // editor_body_gl_test runs under Xvfb: no skipped test in either run
+  if (argc == 1 && !kme::editor::test::glWanted()) {
+    QStringList args{QString::fromLocal8Bit(argv[0])};
+    const QMetaObject* meta = t.metaObject();
+    for (int i = meta->methodOffset(); i < meta->methodCount(); ++i) {
+      const QMetaMethod m = meta->method(i);
+      const QString name = QString::fromLatin1(m.name());
+      if (m.methodType() != QMetaMethod::Slot || m.access() != QMetaMethod::Private || m.parameterCount() != 0) continue;
+      if (name.startsWith(QLatin1String("init")) || name.startsWith(QLatin1String("cleanup"))) continue;
+      if (name.endsWith(QLatin1String("_data")) || name == QLatin1String("rendersTheRobotWithSoftwareOpenGL")) continue;
+      args << name;
+    }
+    return QTest::qExec(&t, args);
+  }
   return QTest::qExec(&t, argc, argv);
 }
 
