@@ -115,7 +115,7 @@ LoadedMotion load_motion(const std::string& path, const std::optional<RobotDescr
                          std::optional<MotionFormat> forced_format) {
   LoadedMotion out;
   out.format = format_of(path, forced_format, "--from");
-  out.read = read_motion_file(path, robot ? &*robot : nullptr, out.format);
+  out.read = read_motion_for_robot(path, robot ? &*robot : nullptr, nullptr, out.format);
   if (robot) {
     out.robot_note = "given with --robot";
   } else if (!out.read.robot_note.empty()) {

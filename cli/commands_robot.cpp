@@ -66,15 +66,9 @@ struct PlayOptions {
 Motion load_for_server(const PlayOptions& o, const Session& s, std::optional<RobotDescription>* known) {
   const MotionFormat format = format_of(o.file, format_option(o.format, "--format"), "--format");
   std::optional<RobotDescription> robot = robot_option(o.robot);
-  if (!robot && format == MotionFormat::legacy_kme) {
-    // an original .kme file names no robot: it is a motion for the robot the server drives
-    auto found = find_robot(s.info.robot);
-    if (!found.robot || found.diagnostics.has_errors())
-      fail(o.file + ": an original .kme file names no robot, and the server's robot '" + s.info.robot +
-           "' is not a bundled robot here; say --robot NAME|FILE");
-    robot = std::move(found.robot);
-  }
-  auto read = read_motion_file(o.file, robot ? &*robot : nullptr, format);
+  // the robot the server drives, known by the joint names of its hello: no robot file needed here
+  const RobotDescription server_robot = robot_for_joints(s.info.robot, s.info.joints);
+  auto read = read_motion_for_robot(o.file, robot ? &*robot : nullptr, &server_robot, format);
   if (!read.motion) fail(error_line(read.diagnostics, o.file));
   if (read.diagnostics.has_errors()) {
     print_warnings(read.diagnostics, o.file);
@@ -83,10 +77,7 @@ Motion load_for_server(const PlayOptions& o, const Session& s, std::optional<Rob
   print_warnings(read.diagnostics, o.file);
   Motion motion = std::move(*read.motion);
 
-  // a file that names its robot (or is matched to one by its joints) must be for the server's
-  if (!robot && !motion.robot.empty() && motion.robot != s.info.robot)
-    fail(o.file + " is a motion for robot " + motion.robot + ", but the server at " + s.where() + " drives " +
-         s.info.robot + " (convert it, or say --robot to read it for another robot)");
+  // whatever robot the file was read for, its joints must be the server's, by name and order
   if (motion.joints != s.info.joints) {
     std::string detail;
     if (motion.joints.size() != s.info.joints.size()) {
@@ -100,7 +91,8 @@ Motion load_for_server(const PlayOptions& o, const Session& s, std::optional<Rob
           break;
         }
     }
-    fail(o.file + ": its joints do not match the server's robot " + s.info.robot + " (" + detail + ")");
+    fail(o.file + ": a motion for robot " + (motion.robot.empty() ? "unknown" : motion.robot) +
+         ", whose joints do not match the server's robot " + s.info.robot + " (" + detail + ")");
   }
   if (motion.poses.empty()) fail(o.file + ": the motion has no poses; nothing to play");
   if (robot) *known = std::move(robot);

@@ -169,6 +169,35 @@ TEST_F(CliRobot, PlayLegacyKmeForTheServersRobot) {
   expect_pose(capture(server), final_pose(read_motion(getup)));
 }
 
+// a server driving an original KME config (no bundled robot of that name): clients match motions
+// to it by the joint names of its hello, so neither the .kme nor the .kmotion needs the robot file
+TEST_F(CliRobot, PlaysOnAServerWhoseRobotIsAnOriginalConfig) {
+  ServerProcess server({"--robot", kme::testing::legacy_fixture("naoRC.xml"), "--backend", "ideal", "--time-factor", "0"});
+  ASSERT_TRUE(server.ok()) << "kme-server did not start: " << server.first_line();
+  auto r = kme({"play", getup, "--server", server_arg(server)});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("pose 5/5"), std::string::npos) << r.err;
+  expect_pose(capture(server), final_pose(read_motion(getup)));
+  // wave.kmotion names robot nao-rc; its 22 joints are the server's naoRC joints, by name and order
+  r = kme({"play", wave, "-q", "--server", server_arg(server)});
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_pose(capture(server), final_pose(read_motion(wave)));
+}
+
+TEST_F(CliRobot, AMotionForOtherJointsIsRefusedByName) {
+  START_SERVER(server, "0");
+  // a 26-joint .kme is read for nao-academics by its value count: not the server's joints
+  std::string line = "play";
+  for (int j = 0; j < 26; ++j) line += "%0.0";
+  kme::testing::spit(path("academics.kme"), line + "%1.0\n");
+  auto r = kme({"play", path("academics.kme"), "--server", server_arg(server)});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("a motion for robot nao-academics, whose joints do not match the server's robot nao-rc "
+                       "(the file has 26 joints, the server's robot 22)"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(CliRobot, SpeedTwoHalvesTheDuration) {
   START_SERVER(server, "2");
   // start where the motion ends (its first pose too), so only --speed differs

@@ -118,18 +118,8 @@ LoadReport Document::open(const QString& path) {
     r.messages << r.summary;
     return r;
   }
-  // a native file names its robot; .kme and .csv are read for the current robot first
-  kme::MotionReadResult read;
-  if (*format == kme::MotionFormat::native) {
-    read = kme::read_motion_file(file, nullptr, format);
-    if (read.motion && !read.robot && !read.diagnostics.has_errors()) read = kme::read_motion_file(file, &robot_, format);
-  } else {
-    read = kme::read_motion_file(file, &robot_, format);
-    if (!read.motion || read.diagnostics.has_errors()) {
-      auto other = kme::read_motion_file(file, nullptr, format);
-      if (other.motion && !other.diagnostics.has_errors()) read = std::move(other);
-    }
-  }
+  // libkme's one rule for the robot of a file, with the editor's robot as the robot in use
+  kme::MotionReadResult read = kme::read_motion_for_robot(file, nullptr, &robot_, format);
   r.messages = diagnosticLines(read.diagnostics);
   if (!read.motion || read.diagnostics.has_errors()) {
     r.summary = QStringLiteral("Cannot open %1: %2")

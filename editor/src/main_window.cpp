@@ -267,10 +267,14 @@ void MainWindow::wire() {
   connect(link_, &RobotLink::infoMessage, this, [this](const QString& t) { showMessage(t, false); });
   connect(link_, &RobotLink::latencyChanged, this, [this] { onLinkState(link_->state(), {}); });
   connect(link_, &RobotLink::serverInfoChanged, this, [this](const QString& robot, const QStringList& joints) {
+    // the one rule: the server's robot is known by its joint names, in wire order, never by its name
     const auto& mine = document_->robot();
-    if (robot.toStdString() != mine.name)
-      showMessage(QStringLiteral("The server drives robot %1 (%2 joints) but the editor edits %3: joints are matched by "
-                                 "name. Choose File > Robot description > %1 to edit for it.")
+    std::vector<std::string> names;
+    for (const auto& j : joints) names.push_back(j.toStdString());
+    if (names != mine.joint_names())
+      showMessage(QStringLiteral("The server drives robot %1 (%2 joints), whose joints are not those of %3, the robot "
+                                 "the editor edits: joints are matched by name. Choose File > Robot description to "
+                                 "edit for the server's robot.")
                       .arg(robot).arg(joints.size()).arg(QString::fromStdString(mine.name)),
                   true);
   });

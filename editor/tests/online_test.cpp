@@ -26,6 +26,7 @@
 #include "document.hpp"
 #include "file_actions.hpp"
 #include "kme/client/client.hpp"
+#include "kme/testing/fixtures.hpp"
 #include "kme/testing/server_process.hpp"
 #include "main_window.hpp"
 #include "panels/connection_panel.hpp"
@@ -437,6 +438,27 @@ class OnlineTest : public QObject {
     QVERIFY(waitFor([&] { return button->text().contains(QStringLiteral("held by ") + id); }, 3000));
     obs.c.disconnect();  // the holder leaves
     QVERIFY2(waitFor([&] { return button->text() == QStringLiteral("Take control"); }, 3000), qPrintable(button->text()));
+  }
+
+  // issue 7: a server driving an original KME config (robot "naoRC", no bundled robot of that
+  // name) is matched by the joint names of its hello: no complaint, and a .kme file plays on it
+  void aServerWhoseRobotIsAnOriginalConfigIsMatchedByJointNames() {
+    ServerProcess server({"--robot", kme::testing::legacy_fixture("naoRC.xml"), "--backend", "ideal"});
+    NEED_SERVER(server);
+    auto w = editor();
+    QVERIFY(connectEditor(*w, server.port()));
+    QCOMPARE(w->link()->serverRobot(), QStringLiteral("naoRC"));
+    QVERIFY2(!w->messages()->text().contains(QStringLiteral("drives robot")), qPrintable(w->messages()->text()));
+    QVERIFY(w->files()->openPath(legacyFile(QStringLiteral("editor-3-decimals.kme"))));
+    QCOMPARE(QString::fromStdString(w->document()->robot().name), QStringLiteral("nao-rc"));
+    Observer obs(server.port());
+    QVERIFY(obs.ok);
+    w->playback()->timeScaleBox()->setValue(0.25);
+    selectRow(*w, 0);
+    action(*w, "Play")->trigger();
+    QVERIFY(waitFor([&] { return w->controller()->playing() == RobotController::Playing::idle; }, 20000));
+    const int last = w->document()->poseCount() - 1;
+    QVERIFY(maxDiff(obs.target(), w->document()->motion().poses[last].values) < 1e-6);
   }
 
   void sensorsUpdateWithTheSimulator() {

@@ -6,6 +6,8 @@
 
 #include "kme/robot.hpp"
 
+#include <limits>
+
 #ifndef KME_SOURCE_DATA_DIR
 #define KME_SOURCE_DATA_DIR ""
 #endif
@@ -174,6 +176,30 @@ std::vector<std::string> bundled_robot_names() {
   }
   std::sort(names.begin(), names.end());
   return names;
+}
+
+RobotDescription robot_for_joints(const std::string& name, const std::vector<std::string>& joints) {
+  for (const auto& bundled : bundled_robot_names()) {
+    auto loaded = find_robot(bundled);
+    if (loaded.robot && loaded.robot->joint_names() == joints) {
+      loaded.robot->name = name;
+      return std::move(*loaded.robot);
+    }
+  }
+  RobotDescription robot;
+  robot.name = name;
+  robot.limits_note = "unknown: only the joint names are known";
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    Joint j;
+    j.name = joints[i];
+    j.min = -std::numeric_limits<double>::infinity();
+    j.max = std::numeric_limits<double>::infinity();
+    j.mirror_partner = j.name;
+    robot.joints.push_back(std::move(j));
+    robot.layout.push_back(static_cast<int>(i));
+    robot.mirror_index.push_back(static_cast<int>(i));
+  }
+  return robot;
 }
 
 RobotLoadResult find_robot(const std::string& name_or_path) {

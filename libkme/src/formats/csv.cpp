@@ -68,8 +68,11 @@ MotionReadResult read_csv(std::string_view text, const std::string& file, const 
 
   // the robot: given, or the bundled one with these joints
   std::optional<RobotDescription> chosen;
-  if (robot) chosen = *robot;
-  else if ((chosen = bundled_robot_with_joints(names))) {
+  if (robot) {
+    chosen = *robot;
+    result.choice = RobotChoice::given;
+  } else if ((chosen = bundled_robot_with_joints(names))) {
+    result.choice = RobotChoice::joint_names;
     result.robot_note = "robot " + chosen->name + " chosen by its joint names";
     if (chosen->size() != names.size())
       result.robot_note += " (the file has " + std::to_string(names.size()) + " of its " + std::to_string(chosen->size()) + " joints)";

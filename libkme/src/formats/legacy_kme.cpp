@@ -98,6 +98,7 @@ bool LegacyReader::choose_robot(int line) {
   robot_known_ = true;
   if (given_) {
     chosen_ = *given_;
+    result_.choice = RobotChoice::given;
   } else {
     // values + time first, then values alone; the paper's robot (nao-rc) wins ties
     const std::size_t n = numbers_.size();
@@ -115,6 +116,7 @@ bool LegacyReader::choose_robot(int line) {
       return false;
     }
     result_.robot_note = "robot " + chosen_->name + " chosen for " + std::to_string(n) + " numbers per pose";
+    result_.choice = RobotChoice::value_count;
   }
   motion_.robot = chosen_->name;
   motion_.joints = chosen_->joint_names();
@@ -179,7 +181,10 @@ void LegacyReader::finish() {
                                std::to_string(motion_.joints.size()) +
                                " values + time); is this file for another robot? say --robot");
   if (records_ == 0) diags_.error(file_, 0, "the file holds no poses (a .kme file is one pose per line: play%v1%...%vN%time)");
-  if (!robot_known_ && given_) chosen_ = *given_, motion_.robot = given_->name, motion_.joints = given_->joint_names();
+  if (!robot_known_ && given_) {
+    chosen_ = *given_, motion_.robot = given_->name, motion_.joints = given_->joint_names();
+    result_.choice = RobotChoice::given;
+  }
   diags_.sort_by_line();
   result_.motion = std::move(motion_);
   result_.robot = std::move(chosen_);

@@ -46,6 +46,36 @@ MotionReadResult read_motion_text(std::string_view text, MotionFormat format, co
   return {};
 }
 
+MotionReadResult read_motion_for_robot(const std::string& path, const RobotDescription* given,
+                                       const RobotDescription* in_use, std::optional<MotionFormat> format) {
+  const auto ok = [](const MotionReadResult& r) { return r.motion && !r.diagnostics.has_errors(); };
+  // 1. the robot the user named
+  if (given) return read_motion_file(path, given, format);
+  if (!format) format = format_from_path(path);
+  if (!format) return read_motion_file(path, nullptr, format);  // says the type is unknown
+  // 2. the robot a native file names
+  std::optional<MotionReadResult> own;
+  if (*format == MotionFormat::native) {
+    own = read_motion_file(path, nullptr, format);
+    if (own->choice == RobotChoice::named_by_file && ok(*own)) return std::move(*own);
+  }
+  // 3. the robot in use, when the file fits it
+  std::optional<MotionReadResult> for_in_use;
+  if (in_use) {
+    for_in_use = read_motion_file(path, in_use, format);
+    if (ok(*for_in_use)) {
+      for_in_use->choice = RobotChoice::in_use;
+      for_in_use->robot_note = "read for the robot in use, " + in_use->name;
+      return std::move(*for_in_use);
+    }
+  }
+  // 4. the file's own match among the bundled robots; when that fails too, the errors for the
+  // robot in use are the ones that matter
+  if (!own) own = read_motion_file(path, nullptr, format);
+  if (!ok(*own) && for_in_use && for_in_use->motion) return std::move(*for_in_use);
+  return std::move(*own);
+}
+
 MotionReadResult read_motion_file(const std::string& path, const RobotDescription* robot,
                                   std::optional<MotionFormat> format) {
   MotionReadResult result;

@@ -87,13 +87,15 @@ MotionReadResult read_native_document(std::string_view text, const std::string& 
   std::optional<RobotDescription> chosen;
   if (robot) {
     chosen = *robot;
+    result.choice = RobotChoice::given;
   } else if (!robot_name.empty()) {
     auto found = find_robot(robot_name);
-    if (found.robot) chosen = std::move(found.robot);
+    if (found.robot) chosen = std::move(found.robot), result.choice = RobotChoice::named_by_file;
     else diags.warn(file, 0, "robot '" + robot_name + "' is not a bundled robot; values kept in the file's joint order");
   } else if ((chosen = bundled_robot_with_joints(file_joints))) {
     // no robot named: the bundled one with these joints, as for CSV
     result.robot_note = "robot " + chosen->name + " chosen by its joint names";
+    result.choice = RobotChoice::joint_names;
   }
   Motion motion;
   motion.robot = chosen ? chosen->name : robot_name;

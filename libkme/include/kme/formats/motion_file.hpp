@@ -23,11 +23,15 @@ std::optional<MotionFormat> format_from_path(std::string_view path);
 // by name as --to takes it: kme, native (or kmotion), csv
 std::optional<MotionFormat> format_from_name(std::string_view name);
 
+// how the robot a motion was read for was chosen (read_motion_for_robot says the order)
+enum class RobotChoice { none, given, named_by_file, in_use, joint_names, value_count };
+
 struct MotionReadResult {
   std::optional<Motion> motion;            // set unless the file could not be read at all
   std::optional<RobotDescription> robot;   // the robot the values were read for, when known
   Diagnostics diagnostics;                 // errors: parts not read; warnings: oddities
   std::string robot_note;                  // how the robot was chosen, e.g. "22 values per pose"
+  RobotChoice choice = RobotChoice::none;
 };
 
 // robot: the robot to read values for; nullptr lets the reader choose (the native format names
@@ -36,6 +40,19 @@ MotionReadResult read_motion_text(std::string_view text, MotionFormat format, co
                                   const RobotDescription* robot);
 MotionReadResult read_motion_file(const std::string& path, const RobotDescription* robot,
                                   std::optional<MotionFormat> format = std::nullopt);
+
+// The one rule for the robot a motion file is read for, used by kme, kme-editor and every client
+// of kme-server:
+//  1. `given`, when the user named a robot (--robot, a description chosen by hand): read for it;
+//  2. else the robot a .kmotion file names, when it is a bundled one;
+//  3. else `in_use`, the robot the motion is meant for (the editor's, or the one a server drives,
+//     known by the joint names of its hello: robot_for_joints), when the file reads for it without
+//     errors: a .kme file by its count of values, a .kmotion or .csv by its joint names;
+//  4. else the bundled robot with the file's joint names (.kmotion, .csv) or count of values (.kme).
+// A program that then sends the motion to a robot compares joint names, never robot names.
+MotionReadResult read_motion_for_robot(const std::string& path, const RobotDescription* given,
+                                       const RobotDescription* in_use,
+                                       std::optional<MotionFormat> format = std::nullopt);
 
 struct WriteResult {
   std::string text;
