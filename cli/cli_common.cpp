@@ -29,7 +29,7 @@ std::string describe(const Diagnostic& d, const std::string& fallback_file) {
 }
 
 void print_warnings(const Diagnostics& diags, const std::string& fallback_file, bool include_errors) {
-  for (const auto& d : diags.all())
+  for (const auto grouped = diags.grouped(); const auto& d : grouped.all())
     if (d.severity == Severity::warning || include_errors) std::cerr << "warning: " << describe(d, fallback_file) << "\n";
 }
 
@@ -50,11 +50,15 @@ std::string error_line(const Diagnostics& diags, const std::string& fallback_fil
   return line;
 }
 
-nlohmann::json to_json(const Diagnostic& d) { return {{"line", d.line}, {"message", d.message}}; }
+nlohmann::json to_json(const Diagnostic& d) {
+  nlohmann::json j = {{"line", d.line}, {"message", d.message}};
+  if (!d.lines.empty()) j["lines"] = d.lines;  // a finding told once for every line it is on
+  return j;
+}
 
 nlohmann::json to_json(const Diagnostics& diags, bool errors) {
   auto list = nlohmann::json::array();
-  for (const auto& d : diags.all())
+  for (const auto grouped = diags.grouped(); const auto& d : grouped.all())
     if ((d.severity == Severity::error) == errors) list.push_back(to_json(d));
   return list;
 }

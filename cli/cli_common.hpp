@@ -35,11 +35,12 @@ int error_exit(const std::string& message, int code = exit_failure);
 
 // "file:line: message", "file: message" or "message" (fallback_file when the diagnostic names none)
 std::string describe(const Diagnostic& d, const std::string& fallback_file = "");
-// "warning: file:line: message" on stderr, for every diagnostic given (errors too, e.g. --keep-going)
+// "warning: file:line: message" on stderr, for every diagnostic given (errors too, e.g. --keep-going);
+// findings of one kind in many poses are told once ("48 poses (lines 7-54): ...")
 void print_warnings(const Diagnostics& diags, const std::string& fallback_file = "", bool include_errors = false);
 // the first error as one line, "(and N more errors)" appended when there are more; "" if none
 std::string error_line(const Diagnostics& diags, const std::string& fallback_file = "", bool aborting = true);
-// {"line": N, "message": "..."}
+// {"line": N, "message": "..."}, and "lines": [...] for a finding told once for many lines
 nlohmann::json to_json(const Diagnostic& d);
 nlohmann::json to_json(const Diagnostics& diags, bool errors);  // the errors, or the warnings
 

@@ -1,4 +1,5 @@
 // kme info, check, convert, mirror, scale: commands on motion files.
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -25,8 +26,9 @@ int run_info(const InfoOptions& o) {
   auto robot = robot_option(o.robot);
   auto loaded = load_motion(o.file, robot, format_option(o.from, "--from"));
   const auto& read = loaded.read.diagnostics;
-  const Motion empty;
-  const Motion& motion = loaded.read.motion ? *loaded.read.motion : empty;
+  // nothing read (a missing file, not a motion): one error, no report
+  if (!loaded.read.motion) fail(error_line(read, o.file));
+  const Motion& motion = *loaded.read.motion;
 
   Diagnostics checks;
   if (loaded.read.motion && loaded.robot()) {
@@ -39,8 +41,8 @@ int run_info(const InfoOptions& o) {
   if (o.json) {
     // "warnings" holds every finding (read errors and warnings, check findings); "errors" the read errors
     auto warnings = nlohmann::json::array();
-    for (const auto& d : read.all()) warnings.push_back(to_json(d));
-    for (const auto& d : checks.all()) warnings.push_back(to_json(d));
+    for (const auto grouped = read.grouped(); const auto& d : grouped.all()) warnings.push_back(to_json(d));
+    for (const auto grouped = checks.grouped(); const auto& d : grouped.all()) warnings.push_back(to_json(d));
     nlohmann::json doc = {{"robot", robot_name},
                           {"joints", motion.joints.size()},
                           {"poses", motion.poses.size()},
@@ -55,14 +57,15 @@ int run_info(const InfoOptions& o) {
               << "joints:    " << motion.joints.size() << "\n"
               << "poses:     " << motion.poses.size() << "\n"
               << "duration:  " << human_number(motion.duration()) << " s\n";
-    if (loaded.read.motion && !loaded.robot()) std::cout << "check:     not done (the robot is not known)\n";
+    if (!loaded.robot()) std::cout << "check:     not done (the robot is not known)\n";
     std::cout << "errors:    " << read.error_count() << "\n";
     for (const auto& d : read.all())
       if (d.severity == Severity::error) std::cout << "  " << describe(d, o.file) << "\n";
+    // every finding counted; findings of one kind in many poses told once
     std::cout << "warnings:  " << read.warning_count() + checks.all().size() << "\n";
-    for (const auto& d : read.all())
+    for (const auto grouped = read.grouped(); const auto& d : grouped.all())
       if (d.severity == Severity::warning) std::cout << "  " << describe(d, o.file) << "\n";
-    for (const auto& d : checks.all()) std::cout << "  " << describe(d, o.file) << "\n";
+    for (const auto grouped = checks.grouped(); const auto& d : grouped.all()) std::cout << "  " << describe(d, o.file) << "\n";
   }
   if (read.has_errors()) return error_exit(error_line(read, o.file, false));
   return exit_ok;
@@ -79,7 +82,7 @@ int run_check(const CheckCmdOptions& o) {
   auto robot = robot_option(o.robot);
   auto loaded = load_motion(o.file, robot, format_option(o.from, "--from"));
   const auto& read = loaded.read.diagnostics;
-  if (!loaded.read.motion) fail(error_line(read, o.file));
+  if (!loaded.read.motion || read.has_errors()) fail(error_line(read, o.file) + "; not checked");
   if (!loaded.robot()) fail(o.file + ": the robot is not known (" + loaded.robot_note + ")");
   const Motion& motion = *loaded.read.motion;
   CheckOptions options;
@@ -89,7 +92,7 @@ int run_check(const CheckCmdOptions& o) {
 
   if (o.json) {
     auto list = nlohmann::json::array();
-    for (const auto& d : findings.all()) list.push_back(to_json(d));
+    for (const auto grouped = findings.grouped(); const auto& d : grouped.all()) list.push_back(to_json(d));
     nlohmann::json doc = {{"robot", loaded.robot()->name},
                           {"poses", motion.poses.size()},
                           {"findings", list},
@@ -98,7 +101,7 @@ int run_check(const CheckCmdOptions& o) {
     std::cout << doc.dump(2) << "\n";
   } else {
     print_warnings(read, o.file);
-    for (const auto& d : findings.all()) std::cout << describe(d, o.file) << "\n";
+    for (const auto grouped = findings.grouped(); const auto& d : grouped.all()) std::cout << describe(d, o.file) << "\n";
     if (findings.empty())
       std::cout << o.file << ": no findings (" << motion.poses.size() << " poses checked against robot "
                 << loaded.robot()->name << ")\n";
@@ -106,7 +109,6 @@ int run_check(const CheckCmdOptions& o) {
       std::cout << o.file << ": " << findings.all().size() << " finding" << (findings.all().size() > 1 ? "s" : "")
                 << "\n";
   }
-  if (read.has_errors()) return error_exit(error_line(read, o.file, false));
   return findings.empty() ? exit_ok : exit_findings;
 }
 
@@ -117,7 +119,7 @@ struct ConvertOptions {
   bool mirror = false;
   double scale = 1;
   double resample_ms = default_resample_period * 1000;
-  bool keep_going = false, verbose = false;
+  bool keep_going = false, verbose = false, clamp = false;
 };
 
 int run_convert(const ConvertOptions& o) {
@@ -134,6 +136,7 @@ int run_convert(const ConvertOptions& o) {
   print_warnings(read, o.in, /*include_errors=*/true);
 
   Motion motion = *loaded.read.motion;
+  if (motion.poses.empty()) fail(o.in + ": the motion has no poses; nothing written");
   const RobotDescription* r = loaded.robot();
   if (o.mirror) {
     if (!r) fail(o.in + ": mirroring needs the robot's mirror map, and the robot is not known; say --robot");
@@ -142,6 +145,12 @@ int run_convert(const ConvertOptions& o) {
     if (!error.empty()) fail(o.in + ": " + error);
   }
   if (o.scale != 1) motion = scale_time(motion, o.scale);
+  if (o.clamp) {
+    if (!r) fail(o.in + ": --clamp needs the robot's limits, and the robot is not known; say --robot");
+    Diagnostics clamped;
+    motion = clamp_to_limits(motion, *r, &clamped);
+    print_warnings(clamped, o.out);
+  }
 
   if (out_format == MotionFormat::legacy_kme && !r)
     fail(o.out + ": a .kme file has no joint names, so writing one needs the robot, which is not known; say --robot");
@@ -155,6 +164,9 @@ int run_convert(const ConvertOptions& o) {
   auto error = write_motion_file(o.out, motion, r, out_format, &written);
   if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);
   print_warnings(written, o.out);
+  if (std::any_of(written.all().begin(), written.all().end(),
+                  [](const Diagnostic& d) { return d.group.starts_with("write limits "); }))
+    std::cerr << "kme: values outside their limits are written exactly; --clamp writes them clamped\n";
   if (o.verbose)
     std::cerr << "kme: wrote " << o.out << " (" << to_string(out_format) << ", " << motion.poses.size()
               << " poses, " << human_number(motion.duration()) << " s, robot "
@@ -176,6 +188,8 @@ void add_io_options(CLI::App* sub, ConvertOptions& o) {
       ->option_text("MS");
   sub->add_flag("--keep-going", o.keep_going,
                 "write the poses that could be read even if some could not (errors shown as warnings)");
+  sub->add_flag("--clamp", o.clamp,
+                "write values outside their joint's limits clamped to the limits (default: exactly, with a warning)");
   sub->add_flag("-v,--verbose", o.verbose, "say what was written");
 }
 

@@ -21,6 +21,7 @@
 #include "kme/testing/process.hpp"
 #include <nlohmann/json.hpp>
 
+#include "kme/check.hpp"
 #include "kme/formats/motion_file.hpp"
 #include "kme/numbers.hpp"
 #include "kme/robot.hpp"
@@ -267,6 +268,50 @@ TEST_F(Cli, InfoMissingFile) {
   EXPECT_EQ(r.code, 1);
   EXPECT_TRUE(one_line(r.err)) << r.err;
   EXPECT_NE(r.err.find("nothere.kme"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");  // no zeroed report, the error once
+  r = kme({"info", "--json", path("nothere.kme")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+// 48 poses of a recorded kick give RHipYawPitch (which shares LHipYawPitch's motor) other values
+TEST_F(Cli, InfoAndCheckTellARepeatedFindingOnce) {
+  auto r = kme({"info", legacy("recorded-10hz.kme")});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("warnings:  48\n  " + legacy("recorded-10hz.kme") +
+                       ":7: 48 poses (lines 7-54): RHipYawPitch differs from LHipYawPitch, with which it shares one motor; "
+                       "the robot follows LHipYawPitch\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 8) << r.out;
+  r = kme({"check", legacy("recorded-10hz.kme")});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.out.find(":7: 48 poses (lines 7-54): RHipYawPitch differs"), std::string::npos) << r.out;
+  auto doc = kme_json({"check", "--json", legacy("recorded-10hz.kme")}, 3);
+  ASSERT_EQ(doc["findings"].size(), 1u) << doc;
+  EXPECT_EQ(doc["findings"][0]["lines"].size(), 48u);
+}
+
+TEST_F(Cli, MirrorKeepsTheSharedHipMotor) {
+  auto r = kme({"mirror", legacy("recorded-10hz.kme"), path("right.kme")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  // LHipYawPitch leads the motor both joints share: it keeps its value, and RHipYawPitch its own
+  auto kick = read_back(legacy("recorded-10hz.kme")), right = read_back(path("right.kme"));
+  auto idx = [&](const char* n) { return std::find(kick.joints.begin(), kick.joints.end(), n) - kick.joints.begin(); };
+  for (std::size_t p = 0; p < kick.poses.size(); ++p) {
+    EXPECT_NEAR(*right.poses[p].values[idx("LHipYawPitch")], *kick.poses[p].values[idx("LHipYawPitch")], 1e-12);
+    EXPECT_NEAR(*right.poses[p].values[idx("RHipYawPitch")], *kick.poses[p].values[idx("RHipYawPitch")], 1e-12);
+    EXPECT_NEAR(*right.poses[p].values[idx("RKneePitch")], *kick.poses[p].values[idx("LKneePitch")], 1e-12);
+  }
+  // the mirrored kick's findings are the kick's, told once; mirroring twice gives it back
+  r = kme({"info", path("right.kme")});
+  EXPECT_NE(r.out.find(":7: 48 poses (lines 7-54): RHipYawPitch differs from LHipYawPitch"), std::string::npos) << r.out;
+  ASSERT_EQ(kme({"mirror", path("right.kme"), path("left.kme")}).code, 0);
+  expect_near_motion(kick, read_back(path("left.kme")));
+  ASSERT_EQ(kme({"mirror", path("left.kme"), path("right2.kme")}).code, 0);
+  EXPECT_EQ(slurp(path("right2.kme")), slurp(path("right.kme")));
 }
 
 // ---- convert ------------------------------------------------------------------------------
@@ -276,7 +321,14 @@ TEST_F(Cli, ConvertRoundTripKmeKmotionKme) {
     SCOPED_TRACE(name);
     auto r = kme({"convert", legacy(name), path("a.kmotion")});
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_TRUE(r.err.empty()) << r.err;
+    // exact, so the original editor's RElbowRoll just below its limit is written as it was, and said
+    if (name == "editor-3-decimals.kme")
+      EXPECT_EQ(r.err, "warning: " + path("a.kmotion") +
+                           ": pose 1: RElbowRoll = 0.0200 is outside its limits [0.0349, 1.5446]; written as it is, the "
+                           "robot will clamp it\nkme: values outside their limits are written exactly; --clamp writes "
+                           "them clamped\n");
+    else
+      EXPECT_TRUE(r.err.empty()) << r.err;
     r = kme({"convert", path("a.kmotion"), path("b.kme")});
     ASSERT_EQ(r.code, 0) << r.err;
     auto original = read_back(legacy(name));
@@ -306,13 +358,13 @@ TEST_F(Cli, MirrorTwiceIsIdentity) {
     SCOPED_TRACE(ext);
     const std::string plain = path(std::string("plain") + ext), m1 = path(std::string("m1") + ext),
                       m2 = path(std::string("m2") + ext), s1 = path(std::string("s1") + ext);
-    ASSERT_EQ(kme({"convert", legacy("recorded-10hz.kme"), plain}).code, 0);
-    ASSERT_EQ(kme({"convert", "--mirror", legacy("recorded-10hz.kme"), m1}).code, 0);
+    ASSERT_EQ(kme({"convert", legacy("editor-3-decimals.kme"), plain}).code, 0);
+    ASSERT_EQ(kme({"convert", "--mirror", legacy("editor-3-decimals.kme"), m1}).code, 0);
     ASSERT_EQ(kme({"convert", m1, m2, "--mirror"}).code, 0);
     EXPECT_NE(slurp(m1), slurp(plain));
     EXPECT_EQ(slurp(m2), slurp(plain));
     // the shorthand does the same
-    auto r = kme({"mirror", legacy("recorded-10hz.kme"), s1});
+    auto r = kme({"mirror", legacy("editor-3-decimals.kme"), s1});
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(slurp(s1), slurp(m1));
   }
@@ -457,6 +509,68 @@ TEST_F(Cli, CheckFindingsExitThree) {
   EXPECT_EQ(doc["robot"], "nao-rc");
   // pose 1's RElbowRoll is below the documented limit
   EXPECT_EQ(doc["findings"].size(), 1u);
+}
+
+TEST_F(Cli, CheckForAnotherRobotIsOneErrorNotNoFindings) {
+  auto r = kme({"check", legacy("editor-3-decimals.kme"), "--robot", "nao-v6"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("editor-3-decimals.kme:1: has 23 numbers, expected 25 joint values"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, ConvertOfAnEmptyFileWritesNothing) {
+  spit(path("empty.kme"), "");
+  for (const char* out : {"empty.kmotion", "empty.csv", "empty2.kme"}) {
+    auto r = kme({"convert", path("empty.kme"), path(out)});
+    EXPECT_EQ(r.code, 1) << out;
+    EXPECT_TRUE(one_line(r.err)) << r.err;
+    EXPECT_NE(r.err.find("the file holds no poses"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(path(out))) << out;
+  }
+  // nothing to keep going with either
+  auto r = kme({"convert", "--keep-going", path("empty.kme"), path("empty.kmotion")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_FALSE(fs::exists(path("empty.kmotion")));
+}
+
+TEST_F(Cli, TimesNoServerPlaysAreRefusedWhenWritten) {
+  for (const char* f : {"1e308", "10000"}) {  // 1 s becomes 1e308 s or 10000 s: over the hour kme-server plays
+    SCOPED_TRACE(f);
+    auto r = kme({"scale", legacy("editor-3-decimals.kme"), path("slow.kme"), f});
+    EXPECT_EQ(r.code, 1);
+    EXPECT_TRUE(one_line(r.err)) << r.err;
+    EXPECT_NE(r.err.find("s is longer than 3600 s, the longest kme-server plays; nothing written"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(path("slow.kme")));
+  }
+  // an hour is fine
+  auto r = kme({"scale", legacy("editor-3-decimals.kme"), path("slow.kme"), "3600"});
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST_F(Cli, ValuesOutsideTheLimitsAreWrittenExactlyOrClampedWhenAsked) {
+  // said where they are written; the file keeps them (the robot clamps them when it plays)
+  auto r = kme({"scale", legacy("garbage-line-1.kme"), path("g.kmotion"), "2"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("pose 1: HeadYaw = 765.0000 is outside its limits [-2.0857, 2.0857]; written as it is"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--clamp writes them clamped"), std::string::npos) << r.err;
+  auto exact = read_back(path("g.kmotion"));
+  EXPECT_EQ(*exact.poses[0].values[0], 765.0);
+
+  // --clamp writes what the robot would play, and says each value it changed
+  r = kme({"scale", "--clamp", legacy("garbage-line-1.kme"), path("c.kmotion"), "2"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("pose 1: HeadYaw = 765.0000 clamped to 2.0857, its limits [-2.0857, 2.0857]"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("written as it is"), std::string::npos) << r.err;
+  auto clamped = read_back(path("c.kmotion"));
+  auto robot = kme::find_robot("nao-rc");
+  ASSERT_TRUE(robot.robot);
+  EXPECT_TRUE(kme::check_motion(clamped, *robot.robot, {.check_speed = false}).empty());
+  EXPECT_EQ(*clamped.poses[0].values[0], robot.robot->joints[0].max);
+  for (std::size_t p = 1; p < clamped.poses.size(); ++p) EXPECT_EQ(clamped.poses[p], exact.poses[p]) << p;
 }
 
 TEST_F(Cli, CheckCleanMotionExitsZero) {

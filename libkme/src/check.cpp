@@ -32,22 +32,28 @@ Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, co
     const std::string number = "pose " + std::to_string(p + 1);
     const std::string where = number + (pose.name.empty() || pose.name == number ? "" : " '" + pose.name + "'");
     if (!std::isfinite(pose.time) || pose.time < 0)
-      d.warn(options.file, line, where + ": transition time " + format_double(pose.time) + " is not a time");
+      d.warn(options.file, line, where + ": transition time " + format_double(pose.time) + " is not a time", "time",
+             "the transition time is not a time");
     else if (pose.time == 0)
-      d.warn(options.file, line, where + ": transition time is 0 (the robot is asked to jump)");
+      d.warn(options.file, line, where + ": transition time is 0 (the robot is asked to jump)", "zero time",
+             "transition time 0 (the robot is asked to jump)");
 
     for (std::size_t j = 0; j < robot.size(); ++j) {
       if (!pose.values[j]) continue;
       const double v = *pose.values[j];
       const auto& joint = robot.joints[j];
       if (!std::isfinite(v)) {
-        d.warn(options.file, line, where + ": " + joint.name + " is not a number");
+        d.warn(options.file, line, where + ": " + joint.name + " is not a number", "nan " + joint.name,
+               joint.name + " is not a number");
         continue;
       }
-      if (!joint.within_limits(v))
+      if (!joint.within_limits(v)) {
+        const std::string limits = "[" + format_fixed(joint.min, 4) + ", " + format_fixed(joint.max, 4) + "]";
         d.warn(options.file, line,
-               where + ": " + joint.name + " = " + format_fixed(v, 4) + " is outside its limits [" +
-                   format_fixed(joint.min, 4) + ", " + format_fixed(joint.max, 4) + "]; it will be clamped on the robot");
+               where + ": " + joint.name + " = " + format_fixed(v, 4) + " is outside its limits " + limits +
+                   "; it will be clamped on the robot",
+               "limits " + joint.name, joint.name + " is outside its limits " + limits + "; it will be clamped on the robot");
+      }
     }
     // a transition too fast for a joint's velocity limit at its kind's peak speed
     if (const SegmentInfo* seg = segment_of[p]; seg && seg->stretched() && seg->limiting_joint >= 0 && seg->nominal > 0) {
@@ -57,7 +63,10 @@ Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, co
              where + ": " + robot.joints[j].name + " would need " + format_fixed(vmax * seg->duration / seg->nominal, 2) +
                  " rad/s (max " + format_fixed(vmax, 2) + ") at the peak of its " + std::string(to_string(seg->kind)) +
                  " transition; the transition will be stretched from " + format_fixed(seg->nominal, 2) + " to " +
-                 format_fixed(seg->duration, 2) + " s");
+                 format_fixed(seg->duration, 2) + " s",
+             "speed " + robot.joints[j].name,
+             robot.joints[j].name + " would need more than its " + format_fixed(vmax, 2) +
+                 " rad/s; the transitions will be stretched");
     }
     for (std::size_t j = 0; j < robot.size(); ++j)
       if (pose.values[j] && std::isfinite(*pose.values[j])) reached[j] = *pose.values[j];
@@ -66,11 +75,14 @@ Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, co
       if (!c.mechanical) continue;
       const int dom = c.left_dominant ? c.left : c.right, fol = c.left_dominant ? c.right : c.left;
       const double want = c.kind == CouplingKind::mirrored ? -reached[dom] : reached[dom];
+      const auto& follower = robot.joints[fol].name;
+      const auto& leader = robot.joints[dom].name;
       if (pose.values[fol] && std::fabs(reached[fol] - want) > 0.01)  // more than sensor noise
         d.warn(options.file, line,
-               where + ": " + robot.joints[fol].name + " = " + format_fixed(reached[fol], 4) + " but it shares a motor with " +
-                   robot.joints[dom].name + " (" + format_fixed(reached[dom], 4) + "); the robot follows " +
-                   robot.joints[dom].name);
+               where + ": " + follower + " = " + format_fixed(reached[fol], 4) + " but it shares a motor with " + leader +
+                   " (" + format_fixed(reached[dom], 4) + "); the robot follows " + leader,
+               "motor " + follower,
+               follower + " differs from " + leader + ", with which it shares one motor; the robot follows " + leader);
     }
   }
   return d;

@@ -1,35 +1,67 @@
 #include "kme/transform.hpp"
 
+#include <cmath>
+
+#include "kme/numbers.hpp"
+
 namespace kme {
+
+namespace {
+
+// where each joint's value goes in the mirror image, and its sign there: its mirror partner's
+// place and mirror sign, except for two joints that share one motor (a mechanical default
+// coupling) and are each other's mirror: the motor is its own mirror image, so each of them
+// mirrors onto itself; its sign is the mirror sign times the coupling's (a mirrored coupling
+// turns the partner's sign back), so a pose whose follower agrees with its leader still does
+struct MirrorTarget {
+  std::size_t joint;
+  double sign;
+};
+
+std::vector<MirrorTarget> mirror_targets(const RobotDescription& robot) {
+  std::vector<MirrorTarget> target;
+  for (std::size_t i = 0; i < robot.size(); ++i)
+    target.push_back({static_cast<std::size_t>(robot.mirror_index[i]), static_cast<double>(robot.joints[i].mirror_sign)});
+  for (const auto& c : robot.default_couplings)
+    if (c.mechanical && c.left >= 0 && c.right >= 0 && robot.mirror_index[c.left] == c.right &&
+        robot.mirror_index[c.right] == c.left)
+      for (const int j : {c.left, c.right})
+        target[j] = {static_cast<std::size_t>(j),
+                     robot.joints[j].mirror_sign * (c.kind == CouplingKind::mirrored ? -1.0 : 1.0)};
+  return target;
+}
+
+}  // namespace
 
 Motion mirror(const Motion& motion, const RobotDescription& robot, std::string* error) {
   if (motion.joints != robot.joint_names()) {
     if (error) *error = "cannot mirror: the motion's joints are not those of robot '" + robot.name + "'";
     return motion;
   }
+  const auto target = mirror_targets(robot);
   Motion out = motion;
   for (std::size_t p = 0; p < motion.poses.size(); ++p) {
     const auto& in = motion.poses[p].values;
     auto& values = out.poses[p].values;
     for (std::size_t i = 0; i < in.size(); ++i) {
       // value i moves to its mirror joint, with the sign flipped for rolls and yaws
-      std::size_t m = static_cast<std::size_t>(robot.mirror_index[i]);
+      const std::size_t m = target[i].joint;
       if (!in[i]) {
         values[m] = std::nullopt;
         continue;
       }
-      double v = robot.joints[i].mirror_sign * *in[i];
+      double v = target[i].sign * *in[i];
       values[m] = v == 0 ? 0.0 : v;  // no "-0" in files
     }
     // Bezier handles go with their values: the same times, the value offsets signed alike
     const auto& hin = motion.poses[p].handles;
     auto& handles = out.poses[p].handles;
-    for (std::size_t i = 0; i < hin.size() && i < robot.mirror_index.size(); ++i) {
-      const std::size_t m = static_cast<std::size_t>(robot.mirror_index[i]);
+    for (std::size_t i = 0; i < hin.size() && i < target.size(); ++i) {
+      const std::size_t m = target[i].joint;
       if (m >= handles.size()) continue;
       handles[m] = hin[i];
       if (!handles[m]) continue;
-      const double sign = robot.joints[i].mirror_sign;
+      const double sign = target[i].sign;
       for (double* dv : {&handles[m]->in.dvalue, &handles[m]->out.dvalue}) *dv = *dv * sign == 0 ? 0.0 : *dv * sign;
     }
   }
@@ -93,6 +125,27 @@ Motion scale_time(const Motion& motion, double factor) {
         h->out.dt *= factor;
       }
   }
+  return out;
+}
+
+Motion clamp_to_limits(const Motion& motion, const RobotDescription& robot, Diagnostics* clamped) {
+  if (motion.joints != robot.joint_names()) return motion;
+  Motion out = motion;
+  for (std::size_t p = 0; p < out.poses.size(); ++p)
+    for (std::size_t j = 0; j < robot.size() && j < out.poses[p].values.size(); ++j) {
+      auto& value = out.poses[p].values[j];
+      const auto& joint = robot.joints[j];
+      if (!value || !std::isfinite(*value) || joint.within_limits(*value)) continue;
+      const double to = joint.clamp(*value);
+      if (clamped) {
+        const std::string limits = "[" + format_fixed(joint.min, 4) + ", " + format_fixed(joint.max, 4) + "]";
+        clamped->warn("", 0,
+                      "pose " + std::to_string(p + 1) + ": " + joint.name + " = " + format_fixed(*value, 4) +
+                          " clamped to " + format_fixed(to, 4) + ", its limits " + limits,
+                      "clamped " + joint.name, joint.name + " clamped to its limits " + limits);
+      }
+      value = to;
+    }
   return out;
 }
 

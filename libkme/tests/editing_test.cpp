@@ -8,6 +8,7 @@
 #include "kme/coupling.hpp"
 #include "kme/motion_edit.hpp"
 #include "kme/transform.hpp"
+#include "kme/formats/motion_file.hpp"
 #include "test_util.hpp"
 
 namespace kme {
@@ -269,6 +270,7 @@ TEST(Mirror, ExchangesSidesAndNegatesRollsAndYaws) {
   Pose p;
   for (std::size_t j = 0; j < rc.size(); ++j) p.values.push_back(0.01 * static_cast<double>(j + 1));
   p.values[rc.index_of("HeadPitch")] = std::nullopt;
+  p.values[rc.index_of("RHipYawPitch")] = p.values[rc.index_of("LHipYawPitch")];  // one motor: they agree
   m.poses = {p};
   auto mm = mirror(m, rc);
   auto v = [&](const Motion& x, const char* n) { return x.poses[0].values[rc.index_of(n)]; };
@@ -276,9 +278,70 @@ TEST(Mirror, ExchangesSidesAndNegatesRollsAndYaws) {
   EXPECT_FALSE(v(mm, "HeadPitch"));
   EXPECT_EQ(v(mm, "RShoulderPitch"), *v(m, "LShoulderPitch"));
   EXPECT_EQ(v(mm, "RShoulderRoll"), -*v(m, "LShoulderRoll"));
-  EXPECT_EQ(v(mm, "LHipYawPitch"), *v(m, "RHipYawPitch"));
+  EXPECT_EQ(v(mm, "LHipYawPitch"), *v(m, "LHipYawPitch"));
   EXPECT_EQ(v(mm, "LAnkleRoll"), -*v(m, "RAnkleRoll"));
   EXPECT_EQ(mirror(mm, rc), m);
+}
+
+// the shared HipYawPitch motor mirrors onto itself: the leading LHipYawPitch keeps its value, and
+// RHipYawPitch, which the robot ignores, keeps its own (a recorded kick leaves it at 0)
+TEST(Mirror, KeepsTheSharedHipMotorOfARecordedKick) {
+  auto rc = bundled("nao-rc");
+  auto kick = *read_motion_file(test::legacy("recorded-10hz.kme"), &rc).motion;
+  auto mirrored = mirror(kick, rc);
+  const int l = rc.index_of("LHipYawPitch"), r = rc.index_of("RHipYawPitch");
+  double deepest = 0;
+  for (std::size_t p = 0; p < kick.poses.size(); ++p) {
+    const auto& in = kick.poses[p].values;
+    const auto& out = mirrored.poses[p].values;
+    EXPECT_EQ(*in[r], 0.0);
+    EXPECT_EQ(out[l], in[l]) << "pose " << p + 1;
+    EXPECT_EQ(out[r], in[r]) << "pose " << p + 1;
+    EXPECT_EQ(out[rc.index_of("RKneePitch")], in[rc.index_of("LKneePitch")]);
+    EXPECT_EQ(*out[rc.index_of("RHipRoll")], -*in[rc.index_of("LHipRoll")]);
+    deepest = std::min(deepest, *out[l]);
+  }
+  EXPECT_LT(deepest, -0.2);  // the kick's hip yaw-pitch survives the mirror
+  EXPECT_EQ(mirror(mirrored, rc), kick);
+
+  // the robot plays the mirrored hip as the kick's: the same disagreements, no new ones
+  auto motor_findings = [&](const Motion& m) {
+    std::size_t n = 0;
+    const auto findings = check_motion(m, rc);
+    for (const auto& d : findings.all()) n += d.group == "motor RHipYawPitch";
+    return n;
+  };
+  EXPECT_EQ(motor_findings(kick), 48u);
+  EXPECT_EQ(motor_findings(mirrored), 48u);
+
+  // where the follower agrees with its leader, it still does after the mirror
+  Motion followed = kick;
+  for (auto& pose : followed.poses) pose.values[r] = pose.values[l];
+  EXPECT_EQ(motor_findings(mirror(followed, rc)), 0u);
+  EXPECT_EQ(mirror(mirror(followed, rc), rc), followed);
+}
+
+TEST(Diagnostics, RepeatedFindingsAreToldOnceWithTheirCountAndLines) {
+  auto rc = bundled("nao-rc");
+  auto kick = *read_motion_file(test::legacy("recorded-10hz.kme"), &rc).motion;
+  auto grouped = check_motion(kick, rc, {.file = "kick.kme"}).grouped();
+  ASSERT_EQ(grouped.all().size(), 1u) << grouped.to_string();
+  EXPECT_EQ(grouped.all()[0].to_string(),
+            "kick.kme:7: warning: 48 poses (lines 7-54): RHipYawPitch differs from LHipYawPitch, with which it shares "
+            "one motor; the robot follows LHipYawPitch");
+  EXPECT_EQ(grouped.all()[0].lines.size(), 48u);
+
+  // two of a kind stay as they are; findings of their own too
+  Diagnostics d;
+  d.warn("f", 3, "pose 3: A", "a", "A somewhere");
+  d.warn("f", 5, "pose 5: A", "a", "A somewhere");
+  d.warn("f", 1, "alone");
+  d.warn("f", 9, "pose 9: B", "b", "B");
+  d.warn("f", 10, "pose 10: B", "b", "B");
+  d.warn("f", 12, "pose 12: B", "b", "B");
+  auto g = d.grouped();
+  ASSERT_EQ(g.all().size(), 4u) << g.to_string();
+  EXPECT_EQ(g.all()[3].message, "3 poses (lines 9-10, 12): B");
 }
 
 TEST(Mirror, DoesNotClampAndRefusesAnotherRobotsMotion) {

@@ -37,7 +37,10 @@ class Diagnostics {
   bool has_errors() const;
   std::size_t error_count() const;
   std::size_t warning_count() const;
-  const std::vector<Diagnostic>& all() const { return items_; }
+  const std::vector<Diagnostic>& all() const& { return items_; }
+  // of a temporary (`for (auto& d : check_motion(...).all())`): the findings themselves, never a
+  // reference into a dead object
+  std::vector<Diagnostic> all() && { return std::move(items_); }
   bool empty() const { return items_.empty(); }
 
   // the same findings, each group of at least `min_count` findings told once at its first place:

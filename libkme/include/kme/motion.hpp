@@ -47,6 +47,9 @@ using PoseHandles = std::vector<std::optional<JointHandles>>;
 // and holds whatever value it had reached
 using PoseValues = std::vector<std::optional<double>>;
 
+// the longest transition kme-server plays (and so the longest any KME writer writes), seconds
+inline constexpr double max_transition_time = 3600.0;
+
 struct Pose {
   std::string name;
   double time = 1.0;  // transition time from the previous pose, seconds

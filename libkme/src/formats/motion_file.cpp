@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -6,6 +7,7 @@
 #include <unistd.h>
 
 #include "formats_internal.hpp"
+#include "kme/numbers.hpp"
 
 namespace kme {
 
@@ -116,7 +118,58 @@ MotionReadResult read_motion_file(const std::string& path, const RobotDescriptio
   return read_motion_text(text, *format, path, robot);
 }
 
+namespace {
+
+// what no robot can play is refused at the point of writing (nothing is written); values this
+// robot would clamp are written exactly and said, once per joint when they repeat
+Diagnostics check_before_writing(const Motion& motion, const RobotDescription* robot) {
+  Diagnostics d;
+  const bool robots_joints = robot && motion.joints == robot->joint_names();
+  for (std::size_t p = 0; p < motion.poses.size(); ++p) {
+    const auto& pose = motion.poses[p];
+    const std::string where = "pose " + std::to_string(p + 1);
+    if (!std::isfinite(pose.time) || pose.time < 0) {
+      d.error("", 0, where + ": transition time " + format_double(pose.time) + " is not a time; nothing written");
+      return d;
+    }
+    if (pose.time > max_transition_time) {
+      d.error("", 0, where + ": transition time " + format_double(pose.time) + " s is longer than " +
+                         format_double(max_transition_time) + " s, the longest kme-server plays; nothing written");
+      return d;
+    }
+    for (std::size_t j = 0; j < pose.values.size(); ++j) {
+      if (!pose.values[j]) continue;
+      const std::string name = j < motion.joints.size() ? motion.joints[j] : "joint " + std::to_string(j + 1);
+      if (!std::isfinite(*pose.values[j])) {
+        d.error("", 0, where + ": " + name + " is " + format_double(*pose.values[j]) + ", not a number; nothing written");
+        return d;
+      }
+      if (!robots_joints || robot->joints[j].within_limits(*pose.values[j])) continue;
+      const auto& joint = robot->joints[j];
+      const std::string limits = "[" + format_fixed(joint.min, 4) + ", " + format_fixed(joint.max, 4) + "]";
+      d.warn("", 0, where + ": " + joint.name + " = " + format_fixed(*pose.values[j], 4) + " is outside its limits " + limits +
+                        "; written as it is, the robot will clamp it",
+             "write limits " + joint.name, joint.name + " is outside its limits " + limits + "; written as it is, the robot will clamp it");
+    }
+  }
+  return d;
+}
+
+WriteResult write_motion_text_unchecked(const Motion& motion, const RobotDescription* robot, MotionFormat format);
+
+}  // namespace
+
 WriteResult write_motion_text(const Motion& motion, const RobotDescription* robot, MotionFormat format) {
+  auto checked = check_before_writing(motion, robot);
+  if (checked.has_errors()) return {{}, checked};
+  auto written = write_motion_text_unchecked(motion, robot, format);
+  checked.append(written.diagnostics);
+  written.diagnostics = std::move(checked);
+  return written;
+}
+
+namespace {
+WriteResult write_motion_text_unchecked(const Motion& motion, const RobotDescription* robot, MotionFormat format) {
   switch (format) {
     case MotionFormat::legacy_kme:
       if (!robot) {
@@ -130,6 +183,7 @@ WriteResult write_motion_text(const Motion& motion, const RobotDescription* robo
   }
   return {};
 }
+}  // namespace
 
 std::string write_motion_file(const std::string& path, const Motion& motion, const RobotDescription* robot,
                               MotionFormat format, Diagnostics* warnings) {

@@ -2,6 +2,7 @@
 // dialect gets exactly one reply line; original-dialect requests get a line only on error.
 #include <cmath>
 
+#include "kme/motion.hpp"
 #include "kme/numbers.hpp"
 #include "net_internal.hpp"
 
@@ -13,7 +14,7 @@ using protocol::Message;
 namespace {
 
 // bounds (docs/protocol.md, Errors): a transition's time, a motion's time scale, a motion's length
-constexpr double max_time_s = 3600;
+constexpr double max_time_s = kme::max_transition_time;
 constexpr double max_scale = 100;
 constexpr double max_motion_s = 24 * 3600;
 

@@ -58,7 +58,10 @@ struct WriteResult {
   std::string text;
   Diagnostics diagnostics;  // warnings (e.g. partial poses filled in for .kme); an error means no text
 };
-// robot may be nullptr for the native format
+// robot may be nullptr for the native format. What no robot plays is an error and nothing is
+// written: a transition time over max_transition_time or not a time, a value that is not a
+// number. A value outside its joint's limits (robot given, with the motion's joints) is written
+// exactly, with a warning (group "write limits JOINT"); clamp_to_limits clamps when asked.
 WriteResult write_motion_text(const Motion& motion, const RobotDescription* robot, MotionFormat format);
 // writes atomically (temporary file, then rename); returns "" or the error
 std::string write_motion_file(const std::string& path, const Motion& motion, const RobotDescription* robot,
