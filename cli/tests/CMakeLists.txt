@@ -38,3 +38,10 @@ if(TARGET kme-server AND KME_WITH_MUJOCO)
   target_compile_definitions(kme_cli_sim_test PRIVATE KME_EXE="$<TARGET_FILE:kme>")
   gtest_discover_tests(kme_cli_sim_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS client)
 endif()
+
+# the README's shell snippets, run as printed (testing/readme_snippets.sh says how they are marked)
+if(TARGET kme-server)
+  add_test(NAME readme_snippets
+    COMMAND bash ${CMAKE_SOURCE_DIR}/testing/readme_snippets.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(readme_snippets PROPERTIES TIMEOUT 300 LABELS client)
+endif()
