@@ -434,6 +434,24 @@ void Reader::read_default_couplings(const pugi::xml_node& root, RobotDescription
   }
 }
 
+// The original configs are Nao configs, and the Nao's two HipYawPitch joints are one motor led by
+// LHipYawPitch (robot-facts); the configs do not say so (RHipYawPitch's "coupled" without a partner
+// is all they hint). Their robot gets the mechanical coupling a native description states, so the
+// mirror, the checks and kme-server treat the motor alike whichever file describes the robot.
+void add_original_shared_motor(RobotDescription& robot) {
+  const int l = robot.index_of("LHipYawPitch"), r = robot.index_of("RHipYawPitch");
+  if (l < 0 || r < 0) return;
+  for (const auto& c : robot.default_couplings)
+    if ((c.left == l && c.right == r) || (c.left == r && c.right == l)) return;
+  DefaultCoupling shared;
+  shared.left = l;
+  shared.right = r;
+  shared.kind = CouplingKind::matching;
+  shared.left_dominant = true;
+  shared.mechanical = true;
+  robot.default_couplings.push_back(shared);
+}
+
 // <Foot body="LFoot" geom="l_sole"/>: names in the physics model, checked by who loads it
 void Reader::read_feet(const pugi::xml_node& root, RobotDescription& robot) {
   for (auto f : root.children("Foot")) {
@@ -562,6 +580,7 @@ RobotLoadResult Reader::read() {
     derive_chains(robot);
     for (int index : robot.layout) robot.chains[chain_index(robot.joints[index].chain)].joints.push_back(index);
     read_default_couplings(root, robot);
+    if (!native) add_original_shared_motor(robot);
     read_feet(root, robot);
     read_hardware_blocks(root, robot, diags_, file_, [this](const pugi::xml_node& n) { return line_of(n); });
     for (std::size_t i = 0; i < robot.joints.size(); ++i)

@@ -321,6 +321,27 @@ TEST(Mirror, KeepsTheSharedHipMotorOfARecordedKick) {
   EXPECT_EQ(mirror(mirror(followed, rc), rc), followed);
 }
 
+// the original configs do not say that the two HipYawPitch joints are one motor; KME knows it
+TEST(Mirror, TheOriginalConfigsKnowTheSharedHipMotor) {
+  for (const char* config : {"naoRC.xml", "naoAcademics.xml"}) {
+    SCOPED_TRACE(config);
+    auto loaded = find_robot(test::legacy(config));
+    ASSERT_TRUE(loaded.robot) << loaded.diagnostics.to_string();
+    const auto& robot = *loaded.robot;
+    ASSERT_EQ(robot.default_couplings.size(), 1u);
+    const auto& c = robot.default_couplings[0];
+    EXPECT_EQ(c.left, robot.index_of("LHipYawPitch"));
+    EXPECT_EQ(c.right, robot.index_of("RHipYawPitch"));
+    EXPECT_TRUE(c.mechanical && c.left_dominant && c.kind == CouplingKind::matching);
+  }
+  auto rc = *find_robot(test::legacy("naoRC.xml")).robot;
+  auto kick = *read_motion_file(test::legacy("recorded-10hz.kme"), &rc).motion;
+  auto mirrored = mirror(kick, rc);
+  const int l = rc.index_of("LHipYawPitch");
+  for (std::size_t p = 0; p < kick.poses.size(); ++p) EXPECT_EQ(mirrored.poses[p].values[l], kick.poses[p].values[l]);
+  EXPECT_EQ(mirror(mirrored, rc), kick);
+}
+
 TEST(Diagnostics, RepeatedFindingsAreToldOnceWithTheirCountAndLines) {
   auto rc = bundled("nao-rc");
   auto kick = *read_motion_file(test::legacy("recorded-10hz.kme"), &rc).motion;
