@@ -95,9 +95,10 @@ Motion load_for_server(const PlayOptions& o, const Session& s, std::optional<Rob
          ", whose joints do not match the server's robot " + s.info.robot + " (" + detail + ")");
   }
   if (motion.poses.empty()) fail(o.file + ": the motion has no poses; nothing to play");
+  // its description, for the rest pose and the limits: the one given, else the bundled robot with
+  // the server's joints (whatever the server calls it)
   if (robot) *known = std::move(robot);
-  else if (auto found = find_robot(s.info.robot); found.robot && found.robot->joint_names() == s.info.joints)
-    *known = std::move(found.robot);
+  else if (auto bundled = bundled_robot_for_joints(s.info.joints)) *known = std::move(bundled);
   return motion;
 }
 

@@ -182,6 +182,10 @@ TEST_F(CliRobot, PlaysOnAServerWhoseRobotIsAnOriginalConfig) {
   r = kme({"play", wave, "-q", "--server", server_arg(server)});
   ASSERT_EQ(r.code, 0) << r.err;
   expect_pose(capture(server), final_pose(read_motion(wave)));
+  // the rest pose is the bundled robot's with these joints, whatever the server calls its robot
+  r = kme({"play", wave, "-q", "--rest", "--server", server_arg(server)});
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_pose(capture(server), kme::find_robot("nao-rc").robot->rest_pose());
 }
 
 TEST_F(CliRobot, AMotionForOtherJointsIsRefusedByName) {

@@ -178,13 +178,18 @@ std::vector<std::string> bundled_robot_names() {
   return names;
 }
 
-RobotDescription robot_for_joints(const std::string& name, const std::vector<std::string>& joints) {
+std::optional<RobotDescription> bundled_robot_for_joints(const std::vector<std::string>& joints) {
   for (const auto& bundled : bundled_robot_names()) {
     auto loaded = find_robot(bundled);
-    if (loaded.robot && loaded.robot->joint_names() == joints) {
-      loaded.robot->name = name;
-      return std::move(*loaded.robot);
-    }
+    if (loaded.robot && loaded.robot->joint_names() == joints) return std::move(loaded.robot);
+  }
+  return std::nullopt;
+}
+
+RobotDescription robot_for_joints(const std::string& name, const std::vector<std::string>& joints) {
+  if (auto bundled = bundled_robot_for_joints(joints)) {
+    bundled->name = name;
+    return std::move(*bundled);
   }
   RobotDescription robot;
   robot.name = name;

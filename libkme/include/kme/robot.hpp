@@ -167,6 +167,8 @@ std::vector<std::string> robot_search_path();
 std::vector<std::string> bundled_robot_names();
 // a bundled robot by name ("nao-rc") or any description file by path
 RobotLoadResult find_robot(const std::string& name_or_path);
+// the bundled description with exactly these joints, in this order, if there is one
+std::optional<RobotDescription> bundled_robot_for_joints(const std::vector<std::string>& joints);
 // a robot known only by its name and joint names (what a kme-server's hello says): the bundled
 // description with exactly these joints under this name, else one of the names alone, whose
 // limits are unknown (infinite; the server enforces its own)
