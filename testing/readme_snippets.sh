@@ -3,7 +3,8 @@
 # build/bin, data/ and testing/ (so the files they write land there, not in the clone).
 #
 # Every shell block (```sh, bash, shell, console) of README.md carries a marker on the line before it:
-#   <!-- snippet: run -->                        every line must exit 0 (`kme check`: 0 or 3)
+#   <!-- snippet: run -->                        every line must exit 0 (`kme check`, `kme balance`:
+#                                                0 or 3, their "found something")
 #   <!-- snippet: run with kme-server ARGS -->   the same, against a kme-server started here with
 #                                                ARGS on a free port; 127.0.0.1:50000 in the lines
 #                                                is that server's address
@@ -93,7 +94,7 @@ run_block() {
     [ -n "$server_pid" ] && command=${command//127.0.0.1:50000/127.0.0.1:$port}
     (cd "$scratch" && timeout 120 bash -c "$command") >"$scratch/out" 2>&1
     code=$?
-    if [ $code -eq 0 ] || { [ $code -eq 3 ] && [[ "$line" == build/bin/kme\ check* ]]; }; then
+    if [ $code -eq 0 ] || { [ $code -eq 3 ] && [[ "$line" =~ ^build/bin/kme\ (check|balance)\  ]]; }; then
       echo "ok   $line"
     else
       echo "FAIL (exit $code) README.md:$at: $line"
