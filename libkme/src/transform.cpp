@@ -74,11 +74,13 @@ Motion copy_side(const Motion& motion, const RobotDescription& robot, bool from_
     if (error) *error = "cannot copy a side: the motion's joints are not those of robot '" + robot.name + "'";
     return motion;
   }
-  // the joints of that side's chains that have a partner on the other side
+  // the joints of that side's chains that mirror onto a partner on the other side (a motor two
+  // joints share mirrors onto itself: kept, like the central joints)
+  const auto target = mirror_targets(robot);
   std::vector<std::size_t> sources;
-  for (std::size_t i = 0; i < robot.size() && i < robot.mirror_index.size(); ++i) {
+  for (std::size_t i = 0; i < robot.size() && i < target.size(); ++i) {
     const int c = robot.chain_index(robot.joints[i].chain);
-    const auto m = static_cast<std::size_t>(robot.mirror_index[i]);
+    const auto m = target[i].joint;
     if (c >= 0 && robot.chains[c].side == side && m != i && m < robot.size()) sources.push_back(i);
   }
   if (sources.empty()) {
@@ -90,8 +92,8 @@ Motion copy_side(const Motion& motion, const RobotDescription& robot, bool from_
     const Pose& in = motion.poses[p];
     Pose& to = out.poses[p];
     for (std::size_t i : sources) {
-      const auto m = static_cast<std::size_t>(robot.mirror_index[i]);
-      const double sign = robot.joints[i].mirror_sign;
+      const auto m = target[i].joint;
+      const double sign = target[i].sign;
       if (i < in.values.size() && m < to.values.size()) {
         if (in.values[i]) {
           const double v = sign * *in.values[i];

@@ -395,6 +395,9 @@ TEST(CopySide, LeftOntoRightSignedAsMirrorAndBack) {
   EXPECT_FALSE(v(lr, "RElbowYaw"));  // unset goes across as unset
   EXPECT_EQ(v(lr, "LShoulderPitch"), v(m, "LShoulderPitch"));  // the source side is kept
   EXPECT_EQ(v(lr, "HeadYaw"), v(m, "HeadYaw"));                // and the centre
+  // and the motor both HipYawPitch joints share, which is its own mirror image
+  EXPECT_EQ(v(lr, "RHipYawPitch"), v(m, "RHipYawPitch"));
+  EXPECT_EQ(v(copy_side(m, rc, false), "LHipYawPitch"), v(m, "LHipYawPitch"));
   const auto& h = lr.poses[0].handles[rc.index_of("RShoulderRoll")];
   ASSERT_TRUE(h);
   EXPECT_EQ(h->in, (Handle{-0.2, -0.05}));

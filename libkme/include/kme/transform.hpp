@@ -21,7 +21,8 @@ Motion mirror(const Motion& motion, const RobotDescription& robot, std::string* 
 
 // the robot's left side copied onto its right (from_left) or the right onto the left: every
 // joint of a chain on that side gives its value (and Bezier handles) to its mirror partner, signed
-// as mirror() signs them; the other side's values are replaced, central joints are kept. An unset
+// as mirror() signs them; the other side's values are replaced, central joints (and the two
+// joints of a motor they share, which mirror onto themselves: Nao's HipYawPitch) are kept. An unset
 // value is copied as unset. `error` is set and the motion returned unchanged when the motion's
 // joints are not the robot's or the robot has no joint on that side with a mirror partner
 Motion copy_side(const Motion& motion, const RobotDescription& robot, bool from_left, std::string* error = nullptr);
