@@ -88,7 +88,9 @@ if(KME_BUILD_TESTS)
   endif()
   add_test(NAME editor_test COMMAND editor_test)
   set_tests_properties(editor_test PROPERTIES
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+    # settings and recovery files (Qt's test mode: ~/.qttest) in this build's own folder, so test
+    # runs of several clones on one machine do not share them
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home"
     TIMEOUT 300)
 endif()
 
@@ -104,12 +106,12 @@ if(KME_BUILD_TESTS AND TARGET kme_editor_body)
     add_dependencies(editor_body_test kme-server)
   endif()
   add_test(NAME editor_body_test COMMAND editor_body_test)
-  set_tests_properties(editor_body_test PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300 LABELS body)
+  set_tests_properties(editor_body_test PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home" TIMEOUT 300 LABELS body)
   find_program(KME_XVFB_RUN xvfb-run)
   if(KME_XVFB_RUN)
     add_test(NAME editor_body_gl_test
              COMMAND ${KME_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:editor_body_test> rendersTheRobotWithSoftwareOpenGL)
-    set_tests_properties(editor_body_gl_test PROPERTIES ENVIRONMENT "KME_EDITOR_GL=1" TIMEOUT 120 LABELS body)
+    set_tests_properties(editor_body_gl_test PROPERTIES ENVIRONMENT "KME_EDITOR_GL=1;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home" TIMEOUT 120 LABELS body)
   else()
     message(WARNING "editor_body_gl_test needs xvfb-run (apt install xvfb): the 3D view's rendering is not tested")
   endif()
