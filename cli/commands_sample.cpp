@@ -125,7 +125,7 @@ std::vector<double> read_start_pose(const std::string& path, const RobotDescript
 
 struct SampleOptions {
   std::string file, robot, format, start_pose;
-  double rate = 100, velocity_scale = 1;
+  double rate = 100, velocity_scale = 1, acceleration = default_max_acceleration;
   bool csv = false, json = false;
   PlaybackCli play;
 };
@@ -142,7 +142,7 @@ int run_sample(const SampleOptions& o) {
     start = read_start_pose(o.start_pose, robot);
     ro.start = &start;
   }
-  const Trajectory t = resolve(played.motion, joint_limits(robot, o.velocity_scale), ro);
+  const Trajectory t = resolve(played.motion, joint_limits(robot, o.velocity_scale, o.acceleration), ro);
   const Samples s = t.samples(o.rate);
   const std::size_t n = robot.size();
   if (o.json) {
@@ -235,6 +235,10 @@ void add_model_commands(CLI::App& app, std::vector<Command>& commands) {
     sub->add_option("--velocity-scale", o->velocity_scale, "as kme-server's --velocity-scale (default 1)")
         ->check(positive_factor_validator())
         ->option_text("F");
+    sub->add_option("--max-acceleration", o->acceleration,
+                    "as kme-server's --max-acceleration: rad/s² for joints whose description gives none (default 100)")
+        ->check(CLI::Range(0.1, 100000.0))
+        ->option_text("RAD/S2");
     add_playback_options(sub, o->play);
     auto* csv = sub->add_flag("--csv", o->csv, "CSV: a header time,<joints...>, then one row per cycle (the default)");
     auto* json = sub->add_flag("--json", o->json, "JSON: {\"joints\": [names], \"samples\": [[time, values...], ...]}");

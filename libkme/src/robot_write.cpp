@@ -47,6 +47,7 @@ void write_joint(pugi::xml_node root, const RobotDescription& robot, int index) 
   text(n, "mirrorSign", j.mirror_sign < 0 ? "-1" : "1");
   number(n, "rest", j.rest);
   if (j.max_velocity > 0) number(n, "maxVelocity", j.max_velocity);
+  if (j.max_acceleration > 0) number(n, "maxAcceleration", j.max_acceleration);
   if (j.max_effort > 0) number(n, "maxEffort", j.max_effort);
   if (!j.model_joint.empty() || j.model_sign != 1 || j.model_offset != 0) {
     auto m = n.append_child("modelJoint");

@@ -91,6 +91,9 @@ class Reader {
 constexpr double max_plausible_bound = 1000;
 constexpr double min_plausible_velocity = 0.01;
 constexpr double max_plausible_velocity = 1000;
+// an acceleration below 0.1 rad/s² takes 10 s to reach 1 rad/s; above 1e5 it is no limit at all
+constexpr double min_plausible_acceleration = 0.1;
+constexpr double max_plausible_acceleration = 1e5;
 
 // parse "coupled"/"matching", "mirrored", "None"/"none"/""
 std::optional<CouplingKind> parse_coupling(const std::string& s) {
@@ -198,8 +201,10 @@ void Reader::read_joint(const pugi::xml_node& node, RobotDescription& robot, std
   j.chain = text_of(node.child("chain"));
   j.rest = number(node, "rest", false, who).value_or(0);
   j.max_velocity = number(node, "maxVelocity", false, who).value_or(0);
+  j.max_acceleration = number(node, "maxAcceleration", false, who).value_or(0);
   j.max_effort = number(node, "maxEffort", false, who).value_or(0);
   if (j.max_velocity < 0) error(node.child("maxVelocity"), who + ": maxVelocity must not be negative");
+  if (j.max_acceleration < 0) error(node.child("maxAcceleration"), who + ": maxAcceleration must not be negative");
   if (j.max_effort < 0) error(node.child("maxEffort"), who + ": maxEffort must not be negative");
   check_plausible(node, j, who);
   if (auto mj = node.child("modelJoint")) {
@@ -225,7 +230,7 @@ void Reader::read_joint(const pugi::xml_node& node, RobotDescription& robot, std
                                               "color",         "coupledWith",  "couplingType",   "indexOrder",
                                               "chain",         "mirrorPartner", "mirrorSign",    "rest",
                                               "maxVelocity",   "maxEffort",    "legacyMinBound", "legacyMaxBound",
-                                              "modelJoint"};
+                                              "modelJoint",    "maxAcceleration"};
   for (auto child : node.children())
     if (child.type() == pugi::node_element && !known.count(child.name()))
       warn_repeated("unknown element", child, who + ": unknown element <" + excerpt(child.name()) + "> ignored");
@@ -250,6 +255,14 @@ void Reader::check_plausible(const pugi::xml_node& node, const Joint& j, const s
                    "transition of 1 rad would take " + format_double(1 / j.max_velocity) + " s)");
   else if (n && j.max_velocity > max_plausible_velocity)
     error(n, who + ": maxVelocity " + format_double(j.max_velocity) + " rad/s is not plausible (at most 1000)");
+  if (auto n = node.child("maxAcceleration"); n && j.max_acceleration == 0)
+    warn_repeated("maxAcceleration 0", n, who + ": maxAcceleration 0 means unknown: kme-server uses its default "
+                  "acceleration for this joint (leave the element out, or give the joint's real one)");
+  else if (n && j.max_acceleration > 0 && j.max_acceleration < min_plausible_acceleration)
+    error(n, who + ": maxAcceleration " + format_double(j.max_acceleration) + " rad/s² is not plausible (at least 0.1; "
+                   "reaching 1 rad/s would take " + format_double(1 / j.max_acceleration) + " s)");
+  else if (n && j.max_acceleration > max_plausible_acceleration)
+    error(n, who + ": maxAcceleration " + format_double(j.max_acceleration) + " rad/s² is not plausible (at most 100000)");
 }
 
 void Reader::summarise_repeated() {

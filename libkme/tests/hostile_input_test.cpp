@@ -170,6 +170,29 @@ TEST(HostileRobot, ImplausibleBoundsAndSpeedsAreRefusedWithFieldAndLine) {
       << zero.diagnostics.to_string();
 }
 
+TEST(HostileRobot, AccelerationLimitsAreReadAndImplausibleOnesRefused) {
+  auto ok = load_robot_text(one_joint("<maxAcceleration>40</maxAcceleration>\n"), "r.xml");
+  ASSERT_TRUE(ok.robot) << ok.diagnostics.to_string();
+  EXPECT_EQ(ok.robot->joints[0].max_acceleration, 40.0);
+  // written back as read
+  auto again = load_robot_text(write_robot_text(*ok.robot), "again.xml");
+  ASSERT_TRUE(again.robot) << again.diagnostics.to_string();
+  EXPECT_EQ(again.robot->joints[0].max_acceleration, 40.0);
+
+  auto tiny = load_robot_text(one_joint("<maxAcceleration>1e-300</maxAcceleration>\n"), "r.xml");
+  EXPECT_FALSE(tiny.robot);
+  EXPECT_TRUE(mentions(tiny.diagnostics, "r.xml:10: error: joint 'A': maxAcceleration 1e-300 rad/s² is not plausible"))
+      << tiny.diagnostics.to_string();
+  auto huge = load_robot_text(one_joint("<maxAcceleration>1e300</maxAcceleration>\n"), "r.xml");
+  EXPECT_FALSE(huge.robot);
+  EXPECT_TRUE(mentions(huge.diagnostics, "at most 100000")) << huge.diagnostics.to_string();
+  auto negative = load_robot_text(one_joint("<maxAcceleration>-3</maxAcceleration>\n"), "r.xml");
+  EXPECT_FALSE(negative.robot);
+  auto zero = load_robot_text(one_joint("<maxAcceleration>0</maxAcceleration>\n"), "r.xml");
+  ASSERT_TRUE(zero.robot);
+  EXPECT_TRUE(mentions(zero.diagnostics, "maxAcceleration 0 means unknown")) << zero.diagnostics.to_string();
+}
+
 TEST(HostileRobot, DtdEntitiesAreNamedNotSilentlyKept) {
   const std::string doctype = "<?xml version=\"1.0\"?>\n<!DOCTYPE Robot [<!ENTITY j \"HeadYaw\">]>\n";
   std::string text = one_joint("");

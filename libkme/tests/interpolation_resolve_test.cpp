@@ -130,7 +130,10 @@ TEST_P(EveryKind, StretchesSoThatThePeakSpeedStaysWithinTheLimit) {
 }
 
 TEST_P(EveryKind, SamplesAreTheValuesAtTheControlTimesBitForBit) {
-  auto limits = joint_limits(three_joints());
+  // the smooth kinds stay within the default acceleration limit here; linear segments turn at once
+  // at each pose, which the follower rounds (follower_test.cpp) unless the limit is this high
+  const double acceleration = GetParam() == Interpolation::linear ? 1e5 : default_max_acceleration;
+  auto limits = joint_limits(three_joints(), 1.0, acceleration);
   auto m = motion_of({{{0.3, 0.1, 0.0}, 1.0}, {{-0.5, std::nullopt, 0.0}, 0.7}, {{1.0, -0.8, 0.0}, 0.9}, {{1.2, 0.4, 0.0}, 0.0}},
                      GetParam());
   std::vector<double> start{1.0, 1.0, -1.0};

@@ -100,6 +100,10 @@ int main(int argc, char** argv) {
   app.add_option("--velocity-scale", loop_options.velocity_scale, "fraction of each joint's maximum velocity allowed")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
+  app.add_option("--max-acceleration", loop_options.default_max_acceleration,
+                 "rad/s² a joint's speed may change by, for joints whose description gives no <maxAcceleration>")
+      ->check(CLI::Range(0.1, 100000.0))
+      ->capture_default_str();
   app.add_flag("--rt", realtime,
                "run the control loop at real-time priority (SCHED_FIFO; needs root, CAP_SYS_NICE or an rtprio "
                "limit; without them a warning and normal priority)");

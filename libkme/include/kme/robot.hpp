@@ -45,6 +45,7 @@ struct Joint {
   int mirror_sign = +1;          // +1 keep sign, -1 negate when mirroring
   double rest = 0;               // rest pose value (rad)
   double max_velocity = 0;       // rad/s, 0 = unknown
+  double max_acceleration = 0;   // rad/s², 0 = unknown
   double max_effort = 0;         // N·m, 0 = unknown
   // the joint in the physics model (<model>) that this one is: its name there ("" = the same
   // name), and model angle = model_offset + model_sign * value (<modelJoint sign offset>)

@@ -13,13 +13,15 @@ void JointLimits::couple(double* row) const {
     if (follows[j] >= 0) row[j] = clamp(j, follow_sign[j] * row[follows[j]]);
 }
 
-JointLimits joint_limits(const RobotDescription& robot, double velocity_scale) {
+JointLimits joint_limits(const RobotDescription& robot, double velocity_scale, double acceleration) {
   if (!(velocity_scale > 0) || !std::isfinite(velocity_scale)) velocity_scale = 1.0;
+  if (!(acceleration > 0) || !std::isfinite(acceleration)) acceleration = default_max_acceleration;
   const std::size_t n = robot.size();
   JointLimits l;
   l.min.resize(n);
   l.max.resize(n);
   l.vmax.resize(n);
+  l.amax.resize(n);
   l.rest.resize(n);
   l.follows.assign(n, -1);
   l.follow_sign.assign(n, 1.0);
@@ -28,6 +30,8 @@ JointLimits joint_limits(const RobotDescription& robot, double velocity_scale) {
     l.min[j] = joint.min;
     l.max[j] = joint.max;
     l.vmax[j] = max_velocity(joint) * velocity_scale;
+    const double a = joint.max_acceleration;
+    l.amax[j] = a > 0 && std::isfinite(a) ? a : acceleration;
     l.rest[j] = joint.clamp(joint.rest);
   }
   // joints that share one motor follow the dominant one (Nao: RHipYawPitch follows LHipYawPitch)

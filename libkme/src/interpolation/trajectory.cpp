@@ -1,5 +1,7 @@
 #include "kme/interpolation/trajectory.hpp"
 
+#include "kme/interpolation/follower.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -130,15 +132,30 @@ Samples Trajectory::samples(double rate_hz) const {
   const std::size_t rows = static_cast<std::size_t>(std::ceil(duration() / period)) + 2;
   out.times.reserve(rows);
   out.values.reserve(rows * n);
-  // the start pose, then one row per control cycle as kme-server's loop computes it
+  // the start pose, then one row per control cycle as kme-server's loop computes it: the plan's
+  // target through the follower (follower.hpp), from rest, until the plan is over and every joint
+  // has arrived
+  std::vector<double> x(start_), v(n, 0.0), before(start_);
   out.times.push_back(0.0);
   out.values.insert(out.values.end(), start_.begin(), start_.end());
+  const JointLimits& l = limits_;
   for (std::size_t cycle = 1;; ++cycle) {
     const double t = static_cast<double>(cycle) * period;
     const bool done = head.sample(t, row.data());
+    bool settled = true;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double r = l.clamp(j, row[j]);
+      const double amax = j < l.amax.size() ? l.amax[j] : default_max_acceleration;
+      const FollowLimits fl{l.min[j], l.max[j], l.vmax[j], amax};
+      const Followed f = follow(x[j], v[j], r, before[j], stop_point(prepared_, head, j, v[j]), fl, period);
+      settled = settled && arrived(f.position, f.velocity, r, amax, period);
+      x[j] = f.position;
+      v[j] = f.velocity;
+      before[j] = r;
+    }
     out.times.push_back(t);
-    out.values.insert(out.values.end(), row.begin(), row.end());
-    if (done) break;
+    out.values.insert(out.values.end(), x.begin(), x.end());
+    if (done && settled) break;
   }
   return out;
 }

@@ -23,7 +23,8 @@ ControlLoop::Impl::Impl(const RobotDescription& robot_ref, std::unique_ptr<Robot
     : robot(robot_ref), hw(std::move(hardware)), opt(options), n(robot_ref.size()) {
   period = opt.rate_hz > 0 && std::isfinite(opt.rate_hz) ? 1.0 / opt.rate_hz : 0.01;
   // limits, velocity limits (the velocity scale applied) and shared motors, as libkme plays them
-  limits = joint_limits(robot, opt.velocity_scale > 0 && std::isfinite(opt.velocity_scale) ? opt.velocity_scale : 1.0);
+  limits = joint_limits(robot, opt.velocity_scale > 0 && std::isfinite(opt.velocity_scale) ? opt.velocity_scale : 1.0,
+                        opt.default_max_acceleration);
   rest = limits.rest;
   const double s0 = std::isfinite(opt.initial_stiffness) ? std::clamp(opt.initial_stiffness, 0.0, 1.0) : 1.0;
   inbox_stiffness.assign(n, s0);
@@ -49,6 +50,8 @@ bool ControlLoop::start(std::string* error) {
     return fail("control loop: time_factor must be >= 0 (0 = as fast as possible)");
   if (!(m.opt.velocity_scale > 0) || !std::isfinite(m.opt.velocity_scale))
     return fail("control loop: velocity_scale must be > 0");
+  if (!(m.opt.default_max_acceleration > 0) || !std::isfinite(m.opt.default_max_acceleration))
+    return fail("control loop: the default acceleration limit must be > 0 rad/s²");
   if (m.n == 0) return fail("control loop: robot '" + robot_.name + "' has no joints");
 
   std::string why;
@@ -86,6 +89,7 @@ bool ControlLoop::start(std::string* error) {
     m.target[j] = m.limits.clamp(j, std::isfinite(q) ? q : m.rest[j]);
   }
   m.planned = m.target;
+  m.planned_before = m.target;
   m.velocity.assign(n, 0.0);
   {
     std::lock_guard lock(m.cmd_mutex);

@@ -75,7 +75,8 @@ struct ControlLoop::Impl {
   std::uint64_t plan_cycles = 0;
   std::vector<double> target;      // commanded, after safety (= the previous target in safety)
   std::vector<double> velocity;    // of the commanded target, over the last cycle (a stop decelerates it)
-  std::vector<double> planned;     // what the plan asks for this cycle
+  std::vector<double> planned;     // what the plan asks for this cycle (the last plan's end after it)
+  std::vector<double> planned_before;  // what it asked for a cycle earlier (its velocity)
   std::vector<double> desired_stiffness, applied_stiffness;
   std::vector<HandCommand> hand_work;
   bool hand_work_dirty = false;

@@ -12,6 +12,7 @@
 #include <limits>
 #include <thread>
 
+#include "kme/interpolation/follower.hpp"
 #include "loop_impl.hpp"
 
 namespace kme::server {
@@ -88,9 +89,18 @@ void ControlLoop::Impl::run() noexcept {
 
 // the robot holds what it has reached; a release policy lets go after the hold time
 void ControlLoop::Impl::begin_safe_state() noexcept {
+  // hold: every joint brakes to rest as fast as its acceleration limit allows, where that takes it
+  // (once: a lasting fault calls this every cycle)
+  const bool brake = plan_running || !safe_active;
   if (plan_running) {
     plan_running = false;
     if (active->reports_end()) record_end(active->id(), PlanEnd::stopped);
+  }
+  for (std::size_t j = 0; brake && j < n; ++j) {
+    const double v = velocity[j];
+    const double a = limits.amax[j];
+    const double travel = v * std::fabs(v) / (2.0 * a) + 0.5 * v * period;  // the braking curve's
+    planned[j] = planned_before[j] = limits.clamp(j, target[j] + travel);
   }
   // a lasting fault does not restart the hold time; a shutdown may turn a hold into a release
   if (!safe_active) {
@@ -203,6 +213,7 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
     // command the pose it stands in now (no ramp back to the fallen one); what ran is over
     for (std::size_t j = 0; j < n; ++j) {
       if (std::isfinite(state.position[j])) target[j] = limits.clamp(j, state.position[j]);
+      planned[j] = planned_before[j] = target[j];
       velocity[j] = 0.0;
     }
     if (plan_running) {
@@ -213,7 +224,8 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
 
   // 2. commands
   if (take_inbox()) {
-    active->begin(target, velocity, limits);  // from the pose commanded now: never a jump
+    active->begin(target, velocity, limits, limits.amax);  // from the pose commanded now: never a jump
+    for (std::size_t j = 0; j < n; ++j) planned_before[j] = target[j];
     plan_cycles = 0;
     plan_running = true;
     work.plan_id = active->id();
@@ -248,24 +260,19 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
   }
 
   // 3. advance the plan
-  bool commanding = false;
+  bool commanding = false, plan_over = false;
   if (plan_running && !paused_now) {
     ++plan_cycles;
     const double t = static_cast<double>(plan_cycles) * period;  // the first step is one period in
-    const bool done = active->sample(t, planned);
+    plan_over = active->sample(t, planned);
     commanding = true;
     work.pose_index = active->pose_index();
     work.elapsed = t < active->duration() ? t : active->duration();
-    if (done) {
-      plan_running = false;
-      if (active->reports_end()) record_end(active->id(), PlanEnd::completed);
-    }
   }
-  if (!plan_running) work.pose_index = -1;
-  work.moving = plan_running;
 
   // 4. safety, whatever the plan says
   const double ramp_step = paused_now ? 0.0 : opt.stiffness_ramp_s > 0 ? dt / opt.stiffness_ramp_s : 1.0;
+  bool settled = true;  // every joint at its target, at rest
   for (std::size_t j = 0; j < n; ++j) {
     // stiffness ramps towards the desired value
     double s = applied_stiffness[j];
@@ -274,20 +281,47 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
     applied_stiffness[j] = s;
 
     const double previous = target[j];
-    double v = commanding ? planned[j] : previous;
-    // a limp joint's target follows the measured angle, so stiffening it again holds it where it
-    // is (a hand or gravity moved it) instead of snapping back
-    if (s <= 0 && std::isfinite(state.position[j])) v = state.position[j];
-    if (!std::isfinite(v)) v = previous;
-    v = limits.clamp(j, v);
-    const double step = limits.vmax[j] * dt * (1 + 1e-9);  // last defence (paused: none moves)
-    if (v > previous + step) v = previous + step;
-    if (v < previous - step) v = previous - step;
-    velocity[j] = (v - previous) / period;
+    double v;
+    if (paused_now) {
+      v = previous;  // paused: none moves, and each keeps its velocity for when time goes on
+      settled = false;
+    } else if (s <= 0 && std::isfinite(state.position[j])) {
+      // a limp joint's target follows the measured angle, so stiffening it again holds it where
+      // it is (a hand or gravity moved it) instead of snapping back
+      v = limits.clamp(j, state.position[j]);
+      const double step = limits.vmax[j] * dt;
+      if (v > previous + step) v = previous + step;
+      if (v < previous - step) v = previous - step;
+      planned[j] = planned_before[j] = v;
+      velocity[j] = 0.0;
+    } else {
+      // the plan's target (or, after it, its end) within the limits, the velocity limit and the
+      // acceleration limit (kme/interpolation/follower.hpp)
+      double r = planned[j];
+      if (!std::isfinite(r)) r = planned[j] = previous;
+      r = limits.clamp(j, r);
+      const double r_before = std::isfinite(planned_before[j]) ? limits.clamp(j, planned_before[j]) : r;
+      const double stop = commanding ? active->stop_point(j, velocity[j]) : r;
+      const FollowLimits fl{limits.min[j], limits.max[j], limits.vmax[j], limits.amax[j]};
+      const Followed f = follow(previous, velocity[j], r, r_before, stop, fl, period);
+      settled = settled && arrived(f.position, f.velocity, r, fl.amax, period);
+      v = f.position;
+      velocity[j] = f.velocity;
+      planned_before[j] = r;
+    }
     target[j] = v;
     command.position[j] = v;
     command.stiffness[j] = s;
   }
+  // a plan is over when the joints have arrived (a little after its time where the acceleration
+  // limit made them lag)
+  if (plan_over && settled) {
+    plan_running = false;
+    for (std::size_t j = 0; j < n; ++j) velocity[j] = 0.0;  // arrived: at rest
+    if (active->reports_end()) record_end(active->id(), PlanEnd::completed);
+  }
+  if (!plan_running) work.pose_index = -1;
+  work.moving = plan_running;
 
   // 5. command
   if (hw->write(time, paused_now ? 0.0 : measured, command) != ReturnType::ok) return false;

@@ -1,6 +1,9 @@
 #include "motion_plan.hpp"
 
+#include "kme/interpolation/follower.hpp"
+
 #include <cmath>
+#include <limits>
 
 namespace kme::server::detail {
 
@@ -28,8 +31,8 @@ double MotionPlan::estimate_duration(std::span<const double> start) const {
   return head.duration();
 }
 
-void MotionPlan::begin(std::span<const double> start, std::span<const double> velocity,
-                       const JointLimits& limits) noexcept {
+void MotionPlan::begin(std::span<const double> start, std::span<const double> velocity, const JointLimits& limits,
+                       std::span<const double> amax) noexcept {
   if (kind_ == Kind::move) {
     // the start pose has one value per joint (the loop's commanded pose)
     head_.begin(prepared_.view(), start.data(), scratch_.data());
@@ -38,6 +41,7 @@ void MotionPlan::begin(std::span<const double> start, std::span<const double> ve
   }
   limits_ = &limits;
   bool moving = false;
+  double needed = stop_time_;  // the time the hardest-braking joint needs at its acceleration limit
   for (std::size_t j = 0; j < from_.size(); ++j) {
     const double p = j < start.size() && std::isfinite(start[j]) ? start[j] : 0.0;
     double v = j < velocity.size() && std::isfinite(velocity[j]) ? velocity[j] : 0.0;
@@ -46,8 +50,9 @@ void MotionPlan::begin(std::span<const double> start, std::span<const double> ve
     from_[j] = limits.clamp(j, p);
     speed_[j] = v;
     moving = moving || v != 0.0;
+    if (j < amax.size() && amax[j] > 0 && std::fabs(v) / amax[j] > needed) needed = std::fabs(v) / amax[j];
   }
-  duration_ = moving ? stop_time_ : 0.0;
+  duration_ = moving ? needed : 0.0;
 }
 
 bool MotionPlan::sample(double t, std::span<double> out) noexcept {
@@ -60,6 +65,11 @@ bool MotionPlan::sample(double t, std::span<double> out) noexcept {
     out[j] = limits_->clamp(j, from_[j] + speed_[j] * travelled);
   limits_->couple(out.data());
   return t >= T;
+}
+
+double MotionPlan::stop_point(std::size_t j, double velocity) const noexcept {
+  if (kind_ != Kind::move) return std::numeric_limits<double>::quiet_NaN();
+  return kme::stop_point(prepared_, head_, j, velocity);
 }
 
 int MotionPlan::pose_index() const {

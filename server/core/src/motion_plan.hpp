@@ -6,7 +6,8 @@
 //    one rule kme sample, libkme's Trajectory and the executor follow too. Beginning costs
 //    O(segments + joints x the segments where a joint is first set), each cycle O(joints);
 //  - stop: every joint decelerates from the velocity commanded at pick-up to rest at a constant
-//    rate within stop_time seconds (no fast joint is frozen), then holds.
+//    rate within stop_time seconds (no fast joint is frozen), or as long as the slowest joint's
+//    acceleration limit needs, then holds.
 #pragma once
 
 #include <cstddef>
@@ -35,8 +36,10 @@ class MotionPlan {
   double estimate_duration(std::span<const double> start) const;
 
   // --- loop thread: no allocation ---
-  // start: the pose commanded now; velocity: its velocity (stop plans decelerate it)
-  void begin(std::span<const double> start, std::span<const double> velocity, const JointLimits& limits) noexcept;
+  // start: the pose commanded now; velocity: its velocity (stop plans decelerate it, within their
+  // stop time or longer where a joint's acceleration limit amax, rad/s², needs longer)
+  void begin(std::span<const double> start, std::span<const double> velocity, const JointLimits& limits,
+             std::span<const double> amax = {}) noexcept;
   // targets at plan time t (seconds since pick-up, never going back); true once t reached the
   // end (out: the final pose)
   bool sample(double t, std::span<double> out) noexcept;
@@ -46,6 +49,10 @@ class MotionPlan {
   bool reports_end() const { return reports_end_; }
   double duration() const { return duration_; }  // after begin()
   int pose_index() const;                         // pose being played (move)
+  // where joint j, moving with `velocity`, should come to rest: the end of the linear segment
+  // being played when the joint stops or turns back there; NaN when it goes on (or for a stop plan,
+  // which decelerates by itself)
+  double stop_point(std::size_t j, double velocity) const noexcept;
   const PreparedMotion& prepared() const { return prepared_; }
 
  private:

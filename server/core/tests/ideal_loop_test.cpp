@@ -117,7 +117,10 @@ TEST(IdealLoop, GoToStartsFromTheCommandedPoseEvenMidTransition) {
   rig.run(1);
   s = rig.loop->snapshot();
   EXPECT_EQ(s.plan_id, second);
-  EXPECT_DOUBLE_EQ(s.target[hy], kme::kernel::Linear::value(mid, -1.0, kPeriod / 1.0));
+  // it turns from +1 to -1 rad/s no faster than the acceleration limit allows: 1 rad/s less per
+  // cycle at the default 100 rad/s², so one cycle at rest where it was
+  const double dv = LoopOptions{}.default_max_acceleration * kPeriod;
+  EXPECT_NEAR(s.target[hy], mid + std::max(-1.0, 1.0 - dv) * kPeriod, 1e-12);
   PlanEnd how{};
   ASSERT_TRUE(ended(s, first, &how));
   EXPECT_EQ(how, PlanEnd::preempted);
@@ -144,7 +147,10 @@ TEST(IdealLoop, TooShortTransitionIsStretchedToTheVelocityLimit) {
   const auto id = rig.loop->go_to(goal, 0.05, &planned);
   EXPECT_GT(need, 0.05);
   EXPECT_NEAR(planned, need, 1e-12);
-  rig.run(static_cast<std::uint64_t>(need / kPeriod) + 5);
+  // the acceleration limit adds at most vmax / amax (accelerating and braking, each about half of it)
+  double lag = 0;
+  for (std::size_t j = 0; j < n; ++j) lag = std::max(lag, vmax(rig.robot, j) / LoopOptions{}.default_max_acceleration);
+  rig.run(static_cast<std::uint64_t>((need + lag) / kPeriod) + 5);
   const Snapshot s = rig.loop->snapshot();
   EXPECT_TRUE(ended(s, id));
   EXPECT_NEAR(s.duration, need, 1e-12);
@@ -162,7 +168,8 @@ TEST(IdealLoop, TooShortTransitionIsStretchedToTheVelocityLimit) {
     }
     moving_cycles += moved;
   }
-  EXPECT_EQ(moving_cycles, static_cast<std::size_t>(std::ceil(need / kPeriod - 1e-9)));
+  EXPECT_GE(moving_cycles, static_cast<std::size_t>(std::ceil(need / kPeriod - 1e-9)));
+  EXPECT_LE(moving_cycles, static_cast<std::size_t>(std::ceil((need + lag) / kPeriod)) + 2);
   for (std::size_t j = 0; j < n; ++j) EXPECT_DOUBLE_EQ(rec.target(rec.cycles() - 1, j), *goal[j]);
 }
 
@@ -235,8 +242,9 @@ TEST(IdealLoop, SetTargetBacklogWhileTheLoopWaitsIsOneCommand) {
   rig.run(1);
   Snapshot s = rig.loop->snapshot();
   EXPECT_EQ(s.plan_id, last);
-  EXPECT_NEAR(s.target[hy], vmax(rig.robot, hy) * kPeriod, 1e-12);  // at full speed towards 1.0
-  rig.run(20);
+  // towards 1.0 as fast as allowed: from rest, the first cycle's step is the acceleration limit's
+  EXPECT_NEAR(s.target[hy], LoopOptions{}.default_max_acceleration * kPeriod * kPeriod, 1e-12);
+  rig.run(40);
   s = rig.loop->snapshot();
   EXPECT_DOUBLE_EQ(s.target[hy], 1.0);
   EXPECT_FALSE(s.moving);

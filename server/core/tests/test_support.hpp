@@ -34,8 +34,8 @@ inline RobotDescription bundled_robot(const std::string& name) {
 struct Recording {
   Recording(const RobotDescription& robot, std::size_t capacity)
       : n(robot.size()), cap(capacity), position(n * capacity), stiffness(n * capacity),
-        measured(n * capacity), max_step(n, 0.0), max_stiffness_step(n, 0.0), decreases(n, 0),
-        outside_limits(n, 0), last_target(n, 0.0), last_stiffness(n, 0.0) {
+        measured(n * capacity), max_step(n, 0.0), max_stiffness_step(n, 0.0), max_step_change(n, 0.0),
+        decreases(n, 0), outside_limits(n, 0), last_target(n, 0.0), last_stiffness(n, 0.0), last_step(n, 0.0) {
     for (const Joint& j : robot.joints) {
       min.push_back(j.min);
       max.push_back(j.max);
@@ -44,8 +44,9 @@ struct Recording {
   std::size_t n, cap;
   std::vector<double> position, stiffness, measured;  // cycle-major, first `cap` cycles
   std::vector<double> max_step, max_stiffness_step;   // per joint, largest change in one cycle
+  std::vector<double> max_step_change;  // per joint, largest change of that change (/ period² = acceleration)
   std::vector<std::size_t> decreases, outside_limits; // per joint: target went down / not in limits
-  std::vector<double> min, max, last_target, last_stiffness;
+  std::vector<double> min, max, last_target, last_stiffness, last_step;
   std::atomic<std::size_t> writes{0}, reads{0};
   std::size_t cycles() const { return writes.load() < cap ? writes.load() : cap; }
   double target(std::size_t cycle, std::size_t j) const { return position[cycle * n + j]; }
@@ -64,6 +65,9 @@ struct Recording {
         max_step[j] = std::max(max_step[j], std::fabs(q - last_target[j]));
         max_stiffness_step[j] = std::max(max_stiffness_step[j], std::fabs(s - last_stiffness[j]));
         if (q < last_target[j]) ++decreases[j];
+        const double step = q - last_target[j];
+        if (c > 1) max_step_change[j] = std::max(max_step_change[j], std::fabs(step - last_step[j]));
+        last_step[j] = step;
       }
       last_target[j] = q;
       last_stiffness[j] = s;
@@ -160,7 +164,10 @@ struct Rig {
 
   Rig(const std::string& robot_name, const std::string& backend, LoopOptions options = fast(),
       bool lockstep = false, std::size_t capacity = 20000)
-      : robot(bundled_robot(robot_name)) {
+      : Rig(bundled_robot(robot_name), backend, options, lockstep, capacity) {}
+  Rig(RobotDescription description, const std::string& backend, LoopOptions options = fast(), bool lockstep = false,
+      std::size_t capacity = 20000)
+      : robot(std::move(description)) {
     rec = std::make_shared<Recording>(robot, capacity);
     if (lockstep) gate = std::make_shared<Gate>();
     std::string error;

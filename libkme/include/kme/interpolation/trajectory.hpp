@@ -9,8 +9,10 @@
 // resolve() is the one resolver of KME (playhead.hpp states its rule): without a start pose the
 // trajectory starts at rest at the first pose played (unset joints at the robot's rest pose);
 // with one, it starts there and reaches the first pose played by an ease-in whose joints stay
-// within approach_scale x their velocity limits. value() is bit for bit what kme-server and the
-// executor command at that time; samples() is exactly what kme-server commands at a control rate.
+// within approach_scale x their velocity limits. value() is the plan: bit for bit what the executor
+// commands at that time, and kme-server too wherever the motion stays within the acceleration
+// limits; samples() is exactly what kme-server commands at a control rate (the plan through the
+// follower, follower.hpp).
 #pragma once
 
 #include <cstddef>
@@ -64,8 +66,9 @@ class Trajectory {
   void value(double t, std::span<double> out) const;
   // order 1: velocities (rad/s), 2: accelerations (rad/s^2); 0 = value()
   void derivative(double t, int order, std::span<double> out) const;
-  // what kme-server commands at rate_hz: rows at t = i x (1 / rate_hz), i = 0, 1, ..., the last at
-  // or past the end (its values are the last keyframe)
+  // what kme-server commands at rate_hz, from rest: the plan through the follower (follower.hpp:
+  // the acceleration limits), rows at t = i x (1 / rate_hz), i = 0, 1, ..., the last once the plan
+  // is over and every joint has arrived (its values are the last keyframe)
   Samples samples(double rate_hz) const;
 
   const JointLimits& limits() const { return limits_; }

@@ -29,6 +29,9 @@ struct LoopOptions {
   double velocity_scale = 1.0;    // fraction of each joint's max velocity the server allows
                                   // (a joint without a rating: kme::default_max_velocity)
   double stop_time_s = 0.2;       // a stop brings every joint to rest within this time
+  // rad/s² for a joint whose description gives no <maxAcceleration>: no command changes a joint's
+  // speed faster (kme-server --max-acceleration)
+  double default_max_acceleration = kme::default_max_acceleration;
   double stiffness_ramp_s = 0.5;  // seconds for a 0 -> 1 stiffness change
   double initial_stiffness = 1.0;
   // SCHED_FIFO priority of the loop thread (1..99), 0 = normal scheduling (kme-server --rt)
