@@ -10,7 +10,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -37,12 +37,19 @@ class ServerProcess {
 
     int out[2];
     if (pipe(out) != 0) return;
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, out[1], 1);
-    posix_spawn_file_actions_addclose(&actions, out[0]);
-    if (posix_spawn(&pid_, program.c_str(), &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
+    // fork and exec rather than posix_spawn: the child asks for SIGTERM when the test process
+    // dies (a crash, a ctest timeout's SIGKILL), so no orphaned server keeps spinning
+    const pid_t parent = getpid();
+    pid_ = fork();
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != parent) _exit(127);  // the test died before prctl took effect
+      dup2(out[1], 1);
+      close(out[0]);
+      close(out[1]);
+      execv(program.c_str(), argv.data());
+      _exit(127);
+    }
     close(out[1]);
     stdout_fd_ = out[0];
     if (pid_ <= 0) return;
