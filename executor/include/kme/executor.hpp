@@ -880,8 +880,9 @@ inline void mark_dependent(Prepared* m, std::size_t n) {
   m->fixed.assign(count, 0.0);
   for (std::size_t s = 0; s < count; ++s) {
     const double* row = m->knots.data() + s * n;
+    const double* previous = s == 0 ? nullptr : row - n;  // (row[j - n] wrapped j - n around: UB)
     for (std::size_t j = 0; j < n && !m->depends[s]; ++j)
-      m->depends[s] = row[j] == row[j] && (s == 0 || row[j - n] != row[j - n]);
+      m->depends[s] = row[j] == row[j] && (previous == nullptr || previous[j] != previous[j]);
   }
 }
 
