@@ -62,6 +62,7 @@ add_subdirectory(libkme)        # toolkit-free core
 if(KME_WITH_MUJOCO)
   add_subdirectory(body)        # the robot's body: kinematics, balance, IK on its MuJoCo model
   add_subdirectory(sim)         # MuJoCo physics of the robot's model (stands on body)
+  add_subdirectory(analysis)    # is a motion safe? feasibility, fixes, physics check, robustness
 endif()
 add_subdirectory(protocol)      # the wire protocol, no sockets
 add_subdirectory(devices)       # bytes of real hardware: servo buses, LoLA

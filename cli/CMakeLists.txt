@@ -18,6 +18,7 @@ add_executable(kme
   commands_servo.cpp
   commands_body.cpp
   commands_sample.cpp
+  commands_check.cpp
 )
 target_link_libraries(kme PRIVATE kme::core kme::client kme::servo_bus CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(kme PRIVATE KME_VERSION="${KME_CLI_VERSION}")
@@ -26,6 +27,11 @@ if(TARGET kme_body)
   target_sources(kme PRIVATE commands_balance.cpp)
   target_link_libraries(kme PRIVATE kme::body)
   target_compile_definitions(kme PRIVATE KME_HAVE_BODY=1)
+endif()
+# kme check's analysis (collision, balance, ZMP, torque), fix, robust and check --sim
+if(TARGET kme_analysis)
+  target_link_libraries(kme PRIVATE kme::analysis)
+  target_compile_definitions(kme PRIVATE KME_HAVE_ANALYSIS=1)
 endif()
 install(TARGETS kme)
 

@@ -71,47 +71,6 @@ int run_info(const InfoOptions& o) {
   return exit_ok;
 }
 
-// ---- kme check ----------------------------------------------------------------------------
-
-struct CheckCmdOptions {
-  std::string file, robot, from;
-  bool json = false, no_speed = false;
-};
-
-int run_check(const CheckCmdOptions& o) {
-  auto robot = robot_option(o.robot);
-  auto loaded = load_motion(o.file, robot, format_option(o.from, "--from"));
-  const auto& read = loaded.read.diagnostics;
-  if (!loaded.read.motion || read.has_errors()) fail(error_line(read, o.file) + "; not checked");
-  if (!loaded.robot()) fail(o.file + ": the robot is not known (" + loaded.robot_note + ")");
-  const Motion& motion = *loaded.read.motion;
-  CheckOptions options;
-  options.file = o.file;
-  options.check_speed = !o.no_speed;
-  auto findings = check_motion(motion, *loaded.robot(), options);
-
-  if (o.json) {
-    auto list = nlohmann::json::array();
-    for (const auto grouped = findings.grouped(); const auto& d : grouped.all()) list.push_back(to_json(d));
-    nlohmann::json doc = {{"robot", loaded.robot()->name},
-                          {"poses", motion.poses.size()},
-                          {"findings", list},
-                          {"warnings", to_json(read, false)},
-                          {"errors", to_json(read, true)}};
-    std::cout << doc.dump(2) << "\n";
-  } else {
-    print_warnings(read, o.file);
-    for (const auto grouped = findings.grouped(); const auto& d : grouped.all()) std::cout << describe(d, o.file) << "\n";
-    if (findings.empty())
-      std::cout << o.file << ": no findings (" << motion.poses.size() << " poses checked against robot "
-                << loaded.robot()->name << ")\n";
-    else
-      std::cout << o.file << ": " << findings.all().size() << " finding" << (findings.all().size() > 1 ? "s" : "")
-                << "\n";
-  }
-  return findings.empty() ? exit_ok : exit_findings;
-}
-
 // ---- kme convert / mirror / scale ---------------------------------------------------------
 
 struct ConvertOptions {
@@ -213,18 +172,7 @@ void add_file_commands(CLI::App& app, std::vector<Command>& commands) {
                 "still shown), 2 usage error.");
     commands.push_back({sub, [o] { return run_info(*o); }});
   }
-  {
-    auto o = std::make_shared<CheckCmdOptions>();
-    auto* sub = app.add_subcommand("check", "check a motion against its robot: limits, times, speeds");
-    sub->add_option("FILE", o->file, "motion file (.kme, .kmotion, .csv)")->required();
-    sub->add_option("--robot", o->robot, robot_help)->option_text("NAME|FILE");
-    sub->add_option("--from", o->from, from_help)->check(format_validator())->option_text("FORMAT");
-    sub->add_flag("--no-speed", o->no_speed, "do not check joint speeds against the robot's max velocities");
-    sub->add_flag("--json", o->json, "print JSON: robot, poses, findings, warnings, errors");
-    sub->footer("Exit status: 0 no findings, 3 findings (listed on stdout), 1 the file could not be read "
-                "(or only in part), 2 usage error.");
-    commands.push_back({sub, [o] { return run_check(*o); }});
-  }
+  add_check_command(app, commands);  // kme check: commands_check.cpp
   {
     auto o = std::make_shared<ConvertOptions>();
     auto* sub = app.add_subcommand("convert", "convert a motion between formats, optionally mirrored or retimed");

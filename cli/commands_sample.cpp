@@ -78,10 +78,6 @@ ModelInput load_for_model(const std::string& file, const std::string& robot_name
   return in;
 }
 
-namespace {
-
-// --start-pose: a JSON object joint name -> radians (what `kme capture --json` prints), or a list
-// of one value per joint in wire order
 std::vector<double> read_start_pose(const std::string& path, const RobotDescription& robot) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail("--start-pose " + path + ": cannot open for reading (does it exist? is it readable?)");
@@ -119,6 +115,8 @@ std::vector<double> read_start_pose(const std::string& path, const RobotDescript
     if (!seen[j]) fail("--start-pose " + path + ": joint " + robot.joints[j].name + " is missing" + how);
   return pose;
 }
+
+namespace {
 
 
 // ---- kme sample -------------------------------------------------------------------------------

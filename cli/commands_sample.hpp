@@ -38,6 +38,9 @@ struct ModelInput {
 // read, has errors, names no known robot or not that robot's joints ("...; not <command>")
 ModelInput load_for_model(const std::string& file, const std::string& robot_name, const std::string& format,
                           const char* command);
+// --start-pose: a JSON object joint name -> radians (what `kme capture --json` prints), or a list
+// of one value per joint in wire order; fails naming the file and what is wrong
+std::vector<double> read_start_pose(const std::string& path, const RobotDescription& robot);
 
 void add_model_commands(CLI::App& app, std::vector<Command>& commands);  // sample, compile
 

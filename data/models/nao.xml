@@ -272,6 +272,14 @@
     </body>
   </worldbody>
 
+  <!-- The head sphere is a coarse stand-in for the head's shell: it reaches into the torso box as
+       soon as HeadPitch leaves 0, which the real head does not (its pitch limits are those of the
+       shell, robot-facts.md). Robot geoms never collide with each other in the simulation anyway;
+       this tells `kme check`'s self-collision test to leave the pair out. -->
+  <contact>
+    <exclude body1="torso" body2="Head"/>
+  </contact>
+
   <equality>
     <!-- one physical motor drives both HipYawPitch joints: LHipYawPitch = RHipYawPitch -->
     <joint name="hip_yaw_pitch_coupling" joint1="LHipYawPitch" joint2="RHipYawPitch" polycoef="0 1 0 0 0"/>

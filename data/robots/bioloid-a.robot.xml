@@ -28,6 +28,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -45,6 +46,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -62,6 +64,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -79,6 +82,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -96,6 +100,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -113,6 +118,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -130,6 +136,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -147,6 +154,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -164,6 +172,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -181,6 +190,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -198,6 +208,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -215,6 +226,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -232,6 +244,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -249,6 +262,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -266,6 +280,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -283,6 +298,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -300,6 +316,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -317,6 +334,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>6.178</maxVelocity>
 		<maxEffort>1.5</maxEffort>
+		<stallTorque>1.5</stallTorque>
 	</Joint>
 
 	<!-- 18 x AX-12A on one Protocol 1.0 bus at 1 Mbaud; ids 1..18 as the type A manual numbers them;

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- KME robot description (kmeFormat 1, a superset of the original KME robot config;
      see docs/formats.md). Limits, speeds and efforts: Aldebaran documentation and the
-     ros-naoqi URDF, as collected in robot-facts.md; mirror map as B-Human and HULKs use it. -->
+     ros-naoqi URDF, as collected in robot-facts.md; nominal and stall torques: docs/robot-torques.md; mirror map as B-Human and HULKs use it. -->
 <Robot kmeFormat="1">
 	<name>nao-academics</name>
 	<manufacturer>Aldebaran-Robotics</manufacturer>
@@ -34,6 +34,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.547</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -53,6 +55,8 @@
 		<rest>1.4</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.329</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -72,6 +76,8 @@
 		<rest>0.2</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.7835</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -91,6 +97,8 @@
 		<rest>-1.2</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.547</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -110,6 +118,8 @@
 		<rest>-0.5</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.532</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -165,6 +175,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -184,6 +196,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -203,6 +217,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -222,6 +238,8 @@
 		<rest>0.9</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -241,6 +259,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -260,6 +280,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -279,6 +301,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.532</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -298,6 +322,8 @@
 		<rest>1.4</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.329</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -317,6 +343,8 @@
 		<rest>-0.2</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.7835</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -336,6 +364,8 @@
 		<rest>1.2</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.547</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -355,6 +385,8 @@
 		<rest>0.5</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.532</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -410,6 +442,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -429,6 +463,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -448,6 +484,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -467,6 +505,8 @@
 		<rest>0.9</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -486,6 +526,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -505,6 +547,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<!-- one motor drives both HipYawPitch joints: coupled, left dominant, from the start -->

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- KME robot description (kmeFormat 1, a superset of the original KME robot config;
      see docs/formats.md). Limits, speeds and efforts: Aldebaran documentation and the
-     ros-naoqi URDF, as collected in robot-facts.md; mirror map as B-Human and HULKs use it. -->
+     ros-naoqi URDF, as collected in robot-facts.md; nominal and stall torques: docs/robot-torques.md; mirror map as B-Human and HULKs use it. -->
 <Robot kmeFormat="1">
 	<name>nao-rc</name>
 	<manufacturer>Aldebaran-Robotics</manufacturer>
@@ -34,6 +34,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.547</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -53,6 +55,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.532</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -72,6 +76,8 @@
 		<rest>1.4</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.329</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -91,6 +97,8 @@
 		<rest>0.2</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.7835</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -110,6 +118,8 @@
 		<rest>-1.2</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.547</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -129,6 +139,8 @@
 		<rest>-0.5</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.532</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -148,6 +160,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -167,6 +181,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -186,6 +202,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -205,6 +223,8 @@
 		<rest>0.9</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -224,6 +244,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -243,6 +265,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -262,6 +286,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -281,6 +307,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -300,6 +328,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -319,6 +349,8 @@
 		<rest>0.9</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -338,6 +370,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -357,6 +391,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -376,6 +412,8 @@
 		<rest>1.4</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.329</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -395,6 +433,8 @@
 		<rest>-0.2</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.7835</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -414,6 +454,8 @@
 		<rest>1.2</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.547</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -433,6 +475,8 @@
 		<rest>0.5</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.532</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<!-- one motor drives both HipYawPitch joints: coupled, left dominant, from the start -->

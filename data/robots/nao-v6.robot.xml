@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- KME robot description (kmeFormat 1, a superset of the original KME robot config;
      see docs/formats.md). Limits, speeds and efforts: Aldebaran documentation and the
-     ros-naoqi URDF, as collected in robot-facts.md; mirror map as B-Human and HULKs use it. -->
+     ros-naoqi URDF, as collected in robot-facts.md; nominal and stall torques: docs/robot-torques.md; mirror map as B-Human and HULKs use it. -->
 <Robot kmeFormat="1">
 	<name>nao-v6</name>
 	<manufacturer>Aldebaran-Robotics</manufacturer>
@@ -32,6 +32,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.547</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -49,6 +51,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.532</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -66,6 +70,8 @@
 		<rest>1.4</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.329</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -83,6 +89,8 @@
 		<rest>0.2</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.7835</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -100,6 +108,8 @@
 		<rest>-1.2</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.547</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -117,6 +127,8 @@
 		<rest>-0.5</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.532</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -168,6 +180,8 @@
 		<rest>1.4</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.329</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -185,6 +199,8 @@
 		<rest>-0.2</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.7835</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -202,6 +218,8 @@
 		<rest>1.2</rest>
 		<maxVelocity>8.26797</maxVelocity>
 		<maxEffort>1.547</maxEffort>
+		<nominalTorque>0.57</nominalTorque>
+		<stallTorque>2.27</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -219,6 +237,8 @@
 		<rest>0.5</rest>
 		<maxVelocity>7.19407</maxVelocity>
 		<maxEffort>1.532</maxEffort>
+		<nominalTorque>0.66</nominalTorque>
+		<stallTorque>2.61</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -270,6 +290,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -287,6 +309,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -304,6 +328,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -321,6 +347,8 @@
 		<rest>0.9</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -338,6 +366,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -355,6 +385,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -372,6 +404,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -389,6 +423,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -406,6 +442,8 @@
 		<rest>0.9</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -423,6 +461,8 @@
 		<rest>-0.45</rest>
 		<maxVelocity>6.40239</maxVelocity>
 		<maxEffort>3.023</maxEffort>
+		<nominalTorque>1.61</nominalTorque>
+		<stallTorque>7.78</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -440,6 +480,8 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.16174</maxVelocity>
 		<maxEffort>3.348</maxEffort>
+		<nominalTorque>2.47</nominalTorque>
+		<stallTorque>11.97</stallTorque>
 	</Joint>
 
 	<!-- the soles, for balance (support polygon) -->

@@ -29,6 +29,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -46,6 +47,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -63,6 +65,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -80,6 +83,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -97,6 +101,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -114,6 +119,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -131,6 +137,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -148,6 +155,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -165,6 +173,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -182,6 +191,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -199,6 +209,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -216,6 +227,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -233,6 +245,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -250,6 +263,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -267,6 +281,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -284,6 +299,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -301,6 +317,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -318,6 +335,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -335,6 +353,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<Joint>
@@ -352,6 +371,7 @@
 		<rest>0.0</rest>
 		<maxVelocity>4.817</maxVelocity>
 		<maxEffort>4.1</maxEffort>
+		<stallTorque>4.1</stallTorque>
 	</Joint>
 
 	<!-- 20 x XM430-W350 on one Protocol 2.0 bus at 1 Mbaud; ids as ROBOTIS numbers them; joint angle 0 is

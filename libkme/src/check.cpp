@@ -1,5 +1,7 @@
 #include "kme/check.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "kme/interpolation/trajectory.hpp"
@@ -7,18 +9,173 @@
 
 namespace kme {
 
-Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, const CheckOptions& options) {
-  Diagnostics d;
-  if (motion.joints != robot.joint_names()) {
-    d.error(options.file, 0, "the motion's joints are not those of robot '" + robot.name + "'");
-    return d;
+namespace {
+
+constexpr std::array<FindingKind, 8> kAllKinds = {FindingKind::limit,     FindingKind::velocity, FindingKind::acceleration,
+                                                  FindingKind::time,      FindingKind::collision, FindingKind::balance,
+                                                  FindingKind::zmp,       FindingKind::torque};
+
+// samples per transition for an acceleration peak inside it (the ends are always sampled)
+constexpr int kPeakSamples = 48;
+
+std::string pose_label(const Motion& motion, std::size_t p) {
+  // readers name unnamed poses "pose N": say that only once
+  const std::string number = "pose " + std::to_string(p + 1);
+  const auto& name = motion.poses[p].name;
+  return number + (name.empty() || name == number ? "" : " '" + name + "'");
+}
+
+Finding make(FindingKind kind, const Motion& motion, std::size_t p, std::string message) {
+  Finding f;
+  f.kind = kind;
+  f.pose = static_cast<int>(p);
+  f.line = p < motion.poses.size() ? motion.poses[p].source_line : 0;
+  f.message = std::move(message);
+  return f;
+}
+
+// the acceleration of every transition: the kind's peak inside it, and the velocity step at its ends
+// (a linear transition starts and stops in one control cycle)
+void check_accelerations(const Motion& motion, const RobotDescription& robot, const Trajectory& played,
+                         const CheckOptions& o, std::vector<Finding>& out) {
+  const std::size_t n = robot.size();
+  std::vector<double> amax(n, 0.0);
+  bool any = false;
+  for (std::size_t j = 0; j < n; ++j) {
+    amax[j] = robot.joints[j].max_acceleration > 0 ? robot.joints[j].max_acceleration
+                                                   : (j < o.max_acceleration.size() ? o.max_acceleration[j] : 0.0);
+    any = any || amax[j] > 0;
   }
+  if (!any || played.segments() == 0) return;
+  const double rate = o.rate > 0 && std::isfinite(o.rate) ? o.rate : 100.0;
+  std::vector<double> a(n), before(n), after(n);
+  // velocity just before the start of segment s (0 before the first: the robot is at rest)
+  auto velocity_before = [&](std::size_t s, std::vector<double>& v) {
+    if (s == 0) {
+      std::fill(v.begin(), v.end(), 0.0);
+      return;
+    }
+    const SegmentInfo& prev = played.segment(s - 1);
+    played.derivative(prev.start + prev.duration * (1 - 1e-9), 1, v);
+  };
+  for (std::size_t s = 0; s < played.segments(); ++s) {
+    const SegmentInfo& seg = played.segment(s);
+    if (!(seg.duration > 0)) continue;
+    // the worst joint of this transition, by its ratio to its limit
+    int worst = -1, others = 0;
+    double worst_ratio = 1.0, worst_value = 0, worst_time = seg.start;
+    bool worst_is_step = false;
+    std::vector<bool> over(n, false);
+    auto consider = [&](std::size_t j, double value, double t, bool step) {
+      if (!(amax[j] > 0)) return;
+      const double ratio = std::fabs(value) / amax[j];
+      if (ratio <= 1.0) return;
+      over[j] = true;
+      if (ratio > worst_ratio) {
+        worst_ratio = ratio;
+        worst = static_cast<int>(j);
+        worst_value = std::fabs(value);
+        worst_time = t;
+        worst_is_step = step;
+      }
+    };
+    // the velocity step at the start (from the previous transition's end velocity) over one cycle
+    velocity_before(s, before);
+    played.derivative(seg.start, 1, after);
+    for (std::size_t j = 0; j < n; ++j) consider(j, (after[j] - before[j]) * rate, seg.start, true);
+    // the last transition stops in one cycle too
+    if (s + 1 == played.segments()) {
+      played.derivative(seg.end() * (1 - 1e-12) - seg.duration * 1e-9, 1, before);
+      for (std::size_t j = 0; j < n; ++j) consider(j, before[j] * rate, seg.end(), true);
+    }
+    // the kind's own acceleration inside the transition
+    for (int k = 0; k <= kPeakSamples; ++k) {
+      const double r = k == kPeakSamples ? 1 - 1e-9 : static_cast<double>(k) / kPeakSamples;
+      const double t = seg.start + seg.duration * r;
+      played.derivative(t, 2, a);
+      for (std::size_t j = 0; j < n; ++j) consider(j, a[j], t, false);
+    }
+    if (worst < 0) continue;
+    for (std::size_t j = 0; j < n; ++j) others += over[j] && static_cast<int>(j) != worst;
+    const auto j = static_cast<std::size_t>(worst);
+    const std::size_t p = seg.pose;
+    std::string what = pose_label(motion, p) + ": " + robot.joints[j].name + " accelerates at " +
+                       format_fixed(worst_value, 0) + " rad/s^2 (max " + format_fixed(amax[j], 0) + ") ";
+    if (worst_is_step)
+      what += "where its speed changes by " + format_fixed(worst_value / rate, 2) + " rad/s within one control cycle (" +
+              format_double(rate) + " Hz) at " + (worst_time >= seg.end() ? "the end" : "the start") + " of its " +
+              std::string(to_string(seg.kind)) + " transition";
+    else
+      what += "inside its " + std::string(to_string(seg.kind)) + " transition";
+    if (others > 0) what += "; " + std::to_string(others) + " more joint" + (others > 1 ? "s" : "") + " too";
+    Finding f = make(FindingKind::acceleration, motion, p, what);
+    f.time = worst_time;
+    f.start = seg.start;
+    f.end = seg.end();
+    f.subject = robot.joints[j].name;
+    f.joint = worst;
+    f.value = worst_value;
+    f.limit = amax[j];
+    f.unit = "rad/s^2";
+    f.group = "acceleration " + robot.joints[j].name;
+    f.summary = robot.joints[j].name + " accelerates past its " + format_fixed(amax[j], 0) + " rad/s^2";
+    f.fix = worst_is_step && seg.kind == Interpolation::linear
+                ? "use a smooth kind (minimum-jerk, cubic) or a longer transition (kme fix --stretch)"
+                : "lengthen the transition (kme fix --stretch)";
+    out.push_back(std::move(f));
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(FindingKind kind) {
+  switch (kind) {
+    case FindingKind::limit: return "limit";
+    case FindingKind::velocity: return "velocity";
+    case FindingKind::acceleration: return "acceleration";
+    case FindingKind::time: return "time";
+    case FindingKind::collision: return "collision";
+    case FindingKind::balance: return "balance";
+    case FindingKind::zmp: return "zmp";
+    case FindingKind::torque: return "torque";
+  }
+  return "limit";
+}
+
+std::optional<FindingKind> parse_finding_kind(std::string_view name) {
+  for (FindingKind k : kAllKinds)
+    if (to_string(k) == name) return k;
+  return std::nullopt;
+}
+
+std::span<const FindingKind> finding_kinds() { return kAllKinds; }
+
+double Finding::excess() const {
+  double by = 0;
+  switch (kind) {
+    case FindingKind::limit: by = std::fabs(value - limit); break;  // beyond the bound
+    case FindingKind::velocity:
+    case FindingKind::acceleration:
+    case FindingKind::torque: by = std::fabs(value) - limit; break;  // magnitudes over their limit
+    case FindingKind::time:                                          // too short
+    case FindingKind::collision:                                     // clearance below the allowed one
+    case FindingKind::balance:                                       // margins: more is safer
+    case FindingKind::zmp: by = limit - value; break;
+  }
+  return by > 0 && std::isfinite(by) ? by : 0.0;
+}
+
+std::vector<Finding> check_findings(const Motion& motion, const RobotDescription& robot, const CheckOptions& options) {
+  std::vector<Finding> out;
+  if (motion.joints != robot.joint_names()) return out;
+  const double rate = options.rate > 0 && std::isfinite(options.rate) ? options.rate : 100.0;
   std::vector<double> reached = options.start_pose ? *options.start_pose : robot.rest_pose();
-  // speeds as the robot will play the motion (the one resolver): each kind's peak speed against
-  // each joint's velocity limit (the default one for a joint without a rating)
+  // the motion as the robot will play it (the one resolver): each kind's peak speed against each
+  // joint's velocity limit (the default one for a joint without a rating)
   std::vector<const SegmentInfo*> segment_of(motion.poses.size(), nullptr);
   Trajectory played;
-  if (options.check_speed) {
+  const bool resolved = options.check_speed || options.check_acceleration || options.check_times;
+  if (resolved) {
     ResolveOptions ro;
     ro.start = options.start_pose;
     ro.approach_scale = 1.0;  // the pose's own time is checked, not the player's ease-in
@@ -27,63 +184,174 @@ Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, co
   }
   for (std::size_t p = 0; p < motion.poses.size(); ++p) {
     const auto& pose = motion.poses[p];
-    const int line = pose.source_line;
-    // readers name unnamed poses "pose N": say that only once
-    const std::string number = "pose " + std::to_string(p + 1);
-    const std::string where = number + (pose.name.empty() || pose.name == number ? "" : " '" + pose.name + "'");
-    if (!std::isfinite(pose.time) || pose.time < 0)
-      d.warn(options.file, line, where + ": transition time " + format_double(pose.time) + " is not a time", "time",
-             "the transition time is not a time");
-    else if (pose.time == 0)
-      d.warn(options.file, line, where + ": transition time is 0 (the robot is asked to jump)", "zero time",
-             "transition time 0 (the robot is asked to jump)");
+    const std::string where = pose_label(motion, p);
+    const SegmentInfo* seg = segment_of[p];
+    auto timed = [&](Finding f) {
+      if (seg) {
+        f.time = f.start = seg->start;
+        f.end = seg->end();
+      }
+      return f;
+    };
+    if (options.check_times) {
+      Finding f = timed(make(FindingKind::time, motion, p, ""));
+      f.unit = "s";
+      f.value = std::isfinite(pose.time) ? pose.time : 0.0;
+      f.limit = 1.0 / rate;
+      f.fix = "give the pose a transition time";
+      if (!std::isfinite(pose.time) || pose.time < 0) {
+        f.message = where + ": transition time " + format_double(pose.time) + " is not a time";
+        f.group = "time";
+        f.summary = "the transition time is not a time";
+      } else if (pose.time == 0) {
+        f.message = where + ": transition time is 0 (the robot is asked to jump)";
+        f.group = "zero time";
+        f.summary = "transition time 0 (the robot is asked to jump)";
+      } else if (pose.time < 1.0 / rate && (p > 0 || options.start_pose)) {  // the first pose's time counts only from somewhere
+        f.message = where + ": transition time " + format_double(pose.time) + " s is shorter than one control cycle (" +
+                    format_double(1000.0 / rate) + " ms at " + format_double(rate) + " Hz): the robot is asked to jump";
+        f.group = "short time";
+        f.summary = "transition time shorter than one control cycle (" + format_double(1000.0 / rate) +
+                    " ms): the robot is asked to jump";
+      }
+      if (!f.message.empty()) out.push_back(std::move(f));
+    }
 
-    for (std::size_t j = 0; j < robot.size(); ++j) {
+    for (std::size_t j = 0; j < robot.size() && options.check_limits; ++j) {
       if (!pose.values[j]) continue;
       const double v = *pose.values[j];
       const auto& joint = robot.joints[j];
+      Finding f = timed(make(FindingKind::limit, motion, p, ""));
+      f.subject = joint.name;
+      f.joint = static_cast<int>(j);
+      f.unit = "rad";
+      if (seg) f.time = f.end;  // the pose is reached at the end of its transition
       if (!std::isfinite(v)) {
-        d.warn(options.file, line, where + ": " + joint.name + " is not a number", "nan " + joint.name,
-               joint.name + " is not a number");
+        f.message = where + ": " + joint.name + " is not a number";
+        f.group = "nan " + joint.name;
+        f.summary = joint.name + " is not a number";
+        f.fix = "give " + joint.name + " a value or leave it unset";
+        out.push_back(std::move(f));
         continue;
       }
       if (!joint.within_limits(v)) {
+        f.value = v;
+        f.limit = v < joint.min ? joint.min : joint.max;
         const std::string limits = "[" + format_fixed(joint.min, 4) + ", " + format_fixed(joint.max, 4) + "]";
-        d.warn(options.file, line,
-               where + ": " + joint.name + " = " + format_fixed(v, 4) + " is outside its limits " + limits +
-                   "; it will be clamped on the robot",
-               "limits " + joint.name, joint.name + " is outside its limits " + limits + "; it will be clamped on the robot");
+        f.message = where + ": " + joint.name + " = " + format_fixed(v, 4) + " is outside its limits " + limits +
+                    "; it will be clamped on the robot";
+        f.group = "limits " + joint.name;
+        f.summary = joint.name + " is outside its limits " + limits + "; it will be clamped on the robot";
+        f.fix = "clamp to the limit (kme fix --clamp)";
+        out.push_back(std::move(f));
       }
     }
     // a transition too fast for a joint's velocity limit at its kind's peak speed
-    if (const SegmentInfo* seg = segment_of[p]; seg && seg->stretched() && seg->limiting_joint >= 0 && seg->nominal > 0) {
+    if (options.check_speed && seg && seg->stretched() && seg->limiting_joint >= 0 && seg->nominal > 0) {
       const auto j = static_cast<std::size_t>(seg->limiting_joint);
       const double vmax = max_velocity(robot.joints[j]);
-      d.warn(options.file, line,
-             where + ": " + robot.joints[j].name + " would need " + format_fixed(vmax * seg->duration / seg->nominal, 2) +
-                 " rad/s (max " + format_fixed(vmax, 2) + ") at the peak of its " + std::string(to_string(seg->kind)) +
-                 " transition; the transition will be stretched from " + format_fixed(seg->nominal, 2) + " to " +
-                 format_fixed(seg->duration, 2) + " s",
-             "speed " + robot.joints[j].name,
-             robot.joints[j].name + " would need more than its " + format_fixed(vmax, 2) +
-                 " rad/s; the transitions will be stretched");
+      const double need = vmax * seg->duration / seg->nominal;
+      // from somewhere else to the first pose: a jump between motions
+      const bool jump = options.start_pose && p == 0;
+      Finding f = timed(make(jump ? FindingKind::time : FindingKind::velocity, motion, p, ""));
+      f.message = where + ": " + robot.joints[j].name + " would need " + format_fixed(need, 2) + " rad/s (max " +
+                  format_fixed(vmax, 2) + ") at the peak of its " + std::string(to_string(seg->kind)) +
+                  " transition; the transition will be stretched from " + format_fixed(seg->nominal, 2) + " to " +
+                  format_fixed(seg->duration, 2) + " s";
+      if (jump) f.message = "from " + options.start_name + " to " + f.message + " (a jump between motions)";
+      if (!jump) {
+        f.group = "speed " + robot.joints[j].name;
+        f.summary = robot.joints[j].name + " would need more than its " + format_fixed(vmax, 2) +
+                    " rad/s; the transitions will be stretched";
+      }
+      f.subject = robot.joints[j].name;
+      f.joint = static_cast<int>(j);
+      // a jump: the time given against the time needed; else the speed needed against the limit
+      f.unit = jump ? "s" : "rad/s";
+      f.value = jump ? seg->nominal : need;
+      f.limit = jump ? seg->duration : vmax;
+      f.fix = jump ? "give the first pose " + format_fixed(seg->duration, 2) + " s, or end the previous motion nearer to it"
+                   : "give the pose " + format_fixed(seg->duration, 2) + " s (kme fix --stretch)";
+      out.push_back(std::move(f));
     }
     for (std::size_t j = 0; j < robot.size(); ++j)
       if (pose.values[j] && std::isfinite(*pose.values[j])) reached[j] = *pose.values[j];
     // joints sharing one motor cannot take different values: the robot follows the dominant one
     for (const auto& c : robot.default_couplings) {
-      if (!c.mechanical) continue;
+      if (!c.mechanical || !options.check_limits) continue;
       const int dom = c.left_dominant ? c.left : c.right, fol = c.left_dominant ? c.right : c.left;
       const double want = c.kind == CouplingKind::mirrored ? -reached[dom] : reached[dom];
-      const auto& follower = robot.joints[fol].name;
-      const auto& leader = robot.joints[dom].name;
-      if (pose.values[fol] && std::fabs(reached[fol] - want) > 0.01)  // more than sensor noise
-        d.warn(options.file, line,
-               where + ": " + follower + " = " + format_fixed(reached[fol], 4) + " but it shares a motor with " + leader +
-                   " (" + format_fixed(reached[dom], 4) + "); the robot follows " + leader,
-               "motor " + follower,
-               follower + " differs from " + leader + ", with which it shares one motor; the robot follows " + leader);
+      if (pose.values[fol] && std::fabs(reached[fol] - want) > 0.01) {  // more than sensor noise
+        Finding f = timed(make(FindingKind::limit, motion, p, ""));
+        f.message = where + ": " + robot.joints[fol].name + " = " + format_fixed(reached[fol], 4) +
+                    " but it shares a motor with " + robot.joints[dom].name + " (" + format_fixed(reached[dom], 4) +
+                    "); the robot follows " + robot.joints[dom].name;
+        f.subject = robot.joints[fol].name;
+        f.joint = fol;
+        f.unit = "rad";
+        f.value = std::fabs(reached[fol] - want);
+        f.limit = 0;
+        f.fix = "give " + robot.joints[fol].name + " the value of " + robot.joints[dom].name;
+        f.group = "motor " + robot.joints[fol].name;
+        f.summary = robot.joints[fol].name + " differs from " + robot.joints[dom].name +
+                    ", with which it shares one motor; the robot follows " + robot.joints[dom].name;
+        out.push_back(std::move(f));
+      }
     }
+  }
+  if (options.check_acceleration && resolved) check_accelerations(motion, robot, played, options, out);
+  return out;
+}
+
+std::vector<Finding> group_findings(const std::vector<Finding>& findings, std::size_t min_count) {
+  // the words are Diagnostics::grouped's: its groups are found the same way (same key, in order)
+  Diagnostics d;
+  for (const Finding& f : findings) d.warn("", f.line, f.message, f.group, f.summary);
+  const Diagnostics grouped = d.grouped(min_count);
+  std::vector<Finding> out;
+  std::vector<bool> done(findings.size(), false);
+  std::size_t item = 0;
+  for (std::size_t i = 0; i < findings.size(); ++i) {
+    if (done[i]) continue;
+    std::vector<std::size_t> members{i};
+    if (!findings[i].group.empty())
+      for (std::size_t k = i + 1; k < findings.size(); ++k)
+        if (!done[k] && findings[k].group == findings[i].group) members.push_back(k);
+    Finding g = findings[i];
+    if (members.size() >= std::max<std::size_t>(min_count, 2)) {
+      for (std::size_t k : members) {
+        done[k] = true;
+        const Finding& m = findings[k];
+        if (m.pose >= 0) g.poses.push_back(m.pose);
+        g.start = std::min(g.start, m.start);
+        g.end = std::max(g.end, m.end);
+        if (m.excess() > g.excess()) {  // the worst of them stands for the group
+          g.value = m.value;
+          g.limit = m.limit;
+          g.time = m.time;
+        }
+      }
+      g.lines = item < grouped.all().size() ? grouped.all()[item].lines : std::vector<int>{};
+    }
+    if (item < grouped.all().size()) g.message = grouped.all()[item].message;
+    ++item;
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, const CheckOptions& options) {
+  Diagnostics d;
+  if (motion.joints != robot.joint_names()) {
+    d.error(options.file, 0, "the motion's joints are not those of robot '" + robot.name + "'");
+    return d;
+  }
+  CheckOptions o = options;
+  o.check_acceleration = false;
+  for (const Finding& f : check_findings(motion, robot, o)) {
+    // check_motion says nothing of short (but not zero) times: it is what `kme info` lists
+    if (f.kind == FindingKind::time && f.message.find("control cycle") != std::string::npos) continue;
+    d.warn(options.file, f.line, f.message, f.group, f.summary);
   }
   return d;
 }

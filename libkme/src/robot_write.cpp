@@ -49,6 +49,8 @@ void write_joint(pugi::xml_node root, const RobotDescription& robot, int index) 
   if (j.max_velocity > 0) number(n, "maxVelocity", j.max_velocity);
   if (j.max_acceleration > 0) number(n, "maxAcceleration", j.max_acceleration);
   if (j.max_effort > 0) number(n, "maxEffort", j.max_effort);
+  if (j.nominal_torque > 0) number(n, "nominalTorque", j.nominal_torque);
+  if (j.stall_torque > 0) number(n, "stallTorque", j.stall_torque);
   if (!j.model_joint.empty() || j.model_sign != 1 || j.model_offset != 0) {
     auto m = n.append_child("modelJoint");
     if (j.model_sign != 1) m.append_attribute("sign") = "-1";

@@ -206,6 +206,14 @@ void Reader::read_joint(const pugi::xml_node& node, RobotDescription& robot, std
   if (j.max_velocity < 0) error(node.child("maxVelocity"), who + ": maxVelocity must not be negative");
   if (j.max_acceleration < 0) error(node.child("maxAcceleration"), who + ": maxAcceleration must not be negative");
   if (j.max_effort < 0) error(node.child("maxEffort"), who + ": maxEffort must not be negative");
+  j.nominal_torque = number(node, "nominalTorque", false, who).value_or(0);
+  j.stall_torque = number(node, "stallTorque", false, who).value_or(0);
+  for (const auto& [tag, v] : {std::pair{"nominalTorque", j.nominal_torque}, std::pair{"stallTorque", j.stall_torque}})
+    if (v < 0) error(node.child(tag), who + ": " + tag + " must not be negative (0 = unknown)");
+  if (j.nominal_torque > 0 && j.stall_torque > 0 && j.nominal_torque > j.stall_torque)
+    error(node.child("nominalTorque"), who + ": nominalTorque " + format_double(j.nominal_torque) +
+                                           " is above stallTorque " + format_double(j.stall_torque) +
+                                           " (a motor cannot sustain more than it stalls at)");
   check_plausible(node, j, who);
   if (auto mj = node.child("modelJoint")) {
     j.model_joint = text_of(mj);
@@ -230,7 +238,7 @@ void Reader::read_joint(const pugi::xml_node& node, RobotDescription& robot, std
                                               "color",         "coupledWith",  "couplingType",   "indexOrder",
                                               "chain",         "mirrorPartner", "mirrorSign",    "rest",
                                               "maxVelocity",   "maxEffort",    "legacyMinBound", "legacyMaxBound",
-                                              "modelJoint",    "maxAcceleration"};
+                                              "modelJoint",    "nominalTorque", "stallTorque",  "maxAcceleration"};
   for (auto child : node.children())
     if (child.type() == pugi::node_element && !known.count(child.name()))
       warn_repeated("unknown element", child, who + ": unknown element <" + excerpt(child.name()) + "> ignored");

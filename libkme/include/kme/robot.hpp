@@ -47,6 +47,11 @@ struct Joint {
   double max_velocity = 0;       // rad/s, 0 = unknown
   double max_acceleration = 0;   // rad/s², 0 = unknown
   double max_effort = 0;         // N·m, 0 = unknown
+  // the motor at the joint (docs/robot-torques.md): sustained (nominal) and stall torque, N·m;
+  // 0 = unknown (`kme check` then takes the effort for the stall torque and, without a
+  // max_acceleration, derives the acceleration limit from the model, see check.hpp)
+  double nominal_torque = 0;
+  double stall_torque = 0;
   // the joint in the physics model (<model>) that this one is: its name there ("" = the same
   // name), and model angle = model_offset + model_sign * value (<modelJoint sign offset>)
   std::string model_joint;

@@ -1,0 +1,26 @@
+# analysis/ - kme_analysis: is a motion safe to play? Feasibility along the resolved trajectory
+# (limits, speeds, accelerations, self-collision, balance, ZMP, torques by inverse dynamics), fixes
+# (stretch, clamp), the physics check on the simulator and randomized robustness trials. Stands on
+# libkme, the body layer and the simulator; no Qt, no sockets.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+add_library(kme_analysis STATIC
+  src/self_collision.cpp
+  src/fixed_feet.cpp
+  src/analysis.cpp
+)
+add_library(kme::analysis ALIAS kme_analysis)
+target_include_directories(kme_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(kme_analysis PUBLIC kme::core kme::body kme::sim PRIVATE Eigen3::Eigen Threads::Threads)
+target_compile_features(kme_analysis PUBLIC cxx_std_20)
+
+if(KME_BUILD_TESTS)
+  file(GLOB KME_ANALYSIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
+  add_executable(analysis_test ${KME_ANALYSIS_TESTS})
+  target_link_libraries(analysis_test PRIVATE kme::analysis GTest::gtest GTest::gtest_main)
+  target_include_directories(analysis_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_compile_definitions(analysis_test PRIVATE KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+    KME_ANALYSIS_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/testdata")
+  gtest_discover_tests(analysis_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS analysis)
+endif()
