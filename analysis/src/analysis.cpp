@@ -208,6 +208,7 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
   std::vector<BodyContact> contacts;
   DynamicsResult dyn;
   body::BodyState state(model);
+  int stance = -1;  // the foot the previous sample stood on
   Intervals collide, balance, zmp, peak;
   std::vector<double> torques;  // samples x joints, for the RMS windows
   if (do_torque) torques.reserve(samples * n);
@@ -320,7 +321,12 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
     traj.derivative(t, 1, v);
     traj.derivative(t, 2, a);
     state.set_pose(q);
-    if (free_root) body::rest_on_ground(state);
+    body::Balance bal;
+    if (free_root) {
+      body::Stance st = body::stand(state, stance);
+      stance = st.foot;
+      bal = std::move(st.balance);
+    }
     double com_margin = NAN, zmp_margin = NAN;
 
     if (collision) {
@@ -334,8 +340,6 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
       }
       collide.next_sample(close_collision);
     }
-    body::Balance bal;
-    if (do_balance || do_zmp || (do_torque && free_root)) bal = body::balance(state);
     if (do_balance) {
       com_margin = bal.margin;
       if (!(bal.margin >= o.margin)) balance.hit(0, t, -bal.margin, bal.margin);

@@ -115,6 +115,68 @@ TEST(Balance, ArmsForwardMoveTheComForward) {
   EXPECT_NEAR(forward.margin, std::min({x - x0, x1 - x, y - y0, y1 - y}), 1e-9);
 }
 
+// the rest pose with the right leg folded by `bend` (hip, knee, ankle: the sole stays parallel), so
+// the right foot is lifted while the CoM stays between the feet
+std::vector<double> right_leg_folded(const RobotDescription& r, double bend) {
+  auto v = r.rest_pose();
+  v[static_cast<std::size_t>(r.index_of("RHipPitch"))] -= bend;
+  v[static_cast<std::size_t>(r.index_of("RKneePitch"))] += 2 * bend;
+  v[static_cast<std::size_t>(r.index_of("RAnklePitch"))] -= bend;
+  return v;
+}
+
+double lowest_sole_z(const BodyState& s, int foot) {
+  std::vector<std::array<double, 3>> points;
+  for (int g : s.body().feet()[static_cast<std::size_t>(foot)].geoms) geom_support_points(s.model(), s.data(), g, points);
+  double z = INFINITY;
+  for (const auto& p : points) z = std::min(z, p[2]);
+  return z;
+}
+
+TEST(Stance, BothSolesFlatKeepThePreviousFoot) {
+  BodyState s(nao_model());
+  s.set_pose(s.body().robot().rest_pose());
+  for (int previous : {0, 1}) {
+    const Stance st = stand(s, previous);
+    EXPECT_EQ(st.foot, previous);
+    EXPECT_EQ(st.balance.support.feet.size(), 2u);
+    EXPECT_GT(st.balance.margin, 0.03);
+  }
+  EXPECT_GE(stand(s, -1).foot, 0);
+}
+
+// a foot lifted a little: the robot, flat on the other foot with the CoM beside it, rocks over that
+// sole's edge onto the lifted foot's edge and stands on both
+TEST(Stance, TheComBesideTheStanceFootRocksOntoTheOtherFootsEdge) {
+  BodyState s(nao_model());
+  s.set_pose(right_leg_folded(s.body().robot(), 0.12));
+  rest_on_foot(s, 0);
+  const double lift = lowest_sole_z(s, 1);
+  ASSERT_GT(lift, 0.005);  // off the ground standing flat on the left
+  ASSERT_LT(balance(s).margin, 0.0);
+  const Stance st = stand(s, 0);
+  EXPECT_EQ(st.foot, 0);
+  EXPECT_EQ(st.balance.support.feet.size(), 2u);
+  EXPECT_GT(st.balance.margin, 0.0);
+  EXPECT_NEAR(lowest_sole_z(s, 0), 0.0, 1e-6);
+  EXPECT_NEAR(lowest_sole_z(s, 1), 0.0, 1e-6);
+  // tipped to the right by about lift / feet apart
+  const double tilt = std::acos(s.body_rotation(s.body().feet()[0].body)[8]);
+  EXPECT_NEAR(tilt, std::atan(lift / 0.1), 0.05);
+}
+
+// lifted far (more than max_tilt away): it falls; the stance stays flat on the left sole
+TEST(Stance, AFootLiftedHighIsNotRockedOnto) {
+  BodyState s(nao_model());
+  s.set_pose(right_leg_folded(s.body().robot(), 0.6));
+  const Stance st = stand(s, -1);
+  EXPECT_EQ(st.foot, 0);
+  EXPECT_EQ(st.balance.support.feet, std::vector<int>{0});
+  EXPECT_LT(st.balance.margin, 0.0);
+  EXPECT_NEAR(s.body_rotation(s.body().feet()[0].body)[8], 1.0, 1e-9);
+  EXPECT_GT(lowest_sole_z(s, 1), 0.03);
+}
+
 TEST(Balance, GivenGroundHeight) {
   BodyState s(nao_model());
   s.set_pose(s.body().robot().rest_pose());

@@ -3,7 +3,7 @@
 //
 //   limit, velocity, acceleration, time   libkme's check_findings (each kind's real peaks)
 //   collision   self-collision of the posed body (SelfCollision: adjacent and rest-pose pairs out)
-//   balance     static: the CoM's margin to the support polygon, standing on the lower sole
+//   balance     static: the CoM's margin to the support polygon, standing on the stance foot (body::stand)
 //   zmp         dynamic: the ZMP of the fixed-feet inverse dynamics (FixedFeetDynamics)
 //   torque      the same inverse dynamics against each motor's stall torque (peak) and, over a
 //               sliding window, its nominal torque (RMS)

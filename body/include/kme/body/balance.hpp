@@ -46,5 +46,25 @@ Balance balance(const BodyState& state, const SupportOptions& options = {});
 // without feet, or with a fixed base, is only moved up or down (free root) or left as it is.
 // Calls set_root(); returns false when the root is fixed to the world (nothing moved).
 bool rest_on_ground(BodyState& state);
+// The same with `foot` (an index into BodyModel::feet()) as the foot it stands on: that foot made
+// flat, its lowest sole point at z = 0, whatever the other feet do (they may be below the ground:
+// the caller decides). False for a fixed root or no such foot (nothing moved).
+bool rest_on_foot(BodyState& state, int foot);
+
+// The foot a kinematic pose stands on as a motion goes on (a pose alone does not say: a kick's
+// swing foot, made flat, may lift the stance foot off the ground). The candidates are the feet it
+// can stand on flat without pushing another foot more than `tolerance` into the ground; of those
+// `previous` while the CoM stays over it (no switching between equal stances), else the one the CoM
+// is most over (the robot rocks onto it). When every foot pushes another into the ground, the one
+// that does so least. Leaves the state standing on that foot (z = 0); balance is measured on the
+// ground z = 0. When the CoM is beside that foot, the body tips over the support's edge nearest the
+// CoM until another sole point touches (rocking onto the other foot's edge, as a rigid robot does),
+// at most `max_tilt` in all; beyond that it falls and stays flat on the foot. Without feet or with
+// a fixed root: rest_on_ground, foot -1.
+struct Stance {
+  int foot = -1;      // index into BodyModel::feet()
+  Balance balance;    // on the ground z = 0, standing on `foot` (perhaps rocked onto another's edge)
+};
+Stance stand(BodyState& state, int previous, double tolerance = 0.002, double max_tilt = 0.26);
 
 }  // namespace kme::body
