@@ -9,6 +9,7 @@ add_library(kme_analysis STATIC
   src/self_collision.cpp
   src/fixed_feet.cpp
   src/analysis.cpp
+  src/fix.cpp
 )
 add_library(kme::analysis ALIAS kme_analysis)
 target_include_directories(kme_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -30,6 +30,7 @@ if(TARGET kme_body)
 endif()
 # kme check's analysis (collision, balance, ZMP, torque), fix, robust and check --sim
 if(TARGET kme_analysis)
+  target_sources(kme PRIVATE commands_fix.cpp)
   target_link_libraries(kme PRIVATE kme::analysis)
   target_compile_definitions(kme PRIVATE KME_HAVE_ANALYSIS=1)
 endif()

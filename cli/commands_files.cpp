@@ -173,6 +173,9 @@ void add_file_commands(CLI::App& app, std::vector<Command>& commands) {
     commands.push_back({sub, [o] { return run_info(*o); }});
   }
   add_check_command(app, commands);  // kme check: commands_check.cpp
+#ifdef KME_HAVE_ANALYSIS
+  add_fix_command(app, commands);  // kme fix: commands_fix.cpp
+#endif
   {
     auto o = std::make_shared<ConvertOptions>();
     auto* sub = app.add_subcommand("convert", "convert a motion between formats, optionally mirrored or retimed");

@@ -48,11 +48,11 @@ endif()
 
 # kme_cli_check_test: kme check's analysis (collision, balance, ZMP, torque), fix, robust, check --sim
 if(TARGET kme_analysis)
-add_executable(kme_cli_check_test cli_check_test.cpp)
+add_executable(kme_cli_check_test cli_check_test.cpp cli_fix_test.cpp)
 target_link_libraries(kme_cli_check_test PRIVATE kme::testing nlohmann_json::nlohmann_json GTest::gmock
   GTest::gtest GTest::gtest_main)
 add_dependencies(kme_cli_check_test kme kme_data)
 target_compile_definitions(kme_cli_check_test PRIVATE KME_EXE="$<TARGET_FILE:kme>"
-  KME_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  KME_DATA_DIR="${PROJECT_SOURCE_DIR}/data" KME_CLI_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/testdata")
 gtest_discover_tests(kme_cli_check_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS analysis)
 endif()
