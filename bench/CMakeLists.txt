@@ -94,3 +94,16 @@ if(TARGET kme_editor_body AND TARGET kme-server AND TARGET kme_testing)
       USES_TERMINAL)
   endif()
 endif()
+
+# bench_analysis: kme check's analysis of a 10 s motion at 100 Hz on the Nao (whole and by part)
+# against bare mj_forward on the same samples; `--target bench-analysis`
+if(TARGET kme_analysis)
+  add_executable(bench_analysis bench_analysis.cpp)
+  target_link_libraries(bench_analysis PRIVATE kme::analysis kme_bench_report)
+  add_custom_target(bench-analysis
+    COMMAND bench_analysis --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+    DEPENDS bench_analysis
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    COMMENT "running bench_analysis, updating docs/benchmarks.md"
+    USES_TERMINAL)
+endif()
