@@ -4,6 +4,7 @@ find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets Test Network)
 
 set(KME_EDITOR_SOURCES
   src/document.cpp
+  src/motion_findings.cpp
   src/undo_commands.cpp
   src/pose_table_model.cpp
   src/joint_columns.cpp
@@ -55,7 +56,7 @@ elseif(TARGET kme_body)
   )
   set_target_properties(kme_editor_body PROPERTIES AUTOMOC ON)
   target_include_directories(kme_editor_body PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(kme_editor_body PUBLIC kme_editor_lib kme::body Qt6::OpenGL Qt6::OpenGLWidgets)
+  target_link_libraries(kme_editor_body PUBLIC kme_editor_lib kme::body kme::analysis Qt6::OpenGL Qt6::OpenGLWidgets)
 endif()
 
 add_executable(kme-editor src/main.cpp)

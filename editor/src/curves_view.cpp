@@ -14,6 +14,7 @@
 #include <QWheelEvent>
 
 #include "document.hpp"
+#include "motion_findings.hpp"
 
 namespace kme::editor {
 
@@ -38,6 +39,7 @@ CurvesView::CurvesView(Document* document, QWidget* parent) : QWidget(parent), d
   setFocusPolicy(Qt::ClickFocus);
   setAutoFillBackground(false);
   connect(document_, &Document::motionEdited, this, &CurvesView::rebuild);
+  connect(document_->findings(), &MotionFindings::changed, this, qOverload<>(&QWidget::update));
   connect(document_, &Document::motionReset, this, [this] {
     zoomed_ = false;
     playhead_ = 0;
@@ -171,6 +173,37 @@ void CurvesView::paintSegments(QPainter& p, const CurvesMapping& m) const {
   }
 }
 
+// what kme check finds: a finding along the trajectory (collision, balance, ZMP, torque) shades
+// its interval red; one of a transition or a pose (limit, velocity, acceleration, time) is a band
+// at its moment; each names its kind on the plot's top (stacked where they would overlap)
+void CurvesView::paintFindings(QPainter& p, const CurvesMapping& m) const {
+  const QFontMetrics fm(font());
+  const QColor fill(230, 40, 30, 38), band(230, 40, 30, 90), line(200, 30, 20);
+  std::vector<double> rowEnd(3, -1e9);  // where each row of labels ends
+  for (const kme::Finding& f : document_->findings()->all()) {
+    if (f.pose < 0) continue;  // about no time of the motion
+    const bool along = f.kind == kme::FindingKind::collision || f.kind == kme::FindingKind::balance ||
+                       f.kind == kme::FindingKind::zmp || f.kind == kme::FindingKind::torque;
+    const double xt = m.x(f.time);
+    double x0 = along ? m.x(f.start) : xt - 3, x1 = along ? m.x(std::max(f.end, f.start)) : xt + 3;
+    if (x1 - x0 < 6) x0 = xt - 3, x1 = xt + 3;  // an instant, seen
+    x0 = std::max(x0, m.plot.left());
+    x1 = std::min(x1, m.plot.right());
+    if (x1 <= x0) continue;
+    p.fillRect(QRectF(x0, m.plot.top(), x1 - x0, m.plot.height()), along ? fill : band);
+    if (xt < m.plot.left() || xt > m.plot.right()) continue;
+    const QString kind = QString::fromStdString(std::string(kme::to_string(f.kind)));
+    const double w = fm.horizontalAdvance(kind) + 6;
+    std::size_t row = 0;
+    while (row + 1 < rowEnd.size() && rowEnd[row] > xt) ++row;
+    rowEnd[row] = xt + w;
+    const double y = m.plot.top() + 1 + static_cast<double>(row) * (fm.height() + 1);
+    p.setPen(QPen(line, 1.4));
+    p.drawLine(QPointF(xt, y), QPointF(xt, y + fm.height()));
+    p.drawText(QRectF(xt + 3, y, w, fm.height()), Qt::AlignLeft, kind);
+  }
+}
+
 void CurvesView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), palette().base());
@@ -185,6 +218,7 @@ void CurvesView::paintEvent(QPaintEvent*) {
     return;
   }
   paintSegments(p, m);
+  paintFindings(p, m);
   paintAxes(p, m);
   p.setClipRect(m.plot.united(m.ruler));
   // keyframe times: a line per pose, its number on the ruler

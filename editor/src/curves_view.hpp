@@ -66,6 +66,7 @@ class CurvesView final : public QWidget {
   void dragTo(QPointF at, bool shift);
   int shownIndex(int joint) const;
   void paintAxes(class QPainter& p, const CurvesMapping& m) const;
+  void paintFindings(class QPainter& p, const CurvesMapping& m) const;
   void paintSegments(class QPainter& p, const CurvesMapping& m) const;
 
   Document* document_;

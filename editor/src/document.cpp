@@ -1,4 +1,5 @@
 #include "document.hpp"
+#include "motion_findings.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,6 +27,7 @@ Document::Document(QObject* parent) : QObject(parent), undo_(new QUndoStack(this
   autosave_.setSingleShot(true);
   autosave_.setInterval(10000);
   connect(&autosave_, &QTimer::timeout, this, &Document::autosaveNow);
+  findings_ = new MotionFindings(this);
   auto loaded = kme::find_robot("nao-rc");
   if (loaded.robot) {
     robot_ = std::move(*loaded.robot);

@@ -39,11 +39,16 @@ struct ExportOptions {
   std::optional<kme::MotionFormat> format;  // default: by the file's extension
 };
 
+class MotionFindings;
+
 class Document : public QObject {
   Q_OBJECT
  public:
   explicit Document(QObject* parent = nullptr);
   ~Document() override;
+
+  // what `kme check` finds in the motion, and the fixes (motion_findings.hpp)
+  MotionFindings* findings() const { return findings_; }
 
   // ---- robot ----
   const kme::RobotDescription& robot() const { return robot_; }
@@ -155,6 +160,7 @@ class Document : public QObject {
   void message(const QString& text, bool isError);
 
  private:
+  MotionFindings* findings_ = nullptr;
   QString push(std::unique_ptr<kme::MotionCommand> command);
   QString needSelection(const char* what);
   void resetMotion(kme::Motion motion, const QString& path, bool clean);

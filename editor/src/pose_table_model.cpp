@@ -5,10 +5,13 @@
 #include <QBrush>
 #include <QColor>
 #include <QFont>
+#include <QApplication>
+#include <QStyle>
 
 #include "document.hpp"
 #include "kme/motion.hpp"
 #include "joint_columns.hpp"
+#include "motion_findings.hpp"
 
 namespace kme::editor {
 
@@ -29,6 +32,10 @@ PoseTableModel::PoseTableModel(Document* document, QObject* parent)
     endResetModel();
   });
   connect(document_, &Document::motionEdited, this, &PoseTableModel::onMotionEdited);
+  // what kme check finds: a mark and the messages on the pose's row
+  connect(document_->findings(), &MotionFindings::changed, this, [this] {
+    if (rowCount() > 0) emit dataChanged(index(0, nameColumn), index(rowCount() - 1, nameColumn));
+  });
 }
 
 void PoseTableModel::setBalanceProvider(BalanceProvider provider) {
@@ -82,6 +89,14 @@ QVariant PoseTableModel::data(const QModelIndex& index, int role) const {
   const auto& pose = motion.poses[index.row()];
   const int c = index.column();
   if (c == balanceColumn) return balanceData(index.row(), role);
+  if (c == nameColumn && (role == Qt::DecorationRole || role == Qt::ToolTipRole || role == Qt::BackgroundRole)) {
+    const QString found = document_->findings()->text(index.row());
+    if (!found.isEmpty()) {
+      if (role == Qt::DecorationRole) return QApplication::style()->standardIcon(QStyle::SP_MessageBoxWarning);
+      if (role == Qt::ToolTipRole) return QStringLiteral("kme check finds:\n") + found + QStringLiteral("\n(right-click: fix this)");
+      if (index.row() != cursor_) return QBrush(QColor(0xFF, 0xD8, 0xD0));
+    }
+  }
   const int j = jointOf(c);
   if (c >= firstJointColumn && (j < 0 || j >= static_cast<int>(pose.values.size()))) return {};
   if (role == Qt::DisplayRole || role == Qt::EditRole) {

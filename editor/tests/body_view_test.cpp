@@ -11,7 +11,9 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QFileInfo>
+#include <QTemporaryDir>
 #include <QImage>
 #include <QStandardPaths>
 #include <QStyleFactory>
@@ -32,6 +34,9 @@
 #include "kme/interpolation/trajectory.hpp"
 #include "kme/testing/server_process.hpp"
 #include "main_window.hpp"
+#include "motion_findings.hpp"
+#include "curves_view.hpp"
+#include "panels/curves_panel.hpp"
 #include "panels/message_panel.hpp"
 #include "panels/sequence_panel.hpp"
 #include "panels/slider_panel.hpp"
@@ -99,6 +104,34 @@ void dragBody(BodyDock& dock, int body, const body::Vec3& delta, int steps = 5) 
 }
 
 double dist(const body::Vec3& a, const body::Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
+
+// a .kmotion for nao-rc written into `dir`: the arms thrown up linearly in 0.3 s (an acceleration
+// finding), HeadYaw past its limit in pose 3, slow and fine otherwise
+QString fastMotion(const QString& dir) {
+  const kme::RobotDescription robot = nao();
+  auto row = [&](std::initializer_list<std::pair<const char*, double>> set) {
+    auto v = robot.rest_pose();
+    for (const auto& [name, value] : set) v[static_cast<std::size_t>(robot.index_of(name))] = value;
+    QStringList cells;
+    for (double x : v) cells << QString::number(x, 'g', 10);
+    return cells.join(QStringLiteral(", "));
+  };
+  QStringList joints;
+  for (const auto& j : robot.joints) joints << QStringLiteral("\"%1\"").arg(QString::fromStdString(j.name));
+  const QString text =
+      QStringLiteral("{\"format\": \"kme-motion\", \"version\": 2, \"robot\": \"nao-rc\", \"joints\": [%1], \"poses\": ["
+                     "{\"name\": \"stand\", \"time\": 1, \"interpolation\": \"linear\", \"values\": [%2]},"
+                     "{\"name\": \"arms up fast\", \"time\": 0.3, \"interpolation\": \"linear\", \"values\": [%3]},"
+                     "{\"name\": \"head too far\", \"time\": 1.5, \"interpolation\": \"minimum-jerk\", \"values\": [%4]},"
+                     "{\"name\": \"stand\", \"time\": 1.5, \"interpolation\": \"minimum-jerk\", \"values\": [%2]}]}")
+          .arg(joints.join(QStringLiteral(", ")), row({}), row({{"LShoulderPitch", -0.5}, {"RShoulderPitch", -0.5}}),
+               row({{"LShoulderPitch", -0.5}, {"RShoulderPitch", -0.5}, {"HeadYaw", 2.5}}));
+  const QString path = dir + QStringLiteral("/fast.kmotion");
+  QFile f(path);
+  if (!f.open(QIODevice::WriteOnly)) return {};
+  f.write(text.toUtf8());
+  return path;
+}
 
 bool glWanted() { return qEnvironmentVariable("KME_EDITOR_GL") == QLatin1String("1"); }
 
@@ -271,6 +304,118 @@ class BodyViewTest : public QObject {
     QVERIFY(tinted);
     emit dock->view()->bodyClicked(-1);  // the ground: nothing selected
     QCOMPARE(w->sliders()->selectedChain(), -1);
+  }
+
+  // kme check's findings on the pose rows (a mark, the messages), and "fix this": one undo step each
+  void findingsMarkThePoseRowsAndFixThemInOneUndoStep() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    QTemporaryDir dir;
+    QVERIFY(w->files()->openPath(fastMotion(dir.path())));
+    auto* findings = w->document()->findings();
+    QVERIFY(findings->available());
+    findings->refreshNow();
+    auto* model = w->sequence()->model();
+    const auto name = [&](int row, int role) { return model->data(model->index(row, PoseTableModel::nameColumn), role); };
+    // pose 2 (row 1): the speed step of the linear arms; pose 3: HeadYaw beyond its limit
+    QVERIFY(findings->canStretch(1));
+    QVERIFY(!findings->canClamp(1));
+    QVERIFY(findings->canClamp(2));
+    QVERIFY(!name(1, Qt::DecorationRole).isNull());
+    QVERIFY2(name(1, Qt::ToolTipRole).toString().contains(QStringLiteral("acceleration: pose 2 'arms up fast': LShoulderPitch accelerates")),
+             qPrintable(name(1, Qt::ToolTipRole).toString()));
+    QVERIFY(name(2, Qt::ToolTipRole).toString().contains(QStringLiteral("HeadYaw")));
+    QVERIFY(name(0, Qt::DecorationRole).isNull());  // the first pose is fine
+    // stretch: pose 2's time only, longer, one undo step; its findings gone
+    auto* undo = w->document()->undoStack();
+    const int steps = undo->count();
+    const kme::Motion before = w->document()->motion();
+    QCOMPARE(findings->stretchPose(1), QString());
+    QCOMPARE(undo->count(), steps + 1);
+    QVERIFY(undo->text(undo->index() - 1).startsWith(QStringLiteral("Stretch pose 2: pose 2 'arms up fast': time 0.300 s -> ")));
+    const kme::Motion& after = w->document()->motion();
+    QVERIFY(after.poses[1].time > 0.6);
+    for (int p : {0, 2, 3}) QVERIFY(after.poses[static_cast<std::size_t>(p)] == before.poses[static_cast<std::size_t>(p)]);
+    QVERIFY(!findings->canStretch(1));
+    QVERIFY(name(1, Qt::DecorationRole).isNull());
+    // clamp: pose 3's HeadYaw at its limit
+    QCOMPARE(findings->clampPose(2), QString());
+    QCOMPARE(undo->count(), steps + 2);
+    const int yaw = w->document()->robot().index_of("HeadYaw");
+    QCOMPARE(*w->document()->motion().poses[2].values[static_cast<std::size_t>(yaw)], w->document()->robot().joints[static_cast<std::size_t>(yaw)].max);
+    QVERIFY(!findings->canClamp(2));
+    // each undone alone
+    undo->undo();
+    QCOMPARE(*w->document()->motion().poses[2].values[static_cast<std::size_t>(yaw)], 2.5);
+    QVERIFY(w->document()->motion().poses[1].time > 0.6);
+    undo->undo();
+    QCOMPARE(w->document()->motion().poses[1].time, 0.3);
+    findings->refreshNow();
+    QVERIFY(findings->canStretch(1));
+    // nothing to fix where nothing is found
+    QVERIFY(!findings->stretchPose(0).isEmpty());
+    QCOMPARE(undo->index(), steps);
+  }
+
+  // the Curves view shades each finding's interval red
+  void theCurvesViewShadesTheFindings() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    QTemporaryDir dir;
+    QVERIFY(w->files()->openPath(fastMotion(dir.path())));
+    w->document()->findings()->refreshNow();
+    // a Curves view of the window's document on its own, at a known size
+    CurvesView curves(w->document());
+    curves.resize(900, 400);
+    curves.setJoints({0, 2});  // HeadYaw, LShoulderPitch
+    curves.fit();
+    QVERIFY(curves.model().poseCount() == 4);
+    auto* view = &curves;
+    auto reddish = [&] {
+      QCoreApplication::processEvents();
+      const QImage image = view->grab().toImage();
+      int count = 0;
+      for (int y = 0; y < image.height(); y += 2)
+        for (int x = 0; x < image.width(); x += 2) {
+          const QColor c = image.pixelColor(x, y);
+          // red laid thinly over the white plot: red stays, green and blue drop together
+          count += c.red() >= 235 && c.green() > 140 && c.green() < 235 && std::abs(c.green() - c.blue()) < 14;
+        }
+      return count;
+    };
+    const int shaded = reddish();
+    // without findings, no shading
+    w->document()->findings()->setProvider({});
+    const int plain = reddish();
+    qInfo("curves: %d shaded pixels (sampled), %d without findings", shaded, plain);
+    QVERIFY2(shaded > plain + 150, qPrintable(QStringLiteral("%1 shaded pixels, %2 without findings (view %3 x %4)")
+                                                  .arg(shaded).arg(plain).arg(view->width()).arg(view->height())));
+  }
+
+  // the 3D view draws the bodies that collide in the edited pose red
+  void collidingBodiesAreRedInTheThreeDView() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    const auto& robot = w->document()->robot();
+    auto v = robot.rest_pose();
+    for (const auto& [joint, value] : std::initializer_list<std::pair<const char*, double>>{
+             {"LShoulderPitch", 0}, {"RShoulderPitch", 0}, {"LShoulderRoll", -0.3}, {"RShoulderRoll", 0.3}, {"LElbowYaw", 0},
+             {"RElbowYaw", 0}, {"LElbowRoll", -1.5}, {"RElbowRoll", 1.5}})
+      v[static_cast<std::size_t>(robot.index_of(joint))] = value;
+    w->document()->setPose(v, QStringLiteral("arms crossed"));
+    const auto& red = dock->scene()->alertBodies();
+    QVERIFY(!red.empty());
+    bool wrist = false;
+    for (int b : red) wrist = wrist || dock->scene()->model()->body_name(b).find("Wrist") != std::string::npos;
+    QVERIFY(wrist);
+    dock->scene()->update();
+    int drawn = 0;
+    for (int i = 0; i < dock->scene()->scene()->ngeom; ++i)
+      drawn += dock->scene()->scene()->geoms[i].rgba[0] == BodyScene::kAlertColour[0] &&
+               dock->scene()->scene()->geoms[i].rgba[1] == BodyScene::kAlertColour[1];
+    QVERIFY(drawn > 0);
+    w->document()->setPose(robot.rest_pose(), QStringLiteral("rest"));
+    QVERIFY(dock->scene()->alertBodies().empty());
   }
 
   void aRobotWithoutAModelSaysSoAndHidesTheMargins() {

@@ -1,6 +1,7 @@
 // body_dock.cpp - the 3D view's dock: scene, view, toolbar, and what they follow.
 #include "body_dock.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <QAction>
@@ -21,10 +22,14 @@
 #include "cartesian_drag.hpp"
 #include "body_view.hpp"
 #include "document.hpp"
+#include "kme/analysis/analysis.hpp"
+#include "kme/analysis/fix.hpp"
+#include "kme/analysis/self_collision.hpp"
 #include "kme/body/motion_balance.hpp"
 #include "kme/body/scene.hpp"
 #include "kme/interpolation/trajectory.hpp"
 #include "main_window.hpp"
+#include "motion_findings.hpp"
 #include "panels/sequence_panel.hpp"
 #include "panels/slider_panel.hpp"
 #include "pose_table_model.hpp"
@@ -65,6 +70,37 @@ PoseTableModel::BalanceProvider balance_provider(body::BodyModelPtr model) {
       if (!s) return std::vector<PoseTableModel::PoseBalance>{};
     return out;
   };
+}
+
+// kme check's analysis on the body model, for the pose table, the Curves view and the 3D view
+MotionFindings::Provider findings_provider(body::BodyModelPtr model) {
+  return [model](const kme::Motion& motion) {
+    if (motion.joints != model->robot().joint_names()) return std::vector<kme::Finding>{};
+    return analysis::analyze(motion, model, {}).findings;
+  };
+}
+
+// "fix this": kme fix's stretch of one pose's transition and clamp of one pose (to the limits)
+MotionFindings::Fixers fixers(body::BodyModelPtr model) {
+  MotionFindings::Fixers f;
+  auto said = [model](const analysis::FixResult& r, const kme::Motion& motion, QString* what) -> std::optional<kme::Motion> {
+    if (r.changes.empty()) return std::nullopt;
+    QStringList words;
+    for (const auto& c : r.changes) words << QString::fromStdString(analysis::describe(c, motion, model->robot()));
+    if (what) *what = words.join(QStringLiteral("; "));
+    return r.motion;
+  };
+  f.stretch = [model, said](const kme::Motion& motion, int pose, QString* what) {
+    const auto r = analysis::stretch_pose(motion, model, {}, pose);
+    if (r.changes.empty() && what)
+      *what = r.unfixed.empty() ? QStringLiteral("pose %1: nothing that stretching fixes").arg(pose + 1)
+                                : QStringLiteral("pose %1: stretching does not fix it: %2").arg(pose + 1).arg(QString::fromStdString(r.unfixed[0].message));
+    return said(r, motion, what);
+  };
+  f.clamp = [model, said](const kme::Motion& motion, int pose, QString* what) {
+    return said(analysis::clamp(motion, model->robot(), 0.0, pose), motion, what);
+  };
+  return f;
 }
 
 }  // namespace
@@ -333,6 +369,8 @@ void BodyDock::rebuildScene() {
                                   .arg(QString::fromStdString(robot.name), QString::fromStdString(error));
     view_->setScene(nullptr, why);
     table->setBalanceProvider({});
+    window_->document()->findings()->setProvider({});
+    collision_.reset();
     refreshInfo();
     return;
   }
@@ -341,6 +379,8 @@ void BodyDock::rebuildScene() {
   drag_->lockedChains.clear();
   fillLockMenu();
   table->setBalanceProvider(balance_provider(scene_->model()));
+  collision_ = std::make_unique<analysis::SelfCollision>(scene_->model());
+  window_->document()->findings()->setProvider(findings_provider(scene_->model()), fixers(scene_->model()));
   showPose();
   applyPreset(static_cast<int>(BodyScene::Preset::front));
   if (!live_.empty() && ghost_->isChecked() && live_.size() == robot.size()) showLive(live_);
@@ -358,6 +398,16 @@ void BodyDock::showPose() {
   if (!scene_) return;
   shown_ = window_->document()->pose();
   scene_->setPose(shown_);
+  // the bodies that collide in this pose are drawn red (the CoM and polygon turn red outside)
+  std::vector<int> colliding;
+  if (collision_) {
+    std::vector<analysis::BodyContact> contacts;
+    collision_->find(scene_->edited(), 0.0, contacts);
+    for (const auto& c : contacts)
+      for (int b : {c.body1, c.body2})
+        if (std::find(colliding.begin(), colliding.end(), b) == colliding.end()) colliding.push_back(b);
+  }
+  scene_->setAlertBodies(std::move(colliding));
   refreshInfo();
   view_->update();
 }

@@ -19,6 +19,10 @@ class QAction;
 class QMenu;
 class QToolBar;
 
+namespace kme::analysis {
+class SelfCollision;
+}
+
 namespace kme::editor {
 
 class BodyScene;
@@ -54,6 +58,7 @@ class BodyDock final : public QDockWidget {
 
   MainWindow* window_;
   std::unique_ptr<BodyScene> scene_;
+  std::unique_ptr<analysis::SelfCollision> collision_;  // the shown pose's colliding bodies, red
   BodyView* view_ = nullptr;
   QToolBar* tools_ = nullptr;
   QAction* ghost_ = nullptr;

@@ -227,6 +227,15 @@ void BodyScene::update() {
       g.emission = kHighlightEmission[0];
     }
   }
+  // colliding bodies are red
+  if (!alert_.empty()) {
+    for (int i = 0; i < scene_.ngeom; ++i) {
+      mjvGeom& g = scene_.geoms[i];
+      if (g.objtype != mjOBJ_GEOM || g.objid < 0) continue;
+      if (std::find(alert_.begin(), alert_.end(), m->geom_bodyid[g.objid]) == alert_.end()) continue;
+      for (int k = 0; k < 4; ++k) g.rgba[k] = kAlertColour[static_cast<std::size_t>(k)];
+    }
+  }
   // a ground where the model has none
   if (!has_ground_plane(m) && scene_.ngeom < scene_.maxgeom) {
     mjvGeom* g = scene_.geoms + scene_.ngeom++;

@@ -48,6 +48,10 @@ class BodyScene {
   // the bodies of a chain drawn highlighted (-1: none)
   void setHighlightChain(int chain) { highlight_ = chain; }
   int highlightChain() const { return highlight_; }
+  // bodies drawn red: those that collide in the edited pose (kme check's self-collision)
+  void setAlertBodies(std::vector<int> bodies) { alert_ = std::move(bodies); }
+  const std::vector<int>& alertBodies() const { return alert_; }
+  static constexpr std::array<float, 4> kAlertColour{0.92f, 0.12f, 0.08f, 1.0f};
 
   // ---- camera ----
   enum class Preset { front, side, top, three_quarter };
@@ -103,6 +107,7 @@ class BodyScene {
   std::vector<bool> differs_;  // per body: the live one is elsewhere
   void compareLive();
   int highlight_ = -1;
+  std::vector<int> alert_;
   bool pick_live_ = false;
   mjvCamera camera_;
   mjvOption options_;

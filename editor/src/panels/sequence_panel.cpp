@@ -19,6 +19,7 @@
 #include "document.hpp"
 #include "editor_actions.hpp"
 #include "joint_columns.hpp"
+#include "motion_findings.hpp"
 #include "panels/flow_layout.hpp"
 #include "panels/kind_delegate.hpp"
 #include "pose_table_model.hpp"
@@ -130,6 +131,21 @@ void SequencePanel::showCellMenu(const QPoint& at) {
   auto rows = selectedRows();
   if (!rows.contains(index.row())) rows = {index.row()};
   QMenu menu;
+  // "fix this": what kme check finds in the pose under the mouse, one undo step each
+  auto* findings = document_->findings();
+  const int row = index.row();
+  if (findings->canStretch(row))
+    menu.addAction(QStringLiteral("Fix: stretch the transition into pose %1 (as little as its limits need)").arg(row + 1), this,
+                   [this, findings, row] {
+                     const QString error = findings->stretchPose(row);
+                     if (!error.isEmpty()) emit document_->message(error, true);
+                   });
+  if (findings->canClamp(row))
+    menu.addAction(QStringLiteral("Fix: clamp pose %1 to its joints' limits").arg(row + 1), this, [this, findings, row] {
+      const QString error = findings->clampPose(row);
+      if (!error.isEmpty()) emit document_->message(error, true);
+    });
+  if (!menu.isEmpty()) menu.addSeparator();
   auto* kinds = menu.addMenu(rows.size() == 1 ? QStringLiteral("Kind of pose %1").arg(rows.first() + 1)
                                               : QStringLiteral("Kind of the %1 selected poses").arg(rows.size()));
   for (auto kind : kme::all_interpolations) {
