@@ -131,7 +131,9 @@ void add_balance_command(CLI::App& app, std::vector<Command>& commands) {
                 "margin, when, and the time outside");
   sub->footer(
       "Each pose is measured as the robot holds it (unset joints held, limits, shared motors) standing on its\n"
-      "soles, the lower foot flat on the ground; playback is the trajectory kme-server commands (kme sample).\n"
+      "stance foot as kme check does (the foot the pose before stood on while the CoM stays over it; a CoM beside\n"
+      "it rocks the robot onto the other foot's edge, docs/safety.md); playback is the trajectory kme-server\n"
+      "commands (kme sample).\n"
       "Exit status: 0 ok, 1 the file or the robot's model could not be read, 2 usage error, 3 below --min-margin.");
   commands.push_back({sub, [o] { return run_balance(*o); }});
 }

@@ -1,10 +1,11 @@
 // kme/body/motion_balance.hpp - the static stability margin of a motion: of each pose, and along
 // its playback (what `kme balance`, the editor's pose table and its 3D view show).
 //
-// A pose's margin is the body's standing on its soles (rest_on_ground: the lower foot flat on the
-// ground), the CoM projected on the ground against the support polygon of the soles touching it
+// A pose's margin is the body's standing on its stance foot (stand(), the rule `kme check` uses:
+// the foot the pose before stood on while the CoM stays over it, rocking onto the other foot's
+// edge when the CoM is beside it), the CoM projected on the ground against the support polygon of the soles touching it
 // (balance.hpp). It says whether the pose, held still, would stand; a lying pose (a stand-up's
-// start) has no such meaning and gets whatever its lower foot gives.
+// start) has no such meaning and gets whatever its feet give.
 #pragma once
 
 #include <span>
@@ -15,8 +16,9 @@
 
 namespace kme::body {
 
-// the pose's balance standing on its soles: set_pose + rest_on_ground + balance
-Balance standing_balance(BodyState& state, std::span<const double> pose);
+// the pose's balance standing on its soles: set_pose + stand + balance; `stance` (if given) is the
+// foot the pose before stood on (-1: none), and is set to this one's
+Balance standing_balance(BodyState& state, std::span<const double> pose, int* stance = nullptr);
 
 struct MotionBalance {
   // per pose reached: the one the trajectory starts at, then the one each segment ends at: its
