@@ -159,14 +159,22 @@ struct SimLoader {
 };
 
 std::unique_ptr<MujocoSim> MujocoSim::load(const RobotDescription& robot, std::string* error) {
+  std::string why;
+  auto body = body::BodyModel::load(robot, &why);
+  if (!body) {
+    if (error) *error = why;
+    return nullptr;
+  }
+  return load(body, error);
+}
+
+std::unique_ptr<MujocoSim> MujocoSim::load(const body::BodyModelPtr& body, std::string* error) {
   auto fail = [&](const std::string& why) -> std::unique_ptr<MujocoSim> {
     if (error) *error = why;
     return nullptr;
   };
-  std::string why;
-  auto body = body::BodyModel::load(robot, &why);
-  if (!body) return fail(why);
-
+  if (!body) return fail("no body model");
+  const RobotDescription& robot = body->robot();
   std::unique_ptr<MujocoSim> sim(new MujocoSim());
   sim->body_ = body;
   sim->m_ = mj_copyModel(nullptr, body->model());
@@ -206,7 +214,8 @@ double MujocoSim::effort_limit(int j) const { return servo_[static_cast<std::siz
 // --- commands ---
 
 void MujocoSim::apply(const Servo& s, double stiffness, double ctrl) {
-  scale_servo(m_, s.actuator, s.dof, s.kp, s.effort, s.damping_on, s.damping_off, stiffness);
+  scale_servo(m_, s.actuator, s.dof, s.strength * s.kp, s.strength * s.effort, s.damping * s.damping_on,
+              s.damping * s.damping_off, stiffness);
   d_->ctrl[s.actuator] = ctrl;
 }
 
@@ -304,6 +313,40 @@ void MujocoSim::reset() {
   pending_ = 0.0;
   mj_forward(m_, d_);
   refresh();
+}
+
+void MujocoSim::reset(std::span<const double> pose) {
+  // the pose resting on its soles, as load() computes the rest state
+  std::vector<double> p(rest_.begin(), rest_.end());
+  for (std::size_t i = 0; i < p.size() && i < pose.size(); ++i)
+    if (std::isfinite(pose[i])) p[i] = std::clamp(pose[i], lo_[i], hi_[i]);
+  body::BodyState state(body_);
+  state.set_pose(p);
+  body::rest_on_ground(state);
+  reset();
+  std::copy(state.qpos().begin(), state.qpos().end(), d_->qpos);
+  const auto q = state.pose();
+  for (int j = 0; j < joint_count(); ++j) {
+    target_[static_cast<std::size_t>(j)] = q[static_cast<std::size_t>(j)];
+    apply_joint(j);
+  }
+  mj_forward(m_, d_);
+  refresh();
+}
+
+void MujocoSim::perturb_servo(int j, double strength, double damping) {
+  if (j < 0 || j >= joint_count() || !(strength >= 0) || !(damping >= 0) || !std::isfinite(strength) ||
+      !std::isfinite(damping))
+    return;
+  Servo& s = servo_[static_cast<std::size_t>(j)];
+  s.strength = strength;
+  s.damping = damping;
+  apply(s, stiffness_[static_cast<std::size_t>(j)], d_->ctrl[s.actuator]);
+}
+
+void MujocoSim::model_changed() {
+  mj_setConst(m_, d_);
+  reset();
 }
 
 void MujocoSim::lay(Lying how) {

@@ -381,3 +381,51 @@ TEST(ImportedSim, ArmHoldsItsPoseAgainstGravity) {
 }
 
 }  // namespace
+
+TEST(NaoSim, ResetsStandingAtAPose) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const double standing = sim->torso_height();
+    std::vector<double> squat(sim->rest_pose().begin(), sim->rest_pose().end());
+    for (const char* n : {"LHipPitch", "RHipPitch", "LAnklePitch", "RAnklePitch"}) squat[joint(*sim, n)] = -0.8;
+    for (const char* n : {"LKneePitch", "RKneePitch"}) squat[joint(*sim, n)] = 1.6;
+    sim->reset(squat);
+    for (std::size_t j = 0; j < squat.size(); ++j) {
+        EXPECT_NEAR(sim->positions()[j], squat[j], 1e-9) << sim->joint_names()[j];
+        EXPECT_NEAR(sim->target(static_cast<int>(j)), squat[j], 1e-9);
+    }
+    EXPECT_LT(sim->torso_height(), standing - 0.03);  // lower, on its soles
+    sim->step(1.0);
+    EXPECT_FALSE(sim->fallen());
+    EXPECT_GT(foot_sum(*sim), 0.8 * sim->total_mass() * 9.81);
+    EXPECT_NEAR(sim->positions()[joint(*sim, "LKneePitch")], 1.6, 0.05);
+}
+
+TEST(NaoSim, PerturbedServosAndMasses) {
+    auto sim = load_model();
+    ASSERT_TRUE(sim);
+    const int knee = joint(*sim, "LKneePitch");
+    const int a = [&] {
+        for (int k = 0; k < sim->model()->nu; ++k)
+            if (sim->model()->actuator_trnid[2 * k] == sim->body().joint(static_cast<std::size_t>(knee)).joint) return k;
+        return -1;
+    }();
+    ASSERT_GE(a, 0);
+    const double effort = sim->model()->actuator_forcerange[2 * a + 1];
+    const double kp = sim->model()->actuator_gainprm[a * mjNGAIN];
+    sim->perturb_servo(knee, 0.5, 2.0);
+    EXPECT_NEAR(sim->model()->actuator_forcerange[2 * a + 1], 0.5 * effort, 1e-12);
+    EXPECT_NEAR(sim->model()->actuator_gainprm[a * mjNGAIN], 0.5 * kp, 1e-12);
+    sim->set_stiffness(knee, 0.5);  // stiffness scales the perturbed servo
+    EXPECT_NEAR(sim->model()->actuator_forcerange[2 * a + 1], 0.25 * effort, 1e-12);
+    sim->reset();  // the perturbation stays
+    EXPECT_NEAR(sim->model()->actuator_forcerange[2 * a + 1], 0.5 * effort, 1e-12);
+    // heavier torso: MuJoCo's derived numbers follow after model_changed()
+    const int torso = sim->body().root_body();
+    const double before = sim->model()->body_subtreemass[0];
+    sim->mutable_model()->body_mass[torso] += 1.0;
+    sim->model_changed();
+    EXPECT_NEAR(sim->model()->body_subtreemass[0], before + 1.0, 1e-9);
+    sim->step(0.5);
+    EXPECT_FALSE(sim->fallen());
+}

@@ -43,7 +43,7 @@ bool ControlLoop::start(std::string* error) {
     if (error) *error = message;
     return false;
   };
-  if (m.alive.load() || m.thread.joinable()) return fail("control loop: already started");
+  if (m.alive.load() || m.thread.joinable() || m.activated) return fail("control loop: already started");
   if (!m.hw) return fail("control loop: no hardware");
   if (!(m.opt.rate_hz > 0) || !std::isfinite(m.opt.rate_hz)) return fail("control loop: rate_hz must be > 0");
   if (!(m.opt.time_factor >= 0) || !std::isfinite(m.opt.time_factor))
@@ -130,6 +130,7 @@ bool ControlLoop::start(std::string* error) {
   }
   m.published_cycle.store(0);
 
+  if (m.lock_step) return true;  // the caller cycles (step)
   m.running.store(true, std::memory_order_release);
   m.alive.store(true, std::memory_order_release);
   m.thread = std::thread([&m] { m.run(); });
@@ -150,6 +151,25 @@ bool ControlLoop::start(std::string* error) {
       m.scheduling = std::string("normal: SCHED_FIFO was refused (") + std::strerror(rc) + ")";
   }
   return true;
+}
+
+bool ControlLoop::start_lock_step(std::string* error) {
+  impl_->lock_step = true;
+  if (start(error)) return true;
+  impl_->lock_step = false;
+  return false;
+}
+
+bool ControlLoop::step() {
+  Impl& m = *impl_;
+  if (!m.lock_step || !m.activated || m.work.hardware_failed) return false;
+  if (m.cycle(m.period)) return true;
+  // as the thread ends on a hardware failure
+  m.work.hardware_failed = true;
+  m.work.moving = false;
+  m.hw->on_error();
+  m.publish(true);
+  return false;
 }
 
 void ControlLoop::shutdown(double limit_s) {
@@ -195,6 +215,7 @@ void ControlLoop::stop() {
     m.hw->on_deactivate();
     m.activated = false;
   }
+  m.lock_step = false;
 }
 
 const std::vector<std::string>& ControlLoop::sensor_names() const { return impl_->sensor_names; }

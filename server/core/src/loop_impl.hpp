@@ -106,6 +106,7 @@ struct ControlLoop::Impl {
   std::atomic<bool> alive{false};    // the loop thread is cycling
   std::atomic<std::thread::id> loop_id{};
   bool activated = false;
+  bool lock_step = false;  // start_lock_step: the caller runs the cycles (step), no thread
 
   // loop thread (loop_thread.cpp)
   void run() noexcept;

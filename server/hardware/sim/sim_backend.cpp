@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "kme/server/hardware_registry.hpp"
+#include "kme/server/sim_hardware.hpp"
 #include "kme/sim/mujoco_sim.hpp"
 
 namespace kme::server {
@@ -21,6 +22,9 @@ using kme::sim::MujocoSim;
 
 class SimBackend final : public RobotHardware, public SimulatorControls {
  public:
+  SimBackend() = default;
+  // a simulator made by the caller (make_sim_hardware), taken by on_configure
+  explicit SimBackend(std::unique_ptr<MujocoSim> given) : given_(std::move(given)) {}
   std::string name() const override { return "sim"; }
   SimulatorControls* simulator() override { return this; }
 
@@ -29,16 +33,20 @@ class SimBackend final : public RobotHardware, public SimulatorControls {
       if (error) *error = std::move(message);
       return ReturnType::error;
     };
-    if (robot.model_file.empty())
-      return fail("sim backend: robot '" + robot.name + "' names no physics model (<model> in its description " +
-                  robot.source_file + "); use a bundled robot such as --robot nao-rc, or --backend ideal");
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(robot.model_file, ec))
-      return fail("sim backend: physics model " + robot.model_file + " of robot '" + robot.name +
-                  "' not found");
-    std::string load_error;
-    sim_ = MujocoSim::load(robot, &load_error);
-    if (!sim_) return fail("sim backend: " + load_error);
+    if (given_) {
+      sim_ = std::move(given_);  // made by the caller (make_sim_hardware)
+    } else {
+      if (robot.model_file.empty())
+        return fail("sim backend: robot '" + robot.name + "' names no physics model (<model> in its description " +
+                    robot.source_file + "); use a bundled robot such as --robot nao-rc, or --backend ideal");
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(robot.model_file, ec))
+        return fail("sim backend: physics model " + robot.model_file + " of robot '" + robot.name +
+                    "' not found");
+      std::string load_error;
+      sim_ = MujocoSim::load(robot, &load_error);
+      if (!sim_) return fail("sim backend: " + load_error);
+    }
     if (static_cast<std::size_t>(sim_->joint_count()) != robot.size())
       return fail("sim backend: the simulator has " + std::to_string(sim_->joint_count()) + " joints for " +
                   std::to_string(robot.size()) + " in robot '" + robot.name + "'");
@@ -139,6 +147,7 @@ class SimBackend final : public RobotHardware, public SimulatorControls {
   }
 
  private:
+  std::unique_ptr<MujocoSim> given_;  // until on_configure takes it
   std::unique_ptr<MujocoSim> sim_;
   std::vector<std::string> sensor_names_;
   // the viewer's mirror: sized by on_configure, filled by the control thread (never waits)
@@ -160,6 +169,10 @@ class SimBackend final : public RobotHardware, public SimulatorControls {
 };
 
 }  // namespace
+
+std::unique_ptr<RobotHardware> make_sim_hardware(std::unique_ptr<kme::sim::MujocoSim> sim) {
+  return std::make_unique<SimBackend>(std::move(sim));
+}
 
 void register_sim_backend(HardwareRegistry& registry) {
   registry.add({"sim", "the robot's MuJoCo model (<model> of its description), real physics",

@@ -31,6 +31,9 @@ class MujocoSim {
   // error != nullptr, a message naming the file, the joint and what to do.
   // The simulation starts in the rest pose (see reset()).
   static std::unique_ptr<MujocoSim> load(const RobotDescription& robot, std::string* error);
+  // the same from a body model loaded once (many simulators of one robot: kme robust); the
+  // simulator copies the model, so each one may be perturbed on its own
+  static std::unique_ptr<MujocoSim> load(const body::BodyModelPtr& body, std::string* error);
 
   ~MujocoSim();
   MujocoSim(const MujocoSim&) = delete;
@@ -82,6 +85,9 @@ class MujocoSim {
   // Rest pose, targets = rest pose, stiffness 1, no holds, zero velocity, standing on its soles
   // (the lower one on the floor, z = 0), time 0.
   void reset();
+  // The same, standing at `pose` (one value per joint, clamped into range; NaN = the rest value):
+  // the lower sole on the floor, targets = the pose. Unlike reset(), this one allocates.
+  void reset(std::span<const double> pose);
   // Lays the robot on its back (face up) or on its front (face down), to design a stand-up: the
   // joints keep their angles, targets and stiffness, velocities are zeroed, the hand lets go, and
   // the torso lies flat with its lowest point just above the floor. No effect without a free root.
@@ -121,6 +127,16 @@ class MujocoSim {
   const mjModel* model() const { return m_; }
   const mjData* data() const { return d_; }
 
+  // --- a perturbed robot (robustness trials, simulation only) ---
+  // Joint j's servo with `strength` times the model's gain and force limit and `damping` times its
+  // powered and limp damping (1, 1 = the model's); takes effect at once, and stays over reset().
+  void perturb_servo(int j, double strength, double damping);
+  // The model's numbers to perturb: body masses, inertias and centres of mass (body_mass,
+  // body_inertia, body_ipos), contact friction (geom_friction), not its structure. Call
+  // model_changed() afterwards: it recomputes what MuJoCo derives from them and resets.
+  mjModel* mutable_model() { return m_; }
+  void model_changed();
+
  private:
   MujocoSim() = default;
 
@@ -133,6 +149,7 @@ class MujocoSim {
   struct Servo {
     int actuator = -1, joint = -1, qpos = -1, dof = -1;
     double kp = 0, effort = 0, damping_on = 0, damping_off = 0;
+    double strength = 1, damping = 1;  // perturb_servo
   };
 
   body::BodyModelPtr body_;

@@ -94,6 +94,14 @@ class ControlLoop {
 
   // configure + activate the hardware and start the loop thread
   bool start(std::string* error);
+  // lock-step, for analyses that play a motion on a simulator faster than real time (kme check
+  // --sim, kme robust): configure + activate as start() does, but no thread; the caller runs each
+  // cycle with step(), and commands posted before a step() take effect in that cycle, so a run is
+  // deterministic. The time factor, pausing and wait_cycles do not apply.
+  bool start_lock_step(std::string* error);
+  // one cycle on the caller's thread (after start_lock_step); false when the hardware failed (the
+  // loop is then stopped, as after a hardware failure in the thread) or the loop is not lock-step
+  bool step();
   // stops the loop thread at once and deactivates the hardware (which keeps its safe state)
   void stop();
   // ends as a robot should: what runs stops, the robot holds; where the backend's safe state is to
