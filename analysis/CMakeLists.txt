@@ -10,10 +10,13 @@ add_library(kme_analysis STATIC
   src/fixed_feet.cpp
   src/analysis.cpp
   src/fix.cpp
+  src/sim_check.cpp
 )
 add_library(kme::analysis ALIAS kme_analysis)
 target_include_directories(kme_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kme_analysis PUBLIC kme::core kme::body kme::sim PRIVATE Eigen3::Eigen Threads::Threads)
+# the physics check plays on kme-server's control loop and sim backend (sim_check.cpp)
+target_link_libraries(kme_analysis PRIVATE kme_hw_sim kme::server_core)
 target_compile_features(kme_analysis PUBLIC cxx_std_20)
 
 if(KME_BUILD_TESTS)

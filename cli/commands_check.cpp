@@ -8,6 +8,7 @@
 
 #include "cli_common.hpp"
 #include "commands_sample.hpp"
+#include "commands_sim_check.hpp"
 #include "kme/check.hpp"
 #include "kme/interpolation/trajectory.hpp"
 #include "kme/numbers.hpp"
@@ -276,7 +277,13 @@ void add_check_command(CLI::App& app, std::vector<Command>& commands) {
                 "subject, value, limit, excess, unit, message, fix), excluded_pairs, notes, warnings, errors");
   sub->footer("Exit status: 0 no findings, 3 findings (listed on stdout), 1 the file could not be read "
               "(or only in part), 2 usage error. Schema and thresholds: docs/safety.md.");
-  commands.push_back({sub, [o] { return run_check(*o); }});
+  auto sim = std::make_shared<SimCheckCmdOptions>();  // --sim: commands_sim_check.cpp
+  add_sim_check_options(sub, *sim, true);
+  commands.push_back({sub, [o, sim] {
+                        return sim->sim ? run_sim_check(*sim, {o->file, o->robot, o->from, o->json, o->rate,
+                                                                o->torque_window, o->start_pose})
+                                        : run_check(*o);
+                      }});
 }
 
 }  // namespace kme::cli

@@ -1,0 +1,128 @@
+// kme/analysis/sim_check.hpp - the physics check: a motion played on the robot's MuJoCo model
+// exactly as kme-server plays it (its control loop, lock-step, with the sim backend), faster than
+// real time, from a chosen start (standing, a pose, face up, face down). What it reports: did it
+// fall (and when, in which pose), tracking error and torques per joint, foot slip, the final torso
+// height and orientation, and how near the end pose it ended.
+//
+//   kme::analysis::SimCheckOptions o;            // standing at the rest pose
+//   kme::analysis::SimReport r = kme::analysis::simulate(motion, body, o);
+//   if (!r.error.empty()) ...                    // the model or the loop did not start
+//   if (r.fell) ... r.fall_time, r.fall_pose
+//
+// kme robust (robust.hpp) runs the same with a SimPerturbation per trial.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kme/body/model.hpp"
+#include "kme/motion.hpp"
+
+namespace kme::analysis {
+
+// where the robot is when the motion starts
+struct SimStart {
+  enum class Kind { standing, face_up, face_down };
+  Kind kind = Kind::standing;
+  // its joints (description order): empty = the rest pose. Standing: the lower sole on the floor;
+  // lying: the torso flat on the floor with the joints at these angles
+  std::vector<double> pose;
+};
+
+// a randomized robot for one robustness trial; the defaults are the model as it is
+struct SimPerturbation {
+  std::vector<double> body_mass;                  // per model body: mass and inertia scale (empty: 1)
+  std::vector<std::array<double, 3>> body_com;    // per model body: centre of mass offset, m (empty: 0)
+  double friction = 1;                            // scale of every geom's sliding friction
+  std::vector<double> servo_strength;             // per joint: gain and force limit scale (empty: 1)
+  std::vector<double> servo_damping;              // per joint: damping scale (empty: 1)
+  int latency_cycles = 0;                         // commands reach the servos this many cycles late
+  double position_noise = 0;                      // rad, standard deviation on the measured joint angles
+  double imu_noise = 0;                           // standard deviation on the IMU readings (m/s², rad/s, rad)
+  std::uint64_t noise_seed = 0;
+  std::vector<double> start_offset;               // rad per joint added to the start pose (empty: 0)
+};
+
+struct SimCheckOptions {
+  SimStart start;
+  double rate = 100;           // Hz, the control loop's (kme-server's default)
+  double time_scale = 1;       // the motion's times times this (kme play --scale)
+  double settle = 1.0;         // s simulated after the motion has ended (does it stay up?)
+  bool stop_at_fall = false;   // end the run 0.5 s after a fall (robustness trials)
+  // thresholds: each broken one is a finding
+  double max_tracking = 0.25;  // rad: peak |commanded - measured| of a joint
+  double max_slip = 0.05;      // m: how far a loaded foot slid over the floor
+  double end_tolerance = 0.1;  // rad: every joint this near the last pose at the end
+  double torque_window = 5.0;  // s: RMS torque over this window against the nominal torque
+  bool keep_series = false;    // fill SimReport::series
+};
+
+struct SimJoint {
+  std::string name;
+  double peak_error = 0, peak_error_time = 0, rms_error = 0;  // rad: |commanded - measured|
+  double peak_torque = 0, peak_torque_time = 0;               // N m, the servo's actual force
+  // N m, the highest RMS over torque_window; after the run the last torque is held for one window
+  // (as kme check's static torque check)
+  double rms_torque = 0;
+  double saturated = 0;       // fraction of cycles at the servo's force limit (>= 98 %)
+  double effort = 0;          // N m, the servo's force limit in the model (at stiffness 1)
+  double stall = 0, nominal = 0;  // N m from the description (0 = unknown)
+  double end_error = 0;       // rad: |measured - last pose| at the end
+};
+
+struct SimFoot {
+  std::string name;           // the foot's body in the model
+  double slip = 0;            // m: distance the loaded sole slid over the floor
+  double peak_slip_speed = 0; // m/s
+  double loaded = 0;          // fraction of the cycles it bore at least 10 % of the weight
+};
+
+// a broken threshold, in the shape of kme check's findings (kind, pose, time, message)
+struct SimFinding {
+  std::string kind;           // fall, tracking, torque, slip, end_pose
+  int pose = -1;              // 0-based pose being played, -1 = none (before or after)
+  double time = 0;            // s since the motion started
+  std::string subject;        // joint or foot, "" = the robot
+  double value = 0, limit = 0;
+  std::string unit;
+  std::string message;
+};
+
+struct SimSeries {
+  std::vector<double> time, torso_height;
+  std::vector<int> pose;
+};
+
+struct SimReport {
+  std::string error;          // not simulated: why (then nothing else is filled)
+  std::string start;          // "standing", "face up", "face down" (+ " at a pose")
+  double planned = 0;         // s the server planned for the motion (ease-in included)
+  double played = 0;          // s until the plan ended (the joints arrived)
+  double simulated = 0;       // s simulated in all (played + settle, or until the fall)
+  std::size_t cycles = 0;
+  double wall = 0;            // s of wall time
+  bool completed = false;     // the plan ran to its end
+  // from upright to down: the torso more than 45 degrees from vertical and below 60 % of its
+  // standing height (a deep bow tilts it past 45 degrees without falling)
+  bool fell = false;
+  double fall_time = 0;
+  int fall_pose = -1;
+  bool started_upright = true, ended_upright = true;
+  double torso_height = 0;    // m at the end
+  double roll = 0, pitch = 0, yaw = 0;  // rad, the torso at the end
+  double end_error = 0;       // rad: the largest joint's distance from the last pose at the end
+  std::string end_joint;
+  std::vector<SimJoint> joints;
+  std::vector<SimFoot> feet;
+  std::vector<SimFinding> findings;  // by time
+  SimSeries series;
+  bool ok() const { return error.empty() && findings.empty(); }
+};
+
+// Plays the motion on the body's model. `perturbation` (optional) randomizes the robot.
+SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const SimCheckOptions& options,
+                   const SimPerturbation* perturbation = nullptr);
+
+}  // namespace kme::analysis

@@ -1,0 +1,314 @@
+// The physics check: kme-server's control loop (lock-step) with its sim backend around a
+// simulator made here, so the motion is followed exactly as the server follows it (the resolver,
+// the playhead and the follower of libkme's kme/interpolation/, the server's safety rules); this
+// file only measures. Per cycle, after the physics step: commanded - measured per joint, each
+// servo's force, the feet's contacts and slip, the torso. See docs/safety.md "Physics check".
+#include "kme/analysis/sim_check.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <mujoco/mujoco.h>
+
+#include "kme/interpolation/joint_limits.hpp"
+#include "kme/interpolation/trajectory.hpp"
+#include "kme/numbers.hpp"
+#include "kme/server/control_loop.hpp"
+#include "kme/server/sim_hardware.hpp"
+#include "sim_check_hardware.hpp"
+
+namespace kme::analysis {
+namespace {
+
+// the perturbed robot: masses, centres of mass, friction, servos
+void perturb(sim::MujocoSim& s, const SimPerturbation& p) {
+  mjModel* m = s.mutable_model();
+  for (int b = 1; b < m->nbody; ++b) {
+    const auto i = static_cast<std::size_t>(b);
+    if (i < p.body_mass.size() && p.body_mass[i] > 0) {
+      m->body_mass[b] *= p.body_mass[i];
+      for (int k = 0; k < 3; ++k) m->body_inertia[3 * b + k] *= p.body_mass[i];
+    }
+    if (i < p.body_com.size())
+      for (int k = 0; k < 3; ++k) m->body_ipos[3 * b + k] += p.body_com[i][static_cast<std::size_t>(k)];
+  }
+  if (p.friction > 0)
+    for (int g = 0; g < m->ngeom; ++g) m->geom_friction[3 * g] *= p.friction;
+  s.model_changed();
+  for (int j = 0; j < s.joint_count(); ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    s.perturb_servo(j, i < p.servo_strength.size() ? p.servo_strength[i] : 1.0,
+                    i < p.servo_damping.size() ? p.servo_damping[i] : 1.0);
+  }
+}
+
+// the force-limited position actuator of a model joint
+int actuator_of(const mjModel* m, int jid) {
+  for (int a = 0; a < m->nu; ++a)
+    if (m->actuator_trntype[a] == mjTRN_JOINT && m->actuator_trnid[2 * a] == jid && m->actuator_forcelimited[a]) return a;
+  return -1;
+}
+
+std::string fixed(double v, int digits) { return format_fixed(v, digits); }
+
+std::string pose_text(int pose) { return pose >= 0 ? " in pose " + std::to_string(pose + 1) : " after the motion"; }
+
+}  // namespace
+
+SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const SimCheckOptions& o,
+                   const SimPerturbation* perturbation) {
+  SimReport r;
+  const auto wall_start = std::chrono::steady_clock::now();
+  if (!body) {
+    r.error = "no physics model";
+    return r;
+  }
+  const RobotDescription& robot = body->robot();
+  if (motion.joints != robot.joint_names()) {
+    r.error = "the motion's joints are not those of robot '" + robot.name + "'";
+    return r;
+  }
+  if (body->root_qpos() < 0) {
+    r.error = "the model of robot '" + robot.name + "' is fixed to the world: nothing can fall or slip";
+    return r;
+  }
+  std::string why;
+  auto made = sim::MujocoSim::load(body, &why);
+  if (!made) {
+    r.error = why;
+    return r;
+  }
+  sim::MujocoSim* s = made.get();
+  // down: the sim's fallen() (torso more than 45 degrees from upright) and the torso below 60 % of
+  // its standing height; a deep bow tilts the torso past 45 degrees without falling
+  const double standing = s->torso_height();
+  auto down = [&] { return s->fallen() && s->torso_height() < 0.6 * standing; };
+  if (perturbation) perturb(*s, *perturbation);
+  auto hardware = std::make_unique<detail::SimCheckHardware>(server::make_sim_hardware(std::move(made)), s, o.start,
+                                                            perturbation);
+  const detail::SimCheckHardware* hw = hardware.get();
+  server::LoopOptions lo;
+  lo.rate_hz = o.rate;
+  lo.time_factor = 0;
+  server::ControlLoop loop(robot, std::move(hardware), lo);
+  if (!loop.start_lock_step(&why)) {
+    r.error = why;
+    return r;
+  }
+  const char* where = o.start.kind == SimStart::Kind::face_up     ? "face up"
+                      : o.start.kind == SimStart::Kind::face_down ? "face down"
+                                                                  : "standing";
+  r.start = std::string(where) + (o.start.pose.empty() ? "" : " at a pose");
+
+  // what is measured, per joint: its dof, sign, servo
+  const mjModel* m = s->model();
+  const mjData* d = s->data();
+  const std::size_t n = robot.size();
+  std::vector<int> act(n, -1);
+  r.joints.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    act[j] = actuator_of(m, body->joint(j).joint);
+    SimJoint& sj = r.joints[j];
+    sj.name = robot.joints[j].name;
+    sj.effort = act[j] >= 0 ? m->actuator_forcerange[2 * act[j] + 1] : 0.0;
+    sj.stall = robot.joints[j].stall_torque > 0 ? robot.joints[j].stall_torque : robot.joints[j].max_effort;
+    sj.nominal = robot.joints[j].nominal_torque;
+  }
+  const auto& feet = body->feet();
+  r.feet.resize(feet.size());
+  for (std::size_t f = 0; f < feet.size(); ++f) r.feet[f].name = feet[f].name;
+  double mass = 0;
+  for (int b = 1; b < m->nbody; ++b) mass += m->body_mass[b];
+  const double loaded_force = 0.1 * mass * std::fabs(m->opt.gravity[2]);
+
+  // the server's plan, from where the robot is now
+  const std::uint64_t id = loop.run_motion(motion, o.time_scale, 0);
+  const double dt = loop.period();
+  std::vector<double> error_sq(n, 0.0), torque_sq;  // torque_sq: cycles x joints
+  std::vector<double> saturated(n, 0.0), loaded(feet.size(), 0.0);
+  std::vector<int> poses;
+  bool was_fallen = down();
+  r.started_upright = !was_fallen;
+  double ended_at = -1, limit_time = -1;
+  int last_pose = motion.poses.empty() ? -1 : static_cast<int>(motion.poses.size()) - 1;
+  for (std::size_t cycle = 1;; ++cycle) {
+    if (!loop.step()) {
+      r.error = "the simulator failed at " + fixed(static_cast<double>(cycle) * dt, 2) + " s";
+      return r;
+    }
+    const double t = static_cast<double>(cycle) * dt;  // since the motion started
+    const server::Snapshot snap = loop.snapshot();
+    if (cycle == 1) {
+      r.planned = snap.duration;
+      limit_time = 2.0 * snap.duration + o.settle + 5.0;  // never forever
+    }
+    const int pose = snap.moving ? snap.pose_index : -1;
+    poses.push_back(pose);
+    if (ended_at < 0 && !snap.moving) {
+      ended_at = t;
+      r.played = t;
+      for (std::size_t k = 0; k < snap.end_count && k < snap.ends.size(); ++k) {
+        const auto& e = snap.ends[(snap.end_count - 1 - k) % snap.ends.size()];
+        if (e.plan_id == id) {
+          r.completed = e.how == server::PlanEnd::completed;
+          break;
+        }
+      }
+    }
+
+    // joints: tracking (commanded by the loop - measured after the step) and the servo's force
+    const auto q = s->positions();
+    const auto& command = hw->last_command().position;
+    for (std::size_t j = 0; j < n; ++j) {
+      SimJoint& sj = r.joints[j];
+      const double e = std::fabs(command[j] - q[j]);
+      error_sq[j] += e * e;
+      if (e > sj.peak_error) {
+        sj.peak_error = e;
+        sj.peak_error_time = t;
+      }
+      const double tau = act[j] >= 0 ? d->actuator_force[act[j]] : 0.0;
+      torque_sq.push_back(tau * tau);
+      if (std::fabs(tau) > sj.peak_torque) {
+        sj.peak_torque = std::fabs(tau);
+        sj.peak_torque_time = t;
+      }
+      const double limit = act[j] >= 0 ? m->actuator_forcerange[2 * act[j] + 1] : 0.0;
+      if (limit > 0 && std::fabs(tau) >= 0.98 * limit) saturated[j] += 1;
+    }
+
+    // feet: the force on each sole from the floor, and how fast its contact point slides
+    for (std::size_t f = 0; f < feet.size(); ++f) {
+      const int fb = feet[f].body;
+      double force = 0, point[3] = {0, 0, 0};
+      for (int c = 0; c < d->ncon; ++c) {
+        const mjContact& con = d->contact[c];
+        const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+        if (!((b1 == fb && b2 == 0) || (b2 == fb && b1 == 0))) continue;
+        mjtNum wrench[6];
+        mj_contactForce(m, d, c, wrench);
+        const double fn = std::fabs(wrench[0]);
+        force += fn;
+        for (int k = 0; k < 3; ++k) point[k] += fn * con.pos[k];
+      }
+      if (force < loaded_force) continue;
+      loaded[f] += 1;
+      for (double& k : point) k /= force;
+      mjtNum vel[6];  // rotation, then translation at the body's frame
+      mj_objectVelocity(m, d, mjOBJ_XBODY, fb, vel, 0);
+      const mjtNum* o3 = d->xpos + 3 * fb;
+      const double rx = point[0] - o3[0], ry = point[1] - o3[1], rz = point[2] - o3[2];
+      const double vx = vel[3] + vel[1] * rz - vel[2] * ry, vy = vel[4] + vel[2] * rx - vel[0] * rz;
+      const double speed = std::hypot(vx, vy);
+      r.feet[f].slip += speed * dt;
+      r.feet[f].peak_slip_speed = std::max(r.feet[f].peak_slip_speed, speed);
+    }
+
+    // a fall: upright before, fallen now
+    const bool fallen = down();
+    if (fallen && !was_fallen && !r.fell) {
+      r.fell = true;
+      r.fall_time = t;
+      r.fall_pose = pose >= 0 ? pose : (ended_at >= 0 ? -1 : last_pose);
+    }
+    was_fallen = fallen;
+    if (o.keep_series) {
+      r.series.time.push_back(t);
+      r.series.torso_height.push_back(s->torso_height());
+      r.series.pose.push_back(pose);
+    }
+    r.cycles = cycle;
+    r.simulated = t;
+    if (o.stop_at_fall && r.fell && t >= r.fall_time + 0.5) break;
+    if (ended_at >= 0 && t >= ended_at + o.settle - 1e-9) break;
+    if (t >= limit_time) break;
+  }
+  if (ended_at < 0) r.played = r.simulated;
+  loop.stop();
+
+  // per joint: RMS, the torque's worst window, the saturated share, the distance to the end pose
+  const double cycles = static_cast<double>(r.cycles);
+  const std::size_t window = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(o.torque_window / dt)));
+  std::vector<double> end(n, std::numeric_limits<double>::quiet_NaN());
+  if (!motion.poses.empty()) {
+    const Trajectory trajectory = resolve(motion, joint_limits(robot));
+    trajectory.value(trajectory.duration() + 1.0, end);
+  }
+  const auto q = s->positions();
+  for (std::size_t j = 0; j < n; ++j) {
+    SimJoint& sj = r.joints[j];
+    sj.rms_error = std::sqrt(error_sq[j] / cycles);
+    // as kme check's static torque check: after the run the last torque is held for one window, and
+    // only full windows count
+    auto sq = [&](std::size_t c) { return torque_sq[std::min(c, r.cycles - 1) * n + j]; };
+    double sum = 0, worst = 0;
+    for (std::size_t c = 0; c + 1 < r.cycles + window; ++c) {
+      sum += sq(c);
+      if (c >= window) sum -= sq(c - window);
+      if (c + 1 >= window) worst = std::max(worst, sum);
+    }
+    sj.rms_torque = std::sqrt(std::max(0.0, worst) / static_cast<double>(window));
+    sj.saturated = saturated[j] / cycles;
+    sj.end_error = std::isfinite(end[j]) ? std::fabs(q[j] - end[j]) : 0.0;
+    if (sj.end_error > r.end_error) {
+      r.end_error = sj.end_error;
+      r.end_joint = sj.name;
+    }
+  }
+  for (std::size_t f = 0; f < feet.size(); ++f) r.feet[f].loaded = loaded[f] / cycles;
+  r.ended_upright = !down();
+  r.torso_height = s->torso_height();
+  const auto angles = s->torso_angles();
+  r.roll = angles[0];
+  r.pitch = angles[1];
+  const mjtNum* quat = d->xquat + 4 * body->root_body();
+  r.yaw = std::atan2(2.0 * (quat[0] * quat[3] + quat[1] * quat[2]), 1.0 - 2.0 * (quat[2] * quat[2] + quat[3] * quat[3]));
+
+  // the thresholds
+  auto pose_at = [&](double t) {
+    const auto c = static_cast<std::size_t>(std::llround(t / dt));
+    return c >= 1 && c <= poses.size() ? poses[c - 1] : -1;
+  };
+  auto add = [&](std::string kind, int pose, double t, std::string subject, double value, double limit, std::string unit,
+                 std::string message) {
+    r.findings.push_back({std::move(kind), pose, t, std::move(subject), value, limit, std::move(unit), std::move(message)});
+  };
+  if (r.fell)
+    add("fall", r.fall_pose, r.fall_time, "", r.fall_time, 0, "s",
+        "the robot fell at " + fixed(r.fall_time, 2) + " s" + pose_text(r.fall_pose) +
+            " (torso more than 45 degrees from upright and below 60 % of its standing height)");
+  for (const SimJoint& sj : r.joints) {
+    if (sj.peak_error > o.max_tracking) {
+      const int p = pose_at(sj.peak_error_time);
+      add("tracking", p, sj.peak_error_time, sj.name, sj.peak_error, o.max_tracking, "rad",
+          sj.name + " lagged " + fixed(sj.peak_error, 3) + " rad behind its command at " + fixed(sj.peak_error_time, 2) +
+              " s" + pose_text(p) + " (limit " + fixed(o.max_tracking, 3) + " rad)");
+    }
+    if (sj.nominal > 0 && sj.rms_torque > sj.nominal) {
+      const int p = pose_at(sj.peak_torque_time);
+      add("torque", p, sj.peak_torque_time, sj.name, sj.rms_torque, sj.nominal, "N m",
+          sj.name + " needed " + fixed(sj.rms_torque, 2) + " N m RMS over " + fixed(static_cast<double>(window) * dt, 1) +
+              " s, above its nominal " + fixed(sj.nominal, 2) + " N m (peak " + fixed(sj.peak_torque, 2) + " N m at " +
+              fixed(sj.peak_torque_time, 2) + " s)");
+    }
+  }
+  for (const SimFoot& f : r.feet)
+    if (f.slip > o.max_slip)
+      add("slip", -1, r.simulated, f.name, f.slip, o.max_slip, "m",
+          f.name + " slid " + fixed(f.slip * 1000, 0) + " mm over the floor while bearing weight (limit " +
+              fixed(o.max_slip * 1000, 0) + " mm; peak " + fixed(f.peak_slip_speed, 2) + " m/s)");
+  if (!r.fell && !r.completed)
+    add("end_pose", -1, r.simulated, "", r.simulated, limit_time, "s",
+        "the motion did not end within " + fixed(r.simulated, 1) + " s (planned " + fixed(r.planned, 2) + " s)");
+  else if (!r.fell && r.end_error > o.end_tolerance)
+    add("end_pose", -1, r.simulated, r.end_joint, r.end_error, o.end_tolerance, "rad",
+        "the robot ended " + fixed(r.end_error, 3) + " rad from the last pose (" + r.end_joint + "; tolerance " +
+            fixed(o.end_tolerance, 3) + " rad)");
+  std::stable_sort(r.findings.begin(), r.findings.end(), [](const SimFinding& a, const SimFinding& b) { return a.time < b.time; });
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return r;
+}
+
+}  // namespace kme::analysis

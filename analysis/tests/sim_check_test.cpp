@@ -1,0 +1,144 @@
+// The physics check on the real simulated Nao (data/models/nao.xml through nao-academics): a
+// motion that stays standing, motions that fall, a start lying face up, a start at a pose. Each
+// run is a few simulated seconds.
+#include <gtest/gtest.h>
+
+#include "fixture.hpp"
+#include "kme/analysis/sim_check.hpp"
+
+namespace kme::analysis {
+namespace {
+
+using test::bundled;
+using test::load_or_fail;
+using test::motion_of;
+using test::pose_with;
+
+struct Nao : ::testing::Test {
+  RobotDescription robot = bundled("nao-academics");
+  body::BodyModelPtr body = load_or_fail(robot);
+};
+
+bool has(const SimReport& r, const std::string& kind) {
+  for (const auto& f : r.findings)
+    if (f.kind == kind) return true;
+  return false;
+}
+
+const SimJoint& joint(const SimReport& r, const std::string& name) {
+  for (const auto& j : r.joints)
+    if (j.name == name) return j;
+  ADD_FAILURE() << "no joint " << name;
+  return r.joints.front();
+}
+
+TEST_F(Nao, AGentleArmWaveStaysStanding) {
+  const auto rest = robot.rest_pose();
+  const Motion wave = motion_of(robot, {{0.5, rest},
+                                        {1.0, pose_with(robot, {{"RShoulderPitch", -0.5}, {"RShoulderRoll", -0.6}})},
+                                        {0.5, pose_with(robot, {{"RShoulderPitch", -0.5}, {"RShoulderRoll", -0.2}})},
+                                        {1.0, rest}});
+  SimCheckOptions o;
+  o.settle = 0.5;
+  const SimReport r = simulate(wave, body, o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_FALSE(r.fell);
+  EXPECT_TRUE(r.completed);
+  EXPECT_TRUE(r.started_upright);
+  EXPECT_TRUE(r.ended_upright);
+  EXPECT_TRUE(r.ok()) << (r.findings.empty() ? "" : r.findings.front().message);
+  EXPECT_NEAR(r.planned, 3.0, 0.2);  // the server's plan: the motion's own times from the rest pose
+  EXPECT_GE(r.simulated, r.planned + 0.5 - 1e-9);
+  EXPECT_LT(r.end_error, 0.1);
+  // standing on its soles: torso about 30 cm up, level, feet that did not slide
+  EXPECT_GT(r.torso_height, 0.25);
+  EXPECT_LT(std::fabs(r.roll) + std::fabs(r.pitch), 0.2);
+  ASSERT_EQ(r.feet.size(), 2u);
+  for (const auto& f : r.feet) {
+    EXPECT_GT(f.loaded, 0.9) << f.name;
+    EXPECT_LT(f.slip, 0.01) << f.name;
+  }
+  // the arm moved: the servo worked and lagged a little behind its command; the legs carry the body
+  const SimJoint& arm = joint(r, "RShoulderPitch");
+  EXPECT_GT(arm.peak_error, 0.001);
+  EXPECT_LT(arm.peak_error, o.max_tracking);
+  EXPECT_GT(arm.peak_torque, 0.05);
+  EXPECT_GT(joint(r, "LKneePitch").peak_torque, 0.3);
+  for (const auto& j : r.joints) EXPECT_LE(j.peak_torque, j.effort + 1e-9) << j.name;
+}
+
+TEST_F(Nao, AFastDeepBowFalls) {
+  const auto bowed = pose_with(robot, {{"LHipPitch", -1.5}, {"RHipPitch", -1.5}, {"LKneePitch", 0},
+                                        {"RKneePitch", 0}, {"LAnklePitch", -0.6}, {"RAnklePitch", -0.6}});
+  const Motion bow = motion_of(robot, {{0.5, robot.rest_pose()}, {0.3, bowed}, {1.5, bowed}});
+  SimCheckOptions o;
+  o.settle = 0.5;
+  const SimReport r = simulate(bow, body, o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_TRUE(r.fell);
+  EXPECT_TRUE(has(r, "fall"));
+  EXPECT_GT(r.fall_time, 0.5);  // not before the bow
+  EXPECT_FALSE(r.ended_upright);
+  EXPECT_LT(r.torso_height, 0.2);
+  EXPECT_FALSE(r.ok());
+}
+
+TEST_F(Nao, ALegSwingFalls) {
+  const Motion swing = motion_of(robot, {{0.5, robot.rest_pose()},
+                                         {0.25, pose_with(robot, {{"LHipRoll", 0.7}, {"LHipPitch", -1.2}, {"LKneePitch", 0.2}})},
+                                         {1.0, pose_with(robot, {{"LHipRoll", 0.7}, {"LHipPitch", -1.2}, {"LKneePitch", 0.2}})}});
+  SimCheckOptions o;
+  o.settle = 0.5;
+  const SimReport r = simulate(swing, body, o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_TRUE(r.fell);
+  ASSERT_TRUE(has(r, "fall"));
+  EXPECT_GE(r.fall_pose, 1);
+}
+
+TEST_F(Nao, FaceUpStartLiesOnItsBack) {
+  const auto rest = robot.rest_pose();
+  const Motion arms = motion_of(robot, {{0.5, rest}, {1.0, pose_with(robot, {{"LShoulderPitch", 0.5}, {"RShoulderPitch", 0.5}})}});
+  SimCheckOptions o;
+  o.start.kind = SimStart::Kind::face_up;
+  o.settle = 0.5;
+  const SimReport r = simulate(arms, body, o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(r.start, "face up");
+  EXPECT_FALSE(r.started_upright);
+  EXPECT_FALSE(r.ended_upright);
+  EXPECT_FALSE(r.fell);  // lying from the start is no fall
+  EXPECT_TRUE(r.completed);
+  EXPECT_LT(r.torso_height, 0.15);
+  // on its back: pitched about -90 degrees (the front faces up)
+  EXPECT_NEAR(r.pitch, -1.57, 0.35);
+}
+
+TEST_F(Nao, StartsAtAPose) {
+  // standing in a squat, a motion that squats: the server plans no ease-in from the rest pose
+  const auto squat = pose_with(robot, {{"LHipPitch", -0.8}, {"RHipPitch", -0.8}, {"LKneePitch", 1.6},
+                                       {"RKneePitch", 1.6}, {"LAnklePitch", -0.8}, {"RAnklePitch", -0.8}});
+  const Motion hold = motion_of(robot, {{0.5, squat}, {0.5, squat}});
+  SimCheckOptions o;
+  o.settle = 0.2;
+  o.start.pose = squat;
+  const SimReport at = simulate(hold, body, o);
+  ASSERT_TRUE(at.error.empty()) << at.error;
+  EXPECT_EQ(at.start, "standing at a pose");
+  EXPECT_FALSE(at.fell);
+  // lower than standing at rest (about 0.33 m)
+  o.start.pose.clear();
+  const SimReport from_rest = simulate(hold, body, o);
+  EXPECT_LT(at.torso_height, from_rest.torso_height + 0.005);
+  EXPECT_LT(joint(at, "LKneePitch").peak_error, joint(from_rest, "LKneePitch").peak_error);
+}
+
+TEST_F(Nao, MotionForAnotherRobotIsAnError) {
+  Motion other;
+  other.joints = {"a", "b"};
+  const SimReport r = simulate(other, body, SimCheckOptions{});
+  EXPECT_NE(r.error.find("not those of robot"), std::string::npos) << r.error;
+}
+
+}  // namespace
+}  // namespace kme::analysis

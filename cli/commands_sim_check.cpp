@@ -1,0 +1,260 @@
+// kme check FILE --sim: the physics check (kme::analysis::simulate) - the motion played on the
+// robot's MuJoCo model by kme-server's own control loop, lock-step, faster than real time. A table
+// for people or --json; exit 3 when it fell or broke a threshold. docs/safety.md "Physics check".
+#include "commands_sim_check.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+#include "commands_sample.hpp"
+#include "kme/numbers.hpp"
+
+#ifdef KME_HAVE_ANALYSIS
+#include "kme/body/model.hpp"
+#endif
+
+namespace kme::cli {
+
+void add_sim_check_options(CLI::App* sub, SimCheckCmdOptions& o, bool with_flag) {
+  if (with_flag)
+    sub->add_flag("--sim", o.sim,
+                  "the physics check instead: play the motion on the robot's MuJoCo model as kme-server does "
+                  "(lock-step, faster than real time) and report falls, tracking, torques, foot slip, the end state");
+  sub->add_option("--start", o.start,
+                  "simulation: where the robot starts: standing (at the rest pose), face-up, face-down, pose:N (standing "
+                  "at the motion's pose N) or a pose file (JSON joint -> radians, as 'kme capture --json'); default "
+                  "standing")
+      ->option_text("WHERE");
+  sub->add_option("--settle", o.settle, "simulation: seconds simulated after the motion ends (default 1)")
+      ->check(CLI::Range(0.0, 60.0))
+      ->option_text("S");
+  sub->add_option("--scale", o.scale, "simulation: the motion's times times this, as 'kme play --scale' (default 1)")
+      ->check(CLI::Range(0.01, 100.0))
+      ->option_text("X");
+  sub->add_option("--max-tracking", o.max_tracking,
+                  "simulation: a joint more than RAD behind its command is a finding (default 0.25)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->option_text("RAD");
+  sub->add_option("--max-slip", o.max_slip, "simulation: a loaded foot sliding more than M metres is a finding (default 0.05)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->option_text("M");
+  sub->add_option("--end-tolerance", o.end_tolerance,
+                  "simulation: every joint must end within RAD of the last pose (default 0.1)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->option_text("RAD");
+}
+
+#ifndef KME_HAVE_ANALYSIS
+
+int run_sim_check(const SimCheckCmdOptions&, const SimCheckInput&) {
+  fail("kme check --sim needs the simulator: this kme was built without MuJoCo");
+}
+
+#else
+
+SimMotion load_sim_motion(const std::string& file, const std::string& robot_name, const std::string& from) {
+  auto loaded = load_motion(file, robot_option(robot_name), format_option(from, "--from"));
+  const auto& read = loaded.read.diagnostics;
+  if (!loaded.read.motion || read.has_errors()) fail(error_line(read, file) + "; not simulated");
+  if (!loaded.robot()) fail(file + ": the robot is not known (" + loaded.robot_note + ")");
+  SimMotion m{*loaded.read.motion, *loaded.robot(), read};
+  if (m.motion.joints != m.robot.joint_names())
+    fail(file + ": the motion's joints are not those of robot '" + m.robot.name + "'");
+  if (m.motion.poses.empty()) fail(file + ": the motion has no poses; nothing to simulate");
+  if (m.robot.model_file.empty())
+    fail("robot '" + m.robot.name + "' names no physics model (<model> in " + m.robot.source_file +
+         "): nothing to simulate; use a bundled robot such as --robot nao-academics");
+  return m;
+}
+
+analysis::SimStart parse_sim_start(const std::string& text, const SimMotion& m) {
+  analysis::SimStart s;
+  if (text == "standing" || text.empty()) return s;
+  if (text == "face-up") {
+    s.kind = analysis::SimStart::Kind::face_up;
+    return s;
+  }
+  if (text == "face-down") {
+    s.kind = analysis::SimStart::Kind::face_down;
+    return s;
+  }
+  if (text.rfind("pose:", 0) == 0) {
+    const std::string n = text.substr(5);
+    char* end = nullptr;
+    const long k = std::strtol(n.c_str(), &end, 10);
+    if (n.empty() || *end != '\0' || k < 1 || static_cast<std::size_t>(k) > m.motion.poses.size())
+      fail("--start " + excerpt(text) + ": pose:N takes a pose of the motion, 1 to " +
+               std::to_string(m.motion.poses.size()),
+           exit_usage);
+    // unset values of the pose: the rest pose
+    const auto rest = m.robot.rest_pose();
+    const auto& values = m.motion.poses[static_cast<std::size_t>(k - 1)].values;
+    s.pose = rest;
+    for (std::size_t j = 0; j < s.pose.size() && j < values.size(); ++j)
+      if (values[j]) s.pose[j] = *values[j];
+    return s;
+  }
+  if (text.find('.') != std::string::npos || text.find('/') != std::string::npos) {
+    s.pose = read_start_pose(text, m.robot);
+    return s;
+  }
+  fail("--start " + excerpt(text) + ": not a start (standing, face-up, face-down, pose:N or a pose file FILE.json)",
+       exit_usage);
+}
+
+analysis::SimCheckOptions sim_check_options(const SimCheckCmdOptions& o, double rate, double torque_window,
+                                            const SimMotion& m) {
+  analysis::SimCheckOptions so;
+  so.start = parse_sim_start(o.start, m);
+  so.rate = rate;
+  so.time_scale = o.scale;
+  so.settle = o.settle;
+  so.max_tracking = o.max_tracking;
+  so.max_slip = o.max_slip;
+  so.end_tolerance = o.end_tolerance;
+  so.torque_window = torque_window;
+  return so;
+}
+
+namespace {
+
+double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
+
+nlohmann::json null_or(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json pose_json(int pose) { return pose >= 0 ? nlohmann::json(pose + 1) : nlohmann::json(nullptr); }
+
+nlohmann::json report_json(const analysis::SimReport& r, const SimMotion& m, const analysis::SimCheckOptions& so) {
+  auto joints = nlohmann::json::array();
+  for (const auto& j : r.joints)
+    joints.push_back({{"name", j.name},
+                      {"peak_error", j.peak_error},
+                      {"peak_error_time", j.peak_error_time},
+                      {"rms_error", j.rms_error},
+                      {"peak_torque", j.peak_torque},
+                      {"peak_torque_time", j.peak_torque_time},
+                      {"rms_torque", j.rms_torque},
+                      {"saturated", j.saturated},
+                      {"effort", j.effort},
+                      {"stall", j.stall},
+                      {"nominal", j.nominal},
+                      {"end_error", j.end_error}});
+  auto feet = nlohmann::json::array();
+  for (const auto& f : r.feet)
+    feet.push_back({{"name", f.name}, {"slip", f.slip}, {"peak_slip_speed", f.peak_slip_speed}, {"loaded", f.loaded}});
+  auto findings = nlohmann::json::array();
+  for (const auto& f : r.findings)
+    findings.push_back({{"kind", f.kind},
+                        {"pose", pose_json(f.pose)},
+                        {"time", f.time},
+                        {"subject", f.subject},
+                        {"value", null_or(f.value)},
+                        {"limit", null_or(f.limit)},
+                        {"unit", f.unit},
+                        {"message", f.message}});
+  return {{"robot", m.robot.name},
+          {"poses", m.motion.poses.size()},
+          {"start", r.start},
+          {"rate", so.rate},
+          {"planned", r.planned},
+          {"played", r.played},
+          {"simulated", r.simulated},
+          {"cycles", r.cycles},
+          {"completed", r.completed},
+          {"fell", r.fell},
+          {"fall_time", r.fell ? nlohmann::json(r.fall_time) : nlohmann::json(nullptr)},
+          {"fall_pose", r.fell ? pose_json(r.fall_pose) : nlohmann::json(nullptr)},
+          {"started_upright", r.started_upright},
+          {"ended_upright", r.ended_upright},
+          {"torso", {{"height", r.torso_height}, {"roll", r.roll}, {"pitch", r.pitch}, {"yaw", r.yaw}}},
+          {"end_error", r.end_error},
+          {"end_joint", r.end_joint},
+          {"joints", joints},
+          {"feet", feet},
+          {"thresholds",
+           {{"max_tracking", so.max_tracking},
+            {"max_slip", so.max_slip},
+            {"end_tolerance", so.end_tolerance},
+            {"torque_window", so.torque_window}}},
+          {"findings", findings},
+          {"warnings", to_json(m.warnings, false)}};
+}
+
+void print_table(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> width(rows.front().size(), 0);
+  for (const auto& r : rows)
+    for (std::size_t c = 0; c < r.size(); ++c) width[c] = std::max(width[c], r[c].size());
+  for (const auto& r : rows) {
+    std::string line;
+    for (std::size_t c = 0; c < r.size(); ++c) line += (c == 0 ? pad(r[c], width[c]) : pad_left(r[c], width[c])) + "  ";
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    std::cout << line << "\n";
+  }
+}
+
+void print_report(const analysis::SimReport& r, const SimMotion& m, const std::string& file) {
+  print_warnings(m.warnings, file);
+  const double speed = r.wall > 0 ? r.simulated / r.wall : 0;
+  std::cout << file << " on " << m.robot.name << " (MuJoCo), starting " << r.start << ": played "
+            << format_fixed(r.played, 2) << " s (planned " << format_fixed(r.planned, 2) << " s), "
+            << format_fixed(r.simulated, 2) << " s simulated in " << format_fixed(r.wall, 2) << " s ("
+            << format_fixed(speed, 0) << "x real time)\n";
+  if (r.fell)
+    std::cout << "FELL at " << format_fixed(r.fall_time, 2) << " s"
+              << (r.fall_pose >= 0 ? " in pose " + std::to_string(r.fall_pose + 1) : std::string(" after the motion")) << "\n";
+  else
+    std::cout << (r.started_upright ? "stayed up" : (r.ended_upright ? "got up" : "did not fall (lying)")) << "\n";
+  std::cout << "torso at the end: " << format_fixed(r.torso_height, 3) << " m high, roll " << format_fixed(degrees(r.roll), 1)
+            << " deg, pitch " << format_fixed(degrees(r.pitch), 1) << " deg, yaw " << format_fixed(degrees(r.yaw), 1)
+            << " deg; " << (r.ended_upright ? "upright" : "down") << "\n";
+  std::cout << "end pose: within " << format_fixed(r.end_error, 3) << " rad"
+            << (r.end_joint.empty() ? "" : " (furthest: " + r.end_joint + ")") << "\n\n";
+  std::vector<std::vector<std::string>> rows = {
+      {"JOINT", "TRACK PEAK", "AT", "RMS", "TORQUE PEAK", "AT", "RMS", "AT LIMIT", "LIMIT", "STALL", "NOMINAL"}};
+  auto torque = [](double v) { return v > 0 ? format_fixed(v, 2) : std::string("-"); };
+  for (const auto& j : r.joints)
+    rows.push_back({j.name, format_fixed(j.peak_error, 3), format_fixed(j.peak_error_time, 2), format_fixed(j.rms_error, 3),
+                    format_fixed(j.peak_torque, 2), format_fixed(j.peak_torque_time, 2), format_fixed(j.rms_torque, 2),
+                    format_fixed(j.saturated * 100, 0) + " %", torque(j.effort), torque(j.stall), torque(j.nominal)});
+  print_table(rows);
+  std::cout << "(tracking in rad: commanded - measured; torques in N m: the servo's force; AT LIMIT: share of the "
+               "cycles at the servo's force limit LIMIT)\n\n";
+  std::vector<std::vector<std::string>> feet = {{"FOOT", "SLIP", "PEAK SPEED", "LOADED"}};
+  for (const auto& f : r.feet)
+    feet.push_back({f.name, format_fixed(f.slip * 1000, 1) + " mm", format_fixed(f.peak_slip_speed, 3) + " m/s",
+                    format_fixed(f.loaded * 100, 0) + " %"});
+  print_table(feet);
+  std::cout << "\n";
+  for (const auto& f : r.findings) std::cout << file << ": " << f.kind << ": " << f.message << "\n";
+  if (r.findings.empty())
+    std::cout << file << ": no findings in simulation\n";
+  else
+    std::cout << file << ": " << r.findings.size() << " finding" << (r.findings.size() > 1 ? "s" : "") << " in simulation\n";
+}
+
+}  // namespace
+
+int run_sim_check(const SimCheckCmdOptions& o, const SimCheckInput& in) {
+  const SimMotion m = load_sim_motion(in.file, in.robot, in.from);
+  SimCheckCmdOptions opts = o;
+  if (!in.start_pose.empty()) {
+    if (o.start != "standing") fail("--start-pose and --start both say where the robot starts; give one", exit_usage);
+    opts.start = in.start_pose;
+  }
+  const analysis::SimCheckOptions so = sim_check_options(opts, in.rate, in.torque_window, m);
+  std::string error;
+  const auto body = body::BodyModel::load(m.robot, &error);
+  if (!body) fail("robot '" + m.robot.name + "': " + error);
+  const analysis::SimReport r = analysis::simulate(m.motion, body, so);
+  if (!r.error.empty()) fail(in.file + ": not simulated: " + r.error);
+  if (in.json)
+    std::cout << report_json(r, m, so).dump(2) << "\n";
+  else
+    print_report(r, m, in.file);
+  return r.findings.empty() ? exit_ok : exit_findings;
+}
+
+#endif
+
+}  // namespace kme::cli

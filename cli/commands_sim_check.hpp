@@ -1,0 +1,53 @@
+// kme check --sim (commands_sim_check.cpp) and kme robust (commands_robust.cpp): a motion played on
+// the robot's MuJoCo model as kme-server plays it. What both share: the motion and its robot, the
+// start (--start), the thresholds.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "cli_common.hpp"
+#include "kme/motion.hpp"
+
+#ifdef KME_HAVE_ANALYSIS
+#include "kme/analysis/sim_check.hpp"
+#endif
+
+namespace kme::cli {
+
+// the options of `kme check --sim` (also kme robust's)
+struct SimCheckCmdOptions {
+  bool sim = false;
+  std::string start = "standing";  // standing | face-up | face-down | pose:N | FILE.json
+  double settle = 1.0, scale = 1.0;
+  double max_tracking = 0.25, max_slip = 0.05, end_tolerance = 0.1;
+};
+
+// adds --sim, --start, --settle, --scale, --max-tracking, --max-slip, --end-tolerance to `check`;
+// `with_flag` false (kme robust): all but --sim
+void add_sim_check_options(CLI::App* sub, SimCheckCmdOptions& o, bool with_flag);
+
+// what kme check passes on when --sim is given
+struct SimCheckInput {
+  std::string file, robot, from;
+  bool json = false;
+  double rate = 100, torque_window = 5.0;
+  std::string start_pose;  // kme check --start-pose: standing at it (as --start FILE)
+};
+int run_sim_check(const SimCheckCmdOptions& o, const SimCheckInput& in);
+
+#ifdef KME_HAVE_ANALYSIS
+// the motion and its robot, or a failure naming the file
+struct SimMotion {
+  Motion motion;
+  RobotDescription robot;
+  Diagnostics warnings;
+};
+SimMotion load_sim_motion(const std::string& file, const std::string& robot, const std::string& from);
+// --start for this motion: standing, face-up, face-down, pose:N (1-based), or a pose file
+analysis::SimStart parse_sim_start(const std::string& text, const SimMotion& m);
+analysis::SimCheckOptions sim_check_options(const SimCheckCmdOptions& o, double rate, double torque_window,
+                                            const SimMotion& m);
+#endif
+
+}  // namespace kme::cli
