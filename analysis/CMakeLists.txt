@@ -11,6 +11,7 @@ add_library(kme_analysis STATIC
   src/analysis.cpp
   src/fix.cpp
   src/sim_check.cpp
+  src/robust.cpp
 )
 add_library(kme::analysis ALIAS kme_analysis)
 target_include_directories(kme_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

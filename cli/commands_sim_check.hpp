@@ -36,6 +36,9 @@ struct SimCheckInput {
 };
 int run_sim_check(const SimCheckCmdOptions& o, const SimCheckInput& in);
 
+// kme robust (commands_robust.cpp)
+void add_robust_command(CLI::App& app, std::vector<Command>& commands);
+
 #ifdef KME_HAVE_ANALYSIS
 // the motion and its robot, or a failure naming the file
 struct SimMotion {

@@ -8,6 +8,7 @@
 #include "commands_servo.hpp"
 #include "commands_sample.hpp"
 #include "commands_sim.hpp"
+#include "commands_sim_check.hpp"
 
 #ifndef KME_VERSION
 #define KME_VERSION "0.1.0"
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
   add_server_commands(app, commands);
   add_servo_commands(app, commands);
   add_sim_commands(app, commands);
+  add_robust_command(app, commands);  // kme robust: commands_robust.cpp
   add_body_commands(app, commands);
   add_model_commands(app, commands);
 

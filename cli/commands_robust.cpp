@@ -1,0 +1,191 @@
+// kme robust FILE --trials N --seed S [--jobs J]: the physics check on N randomized robots in
+// parallel (kme::analysis::run_trials); the success rate, where failures start, the weakest
+// parameters. Deterministic for a seed whatever --jobs. docs/safety.md "Robustness".
+#include <iostream>
+#include <memory>
+
+#include "commands_sim_check.hpp"
+#include "kme/numbers.hpp"
+
+#ifdef KME_HAVE_ANALYSIS
+#include "kme/analysis/robust.hpp"
+#include "kme/body/model.hpp"
+#endif
+
+namespace kme::cli {
+
+namespace {
+
+struct RobustCmdOptions {
+  std::string file, robot, from;
+  int trials = 20, jobs = 0;
+  std::uint64_t seed = 1;
+  double rate = 100, min_success = 1.0;
+  bool json = false, verbose = false;
+  SimCheckCmdOptions sim;
+  // percent, ms, rad as on the command line
+  double mass = 10, com = 5, friction = 20, strength = 10, damping = 20, latency_ms = 20;
+  double noise = 0.002, imu_noise = 0.02, jitter = 0.02;
+};
+
+#ifdef KME_HAVE_ANALYSIS
+
+std::string pose_name(int pose) { return pose >= 0 ? "pose " + std::to_string(pose + 1) : "after the motion"; }
+
+nlohmann::json pose_json(int pose) { return pose >= 0 ? nlohmann::json(pose + 1) : nlohmann::json(nullptr); }
+
+nlohmann::json report_json(const analysis::RobustReport& r, const RobustCmdOptions& o, const analysis::RobustRanges& g,
+                           const SimMotion& m, const std::string& start) {
+  auto poses = nlohmann::json::array();
+  for (const auto& f : r.failure_poses) poses.push_back({{"pose", pose_json(f.pose)}, {"kind", f.kind}, {"count", f.count}});
+  auto params = nlohmann::json::array();
+  for (const auto& e : r.parameters)
+    params.push_back({{"name", e.name},
+                      {"worst_third", e.worst_third},
+                      {"worst_failure_rate", e.worst_failure_rate},
+                      {"rest_failure_rate", e.rest_failure_rate},
+                      {"low", e.low},
+                      {"high", e.high}});
+  auto trials = nlohmann::json::array();
+  const auto& names = analysis::trial_parameter_names();
+  for (const auto& t : r.results) {
+    nlohmann::json p = nlohmann::json::object();
+    const auto values = analysis::trial_parameter_values(t.parameters);
+    for (std::size_t k = 0; k < names.size(); ++k) p[names[k]] = values[k];
+    trials.push_back({{"trial", t.trial + 1},
+                      {"success", t.success},
+                      {"fell", t.fell},
+                      {"fall_time", t.fell ? nlohmann::json(t.fall_time) : nlohmann::json(nullptr)},
+                      {"fall_pose", t.fell ? pose_json(t.fall_pose) : nlohmann::json(nullptr)},
+                      {"completed", t.completed},
+                      {"end_error", t.end_error},
+                      {"parameters", p}});
+  }
+  return {{"robot", m.robot.name},
+          {"start", start},
+          {"seed", o.seed},
+          {"trials", r.trials},
+          {"successes", r.successes},
+          {"success_rate", r.success_rate},
+          {"ranges",
+           {{"mass", g.mass},
+            {"com", g.com},
+            {"friction", g.friction},
+            {"strength", g.strength},
+            {"damping", g.damping},
+            {"latency", g.latency},
+            {"position_noise", g.position_noise},
+            {"imu_noise", g.imu_noise},
+            {"jitter", g.jitter}}},
+          {"end_tolerance", o.sim.end_tolerance},
+          {"failure_poses", poses},
+          {"parameters", params},
+          {"results", trials}};
+}
+
+int run_robust(const RobustCmdOptions& o) {
+  const SimMotion m = load_sim_motion(o.file, o.robot, o.from);
+  analysis::RobustOptions ro;
+  ro.trials = o.trials;
+  ro.seed = o.seed;
+  ro.jobs = o.jobs;
+  ro.check = sim_check_options(o.sim, o.rate, 5.0, m);
+  analysis::RobustRanges& g = ro.ranges;
+  g.mass = o.mass / 100;
+  g.com = o.com / 100;
+  g.friction = o.friction / 100;
+  g.strength = o.strength / 100;
+  g.damping = o.damping / 100;
+  g.latency = o.latency_ms / 1000;
+  g.position_noise = o.noise;
+  g.imu_noise = o.imu_noise;
+  g.jitter = o.jitter;
+  std::string error;
+  const auto body = body::BodyModel::load(m.robot, &error);
+  if (!body) fail("robot '" + m.robot.name + "': " + error);
+  const analysis::RobustReport r = analysis::run_trials(m.motion, body, ro);
+  if (!r.error.empty()) fail(o.file + ": not simulated: " + r.error);
+  const std::string start = o.sim.start;
+  if (o.json) {
+    std::cout << report_json(r, o, g, m, start).dump(2) << "\n";
+  } else {
+    print_warnings(m.warnings, o.file);
+    std::cout << o.file << " on " << m.robot.name << ", " << r.trials << " randomized trials (seed " << o.seed
+              << ", starting " << start << "): " << r.successes << " succeeded ("
+              << format_fixed(100 * r.success_rate, 0) << " %) in " << format_fixed(r.wall, 1) << " s on " << r.jobs
+              << " thread" << (r.jobs > 1 ? "s" : "") << "\n";
+    std::cout << "ranges: mass +-" << human_number(o.mass) << " %, CoM +-" << human_number(o.com) << " % of the link, friction +-"
+              << human_number(o.friction) << " %, servo strength +-" << human_number(o.strength) << " %, damping +-"
+              << human_number(o.damping) << " %, latency 0-" << human_number(o.latency_ms) << " ms, noise 0-"
+              << human_number(o.noise) << " rad, start jitter +-" << human_number(o.jitter) << " rad\n";
+    if (!r.failure_poses.empty()) {
+      std::cout << "\nfailures start:\n";
+      for (const auto& f : r.failure_poses)
+        std::cout << "  " << pad_left(std::to_string(f.count), 4) << "  "
+                  << (f.kind == "fall" ? "fell in " + pose_name(f.pose) : std::string("did not end at the last pose")) << "\n";
+      std::cout << "\nweakest parameters (failure rate in the worst third of the trials vs the rest):\n";
+      for (const auto& e : r.parameters)
+        std::cout << "  " << pad(e.name, 9) << " " << pad(e.worst_third, 6) << " (" << format_double(e.low) << " .. "
+                  << format_double(e.high) << "): " << format_fixed(100 * e.worst_failure_rate, 0) << " % vs "
+                  << format_fixed(100 * e.rest_failure_rate, 0) << " %\n";
+    }
+    if (o.verbose) {
+      std::cout << "\nTRIAL  RESULT\n";
+      for (const auto& t : r.results)
+        std::cout << pad_left(std::to_string(t.trial + 1), 5) << "  "
+                  << (t.success ? std::string("ok")
+                                : t.fell ? "fell at " + format_fixed(t.fall_time, 2) + " s in " + pose_name(t.fall_pose)
+                                         : "ended " + format_fixed(t.end_error, 3) + " rad from the last pose")
+                  << "\n";
+    }
+  }
+  return r.success_rate + 1e-12 >= o.min_success ? exit_ok : exit_findings;
+}
+
+#else
+
+int run_robust(const RobustCmdOptions&) { fail("kme robust needs the simulator: this kme was built without MuJoCo"); }
+
+#endif
+
+}  // namespace
+
+void add_robust_command(CLI::App& app, std::vector<Command>& commands) {
+  auto o = std::make_shared<RobustCmdOptions>();
+  auto* sub = app.add_subcommand("robust", "does a motion survive a robot that is not quite the model? the physics check "
+                                           "on N randomized robots, in parallel");
+  sub->add_option("FILE", o->file, "motion file (.kme, .kmotion, .csv)")->required();
+  sub->add_option("--robot", o->robot, "robot: a bundled name (see 'kme robots') or a robot description file")
+      ->option_text("NAME|FILE");
+  sub->add_option("--from", o->from, "input format kme|kmotion|csv (default: by the input's extension)")
+      ->check(format_validator())
+      ->option_text("FORMAT");
+  sub->add_option("--trials", o->trials, "number of randomized trials (default 20)")->check(CLI::Range(1, 100000))->option_text("N");
+  sub->add_option("--seed", o->seed, "seed: the same seed gives the same report, whatever --jobs (default 1)")->option_text("S");
+  sub->add_option("--jobs", o->jobs, "threads (default: every core)")->check(CLI::Range(1, 1024))->option_text("J");
+  sub->add_option("--rate", o->rate, "control rate in Hz (default 100, kme-server's)")->check(CLI::Range(1.0, 10000.0))->option_text("HZ");
+  sub->add_option("--min-success", o->min_success, "exit 3 when fewer trials than this share succeed (default 1: any failure)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->option_text("RATE");
+  sub->add_option("--mass", o->mass, "each link's mass and inertia +- PCT % (default 10)")->check(CLI::Range(0.0, 90.0))->option_text("PCT");
+  sub->add_option("--com", o->com, "each link's centre of mass +- PCT % of its size, per axis (default 5)")->check(CLI::Range(0.0, 100.0))->option_text("PCT");
+  sub->add_option("--friction", o->friction, "friction +- PCT % (default 20)")->check(CLI::Range(0.0, 90.0))->option_text("PCT");
+  sub->add_option("--strength", o->strength, "each servo's gain and force limit +- PCT % (default 10)")->check(CLI::Range(0.0, 90.0))->option_text("PCT");
+  sub->add_option("--damping", o->damping, "each joint's damping +- PCT % (default 20)")->check(CLI::Range(0.0, 90.0))->option_text("PCT");
+  sub->add_option("--latency", o->latency_ms, "command latency 0..MS ms, in whole control cycles (default 20)")->check(CLI::Range(0.0, 1000.0))->option_text("MS");
+  sub->add_option("--noise", o->noise, "joint angle noise, standard deviation 0..RAD (default 0.002)")->check(CLI::Range(0.0, 1.0))->option_text("RAD");
+  sub->add_option("--imu-noise", o->imu_noise, "IMU noise, standard deviation 0..X (default 0.02)")->check(CLI::Range(0.0, 10.0))->option_text("X");
+  sub->add_option("--jitter", o->jitter, "each joint of the start pose +- RAD (default 0.02)")->check(CLI::Range(0.0, 1.0))->option_text("RAD");
+  add_sim_check_options(sub, o->sim, false);
+  sub->add_flag("-v,--verbose", o->verbose, "list every trial");
+  sub->add_flag("--json", o->json,
+                "print JSON: robot, start, seed, trials, successes, success_rate, ranges, end_tolerance, failure_poses "
+                "(pose, kind, count), parameters (name, worst_third, worst_failure_rate, rest_failure_rate, low, high), "
+                "results (per trial)");
+  sub->footer("A trial succeeds when the robot did not fall and ended within --end-tolerance of the last pose.\n"
+              "Exit status: 0 every trial succeeded (or --min-success was met), 3 not, 1 the file could not be read, "
+              "2 usage error. Ranges: docs/safety.md.");
+  commands.push_back({sub, [o] { return run_robust(*o); }});
+}
+
+}  // namespace kme::cli

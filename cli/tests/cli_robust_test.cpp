@@ -1,0 +1,135 @@
+// kme robust: the built kme program runs randomized trials of motions written here on the
+// simulated Nao (nao-rc): the same seed gives the same JSON with --jobs 1 and 2; a gentle motion
+// survives small ranges; a falling one fails with exit 3.
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "kme/testing/process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using ::testing::HasSubstr;
+
+const std::vector<std::string> kJoints = {
+    "HeadYaw",      "HeadPitch",    "LShoulderPitch", "LShoulderRoll", "LElbowYaw",      "LElbowRoll",
+    "LHipYawPitch", "LHipRoll",     "LHipPitch",      "LKneePitch",    "LAnklePitch",    "LAnkleRoll",
+    "RHipYawPitch", "RHipRoll",     "RHipPitch",      "RKneePitch",    "RAnklePitch",    "RAnkleRoll",
+    "RShoulderPitch", "RShoulderRoll", "RElbowYaw",   "RElbowRoll"};
+const std::vector<double> kRest = {0, 0, 1.4, 0.2, -1.2, -0.5, 0, 0, -0.45, 0.9, -0.45, 0,
+                                   0, 0, -0.45, 0.9, -0.45, 0, 1.4, -0.2, 1.2, 0.5};
+
+std::vector<double> rest_with(std::initializer_list<std::pair<const char*, double>> set) {
+  auto v = kRest;
+  for (const auto& [name, value] : set)
+    v[static_cast<std::size_t>(std::find(kJoints.begin(), kJoints.end(), name) - kJoints.begin())] = value;
+  return v;
+}
+
+class CliRobust : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("kme_cli_robust_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string motion(const std::string& name, const std::vector<std::pair<double, std::vector<double>>>& poses) const {
+    json doc = {{"format", "kme-motion"}, {"version", 2}, {"robot", "nao-rc"}, {"joints", kJoints}};
+    json list = json::array();
+    for (const auto& [time, values] : poses)
+      list.push_back({{"time", time}, {"interpolation", "minimum-jerk"}, {"values", values}});
+    doc["poses"] = list;
+    kme::testing::spit(dir_ / name, doc.dump(1));
+    return (dir_ / name).string();
+  }
+  kme::testing::ProgramRun kme(const std::vector<std::string>& args) const {
+    std::string error;
+    auto run = kme::testing::finish_program(kme::testing::spawn_program(KME_EXE, args, dir_, "run", &error), dir_, "run");
+    if (!error.empty()) ADD_FAILURE() << error;
+    return run;
+  }
+  json parse(const std::string& text) const {
+    try {
+      return json::parse(text);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not JSON: " << e.what() << "\n" << text;
+      return {};
+    }
+  }
+  fs::path dir_;
+};
+
+const auto kWave = rest_with({{"RShoulderPitch", -0.5}, {"RShoulderRoll", -0.5}});
+
+TEST_F(CliRobust, SameSeedSameJsonWithOneOrTwoJobs) {
+  const auto file = motion("wave.kmotion", {{0.5, kRest}, {0.6, kWave}, {0.6, kRest}});
+  const std::vector<std::string> args = {"robust", "--json", "--trials", "4", "--seed", "11", "--settle", "0.3", file};
+  auto one_args = args, two_args = args;
+  one_args.insert(one_args.end(), {"--jobs", "1"});
+  two_args.insert(two_args.end(), {"--jobs", "2"});
+  const auto one = kme(one_args), two = kme(two_args);
+  ASSERT_EQ(one.code, 0) << one.err << one.out;
+  ASSERT_EQ(two.code, 0) << two.err;
+  EXPECT_EQ(one.out, two.out);  // byte for byte
+  const json doc = parse(one.out);
+  EXPECT_EQ(doc["trials"], 4);
+  EXPECT_EQ(doc["successes"], 4);
+  EXPECT_EQ(doc["success_rate"], 1.0);
+  EXPECT_EQ(doc["seed"], 11);
+  ASSERT_EQ(doc["results"].size(), 4u);
+  EXPECT_EQ(doc["results"][0]["trial"], 1);
+  EXPECT_TRUE(doc["results"][0]["parameters"].contains("friction"));
+  EXPECT_NEAR(doc["ranges"]["mass"].get<double>(), 0.10, 1e-12);
+  // another seed, other robots
+  auto other = kme({"robust", "--json", "--trials", "4", "--seed", "12", "--settle", "0.3", file});
+  ASSERT_EQ(other.code, 0) << other.err;
+  EXPECT_NE(parse(other.out)["results"], doc["results"]);
+}
+
+TEST_F(CliRobust, AFallingBowFailsWithExit3) {
+  const auto bowed = rest_with({{"LHipPitch", -1.5}, {"RHipPitch", -1.5}, {"LKneePitch", 0}, {"RKneePitch", 0},
+                                {"LAnklePitch", -0.6}, {"RAnklePitch", -0.6}});
+  const auto file = motion("bow.kmotion", {{0.5, kRest}, {0.3, bowed}, {1.5, bowed}});
+  auto r = kme({"robust", "--json", "--trials", "3", "--seed", "5", file});
+  ASSERT_EQ(r.code, 3) << r.err << r.out;
+  const json doc = parse(r.out);
+  EXPECT_EQ(doc["successes"], 0);
+  EXPECT_EQ(doc["success_rate"], 0.0);
+  ASSERT_FALSE(doc["failure_poses"].empty());
+  EXPECT_EQ(doc["failure_poses"][0]["kind"], "fall");
+  r = kme({"robust", "--trials", "3", "--seed", "5", "--min-success", "0", file});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("0 succeeded (0 %)"));
+  EXPECT_THAT(r.out, HasSubstr("failures start:"));
+  EXPECT_THAT(r.out, HasSubstr("fell in pose"));
+}
+
+TEST_F(CliRobust, RangesAreOptions) {
+  const auto file = motion("wave.kmotion", {{0.5, kRest}, {0.6, kWave}});
+  auto r = kme({"robust", "--json", "--trials", "2", "--mass", "0", "--com", "0", "--friction", "0", "--strength", "0",
+                "--damping", "0", "--latency", "0", "--noise", "0", "--imu-noise", "0", "--jitter", "0", "--settle", "0.2",
+                file});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json doc = parse(r.out);
+  // nothing varied: both trials are the model itself
+  EXPECT_EQ(doc["results"][0]["end_error"], doc["results"][1]["end_error"]);
+  EXPECT_TRUE(doc["parameters"].empty());
+  r = kme({"robust", "--trials", "0", file});
+  EXPECT_EQ(r.code, 2);
+}
+
+}  // namespace
