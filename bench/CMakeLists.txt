@@ -107,3 +107,16 @@ if(TARGET kme_analysis)
     COMMENT "running bench_analysis, updating docs/benchmarks.md"
     USES_TERMINAL)
 endif()
+
+# bench_sim_check: kme check --sim's simulated seconds per wall second against bare mj_step on the
+# same model, and kme robust --trials 100 with 1 thread and every core; `--target bench-sim-check`
+if(TARGET kme_analysis)
+  add_executable(bench_sim_check bench_sim_check.cpp)
+  target_link_libraries(bench_sim_check PRIVATE kme::analysis kme::sim kme_bench_report)
+  add_custom_target(bench-sim-check
+    COMMAND bench_sim_check --motion ${CMAKE_SOURCE_DIR}/data/motions/bow.kmotion --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+    DEPENDS bench_sim_check
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    COMMENT "running bench_sim_check, updating docs/benchmarks.md"
+    USES_TERMINAL)
+endif()
