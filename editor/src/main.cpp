@@ -13,6 +13,9 @@
 #if KME_HAVE_BODY_VIEW
 #include "body_view/body_dock.hpp"
 #endif
+#if KME_HAVE_SIM_CHECK
+#include "sim_check/sim_check_dock.hpp"
+#endif
 
 int main(int argc, char** argv) {
   QApplication app(argc, argv);
@@ -42,6 +45,9 @@ int main(int argc, char** argv) {
   kme::editor::MainWindow window;
 #if KME_HAVE_BODY_VIEW
   kme::editor::installBodyView(&window);
+#endif
+#if KME_HAVE_SIM_CHECK
+  kme::editor::installSimCheck(&window);
 #endif
   auto* files = window.files();
   if (parser.isSet(robot)) files->chooseRobot(parser.value(robot));

@@ -1,0 +1,212 @@
+#include "sim_check/sim_check_dock.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <QAction>
+#include <QComboBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMenu>
+#include <QMenuBar>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QThread>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include "document.hpp"
+#include "kme/analysis/sim_check.hpp"
+#include "kme/body/model.hpp"
+#include "main_window.hpp"
+
+namespace kme::editor {
+namespace {
+
+QString fixed(double v, int digits) { return QString::number(v, 'f', digits); }
+double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
+QString poseText(int pose) { return pose >= 0 ? QString::number(pose + 1) : QStringLiteral("-"); }
+
+QTableWidget* table(const QStringList& headers) {
+  auto* t = new QTableWidget(0, static_cast<int>(headers.size()));
+  t->setHorizontalHeaderLabels(headers);
+  t->verticalHeader()->hide();
+  t->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  t->setSelectionBehavior(QAbstractItemView::SelectRows);
+  t->setSelectionMode(QAbstractItemView::SingleSelection);
+  t->horizontalHeader()->setStretchLastSection(true);
+  return t;
+}
+
+void setRow(QTableWidget* t, int row, const QStringList& cells) {
+  for (int c = 0; c < cells.size(); ++c) {
+    auto* item = new QTableWidgetItem(cells[c]);
+    if (c > 0) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    t->setItem(row, c, item);
+  }
+}
+
+}  // namespace
+
+SimCheckDock::SimCheckDock(MainWindow* window) : QDockWidget(QStringLiteral("Simulation check"), window), window_(window) {
+  setObjectName(QStringLiteral("simCheckDock"));
+  check_ = new QAction(QStringLiteral("Check in &simulation"), this);
+  check_->setObjectName(QStringLiteral("actionCheckInSimulation"));
+  check_->setShortcut(QKeySequence(QStringLiteral("F6")));
+  check_->setToolTip(QStringLiteral("Play the motion on the robot's physics model as kme-server would (kme check --sim) "
+                                    "and show what happened"));
+  connect(check_, &QAction::triggered, this, &SimCheckDock::check);
+
+  start_ = new QComboBox;
+  start_->addItem(QStringLiteral("Standing"));
+  start_->addItem(QStringLiteral("Face up"));
+  start_->addItem(QStringLiteral("Face down"));
+  start_->addItem(QStringLiteral("Standing at the selected pose"));
+  start_->setToolTip(QStringLiteral("where the robot is when the motion starts"));
+  auto* run = new QToolButton;
+  run->setDefaultAction(check_);
+  run->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  summary_ = new QLabel(QStringLiteral("Not checked yet: press Check in simulation (F6)."));
+  summary_->setWordWrap(true);
+  summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  findings_ = table({QStringLiteral("Finding"), QStringLiteral("Pose"), QStringLiteral("Time s"), QStringLiteral("What")});
+  joints_ = table({QStringLiteral("Joint"), QStringLiteral("Track peak rad"), QStringLiteral("at s"),
+                   QStringLiteral("Torque peak N m"), QStringLiteral("RMS N m"), QStringLiteral("At limit")});
+  // a finding's pose becomes the current one in the pose table
+  connect(findings_, &QTableWidget::cellClicked, this, [this](int row, int) {
+    if (!report_ || row < 0 || row >= static_cast<int>(report_->findings.size())) return;
+    const int pose = report_->findings[static_cast<std::size_t>(row)].pose;
+    if (pose >= 0 && pose < static_cast<int>(window_->document()->motion().poses.size()))
+      window_->document()->setCurrentRow(pose);
+  });
+
+  auto* body = new QWidget;
+  auto* layout = new QVBoxLayout(body);
+  auto* top = new QHBoxLayout;
+  top->addWidget(new QLabel(QStringLiteral("Start:")));
+  top->addWidget(start_, 1);
+  top->addWidget(run);
+  layout->addLayout(top);
+  layout->addWidget(summary_);
+  layout->addWidget(findings_, 1);
+  layout->addWidget(joints_, 2);
+  setWidget(body);
+}
+
+SimCheckDock::~SimCheckDock() {
+  if (thread_) thread_->wait();  // a check takes a few seconds at most
+}
+
+void SimCheckDock::check() {
+  if (thread_) return;  // one at a time
+  const Document* doc = window_->document();
+  const kme::Motion motion = doc->motion();
+  const kme::RobotDescription robot = doc->robot();
+  if (motion.poses.empty()) {
+    summary_->setText(QStringLiteral("No poses to check."));
+    return;
+  }
+  if (robot.model_file.empty()) {
+    summary_->setText(QStringLiteral("Robot %1 has no physics model (<model> in its description): nothing to simulate.")
+                          .arg(QString::fromStdString(robot.name)));
+    return;
+  }
+  analysis::SimCheckOptions options;
+  const int start = start_->currentIndex();
+  if (start == 1) options.start.kind = analysis::SimStart::Kind::face_up;
+  if (start == 2) options.start.kind = analysis::SimStart::Kind::face_down;
+  if (start == 3) {
+    const int row = std::clamp(doc->currentRow(), 0, static_cast<int>(motion.poses.size()) - 1);
+    options.start.pose = robot.rest_pose();
+    const auto& values = motion.poses[static_cast<std::size_t>(row)].values;
+    for (std::size_t j = 0; j < options.start.pose.size() && j < values.size(); ++j)
+      if (values[j]) options.start.pose[j] = *values[j];
+  }
+  auto result = std::make_shared<analysis::SimReport>();
+  // the worker: loads the model and simulates; nothing of the window is touched there
+  thread_ = QThread::create([motion, robot, options, result] {
+    std::string error;
+    const auto body = body::BodyModel::load(robot, &error);
+    if (!body) {
+      result->error = error;
+      return;
+    }
+    *result = analysis::simulate(motion, body, options);
+  });
+  const QString name = QString::fromStdString(robot.name);
+  connect(thread_, &QThread::finished, this, [this, result, name] {
+    thread_->deleteLater();
+    thread_ = nullptr;
+    check_->setEnabled(true);
+    show(result, name);
+  });
+  check_->setEnabled(false);
+  summary_->setText(QStringLiteral("Simulating %1 poses on %2…").arg(motion.poses.size()).arg(name));
+  thread_->start();
+}
+
+void SimCheckDock::show(std::shared_ptr<analysis::SimReport> report, const QString& robot) {
+  report_ = std::move(report);
+  const analysis::SimReport& r = *report_;
+  findings_->setRowCount(0);
+  joints_->setRowCount(0);
+  if (!r.error.empty()) {
+    summary_->setText(QStringLiteral("Not simulated: %1").arg(QString::fromStdString(r.error)));
+    emit checked();
+    return;
+  }
+  QString what;
+  if (r.fell)
+    what = QStringLiteral("<b style='color:#c0392b'>FELL</b> at %1 s%2")
+               .arg(fixed(r.fall_time, 2),
+                    r.fall_pose >= 0 ? QStringLiteral(" in pose %1").arg(r.fall_pose + 1) : QStringLiteral(" after the motion"));
+  else
+    what = r.started_upright ? QStringLiteral("<b style='color:#27ae60'>Stayed up</b>")
+                             : (r.ended_upright ? QStringLiteral("<b>Got up</b>") : QStringLiteral("<b>Did not fall</b> (lying)"));
+  summary_->setText(
+      QStringLiteral("%1 — %2, starting %3; %4 s simulated in %5 s.<br>Torso at the end: %6 m, roll %7°, pitch %8°; "
+                     "end pose within %9 rad. %10")
+          .arg(what, robot, QString::fromStdString(r.start), fixed(r.simulated, 2), fixed(r.wall, 2), fixed(r.torso_height, 3),
+               fixed(degrees(r.roll), 1), fixed(degrees(r.pitch), 1), fixed(r.end_error, 3))
+          .arg(r.findings.empty() ? QStringLiteral("No findings.")
+                                  : QStringLiteral("%1 finding%2:").arg(r.findings.size()).arg(r.findings.size() > 1 ? "s" : "")));
+  findings_->setRowCount(static_cast<int>(r.findings.size()));
+  for (std::size_t i = 0; i < r.findings.size(); ++i) {
+    const auto& f = r.findings[i];
+    setRow(findings_, static_cast<int>(i),
+           {QString::fromStdString(f.kind), poseText(f.pose), fixed(f.time, 2), QString::fromStdString(f.message)});
+  }
+  joints_->setRowCount(static_cast<int>(r.joints.size()));
+  for (std::size_t j = 0; j < r.joints.size(); ++j) {
+    const auto& s = r.joints[j];
+    setRow(joints_, static_cast<int>(j),
+           {QString::fromStdString(s.name), fixed(s.peak_error, 3), fixed(s.peak_error_time, 2), fixed(s.peak_torque, 2),
+            fixed(s.rms_torque, 2), QStringLiteral("%1 %").arg(fixed(100 * s.saturated, 0))});
+  }
+  joints_->resizeColumnsToContents();
+  emit checked();
+}
+
+SimCheckDock* installSimCheck(MainWindow* window) {
+  auto* dock = new SimCheckDock(window);
+  window->addDockWidget(Qt::RightDockWidgetArea, dock);
+  // the action in the Simulator menu, the dock's toggle in the View menu
+  for (QAction* a : window->menuBar()->actions()) {
+    if (!a->menu()) continue;
+    const QString name = a->text().remove(QLatin1Char('&'));
+    if (name == QLatin1String("Simulator")) {
+      a->menu()->addSeparator();
+      a->menu()->addAction(dock->checkAction());
+    }
+    if (name == QLatin1String("View")) {
+      QAction* toggle = dock->toggleViewAction();
+      toggle->setObjectName(QStringLiteral("actionSimCheckDock"));
+      a->menu()->addAction(toggle);
+    }
+  }
+  window->addAction(dock->checkAction());  // its shortcut works with the menu closed
+  return dock;
+}
+
+}  // namespace kme::editor

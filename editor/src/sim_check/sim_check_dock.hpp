@@ -1,0 +1,64 @@
+// "Check in simulation": the physics check of kme check --sim (kme::analysis::simulate) on the
+// edited motion, run in a worker thread, its report in a dock beside the pose table: fell or not,
+// the end state, the findings (a click selects the finding's pose), tracking and torque per joint.
+// A thin view: the analysis is the library's, the same as the command line's.
+//
+// installSimCheck(window) is all the main window needs: the editor's core knows nothing of
+// MuJoCo, the program links this part when the analysis library is built.
+#pragma once
+
+#include <memory>
+
+#include <QDockWidget>
+
+class QAction;
+class QComboBox;
+class QLabel;
+class QTableWidget;
+class QThread;
+
+namespace kme::analysis {
+struct SimReport;
+}
+
+namespace kme::editor {
+
+class MainWindow;
+
+class SimCheckDock final : public QDockWidget {
+  Q_OBJECT
+ public:
+  explicit SimCheckDock(MainWindow* window);
+  ~SimCheckDock() override;
+
+  QAction* checkAction() const { return check_; }
+  QComboBox* startChoice() const { return start_; }
+  QLabel* summary() const { return summary_; }
+  QTableWidget* findings() const { return findings_; }
+  QTableWidget* joints() const { return joints_; }
+  bool running() const { return thread_ != nullptr; }
+  // the last report (nullptr before the first check ends)
+  const analysis::SimReport* report() const { return report_.get(); }
+
+  // runs the check on the document's motion now (what the action does)
+  void check();
+
+ signals:
+  void checked();  // a report is shown
+
+ private:
+  void show(std::shared_ptr<analysis::SimReport> report, const QString& robot);
+
+  MainWindow* window_;
+  QAction* check_ = nullptr;
+  QComboBox* start_ = nullptr;
+  QLabel* summary_ = nullptr;
+  QTableWidget* findings_ = nullptr;
+  QTableWidget* joints_ = nullptr;
+  QThread* thread_ = nullptr;
+  std::shared_ptr<analysis::SimReport> report_;
+};
+
+SimCheckDock* installSimCheck(MainWindow* window);
+
+}  // namespace kme::editor

@@ -1,0 +1,138 @@
+// editor_sim_check_test: "Check in simulation" in the main window (offscreen): the action runs the
+// physics check of kme check --sim on the edited motion in a worker thread and the dock shows the
+// report; a finding's row selects its pose. On the MuJoCo Nao (nao-rc), a few simulated seconds.
+#include <QAction>
+#include <QApplication>
+#include <QComboBox>
+#include <QLabel>
+#include <QMenuBar>
+#include <QStandardPaths>
+#include <QStyleFactory>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include "document.hpp"
+#include "file_actions.hpp"
+#include "kme/analysis/sim_check.hpp"
+#include "kme/formats/motion_file.hpp"
+#include "main_window.hpp"
+#include "sim_check/sim_check_dock.hpp"
+#include "test_util.hpp"
+
+namespace kme::editor::test {
+namespace {
+
+std::unique_ptr<MainWindow> editor(SimCheckDock** dock) {
+  auto w = std::make_unique<MainWindow>();
+  w->files()->askSave = [](const QString&) { return FileActions::Answer::discard; };
+  *dock = installSimCheck(w.get());
+  return w;
+}
+
+bool checked(SimCheckDock* dock) { return waitFor([dock] { return !dock->running() && dock->report(); }, 60000); }
+
+}  // namespace
+
+class SimCheckDockTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void init() { clearRecoveryDir(); }
+
+  void theActionIsInTheSimulatorMenuAndChecksTheMotion() {
+    SimCheckDock* dock = nullptr;
+    auto w = editor(&dock);
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/bow.kmotion"))));
+    QAction* action = w->findChild<QAction*>(QStringLiteral("actionCheckInSimulation"));
+    QVERIFY(action);
+    bool inMenu = false;
+    for (QAction* m : w->menuBar()->actions())
+      if (m->menu() && m->text().remove(QLatin1Char('&')) == QLatin1String("Simulator"))
+        inMenu = m->menu()->actions().contains(action);
+    QVERIFY(inMenu);
+    QVERIFY(!dock->report());
+    action->trigger();
+    QVERIFY(dock->running());  // in a worker: the window goes on
+    QVERIFY(!action->isEnabled());
+    QVERIFY(checked(dock));
+    QVERIFY(action->isEnabled());
+    const analysis::SimReport& r = *dock->report();
+    QVERIFY2(r.error.empty(), r.error.c_str());
+    QVERIFY(!r.fell);
+    QVERIFY(r.completed);
+    QVERIFY2(dock->summary()->text().contains(QStringLiteral("Stayed up")), qPrintable(dock->summary()->text()));
+    QVERIFY(dock->summary()->text().contains(QStringLiteral("nao-rc")));
+    QCOMPARE(dock->findings()->rowCount(), 0);
+    QCOMPARE(dock->joints()->rowCount(), 22);
+    QCOMPARE(dock->joints()->item(0, 0)->text(), QStringLiteral("HeadYaw"));
+  }
+
+  void aFallIsAFindingThatSelectsItsPose() {
+    SimCheckDock* dock = nullptr;
+    auto w = editor(&dock);
+    Document* doc = w->document();
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/bow.kmotion"))));
+    // bent at the hips with straight legs, leaning forward on the ankles: it falls on its face
+    kme::Motion m = doc->motion();
+    const kme::RobotDescription robot = doc->robot();
+    auto bowed = robot.rest_pose();
+    for (const char* n : {"LHipPitch", "RHipPitch"}) bowed[static_cast<std::size_t>(robot.index_of(n))] = -1.5;
+    for (const char* n : {"LKneePitch", "RKneePitch"}) bowed[static_cast<std::size_t>(robot.index_of(n))] = 0;
+    for (const char* n : {"LAnklePitch", "RAnklePitch"}) bowed[static_cast<std::size_t>(robot.index_of(n))] = -0.6;
+    m.poses.resize(3);
+    m.poses[0].time = 0.5;
+    m.poses[0].values = Pose::full(robot.rest_pose());
+    m.poses[1].time = 0.3;
+    m.poses[1].values = Pose::full(bowed);
+    m.poses[2].time = 1.5;
+    m.poses[2].values = Pose::full(bowed);
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("fall.kmotion"));
+    const std::string error = kme::write_motion_file(path.toStdString(), m, &robot, kme::MotionFormat::native);
+    QVERIFY2(error.empty(), error.c_str());
+    QVERIFY(w->files()->openPath(path));
+    doc->setCurrentRow(0);
+    dock->check();
+    QVERIFY(checked(dock));
+    const analysis::SimReport& r = *dock->report();
+    QVERIFY(r.fell);
+    QVERIFY2(dock->summary()->text().contains(QStringLiteral("FELL")), qPrintable(dock->summary()->text()));
+    int row = -1;
+    for (int i = 0; i < dock->findings()->rowCount(); ++i)
+      if (dock->findings()->item(i, 0)->text() == QLatin1String("fall")) row = i;
+    QVERIFY(row >= 0);
+    QVERIFY(r.fall_pose >= 1);
+    QCOMPARE(dock->findings()->item(row, 1)->text(), QString::number(r.fall_pose + 1));
+    // a click on it: its pose is the current one
+    emit dock->findings()->cellClicked(row, 0);
+    QCOMPARE(doc->currentRow(), r.fall_pose);
+  }
+
+  void startsFaceUp() {
+    SimCheckDock* dock = nullptr;
+    auto w = editor(&dock);
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/bow.kmotion"))));
+    dock->startChoice()->setCurrentIndex(1);
+    dock->check();
+    QVERIFY(checked(dock));
+    QCOMPARE(QString::fromStdString(dock->report()->start), QStringLiteral("face up"));
+    QVERIFY(!dock->report()->started_upright);
+    QVERIFY(!dock->report()->fell);
+    QVERIFY(dock->summary()->text().contains(QStringLiteral("lying")));
+  }
+};
+
+}  // namespace kme::editor::test
+
+int main(int argc, char** argv) {
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  QStandardPaths::setTestModeEnabled(true);
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("kme-editor-sim-check-test"));
+  QApplication::setOrganizationName(QStringLiteral("kme-test"));
+  QApplication::setStyle(QStyleFactory::create(QStringLiteral("Fusion")));
+  kme::editor::test::SimCheckDockTest t;
+  return QTest::qExec(&t, argc, argv);
+}
+
+#include "sim_check_dock_test.moc"
