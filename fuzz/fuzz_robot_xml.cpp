@@ -20,6 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::expect(std::isfinite(j.min) && std::isfinite(j.max) && j.min <= j.max, "limits are finite and ordered");
     fuzz::expect(std::abs(j.min) <= 1000 && std::abs(j.max) <= 1000, "limits are plausible");
     fuzz::expect(j.max_velocity == 0 || (j.max_velocity >= 0.01 && j.max_velocity <= 1000), "speeds are plausible");
+    fuzz::expect(j.max_acceleration == 0 || (j.max_acceleration >= 0.1 && j.max_acceleration <= 1e5),
+                 "accelerations are plausible");
     fuzz::expect(r.chain_index(j.chain) >= 0, "every joint's chain exists");
   }
   fuzz::expect(r.mirror_index.size() == n, "a mirror partner per joint");
