@@ -45,7 +45,7 @@ install(TARGETS kme-server)
 if(KME_BUILD_TESTS)
   file(GLOB KME_SERVER_NET_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
   add_executable(server_net_test ${KME_SERVER_NET_TESTS})
-  target_link_libraries(server_net_test PRIVATE kme::testing kme::protocol GTest::gtest GTest::gtest_main)
+  target_link_libraries(server_net_test PRIVATE kme::testing kme::protocol kme::server_net GTest::gtest GTest::gtest_main)
   target_include_directories(server_net_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   add_dependencies(server_net_test kme-server)
   gtest_discover_tests(server_net_test DISCOVERY_TIMEOUT 60

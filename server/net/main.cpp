@@ -115,7 +115,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 10000))
       ->capture_default_str()
       ->group("Limits");
-  app.add_option("--max-sessions-per-address", net.max_sessions_per_address, "connections at once from one address")
+  app.add_option("--max-sessions-per-address", net.max_sessions_per_address,
+                 "connections at once from one remote address (loopback peers, this machine's own clients and ssh "
+                 "tunnels, share one address: only --max-sessions bounds them)")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str()
       ->group("Limits");
@@ -196,6 +198,11 @@ int main(int argc, char** argv) {
   }
   if (net.allow_original && net.token.empty())
     std::cerr << "kme-server: note: --allow-original has no effect without a token (everyone may command)\n";
+
+  // a socket per session, plus room for refused connections on their way out, the robot's files,
+  // serial ports and the simulator's
+  if (std::string warning; !kme::server::ensure_file_limit(static_cast<std::size_t>(net.max_sessions) * 2 + 256, &warning))
+    std::cerr << "kme-server: warning: " << warning << "\n";
 
   auto loaded = kme::find_robot(robot_name);
   if (!loaded.robot) {

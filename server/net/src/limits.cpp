@@ -2,6 +2,8 @@
 // by closing an idle observer; the idle timeout; memory given back after a big session.
 #include <algorithm>
 
+#include <sys/resource.h>
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -15,6 +17,26 @@ namespace {
 double seconds_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 }  // namespace
+
+int session_cap_for_address(const NetOptions& options, const std::string& address) {
+  return is_loopback_address(address) ? options.max_sessions : options.max_sessions_per_address;
+}
+
+bool ensure_file_limit(std::size_t wanted, std::string* warning) {
+  rlimit files{};
+  if (getrlimit(RLIMIT_NOFILE, &files) != 0) return true;  // nothing known, nothing to say
+  const auto want = static_cast<rlim_t>(wanted);
+  if (files.rlim_cur != RLIM_INFINITY && files.rlim_cur < want) {
+    files.rlim_cur = files.rlim_max == RLIM_INFINITY ? want : std::min(want, files.rlim_max);
+    setrlimit(RLIMIT_NOFILE, &files);
+    getrlimit(RLIMIT_NOFILE, &files);
+  }
+  if (files.rlim_cur == RLIM_INFINITY || files.rlim_cur >= want) return true;
+  *warning = "only " + std::to_string(files.rlim_cur) + " open files are allowed (ulimit -n), fewer than the " +
+             std::to_string(wanted) + " the session caps need; connections beyond it wait in the listen queue "
+             "(raise the limit, e.g. ulimit -n " + std::to_string(wanted) + ", or lower --max-sessions)";
+  return false;
+}
 
 bool NetServer::Impl::make_room(const std::string& address, std::string* why) {
   const auto now = Clock::now();
@@ -31,7 +53,9 @@ bool NetServer::Impl::make_room(const std::string& address, std::string* why) {
     if (!quietest || p->last_heard < quietest->last_heard) quietest = p.get();
     if (here && (!quietest_here || p->last_heard < quietest_here->last_heard)) quietest_here = p.get();
   }
-  const bool address_full = from_address >= options.max_sessions_per_address;
+  // (a loopback peer's cap is the total: then only the total is full)
+  const int address_cap = session_cap_for_address(options, address);
+  const bool address_full = address_cap < options.max_sessions && from_address >= address_cap;
   const bool server_full = total >= options.max_sessions;
   if (!address_full && !server_full) return true;
   // one eviction frees one slot of both kinds when the observer is from this address

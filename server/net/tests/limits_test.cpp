@@ -1,6 +1,7 @@
 // The session caps, the idle rules and the server-wide budgets (docs/protocol.md, Limits).
 #include <sys/resource.h>
 
+#include "kme/server/net/server.hpp"
 #include "net_test_util.hpp"
 
 using namespace kme::testing;
@@ -36,14 +37,28 @@ TEST(ServerNetLimits, SessionsBeyondTheCapAreToldWhyAndClosed) {
   EXPECT_TRUE(eventually([&] { Ext c(server.port()); return c.hello_reply.rfind("hello%", 0) == 0; }, 3000));
 }
 
-TEST(ServerNetLimits, SessionsPerAddressAreCappedToo) {
-  ServerProcess server({"--backend", "ideal", "--max-sessions-per-address", "2"});
+TEST(ServerNetLimits, SessionsPerAddressAreCappedForRemotePeersNotLoopback) {
+  // a remote address gets the per-address cap, a loopback peer (this machine's clients, ssh
+  // tunnels: all one address) only the total
+  kme::server::NetOptions options;
+  options.max_sessions = 64;
+  options.max_sessions_per_address = 2;
+  EXPECT_EQ(kme::server::session_cap_for_address(options, "192.0.2.7"), 2);
+  EXPECT_EQ(kme::server::session_cap_for_address(options, "2001:db8::7"), 2);
+  EXPECT_EQ(kme::server::session_cap_for_address(options, "::ffff:192.0.2.7"), 2);
+  EXPECT_EQ(kme::server::session_cap_for_address(options, "?"), 2);
+  for (const char* local : {"127.0.0.1", "127.0.0.2", "::1", "::ffff:127.0.0.1"})
+    EXPECT_EQ(kme::server::session_cap_for_address(options, local), 64) << local;
+
+  // on a loopback server every client is 127.0.0.1: four of them with a per-address cap of 2
+  ServerProcess server({"--backend", "ideal", "--max-sessions-per-address", "2", "--max-sessions", "4"});
   ASSERT_TRUE(server.ok()) << server.first_line();
-  Ext a(server.port()), b(server.port());
-  ASSERT_EQ(b.request("ping%1"), "pong%1");
+  std::vector<std::unique_ptr<Ext>> open;
+  for (int i = 0; i < 4; ++i) open.push_back(std::make_unique<Ext>(server.port()));
+  for (auto& c : open) ASSERT_EQ(c->request("ping%1"), "pong%1");
   auto r = refused_with(server.port(), 429);
   EXPECT_TRUE(r);
-  EXPECT_NE(std::string(r.message()).find("127.0.0.1"), std::string::npos) << r.message();
+  EXPECT_NE(std::string(r.message()).find("--max-sessions)"), std::string::npos) << r.message();
 }
 
 TEST(ServerNetLimits, WhenFullTheQuietestObserverMakesRoomNeverTheController) {
@@ -111,8 +126,10 @@ TEST(ServerNetLimits, QueuedPlaysAcrossSessionsHaveABudget) {
   EXPECT_TRUE(starts(line, "error 507 ")) << line.value_or("<nothing>");
 }
 
-TEST(ServerNetLimits, ANewClientIsAnsweredPromptlyWithThousandsOfConnectionsOpen) {
-  // 3,000 connections that each said hello, held open: they cost the server nothing but a refusal
+TEST(ServerNetLimits, ANewClientIsServedWithinFiveSecondsWithThousandsOfConnectionsOpen) {
+  // 3,000 connections that each said hello, held open, all from this machine, default caps: they
+  // cost the server nothing but a refusal each; a newcomer is answered at once and served once the
+  // crowd has been quiet for --evict-idle (3 s)
   rlimit files{};
   getrlimit(RLIMIT_NOFILE, &files);
   if (files.rlim_cur < 3200 && files.rlim_max >= 3200) {
@@ -120,8 +137,9 @@ TEST(ServerNetLimits, ANewClientIsAnsweredPromptlyWithThousandsOfConnectionsOpen
     setrlimit(RLIMIT_NOFILE, &files);
   }
   ASSERT_GE(files.rlim_cur, 3200u) << "this test needs 3,200 file descriptors (ulimit -n)";
-  ServerProcess server({"--backend", "ideal", "--evict-idle", "1"});
+  ServerProcess server({"--backend", "ideal"});
   ASSERT_TRUE(server.ok()) << server.first_line();
+  const auto crowd_started = std::chrono::steady_clock::now();
   std::vector<std::unique_ptr<TestClient>> crowd;
   for (int i = 0; i < 3000; ++i) {
     crowd.push_back(std::make_unique<TestClient>(server.port()));
@@ -137,11 +155,18 @@ TEST(ServerNetLimits, ANewClientIsAnsweredPromptlyWithThousandsOfConnectionsOpen
     EXPECT_TRUE(starts(line, "hello%") || starts(line, "error 429 ")) << *line;
   }
   EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(2));
-  // once the crowd has been quiet for a second, a newcomer is served
-  sleep_ms(1200);
-  Ext served(server.port(), "served");
-  EXPECT_EQ(served.hello_reply.rfind("hello%", 0), 0u) << served.hello_reply;
-  EXPECT_EQ(served.request("ping%x"), "pong%x");
+  // served within 5 s of the crowd's arrival: a newcomer that retries each half second gets in
+  std::string reply;
+  while (std::chrono::steady_clock::now() - crowd_started < std::chrono::seconds(5)) {
+    Ext served(server.port(), "served");
+    reply = served.hello_reply;
+    if (reply.rfind("hello%", 0) == 0) {
+      EXPECT_EQ(served.request("ping%x"), "pong%x");
+      break;
+    }
+    sleep_ms(500);
+  }
+  EXPECT_EQ(reply.rfind("hello%", 0), 0u) << "not served within 5 s: " << reply;
 }
 
 }  // namespace

@@ -30,12 +30,12 @@ struct NetOptions {
 
   // resource caps (docs/protocol.md, Limits): what one client, or many, can make the server hold
   int max_sessions = 64;              // connections at once; one more is answered error 429 and closed
-  int max_sessions_per_address = 32;  // from one peer address (the same error)
+  int max_sessions_per_address = 32;  // from one remote address (the same error); see session_cap_for_address
   std::size_t max_uploaded_poses = 100000;      // motion_add poses kept across all sessions (507)
   std::size_t max_queued_plays_total = 100000;  // original-dialect plays waiting across sessions (507)
   // when the server is full, a session not in control that has sent nothing for this long is
   // closed (error 408) to make room for a new connection
-  double evict_idle_s = 10;
+  double evict_idle_s = 3;
   // an extended session not in control that sends nothing for this long is closed (error 408);
   // 0 = never. The client library sends a heartbeat, so only a dead or hostile client is idle.
   double idle_timeout_s = 600;
@@ -54,6 +54,13 @@ struct NetOptions {
 
 // true for 127.0.0.0/8 and ::1 (and ::ffff:127.x): a listener only this machine can reach
 bool is_loopback_address(const std::string& address);
+// the most sessions a peer at `address` may hold at once: max_sessions_per_address for a remote
+// peer; a loopback peer shares its address with every client of this machine (and every ssh
+// tunnel to it), so a per-address cap would only split this machine's own slots: max_sessions
+int session_cap_for_address(const NetOptions& options, const std::string& address);
+// raises the soft limit of open files towards `wanted` (within the hard limit); false and a
+// warning saying what to do when the hard limit is lower
+bool ensure_file_limit(std::size_t wanted, std::string* warning);
 // reads a token from a file (trimmed, 8..256 printable bytes without '%'); "" and *error when not
 std::string read_token_file(const std::string& path, std::string* error, std::string* warning);
 bool valid_token(const std::string& token, std::string* error);
