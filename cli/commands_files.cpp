@@ -62,7 +62,7 @@ int run_info(const InfoOptions& o) {
     for (const auto& d : read.all())
       if (d.severity == Severity::error) std::cout << "  " << describe(d, o.file) << "\n";
     // every finding counted; findings of one kind in many poses told once
-    std::cout << "warnings:  " << read.warning_count() + checks.all().size() << "\n";
+    std::cout << "warnings:  " << read.warning_count() + checks.count() << "\n";
     for (const auto grouped = read.grouped(); const auto& d : grouped.all())
       if (d.severity == Severity::warning) std::cout << "  " << describe(d, o.file) << "\n";
     for (const auto grouped = checks.grouped(); const auto& d : grouped.all()) std::cout << "  " << describe(d, o.file) << "\n";

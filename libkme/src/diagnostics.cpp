@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <unordered_map>
 
 namespace kme {
 
@@ -22,7 +23,29 @@ void Diagnostics::error(std::string file, int line, std::string message) {
 }
 
 void Diagnostics::warn(std::string file, int line, std::string message, std::string group, std::string summary) {
-  items_.push_back({Severity::warning, std::move(file), line, std::move(message), std::move(group), std::move(summary), {}});
+  add_grouped({Severity::warning, std::move(file), line, std::move(message), std::move(group), std::move(summary), {}});
+}
+
+namespace {
+// findings of one kind: the same group, file and severity
+std::string kind_key(const Diagnostic& d) {
+  return d.group + '\n' + d.file + (d.severity == Severity::error ? "\ne" : "\nw");
+}
+}  // namespace
+
+void Diagnostics::add_grouped(Diagnostic d) {
+  if (d.group.empty()) {
+    items_.push_back(std::move(d));
+    return;
+  }
+  Kind& kind = kinds_[kind_key(d)];
+  if (kind.kept < kept_per_group) {
+    ++kind.kept;
+    items_.push_back(std::move(d));
+  } else {
+    kind.folded_lines.push_back(d.line);
+    ++folded_count_;
+  }
 }
 
 namespace {
@@ -42,36 +65,58 @@ std::string line_ranges(const std::vector<int>& lines) {
 }  // namespace
 
 Diagnostics Diagnostics::grouped(std::size_t min_count) const {
+  // the members of each kind in one pass (a hash map: linear in the findings)
+  std::unordered_map<std::string, std::vector<std::size_t>> members_of;
+  std::vector<const std::vector<std::size_t>*> kind_of(items_.size(), nullptr);
+  for (std::size_t i = 0; i < items_.size(); ++i)
+    if (!items_[i].group.empty()) members_of[kind_key(items_[i])].push_back(i);
+  for (const auto& [key, members] : members_of)
+    for (auto k : members) kind_of[k] = &members;
   Diagnostics out;
   std::vector<bool> done(items_.size(), false);
   for (std::size_t i = 0; i < items_.size(); ++i) {
     if (done[i]) continue;
     const auto& d = items_[i];
-    std::vector<std::size_t> members{i};
-    if (!d.group.empty())
-      for (std::size_t k = i + 1; k < items_.size(); ++k)
-        if (!done[k] && items_[k].group == d.group && items_[k].file == d.file && items_[k].severity == d.severity)
-          members.push_back(k);
-    if (members.size() < std::max<std::size_t>(min_count, 2)) {
+    if (!kind_of[i]) {
+      out.items_.push_back(d);
+      continue;
+    }
+    const auto& members = *kind_of[i];
+    const auto folded_it = kinds_.find(kind_key(d));
+    const std::vector<int>* folded = folded_it == kinds_.end() ? nullptr : &folded_it->second.folded_lines;
+    const std::size_t total = members.size() + (folded ? folded->size() : 0);
+    if (total < std::max<std::size_t>(min_count, 2)) {
       out.items_.push_back(d);
       continue;
     }
     Diagnostic g = d;
+    std::string summary = d.summary;
     for (auto k : members) {
       done[k] = true;
       if (items_[k].line > 0) g.lines.push_back(items_[k].line);
+      if (summary.empty()) summary = items_[k].summary;
     }
+    if (folded)
+      for (int line : *folded)
+        if (line > 0) g.lines.push_back(line);
     std::sort(g.lines.begin(), g.lines.end());
     g.lines.erase(std::unique(g.lines.begin(), g.lines.end()), g.lines.end());
-    g.message = std::to_string(members.size()) + " poses" + (g.lines.empty() ? "" : " (lines " + line_ranges(g.lines) + ")") +
-                ": " + (d.summary.empty() ? d.message : d.summary);
+    g.message = std::to_string(total) + " poses" + (g.lines.empty() ? "" : " (lines " + line_ranges(g.lines) + ")") +
+                ": " + (summary.empty() ? d.message : summary);
     out.items_.push_back(std::move(g));
   }
   return out;
 }
 
 void Diagnostics::append(const Diagnostics& other) {
-  items_.insert(items_.end(), other.items_.begin(), other.items_.end());
+  items_.reserve(items_.size() + other.items_.size());
+  for (const auto& d : other.items_) add_grouped(d);
+  for (const auto& [key, kind] : other.kinds_) {
+    if (kind.folded_lines.empty()) continue;
+    Kind& mine = kinds_[key];
+    mine.folded_lines.insert(mine.folded_lines.end(), kind.folded_lines.begin(), kind.folded_lines.end());
+    folded_count_ += kind.folded_lines.size();
+  }
 }
 
 void Diagnostics::sort_by_line() {
@@ -89,7 +134,9 @@ std::size_t Diagnostics::error_count() const {
   return n;
 }
 
-std::size_t Diagnostics::warning_count() const { return items_.size() - error_count(); }
+std::size_t Diagnostics::warning_count() const { return items_.size() - error_count() + folded_count_; }
+
+std::size_t Diagnostics::count() const { return items_.size() + folded_count_; }
 
 std::string Diagnostics::first_error() const {
   for (const auto& d : items_)
@@ -100,6 +147,8 @@ std::string Diagnostics::first_error() const {
 std::string Diagnostics::to_string() const {
   std::string out;
   for (const auto& d : items_) out += d.to_string() + "\n";
+  if (folded_count_ > 0)
+    out += std::to_string(folded_count_) + " more findings of kinds already shown (only their lines are kept)\n";
   return out;
 }
 

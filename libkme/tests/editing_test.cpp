@@ -365,6 +365,31 @@ TEST(Diagnostics, RepeatedFindingsAreToldOnceWithTheirCountAndLines) {
   EXPECT_EQ(g.all()[3].message, "3 poses (lines 9-10, 12): B");
 }
 
+TEST(Diagnostics, AMillionFindingsOfOneKindKeepTheirLinesNotTheirMessages) {
+  // beyond the first kept_per_group of a kind only the line is kept: a huge messy file's findings
+  // cost 4 bytes each, and the counts and the grouped line still tell every one
+  Diagnostics d;
+  const int n = 1000000;
+  for (int line = 1; line <= n; ++line)
+    d.warn("f.csv", line, "pose " + std::to_string(line) + ": A is off", "a", "A is off");
+  d.warn("f.csv", 7, "alone");
+  EXPECT_EQ(d.all().size(), Diagnostics::kept_per_group + 1);
+  EXPECT_EQ(d.count(), static_cast<std::size_t>(n) + 1);
+  EXPECT_EQ(d.warning_count(), static_cast<std::size_t>(n) + 1);
+  EXPECT_EQ(d.folded(), n - Diagnostics::kept_per_group);
+  auto g = d.grouped();
+  ASSERT_EQ(g.all().size(), 2u) << g.to_string();
+  EXPECT_EQ(g.all()[0].message, "1000000 poses (lines 1-1000000): A is off");
+  EXPECT_EQ(g.all()[0].lines.size(), static_cast<std::size_t>(n));
+  // appended, sorted: the same kind stays one
+  Diagnostics more;
+  more.warn("f.csv", n + 1, "pose: A is off", "a", "A is off");
+  more.append(d);
+  more.sort_by_line();
+  EXPECT_EQ(more.count(), static_cast<std::size_t>(n) + 2);
+  EXPECT_EQ(more.grouped().all()[0].message, "1000001 poses (lines 1-1000001): A is off");
+}
+
 TEST(Mirror, DoesNotClampAndRefusesAnotherRobotsMotion) {
   auto rc = bundled("nao-rc");
   Motion m = test::empty_motion(rc);

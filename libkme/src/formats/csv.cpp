@@ -106,6 +106,9 @@ MotionReadResult read_csv(std::string_view text, const std::string& file, const 
     if (++errors <= 100) diags.error(file, line, std::move(message));
   };
   double previous_time = 0;
+  // a pose per remaining line, at most: the poses are allocated once, not doubled and copied
+  const auto rows = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
+  motion.poses.reserve(std::min(rows, motion.joints.empty() ? rows : max_motion_values / motion.joints.size() + 1));
   for (TextLine line; lines.next(line);) {
     if (line.text.find_first_not_of(" \t") == std::string_view::npos) continue;
     if (line.text.size() > max_motion_line_bytes) {
