@@ -120,3 +120,21 @@ if(TARGET kme_analysis)
     COMMENT "running bench_sim_check, updating docs/benchmarks.md"
     USES_TERMINAL)
 endif()
+
+# bench_resources: kme-server memory per session and after they close, a newcomer among 3,000 open
+# connections, the largest accepted robot and motion files (time, peak memory) against reading
+# their bytes; `--target bench-resources` updates docs/benchmarks.md
+if(TARGET kme-server AND TARGET kme)
+  find_package(Threads REQUIRED)
+  add_executable(bench_resources bench_resources.cpp server/processes.cpp)
+  target_link_libraries(bench_resources PRIVATE kme_bench_report Threads::Threads)
+  target_compile_definitions(bench_resources PRIVATE KME_SERVER_BINARY="$<TARGET_FILE:kme-server>"
+    KME_CLI_BINARY="$<TARGET_FILE:kme>")
+  add_dependencies(bench_resources kme-server kme)
+  add_custom_target(bench-resources
+    COMMAND bench_resources --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+    DEPENDS bench_resources
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    COMMENT "running bench_resources, updating docs/benchmarks.md"
+    USES_TERMINAL)
+endif()
