@@ -2,14 +2,16 @@
 # Install what is missing, build, and run every test (unit, integration, simulation).
 # A skipped test is a failure: every clone must run every test (their inputs are in testing/data).
 # --sanitize: the same with everything built with ASan and UBSan in build-sanitize/ (CMake option
-# KME_SANITIZE); a sanitizer report from any program a test ran is a failure too.
+# KME_SANITIZE; benchmarks not built); a sanitizer report from any program a test ran is a failure
+# too. docs/fuzzing.md has what it costs.
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 sanitize=0
 if [ "${1:-}" = "--sanitize" ]; then
   sanitize=1
   shift
   KME_BUILD="${KME_SANITIZE_BUILD:-$KME_ROOT/build-sanitize}"
-  KME_CMAKE_ARGS+=(-DKME_SANITIZE=ON)
+  # the benchmarks are not tests: not built here (their figures come from the optimised build)
+  KME_CMAKE_ARGS+=(-DKME_SANITIZE=ON -DKME_BUILD_BENCH=OFF)
 fi
 ensure_packages
 build_all
