@@ -135,7 +135,7 @@
         <body name="Head" pos="0 0 0">
           <joint name="HeadPitch" class="arm173" damping="0.213" axis="0 1 0" range="-0.671952 0.514872"/>
           <inertial pos="-0.00112 0 0.05258" mass="0.60533" diaginertia="0.0011 0.0011 0.0006"/>
-          <geom name="head" type="sphere" pos="-0.005 0 0.055" size="0.065"/>
+          <geom name="head" type="sphere" pos="-0.005 0 0.062" size="0.058"/>
         </body>
       </body>
 
