@@ -45,4 +45,12 @@ inline void check_motion(const Motion& m) {
   }
 }
 
+// false when a pose's time is one no kme-server plays: the readers keep it and warn, the writers
+// refuse it (so such a motion does not round-trip, by design)
+inline bool playable_times(const Motion& m) {
+  for (const auto& p : m.poses)
+    if (p.time > max_transition_time) return false;
+  return true;
+}
+
 }  // namespace kme::fuzz

@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto read = read_motion_text(text, MotionFormat::csv, "fuzz.csv", robot);
   if (!read.motion) return 0;
   fuzz::check_motion(*read.motion);
-  if (read.diagnostics.has_errors()) return 0;
+  if (read.diagnostics.has_errors() || !fuzz::playable_times(*read.motion)) return 0;
   auto written = write_motion_text(*read.motion, robot, MotionFormat::csv);
   fuzz::expect(!written.diagnostics.has_errors(), "a motion read from CSV writes as CSV");
   if (!read.robot && !robot) return 0;  // joints kept by name only: no robot to read them back for

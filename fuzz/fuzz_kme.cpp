@@ -14,7 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (read.motion) fuzz::check_motion(*read.motion);
 
   // a clean read round-trips (values within the 12 decimals .kme keeps)
-  if (read.motion && !read.diagnostics.has_errors() && !read.motion->poses.empty()) {
+  if (read.motion && !read.diagnostics.has_errors() && !read.motion->poses.empty() &&
+      fuzz::playable_times(*read.motion)) {
     auto written = write_motion_text(*read.motion, &robot, MotionFormat::legacy_kme);
     fuzz::expect(!written.diagnostics.has_errors(), "a motion read from .kme writes as .kme");
     auto again = read_motion_text(written.text, MotionFormat::legacy_kme, "again.kme", &robot);

@@ -9,7 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     auto read = read_motion_text(text, MotionFormat::native, "fuzz.kmotion", robot);
     if (!read.motion) continue;
     fuzz::check_motion(*read.motion);
-    if (read.diagnostics.has_errors()) continue;
+    if (read.diagnostics.has_errors() || !fuzz::playable_times(*read.motion)) continue;
     auto written = write_motion_text(*read.motion, robot, MotionFormat::native);
     fuzz::expect(!written.diagnostics.has_errors(), "a motion read from .kmotion writes as .kmotion");
     auto again = read_motion_text(written.text, MotionFormat::native, "again.kmotion", robot);

@@ -276,5 +276,27 @@ TEST(GoldenFiles, EditorFileInEveryFormat) {
   }
 }
 
+TEST(MotionFiles, TimesNoServerPlaysAreKeptAndWarnedOfAtTheirLine) {
+  const auto robot = bundled("nao-rc");
+  std::string zeros;
+  for (std::size_t j = 0; j < robot.size(); ++j) zeros += "0%";
+  const std::string text = "play%" + zeros + "1\nplay%" + zeros + "1e194\n";
+  auto read = read_motion_text(text, MotionFormat::legacy_kme, "long.kme", &robot);
+  ASSERT_TRUE(read.motion);
+  EXPECT_FALSE(read.diagnostics.has_errors());
+  ASSERT_EQ(read.motion->poses.size(), 2u);  // kept as read: nothing lost
+  EXPECT_EQ(read.motion->poses[1].time, 1e194);
+  bool warned = false;
+  for (const auto& d : read.diagnostics.all())
+    if (d.line == 2 && d.message.find("pose 2: transition time 1e+194 s is longer than 3600 s") != std::string::npos) warned = true;
+  EXPECT_TRUE(warned);
+  // writing it is refused (the same rule as the writers')
+  EXPECT_TRUE(write_motion_text(*read.motion, &robot, MotionFormat::legacy_kme).diagnostics.has_errors());
+  // an hour is fine
+  auto hour = read_motion_text("play%" + zeros + "3600\n", MotionFormat::legacy_kme, "hour.kme", &robot);
+  ASSERT_TRUE(hour.motion);
+  EXPECT_THAT(hour.diagnostics.to_string(), ::testing::Not(HasSubstr("longer than")));
+}
+
 }  // namespace
 }  // namespace kme

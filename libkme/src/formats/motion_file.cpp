@@ -38,14 +38,34 @@ std::optional<MotionFormat> format_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+
+// what every reader says of a transition time no kme-server plays: the pose is kept as read (the
+// file loses nothing), and writing it is refused until the time is shortened
+void warn_of_long_times(MotionReadResult& read, const std::string& file) {
+  if (!read.motion) return;
+  const auto& poses = read.motion->poses;
+  for (std::size_t p = 0; p < poses.size(); ++p) {
+    if (!(poses[p].time > max_transition_time)) continue;
+    const std::string what = "pose " + std::to_string(p + 1) + ": transition time " + format_double(poses[p].time) +
+                             " s is longer than " + format_double(max_transition_time) +
+                             " s, the longest kme-server plays; shorten it before playing or saving (kme scale, or edit the time)";
+    read.diagnostics.warn(file, poses[p].source_line, what, "time too long", what);
+  }
+}
+
+}  // namespace
+
 MotionReadResult read_motion_text(std::string_view text, MotionFormat format, const std::string& file,
                                   const RobotDescription* robot) {
+  MotionReadResult read;
   switch (format) {
-    case MotionFormat::legacy_kme: return detail::read_legacy_kme(text, file, robot);
-    case MotionFormat::native: return detail::read_native(text, file, robot);
-    case MotionFormat::csv: return detail::read_csv(text, file, robot);
+    case MotionFormat::legacy_kme: read = detail::read_legacy_kme(text, file, robot); break;
+    case MotionFormat::native: read = detail::read_native(text, file, robot); break;
+    case MotionFormat::csv: read = detail::read_csv(text, file, robot); break;
   }
-  return {};
+  warn_of_long_times(read, file);
+  return read;
 }
 
 MotionReadResult read_motion_for_robot(const std::string& path, const RobotDescription* given,
