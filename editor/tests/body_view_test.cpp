@@ -245,7 +245,10 @@ class BodyViewTest : public QObject {
     s->update();
     const int head = s->model()->body_id("Head");
     QVERIFY(head > 0);
-    const QPointF at = project(*s, s->edited().body_position(head), 1.0);
+    // the middle of the head's sphere, 62 mm above the head body's origin (at the neck joint)
+    body::Vec3 middle = s->edited().body_position(head);
+    middle[2] += 0.062;
+    const QPointF at = project(*s, middle, 1.0);
     const auto picked = s->pick(at.x(), at.y(), 1.0);
     QCOMPARE(picked.body, head);
     // nothing but sky above the head
