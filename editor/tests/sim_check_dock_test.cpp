@@ -5,6 +5,7 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QLabel>
+#include <QMap>
 #include <QMenuBar>
 #include <QStandardPaths>
 #include <QStyleFactory>
@@ -65,6 +66,25 @@ class SimCheckDockTest : public QObject {
     QCOMPARE(dock->findings()->rowCount(), 0);
     QCOMPARE(dock->joints()->rowCount(), 22);
     QCOMPARE(dock->joints()->item(0, 0)->text(), QStringLiteral("HeadYaw"));
+  }
+
+  // an ambiguous shortcut fires neither action (Qt says "Ambiguous shortcut overload"): F6 was
+  // both Step and Check in simulation
+  void everyShortcutBelongsToOneAction() {
+    SimCheckDock* dock = nullptr;
+    auto w = editor(&dock);
+    QMap<QString, QAction*> owner;
+    for (QAction* a : w->findChildren<QAction*>())
+      for (const QKeySequence& k : a->shortcuts()) {
+        const QString key = k.toString();
+        QAction* other = owner.value(key, nullptr);
+        QVERIFY2(!other || other == a,
+                 qPrintable(key + QStringLiteral(": ") + (other ? other->text() : QString()) + QStringLiteral(" and ") + a->text()));
+        owner[key] = a;
+      }
+    QAction* action = w->findChild<QAction*>(QStringLiteral("actionCheckInSimulation"));
+    QVERIFY(action);
+    QCOMPARE(action->shortcut(), QKeySequence(QStringLiteral("F7")));
   }
 
   void aFallIsAFindingThatSelectsItsPose() {

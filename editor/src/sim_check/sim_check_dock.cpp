@@ -53,7 +53,7 @@ SimCheckDock::SimCheckDock(MainWindow* window) : QDockWidget(QStringLiteral("Sim
   setObjectName(QStringLiteral("simCheckDock"));
   check_ = new QAction(QStringLiteral("Check in &simulation"), this);
   check_->setObjectName(QStringLiteral("actionCheckInSimulation"));
-  check_->setShortcut(QKeySequence(QStringLiteral("F6")));
+  check_->setShortcut(QKeySequence(QStringLiteral("F7")));  // F5 plays, F6 steps
   check_->setToolTip(QStringLiteral("Play the motion on the robot's physics model as kme-server would (kme check --sim) "
                                     "and show what happened"));
   connect(check_, &QAction::triggered, this, &SimCheckDock::check);
@@ -67,7 +67,7 @@ SimCheckDock::SimCheckDock(MainWindow* window) : QDockWidget(QStringLiteral("Sim
   auto* run = new QToolButton;
   run->setDefaultAction(check_);
   run->setToolButtonStyle(Qt::ToolButtonTextOnly);
-  summary_ = new QLabel(QStringLiteral("Not checked yet: press Check in simulation (F6)."));
+  summary_ = new QLabel(QStringLiteral("Not checked yet: press Check in simulation (F7)."));
   summary_->setWordWrap(true);
   summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   findings_ = table({QStringLiteral("Finding"), QStringLiteral("Pose"), QStringLiteral("Time s"), QStringLiteral("What")});
