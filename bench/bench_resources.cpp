@@ -157,17 +157,14 @@ std::string write_file(const std::string& name, const std::string& text) {
   return path;
 }
 
-// a native robot description of n joints: L/R twins mirrored, as compact as the format allows
+// a robot description of n joints in the original format, as compact as it allows (100,000 fit in
+// the 16 MiB a robot file may have): L/R twins, mirrored by their names
 std::string robot_text(int n) {
-  std::string s = "<Robot kmeFormat=\"1\"><name>big</name><JointNumber>" + std::to_string(n) + "</JointNumber>\n";
-  s.reserve(static_cast<std::size_t>(n) * 140);
-  for (int i = 0; i < n; ++i) {
-    const std::string k = std::to_string(i / 2);
-    const char* side = i % 2 ? "R" : "L";
-    const char* twin = i % 2 ? "L" : "R";
-    s += std::string("<Joint><name>") + side + k + "</name><minBound>-1</minBound><maxBound>1</maxBound><indexOrder>" +
-         std::to_string(i) + "</indexOrder><mirrorPartner>" + twin + k + "</mirrorPartner><mirrorSign>1</mirrorSign></Joint>\n";
-  }
+  std::string s = "<Robot><JointNumber>" + std::to_string(n) + "</JointNumber>\n";
+  s.reserve(static_cast<std::size_t>(n) * 110);
+  for (int i = 0; i < n; ++i)
+    s += std::string("<Joint><name>") + (i % 2 ? "R" : "L") + "J" + std::to_string(i / 2) +
+         "</name><minBound>-1</minBound><maxBound>1</maxBound><indexOrder>" + std::to_string(i) + "</indexOrder></Joint>\n";
   return s + "</Robot>\n";
 }
 
