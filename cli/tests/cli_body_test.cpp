@@ -1,6 +1,4 @@
 // kme ik, kme balance, kme robot import: the built kme program on the robot's body model.
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -10,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "kme/testing/process.hpp"
+#include "kme/testing/kme_cli_test.hpp"
 
 namespace {
 
@@ -20,35 +18,7 @@ using ::testing::HasSubstr;
 using kme::testing::slurp;
 using kme::testing::spit;
 
-class CliBody : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("kme_cli_body_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  kme::testing::ProgramRun kme(const std::vector<std::string>& args) const {
-    std::string error;
-    auto run = kme::testing::finish_program(kme::testing::spawn_program(KME_EXE, args, dir_, "run", &error), dir_, "run");
-    if (!error.empty()) ADD_FAILURE() << error;
-    return run;
-  }
-  json parse(const std::string& text) const {
-    try {
-      return json::parse(text);
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "not JSON: " << e.what() << "\n" << text;
-      return {};
-    }
-  }
-  fs::path dir_;
-};
+class CliBody : public kme::testing::KmeCliTest {};
 
 // ---- kme ik -------------------------------------------------------------------------------
 

@@ -1,7 +1,4 @@
 // kme check as an analysis: the built kme program on motions written here for the bundled Nao.
-#include <unistd.h>
-
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -9,40 +6,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "kme/testing/process.hpp"
+#include "kme/testing/kme_cli_test.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
 using json = nlohmann::json;
 using ::testing::HasSubstr;
-using kme::testing::spit;
 
-const std::vector<std::string> kNaoRc = {
-    "HeadYaw",      "HeadPitch",    "LShoulderPitch", "LShoulderRoll", "LElbowYaw",      "LElbowRoll",
-    "LHipYawPitch", "LHipRoll",     "LHipPitch",      "LKneePitch",    "LAnklePitch",    "LAnkleRoll",
-    "RHipYawPitch", "RHipRoll",     "RHipPitch",      "RKneePitch",    "RAnklePitch",    "RAnkleRoll",
-    "RShoulderPitch", "RShoulderRoll", "RElbowYaw",   "RElbowRoll"};
-const std::vector<double> kRest = {0, 0, 1.4, 0.2, -1.2, -0.5, 0, 0, -0.45, 0.9, -0.45, 0,
-                                   0, 0, -0.45, 0.9, -0.45, 0, 1.4, -0.2, 1.2, 0.5};
-
-std::vector<double> rest_with(std::initializer_list<std::pair<const char*, double>> set) {
-  auto v = kRest;
-  for (const auto& [name, value] : set)
-    v[static_cast<std::size_t>(std::find(kNaoRc.begin(), kNaoRc.end(), name) - kNaoRc.begin())] = value;
-  return v;
-}
-
-// a .kmotion for nao-rc: {time, values} per pose, all of one kind
-std::string kmotion(const std::vector<std::pair<double, std::vector<double>>>& poses, const std::string& kind = "minimum-jerk") {
-  json doc = {{"format", "kme-motion"}, {"version", 2}, {"robot", "nao-rc"}, {"joints", kNaoRc}};
-  json list = json::array();
-  int n = 0;
-  for (const auto& [time, values] : poses)
-    list.push_back({{"name", "p" + std::to_string(++n)}, {"time", time}, {"interpolation", kind}, {"values", values}});
-  doc["poses"] = list;
-  return doc.dump(1);
-}
+const auto& kRest = kme::testing::nao_rc_rest();
+const auto rest_with = kme::testing::nao_rc_rest_with;
 
 const auto kCross = rest_with({{"LShoulderPitch", 0}, {"RShoulderPitch", 0}, {"LShoulderRoll", -0.3}, {"RShoulderRoll", 0.3},
                                {"LElbowYaw", 0}, {"RElbowYaw", 0}, {"LElbowRoll", -1.5}, {"RElbowRoll", 1.5}});
@@ -50,40 +22,7 @@ const auto kLift = rest_with({{"LHipPitch", -1.0}, {"LKneePitch", 2.0}, {"LAnkle
 const auto kBow = rest_with({{"LHipPitch", -1.4}, {"RHipPitch", -1.4}, {"LKneePitch", 0}, {"RKneePitch", 0},
                              {"LAnklePitch", 0}, {"RAnklePitch", 0}});
 
-class CliCheck : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("kme_cli_check_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string motion(const std::string& name, const std::vector<std::pair<double, std::vector<double>>>& poses,
-                     const std::string& kind = "minimum-jerk") const {
-    spit(path(name), kmotion(poses, kind));
-    return path(name);
-  }
-  kme::testing::ProgramRun kme(const std::vector<std::string>& args) const {
-    std::string error;
-    auto run = kme::testing::finish_program(kme::testing::spawn_program(KME_EXE, args, dir_, "run", &error), dir_, "run");
-    if (!error.empty()) ADD_FAILURE() << error;
-    return run;
-  }
-  json parse(const std::string& text) const {
-    try {
-      return json::parse(text);
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "not JSON: " << e.what() << "\n" << text;
-      return {};
-    }
-  }
-  fs::path dir_;
-};
+class CliCheck : public kme::testing::KmeCliTest {};
 
 TEST_F(CliCheck, JsonFollowsTheDocumentedSchema) {
   const auto file = motion("cross.kmotion", {{1, kRest}, {2, kCross}});

@@ -1,7 +1,5 @@
 // kme fix: the built kme program on the fixture motions in testdata/ (for the bundled Nao), each
 // result checked again by kme check.
-#include <unistd.h>
-
 #include <filesystem>
 #include <set>
 #include <string>
@@ -11,7 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "kme/testing/process.hpp"
+#include "kme/testing/kme_cli_test.hpp"
 
 namespace {
 
@@ -22,36 +20,15 @@ using ::testing::Not;
 
 std::string fixture(const std::string& name) { return std::string(KME_CLI_TESTDATA) + "/" + name; }
 
-class CliFix : public ::testing::Test {
+class CliFix : public kme::testing::KmeCliTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("kme_cli_fix_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  kme::testing::ProgramRun kme(const std::vector<std::string>& args) const {
-    std::string error;
-    auto run = kme::testing::finish_program(kme::testing::spawn_program(KME_EXE, args, dir_, "run", &error), dir_, "run");
-    if (!error.empty()) ADD_FAILURE() << error;
-    return run;
-  }
+  // kme check --json with these arguments: exit 0 or 3 and its JSON
   json check(const std::vector<std::string>& args) const {
     std::vector<std::string> all = {"check", "--json"};
     all.insert(all.end(), args.begin(), args.end());
     const auto r = kme(all);
     EXPECT_TRUE(r.code == 0 || r.code == 3) << r.err;
-    try {
-      return json::parse(r.out);
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "not JSON: " << e.what() << "\n" << r.out;
-      return {};
-    }
+    return parse(r.out);
   }
   static std::vector<double> times(const std::string& kmotion_path) {
     const json doc = json::parse(kme::testing::slurp(kmotion_path));
@@ -59,7 +36,6 @@ class CliFix : public ::testing::Test {
     for (const auto& p : doc["poses"]) out.push_back(p["time"].get<double>());
     return out;
   }
-  fs::path dir_;
 };
 
 const std::vector<std::string> kStretched = {"--checks", "velocity,acceleration,torque", "--torque", "stall"};

@@ -15,32 +15,18 @@
 #include "kme/interpolation/trajectory.hpp"
 #include "kme/numbers.hpp"
 #include "kme/testing/fixtures.hpp"
-#include "kme/testing/process.hpp"
+#include "kme/testing/kme_cli_test.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-class Model : public ::testing::Test {
+class Model : public kme::testing::KmeCliTest {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("kme_cli_model_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    KmeCliTest::SetUp();
     robot_ = *kme::find_robot("nao-rc").robot;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  kme::testing::ProgramRun kme(const std::vector<std::string>& args) const {
-    std::string error;
-    auto run = kme::testing::finish_program(kme::testing::spawn_program(KME_EXE, args, dir_, "run", &error), dir_, "run");
-    if (!error.empty()) ADD_FAILURE() << error;
-    return run;
   }
   // a three-pose motion of the given kind (a partial pose in the middle), written as .kmotion
   std::string motion_file(kme::Interpolation kind, double time = 0.8) {
@@ -61,7 +47,6 @@ class Model : public ::testing::Test {
     EXPECT_EQ(kme::write_motion_file(file, m, &robot_, kme::MotionFormat::native), "");
     return file;
   }
-  fs::path dir_;
   kme::RobotDescription robot_;
   kme::Motion motion_;
 };

@@ -27,7 +27,7 @@
 #include "kme/interpolation/trajectory.hpp"
 #include "kme/robot.hpp"
 #include "kme/testing/fixtures.hpp"
-#include "kme/testing/process.hpp"
+#include "kme/testing/kme_cli_test.hpp"
 #include "kme/testing/server_process.hpp"
 
 namespace {
@@ -78,34 +78,9 @@ std::vector<double> final_pose(const kme::Motion& m) {
   return v;
 }
 
-class CliRobot : public ::testing::Test {
+class CliRobot : public kme::testing::KmeCliTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("kme_cli_robot_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // starts kme with these arguments (stdin /dev/null, stdout/stderr to files); returns its pid
-  pid_t spawn(const std::vector<std::string>& args, const std::string& tag) const {
-    std::string error;
-    pid_t pid = kme::testing::spawn_program(KME_EXE, args, dir_, tag, &error);
-    if (pid < 0) ADD_FAILURE() << error;
-    return pid;
-  }
-  // waits for it (killing it after `limit`)
-  KmeRun finish(pid_t pid, const std::string& tag, std::chrono::milliseconds limit = 30s) const {
-    auto run = kme::testing::finish_program(pid, dir_, tag, limit);
-    if (run.timed_out) ADD_FAILURE() << "kme did not end in time; killed";
-    return run;
-  }
-  KmeRun kme(const std::vector<std::string>& args) const { return finish(spawn(args, "run"), "run"); }
+  CliRobot() { kme_limit_ = 30s; }
 
   static std::string server_arg(const ServerProcess& s) { return "127.0.0.1:" + std::to_string(s.port()); }
 
@@ -130,8 +105,6 @@ class CliRobot : public ::testing::Test {
       EXPECT_NEAR(it.value().get<double>(), want[i], tol) << names[i];
     }
   }
-
-  fs::path dir_;
 };
 
 #define START_SERVER(name, factor)                                            \

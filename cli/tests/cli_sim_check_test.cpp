@@ -1,10 +1,7 @@
 // kme check --sim: the built kme program plays motions written here on the simulated Nao (nao-rc,
 // data/models/nao.xml): one that stays up, one that falls, a start face up, a start at a pose, bad
 // starts. Each run is a few simulated seconds.
-#include <unistd.h>
-
 #include <algorithm>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -12,71 +9,22 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "kme/testing/process.hpp"
+#include "kme/testing/kme_cli_test.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
 using json = nlohmann::json;
 using ::testing::HasSubstr;
 
-const std::vector<std::string> kJoints = {
-    "HeadYaw",      "HeadPitch",    "LShoulderPitch", "LShoulderRoll", "LElbowYaw",      "LElbowRoll",
-    "LHipYawPitch", "LHipRoll",     "LHipPitch",      "LKneePitch",    "LAnklePitch",    "LAnkleRoll",
-    "RHipYawPitch", "RHipRoll",     "RHipPitch",      "RKneePitch",    "RAnklePitch",    "RAnkleRoll",
-    "RShoulderPitch", "RShoulderRoll", "RElbowYaw",   "RElbowRoll"};
-const std::vector<double> kRest = {0, 0, 1.4, 0.2, -1.2, -0.5, 0, 0, -0.45, 0.9, -0.45, 0,
-                                   0, 0, -0.45, 0.9, -0.45, 0, 1.4, -0.2, 1.2, 0.5};
-
-std::vector<double> rest_with(std::initializer_list<std::pair<const char*, double>> set) {
-  auto v = kRest;
-  for (const auto& [name, value] : set)
-    v[static_cast<std::size_t>(std::find(kJoints.begin(), kJoints.end(), name) - kJoints.begin())] = value;
-  return v;
-}
+const auto& kRest = kme::testing::nao_rc_rest();
+const auto rest_with = kme::testing::nao_rc_rest_with;
 
 const auto kWave = rest_with({{"RShoulderPitch", -0.5}, {"RShoulderRoll", -0.6}});
 // bent at the hips with straight legs, leaning forward on the ankles: it falls on its face
 const auto kBowed = rest_with({{"LHipPitch", -1.5}, {"RHipPitch", -1.5}, {"LKneePitch", 0}, {"RKneePitch", 0},
                                {"LAnklePitch", -0.6}, {"RAnklePitch", -0.6}});
 
-class CliSimCheck : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("kme_cli_sim_check_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string motion(const std::string& name, const std::vector<std::pair<double, std::vector<double>>>& poses) const {
-    json doc = {{"format", "kme-motion"}, {"version", 2}, {"robot", "nao-rc"}, {"joints", kJoints}};
-    json list = json::array();
-    for (const auto& [time, values] : poses)
-      list.push_back({{"time", time}, {"interpolation", "minimum-jerk"}, {"values", values}});
-    doc["poses"] = list;
-    kme::testing::spit(dir_ / name, doc.dump(1));
-    return (dir_ / name).string();
-  }
-  kme::testing::ProgramRun kme(const std::vector<std::string>& args) const {
-    std::string error;
-    auto run = kme::testing::finish_program(kme::testing::spawn_program(KME_EXE, args, dir_, "run", &error), dir_, "run");
-    if (!error.empty()) ADD_FAILURE() << error;
-    return run;
-  }
-  json parse(const std::string& text) const {
-    try {
-      return json::parse(text);
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "not JSON: " << e.what() << "\n" << text;
-      return {};
-    }
-  }
-  fs::path dir_;
-};
+class CliSimCheck : public kme::testing::KmeCliTest {};
 
 TEST_F(CliSimCheck, AWaveStaysUp) {
   const auto file = motion("wave.kmotion", {{0.5, kRest}, {1, kWave}, {1, kRest}});

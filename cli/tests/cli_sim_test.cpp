@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kme/client/client.hpp"
-#include "kme/testing/process.hpp"
+#include "kme/testing/kme_cli_test.hpp"
 #include "kme/testing/server_process.hpp"
 
 namespace {
@@ -22,32 +22,19 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 using kme::testing::ServerProcess;
 
-class CliSim : public ::testing::Test {
+class CliSim : public kme::testing::KmeCliTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("kme_cli_sim_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
+  // kme with these arguments and --server for this server
   kme::testing::ProgramRun kme(std::vector<std::string> args, const ServerProcess& server) const {
     args.push_back("--server");
     args.push_back("127.0.0.1:" + std::to_string(server.port()));
-    std::string error;
-    auto run = kme::testing::finish_program(kme::testing::spawn_program(KME_EXE, args, dir_, "run", &error), dir_, "run");
-    if (!error.empty()) ADD_FAILURE() << error;
-    return run;
+    return KmeCliTest::kme(args);
   }
   json status(const ServerProcess& server) const {
     auto run = kme({"sim", "status", "--json"}, server);
     EXPECT_EQ(run.code, 0) << run.err;
     return json::parse(run.out, nullptr, false);
   }
-  fs::path dir_;
 };
 
 // waits until pred(status) holds (the loop applies a command at its next cycle)

@@ -18,7 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "kme/testing/fixtures.hpp"
-#include "kme/testing/process.hpp"
+#include "kme/testing/kme_cli_test.hpp"
 #include <nlohmann/json.hpp>
 
 #include "kme/check.hpp"
@@ -65,41 +65,8 @@ double kme_duration(const std::string& text) {
   return total;
 }
 
-class Cli : public ::testing::Test {
+class Cli : public kme::testing::KmeCliTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("kme_cli_test_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // run kme with these arguments; stdin is /dev/null, stdout and stderr are captured
-  Result kme(const std::vector<std::string>& args) const {
-    std::string error;
-    auto run = kme::testing::finish_program(kme::testing::spawn_program(KME_EXE, args, dir_, "run", &error), dir_, "run");
-    if (!error.empty()) ADD_FAILURE() << error;
-    return run;
-  }
-
-  json kme_json(const std::vector<std::string>& args, int expected_code = 0) const {
-    auto r = kme(args);
-    EXPECT_EQ(r.code, expected_code) << r.err;
-    try {
-      return json::parse(r.out);
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "not JSON: " << e.what() << "\n" << r.out;
-      return {};
-    }
-  }
-
   // a copy of editor-3-decimals.kme whose line 2 has a non-numeric field
   std::string bad_getup() const {
     std::istringstream in(slurp(legacy("editor-3-decimals.kme")));
@@ -108,11 +75,8 @@ class Cli : public ::testing::Test {
       if (n == 2) line.replace(line.find('%', 5), 0, "%abc");  // play%v1%abc%v2...: 24 fields, one not a number
       text += line + "\n";
     }
-    spit(path("bad.kme"), text);
-    return path("bad.kme");
+    return write("bad.kme", text);
   }
-
-  fs::path dir_;
 };
 
 kme::Motion read_back(const std::string& file, std::optional<kme::MotionFormat> format = std::nullopt) {
