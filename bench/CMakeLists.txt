@@ -1,7 +1,7 @@
 # benchmarks; `cmake --build <dir> --target bench` runs them and updates docs/benchmarks.md
 
 # kme_bench_report: what the benchmarks share for their reports (formatting, machine and build,
-# write_section into docs/benchmarks.md)
+# publish_section into docs/benchmarks.md)
 add_library(kme_bench_report STATIC report.cpp)
 target_include_directories(kme_bench_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(kme_bench_report PRIVATE KME_BENCH_CONFIG="$<CONFIG>")

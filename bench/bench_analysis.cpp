@@ -183,8 +183,7 @@ int main(int argc, char** argv) {
 
   if (!write_path.empty()) {
     std::ostringstream out;
-    out << kme::bench::begin_marker(kSection) << "\n"
-        << "## `kme check`'s analysis (`bench/bench_analysis.cpp`)\n\n"
+    out << "## `kme check`'s analysis (`bench/bench_analysis.cpp`)\n\n"
         << "`kme::analysis::analyze` on the bundled Nao (`nao-rc`, 22 joints) for a " << fixed(traj.duration(), 1)
         << " s motion (squats and arm swings, minimum-jerk) sampled at " << fixed(kRate, 0) << " Hz (" << samples
         << " samples), against a baseline in the same run: bare `mj_forward` on the same model for the same samples "
@@ -209,12 +208,8 @@ int main(int argc, char** argv) {
         << "× real time is the motion's duration over the CPU time: how many times faster than the robot would play "
            "it. Per sample the whole analysis poses the body, stands it on its stance foot (`body::stand`: up to three "
            "placements and support polygons), tests the self-collision pairs, and for ZMP and torque runs "
-           "`mj_inverse` on the fixed-feet model; `mj_forward` does the full forward dynamics of one state once.\n"
-        << kme::bench::end_marker(kSection) << "\n";
-    if (!kme::bench::write_section(write_path, kSection, out.str())) {
-      std::fprintf(stderr, "bench_analysis: cannot write %s\n", write_path.c_str());
-      return 1;
-    }
+           "`mj_inverse` on the fixed-feet model; `mj_forward` does the full forward dynamics of one state once.\n";
+    if (!kme::bench::publish_section("bench_analysis", write_path, kSection, out.str())) return 1;
   }
   return 0;
 }

@@ -236,8 +236,7 @@ int main(int argc, char** argv) {
   if (!write_path.empty()) {
     const double fk_us = p.pose_ns / 1000;
     std::ostringstream out;
-    out << kme::bench::begin_marker(kSection) << "\n"
-        << "## The body layer (`bench/bench_body.cpp`)\n\n"
+    out << "## The body layer (`bench/bench_body.cpp`)\n\n"
         << "`kme::body` on the bundled Nao (`nao-rc`: 22 joints, the model's 27 bodies), the numbers behind the 3D "
            "view, Cartesian posing, `kme ik` and `kme balance`. Baselines are measured in the same run.\n\n"
         << "- date: " << kme::bench::today_utc(true) << "\n"
@@ -268,13 +267,8 @@ int main(int argc, char** argv) {
         << ik_row("the right hand, 5 cm circle forward/up, both feet and the CoM kept (whole body, root floating)", whole_f,
                   fk_us)
         << "\nTimes are this thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`): on the shared machine the wall clock also "
-           "counts waiting for a core, which the wall column shows.\n"
-        << kme::bench::end_marker(kSection);
-    if (!kme::bench::write_section(write_path, kSection, out.str())) {
-      std::fprintf(stderr, "error: cannot write %s\n", write_path.c_str());
-      return 1;
-    }
-    std::printf("wrote %s\n", write_path.c_str());
+           "counts waiting for a core, which the wall column shows.\n";
+    if (!kme::bench::publish_section("bench_body", write_path, kSection, out.str())) return 1;
   }
   return 0;
 }

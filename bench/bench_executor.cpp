@@ -23,15 +23,12 @@
 
 namespace {
 
-using kme::bench::begin_marker;
 using kme::bench::build_config;
 using kme::bench::compiler;
 using kme::bench::cpu_model;
-using kme::bench::end_marker;
 using kme::bench::fixed;
 using kme::bench::median;
 using kme::bench::today_utc;
-using kme::bench::write_section;
 
 constexpr std::size_t kJoints = 25;
 constexpr std::size_t kPoses = 20;
@@ -103,11 +100,10 @@ struct Figures {
   int reps;
 };
 
-// the markdown section, markers included
+// the markdown section (publish_section puts the markers around it)
 std::string section(const Figures& f, const std::string& command) {
   std::ostringstream out;
-  out << begin_marker(kSection) << "\n"
-      << "## Motion executor (`kme::exec::Executor::tick`)\n\n"
+  out << "## Motion executor (`kme::exec::Executor::tick`)\n\n"
       << "One `tick(0.01, out)` of a " << kJoints << "-joint, " << kPoses
       << "-pose motion loaded with `load_text` and replayed in a loop (restarted from its last "
          "pose when it ends), against a baseline in the same process: a hand-written loop that "
@@ -125,8 +121,7 @@ std::string section(const Figures& f, const std::string& command) {
       << " | " << fixed(f.exec_max, 2) << " |\n"
       << "| baseline lerp | " << fixed(f.base_median, 2) << " | " << fixed(f.base_min, 2) << " | "
       << fixed(f.base_max, 2) << " |\n"
-      << "| ratio (medians) | " << fixed(f.exec_median / f.base_median, 2) << "× | | |\n"
-      << end_marker(kSection);
+      << "| ratio (medians) | " << fixed(f.exec_median / f.base_median, 2) << "× | | |\n";
   return out.str();
 }
 
@@ -195,12 +190,7 @@ int main(int argc, char** argv) {
               kJoints, f.base_median, f.base_min, f.base_max);
   std::printf("ratio executor / baseline: %.2f  (%d runs of %ld ticks)\n",
               f.exec_median / f.base_median, reps, ticks);
-  if (!write_path.empty()) {
-    if (!write_section(write_path, kSection, section(f, command))) {
-      std::fprintf(stderr, "error: cannot write %s\n", write_path.c_str());
-      return 1;
-    }
-    std::printf("wrote %s\n", write_path.c_str());
-  }
+  if (!write_path.empty() && !kme::bench::publish_section("bench_executor", write_path, kSection, section(f, command)))
+    return 1;
   return 0;
 }

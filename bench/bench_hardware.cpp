@@ -330,8 +330,7 @@ int main(int argc, char** argv) {
 
   std::ostringstream o;
   o.imbue(std::locale::classic());
-  o << begin_marker(kSection) << "\n"
-    << "## Real hardware paths (`bench/bench_hardware.cpp`)\n\n"
+  o << "## Real hardware paths (`bench/bench_hardware.cpp`)\n\n"
     << "Against the emulators (`kme-emu`), which speak the wire protocols byte for byte; baselines in the "
        "same run. Every measurement is repeated "
     << reps << " times (the LoLA targets in turn); figures are medians over the repetitions, counts and the slowest "
@@ -387,12 +386,7 @@ int main(int argc, char** argv) {
        "requests' bytes too (the host's write to the pty returns at once, the emulator holds the replies "
        "until the request would have arrived), so what the measurement adds to the limit is the host "
        "software, the pty and the two processes' scheduling; the unpaced row is that alone. A reply counts "
-       "as missing when it does not come within 20 ms (the backend's `timeout_us`) of the one before.\n"
-    << end_marker(kSection) << "\n";
+       "as missing when it does not come within 20 ms (the backend's `timeout_us`) of the one before.\n";
   std::printf("%s", o.str().c_str());
-  if (!write_path.empty() && !write_section(write_path, kSection, o.str())) {
-    std::fprintf(stderr, "bench_hardware: cannot write %s\n", write_path.c_str());
-    return 1;
-  }
-  return 0;
+  return publish_section("bench_hardware", write_path, kSection, o.str()) ? 0 : 1;
 }

@@ -421,8 +421,7 @@ int main(int argc, char** argv) {
   if (!write_path.empty()) {
     const double period_us = 10000.0;
     std::ostringstream out;
-    out << kme::bench::begin_marker(kSection) << "\n"
-        << "## One motion model (`bench/bench_motion.cpp`)\n\n"
+    out << "## One motion model (`bench/bench_motion.cpp`)\n\n"
         << "libkme's trajectory (kme/interpolation), which kme-server, `kme sample` and the executor play, for a "
         << kJoints << "-joint robot (one pair of joints sharing a motor). Baselines are measured in the same run.\n\n"
         << "- date: " << kme::bench::today_utc(true) << "\n"
@@ -464,13 +463,8 @@ int main(int argc, char** argv) {
         << "| step | median ms | peak heap MiB |\n|---|---:|---:|\n"
         << "| `resolve()` | " << fixed(r.resolve_ms, 1) << " | " << fixed(r.resolve_peak_mib, 1) << " |\n"
         << "| `PreparedMotion` | " << fixed(r.prepare_ms, 1) << " | " << fixed(r.prepare_peak_mib, 1) << " |\n"
-        << "| copying the motion (baseline) | " << fixed(r.copy_ms, 1) << " | " << fixed(r.copy_peak_mib, 1) << " |\n"
-        << kme::bench::end_marker(kSection);
-    if (!kme::bench::write_section(write_path, kSection, out.str())) {
-      std::fprintf(stderr, "error: cannot write %s\n", write_path.c_str());
-      return 1;
-    }
-    std::printf("wrote %s\n", write_path.c_str());
+        << "| copying the motion (baseline) | " << fixed(r.copy_ms, 1) << " | " << fixed(r.copy_peak_mib, 1) << " |\n";
+    if (!kme::bench::publish_section("bench_motion", write_path, kSection, out.str())) return 1;
   }
   return 0;
 }

@@ -462,7 +462,7 @@ int main(int argc, char** argv) {
   fs::remove_all(g_dir);
 
   std::ostringstream o;
-  o << begin_marker("resources") << "\n## Resources under large and hostile input (`bench/bench_resources.cpp`)\n\n"
+  o << "## Resources under large and hostile input (`bench/bench_resources.cpp`)\n\n"
     << "What sessions, connections and the largest accepted files cost, each against a baseline taken in the same "
        "run. Issue 12's adversarial pass measured, before the fixes: 200 sessions with 10,000 uploaded poses each "
        "took kme-server from 6 MB to 465 MB and it stayed there after they closed; 100k joints in 10.8 MB took 46 s "
@@ -512,11 +512,6 @@ int main(int argc, char** argv) {
   for (const auto& [what, r] : starts)
     o << "| " << what << (r.status == 0 ? "" : " (refused)") << " | " << fixed(r.seconds, 3) << " | "
       << fixed(r.peak_mib, 1) << " |\n";
-  o << end_marker("resources") << "\n";
-  std::cout << o.str();
-  if (!write_path.empty() && !write_section(write_path, "resources", o.str())) {
-    std::cerr << "cannot write " << write_path << "\n";
-    return 1;
-  }
-  return 0;
+  std::cout << o.str() << std::flush;
+  return publish_section("bench_resources", write_path, "resources", o.str()) ? 0 : 1;
 }

@@ -29,7 +29,7 @@
 //
 // the pieces: server/processes (the kme-server child, the echo baseline, a bare socket, CPU
 // pinning), server/measurements (the four measurements), server/figures (the tables and the
-// markdown section), and report (shared with bench_executor: formatting, machine, write_section).
+// markdown section), and report (shared with bench_executor: formatting, machine, publish_section).
 #include <kme/client/client.hpp>
 #include <kme/protocol/protocol.hpp>
 
@@ -308,12 +308,6 @@ int main(int argc, char** argv) {
   if (!order_ok)
     std::printf("NEWEST-WINS VIOLATED: exact=%d ordered=%d ends_at_last=%d\n", f.order.exact, f.order.ordered,
                 f.order.ends_at_last);
-  if (!write_path.empty()) {
-    if (!write_section(write_path, kServerSection, section(f, command))) {
-      std::fprintf(stderr, "bench_server: cannot write %s\n", write_path.c_str());
-      return 1;
-    }
-    std::printf("wrote %s\n", write_path.c_str());
-  }
+  if (!write_path.empty() && !publish_section("bench_server", write_path, kServerSection, section(f, command))) return 1;
   return order_ok ? 0 : 1;
 }

@@ -176,8 +176,7 @@ int main(int argc, char** argv) {
 
   if (!write_path.empty()) {
     std::ostringstream out;
-    out << kme::bench::begin_marker(kSection) << "\n"
-        << "## Physics check and robustness trials (`bench/bench_sim_check.cpp`)\n\n"
+    out << "## Physics check and robustness trials (`bench/bench_sim_check.cpp`)\n\n"
         << "`kme check --sim` and `kme robust` ([safety.md](safety.md)) on the bundled Nao: `" << motion_path << "` ("
         << read.robot->name << ", " << read.motion->poses.size() << " poses), kme-server's control loop at 100 Hz in "
         << "lock-step with its sim backend (MuJoCo, 2 ms steps). The baseline is measured in the same run.\n\n"
@@ -206,13 +205,8 @@ int main(int argc, char** argv) {
         << jobs_row("1 (`--jobs 1`)", runs[0].wall, runs[0].cpu, runs[0].wall)
         << jobs_row((std::to_string(cores) + " (every core, the default)").c_str(), runs[1].wall, runs[1].cpu, runs[0].wall)
         << "\nThe speed-up is bounded by the cores the other work on the machine left free while it ran (see the load "
-           "average above); the trials share nothing but the read-only body model.\n"
-        << kme::bench::end_marker(kSection);
-    if (!kme::bench::write_section(write_path, kSection, out.str())) {
-      std::fprintf(stderr, "error: cannot write %s\n", write_path.c_str());
-      return 1;
-    }
-    std::printf("wrote %s\n", write_path.c_str());
+           "average above); the trials share nothing but the read-only body model.\n";
+    if (!kme::bench::publish_section("bench_sim_check", write_path, kSection, out.str())) return 1;
   }
   return 0;
 }

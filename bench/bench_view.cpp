@@ -236,8 +236,7 @@ int main(int argc, char** argv) {
 
   if (!write_path.empty()) {
     std::ostringstream out;
-    out << kme::bench::begin_marker(kSection) << "\n"
-        << "## The editor's 3D view (`bench/bench_view.cpp`)\n\n"
+    out << "## The editor's 3D view (`bench/bench_view.cpp`)\n\n"
         << "MuJoCo's renderer in the editor's `QOpenGLWidget` (offscreen, blitted into Qt's framebuffer) under Xvfb "
            "with software OpenGL (" << renderer.toStdString() << "), the bundled Nao (`nao-rc`). On a software "
            "rasteriser the view draws without shadows and multisampling (with both, MuJoCo's own render of the "
@@ -267,13 +266,8 @@ int main(int argc, char** argv) {
         << "| playing | " << fixed(play_fps, 1) << " | " << fixed(play_cpu, 0) << " % |\n\n"
         << "The view draws only when its picture changes (the pose, the ghost, the camera), so an idle editor draws "
            "nothing (its CPU is the connection: heartbeats, the 20 Hz pose and 5 Hz sensor streams); during playback it "
-           "follows the commanded pose (25 Hz) and the measured one (20 Hz), as fast as the machine lets it.\n"
-        << kme::bench::end_marker(kSection);
-    if (!kme::bench::write_section(write_path, kSection, out.str())) {
-      std::fprintf(stderr, "error: cannot write %s\n", write_path.c_str());
-      return 1;
-    }
-    std::printf("wrote %s\n", write_path.c_str());
+           "follows the commanded pose (25 Hz) and the measured one (20 Hz), as fast as the machine lets it.\n";
+    if (!kme::bench::publish_section("bench_view", write_path, kSection, out.str())) return 1;
   }
   return 0;
 }

@@ -94,8 +94,9 @@ std::string build_config() {
 std::string begin_marker(const std::string& name) { return "<!-- bench:" + name + ":begin -->"; }
 std::string end_marker(const std::string& name) { return "<!-- bench:" + name + ":end -->"; }
 
-bool write_section(const std::string& path, const std::string& name, const std::string& text) {
+bool write_section(const std::string& path, const std::string& name, const std::string& body) {
   const std::string begin_mark = begin_marker(name), end_mark = end_marker(name);
+  const std::string text = begin_mark + "\n" + body + end_mark;
   std::string doc;
   {
     std::ifstream in(path, std::ios::binary);
@@ -127,6 +128,17 @@ bool write_section(const std::string& path, const std::string& name, const std::
     std::remove(tmp.c_str());
     return false;
   }
+  return true;
+}
+
+bool publish_section(const std::string& program, const std::string& path, const std::string& name,
+                     const std::string& body) {
+  if (path.empty()) return true;
+  if (!write_section(path, name, body)) {
+    std::fprintf(stderr, "%s: cannot write %s\n", program.c_str(), path.c_str());
+    return false;
+  }
+  std::printf("wrote %s\n", path.c_str());
   return true;
 }
 

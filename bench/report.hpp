@@ -1,8 +1,8 @@
 // report.hpp - what the benchmarks share for reporting their figures (kme_bench_report).
 //
 // statistics and number formatting, a description of the machine and the build, and
-// write_section, which puts a benchmark's markdown section into docs/benchmarks.md between its
-// `<!-- bench:NAME:begin -->` and `<!-- bench:NAME:end -->` markers.
+// publish_section, which puts a benchmark's markdown section into docs/benchmarks.md between its
+// `<!-- bench:NAME:begin -->` and `<!-- bench:NAME:end -->` markers or says why it cannot.
 #pragma once
 
 #include <cstddef>
@@ -32,10 +32,17 @@ std::string build_config();  // the CMake configuration built, or "no CMAKE_BUIL
 std::string begin_marker(const std::string& name);
 std::string end_marker(const std::string& name);
 
-// replaces the text from section NAME's begin marker to its end marker (both included) in the file
-// at path with `text` (which should carry the markers itself), or appends `text` when the file has
-// no such section, or creates the file with a heading and `text`; writes a temporary file next to
-// path and renames it over path. false when the file cannot be written.
-bool write_section(const std::string& path, const std::string& name, const std::string& text);
+// replaces section NAME in the file at path (from its begin marker to its end marker, both
+// included) with the begin marker on a line of its own, `body` (which ends in a newline) and the end
+// marker, or appends that when the file has no such section, or creates the file with a heading
+// and it; writes a temporary file next to path and renames it over path. false when the file
+// cannot be written.
+bool write_section(const std::string& path, const std::string& name, const std::string& body);
+
+// every benchmark's last step: with a path (its --write), write_section and "wrote PATH" on stdout;
+// false, with "PROGRAM: cannot write PATH" on stderr, when the file cannot be written (main then
+// exits 1). true and nothing done when path is empty.
+bool publish_section(const std::string& program, const std::string& path, const std::string& name,
+                     const std::string& body);
 
 }  // namespace kme::bench

@@ -110,8 +110,7 @@ std::string summary(const Figures& f) {
 std::string section(const Figures& f, const std::string& command) {
   std::ostringstream o;
   o.imbue(std::locale::classic());
-  o << begin_marker(kServerSection) << "\n"
-    << "## kme-server responsiveness (`bench/bench_server.cpp`)\n\n"
+  o << "## kme-server responsiveness (`bench/bench_server.cpp`)\n\n"
     << "The real `kme-server` (`--robot " << f.robot << " --backend ideal`, " << fixed(f.rate_hz, 0)
     << " Hz loop) on a free loopback port, against a baseline in the same process: a thread that echoes "
        "complete lines back (one `send` per read, no parsing), on loopback too. Both are driven by the same "
@@ -190,7 +189,6 @@ std::string section(const Figures& f, const std::string& command) {
       << f.ideal_cost.us_per_cycle.size()
       << " windows per backend. Overruns are `status` counts of cycles that started late, over 2 s of a "
          "paced 100 Hz server with no client.\n";
-  o << end_marker(kServerSection);
   return o.str();
 }
 

@@ -47,7 +47,7 @@ struct Figures {
 // the figures as a table for the terminal
 std::string summary(const Figures& f);
 
-// the markdown section, markers included
+// the markdown section (publish_section puts the markers around it)
 std::string section(const Figures& f, const std::string& command);
 
 }  // namespace kme::bench
