@@ -68,6 +68,45 @@ MotionReadResult read_motion_text(std::string_view text, MotionFormat format, co
   return read;
 }
 
+namespace {
+
+// the bytes of the motion file at path, read once (a pipe or a FIFO can be read only once); when
+// they cannot be read, `failed` says why
+struct MotionBytes {
+  std::string text;
+  std::optional<MotionReadResult> failed;
+};
+
+MotionBytes read_motion_bytes(const std::string& path) {
+  MotionBytes bytes;
+  const auto fail = [&](const std::string& message) {
+    bytes.failed.emplace();
+    bytes.failed->diagnostics.error(path, 0, message);
+    return std::move(bytes);
+  };
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return fail("is a directory, not a motion file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail("cannot open for reading (does it exist? is it readable?)");
+  const std::string too_large =
+      "file is larger than " + std::to_string(max_motion_file_bytes >> 20) + " MiB; not a motion file";
+  // the file's size, when it has one, sizes the buffer once (a pipe or /dev/zero grows in chunks)
+  if (auto size = fs::file_size(path, ec); !ec && size > max_motion_file_bytes) {
+    return fail(too_large);
+  } else if (!ec) {
+    bytes.text.reserve(static_cast<std::size_t>(size) + 1);
+  }
+  // read at most the size limit, plus one byte to notice an oversized file, in chunks so that a
+  // small file costs a small buffer
+  char chunk[1 << 16];
+  while (bytes.text.size() <= max_motion_file_bytes && in.read(chunk, sizeof chunk).gcount() > 0)
+    bytes.text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  if (bytes.text.size() > max_motion_file_bytes) return fail(too_large);
+  return bytes;
+}
+
+}  // namespace
+
 MotionReadResult read_motion_for_robot(const std::string& path, const RobotDescription* given,
                                        const RobotDescription* in_use, std::optional<MotionFormat> format) {
   const auto ok = [](const MotionReadResult& r) { return r.motion && !r.diagnostics.has_errors(); };
@@ -75,16 +114,20 @@ MotionReadResult read_motion_for_robot(const std::string& path, const RobotDescr
   if (given) return read_motion_file(path, given, format);
   if (!format) format = format_from_path(path);
   if (!format) return read_motion_file(path, nullptr, format);  // says the type is unknown
+  // the file is read once; each robot below reads the same bytes
+  auto bytes = read_motion_bytes(path);
+  if (bytes.failed) return std::move(*bytes.failed);
+  const auto read_for = [&](const RobotDescription* robot) { return read_motion_text(bytes.text, *format, path, robot); };
   // 2. the robot a native file names
   std::optional<MotionReadResult> own;
   if (*format == MotionFormat::native) {
-    own = read_motion_file(path, nullptr, format);
+    own = read_for(nullptr);
     if (own->choice == RobotChoice::named_by_file && ok(*own)) return std::move(*own);
   }
   // 3. the robot in use, when the file fits it
   std::optional<MotionReadResult> for_in_use;
   if (in_use) {
-    for_in_use = read_motion_file(path, in_use, format);
+    for_in_use = read_for(in_use);
     if (ok(*for_in_use)) {
       for_in_use->choice = RobotChoice::in_use;
       for_in_use->robot_note = "read for the robot in use, " + in_use->name;
@@ -93,49 +136,22 @@ MotionReadResult read_motion_for_robot(const std::string& path, const RobotDescr
   }
   // 4. the file's own match among the bundled robots; when that fails too, the errors for the
   // robot in use are the ones that matter
-  if (!own) own = read_motion_file(path, nullptr, format);
+  if (!own) own = read_for(nullptr);
   if (!ok(*own) && for_in_use && for_in_use->motion) return std::move(*for_in_use);
   return std::move(*own);
 }
 
 MotionReadResult read_motion_file(const std::string& path, const RobotDescription* robot,
                                   std::optional<MotionFormat> format) {
-  MotionReadResult result;
   if (!format) format = format_from_path(path);
   if (!format) {
+    MotionReadResult result;
     result.diagnostics.error(path, 0, "unknown motion file type (use .kme, .kmotion or .csv, or name the format)");
     return result;
   }
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    result.diagnostics.error(path, 0, "is a directory, not a motion file");
-    return result;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    result.diagnostics.error(path, 0, "cannot open for reading (does it exist? is it readable?)");
-    return result;
-  }
-  // read at most the size limit, plus one byte to notice an oversized file, in chunks so that a
-  // small file costs a small buffer
-  std::string text;
-  // the file's size, when it has one, sizes the buffer once (a pipe or /dev/zero grows in chunks)
-  if (auto size = fs::file_size(path, ec); !ec && size > max_motion_file_bytes) {
-    result.diagnostics.error(path, 0, "file is larger than " + std::to_string(max_motion_file_bytes >> 20) +
-                                          " MiB; not a motion file");
-    return result;
-  } else if (!ec) {
-    text.reserve(static_cast<std::size_t>(size) + 1);
-  }
-  char chunk[1 << 16];
-  while (text.size() <= max_motion_file_bytes && in.read(chunk, sizeof chunk).gcount() > 0)
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
-  if (text.size() > max_motion_file_bytes) {
-    result.diagnostics.error(path, 0, "file is larger than " + std::to_string(max_motion_file_bytes >> 20) +
-                                          " MiB; not a motion file");
-    return result;
-  }
-  return read_motion_text(text, *format, path, robot);
+  auto bytes = read_motion_bytes(path);
+  if (bytes.failed) return std::move(*bytes.failed);
+  return read_motion_text(bytes.text, *format, path, robot);
 }
 
 namespace {

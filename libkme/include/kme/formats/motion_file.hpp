@@ -49,6 +49,7 @@ MotionReadResult read_motion_file(const std::string& path, const RobotDescriptio
 //     known by the joint names of its hello: robot_for_joints), when the file reads for it without
 //     errors: a .kme file by its count of values, a .kmotion or .csv by its joint names;
 //  4. else the bundled robot with the file's joint names (.kmotion, .csv) or count of values (.kme).
+// The file is read once and each robot tried reads the same bytes (a pipe or a FIFO works too).
 // A program that then sends the motion to a robot compares joint names, never robot names.
 MotionReadResult read_motion_for_robot(const std::string& path, const RobotDescription* given,
                                        const RobotDescription* in_use,
