@@ -1,5 +1,5 @@
 # kme_cli_test: runs the built kme program and checks exit codes, stdout and stderr
-add_executable(kme_cli_test cli_test.cpp cli_model_test.cpp)
+add_executable(kme_cli_test cli_test.cpp cli_robots_test.cpp cli_model_test.cpp)
 target_link_libraries(kme_cli_test PRIVATE kme::core kme::executor kme::testing nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 add_dependencies(kme_cli_test kme)
 target_compile_definitions(kme_cli_test PRIVATE

@@ -93,6 +93,11 @@ class KmeCliTest : public ::testing::Test {
   std::chrono::milliseconds kme_limit_ = std::chrono::seconds(60);  // the longest one kme may run
 };
 
+// text is one line, ended by its newline (a clear error is one line)
+inline bool one_line(const std::string& text) {
+  return !text.empty() && text.back() == '\n' && std::count(text.begin(), text.end(), '\n') == 1;
+}
+
 // ---- motions for the bundled Nao (nao-rc) ----------------------------------------------------
 
 // nao-rc's joints in its order, and a standing rest pose in that order
