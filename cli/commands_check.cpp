@@ -22,7 +22,7 @@ namespace {
 
 struct CheckCmdOptions {
   std::string file, robot, from, start_pose, after;
-  bool json = false, no_speed = false, verbose = false;
+  bool json = false, no_speed = false, verbose = false, all_findings = false;
   std::vector<std::string> checks, skip;
   double rate = 100;
   double margin = 0, zmp_margin = 0, clearance = 0;
@@ -50,16 +50,7 @@ std::vector<FindingKind> kinds_of(const std::vector<std::string>& names, const c
 }
 
 // "by how much" for people, in the finding's unit
-std::string amount(const Finding& f) {
-  const double x = f.excess();
-  if (f.unit == "m") return format_fixed(x * 1000, 1) + " mm";
-  if (f.unit == "rad") return format_fixed(x, 4) + " rad";
-  if (f.unit == "rad/s") return format_fixed(x, 2) + " rad/s";
-  if (f.unit == "rad/s^2") return format_fixed(x, 0) + " rad/s^2";
-  if (f.unit == "s") return format_fixed(x, 3) + " s";
-  if (f.unit == "N m") return format_fixed(x, 2) + " N m";
-  return format_double(x) + (f.unit.empty() ? "" : " " + f.unit);
-}
+std::string amount(const Finding& f) { return format_amount(f.excess(), f.unit); }
 
 nlohmann::json finding_json(const Finding& f) {
   nlohmann::json j = {{"kind", std::string(to_string(f.kind))},
@@ -81,6 +72,10 @@ nlohmann::json finding_json(const Finding& f) {
     auto poses = nlohmann::json::array();
     for (int p : f.poses) poses.push_back(p + 1);
     j["poses"] = poses;
+  }
+  if (f.count > 1) {  // a group told once: how many it stands for, how many of them were folded
+    j["count"] = f.count;
+    j["folded"] = f.folded;
   }
   return j;
 }
@@ -131,6 +126,8 @@ int run_check(const CheckCmdOptions& o) {
   }
 
   std::vector<Finding> findings;
+  std::vector<FoldedFindings> folded;  // of each group beyond the first kept_per_group (not with --all-findings)
+  const std::size_t kept_per_group = o.all_findings ? 0 : FindingList::default_kept_per_group;
   std::vector<std::string> ran, notes;
   nlohmann::json excluded = nlohmann::json::array();
   std::vector<std::string> excluded_text;
@@ -145,8 +142,10 @@ int run_check(const CheckCmdOptions& o) {
   ao.clearance = o.clearance;
   ao.torque = o.torque == "stall" ? analysis::TorqueLimit::stall : analysis::TorqueLimit::nominal;
   ao.torque_window = o.torque_window;
+  ao.kept_per_group = kept_per_group;
   analysis::AnalysisReport report = analysis::analyze(motion, robot, ao);
   findings = std::move(report.findings);
+  folded = std::move(report.folded);
   for (FindingKind k : report.ran) ran.emplace_back(to_string(k));
   notes = report.notes;
   for (const auto& e : report.excluded) {
@@ -157,15 +156,23 @@ int run_check(const CheckCmdOptions& o) {
   samples = report.samples;
 #else
   check.check_acceleration = std::find(kinds.begin(), kinds.end(), FindingKind::acceleration) != kinds.end();
-  for (Finding& f : check_findings(motion, robot, check))
-    if (std::find(kinds.begin(), kinds.end(), f.kind) != kinds.end()) findings.push_back(std::move(f));
+  FindingList kinematic(kept_per_group);
+  check_findings(motion, robot, check, kinematic);
+  auto wanted = [&](FindingKind k) { return std::find(kinds.begin(), kinds.end(), k) != kinds.end(); };
+  for (Finding& f : kinematic.kept())
+    if (wanted(f.kind)) findings.push_back(std::move(f));
+  for (const FoldedFindings& f : kinematic.folded())
+    if (wanted(f.kind)) folded.push_back(f);
   for (FindingKind k : {FindingKind::limit, FindingKind::velocity, FindingKind::time})
     if (std::find(kinds.begin(), kinds.end(), k) != kinds.end()) ran.emplace_back(to_string(k));
   notes.push_back("acceleration, collision, balance, zmp and torque not checked: this kme was built without MuJoCo");
 #endif
 
-  // a finding repeated in many poses is told once ("48 poses (lines 7-54): ...")
-  const std::vector<Finding> shown = group_findings(findings);
+  std::size_t total = findings.size();
+  for (const FoldedFindings& f : folded) total += f.count;
+  // a finding repeated in many poses is told once ("48 poses (lines 7-54): ..."), folded ones
+  // counted in it; with --all-findings every one on its own
+  const std::vector<Finding> shown = o.all_findings ? findings : group_findings(findings, folded);
   if (o.json) {
     auto list = nlohmann::json::array();
     for (const auto& f : shown) list.push_back(finding_json(f));
@@ -175,6 +182,7 @@ int run_check(const CheckCmdOptions& o) {
                           {"rate", o.rate},
                           {"samples", samples},
                           {"checks", ran},
+                          {"finding_count", total},
                           {"findings", list},
                           {"excluded_pairs", excluded},
                           {"notes", notes},
@@ -188,7 +196,7 @@ int run_check(const CheckCmdOptions& o) {
       std::vector<std::array<std::string, 6>> rows = {{"KIND", "POSE", "TIME", "JOINT/BODIES", "BY", "FIX"}};
       for (const auto& f : shown)
         rows.push_back({std::string(to_string(f.kind)),
-                        f.pose < 0 ? "-" : std::to_string(f.pose + 1) + (f.poses.size() > 1 ? " (+" + std::to_string(f.poses.size() - 1) + ")" : ""),
+                        f.pose < 0 ? "-" : std::to_string(f.pose + 1) + (f.count > 1 ? " (+" + std::to_string(f.count - 1) + ")" : ""),
                         format_fixed(f.time, 2) + " s", f.subject.empty() ? "-" : f.subject, amount(f), f.fix});
       std::array<std::size_t, 6> width{};
       for (const auto& r : rows)
@@ -219,10 +227,9 @@ int run_check(const CheckCmdOptions& o) {
       std::cout << o.file << ": no findings (" << motion.poses.size() << " poses checked against robot " << robot.name
                 << ": " << checks << ")\n";
     else
-      std::cout << o.file << ": " << findings.size() << " finding" << (findings.size() > 1 ? "s" : "") << " (" << checks
-                << ")\n";
+      std::cout << o.file << ": " << total << " finding" << (total > 1 ? "s" : "") << " (" << checks << ")\n";
   }
-  return findings.empty() ? exit_ok : exit_findings;
+  return total == 0 ? exit_ok : exit_findings;
 }
 
 }  // namespace
@@ -272,9 +279,13 @@ void add_check_command(CLI::App& app, std::vector<Command>& commands) {
                   "the motion played before this one: checks the jump from its end to this motion's start")
       ->option_text("MOTION");
   sub->add_flag("-v,--verbose", o->verbose, "list the body pairs left out of the self-collision check");
+  sub->add_flag("--all-findings", o->all_findings,
+                "every finding whole and on its own (by default findings of one kind in many places are told once, "
+                "and beyond the first 100 of a kind only their place and size are kept)");
   sub->add_flag("--json", o->json,
-                "print JSON: robot, poses, duration, rate, samples, checks, findings (kind, pose, time, start, end, "
-                "subject, value, limit, excess, unit, message, fix), excluded_pairs, notes, warnings, errors");
+                "print JSON: robot, poses, duration, rate, samples, checks, finding_count, findings (kind, pose, time, "
+                "start, end, subject, value, limit, excess, unit, message, fix; a group: lines, poses, count, folded), "
+                "excluded_pairs, notes, warnings, errors");
   sub->footer("Exit status: 0 no findings, 3 findings (listed on stdout), 1 the file could not be read "
               "(or only in part), 2 usage error. Schema and thresholds: docs/safety.md.");
   auto sim = std::make_shared<SimCheckCmdOptions>();  // --sim: commands_sim_check.cpp

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "kme/analysis/fixed_feet.hpp"
@@ -90,6 +91,12 @@ double peak_torque_limit(const Joint& j) { return j.stall_torque > 0 ? j.stall_t
 
 bool AnalysisReport::ran_check(FindingKind k) const { return std::find(ran.begin(), ran.end(), k) != ran.end(); }
 
+std::size_t AnalysisReport::finding_count() const {
+  std::size_t n = findings.size();
+  for (const FoldedFindings& f : folded) n += f.count;
+  return n;
+}
+
 std::vector<double> max_accelerations(const body::BodyModelPtr& model) {
   const RobotDescription& robot = model->robot();
   FixedFeetDynamics dyn(model);
@@ -108,10 +115,25 @@ std::vector<double> max_accelerations(const body::BodyModelPtr& model) {
 
 namespace {
 
+// the findings of the checks asked for into the report, kept ones sorted by time, then kind
+void take_findings(AnalysisReport& report, FindingList& list, const std::function<bool(FindingKind)>& wants) {
+  for (Finding& f : list.kept())
+    if (wants(f.kind)) report.findings.push_back(std::move(f));
+  for (const FoldedFindings& f : list.folded())
+    if (wants(f.kind)) report.folded.push_back(f);
+  std::stable_sort(report.findings.begin(), report.findings.end(), [](const Finding& x, const Finding& y) {
+    return x.time != y.time ? x.time < y.time : static_cast<int>(x.kind) < static_cast<int>(y.kind);
+  });
+}
+
 AnalysisReport run(const Motion& motion, const RobotDescription& robot, const body::BodyModelPtr& model,
                    const AnalysisOptions& o) {
   AnalysisReport report;
-  auto wants = [&](FindingKind k) { return o.kinds.empty() || std::find(o.kinds.begin(), o.kinds.end(), k) != o.kinds.end(); };
+  const std::function<bool(FindingKind)> wants = [&](FindingKind k) {
+    return o.kinds.empty() || std::find(o.kinds.begin(), o.kinds.end(), k) != o.kinds.end();
+  };
+  // of each group the first kept_per_group whole, the rest folded, as they are found
+  FindingList list(o.kept_per_group);
   const double rate = o.check.rate > 0 && std::isfinite(o.check.rate) ? o.check.rate : 100.0;
   report.rate = rate;
 
@@ -128,8 +150,7 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
     report.max_acceleration[j] = robot.joints[j].max_acceleration > 0 ? robot.joints[j].max_acceleration
                                  : j < c.max_acceleration.size()     ? c.max_acceleration[j]
                                                                      : 0.0;
-  for (Finding& f : check_findings(motion, robot, c))
-    if (wants(f.kind)) report.findings.push_back(std::move(f));
+  check_findings(motion, robot, c, list);
   for (FindingKind k : {FindingKind::limit, FindingKind::velocity, FindingKind::time})
     if (wants(k) && (k != FindingKind::velocity || o.check.check_speed)) report.ran.push_back(k);
   if (wants(FindingKind::acceleration)) {
@@ -158,8 +179,7 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
                                                        : "'s physics model did not load"));
   }
   if (!model || !body_checks) {
-    std::stable_sort(report.findings.begin(), report.findings.end(),
-                     [](const Finding& a, const Finding& b) { return a.time < b.time; });
+    take_findings(report, list, wants);
     return report;
   }
 
@@ -210,8 +230,6 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
   body::BodyState state(model);
   int stance = -1;  // the foot the previous sample stood on
   Intervals collide, balance, zmp, peak;
-  std::vector<double> torques;  // samples x joints, for the RMS windows
-  if (do_torque) torques.reserve(samples * n);
   if (o.keep_series) report.series = {};
 
   auto add = [&](Finding f) {
@@ -219,7 +237,7 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
     f.line = f.pose >= 0 && static_cast<std::size_t>(f.pose) < motion.poses.size()
                  ? motion.poses[static_cast<std::size_t>(f.pose)].source_line
                  : 0;
-    report.findings.push_back(std::move(f));
+    list.add(std::move(f));
   };
   auto where = [&](double t) {
     const std::string p = pose_words(motion, pose_at(traj, t));
@@ -263,6 +281,9 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
                 (others.empty() ? "" : "; also " + others);
     f.fix = "move them apart at " + pose_words(motion, pose_at(traj, i.worst_time)) +
             ", or add a pose before it that goes round";
+    f.group = "collision " + f.subject;
+    f.summary = model->body_name(b1) + " and " + model->body_name(b2) +
+                (o.clearance > 0 ? " come within " + mm(o.clearance) : " collide");
     add(std::move(f));
   };
   auto close_balance = [&](FindingKind kind) {
@@ -288,6 +309,9 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
       f.fix = kind == FindingKind::balance
                   ? "keep the CoM over the feet at " + pose_words(motion, pose_at(traj, i.worst_time)) + " (kme ik --keep-com)"
                   : "slow the transition down (kme fix --stretch) or move the CoM less abruptly";
+      f.group = kind == FindingKind::balance ? "balance" : "zmp";
+      f.summary = std::string(what) + " is " + (f.limit > 0 ? "less than " + mm(f.limit) + " inside" : "outside") +
+                  " the support polygon";
       add(std::move(f));
     };
   };
@@ -312,7 +336,76 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
     const bool holding = i.a == 1;
     f.fix = holding ? "change the pose: holding it needs more than the motor gives"
                     : "lengthen the transition (kme fix --stretch)";
+    f.group = "torque " + joint.name;
+    f.summary = joint.name + " needs more than its " + (stall ? "stall torque" : "effort") + " (" + format_fixed(f.limit, 2) + " N m)";
     add(std::move(f));
+  };
+
+  // sustained torque: the RMS over a sliding window of the last `window` samples (a ring of their
+  // torques, not every sample's); after the end the last pose is held for one window
+  const bool do_rms = do_torque && o.torque == TorqueLimit::nominal;
+  const auto window = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(o.torque_window * rate)));
+  std::vector<double> ring(do_rms ? window * n : 0), rms_sum(n, 0.0);
+  std::vector<Interval> rms_worst(n);
+  std::vector<char> rms_in(n, 0);
+  auto rms_report = [&](std::size_t j) {
+    const Interval& worst = rms_worst[j];
+    const Joint& joint = robot.joints[j];
+    Finding f;
+    f.kind = FindingKind::torque;
+    f.time = worst.worst_time;
+    f.start = worst.start;
+    f.end = worst.end;
+    f.subject = joint.name;
+    f.joint = static_cast<int>(j);
+    f.value = worst.value;
+    f.limit = nominal[j];
+    f.unit = "N m";
+    const bool after_end = worst.worst_time > traj.duration() + 0.5 / rate;
+    const double shown = std::min(worst.worst_time, traj.duration());
+    f.time = shown;
+    f.message = joint.name + " needs " + format_fixed(worst.value, 2) + " N m RMS over " + format_double(o.torque_window) +
+                " s " + (after_end ? "holding the last pose" : "ending " + where(worst.worst_time)) +
+                "; its nominal (sustained) torque is " + format_fixed(nominal[j], 2) + " N m: the motor heats up";
+    f.fix = after_end ? "end in a pose that needs less torque to hold (e.g. straighter legs)"
+                      : "shorten the time spent there or choose a pose that needs less torque";
+    f.start = std::min(f.start, traj.duration());
+    f.end = std::min(f.end, traj.duration());
+    f.group = "torque rms " + joint.name;
+    f.summary = joint.name + " needs more than its nominal torque (" + format_fixed(nominal[j], 2) + " N m RMS over " +
+                format_double(o.torque_window) + " s)";
+    add(std::move(f));
+  };
+  // sample s (s >= samples: the hold) with the joints' torques `tau`
+  auto rms_step = [&](std::size_t s, const std::vector<double>& tau) {
+    double* slot = ring.data() + (s % window) * n;  // sample s - window's torques, until overwritten here
+    const std::size_t count = std::min(s + 1, window);
+    const double t = static_cast<double>(s) / rate;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double x = tau[j], y = slot[j];
+      slot[j] = x;
+      if (!(nominal[j] > 0)) continue;
+      double& sum = rms_sum[j];
+      sum += x * x;
+      if (s >= window) sum -= y * y;
+      const double rms = std::sqrt(std::max(0.0, sum) / static_cast<double>(count));
+      // only full windows count (a motion shorter than the window counts with its hold)
+      const bool over = s + 1 >= window && rms > nominal[j];
+      Interval& worst = rms_worst[j];
+      if (over) {
+        if (!rms_in[j]) worst = Interval{true, t, t, 0, t, -INFINITY, 0};
+        rms_in[j] = 1;
+        worst.end = t;
+        if (rms > worst.score) {
+          worst.score = rms;
+          worst.value = rms;
+          worst.worst_time = t;
+        }
+      } else if (rms_in[j]) {
+        rms_report(j);
+        rms_in[j] = 0;
+      }
+    }
   };
 
   for (std::size_t i = 0; i < samples; ++i) {
@@ -361,7 +454,7 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
           }
         }
         peak.next_sample(close_peak);
-        torques.insert(torques.end(), dyn.torque.begin(), dyn.torque.end());
+        if (do_rms) rms_step(i, dyn.torque);
       }
     }
     if (o.keep_series) {
@@ -376,73 +469,14 @@ AnalysisReport run(const Motion& motion, const RobotDescription& robot, const bo
   zmp.finish(close_balance(FindingKind::zmp));
   peak.finish(close_peak);
 
-  // ---- sustained torque: RMS over a sliding window; after the end the last pose is held ----
-  if (do_torque && o.torque == TorqueLimit::nominal && !torques.empty()) {
-    const auto window = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(o.torque_window * rate)));
-    const std::size_t total = samples + window - 1;  // the hold after the end, one window long
-    auto tau_at = [&](std::size_t s, std::size_t j) { return torques[std::min(s, samples - 1) * n + j]; };
-    for (std::size_t j = 0; j < n; ++j) {
-      if (!(nominal[j] > 0)) continue;
-      double sum = 0;
-      Interval worst;
-      bool in = false;
-      auto report_interval = [&]() {
-        const Joint& joint = robot.joints[j];
-        Finding f;
-        f.kind = FindingKind::torque;
-        f.time = worst.worst_time;
-        f.start = worst.start;
-        f.end = worst.end;
-        f.subject = joint.name;
-        f.joint = static_cast<int>(j);
-        f.value = worst.value;
-        f.limit = nominal[j];
-        f.unit = "N m";
-        const bool after_end = worst.worst_time > traj.duration() + 0.5 / rate;
-        const double shown = std::min(worst.worst_time, traj.duration());
-        f.time = shown;
-        f.message = joint.name + " needs " + format_fixed(worst.value, 2) + " N m RMS over " + format_double(o.torque_window) +
-                    " s " + (after_end ? "holding the last pose" : "ending " + where(worst.worst_time)) +
-                    "; its nominal (sustained) torque is " + format_fixed(nominal[j], 2) + " N m: the motor heats up";
-        f.fix = after_end ? "end in a pose that needs less torque to hold (e.g. straighter legs)"
-                          : "shorten the time spent there or choose a pose that needs less torque";
-        f.start = std::min(f.start, traj.duration());
-        f.end = std::min(f.end, traj.duration());
-        add(std::move(f));
-      };
-      for (std::size_t s = 0; s < total; ++s) {
-        const double x = tau_at(s, j);
-        sum += x * x;
-        if (s >= window) {
-          const double y = tau_at(s - window, j);
-          sum -= y * y;
-        }
-        const std::size_t count = std::min(s + 1, window);
-        const double rms = std::sqrt(std::max(0.0, sum) / static_cast<double>(count));
-        const double t = static_cast<double>(s) / rate;
-        // only full windows count (a motion shorter than the window counts with its hold)
-        const bool over = s + 1 >= window && rms > nominal[j];
-        if (over) {
-          if (!in) worst = Interval{true, t, t, 0, t, -INFINITY, 0};
-          in = true;
-          worst.end = t;
-          if (rms > worst.score) {
-            worst.score = rms;
-            worst.value = rms;
-            worst.worst_time = t;
-          }
-        } else if (in) {
-          report_interval();
-          in = false;
-        }
-      }
-      if (in) report_interval();
-    }
+  if (do_rms) {
+    const std::vector<double> last = dyn.torque;  // the last sample's: the last pose held
+    for (std::size_t s = samples; s < samples + window - 1; ++s) rms_step(s, last);
+    for (std::size_t j = 0; j < n; ++j)
+      if (rms_in[j]) rms_report(j);
   }
 
-  std::stable_sort(report.findings.begin(), report.findings.end(), [](const Finding& x, const Finding& y) {
-    return x.time != y.time ? x.time < y.time : static_cast<int>(x.kind) < static_cast<int>(y.kind);
-  });
+  take_findings(report, list, wants);
   return report;
 }
 

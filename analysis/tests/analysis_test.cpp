@@ -109,6 +109,47 @@ TEST(Analysis, NaoArmsCrossingInFrontCollideOnceAsOneChainPair) {
   EXPECT_TRUE(analyze(still, robot, {}).findings.empty()) << all_messages(analyze(still, robot, {}));
 }
 
+// the arms cross and part again 12 times: 12 collision findings of one group; with kept_per_group 3
+// the first 3 are kept whole and the other 9 folded (counted, with their places), the same findings
+TEST(Analysis, RepeatedFindingsBeyondKeptPerGroupAreFoldedAndCounted) {
+  auto robot = test::bundled("nao-rc");
+  auto cross = pose_with(robot, {{"LShoulderPitch", 0}, {"RShoulderPitch", 0}, {"LShoulderRoll", -0.3}, {"RShoulderRoll", 0.3},
+                                 {"LElbowYaw", 0}, {"RElbowYaw", 0}, {"LElbowRoll", -1.5}, {"RElbowRoll", 1.5}});
+  Motion m = motion_of(robot, {{1, robot.rest_pose()}, {2, cross}, {2, robot.rest_pose()}}, Interpolation::minimum_jerk);
+  const Pose there = m.poses[1], back = m.poses[2];
+  for (int k = 1; k < 12; ++k) {
+    m.poses.push_back(there);
+    m.poses.push_back(back);
+  }
+  AnalysisOptions o;
+  o.kinds = {FindingKind::collision};
+  const auto whole = analyze(m, robot, o);
+  ASSERT_EQ(whole.findings.size(), 12u) << all_messages(whole);
+  EXPECT_TRUE(whole.folded.empty());
+  o.kept_per_group = 3;
+  const auto folded = analyze(m, robot, o);
+  ASSERT_EQ(folded.findings.size(), 3u);
+  ASSERT_EQ(folded.folded.size(), 1u);
+  EXPECT_EQ(folded.finding_count(), 12u);
+  const FoldedFindings& f = folded.folded[0];
+  EXPECT_EQ(f.kind, FindingKind::collision);
+  EXPECT_EQ(f.group, whole.findings[0].group);
+  EXPECT_EQ(f.count, 9u);
+  ASSERT_EQ(f.poses.size(), 9u);
+  for (std::size_t k = 0; k < 9; ++k) EXPECT_EQ(f.poses[k], whole.findings[k + 3].pose);
+  EXPECT_EQ(f.first.time, whole.findings[3].time);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(folded.findings[k].message, whole.findings[k].message);
+  // told once either way, with the same count
+  const auto a = group_findings(whole.findings), b = group_findings(folded.findings, folded.folded);
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(a[0].count, 12u);
+  EXPECT_EQ(b[0].count, 12u);
+  EXPECT_EQ(b[0].folded, 9u);
+  EXPECT_EQ(a[0].message, b[0].message);
+  EXPECT_NE(b[0].message.find("and 11 more collision findings"), std::string::npos) << b[0].message;
+}
+
 // ---- balance and ZMP --------------------------------------------------------------------------
 
 TEST(Analysis, NaoLiftingAFootWithTheComBetweenTheFeetFalls) {

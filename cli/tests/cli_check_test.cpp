@@ -54,6 +54,43 @@ TEST_F(CliCheck, JsonFollowsTheDocumentedSchema) {
   EXPECT_TRUE(head && adjacent) << doc["excluded_pairs"].dump(1);
 }
 
+// thousands of findings of one kind: told once, with exact counts; beyond the first 100 folded
+// (only their places kept), --all-findings lists every one whole
+TEST_F(CliCheck, ThousandsOfFindingsOfOneKindAreFoldedWithTheirCountsInValidJson) {
+  const int n = 3000;
+  std::vector<std::pair<double, std::vector<double>>> poses;
+  for (int p = 0; p < n; ++p) poses.emplace_back(0.5, rest_with({{"LElbowRoll", p == 1234 ? 0.5 : 0.1}}));  // max -0.0349
+  const auto file = motion("elbow.kmotion", poses);
+  auto r = kme({"check", "--json", "--checks", "limit", file});
+  ASSERT_EQ(r.code, 3) << r.err;
+  auto doc = parse(r.out);
+  EXPECT_EQ(doc["finding_count"], n);
+  ASSERT_EQ(doc["findings"].size(), 1u) << r.out.substr(0, 2000);
+  const auto& f = doc["findings"][0];
+  EXPECT_EQ(f["kind"], "limit");
+  EXPECT_EQ(f["joint"], "LElbowRoll");
+  EXPECT_EQ(f["pose"], 1);
+  EXPECT_EQ(f["count"], n);
+  EXPECT_EQ(f["folded"], n - 100);
+  ASSERT_EQ(f["poses"].size(), static_cast<std::size_t>(n));
+  EXPECT_EQ(f["poses"][n - 1], n);
+  EXPECT_NEAR(f["value"].get<double>(), 0.5, 1e-9);  // the worst of all, a folded one
+  EXPECT_THAT(f["message"].get<std::string>(), HasSubstr("3000 poses"));
+
+  r = kme({"check", "--json", "--all-findings", "--checks", "limit", file});
+  ASSERT_EQ(r.code, 3) << r.err;
+  doc = parse(r.out);
+  EXPECT_EQ(doc["finding_count"], n);
+  ASSERT_EQ(doc["findings"].size(), static_cast<std::size_t>(n));
+  EXPECT_FALSE(doc["findings"][0].contains("count"));
+  EXPECT_EQ(doc["findings"][n - 1]["pose"], n);
+
+  r = kme({"check", "--checks", "limit", file});
+  EXPECT_EQ(r.code, 3);
+  EXPECT_THAT(r.out, HasSubstr("1 (+2999)"));
+  EXPECT_THAT(r.out, HasSubstr(file + ": 3000 findings (limit)"));
+}
+
 TEST_F(CliCheck, PrintsATableThenEachFindingInFull) {
   const auto file = motion("lift.kmotion", {{1, kRest}, {1.5, kLift}});
   auto r = kme({"check", file, "-v"});

@@ -37,7 +37,7 @@ Finding make(FindingKind kind, const Motion& motion, std::size_t p, std::string 
 // the acceleration of every transition: the kind's peak inside it, and the velocity step at its ends
 // (a linear transition starts and stops in one control cycle)
 void check_accelerations(const Motion& motion, const RobotDescription& robot, const Trajectory& played,
-                         const CheckOptions& o, std::vector<Finding>& out) {
+                         const CheckOptions& o, FindingList& out) {
   const std::size_t n = robot.size();
   std::vector<double> amax(n, 0.0);
   bool any = false;
@@ -122,7 +122,7 @@ void check_accelerations(const Motion& motion, const RobotDescription& robot, co
     f.fix = worst_is_step && seg.kind == Interpolation::linear
                 ? "use a smooth kind (minimum-jerk, cubic) or a longer transition (kme fix --stretch)"
                 : "lengthen the transition (kme fix --stretch)";
-    out.push_back(std::move(f));
+    out.add(std::move(f));
   }
 }
 
@@ -166,8 +166,13 @@ double Finding::excess() const {
 }
 
 std::vector<Finding> check_findings(const Motion& motion, const RobotDescription& robot, const CheckOptions& options) {
-  std::vector<Finding> out;
-  if (motion.joints != robot.joint_names()) return out;
+  FindingList all;  // kept_per_group 0: every finding whole
+  check_findings(motion, robot, options, all);
+  return std::move(all.kept());
+}
+
+void check_findings(const Motion& motion, const RobotDescription& robot, const CheckOptions& options, FindingList& out) {
+  if (motion.joints != robot.joint_names()) return;
   const double rate = options.rate > 0 && std::isfinite(options.rate) ? options.rate : 100.0;
   std::vector<double> reached = options.start_pose ? *options.start_pose : robot.rest_pose();
   // the motion as the robot will play it (the one resolver): each kind's peak speed against each
@@ -214,7 +219,7 @@ std::vector<Finding> check_findings(const Motion& motion, const RobotDescription
         f.summary = "transition time shorter than one control cycle (" + format_double(1000.0 / rate) +
                     " ms): the robot is asked to jump";
       }
-      if (!f.message.empty()) out.push_back(std::move(f));
+      if (!f.message.empty()) out.add(std::move(f));
     }
 
     for (std::size_t j = 0; j < robot.size() && options.check_limits; ++j) {
@@ -231,7 +236,7 @@ std::vector<Finding> check_findings(const Motion& motion, const RobotDescription
         f.group = "nan " + joint.name;
         f.summary = joint.name + " is not a number";
         f.fix = "give " + joint.name + " a value or leave it unset";
-        out.push_back(std::move(f));
+        out.add(std::move(f));
         continue;
       }
       if (!joint.within_limits(v)) {
@@ -243,7 +248,7 @@ std::vector<Finding> check_findings(const Motion& motion, const RobotDescription
         f.group = "limits " + joint.name;
         f.summary = joint.name + " is outside its limits " + limits + "; it will be clamped on the robot";
         f.fix = "clamp to the limit (kme fix --clamp)";
-        out.push_back(std::move(f));
+        out.add(std::move(f));
       }
     }
     // a transition too fast for a joint's velocity limit at its kind's peak speed
@@ -272,7 +277,7 @@ std::vector<Finding> check_findings(const Motion& motion, const RobotDescription
       f.limit = jump ? seg->duration : vmax;
       f.fix = jump ? "give the first pose " + format_fixed(seg->duration, 2) + " s, or end the previous motion nearer to it"
                    : "give the pose " + format_fixed(seg->duration, 2) + " s (kme fix --stretch)";
-      out.push_back(std::move(f));
+      out.add(std::move(f));
     }
     for (std::size_t j = 0; j < robot.size(); ++j)
       if (pose.values[j] && std::isfinite(*pose.values[j])) reached[j] = *pose.values[j];
@@ -295,46 +300,142 @@ std::vector<Finding> check_findings(const Motion& motion, const RobotDescription
         f.group = "motor " + robot.joints[fol].name;
         f.summary = robot.joints[fol].name + " differs from " + robot.joints[dom].name +
                     ", with which it shares one motor; the robot follows " + robot.joints[dom].name;
-        out.push_back(std::move(f));
+        out.add(std::move(f));
       }
     }
   }
   if (options.check_acceleration && resolved) check_accelerations(motion, robot, played, options, out);
-  return out;
 }
 
+namespace {
+FoldedFindings::Place place_of(const Finding& f) { return {f.pose, f.line, f.time, f.value, f.limit, f.excess()}; }
+}  // namespace
+
+void FindingList::add(Finding f) {
+  if (kept_per_group_ == 0 || f.group.empty()) {
+    kept_.push_back(std::move(f));
+    return;
+  }
+  Group& g = groups_[f.group];
+  if (g.kept < kept_per_group_) {
+    ++g.kept;
+    kept_.push_back(std::move(f));
+    return;
+  }
+  const FoldedFindings::Place here = place_of(f);
+  if (g.fold == static_cast<std::size_t>(-1)) {
+    g.fold = folded_.size();
+    FoldedFindings n;
+    n.group = f.group;
+    n.summary = f.summary;
+    n.kind = f.kind;
+    n.subject = f.subject;
+    n.unit = f.unit;
+    n.start = f.start;
+    n.end = f.end;
+    n.first = n.worst = here;
+    folded_.push_back(std::move(n));
+  }
+  FoldedFindings& fold = folded_[g.fold];
+  ++fold.count;
+  ++folded_count_;
+  fold.start = std::min(fold.start, f.start);
+  fold.end = std::max(fold.end, f.end);
+  if (here.excess > fold.worst.excess) fold.worst = here;
+  fold.poses.push_back(f.pose);
+  fold.lines.push_back(f.line);
+}
+
+std::string format_amount(double excess, std::string_view unit) {
+  if (unit == "m") return format_fixed(excess * 1000, 1) + " mm";
+  if (unit == "rad") return format_fixed(excess, 4) + " rad";
+  if (unit == "rad/s") return format_fixed(excess, 2) + " rad/s";
+  if (unit == "rad/s^2") return format_fixed(excess, 0) + " rad/s^2";
+  if (unit == "s") return format_fixed(excess, 3) + " s";
+  if (unit == "N m") return format_fixed(excess, 2) + " N m";
+  return format_double(excess) + (unit.empty() ? "" : " " + std::string(unit));
+}
+
+namespace {
+
+// findings along the trajectory (intervals of samples), each with its own times and details
+bool along_the_trajectory(FindingKind k) {
+  return k == FindingKind::collision || k == FindingKind::balance || k == FindingKind::zmp || k == FindingKind::torque;
+}
+
+std::string place_words(const FoldedFindings::Place& p) {
+  return (p.pose >= 0 ? "pose " + std::to_string(p.pose + 1) + ", " : std::string()) + "t=" + format_fixed(p.time, 2) + " s";
+}
+
+}  // namespace
+
 std::vector<Finding> group_findings(const std::vector<Finding>& findings, std::size_t min_count) {
-  // the words are Diagnostics::grouped's: its groups are found the same way (same key, in order)
-  Diagnostics d;
-  for (const Finding& f : findings) d.warn("", f.line, f.message, f.group, f.summary);
-  const Diagnostics grouped = d.grouped(min_count);
+  return group_findings(findings, {}, min_count);
+}
+
+std::vector<Finding> group_findings(const std::vector<Finding>& findings, const std::vector<FoldedFindings>& folded,
+                                    std::size_t min_count) {
+  // the members of each group and its folded ones, in one pass (a hash map: linear in the findings)
+  struct Group {
+    std::vector<std::size_t> members;
+    const FoldedFindings* fold = nullptr;
+  };
+  std::unordered_map<std::string, Group> groups;
+  for (std::size_t i = 0; i < findings.size(); ++i)
+    if (!findings[i].group.empty()) groups[findings[i].group].members.push_back(i);
+  for (const FoldedFindings& f : folded) groups[f.group].fold = &f;
+  const std::size_t at_least = std::max<std::size_t>(min_count, 2);
   std::vector<Finding> out;
-  std::vector<bool> done(findings.size(), false);
-  std::size_t item = 0;
   for (std::size_t i = 0; i < findings.size(); ++i) {
-    if (done[i]) continue;
-    std::vector<std::size_t> members{i};
-    if (!findings[i].group.empty())
-      for (std::size_t k = i + 1; k < findings.size(); ++k)
-        if (!done[k] && findings[k].group == findings[i].group) members.push_back(k);
-    Finding g = findings[i];
-    if (members.size() >= std::max<std::size_t>(min_count, 2)) {
-      for (std::size_t k : members) {
-        done[k] = true;
-        const Finding& m = findings[k];
-        if (m.pose >= 0) g.poses.push_back(m.pose);
-        g.start = std::min(g.start, m.start);
-        g.end = std::max(g.end, m.end);
-        if (m.excess() > g.excess()) {  // the worst of them stands for the group
-          g.value = m.value;
-          g.limit = m.limit;
-          g.time = m.time;
-        }
-      }
-      g.lines = item < grouped.all().size() ? grouped.all()[item].lines : std::vector<int>{};
+    const Finding& f = findings[i];
+    const Group* group = f.group.empty() ? nullptr : &groups[f.group];
+    const std::size_t folds = group && group->fold ? group->fold->count : 0;
+    // folded findings cannot be told one by one: a group with any is always told once
+    if (!group || (group->members.size() + folds < at_least && folds == 0)) {
+      out.push_back(f);
+      continue;
     }
-    if (item < grouped.all().size()) g.message = grouped.all()[item].message;
-    ++item;
+    if (group->members.front() != i) continue;  // told at its first place
+    Finding g = f;
+    g.count = group->members.size() + folds;
+    g.folded = folds;
+    // the worst of them stands for the group
+    FoldedFindings::Place worst = place_of(f);
+    auto consider = [&](const FoldedFindings::Place& p) {
+      if (p.excess > worst.excess) worst = p;
+    };
+    // the lines in Diagnostics::grouped's words: "48 poses (lines 7-54): <summary>"
+    Diagnostics words;
+    for (std::size_t k : group->members) {
+      const Finding& m = findings[k];
+      if (m.pose >= 0) g.poses.push_back(m.pose);
+      g.start = std::min(g.start, m.start);
+      g.end = std::max(g.end, m.end);
+      consider(place_of(m));
+      words.warn("", m.line, m.message, m.group, m.summary);
+    }
+    if (const FoldedFindings* fold = group->fold) {
+      for (int p : fold->poses)
+        if (p >= 0) g.poses.push_back(p);
+      for (int line : fold->lines) words.warn("", line, "", fold->group, fold->summary);
+      g.start = std::min(g.start, fold->start);
+      g.end = std::max(g.end, fold->end);
+      consider(fold->worst);
+    }
+    g.value = worst.value;
+    g.limit = worst.limit;
+    g.time = worst.time;
+    const Diagnostics told = words.grouped(2);
+    if (!told.all().empty()) g.lines = told.all().front().lines;
+    if (along_the_trajectory(f.kind)) {
+      // events with their own times: the first in full, then how many more, the next and the worst
+      const FoldedFindings::Place next = group->members.size() > 1 ? place_of(findings[group->members[1]]) : group->fold->first;
+      g.message = f.message + "; and " + std::to_string(g.count - 1) + " more " + std::string(to_string(f.kind)) +
+                  " findings" + (f.subject.empty() ? "" : " of " + f.subject) + " (the first at " + place_words(next) +
+                  "; the worst " + format_amount(worst.excess, f.unit) + " at " + place_words(worst) + ")";
+    } else if (!told.all().empty()) {
+      g.message = told.all().front().message;
+    }
     out.push_back(std::move(g));
   }
   return out;
@@ -348,11 +449,16 @@ Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, co
   }
   CheckOptions o = options;
   o.check_acceleration = false;
-  for (const Finding& f : check_findings(motion, robot, o)) {
-    // check_motion says nothing of short (but not zero) times: it is what `kme info` lists
-    if (f.kind == FindingKind::time && f.message.find("control cycle") != std::string::npos) continue;
-    d.warn(options.file, f.line, f.message, f.group, f.summary);
-  }
+  // folded as Diagnostics folds them (the same count per group): beyond that only lines are kept
+  FindingList findings(FindingList::default_kept_per_group);
+  check_findings(motion, robot, o, findings);
+  // check_motion says nothing of short (but not zero) times: it is what `kme info` lists
+  auto said = [](const std::string& group) { return group != "short time"; };
+  for (const Finding& f : findings.kept())
+    if (said(f.group)) d.warn(options.file, f.line, f.message, f.group, f.summary);
+  for (const FoldedFindings& fold : findings.folded())
+    if (said(fold.group))
+      for (int line : fold.lines) d.warn(options.file, line, "", fold.group, fold.summary);
   return d;
 }
 

@@ -49,16 +49,28 @@ void Diagnostics::add_grouped(Diagnostic d) {
 }
 
 namespace {
-// "7-54" / "3, 5, 9-12": line numbers in ranges
+// "7-54" / "3, 5, 9-12": line numbers in ranges; beyond kShownRanges the first ones, how many more
+// and the last ("2-165, 238-479, ..., 9 more, 5893-6134"), so a message stays one readable line
+constexpr std::size_t kShownRanges = 8;
 std::string line_ranges(const std::vector<int>& lines) {
-  std::string out;
+  std::vector<std::pair<int, int>> ranges;
   for (std::size_t i = 0; i < lines.size();) {
     std::size_t j = i;
     while (j + 1 < lines.size() && lines[j + 1] == lines[j] + 1) ++j;
-    if (!out.empty()) out += ", ";
-    out += std::to_string(lines[i]);
-    if (j > i) out += "-" + std::to_string(lines[j]);
+    ranges.emplace_back(lines[i], lines[j]);
     i = j + 1;
+  }
+  auto words = [](std::pair<int, int> r) {
+    return std::to_string(r.first) + (r.second > r.first ? "-" + std::to_string(r.second) : "");
+  };
+  std::string out;
+  const bool cut = ranges.size() > kShownRanges + 2;
+  for (std::size_t k = 0; k < ranges.size(); ++k) {
+    if (cut && k == kShownRanges) {
+      out += ", ... " + std::to_string(ranges.size() - kShownRanges - 1) + " more";
+      k = ranges.size() - 1;
+    }
+    out += (out.empty() ? "" : ", ") + words(ranges[k]);
   }
   return out;
 }

@@ -3,10 +3,12 @@
 // collision, balance, ZMP, torque) stand on these in the analysis layer (analysis/, kme::analysis).
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "kme/diagnostics.hpp"
@@ -41,11 +43,68 @@ struct Finding {
   // Diagnostic); group_findings() fills `lines` and `poses` of a grouped one
   std::string group, summary;
   std::vector<int> lines, poses;
+  // of a grouped one: how many findings it stands for (1: itself), and how many of those were
+  // folded (FindingList: only their place and size kept)
+  std::size_t count = 1, folded = 0;
+};
+
+// "0.3 mm", "0.0283 rad", "12 rad/s^2": an excess for people, in its unit (metres in mm)
+std::string format_amount(double excess, std::string_view unit);
+
+// Findings of one group beyond the first FindingList::kept_per_group: not kept whole (a message, a
+// fix, strings: ~800 bytes each) but counted, with where each one is (pose and line, 8 bytes) and
+// the first and the worst of them. The mechanism of Diagnostics::kept_per_group, for findings.
+struct FoldedFindings {
+  std::string group, summary;  // the group's key and words (those of its kept findings)
+  FindingKind kind = FindingKind::limit;
+  std::string subject, unit;
+  std::size_t count = 0;
+  double start = 0, end = 0;   // s: the span from the first one's start to the last one's end
+  struct Place {
+    int pose = -1, line = 0;
+    double time = 0, value = 0, limit = 0, excess = 0;
+  };
+  Place first, worst;          // the first folded one and the worst (by excess) of them
+  std::vector<int> poses, lines;  // of each folded one, in order
+};
+
+// findings as they are found: of each group the first `kept_per_group` whole, the rest folded
+// (count, places, first and worst); findings without a group are always kept whole.
+class FindingList {
+ public:
+  // as Diagnostics; 0 = keep every finding whole (the editor's markings, kme fix)
+  static constexpr std::size_t default_kept_per_group = Diagnostics::kept_per_group;
+  explicit FindingList(std::size_t kept_per_group = 0) : kept_per_group_(kept_per_group) {}
+  void add(Finding f);
+  std::vector<Finding>& kept() { return kept_; }
+  const std::vector<Finding>& kept() const { return kept_; }
+  const std::vector<FoldedFindings>& folded() const { return folded_; }
+  std::size_t folded_count() const { return folded_count_; }
+  std::size_t count() const { return kept_.size() + folded_count_; }  // every finding
+  bool empty() const { return kept_.empty(); }
+  std::size_t kept_per_group() const { return kept_per_group_; }
+
+ private:
+  std::size_t kept_per_group_;
+  std::vector<Finding> kept_;
+  std::vector<FoldedFindings> folded_;
+  struct Group {
+    std::size_t kept = 0;
+    std::size_t fold = static_cast<std::size_t>(-1);  // index in folded_
+  };
+  std::unordered_map<std::string, Group> groups_;
+  std::size_t folded_count_ = 0;
 };
 
 // the same findings, each group of at least `min_count` told once at its first place with the
-// message "48 poses (lines 7-54): <summary>" (Diagnostics::grouped's words), the others as they are
+// message "48 poses (lines 7-54): <summary>" (Diagnostics::grouped's words), the others as they are.
+// Folded findings count in their group (count, folded, poses, lines, the worst); a group of interval
+// findings (collision, balance, zmp, torque: events with their own times) is told by its first one
+// in full and "; and N more <kind> findings of <subject> (the first at pose P, t=...; the worst ...)".
+// Linear in the findings (one pass with a hash map).
 std::vector<Finding> group_findings(const std::vector<Finding>& findings, std::size_t min_count = 3);
+std::vector<Finding> group_findings(const std::vector<Finding>& findings, const std::vector<FoldedFindings>& folded,
+                                    std::size_t min_count = 3);
 
 struct CheckOptions {
   std::string file;          // for the messages
@@ -73,6 +132,8 @@ Diagnostics check_motion(const Motion& motion, const RobotDescription& robot, co
 // shorter than one control period. motion.joints must be the robot's (check_motion says so as an
 // error; here there are no findings then).
 std::vector<Finding> check_findings(const Motion& motion, const RobotDescription& robot, const CheckOptions& options = {});
+// the same into a FindingList (folding beyond its kept_per_group as they are found)
+void check_findings(const Motion& motion, const RobotDescription& robot, const CheckOptions& options, FindingList& out);
 
 // values clamped to the robot's limits, unset joints taken from `fallback`; NaN never leaves here
 std::vector<double> robot_targets(const PoseValues& values, const RobotDescription& robot,

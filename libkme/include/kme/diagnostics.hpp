@@ -52,7 +52,8 @@ class Diagnostics {
   std::size_t folded() const { return folded_count_; }  // findings of which only the line is kept
 
   // the same findings, each group of at least `min_count` findings told once at its first place:
-  // "file:7: warning: 48 poses (lines 7-54): RHipYawPitch ..."; the others as they are
+  // "file:7: warning: 48 poses (lines 7-54): RHipYawPitch ..."; the others as they are. Beyond 10
+  // ranges of lines the message names the first 8, how many more and the last (`lines` has all)
   Diagnostics grouped(std::size_t min_count = 3) const;
 
   // first error as one line, or "" when there is none

@@ -10,6 +10,7 @@
 //
 //   auto report = kme::analysis::analyze(motion, robot, options);
 //   for (const kme::Finding& f : report.findings) ...   // sorted by time
+//   kme::group_findings(report.findings, report.folded)  // each group told once, folded ones counted
 //
 // Interval findings (collision, balance, zmp, torque) are one per stretch of consecutive samples
 // that break the limit, per body pair or joint, with the worst value and its time.
@@ -40,6 +41,11 @@ struct AnalysisOptions {
   TorqueLimit torque = TorqueLimit::nominal;
   double torque_window = 5.0;   // s: the RMS window for the nominal torque (docs/safety.md)
   bool keep_series = false;     // fill AnalysisReport::series
+  // of each group of findings (a joint off its limit, a body pair colliding, a joint's torque ...)
+  // keep the first N whole and fold the rest (FindingList: counted, with places, first and worst):
+  // 0 = every finding whole (the editor's markings, kme fix); kme check uses
+  // FindingList::default_kept_per_group unless --all-findings
+  std::size_t kept_per_group = 0;
 };
 
 // per sample, for plots (the editor's curves, benchmarks); filled with keep_series
@@ -55,7 +61,9 @@ struct ExcludedPairNames {
 };
 
 struct AnalysisReport {
-  std::vector<Finding> findings;            // sorted by time, then kind
+  std::vector<Finding> findings;            // sorted by time, then kind (the kept ones)
+  std::vector<FoldedFindings> folded;       // per group, those beyond kept_per_group
+  std::size_t finding_count() const;        // every finding: kept and folded
   std::vector<FindingKind> ran;             // the checks that ran
   std::vector<std::string> notes;           // checks that did not run, and why; assumptions
   std::vector<ExcludedPairNames> excluded;  // self-collision pairs left out
