@@ -157,7 +157,8 @@ void FixedFeetDynamics::compute(const body::BodyState& state, const body::Suppor
 
   // the generalized forces this motion needs
   std::copy(qacc_.begin(), qacc_.end(), d_->qacc);
-  mj_inverse(m_, d_);
+  // sensors skipped: nothing here reads them (the Nao's accelerometer alone cost ~5 % of kme check)
+  mj_inverseSkip(m_, d_, mjSTAGE_NONE, 1);
   std::copy(d_->qfrc_inverse, d_->qfrc_inverse + nv, qfrc_.begin());
 
   if (stance >= 0) {
