@@ -33,7 +33,9 @@ if(KME_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link ${KME_SANITIZERS})
   add_link_options(${KME_SANITIZERS})
 elseif(KME_SANITIZE)
-  add_compile_options(${KME_SANITIZERS})
+  # -O1 -g1 (after the build type's -O2 -g): the usual ASan setting, about half the compile time of
+  # -O2 -g on the 2-core CI machine, and stack traces still name function, file and line
+  add_compile_options(${KME_SANITIZERS} -O1 -g1)
   add_link_options(${KME_SANITIZERS})
 endif()
 
