@@ -22,7 +22,8 @@ if [ "$sanitize" = 1 ]; then
   # every sanitized program (tests, and the servers and tools they start) reports into one folder
   reports="$KME_BUILD/sanitizer-reports"
   rm -rf "$reports" && mkdir -p "$reports"
-  export ASAN_OPTIONS="log_path=$reports/asan:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+  # (not strict_string_checks: it reports strndup of length-counted X11 strings in libxkbcommon)
+  export ASAN_OPTIONS="log_path=$reports/asan:detect_leaks=1:detect_stack_use_after_return=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
   export UBSAN_OPTIONS="log_path=$reports/ubsan:print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
   export LSAN_OPTIONS="suppressions=$KME_ROOT/tools/lsan-suppressions.txt:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 fi

@@ -40,6 +40,8 @@ std::optional<long long> parse_integer(std::string_view text, long long lo, long
   if (!v || !std::isfinite(*v) || *v != std::floor(*v) || *v < static_cast<double>(lo) ||
       *v > static_cast<double>(hi))
     return std::nullopt;
+  // hi (or lo) rounded to a double can be 2^63, which no long long holds: refused before the cast
+  if (*v >= 0x1p63 || *v < -0x1p63) return std::nullopt;
   const long long n = static_cast<long long>(*v);
   if (n < lo || n > hi) return std::nullopt;  // hi rounded up to a double: still out
   return n;

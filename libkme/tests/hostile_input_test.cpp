@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <climits>
 #include <cmath>
 #include <cstring>
 
@@ -82,6 +83,8 @@ TEST(HostileNumbers, IntegersNeverCastOutOfRange) {
   EXPECT_FALSE(parse_integer("1e300", 0, 999));
   EXPECT_FALSE(parse_integer("2147483648", 0, 2147483647));
   EXPECT_FALSE(parse_integer("9223372036854775807", 0, 9223372036854775807LL));  // rounds to 2^63
+  EXPECT_FALSE(parse_integer("9223372036854775808", LLONG_MIN, LLONG_MAX));  // 2^63: no long long
+  EXPECT_EQ(parse_integer("-9223372036854775808", LLONG_MIN, LLONG_MAX), LLONG_MIN);  // -2^63 is one
   EXPECT_FALSE(parse_integer("nan", 0, 999));
   EXPECT_FALSE(parse_integer("-1", 0, 999));
   EXPECT_FALSE(parse_integer("1.5", 0, 999));

@@ -103,9 +103,11 @@ inline double segment_need(const MotionView& m, std::size_t s, const double* sta
   int who = -1;
   for (std::size_t j = 0; j < n; ++j) {
     double vb = b[j];
+    // a joint not set in the first pose holds: start is not read (it may be null then)
+    if (a == nullptr && vb != vb) continue;
     double va = a == nullptr ? start[j] : a[j];
     if (vb != vb) {
-      if (a == nullptr || va != va) continue;  // holds its start value
+      if (va != va) continue;  // holds its start value
       vb = start[j];
     } else if (va != va) {
       va = start[j];
