@@ -124,6 +124,13 @@ if(KME_BUILD_TESTS AND TARGET kme_editor_body)
     add_test(NAME editor_body_gl_test
              COMMAND ${KME_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:editor_body_test> rendersTheRobotWithSoftwareOpenGL)
     set_tests_properties(editor_body_gl_test PROPERTIES ENVIRONMENT "KME_EDITOR_GL=1;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home" TIMEOUT 120 LABELS body)
+    if(KME_SANITIZE)
+      # Mesa's software driver (swrast_dri.so) is unloaded before exit, so LeakSanitizer cannot name
+      # the frames of the blocks it keeps and no suppression can match them: leak checking is off
+      # for this one test (address and undefined-behaviour errors are still fatal); the same editor
+      # code runs with leak checking in editor_body_test on the offscreen platform
+      set_property(TEST editor_body_gl_test PROPERTY ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
+    endif()
   else()
     message(WARNING "editor_body_gl_test needs xvfb-run (apt install xvfb): the 3D view's rendering is not tested")
   endif()
