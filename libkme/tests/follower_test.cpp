@@ -55,6 +55,17 @@ TEST(AccelerationLimit, AReversedSliderDoesNotSwingWithinOneCycle) {
   EXPECT_NEAR(t.v, 0.0, 1e-9);
 }
 
+TEST(AccelerationLimit, RoundingNeverPassesTheTarget) {
+  // closing on a target at rest from below, for many targets: no command is above it, not even by
+  // an ulp (0.99 + 0.01 is 1.0000000000000002; kme-server's recorder saw it as a step back)
+  for (int k = 1; k <= 2000; ++k) {
+    const double target = 0.001 * k;
+    const Trace t = run(0.0, 0.0, [&](int c) { return std::min(target, 5.0 * c * dt); }, [&](int) { return target; }, nao, 400);
+    ASSERT_LE(t.max, target) << "target " << target;
+    ASSERT_EQ(t.x, target) << "target " << target;
+  }
+}
+
 TEST(AccelerationLimit, AFastTransitionArrivesWithoutOvershoot) {
   // a slider target 1 rad away at full speed, stopping dead at the end of its linear segment
   const Trace t = run(0.0, 0.0, [](int k) { return std::min(1.0, 5.0 * k * dt); }, [](int) { return 1.0; }, nao, 200);

@@ -76,7 +76,10 @@ inline Followed follow(double x, double v, double r, double r_prev, double stop,
     if (w < cap) w = cap;
   }
   double p = x + w * dt;
-  if (std::fabs(p - r) <= 1e-12 * (1.0 + std::fabs(r)) && std::fabs(w) <= dv) p = r;  // arrived (rounding)
+  // arrived (rounding); and a step that would pass the reference by rounding alone ends on it
+  // (0.99 + 0.01 is 1.0000000000000002: a joint closing on 1 must not pass it and come back)
+  const bool near = std::fabs(p - r) <= 1e-12 * (1.0 + std::fabs(r));
+  if (near && (std::fabs(w) <= dv || (x - r) * (p - r) < 0)) p = r;
   p = p < l.lo ? l.lo : (p > l.hi ? l.hi : p);
   return {p, (p - x) / dt};
 }
