@@ -530,7 +530,9 @@ TEST_F(Cli, ValuesOutsideTheLimitsAreWrittenExactlyOrClampedWhenAsked) {
   auto clamped = read_back(path("c.kmotion"));
   auto robot = kme::find_robot("nao-rc");
   ASSERT_TRUE(robot.robot);
-  EXPECT_TRUE(kme::check_motion(clamped, *robot.robot, {.check_speed = false}).empty());
+  kme::CheckOptions positions_only;
+  positions_only.check_speed = false;
+  EXPECT_TRUE(kme::check_motion(clamped, *robot.robot, positions_only).empty());
   EXPECT_EQ(*clamped.poses[0].values[0], robot.robot->joints[0].max);
   for (std::size_t p = 1; p < clamped.poses.size(); ++p) EXPECT_EQ(clamped.poses[p], exact.poses[p]) << p;
 }

@@ -217,7 +217,9 @@ TEST(RoundTrips, MirrorTwiceIsIdentityAndScaleTwoThenHalfIsIdentity) {
       auto m = read_ok(test::legacy(name), &robot);
       EXPECT_EQ(mirror(mirror(m, robot), robot), m) << name;
       EXPECT_EQ(scale_time(scale_time(m, 2.0), 0.5), m) << name;
-      if (name == "recorded-10hz.kme" || name == "editor-3-decimals.kme") EXPECT_NE(mirror(m, robot), m) << name;
+      if (name == "recorded-10hz.kme" || name == "editor-3-decimals.kme") {
+        EXPECT_NE(mirror(m, robot), m) << name;
+      }
     }
   }
 }
