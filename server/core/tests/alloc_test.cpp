@@ -1,51 +1,12 @@
-// The loop thread never allocates: global operator new/delete are replaced here and count the
-// calls made by the thread whose id the test watches (the loop thread, once it runs steadily).
+// The loop thread never allocates: global operator new/delete are replaced
+// (kme/testing/counting_allocator.hpp) and count the calls made by the thread whose id the test
+// watches (the loop thread, once it runs steadily).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <thread>
 
+#include "kme/testing/counting_allocator.hpp"
 #include "test_support.hpp"
-
-namespace {
-std::atomic<std::thread::id> g_watched{};
-std::atomic<long> g_news{0}, g_deletes{0};
-
-void* counted_alloc(std::size_t size) {
-  if (g_watched.load(std::memory_order_relaxed) == std::this_thread::get_id())
-    g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void counted_free(void* p) noexcept {
-  if (p && g_watched.load(std::memory_order_relaxed) == std::this_thread::get_id())
-    g_deletes.fetch_add(1, std::memory_order_relaxed);
-  std::free(p);
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return counted_alloc(size); }
-void* operator new[](std::size_t size) { return counted_alloc(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void operator delete(void* p) noexcept { counted_free(p); }
-void operator delete[](void* p) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { counted_free(p); }
 
 namespace kme::server::test {
 namespace {
@@ -90,15 +51,14 @@ void exercise(Rig& rig) {
   }
 }
 
-// whether the replacement above is the operator new in use (ThreadSanitizer brings its own)
+// whether the replacement (kme/testing/counting_allocator.hpp) is the operator new in use (ThreadSanitizer brings its own)
 bool counting_works() {
-  g_news = 0;
-  g_deletes = 0;
-  g_watched = std::this_thread::get_id();
+  auto& counter = kme::testing::allocations;
+  counter.watch(std::this_thread::get_id());
   auto* p = new int(3);
   delete p;
-  g_watched = std::thread::id{};
-  return g_news.load() == 1 && g_deletes.load() == 1;
+  counter.stop();
+  return counter.news.load() == 1 && counter.deletes.load() == 1;
 }
 
 void expect_allocation_free(const std::string& backend, double time_factor = 0) {
@@ -111,18 +71,17 @@ void expect_allocation_free(const std::string& backend, double time_factor = 0) 
   const auto id = rig.loop->loop_thread_id();
   ASSERT_NE(id, std::thread::id{});
   ASSERT_NE(id, std::this_thread::get_id());
-  g_news = 0;
-  g_deletes = 0;
-  g_watched = id;
+  auto& counter = kme::testing::allocations;
+  counter.watch(id);
   const auto c0 = rig.loop->snapshot().cycle;
   exercise(rig);
   const Snapshot s = rig.loop->snapshot();
-  g_watched = std::thread::id{};
+  counter.stop();
   EXPECT_GT(s.cycle - c0, 500u);
   EXPECT_GE(s.end_count, 10u);
   EXPECT_EQ(s.button_count, 10u);
-  EXPECT_EQ(g_news.load(), 0) << backend << ": allocations in the loop thread";
-  EXPECT_EQ(g_deletes.load(), 0) << backend << ": frees in the loop thread";
+  EXPECT_EQ(counter.news.load(), 0) << backend << ": allocations in the loop thread";
+  EXPECT_EQ(counter.deletes.load(), 0) << backend << ": frees in the loop thread";
 }
 
 TEST(LoopAllocation, CountingWorks) {

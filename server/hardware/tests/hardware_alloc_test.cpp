@@ -1,54 +1,15 @@
 // The hardware backends (servo buses, LoLA) never allocate in the loop thread: reads, writes, stiffness changes, faults
 // and the hardware-error read of an overheating servo included. Global operator new/delete are
-// replaced here and count the calls of the thread being watched (the loop thread).
+// replaced (kme/testing/counting_allocator.hpp) and count the calls of the thread being watched (the loop thread).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <thread>
 
 #include "emu_process.hpp"
 #include "kme/robot.hpp"
 #include "kme/server/control_loop.hpp"
 #include "kme/server/hardware_backends.hpp"
-
-namespace {
-std::atomic<std::thread::id> g_watched{};
-std::atomic<long> g_news{0}, g_deletes{0};
-
-void* counted_alloc(std::size_t size) {
-  if (g_watched.load(std::memory_order_relaxed) == std::this_thread::get_id()) g_news.fetch_add(1);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void counted_free(void* p) noexcept {
-  if (p && g_watched.load(std::memory_order_relaxed) == std::this_thread::get_id()) g_deletes.fetch_add(1);
-  std::free(p);
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return counted_alloc(size); }
-void* operator new[](std::size_t size) { return counted_alloc(size); }
-// the nothrow forms too, so every block freed here was allocated here (ASan checks the pairing)
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return counted_alloc(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void operator delete(void* p) noexcept { counted_free(p); }
-void operator delete[](void* p) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { counted_free(p); }
+#include "kme/testing/counting_allocator.hpp"
 
 namespace kme::hwtest {
 namespace {
@@ -76,9 +37,8 @@ void expect_allocation_free(const std::vector<std::string>& emu_args, const std:
   kme::server::ControlLoop loop(r, kme::server::make_hardware(backend, &error), o);
   ASSERT_TRUE(loop.start(&error)) << error;
   loop.wait_cycles(3);
-  g_news = 0;
-  g_deletes = 0;
-  g_watched = loop.loop_thread_id();
+  auto& counter = kme::testing::allocations;
+  counter.watch(loop.loop_thread_id());
   const std::size_t n = r.size();
   for (int round = 0; round < 3; ++round) {
     PoseValues p(n);
@@ -93,15 +53,15 @@ void expect_allocation_free(const std::vector<std::string>& emu_args, const std:
     loop.wait_cycles(20);
   }
   const kme::server::Snapshot s = loop.snapshot();
-  g_watched = std::thread::id{};
+  counter.stop();
   loop.stop();
   if (fault) {
     EXPECT_GE(s.fault_count, 1u) << "the emulator's fault was not seen";
   } else {
     EXPECT_GE(s.button_count, 1u) << "the emulator's button press was not seen";
   }
-  EXPECT_EQ(g_news.load(), 0) << backend << ": allocations in the loop thread";
-  EXPECT_EQ(g_deletes.load(), 0) << backend << ": frees in the loop thread";
+  EXPECT_EQ(counter.news.load(), 0) << backend << ": allocations in the loop thread";
+  EXPECT_EQ(counter.deletes.load(), 0) << backend << ": frees in the loop thread";
 }
 
 TEST(HardwareAllocation, DynamixelLoopThreadNeverAllocates) {
