@@ -46,6 +46,21 @@ if(TARGET kme-server AND TARGET kme_client)
     USES_TERMINAL)
 endif()
 
+# bench_admission: with --token, the holder's time to control and the controller's round trip
+# under a crowd of strangers, against the same with nobody else; `--target bench-admission`
+if(TARGET kme-server AND TARGET kme_client)
+  add_executable(bench_admission bench_admission.cpp server/processes.cpp)
+  target_link_libraries(bench_admission PRIVATE kme::client kme::protocol kme_bench_report Threads::Threads)
+  target_compile_definitions(bench_admission PRIVATE KME_SERVER_BINARY="$<TARGET_FILE:kme-server>")
+  add_dependencies(bench_admission kme-server)
+  add_custom_target(bench-admission
+    COMMAND bench_admission --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+    DEPENDS bench_admission
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    COMMENT "running bench_admission, updating docs/benchmarks.md"
+    USES_TERMINAL)
+endif()
+
 # bench_hardware: LoLA answer latency (kme-server vs an echo client of the same socket) and a
 # Dynamixel 2.0 cycle at 1 Mbaud (vs its bytes on the wire), against kme-emu;
 # `--target bench-hardware` updates docs/benchmarks.md

@@ -109,6 +109,9 @@ std::string section(const Figures& f, const std::string& command) {
          "pose when it ends), against a baseline in the same process: a hand-written loop that "
          "linearly interpolates "
       << kJoints << " doubles per iteration with the same arithmetic and no segment search. "
+      << "Per joint the executor does more than the baseline: it resolves partial poses (a joint left "
+         "empty holds its start value), clamps to the joint's limits and evaluates the segment's interpolation "
+         "kind (chosen once per tick; a switch per joint cost 43 ns instead of 33 on this machine, 2026-12-24). "
       << "Median of " << f.reps << " runs of " << f.ticks << " ticks each.\n\n"
       << "- date: " << today_utc() << "\n"
       << "- machine: " << std::thread::hardware_concurrency() << " cores (nproc), " << cpu_model()

@@ -121,6 +121,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 10000))
       ->capture_default_str()
       ->group("Limits");
+  app.add_option("--max-strangers", net.max_strangers,
+                 "with --token: sessions without the token (and newcomers still to say hello) at once; one more "
+                 "closes the quietest of them")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str()
+      ->group("Limits");
+  app.add_option("--hello-timeout", net.hello_timeout_s,
+                 "with --token: seconds a new connection has to say hello before it is closed (0 = no deadline; "
+                 "not applied to the original dialect with --allow-original)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str()
+      ->group("Limits");
   app.add_option("--evict-idle", net.evict_idle_s,
                  "when the server is full, a session not in control that has sent nothing for this many seconds is "
                  "closed to make room for a new connection")

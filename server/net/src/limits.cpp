@@ -46,7 +46,7 @@ bool NetServer::Impl::make_room(const std::string& address, std::string* why) {
   // newcomer (perhaps a holder, who says hello next) always gets in. Holders and the controller
   // are never closed for room.
   const bool trust = !options.token.empty();
-  int total = 0, from_address = 0;
+  int total = 0, from_address = 0, strangers = 0;
   Session* quietest = nullptr;
   Session* quietest_here = nullptr;
   for (auto& [id, p] : sessions) {
@@ -56,6 +56,7 @@ bool NetServer::Impl::make_room(const std::string& address, std::string* why) {
     from_address += here;
     if (id == controller) continue;
     const bool trusted = p->authorised || (!p->extended && options.allow_original);
+    strangers += trust && !trusted;
     if (trust ? trusted : seconds_between(p->last_heard, now) < options.evict_idle_s) continue;
     if (!quietest || p->last_heard < quietest->last_heard) quietest = p.get();
     if (here && (!quietest_here || p->last_heard < quietest_here->last_heard)) quietest_here = p.get();
@@ -64,8 +65,10 @@ bool NetServer::Impl::make_room(const std::string& address, std::string* why) {
   const int address_cap = session_cap_for_address(options, address);
   const bool address_full = address_cap < options.max_sessions && from_address >= address_cap;
   const bool server_full = total >= options.max_sessions;
-  if (!address_full && !server_full) return true;
-  // one eviction frees one slot of both kinds when the observer is from this address
+  // the newcomer is a stranger until its hello carries the token: strangers have their own cap
+  const bool strangers_full = trust && strangers >= options.max_strangers;
+  if (!address_full && !server_full && !strangers_full) return true;
+  // one eviction frees one slot of every kind when the observer is from this address
   Session* victim = address_full ? quietest_here : quietest;
   if (!victim) {
     *why = address_full ? std::to_string(from_address) + " sessions from " + address + " are open, the most kme-server "
@@ -105,16 +108,25 @@ void NetServer::Impl::refuse(asio::ip::tcp::socket socket, const std::string& li
 void NetServer::Impl::close_idle(Clock::time_point now) {
   if (now < next_idle_check) return;
   next_idle_check = now + std::chrono::seconds(1);
-  std::vector<std::shared_ptr<Session>> idle, stuck;
+  std::vector<std::shared_ptr<Session>> idle, stuck, unintroduced;
   for (auto& [id, p] : sessions) {
     // a session told to close whose peer does not read its last line: closed now
     if (p->closing() && !p->closed() && now - p->closing_since() > std::chrono::seconds(2)) stuck.push_back(p);
+    // with a token, a session that has not said hello in time (the original dialect never does:
+    // exempt only when allowed in)
+    if (!options.token.empty() && options.hello_timeout_s > 0 && !p->closing() && !p->extended &&
+        !options.allow_original && seconds_between(p->connected_at, now) >= options.hello_timeout_s)
+      unintroduced.push_back(p);
     if (options.idle_timeout_s <= 0 || p->closing() || id == controller || !p->extended) continue;
     if (seconds_between(p->last_heard, now) >= options.idle_timeout_s) idle.push_back(p);
   }
   for (auto& p : idle)
     p->close_with_error(protocol::idle, "idle: nothing received for " + seconds_text(options.idle_timeout_s) +
                                             " s (kme-server --idle-timeout); closing");
+  for (auto& p : unintroduced)
+    p->close_with_error(protocol::idle, "no hello within " + seconds_text(options.hello_timeout_s) +
+                                            " s: this server has a token, every client must say hello%1%<name>"
+                                            "%token=<token> first (kme-server --hello-timeout); closing");
   for (auto& p : stuck) p->close("its peer does not read");
 }
 

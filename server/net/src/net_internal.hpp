@@ -141,6 +141,7 @@ class Session : public std::enable_shared_from_this<Session> {
   std::vector<double> last_target;  // the last event%target sent (only changes are sent)
   Clock::time_point quiet_since;  // original dialect: last time a line came in or a pose went out
   Clock::time_point last_heard;   // last time a line came in (idle rules, limits.cpp)
+  Clock::time_point connected_at;  // accepted (the hello deadline, limits.cpp)
   // original dialect: the play/pose of this session that runs (0 = none) and those waiting for it
   std::uint64_t play_plan = 0;
   int play_unseen_ticks = 0;  // ticks since a newer plan runs and play_plan's end was not seen

@@ -31,7 +31,7 @@ Session::Session(NetServer::Impl& server, asio::ip::tcp::socket socket, int id_)
   unsigned int user_timeout_ms = 10000;
   setsockopt(fd, IPPROTO_TCP, TCP_USER_TIMEOUT, &user_timeout_ms, sizeof user_timeout_ms);
 #endif
-  quiet_since = last_heard = Clock::now();
+  quiet_since = last_heard = connected_at = Clock::now();
 }
 
 void Session::start() { read(); }

@@ -96,6 +96,51 @@ TEST(ServerNetAccess, WithATokenItsHolderAlwaysGetsInHoweverBusyTheStrangers) {
   EXPECT_EQ(holder.request("control"), "control%you");
 }
 
+TEST(ServerNetAccess, WithATokenStrangersHaveTheirOwnSmallerCap) {
+  // room for 8, strangers for 3: a fourth stranger closes the quietest one, holders are not counted
+  TokenDir dir;
+  ServerProcess server({"--backend", "ideal", "--token", dir.file(token), "--max-sessions", "8", "--max-strangers", "3"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  TestClient holder(server.port());
+  ASSERT_TRUE(starts(holder.request("hello%1%holder%token=" + token), "hello%"));
+  std::vector<std::unique_ptr<TestClient>> strangers;
+  for (int i = 0; i < 3; ++i) {
+    strangers.push_back(std::make_unique<TestClient>(server.port()));
+    ASSERT_TRUE(starts(strangers.back()->request("hello%1%stranger"), "hello%"));
+  }
+  for (auto& s : strangers) ASSERT_EQ(s->request("ping%busy"), "pong%busy");
+  TestClient fourth(server.port());
+  ASSERT_TRUE(starts(fourth.request("hello%1%fourth"), "hello%"));
+  auto told = strangers[0]->reply(3000);
+  ASSERT_TRUE(told) << "the quietest stranger was not closed";
+  EXPECT_TRUE(starts(*told, "error 408 closed to make room")) << *told;
+  for (std::size_t i = 1; i < strangers.size(); ++i) EXPECT_EQ(strangers[i]->request("ping%x"), "pong%x");
+  EXPECT_EQ(holder.request("ping%h"), "pong%h");
+  // a second holder still gets in (a stranger makes room), and keeps its place
+  TestClient second(server.port());
+  ASSERT_TRUE(starts(second.request("hello%1%second%token=" + token), "hello%"));
+  EXPECT_EQ(second.request("ping%s"), "pong%s");
+}
+
+TEST(ServerNetAccess, WithATokenASessionThatDoesNotSayHelloInTimeIsClosed) {
+  TokenDir dir;
+  ServerProcess server({"--backend", "ideal", "--token", dir.file(token), "--hello-timeout", "0.5"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  TestClient silent(server.port());
+  TestClient observer(server.port());
+  ASSERT_TRUE(starts(observer.request("hello%1%observer"), "hello%"));
+  const auto t0 = std::chrono::steady_clock::now();
+  // (a silent session counts as the original dialect and is sent its idle poses meanwhile)
+  auto told = silent.reply(5000);
+  while (told && starts(*told, "pose%")) told = silent.reply(5000);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(told) << "a session that said nothing was not closed";
+  EXPECT_TRUE(starts(*told, "error 408 no hello within 0.5 s")) << *told;
+  EXPECT_LT(waited, 3.0);
+  // one that said hello (without the token: an observer) stays
+  EXPECT_EQ(observer.request("ping%still"), "pong%still");
+}
+
 TEST(ServerNetAccess, WithATokenTheOriginalDialectOnlyObservesUnlessAllowed) {
   TokenDir dir;
   const auto file = dir.file(token);

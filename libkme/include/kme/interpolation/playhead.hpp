@@ -218,13 +218,15 @@ class Playhead {
     const double* b = m.knots + s_ * n;
     const double* a = s_ == 0 ? start_ : b - n;
     const double* h = kind == static_cast<unsigned char>(Kind::bezier) ? m.handles + m.handle_at[s_] : nullptr;
-    for (std::size_t j = 0; j < n; ++j) {
-      const double va = a[j] == a[j] ? a[j] : start_[j];
-      const double vb = b[j] == b[j] ? b[j] : start_[j];
-      const double* hj = h != nullptr ? h + Bezier::size * j : nullptr;
-      out[j] = clamp_joint(m, j, segment_value(kind, va, vb, lo_[j], hi_[j], t_, hj, r, 0));
-      if (velocity != nullptr)
-        velocity[j] = timed ? segment_value(kind, va, vb, lo_[j], hi_[j], t_, hj, r, 1) / t_ : 0.0;
+    // the kind chosen once per sample, not once per joint (a switch per joint tripled a tick's cost)
+    switch (static_cast<Kind>(kind)) {
+      case Kind::linear: fill<Kind::linear>(a, b, h, r, timed, out, velocity); break;
+      case Kind::cubic: fill<Kind::cubic>(a, b, h, r, timed, out, velocity); break;
+      case Kind::minimum_jerk: fill<Kind::minimum_jerk>(a, b, h, r, timed, out, velocity); break;
+      case Kind::sine: fill<Kind::sine>(a, b, h, r, timed, out, velocity); break;
+      case Kind::spline: fill<Kind::spline>(a, b, h, r, timed, out, velocity); break;
+      case Kind::bezier: fill<Kind::bezier>(a, b, h, r, timed, out, velocity); break;
+      default: fill<static_cast<Kind>(kind_count)>(a, b, h, r, timed, out, velocity); break;
     }
     couple_joints(m, out, velocity);
     return false;
@@ -256,6 +258,27 @@ class Playhead {
   double duration_of(std::size_t s) const {
     if (m_.fixed != nullptr && m_.fixed[s] == m_.fixed[s]) return m_.fixed[s];
     return segment_time(m_, s, start_, nullptr);
+  }
+
+  // one segment's targets at phase r (and velocities, if asked) for every joint, of kind K
+  template <Kind K>
+  void fill(const double* a, const double* b, const double* h, double r, bool timed, double* out,
+            double* velocity) const {
+    const MotionView& m = m_;
+    const unsigned char kind = static_cast<unsigned char>(K);
+    for (std::size_t j = 0; j < m.joints; ++j) {
+      const double va = a[j] == a[j] ? a[j] : start_[j];
+      const double vb = b[j] == b[j] ? b[j] : start_[j];
+      const double* hj = h != nullptr ? h + Bezier::size * j : nullptr;
+      out[j] = clamp_joint(m, j, segment_value(kind, va, vb, lo_[j], hi_[j], t_, hj, r, 0));
+    }
+    if (velocity == nullptr) return;
+    for (std::size_t j = 0; j < m.joints; ++j) {
+      const double va = a[j] == a[j] ? a[j] : start_[j];
+      const double vb = b[j] == b[j] ? b[j] : start_[j];
+      const double* hj = h != nullptr ? h + Bezier::size * j : nullptr;
+      velocity[j] = timed ? segment_value(kind, va, vb, lo_[j], hi_[j], t_, hj, r, 1) / t_ : 0.0;
+    }
   }
 
   MotionView m_;

@@ -50,6 +50,12 @@ struct NetOptions {
   // carried it (hello%1%<name>%token=<token>); original-dialect sessions only with allow_original
   std::string token;  // "" = none: anyone connected may command (then listen only on loopback)
   bool allow_original = false;
+  // with a token, sessions without it (strangers, and newcomers still to say hello) have their own
+  // cap: one more closes the quietest of them (error 408), so they never hold more than this many
+  // places; and a session that has not said hello within hello_timeout_s is closed (408), unless
+  // allow_original lets the original dialect (which never says hello) in. 0 = no deadline.
+  int max_strangers = 16;
+  double hello_timeout_s = 5;
 };
 
 // true for 127.0.0.0/8 and ::1 (and ::ffff:127.x): a listener only this machine can reach
