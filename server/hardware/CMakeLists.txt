@@ -41,6 +41,7 @@ if(KME_BUILD_TESTS)
   file(GLOB KME_HARDWARE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
   add_executable(hardware_test ${KME_HARDWARE_TESTS})
   target_link_libraries(hardware_test PRIVATE kme::server_hardware kme::servo_protocol kme::lola_protocol kme::testing
+    kme::client
     GTest::gtest GTest::gtest_main)
   target_compile_definitions(hardware_test PRIVATE
     KME_EMU_BINARY="$<TARGET_FILE:kme-emu>"

@@ -199,7 +199,9 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
   }
   if (state.fault.active) {
     ++work.fault_count;
-    work.last_fault.assign(state.fault.view());  // capacity reserved: no allocation
+    const std::string_view fault = state.fault.view();
+    if (!same_fault(fault, work.last_fault)) work.fault_changes[work.fault_change_count++ % work.fault_changes.size()].set(fault);
+    work.last_fault.assign(fault);  // capacity reserved: no allocation
     begin_safe_state();
   }
   // a fall: upright before, fallen now (lying down on request is none)

@@ -161,6 +161,8 @@ class ServoBackend final : public RobotHardware {
   std::vector<int> missed_, hw_error_;
   std::size_t joints_ = 0;
   std::uint64_t cycle_ = 0;
+  // the servo whose fault went to the loop this cycle and the last (npos: none)
+  std::size_t fault_servo_ = static_cast<std::size_t>(-1), previous_fault_servo_ = static_cast<std::size_t>(-1);
   // the registers read each cycle: [first, first + fast) and every status_every cycles [first, first + slow)
   std::uint16_t block_first_ = 0, block_fast_ = 0, block_slow_ = 0;
   bool bulk_ = false, individual_ = false;
@@ -279,9 +281,15 @@ void ServoBackend::write_goals_steps() {
   bus_->sync_write(m.goal_position.address, static_cast<std::uint16_t>(size), ids_, goal_bytes_);
 }
 
-// the first fault of a cycle goes to the loop (later ones are counted by the bus and the sensors)
+// one fault a cycle goes to the loop, the first, except that another servo's takes the place of a
+// fault repeated from the cycle before: a servo that stays lost does not hide a new fault forever
+// (every one is counted by the bus and the sensors)
 void ServoBackend::fault(HardwareState& state, std::size_t i, const char* what) {
-  if (state.fault.active) return;
+  if (state.fault.active) {
+    const bool repeated = fault_servo_ == previous_fault_servo_;
+    if (!repeated || i == fault_servo_ || fault_servo_ == static_cast<std::size_t>(-1)) return;
+  }
+  fault_servo_ = i;
   char text[HardwareFault::kMax + 1];
   const ServoJoint& s = config_.servos[i];
   std::snprintf(text, sizeof text, "%s: servo %u (%s) %s", family_ == Family::dynamixel ? "dynamixel" : "feetech",
@@ -295,6 +303,8 @@ ReturnType ServoBackend::read(double, double, HardwareState& state) {
   const Protocol p = config_.protocol;
   const bool slow = cycle_ % static_cast<std::uint64_t>(config_.status_every) == 0;
   ++cycle_;
+  previous_fault_servo_ = fault_servo_;
+  fault_servo_ = static_cast<std::size_t>(-1);
   const std::uint16_t length = slow ? block_slow_ : block_fast_;
   // one transaction for all, or one per servo
   if (individual_) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "emu_process.hpp"
+#include "kme/client/client.hpp"
 #include "kme/formats/motion_file.hpp"
 #include "kme/robot.hpp"
 #include "kme/testing/server_process.hpp"
@@ -100,6 +101,40 @@ TEST(ServoPlay, TheControllerGoneTheServosReleaseAfterTheirHoldTime) {
   EXPECT_EQ(torque_of(state, 7), 1);  // still holding
   std::this_thread::sleep_for(std::chrono::milliseconds(1300));
   for (int id = 1; id <= 20; ++id) EXPECT_EQ(torque_of(state, id), 0) << id;
+  server.stop();
+}
+
+TEST(ServoPlay, AnotherServosFaultIsToldAtOnceWhileOneKeepsFailing) {
+  // servo 3 stops answering and stays lost (a fault every cycle); servo 5 overheats later: its
+  // event comes when it happens, not at the lost servo's next 5-s reminder (or never)
+  ScratchDir dir;
+  EmuProcess emu({"servo", "--protocol", "2", "--robot", "op3", "--fault", "3:missing@0.5", "--fault", "5:overheat@2"},
+                 dir.path);
+  ASSERT_TRUE(emu.ok()) << emu.stop();
+  kme::testing::ServerProcess server(
+      {"--robot", op3_copy(dir.path).string(), "--backend", "dynamixel", "--device", emu.device()});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  kme::client::Connection c;
+  ASSERT_TRUE(c.connect("127.0.0.1", server.port()));
+  ASSERT_TRUE(c.hello("watcher"));
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  double lost_at = -1, hot_at = -1;
+  std::string seen;
+  while (Clock::now() - t0 < std::chrono::seconds(8) && (lost_at < 0 || hot_at < 0)) {
+    auto events = c.poll_events(std::chrono::milliseconds(50));
+    ASSERT_TRUE(events) << events.error().message();
+    for (const auto& e : *events) {
+      if (e.word != "event" || e.fields.size() < 2 || e.fields[0] != "fault") continue;
+      const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+      seen += e.fields[1] + "\n";
+      if (lost_at < 0 && e.fields[1].find("servo 3 ") != std::string::npos) lost_at = t;
+      if (hot_at < 0 && e.fields[1].find("servo 5 ") != std::string::npos) hot_at = t;
+    }
+  }
+  ASSERT_GE(lost_at, 0.0) << seen;
+  ASSERT_GE(hot_at, 0.0) << "the second servo's fault was never told:\n" << seen;
+  EXPECT_LT(hot_at - lost_at, 3.0) << seen;  // 5 s and more before
   server.stop();
 }
 

@@ -1,4 +1,6 @@
 // Every 10 ms: what changed in the control loop becomes events for the sessions.
+#include <algorithm>
+
 #include "kme/numbers.hpp"
 #include "net_internal.hpp"
 
@@ -41,47 +43,63 @@ void NetServer::Impl::tick() {
         ": commands are refused (503)");
   seen_failure = s.hardware_failed;
   // hardware faults the robot survives (a lost servo, overheating): the loop is in its safe state.
-  // A new fault is logged and told at once; one that lasts (reported every cycle), every 5 s with
-  // its count
-  bool tell = failed_now;
-  if (s.fault_count != seen_faults && !s.hardware_failed) {
-    const bool fresh = now - fault_seen_at > std::chrono::seconds(1);
-    if (fresh || now - fault_logged_at > std::chrono::seconds(5)) {
-      log("hardware fault: " + s.last_fault + " (" + std::to_string(s.fault_count) + " so far); " +
-          loop.safe_state().describe());
-      fault_logged_at = now;
-      tell = true;
+  // A fault not told in the last 5 s is logged and told at once, also while another one repeats
+  // every cycle; one that lasts (reported every cycle), every 5 s with its count
+  std::vector<std::string> tell;
+  if (failed_now) tell.push_back(s.last_fault.empty() ? std::string("the robot backend failed") : s.last_fault);
+  if (!s.hardware_failed) {
+    const auto told_lately = [&](const std::string& text) {
+      for (const auto& [told, when] : faults_told)
+        if (same_fault(told, text) && now - when < std::chrono::seconds(5)) return true;
+      return false;
+    };
+    // the distinct faults since the last tick (the loop keeps the newest few)
+    const std::uint64_t ring = s.fault_changes.size();
+    std::uint64_t k = s.fault_change_count > ring && s.fault_change_count - ring > seen_fault_changes
+                          ? s.fault_change_count - ring
+                          : seen_fault_changes;
+    for (; k < s.fault_change_count; ++k) {
+      std::string text(s.fault_changes[k % ring].view());
+      const bool listed = std::any_of(tell.begin(), tell.end(), [&](const std::string& t) { return same_fault(t, text); });
+      if (!told_lately(text) && !listed) tell.push_back(text);
     }
+    // the same fault again after a quiet second, or still there 5 s after the last word on faults
+    if (s.fault_count != seen_faults && tell.empty()) {
+      const bool fresh = now - fault_seen_at > std::chrono::seconds(1);
+      if (fresh || now - fault_logged_at > std::chrono::seconds(5)) tell.push_back(s.last_fault);
+    }
+    if (s.fault_count != seen_faults) fault_seen_at = now;
     seen_faults = s.fault_count;
-    fault_seen_at = now;
   }
-  // every extended session learns it before the end of the plan it stopped; a failed backend ends
-  // every plan a session waits for
-  if (tell) {
-    std::string why = s.last_fault.empty() ? std::string("the robot backend failed") : excerpt(s.last_fault, 200);
+  seen_fault_changes = s.fault_change_count;
+  for (const auto& text : tell) {
+    if (!s.hardware_failed)
+      log("hardware fault: " + text + " (" + std::to_string(s.fault_count) + " so far); " +
+          loop.safe_state().describe());
+    fault_logged_at = now;
+    const auto it = std::find_if(faults_told.begin(), faults_told.end(),
+                                 [&](const auto& told) { return same_fault(told.first, text); });
+    if (it != faults_told.end())
+      *it = {text, now};
+    else
+      faults_told.emplace_back(text, now);
+    // every extended session learns it before the end of the plan it stopped; a failed backend
+    // ends every plan a session waits for
+    std::string why = excerpt(text, 200);
     for (auto& c : why)
       if (c == '%') c = ' ';
     for (auto& p : all) {
       if (!p->extended) continue;
       p->send("event%fault%" + why);
       if (!s.hardware_failed) continue;
-      for (std::size_t k = 0; k < p->plans.size(); ++k) p->send("event%done%stopped");
+      for (std::size_t i = 0; i < p->plans.size(); ++i) p->send("event%done%stopped");
       p->plans.clear();
     }
   }
-  seen_failure = s.hardware_failed;
-  // hardware faults the robot survives (a lost servo, overheating): the loop is in its safe state.
-  // A new fault is logged at once; one that lasts (reported every cycle), every 5 s with its count
-  if (s.fault_count != seen_faults && !s.hardware_failed) {
-    const bool fresh = now - fault_seen_at > std::chrono::seconds(1);
-    if (fresh || now - fault_logged_at > std::chrono::seconds(5)) {
-      log("hardware fault: " + s.last_fault + " (" + std::to_string(s.fault_count) + " so far); " +
-          loop.safe_state().describe());
-      fault_logged_at = now;
-    }
-    seen_faults = s.fault_count;
-    fault_seen_at = now;
-  }
+  // (faults told long ago are forgotten: the list stays short however many faults come)
+  faults_told.erase(std::remove_if(faults_told.begin(), faults_told.end(),
+                                   [&](const auto& told) { return now - told.second >= std::chrono::seconds(5); }),
+                    faults_told.end());
 
   // a robot-side button: original clients store their pose, extended ones get an event
   if (s.button_count != seen_buttons) {

@@ -78,7 +78,10 @@ struct NetServer::Impl {
   std::uint64_t seen_ends = 0;
   bool seen_failure = false;
   std::uint64_t seen_faults = 0;
+  std::uint64_t seen_fault_changes = 0;
   Clock::time_point fault_logged_at{}, fault_seen_at{};
+  // the faults clients were told in the last 5 s, and when (one per same_fault)
+  std::vector<std::pair<std::string, Clock::time_point>> faults_told;
   Clock::time_point next_tick{};
 
   void log(const std::string& line) const;

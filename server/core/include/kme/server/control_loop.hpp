@@ -73,6 +73,11 @@ struct Snapshot {
   // survivable hardware faults (a servo that did not answer, ...) so far, and the last one's text
   std::uint64_t fault_count = 0;
   std::string last_fault;
+  // each fault that is not the same_fault as the one before it (another servo, another problem), the
+  // newest fault_changes.size(): fault_changes[(fault_change_count - 1) % size] is the newest. A
+  // fault seen once between two polls of the snapshot is not hidden by one that repeats every cycle
+  std::array<HardwareFault, 8> fault_changes{};
+  std::uint64_t fault_change_count = 0;
   // the robot is in its safe state (after a fault or a controller disconnect) until a new command
   bool safe_state = false;
   bool released = false;           // the safe state's release has begun (stiffness ramps to 0)

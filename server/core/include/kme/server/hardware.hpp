@@ -34,6 +34,29 @@ struct HardwareFault {
   std::string_view view() const noexcept { return active ? std::string_view(text.data()) : std::string_view(); }
 };
 
+// whether two fault texts name the same fault: equal once what is in parentheses is left out, so
+// "servo 3 (r_sho_roll) stopped answering (no reply, 12 cycles)" is the fault of 11 cycles too.
+// Backends put details that change (counts, values, hints) in parentheses. Allocation-free.
+inline bool same_fault(std::string_view a, std::string_view b) noexcept {
+  // the next character of s outside parentheses, from i (moves i past it); '\0' at the end
+  const auto next = [](std::string_view s, std::size_t& i) {
+    int depth = 0;
+    while (i < s.size()) {
+      const char c = s[i++];
+      if (c == '(') ++depth;
+      else if (c == ')' && depth > 0) --depth;
+      else if (depth == 0) return c;
+    }
+    return '\0';
+  };
+  std::size_t i = 0, j = 0;
+  for (;;) {
+    const char x = next(a, i), y = next(b, j);
+    if (x != y) return false;
+    if (x == '\0') return true;
+  }
+}
+
 // what the hardware reports each cycle; sized once by the loop after on_configure, never resized
 struct HardwareState {
   std::vector<double> position;  // measured joint angles, wire order
