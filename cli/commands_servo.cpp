@@ -125,10 +125,13 @@ int run_scan(const BusOptions& o, const std::string& ids, bool json) {
     protocols = {protocol_of(o.protocol)};
   const std::vector<int> bauds = o.bauds.empty() ? std::vector<int>{1000000, 57600} : o.bauds;
   std::vector<Found> all;
+  std::uint64_t echoes = 0, sent = 0;
   for (Protocol p : protocols)
     for (int baud : bauds) {
       Bus b = open_bus(o, p, baud);
       const auto found = scan_bus(b, p, baud, first, last);
+      echoes += b.bus->stats().echoes;
+      sent += b.bus->stats().packets_sent;
       // Dynamixel 1.0 and Feetech frame alike: a servo answers both pings; its model number (at 0
       // for Dynamixel, 3 for Feetech) says which it is
       for (const auto& f : found) {
@@ -155,9 +158,20 @@ int run_scan(const BusOptions& o, const std::string& ids, bool json) {
     std::ostringstream what;
     for (std::size_t i = 0; i < bauds.size(); ++i) what << (i ? ", " : "") << bauds[i];
     std::cerr << "kme: no servo answered on " << o.port << " (" << (o.protocol == "all" ? "any protocol" : o.protocol)
-              << " at " << what.str() << " baud); check power and wiring, or try other --baud and --protocol\n";
+              << " at " << what.str() << " baud)";
+    if (echoes > 0)
+      // the adapter hands back what it sends: the port and the adapter work, the servos are silent
+      std::cerr << "; the adapter echoed " << echoes << " of the " << sent
+                << " packets sent (a half-duplex adapter without echo cancellation; KME skips the echo), so the port "
+                   "and the adapter work: check the servos' power, the cable from the adapter to the servos, the "
+                   "baud rate and --protocol\n";
+    else
+      std::cerr << "; check power and wiring, or try other --baud and --protocol\n";
     return exit_failure;
   }
+  if (echoes > 0 && !json)
+    std::cerr << "note: the adapter echoes what it sends (" << echoes
+              << " packets came back as sent); KME skips the echo\n";
   std::cout << pad("PROTOCOL", 15) << pad_left("BAUD", 8) << pad_left("ID", 5) << "  " << pad("MODEL", 12)
             << pad_left("FIRMWARE", 9) << pad_left("POSITION", 10) << pad_left("DEGREES", 9) << "\n";
   for (const auto& f : all) {

@@ -19,6 +19,9 @@ struct ServoOptions {
   std::string log;    // every packet received and sent, in hex, with its time
   std::string state;  // the servos' state, rewritten every 50 ms and on exit
   bool wire_time = true;
+  // like a half-duplex adapter without echo cancellation: every byte the host sends comes back
+  // to it first (then the servos' replies)
+  bool echo = false;
 };
 
 // serves the bus until SIGINT / SIGTERM; 0 or 1

@@ -99,6 +99,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   std::vector<std::string> registers;
   servo->add_option("--register", registers, "ID:ADDRESS=HEXBYTES: bytes a servo's control table keeps (tests)");
+  servo->add_flag("--echo", so.echo,
+                  "echo every byte the host sends back to it, as a half-duplex adapter without echo cancellation "
+                  "does");
   servo->add_option("--log", so.log, "write every packet (rx/tx, hex) to FILE");
   servo->add_option("--state", so.state, "keep FILE up to date with each servo's torque, goal and position");
   std::vector<std::string> at;

@@ -137,6 +137,11 @@ int run_servo_bus(const ServoOptions& o, ServoBusEmulator& bus) {
         const auto r = kme::servo::decode(bus.protocol(), rx, frame, used);
         std::vector<std::uint8_t> packet(rx.begin(), rx.begin() + static_cast<long>(used));
         rx.erase(rx.begin(), rx.begin() + static_cast<long>(used));
+        // an echoing adapter hands back what the host sent, as it went out on the bus
+        if (o.echo && !packet.empty()) {
+          const auto at = std::max(now, queue.empty() ? now : queue.back().at);
+          queue.push_back({at, packet});
+        }
         if (r == kme::servo::DecodeResult::incomplete) break;
         if (r != kme::servo::DecodeResult::frame) {
           bus.bad_packet();

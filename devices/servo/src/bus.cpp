@@ -33,12 +33,27 @@ bool ServoBus::send(std::span<const std::uint8_t> packet) {
     ++stats_.packets_sent;
     stats_.bytes_sent += packet.size();
   }
+  // its echo, if the adapter echoes, is compared against tx_ (every packet is built there)
+  echo_len_ = ok && packet.data() == tx_.data() ? packet.size() : 0;
   return ok;
 }
 
 BusResult ServoBus::receive_any(Frame& frame, Clock::time_point deadline) {
   for (;;) {
-    if (rx_len_ > 0) {
+    // an adapter that echoes what is sent: the packet's own bytes come back first; skipped
+    if (echo_len_ > 0 && rx_len_ > 0) {
+      const std::size_t k = rx_len_ < echo_len_ ? rx_len_ : echo_len_;
+      if (std::memcmp(rx_.data(), tx_.data(), k) != 0) {
+        echo_len_ = 0;  // a reply (or noise), no echo
+      } else if (rx_len_ >= echo_len_) {
+        std::memmove(rx_.data(), rx_.data() + echo_len_, rx_len_ - echo_len_);
+        rx_len_ -= echo_len_;
+        echo_len_ = 0;
+        ++stats_.echoes;
+        continue;
+      }
+    }
+    if (rx_len_ > 0 && echo_len_ == 0) {
       std::size_t used = 0;
       const DecodeResult r = decode(protocol_, std::span<const std::uint8_t>(rx_.data(), rx_len_), frame, used);
       if (r != DecodeResult::incomplete || used > 0) {

@@ -491,5 +491,24 @@ TEST(ServoBackends, ConfigurationMistakesAreNamedWithTheirLine) {
   EXPECT_NE(error.find("has no <hardware backend=\"dynamixel\"> block"), std::string::npos) << error;
 }
 
+TEST(FeetechBackend, ThroughAnEchoingAdapterItRunsAsWithout) {
+  ScratchDir dir;
+  EmuProcess emu({"servo", "--protocol", "feetech", "--robot", "so101", "--echo"}, dir.path);
+  ASSERT_TRUE(emu.ok()) << emu.stop();
+  RobotDescription r = robot_on("so101", "feetech", emu.device());
+  std::string error;
+  auto loop = start(r, "feetech", &error);
+  ASSERT_TRUE(loop) << error;
+  PoseValues p(r.size());
+  p[static_cast<std::size_t>(r.index_of("wrist_flex"))] = -0.4;
+  loop->go_to(p, 0.3);
+  loop->wait_cycles(80);
+  const Snapshot s = loop->snapshot();
+  loop->stop();
+  emu.stop();
+  EXPECT_EQ(s.fault_count, 0u) << s.last_fault;
+  EXPECT_NEAR(s.position[static_cast<std::size_t>(r.index_of("wrist_flex"))], (1787 - 2048) * 2 * M_PI / 4096, 1e-9);
+}
+
 }  // namespace
 }  // namespace kme::hwtest

@@ -58,6 +58,33 @@ TEST(ServoCli, ScanOfAProtocol1AndAFeetechBus) {
   EXPECT_EQ(lines_with(r.out, "Dynamixel"), 0) << r.out;
 }
 
+TEST(ServoCli, AnEchoingAdapterIsSaidSoNotTakenForServosOrBadWiring) {
+  // a half-duplex adapter without echo cancellation hands back every request; with Dynamixel 1.0
+  // and Feetech framing, an echoed request reads like a status packet
+  ScratchDir dir;
+  {
+    EmuProcess so({"servo", "--protocol", "feetech", "--robot", "so101", "--echo"}, dir.path);
+    ASSERT_TRUE(so.ok()) << so.stop();
+    auto r = kme(dir.path, {"servo", "scan", "--port", so.device(), "--ids", "0-8", "--timeout-ms", "50", "--baud",
+                            "1000000", "--protocol", "feetech"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(lines_with(r.out, "Feetech STS     1000000"), 6) << r.out;
+    EXPECT_NE(r.out.find("STS3215"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("      2048      0.0"), std::string::npos) << r.out;
+    EXPECT_NE(r.err.find("note: the adapter echoes what it sends"), std::string::npos) << r.err;
+  }
+  // servos unpowered: only the echo comes back. The port and the adapter work; the servos are silent
+  std::vector<std::string> args = {"servo", "--protocol", "feetech", "--robot", "so101", "--echo"};
+  for (int id = 1; id <= 6; ++id) args.insert(args.end(), {"--fault", std::to_string(id) + ":missing"});
+  EmuProcess silent(args, dir.path);
+  ASSERT_TRUE(silent.ok()) << silent.stop();
+  auto r = kme(dir.path, {"servo", "scan", "--port", silent.device(), "--ids", "0-8", "--timeout-ms", "30", "--baud",
+                          "1000000", "--protocol", "feetech"});
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.err.find("the adapter echoed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("so the port and the adapter work: check the servos' power"), std::string::npos) << r.err;
+}
+
 TEST(ServoCli, NobodyAtThatBaudRateSaysWhatWasTried) {
   ScratchDir dir;
   EmuProcess emu({"servo", "--protocol", "2", "--robot", "op3"}, dir.path);

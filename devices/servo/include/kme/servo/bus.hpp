@@ -27,6 +27,9 @@ std::string_view to_string(BusResult r);
 struct BusStats {
   std::uint64_t packets_sent = 0, bytes_sent = 0, bytes_received = 0;
   std::uint64_t timeouts = 0, checksum_errors = 0, bad_replies = 0, status_errors = 0, stray_bytes = 0;
+  // packets that came back byte for byte as sent: a half-duplex adapter without echo cancellation
+  // (skipped; with Dynamixel 1.0 and Feetech an echoed request would read as a status packet)
+  std::uint64_t echoes = 0;
 };
 
 class ServoBus {
@@ -76,6 +79,7 @@ class ServoBus {
   std::array<std::uint8_t, kMaxPacket> tx_{};
   std::array<std::uint8_t, 4 * kMaxPacket> rx_{};
   std::size_t rx_len_ = 0;
+  std::size_t echo_len_ = 0;  // bytes of tx_ that may still come back as an echo
   Frame frame_;
 };
 
