@@ -5,8 +5,10 @@
 #include "urdf_check.hpp"
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include <pugixml.hpp>
 
@@ -54,6 +56,7 @@ std::string urdf_problem(const std::string& path) {
           return where + "link '" + name + "': inertia " + k + " is not a finite number";
     }
   }
+  std::map<std::string, std::string> parent_of;  // child link -> parent link (the tree, checked below)
   static const std::set<std::string> types = {"revolute", "continuous", "prismatic", "fixed", "floating"};
   for (auto joint : robot.children("joint")) {
     const std::string name = joint.attribute("name").value();
@@ -68,6 +71,8 @@ std::string urdf_problem(const std::string& path) {
     if (parent.empty() || child.empty()) return what + ": needs <parent link=\"...\"/> and <child link=\"...\"/>";
     if (!links.count(parent)) return what + ": its parent link '" + parent + "' is not defined";
     if (!links.count(child)) return what + ": its child link '" + child + "' is not defined";
+    if (!parent_of.emplace(child, parent).second)
+      return what + ": link '" + child + "' is already the child of another joint (a URDF is a tree: one parent a link)";
     if (!finite_numbers(joint.child("origin").attribute("xyz"), 3) ||
         !finite_numbers(joint.child("origin").attribute("rpy"), 3))
       return what + ": its origin needs three finite numbers for xyz and rpy";
@@ -79,6 +84,31 @@ std::string urdf_problem(const std::string& path) {
         limit.attribute("lower").as_double() > limit.attribute("upper").as_double())
       return what + ": its limit lower " + limit.attribute("lower").value() + " is above upper " +
              limit.attribute("upper").value() + " (swap them)";
+  }
+  // a tree, not too deep: a loop hangs the loader, and MuJoCo's set-up costs about n^3 for a
+  // chain of n links (2,000 took 44 s before failing on MJCF's nesting limit); robots are < 30 deep
+  std::map<std::string, std::size_t> depth_of;
+  for (const auto& [start, unused] : parent_of) {
+    // walk up to a link whose depth is known (or the root), then fill in the depths on the way
+    std::vector<std::string> path;
+    std::string at = start;
+    std::size_t depth = 0;
+    for (;;) {
+      if (const auto known = depth_of.find(at); known != depth_of.end()) {
+        depth = known->second;
+        break;
+      }
+      const auto up = parent_of.find(at);
+      if (up == parent_of.end()) break;  // the root
+      path.push_back(at);
+      if (path.size() > parent_of.size()) return where + "the joints make a loop through link '" + start + "' (a URDF is a tree)";
+      at = up->second;
+    }
+    for (auto it = path.rbegin(); it != path.rend(); ++it) depth_of[*it] = ++depth;
+    if (depth > max_urdf_depth)
+      return where + "link '" + start + "' is " + std::to_string(depth) + " joints from the root; KME takes at "
+             "most " + std::to_string(max_urdf_depth) + " (robots are under 30; MuJoCo's set-up grows with the cube of a "
+             "chain's length)";
   }
   return "";
 }

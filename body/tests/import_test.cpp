@@ -2,7 +2,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <chrono>
 #include <set>
+#include <sstream>
 
 #include <gmock/gmock.h>
 
@@ -178,6 +180,45 @@ TEST_F(Import, AMalformedUrdfIsAMessageNeverACrashOfMujocosReader) {
   EXPECT_THAT(r.error, HasSubstr("KME could not read the description it would write"));
   EXPECT_THAT(r.error, HasSubstr("joint name 'l hip yaw' cannot be used"));
   EXPECT_FALSE(fs::exists(dir_ / "blank.robot.xml"));
+}
+
+TEST_F(Import, AUrdfMustBeATreeOfAReasonableDepth) {
+  // a chain of 2,000 links took MuJoCo's set-up 44 s (about n^3) before failing on MJCF's nesting
+  // limit; loops and links with two parents are not a tree
+  fs::create_directories(dir_);
+  const auto chain = [&](const std::string& name, int links, const std::string& extra) {
+    std::ostringstream u;
+    u << "<robot name=\"" << name << "\"><link name=\"l0\"/>";
+    for (int i = 1; i < links; ++i)
+      u << "<link name=\"l" << i << "\"><inertial><mass value=\"0.1\"/><inertia ixx=\"0.001\" iyy=\"0.001\" "
+        << "izz=\"0.001\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link><joint name=\"j" << i << "\" type=\"revolute\"><parent link=\"l" << i - 1
+        << "\"/><child link=\"l" << i << "\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+        << "velocity=\"1\"/></joint>";
+    u << extra << "</robot>";
+    const fs::path path = dir_ / (name + ".urdf");
+    std::ofstream(path) << u.str();
+    return path.string();
+  };
+  ImportOptions o;
+  o.out_dir = dir_.string();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = import_robot(chain("deep", 2000, ""), o);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  EXPECT_FALSE(r.robot);
+  EXPECT_THAT(r.error, HasSubstr("joints from the root; KME takes at most 100 (robots are under 30"));
+  r = import_robot(chain("loop", 5, "<joint name=\"back\" type=\"revolute\"><parent link=\"l4\"/><child link=\"l0\"/>"
+                                   "<axis xyz=\"0 1 0\"/></joint>"),
+                   o);
+  EXPECT_FALSE(r.robot);
+  EXPECT_THAT(r.error, HasSubstr("the joints make a loop through link"));
+  r = import_robot(chain("two", 5, "<joint name=\"second\" type=\"revolute\"><parent link=\"l1\"/><child link=\"l3\"/>"
+                                  "<axis xyz=\"0 1 0\"/></joint>"),
+                   o);
+  EXPECT_FALSE(r.robot);
+  EXPECT_THAT(r.error, HasSubstr("joint 'second': link 'l3' is already the child of another joint"));
+  // 60 deep is taken
+  r = import_robot(chain("snake", 61, ""), o);
+  EXPECT_TRUE(r.robot) << r.error;
 }
 
 }  // namespace
