@@ -214,7 +214,13 @@ SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const S
   const double loaded_force = 0.1 * mass * std::fabs(m->opt.gravity[2]);
 
   // the server's plan, from where the robot is now
-  const std::uint64_t id = loop.run_motion(motion, o.time_scale, 0);
+  double planned = 0;
+  const std::uint64_t id = loop.run_motion(motion, o.time_scale, 0, &planned);
+  if (id == 0) {
+    r.error = "the motion would take " + (std::isfinite(planned) ? fixed(planned, 0) + " s" : std::string("forever")) +
+              " within the robot's velocity limits, more than 48 h; not simulated";
+    return r;
+  }
   const double dt = loop.period();
   std::vector<double> error_sq(n, 0.0), torque_sq;  // torque_sq: cycles x joints
   std::vector<double> saturated(n, 0.0), loaded(feet.size(), 0.0);

@@ -310,7 +310,10 @@ std::uint64_t ControlLoop::run_motion(const Motion& motion, double scale, std::s
   o.time_scale = scale;
   o.first_scale = approach_scale;
   auto plan = MotionPlan::move(m.next_id++, PreparedMotion(motion, m.limits, o), true);
-  if (planned) *planned = plan->estimate_duration(m.estimate_start());
+  const double estimate = plan->estimate_duration(m.estimate_start());
+  if (planned) *planned = estimate;
+  // stretched beyond what any motion may last (or forever): not played at all, not even a cycle
+  if (!(estimate <= max_plan_seconds)) return 0;
   return m.post(std::move(plan));
 }
 

@@ -306,8 +306,7 @@ void Session::cmd_motion_run(const Message& m) {
   auto plan = server_.loop.run_motion(uploaded, *scale, static_cast<std::size_t>(*from), &planned, approach);
   // stretched by the robot's velocity limits to twice what any motion may last (or forever): not
   // played (a motion of the longest time with its ease-in stretched is still played)
-  if (!(planned <= 2 * max_motion_s)) {
-    server_.loop.hold();
+  if (plan == 0) {
     return reply_error(protocol::out_of_range, "the motion would take " +
                                                    (std::isfinite(planned) ? seconds_text(planned) + " s" : std::string("forever")) +
                                                    " within the robot's velocity limits, more than 48 h; not played");

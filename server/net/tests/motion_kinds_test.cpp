@@ -1,6 +1,9 @@
 // Protocol version 2: motion_add carries each pose's kind and Bezier handles; motion_run's ease-in.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include "kme/interpolation/trajectory.hpp"
 #include "kme/protocol/protocol.hpp"
 #include "kme/testing/server_process.hpp"
@@ -47,6 +50,23 @@ TEST(ServerNetMotionKinds, MotionAddTakesKindsAndHandlesAndTheServerPlaysThem) {
   EXPECT_TRUE(c.event("event%done%", 20000).has_value());
   const auto rows = model.samples(100).values;
   EXPECT_LT(max_diff(c.target(), std::vector<double>(rows.end() - static_cast<std::ptrdiff_t>(far.size()), rows.end())), 1e-12);
+}
+
+TEST(ServerNetMotionKinds, AMotionStretchedBeyond48HoursIsRefusedAndNothingMoves) {
+  // a Bezier handle of 1e300 (finite, so taken) gives a peak speed that stretches the plan to
+  // ~1e299 s: refused, and not a single cycle of it played (it was posted, then held)
+  ServerProcess server({"--robot", "nao-rc", "--backend", "ideal"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext c(server.port());
+  const auto start = c.target();
+  auto far = start;
+  far[0] = 0.5;
+  ASSERT_EQ(c.request(values_line("motion_add", far, "1.00") + "%bezier%0:-1e-9:1e300:1e-9:-1e300"), "ok%motion_add%0");
+  const auto r = c.request("motion_run%1%0");
+  EXPECT_EQ(r.rfind("error 422 the motion would take ", 0), 0u) << r;
+  EXPECT_NE(r.find("more than 48 h; not played"), std::string::npos) << r;
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(c.target(), start);
 }
 
 TEST(ServerNetMotionKinds, BadKindsAndHandlesAreRefusedWithWhatIsWrong) {

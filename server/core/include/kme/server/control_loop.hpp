@@ -23,6 +23,10 @@
 
 namespace kme::server {
 
+// the longest plan run_motion posts: twice the 24 h any motion's times may add up to (its ease-in
+// and velocity limits may stretch it); a Bezier handle of 1e300 made one of 1e299 s
+inline constexpr double max_plan_seconds = 48 * 3600;
+
 struct LoopOptions {
   double rate_hz = 100.0;         // control rate
   double time_factor = 1.0;       // 1 = real time, 4 = four times faster, 0 = as fast as possible
@@ -140,6 +144,8 @@ class ControlLoop {
   std::uint64_t go_to(const PoseValues& values, double seconds, double* planned = nullptr);
   // play poses [from, end) of a motion (its kinds and handles) with a time scale, from the pose
   // reached now: an ease-in to pose `from` within approach_scale x the velocity limits, then on
+  // returns the plan's id, or 0 (nothing posted, *planned says how long) when the robot's velocity
+  // limits stretch it beyond max_plan_seconds
   std::uint64_t run_motion(const Motion& motion, double scale, std::size_t from, double* planned = nullptr,
                            double approach_scale = kme::default_approach_scale);
   // stop whatever runs: every joint decelerates to rest within stop_time_s, then holds
