@@ -10,6 +10,10 @@ target_compile_definitions(kme_bench_report PRIVATE KME_BENCH_CONFIG="$<CONFIG>"
 add_executable(bench_executor bench_executor.cpp)
 target_link_libraries(bench_executor PRIVATE kme::executor kme_bench_report)
 
+# bench_executor_load: time and peak memory of loading a ~60 MiB .kmx against reading its bytes
+add_executable(bench_executor_load bench_executor_load.cpp)
+target_link_libraries(bench_executor_load PRIVATE kme::executor kme_bench_report)
+
 add_custom_target(bench
   COMMAND bench_executor --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
   DEPENDS bench_executor
