@@ -41,6 +41,38 @@ bool contains_any(const std::string& text, std::initializer_list<const char*> wo
   return std::any_of(words.begin(), words.end(), [&](const char* w) { return t.find(w) != std::string::npos; });
 }
 
+// the words of a name, lower case: "l_sho_pitch_link" -> l, sho, pitch, link
+std::vector<std::string> tokens_of(const std::string& text) {
+  std::vector<std::string> out(1);
+  for (char c : lower(text)) {
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      out.back() += c;
+    else if (!out.back().empty())
+      out.emplace_back();
+  }
+  if (out.back().empty()) out.pop_back();
+  return out;
+}
+
+// one of the words is a token of text (for abbreviations a substring would find everywhere:
+// "el" of ROBOTIS's l_el is in "pelvis" and "wheel")
+bool has_token(const std::string& text, std::initializer_list<const char*> words) {
+  const auto tokens = tokens_of(text);
+  return std::any_of(words.begin(), words.end(),
+                     [&](const char* w) { return std::find(tokens.begin(), tokens.end(), w) != tokens.end(); });
+}
+
+// a body's name as a chain's, without its side and "link" words: l_tail_2_link -> Tail_2
+std::string chain_word(const std::string& body) {
+  std::string out;
+  for (const auto& t : tokens_of(body)) {
+    if (t == "l" || t == "r" || t == "left" || t == "right" || t == "link") continue;
+    out += (out.empty() ? "" : "_") + t;
+  }
+  if (!out.empty()) out[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(out[0])));
+  return out;
+}
+
 // ---- URDF limits MuJoCo does not keep (effort, velocity) ----
 
 struct UrdfLimit {
@@ -240,10 +272,15 @@ struct Describer {
       std::string kind;
       int row = 1;
       if (contains_any(words, {"head", "neck"})) kind = "Head", row = 0;
-      else if (contains_any(words, {"shoulder", "elbow", "wrist", "arm", "hand"})) kind = "Arm", row = 1;
-      else if (contains_any(words, {"hip", "knee", "ankle", "leg", "thigh", "shin", "foot", "tibia"})) kind = "Leg", row = 2;
+      // (the short words ROBOTIS, Dynamixel kits and others use: sho, el, ank, as whole words)
+      else if (contains_any(words, {"shoulder", "elbow", "wrist", "arm", "hand"}) ||
+               has_token(words, {"sho", "el", "elb", "wr", "grip", "gripper"}))
+        kind = "Arm", row = 1;
+      else if (contains_any(words, {"hip", "knee", "ankle", "leg", "thigh", "shin", "foot", "tibia"}) ||
+               has_token(words, {"ank", "kn", "calf", "shank"}))
+        kind = "Leg", row = 2;
       else if (contains_any(words, {"waist", "torso", "trunk", "spine", "chest", "pelvis"})) kind = "Torso", row = 1;
-      else kind = groups.size() == 1 ? "Body" : name_of(m, mjOBJ_BODY, joints[static_cast<std::size_t>(groups[g][0])].body);
+      else kind = groups.size() == 1 ? "Body" : chain_word(name_of(m, mjOBJ_BODY, joints[static_cast<std::size_t>(groups[g][0])].body));
       if (kind.empty()) kind = "Chain";
       std::string name = (kind == "Head" || kind == "Torso" || side.empty()) ? kind : side + kind;
       for (int k = 2; used.count(name); ++k) name = (side.empty() ? kind : side + kind) + " " + std::to_string(k);

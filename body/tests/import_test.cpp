@@ -221,5 +221,46 @@ TEST_F(Import, AUrdfMustBeATreeOfAReasonableDepth) {
   EXPECT_TRUE(r.robot) << r.error;
 }
 
+TEST_F(Import, RobotisNamesGiveArmsAndLegsNotLinkNames) {
+  // ROBOTIS OP3 (MuJoCo Menagerie's robotis_op3) names joints l_sho_pitch, l_el, r_ank_roll and
+  // bodies l_sho_pitch_link: its arms were chains named 'Ll_sho_pitch_link' and 'Rr_sho_pitch_link'
+  fs::create_directories(dir_);
+  std::ostringstream x;
+  const auto body = [&](const std::string& name, const std::string& joint, const std::string& pos,
+                        const std::string& axis) {
+    x << "<body name=\"" << name << "\" pos=\"" << pos << "\"><inertial pos=\"0 0 0\" mass=\"0.1\" diaginertia=\"1e-4 1e-4 1e-4\"/>"
+      << "<joint name=\"" << joint << "\" axis=\"" << axis << "\" limited=\"true\" range=\"-1 1\"/><geom type=\"box\" size=\"0.01 0.01 0.01\"/>";
+  };
+  x << "<mujoco model=\"op3ish\"><worldbody><body name=\"body_link\" pos=\"0 0 0.3\"><freejoint/>"
+    << "<inertial pos=\"0 0 0\" mass=\"1\" diaginertia=\"1e-2 1e-2 1e-2\"/><geom type=\"box\" size=\"0.05 0.05 0.05\"/>";
+  body("head_pan_link", "head_pan", "0 0 0.06", "0 0 1");
+  body("head_tilt_link", "head_tilt", "0 0 0.02", "0 1 0");
+  x << "</body></body>";
+  for (const std::string side : {"l", "r"}) {
+    const std::string y = side == "l" ? "0.08" : "-0.08";
+    body(side + "_sho_pitch_link", side + "_sho_pitch", "0 " + y + " 0.04", "0 1 0");
+    body(side + "_sho_roll_link", side + "_sho_roll", "0 0 -0.02", "1 0 0");
+    body(side + "_el_link", side + "_el", "0 0 -0.06", "1 0 0");
+    x << "</body></body></body>";
+    const std::string yl = side == "l" ? "0.035" : "-0.035";
+    body(side + "_hip_yaw_link", side + "_hip_yaw", "0 " + yl + " -0.06", "0 0 1");
+    body(side + "_hip_pitch_link", side + "_hip_pitch", "0 0 -0.02", "0 1 0");
+    body(side + "_knee_link", side + "_knee", "0 0 -0.1", "0 1 0");
+    body(side + "_ank_pitch_link", side + "_ank_pitch", "0 0 -0.1", "0 1 0");
+    x << "</body></body></body></body>";
+  }
+  x << "</body></worldbody></mujoco>";
+  std::ofstream(dir_ / "op3ish.xml") << x.str();
+  ImportResult r;
+  const RobotDescription robot = imported((dir_ / "op3ish.xml").string(), "op3ish", &r);
+  std::set<std::string> names;
+  for (const auto& c : robot.chains) names.insert(c.name);
+  EXPECT_EQ(names, (std::set<std::string>{"Head", "LArm", "RArm", "LLeg", "RLeg"}));
+  for (const auto& j : robot.joints)
+    if (j.name == "l_el") {
+      EXPECT_EQ(j.chain, "LArm");
+    }
+}
+
 }  // namespace
 }  // namespace kme::body
