@@ -314,13 +314,26 @@ Status Connection::sim_release(const std::string& joint, Millis timeout) {
 
 Status Connection::sim_reset(Millis timeout) { return expect_ok("sim_reset", "sim_reset", timeout); }
 
+namespace {
+const char* placement_word(SimPlacement placement) {
+  return placement == SimPlacement::face_up      ? "face_up"
+         : placement == SimPlacement::face_down  ? "face_down"
+         : placement == SimPlacement::side_left  ? "side_left"
+         : placement == SimPlacement::side_right ? "side_right"
+                                                 : "standing";
+}
+}  // namespace
+
 Status Connection::sim_reset(SimPlacement placement, Millis timeout) {
-  const char* how = placement == SimPlacement::face_up      ? "face_up"
-                    : placement == SimPlacement::face_down  ? "face_down"
-                    : placement == SimPlacement::side_left  ? "side_left"
-                    : placement == SimPlacement::side_right ? "side_right"
-                                                            : "standing";
-  return expect_ok(std::string("sim_reset%") + how, "sim_reset", timeout);
+  return expect_ok(std::string("sim_reset%") + placement_word(placement), "sim_reset", timeout);
+}
+
+Status Connection::sim_reset(SimPlacement placement, const PoseValues& pose, Millis timeout) {
+  if (placement == SimPlacement::standing)
+    return make_error(Error::Kind::invalid, "a pose goes with a lying placement (face up, face down, a side)");
+  if (auto c = check_pose(pose); !c) return c;
+  return expect_ok(protocol::pose_line(std::string("sim_reset%") + placement_word(placement), pose), "sim_reset",
+                   timeout);
 }
 
 Status Connection::sim_pause(bool pause, Millis timeout) {

@@ -357,6 +357,30 @@ void MujocoSim::model_changed() {
   reset();
 }
 
+void MujocoSim::pose_joints(std::span<const double> pose) {
+  // the joints (followers and tied model joints follow through apply_joint), then at rest
+  for (int j = 0; j < joint_count(); ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    if (i >= pose.size() || !std::isfinite(pose[i]) || follower_of_[i] >= 0) continue;
+    target_[i] = std::clamp(pose[i], lo_[i], hi_[i]);
+    d_->qpos[servo_[i].qpos] = body_->to_model(i, target_[i]);
+    apply_joint(j);
+  }
+  for (const body::SharedMotor& sm : body_->shared_motors()) {
+    const auto f = static_cast<std::size_t>(sm.follower);
+    d_->qpos[servo_[f].qpos] = body_->to_model(f, target_[f]);
+  }
+  for (std::size_t k = 0; k < extra_.size(); ++k)
+    if (extra_leader_[k] >= 0)
+      d_->qpos[extra_[k].qpos] =
+          extra_ratio_[k] * body_->to_model(static_cast<std::size_t>(extra_leader_[k]),
+                                            target_[static_cast<std::size_t>(extra_leader_[k])]);
+  mju_zero(d_->qvel, m_->nv);
+  mju_zero(d_->qacc_warmstart, m_->nv);
+  mj_forward(m_, d_);
+  refresh();
+}
+
 void MujocoSim::lay(Lying how, double roll, double pitch, double drop) {
   const int root = body_->root_qpos();
   if (root < 0) return;

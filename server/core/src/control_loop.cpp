@@ -30,6 +30,8 @@ ControlLoop::Impl::Impl(const RobotDescription& robot_ref, std::unique_ptr<Robot
   const double s0 = std::isfinite(opt.initial_stiffness) ? std::clamp(opt.initial_stiffness, 0.0, 1.0) : 1.0;
   inbox_stiffness.assign(n, s0);
   inbox_hand.assign(n, HandCommand{});
+  reset_pose.assign(n, std::numeric_limits<double>::quiet_NaN());
+  reset_pose_work = reset_pose;
   time_factor.store(opt.time_factor);
 }
 
@@ -367,13 +369,20 @@ void ControlLoop::press_button(const std::string& name) {
   ++m.button_count;
 }
 
-bool ControlLoop::reset_sim(SimulatorControls::Placement placement) {
+bool ControlLoop::reset_sim(SimulatorControls::Placement placement, const PoseValues* pose) {
   Impl& m = *impl_;
   if (!supports_sim_reset()) return false;
+  if (pose && placement == SimulatorControls::Placement::standing) return false;
   hold();  // ends what runs or waits, like stop
   std::lock_guard lock(m.cmd_mutex);
   m.reset_dirty = true;
   m.reset_placement = placement;
+  m.reset_posed = pose != nullptr;
+  if (pose)
+    for (std::size_t j = 0; j < m.n; ++j)
+      m.reset_pose[j] = j < pose->size() && (*pose)[j] && std::isfinite(*(*pose)[j])
+                            ? *(*pose)[j]
+                            : std::numeric_limits<double>::quiet_NaN();
   return true;
 }
 

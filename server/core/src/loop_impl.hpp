@@ -58,6 +58,8 @@ struct ControlLoop::Impl {
   bool hand_dirty = false;
   bool reset_dirty = false;  // a simulator reset asked for
   SimulatorControls::Placement reset_placement = SimulatorControls::Placement::standing;
+  std::vector<double> reset_pose;  // per joint, lying in it (NaN = as it is); sized once
+  bool reset_posed = false;
   bool safe_dirty = false;   // the safe state asked for (controller disconnect, shutdown)
   bool release_dirty = false;  // ... and released even where the policy is to hold (shutdown)
   std::array<detail::PendingButton, kButtonQueue> buttons;
@@ -82,6 +84,8 @@ struct ControlLoop::Impl {
   bool hand_work_dirty = false;
   bool reset_work = false;         // reset the simulator before the next read
   SimulatorControls::Placement reset_placement_work = SimulatorControls::Placement::standing;
+  std::vector<double> reset_pose_work;  // sized once
+  bool reset_posed_work = false;
   std::uint64_t advanced = 0;      // cycles that advanced the clock (not paused)
   bool was_fallen = false;
   std::string button_work;         // capacity reserved

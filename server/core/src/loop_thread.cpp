@@ -125,6 +125,8 @@ bool ControlLoop::Impl::take_inbox() noexcept {
     reset_dirty = false;
     reset_work = true;
     reset_placement_work = reset_placement;
+    reset_posed_work = reset_posed;
+    std::copy(reset_pose.begin(), reset_pose.end(), reset_pose_work.begin());  // same sizes: no allocation
     cmd_mutex.unlock();
     return false;
   }
@@ -187,7 +189,9 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
 
   // 0. a simulator reset, between cycles: the robot stands at rest again, or lies down
   SimulatorControls* sim = hw->simulator();
-  const bool was_reset = reset_work && sim && sim->reset(reset_placement_work);
+  const bool was_reset =
+      reset_work && sim &&
+      sim->reset(reset_placement_work, reset_posed_work ? std::span<const double>(reset_pose_work) : std::span<const double>());
   reset_work = false;
 
   // 1. measure; a fault the hardware survives puts the robot in its safe state

@@ -126,9 +126,13 @@ class SimBackend final : public RobotHardware, public SimulatorControls {
   // standing rest pose again, as on_activate (the hand lets go, the sim's clock restarts), or
   // lying on its back or front with the joints as they are (the clock runs on); the loop writes
   // its stiffness before the next step
-  bool reset(Placement placement) override {
+  bool reset(Placement placement, std::span<const double> pose = {}) override {
     if (!sim_) return false;
     using Lying = MujocoSim::Lying;
+    if (!pose.empty()) {
+      if (placement == Placement::standing) return false;  // (MujocoSim::reset(pose) allocates)
+      sim_->pose_joints(pose);
+    }
     switch (placement) {
       case Placement::standing: sim_->reset(); break;
       case Placement::face_up: sim_->lay(Lying::face_up); break;

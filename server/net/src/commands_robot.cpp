@@ -162,7 +162,9 @@ void Session::cmd_sim_reset(const Message& m) {
   if (!server_.loop.supports_sim_reset())
     return reply_error(protocol::not_supported,
                        "sim_reset needs the sim backend (this server runs " + server_.options.backend + ")");
-  if (!expect_fields(m, 0, 1, "sim_reset[%standing|face_up|face_down|side_left|side_right]")) return;
+  const std::size_t joints = server_.loop.robot().size();
+  if (!expect_fields(m, 0, 1 + joints, "sim_reset[%standing|face_up|face_down|side_left|side_right[%v1%...%vN]]"))
+    return;
   Placement placement = Placement::standing;
   const std::string how = m.fields.empty() ? "standing" : m.fields[0];
   if (how == "face_up") {
@@ -177,11 +179,24 @@ void Session::cmd_sim_reset(const Message& m) {
     return reply_error(protocol::malformed,
                        "unknown placement '" + excerpt(how) + "' (standing, face_up, face_down, side_left, side_right)");
   }
+  // a lying placement may bring the pose to lie in (a stand-up's first pose); "" leaves a joint as it is
+  std::optional<PoseValues> pose;
+  if (m.fields.size() > 1) {
+    if (placement == Placement::standing)
+      return reply_error(protocol::malformed, "sim_reset%standing takes no pose (the robot stands at its rest pose); "
+                                              "a pose goes with face_up, face_down, side_left or side_right");
+    if (m.fields.size() != 1 + joints)
+      return reply_error(protocol::wrong_count, "sim_reset%" + how + " with a pose needs " + std::to_string(joints) +
+                                                    " joint values, got " + std::to_string(m.fields.size() - 1));
+    Error e;
+    pose = protocol::parse_pose(m.fields, 1, joints, true, &e);
+    if (!pose) return reply_error(e);
+  }
   if (!commanding_allowed()) return;
-  server_.loop.reset_sim(placement);
+  server_.loop.reset_sim(placement, pose ? &*pose : nullptr);
   server_.log("client " + std::to_string(id) +
               (placement == Placement::standing ? std::string(" reset the simulator (standing)")
-                                                : " laid the simulated robot " + how));
+                                                : " laid the simulated robot " + how + (pose ? " in a pose" : "")));
   send("ok%sim_reset");
 }
 

@@ -100,7 +100,35 @@ TEST(ServerNetSim, AFallIsAnEventForEverySessionAndLyingDownIsNone) {
   }
   EXPECT_EQ(field_value(c.request("status"), "falls"), 1);
   EXPECT_EQ(c.request("sim_reset%sideways").substr(0, 10), "error 400 ");
-  EXPECT_EQ(c.request("sim_reset%face_up%now").substr(0, 10), "error 400 ");
+  EXPECT_EQ(c.request("sim_reset%face_up%now").substr(0, 10), "error 401 ");  // a pose needs every field
+}
+
+TEST(ServerNetSim, LyingDownInAPoseLiesInItWithItAsTheTarget) {
+  // a stand-up begins lying in its own first pose: sim_reset%face_up with the pose, in one step
+  ServerProcess server({"--backend", "sim", "--time-factor", "0"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext c(server.port());
+  const auto& robot = nao();
+  const auto ls = static_cast<std::size_t>(robot.index_of("LShoulderPitch"));
+  const auto rs = static_cast<std::size_t>(robot.index_of("RShoulderPitch"));
+  const auto head = static_cast<std::size_t>(robot.index_of("HeadYaw"));
+  const double head_before = c.pose()[head];
+  std::string line = "sim_reset%face_up";
+  for (std::size_t j = 0; j < robot.size(); ++j) line += j == ls || j == rs ? "%-1.2" : "%";  // the rest as they are
+  EXPECT_EQ(c.request(line), "ok%sim_reset");
+  EXPECT_TRUE(eventually([&] { return c.sensor("sim.fallen") == 1; }, 5000, 5)) << c.request("sensors");
+  ASSERT_TRUE(c.wait_loop_time(0.5, 30000));
+  const auto pose = c.pose(), target = c.target();
+  EXPECT_NEAR(pose[ls], -1.2, 0.1);
+  EXPECT_NEAR(pose[rs], -1.2, 0.1);
+  EXPECT_NEAR(target[ls], -1.2, 0.1);  // held there, not driven back to where the arms were
+  EXPECT_NEAR(pose[head], head_before, 0.1);
+  EXPECT_LT(c.sensor("sim.torso_height"), 0.15);
+  // a pose only goes with a lying placement, and needs a field for every joint
+  std::string standing = "sim_reset%standing";
+  for (std::size_t j = 0; j < robot.size(); ++j) standing += "%";
+  EXPECT_EQ(c.request(standing).substr(0, 10), "error 400 ");
+  EXPECT_EQ(c.request("sim_reset%face_down%0.1%0.2").substr(0, 10), "error 401 ");
 }
 
 TEST(ServerNetSim, PauseStopsTheSimulatedClockAndResumeGoesOn) {

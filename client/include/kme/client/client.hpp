@@ -246,6 +246,9 @@ class Connection {
   Status sim_reset(Millis timeout = default_timeout);  // stand the simulated robot up again
   // stand it up again, or lay it on its back / front with its joints as they are (a stand-up)
   Status sim_reset(SimPlacement placement, Millis timeout = default_timeout);
+  // lay it down (a lying placement) in this pose: one value per joint in wire order, unset ones as
+  // they are (a stand-up's first pose)
+  Status sim_reset(SimPlacement placement, const PoseValues& pose, Millis timeout = default_timeout);
   Status sim_pause(bool pause, Millis timeout = default_timeout);  // sim_pause / sim_resume
   Status sim_time_factor(double factor, Millis timeout = default_timeout);  // 1 real time, 0.25 slow
 

@@ -95,6 +95,11 @@ class MujocoSim {
   // robust randomizes the three). No effect without a free root.
   enum class Lying { face_up, face_down, side_left, side_right };
   void lay(Lying how, double roll = 0, double pitch = 0, double drop = 0);
+  // Puts the joints at `pose` (one value per joint, clamped into range; NaN or a missing value:
+  // the joint stays where it is) and makes it their targets, velocities zero; the root stays where
+  // it is (lay() afterwards lies the robot down in that pose). Allocation-free: the control loop
+  // calls it between cycles (sim_reset with a pose).
+  void pose_joints(std::span<const double> pose);
   // Advances by `seconds` in whole model timesteps; a remainder is carried to the next call.
   // Returns the number of timesteps taken.
   int step(double seconds);

@@ -156,10 +156,13 @@ class ControlLoop {
   void hand_hold(int joint, double angle, double strength);
   void hand_release(int joint);  // -1: all
   void press_button(const std::string& name);
-  // simulator: stand the robot up at its rest pose again, or lay it face up / face down with its
-  // joints as they are (between cycles, soon); what runs stops as with hold(), the targets become
-  // the measured pose, stiffness stays. false (nothing done) when the backend has no simulator
-  bool reset_sim(SimulatorControls::Placement placement = SimulatorControls::Placement::standing);
+  // simulator: stand the robot up at its rest pose again, or lay it face up / face down / on a
+  // side with its joints as they are, or in `pose` (a lying placement only; unset joints as they
+  // are) (between cycles, soon); what runs stops as with hold(), the targets become the measured
+  // pose, stiffness stays. false (nothing done) when the backend has no simulator, or for a pose
+  // with `standing`
+  bool reset_sim(SimulatorControls::Placement placement = SimulatorControls::Placement::standing,
+                 const PoseValues* pose = nullptr);
   // simulated time: paused, the loop keeps cycling (commands are taken, snapshots published) but
   // its clock, the plans, the stiffness ramps and the physics stand still until resumed. false
   // (nothing done) where !supports_sim_time()

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstddef>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -110,8 +111,10 @@ class SimulatorControls {
   // where a reset puts the robot: standing at its rest pose, or lying on its back, its front or a
   // side with the joints as they are (to design a stand-up)
   enum class Placement { standing, face_up, face_down, side_left, side_right };
-  // the robot stands at its rest pose again (after a fall), or lies down; before the next read()
-  virtual bool reset(Placement placement) = 0;
+  // the robot stands at its rest pose again (after a fall), or lies down, with its joints as they
+  // are or, given a lying `pose` (one value per joint, NaN = as it is), in that pose; before the
+  // next read(). A pose with `standing` is refused (false)
+  virtual bool reset(Placement placement, std::span<const double> pose = {}) = 0;
   // the robot has fallen (its torso more than 45 degrees from upright); read after read()
   virtual bool fallen() const = 0;
   // for a viewer: the simulator's whole state (qpos, root included) and its time as of the latest
