@@ -152,6 +152,9 @@ if(KME_BUILD_TESTS AND TARGET kme_editor_sim_check)
   target_include_directories(editor_sim_check_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_link_libraries(editor_sim_check_test PRIVATE kme_editor_sim_check kme::testing Qt6::Test)
   target_compile_definitions(editor_sim_check_test PRIVATE KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+  if(TARGET kme-server)
+    add_dependencies(editor_sim_check_test kme-server)  # Try on the simulated robot: a real server
+  endif()
   add_test(NAME editor_sim_check_test COMMAND editor_sim_check_test)
   set_tests_properties(editor_sim_check_test PROPERTIES
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home" TIMEOUT 120 LABELS analysis)

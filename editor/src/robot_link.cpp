@@ -151,6 +151,13 @@ class LinkWorker final : public QObject {
     });
   }
 
+  // lying down in a pose (wire order on the way out)
+  void layDown(kme::client::SimPlacement how, const kme::PoseValues& pose) {
+    const auto wire = toServer(pose);
+    simulator([how, wire](kme::client::Connection& c) { return c.sim_reset(how, wire); }, "lay the robot down",
+              [](SimStatus& s) { s.fallen = true; });
+  }
+
   void hand(std::vector<std::pair<std::string, double>> joints, double strength) {
     if (!ready()) return;
     for (const auto& [name, angle] : joints)
@@ -548,16 +555,27 @@ void RobotLink::pressButton(const QString& name) {
   post([n = name.toStdString()](LinkWorker& w) { w.button(n); });
 }
 
+namespace {
+kme::client::SimPlacement clientPlacement(SimPlacement placement) {
+  return placement == SimPlacement::faceUp      ? kme::client::SimPlacement::face_up
+         : placement == SimPlacement::faceDown  ? kme::client::SimPlacement::face_down
+         : placement == SimPlacement::sideLeft  ? kme::client::SimPlacement::side_left
+         : placement == SimPlacement::sideRight ? kme::client::SimPlacement::side_right
+                                                : kme::client::SimPlacement::standing;
+}
+}  // namespace
+
 void RobotLink::simReset(SimPlacement placement) {
-  const auto how = placement == SimPlacement::faceUp      ? kme::client::SimPlacement::face_up
-                   : placement == SimPlacement::faceDown  ? kme::client::SimPlacement::face_down
-                   : placement == SimPlacement::sideLeft  ? kme::client::SimPlacement::side_left
-                   : placement == SimPlacement::sideRight ? kme::client::SimPlacement::side_right
-                                                          : kme::client::SimPlacement::standing;
+  const auto how = clientPlacement(placement);
   post([how](LinkWorker& w) {
     w.simulator([how](kme::client::Connection& c) { return c.sim_reset(how); }, "reset the simulator",
                 [how](SimStatus& s) { s.fallen = how != kme::client::SimPlacement::standing; });
   });
+}
+
+void RobotLink::simReset(SimPlacement placement, const kme::PoseValues& pose) {
+  const auto how = clientPlacement(placement);
+  post([how, pose](LinkWorker& w) { w.layDown(how, pose); });
 }
 
 void RobotLink::simPause(bool pause) {

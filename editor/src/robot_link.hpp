@@ -88,6 +88,9 @@ class RobotLink final : public QObject {
   // ---- the simulator (docs/protocol.md: sim_reset, sim_pause, sim_time_factor, sim_hand) ----
   const SimStatus& simStatus() const { return simStatus_; }
   void simReset(SimPlacement placement);
+  // lays the simulated robot down (a lying placement) in this pose (document order; unset joints
+  // as they are): a stand-up's first pose
+  void simReset(SimPlacement placement, const kme::PoseValues& pose);
   void simPause(bool pause);
   void simTimeFactor(double factor);
   // a person's hand pulls these joints (document order) towards their angles; release lets go

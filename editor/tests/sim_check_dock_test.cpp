@@ -1,6 +1,8 @@
 // editor_sim_check_test: "Check in simulation" in the main window (offscreen): the action runs the
 // physics check of kme check --sim on the edited motion in a worker thread and the dock shows the
 // report; a finding's row selects its pose. On the MuJoCo Nao (nao-rc), a few simulated seconds.
+#include <cmath>
+
 #include <QAction>
 #include <QApplication>
 #include <QComboBox>
@@ -16,6 +18,9 @@
 #include <QTest>
 
 #include "document.hpp"
+#include "kme/client/client.hpp"
+#include "kme/testing/server_process.hpp"
+#include "robot_link.hpp"
 #include "file_actions.hpp"
 #include "kme/analysis/sim_check.hpp"
 #include "kme/formats/motion_file.hpp"
@@ -68,6 +73,56 @@ class SimCheckDockTest : public QObject {
     QCOMPARE(dock->findings()->rowCount(), 0);
     QCOMPARE(dock->joints()->rowCount(), 22);
     QCOMPARE(dock->joints()->item(0, 0)->text(), QStringLiteral("HeadYaw"));
+  }
+
+  // Try on the simulated robot: the connected sim server's robot lies down in pose 1 (not in its
+  // rest pose) and plays the motion; the check of the same start gives the verdict
+  void tryLaysTheConnectedRobotDownInPoseOneAndPlays() {
+    kme::testing::ServerProcess server({"--robot", "nao-rc", "--backend", "sim"});
+    QVERIFY2(server.ok(), server.first_line().c_str());
+    SimCheckDock* dock = nullptr;
+    auto w = editor(&dock);
+    // wave with its first pose's right arm raised forward (the rest pose has it down)
+    QTemporaryDir dir;
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    const kme::RobotDescription nao = w->document()->robot();
+    kme::Motion wave = w->document()->motion();
+    const auto arm = static_cast<std::size_t>(nao.index_of("RShoulderPitch"));
+    wave.poses[0].values[arm] = 0.0;
+    const QString file = dir.filePath(QStringLiteral("wave-up.kmotion"));
+    QVERIFY(kme::write_motion_file(file.toStdString(), wave, &nao, kme::MotionFormat::native).empty());
+    QVERIFY(w->files()->openPath(file));
+    QAction* tryAction = w->findChild<QAction*>(QStringLiteral("actionTryInSimulation"));
+    QVERIFY(tryAction);
+    QVERIFY(!tryAction->isEnabled());  // not connected
+    w->connectTo(QStringLiteral("127.0.0.1"), server.port());
+    QVERIFY(waitFor([&] { return w->link()->isConnected() && tryAction->isEnabled(); }, 10000));
+    dock->startChoice()->setCurrentIndex(1);  // face up, in pose 1
+    // pose 1's raised arm, where the rest pose has it down
+    const double wanted = analysis::whole_pose(w->document()->motion(), w->document()->robot(), 0)[arm];
+    QCOMPARE(wanted, 0.0);
+    kme::client::Connection obs;
+    QVERIFY(obs.connect("127.0.0.1", server.port()) && obs.hello("observer"));
+    // ten times slower: the motion's own ease-in to pose 1 would take the arm there only after
+    // seconds, so an arm there at once is the lying pose
+    QAction* slow = w->findChild<QAction*>(QStringLiteral("actionSimPace10"));
+    QVERIFY(slow);
+    slow->trigger();
+    QTest::qWait(300);
+    tryAction->trigger();
+    // it lies (torso low), with the arm where pose 1 has it while the motion starts
+    bool lay = false, inPose = false;
+    QVERIFY2(waitFor([&] {
+      if (auto s = obs.sensors())
+        for (const auto& [name, value] : *s)
+          if (name == "sim.fallen" && value == 1) lay = true;
+      if (auto p = obs.get_pose(); p && p->size() > arm && std::fabs((*p)[arm] - wanted) < 0.15) inPose = true;
+      return lay && inPose;
+    }, 1500), lay ? "lying, but not in pose 1" : "not lying");
+    QVERIFY(checked(dock));
+    const QString text = dock->summary()->text();
+    QVERIFY2(text.startsWith(QStringLiteral("On the simulated robot: laid face up in pose 1 and played.")), qPrintable(text));
+    QVERIFY2(text.contains(QStringLiteral("starting face up")), qPrintable(text));
   }
 
   // an ambiguous shortcut fires neither action (Qt says "Ambiguous shortcut overload"): F6 was

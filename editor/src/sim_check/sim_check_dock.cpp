@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iterator>
 #include <numbers>
+#include <utility>
 
 #include <QAction>
 #include <QComboBox>
@@ -24,6 +25,8 @@
 #include "main_window.hpp"
 #include "panels/sequence_panel.hpp"
 #include "pose_table_model.hpp"
+#include "robot_controller.hpp"
+#include "robot_link.hpp"
 
 namespace kme::editor {
 namespace {
@@ -66,6 +69,18 @@ SimCheckDock::SimCheckDock(MainWindow* window) : QDockWidget(QStringLiteral("Sim
   check_->setToolTip(QStringLiteral("Play the motion on the robot's physics model as kme-server would (kme check --sim) "
                                     "and show what happened"));
   connect(check_, &QAction::triggered, this, &SimCheckDock::check);
+  try_ = new QAction(QStringLiteral("&Try on the simulated robot"), this);
+  try_->setObjectName(QStringLiteral("actionTryInSimulation"));
+  try_->setShortcut(QKeySequence(QStringLiteral("Shift+F7")));
+  try_->setToolTip(QStringLiteral("On the connected simulated robot (kme-server --backend sim): lie down in pose 1 as the "
+                                  "start says (or stand up), play the motion, and check the same start for the verdict"));
+  connect(try_, &QAction::triggered, this, &SimCheckDock::tryOnRobot);
+  const auto enableTry = [this](const SimStatus& s) {
+    try_->setEnabled(s.simulated);
+    try_->setStatusTip(s.simulated ? try_->toolTip() : QStringLiteral("needs a connection to kme-server --backend sim"));
+  };
+  connect(window_->link(), &RobotLink::simStatusChanged, this, enableTry);
+  enableTry(window_->link()->simStatus());
 
   start_ = new QComboBox;
   start_->addItem(QStringLiteral("Standing"));
@@ -79,6 +94,9 @@ SimCheckDock::SimCheckDock(MainWindow* window) : QDockWidget(QStringLiteral("Sim
   auto* run = new QToolButton;
   run->setDefaultAction(check_);
   run->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  auto* live = new QToolButton;
+  live->setDefaultAction(try_);
+  live->setToolButtonStyle(Qt::ToolButtonTextOnly);
   summary_ = new QLabel(QStringLiteral("Not checked yet: press Check in simulation (F7)."));
   summary_->setWordWrap(true);
   summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -104,11 +122,16 @@ SimCheckDock::SimCheckDock(MainWindow* window) : QDockWidget(QStringLiteral("Sim
 
   auto* body = new QWidget;
   auto* layout = new QVBoxLayout(body);
+  // the start on one row, the two ways to try it on the next (a narrow dock keeps both visible)
   auto* top = new QHBoxLayout;
   top->addWidget(new QLabel(QStringLiteral("Start:")));
   top->addWidget(start_, 1);
-  top->addWidget(run);
   layout->addLayout(top);
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(run);
+  buttons->addWidget(live);
+  buttons->addStretch(1);
+  layout->addLayout(buttons);
   layout->addWidget(summary_);
   layout->addWidget(findings_, 1);
   layout->addWidget(joints_, 2);
@@ -166,13 +189,51 @@ void SimCheckDock::check() {
   thread_->start();
 }
 
+void SimCheckDock::tryOnRobot() {
+  const Document* doc = window_->document();
+  const kme::Motion motion = doc->motion();
+  if (motion.poses.empty()) {
+    summary_->setText(QStringLiteral("No poses to try."));
+    return;
+  }
+  RobotLink* link = window_->link();
+  if (!link->simStatus().simulated) {
+    summary_->setText(QStringLiteral("Try on the simulated robot needs a connection to a kme-server running the sim "
+                                     "backend (kme-server --backend sim; Robot ▸ Connect)."));
+    return;
+  }
+  // where it starts: lying in pose 1 (its unset joints at the rest pose), else standing up again
+  const int start = std::clamp(start_->currentIndex(), 0, static_cast<int>(std::size(kStarts)) - 1);
+  const Kind kind = kStarts[start];
+  const SimPlacement placement = kind == Kind::face_up     ? SimPlacement::faceUp
+                                 : kind == Kind::face_down ? SimPlacement::faceDown
+                                 : kind == Kind::side_left ? SimPlacement::sideLeft
+                                 : kind == Kind::side_right ? SimPlacement::sideRight
+                                                            : SimPlacement::standing;
+  if (placement == SimPlacement::standing) {
+    link->simReset(SimPlacement::standing);
+    tried_ = QStringLiteral("On the simulated robot: stood up at its rest pose and played from pose 1.");
+  } else {
+    link->simReset(placement, kme::Pose::full(analysis::whole_pose(motion, doc->robot(), 0)));
+    tried_ = QStringLiteral("On the simulated robot: laid %1 in pose 1 and played.")
+                 .arg(QString::fromLatin1(analysis::to_string(kind)));
+  }
+  // the same order on the link's worker: lie down, then play from pose 1
+  window_->document()->setCurrentRow(0);
+  window_->controller()->play();
+  // the verdict: the check of the same start (the same physics, in lock-step)
+  check();
+  if (!thread_) summary_->setText(std::exchange(tried_, QString()) + QLatin1Char(' ') + summary_->text());
+}
+
 void SimCheckDock::show(std::shared_ptr<analysis::SimReport> report, const QString& robot) {
   report_ = std::move(report);
   const analysis::SimReport& r = *report_;
   findings_->setRowCount(0);
   joints_->setRowCount(0);
   if (!r.error.empty()) {
-    summary_->setText(QStringLiteral("Not simulated: %1").arg(QString::fromStdString(r.error)));
+    summary_->setText((std::exchange(tried_, QString()) +
+                       QStringLiteral(" Not simulated: %1").arg(QString::fromStdString(r.error))).trimmed());
     emit checked();
     return;
   }
@@ -204,7 +265,9 @@ void SimCheckDock::show(std::shared_ptr<analysis::SimReport> report, const QStri
   }
   const QString what = QStringLiteral("<b style='color:%1'>%2</b>")
                            .arg(r.goal_met ? QStringLiteral("#27ae60") : QStringLiteral("#c0392b"), shown);
+  const QString tried = std::exchange(tried_, QString());
   summary_->setText(
+      (tried.isEmpty() ? QString() : tried.toHtmlEscaped() + QStringLiteral(" The check of the same start:<br>")) +
       QStringLiteral("%1 — %2, starting %3; %4 s simulated in %5 s.<br>Torso at the end: %6 m, roll %7°, pitch %8°; "
                      "end pose within %9 rad. %10")
           .arg(what, robot, QString::fromStdString(r.start), fixed(r.simulated, 2), fixed(r.wall, 2), fixed(r.torso_height, 3),
@@ -238,6 +301,7 @@ SimCheckDock* installSimCheck(MainWindow* window) {
     if (name == QLatin1String("Simulator")) {
       a->menu()->addSeparator();
       a->menu()->addAction(dock->checkAction());
+      a->menu()->addAction(dock->tryAction());
     }
     if (name == QLatin1String("View")) {
       QAction* toggle = dock->toggleViewAction();
@@ -246,6 +310,7 @@ SimCheckDock* installSimCheck(MainWindow* window) {
     }
   }
   window->addAction(dock->checkAction());  // its shortcut works with the menu closed
+  window->addAction(dock->tryAction());
   return dock;
 }
 

@@ -32,6 +32,10 @@ class SimCheckDock final : public QDockWidget {
   ~SimCheckDock() override;
 
   QAction* checkAction() const { return check_; }
+  // "Try on the simulated robot": the connected kme-server (sim backend) lays its robot down in
+  // pose 1 as the start says (or stands it up), plays the motion there, and the check of the same
+  // start gives the verdict here
+  QAction* tryAction() const { return try_; }
   QComboBox* startChoice() const { return start_; }
   QLabel* summary() const { return summary_; }
   QTableWidget* findings() const { return findings_; }
@@ -42,6 +46,8 @@ class SimCheckDock final : public QDockWidget {
 
   // runs the check on the document's motion now (what the action does)
   void check();
+  // lays the connected simulated robot down (or stands it up), plays the motion on it, and checks
+  void tryOnRobot();
 
  signals:
   void checked();  // a report is shown
@@ -51,6 +57,8 @@ class SimCheckDock final : public QDockWidget {
 
   MainWindow* window_;
   QAction* check_ = nullptr;
+  QAction* try_ = nullptr;
+  QString tried_;  // what tryOnRobot did, said before the verdict of the check it started
   QComboBox* start_ = nullptr;
   QLabel* summary_ = nullptr;
   QTableWidget* findings_ = nullptr;
