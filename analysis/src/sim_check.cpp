@@ -321,6 +321,9 @@ SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const S
       r.series.pose.push_back(pose);
       const bool on_feet = feet_force >= 8.0 * loaded_force && s->torso_up_components()[2] >= std::cos(std::numbers::pi / 4);
       r.series.on_feet.push_back(on_feet ? 1 : 0);
+      const auto angles = s->torso_angles();
+      r.series.roll.push_back(angles[0]);
+      r.series.pitch.push_back(angles[1]);
     }
     r.cycles = cycle;
     r.simulated = t;

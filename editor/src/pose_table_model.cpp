@@ -52,15 +52,27 @@ void PoseTableModel::refreshBalance() {
   if (rowCount() > 0) emit dataChanged(index(0, balanceColumn), index(rowCount() - 1, balanceColumn));
 }
 
-void PoseTableModel::setLying(std::vector<char> lying, QString why) {
+void PoseTableModel::setLying(std::vector<char> lying, QString why, std::vector<std::array<double, 2>> angles) {
   lying_ = std::move(lying);
   lyingWhy_ = std::move(why);
+  lyingAngles_ = std::move(angles);
   if (rowCount() > 0) emit dataChanged(index(0, balanceColumn), index(rowCount() - 1, balanceColumn));
+  emit lyingChanged();
+}
+
+std::optional<std::array<double, 2>> PoseTableModel::lyingAngles(int row) const {
+  if (!lying(row) || row >= static_cast<int>(lyingAngles_.size())) return std::nullopt;
+  const auto& a = lyingAngles_[static_cast<std::size_t>(row)];
+  if (!std::isfinite(a[0]) || !std::isfinite(a[1])) return std::nullopt;
+  return a;
 }
 
 void PoseTableModel::onMotionEdited(int, bool structural) {
   if (provider_) balance_ = provider_(document_->motion());
+  const bool hadLying = !lying_.empty();
   lying_.clear();  // a simulation of another motion
+  lyingAngles_.clear();
+  if (hadLying) emit lyingChanged();
   if (structural) {
     beginResetModel();
     if (cursor_ >= rowCount()) cursor_ = -1;

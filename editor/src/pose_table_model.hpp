@@ -7,7 +7,9 @@
 // view's body model).
 #pragma once
 
+#include <array>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include <QAbstractTableModel>
@@ -40,8 +42,11 @@ class PoseTableModel final : public QAbstractTableModel {
   // poses a simulation found the robot lying (or sitting, kneeling) in, with where it started: their
   // Margin cell says "lying" instead of judging them as if they stood on their soles. Cleared by an
   // edit of the motion (it would be stale)
-  void setLying(std::vector<char> lying, QString why);
+  // angles: per pose, the torso's roll and pitch (rad) the simulation found it lying at when it
+  // reached the pose (the 3D view draws it so); empty, or NaN for a pose, when not known
+  void setLying(std::vector<char> lying, QString why, std::vector<std::array<double, 2>> angles = {});
   bool lying(int row) const { return row >= 0 && row < static_cast<int>(lying_.size()) && lying_[row]; }
+  std::optional<std::array<double, 2>> lyingAngles(int row) const;
 
   explicit PoseTableModel(Document* document, QObject* parent = nullptr);
   JointColumns* columns() const { return columns_; }
@@ -60,6 +65,9 @@ class PoseTableModel final : public QAbstractTableModel {
   int cursorRow() const { return cursor_; }
   void setCursorRow(int row);
 
+ signals:
+  void lyingChanged();  // setLying, or an edit cleared it
+
  private:
   void onMotionEdited(int focusRow, bool structural);
   QVariant balanceData(int row, int role) const;
@@ -71,6 +79,7 @@ class PoseTableModel final : public QAbstractTableModel {
   std::vector<PoseBalance> balance_;
   std::vector<char> lying_;
   QString lyingWhy_;
+  std::vector<std::array<double, 2>> lyingAngles_;
 };
 
 }  // namespace kme::editor

@@ -5,6 +5,7 @@
 // it so), the picture MuJoCo renders into the widget with software OpenGL.
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include <QAction>
@@ -31,6 +32,7 @@
 #include "kme/body/geometry.hpp"
 #include "kme/body/motion_balance.hpp"
 #include "kme/client/client.hpp"
+#include "kme/formats/motion_file.hpp"
 #include "kme/interpolation/trajectory.hpp"
 #include "kme/testing/server_process.hpp"
 #include "main_window.hpp"
@@ -205,6 +207,51 @@ class BodyViewTest : public QObject {
     // a small tilt is only the robot standing: drawn on its soles
     s->setLive(robot.rest_pose(), std::array<double, 2>{0.02, 0.03});
     QVERIFY(!s->liveDiffers());
+  }
+
+  // a stand-up's first pose lies: the 3D view draws it lying as the motion starts (a .kmotion's
+  // "start"), or as the Simulation check found each pose; the other poses stand on their soles
+  void aLyingPoseIsDrawnLyingNotToppledOverItsFeet() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    QVERIFY(dock->scene());
+    QTemporaryDir dir;
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/squat.kmotion"))));
+    kme::Motion m = w->document()->motion();
+    m.start = "face-up";
+    const QString file = dir.filePath(QStringLiteral("lying-squat.kmotion"));
+    QVERIFY(kme::write_motion_file(file.toStdString(), m, &w->document()->robot(), kme::MotionFormat::native).empty());
+    QVERIFY(w->files()->openPath(file));
+    const int root = dock->scene()->model()->root_body();
+    const auto lowest = [&] {
+      double z = INFINITY;
+      const mjModel* mm = dock->scene()->model()->model();
+      for (int g = 0; g < mm->ngeom; ++g)
+        if (mm->geom_bodyid[g] != 0) z = std::min(z, body::geom_lowest_z(mm, dock->scene()->edited().data(), g));
+      return z;
+    };
+    selectRow(*w, 0);
+    QVERIFY(dock->scene()->lyingShown());
+    body::Mat3 r = dock->scene()->edited().body_rotation(root);
+    QVERIFY2(std::fabs(r[8]) < 0.05, "pose 1: the torso's up axis lies flat");
+    QVERIFY2(r[6] > 0.95, "on its back, the front facing up");
+    QVERIFY(std::fabs(lowest()) < 1e-6);
+    QVERIFY(!std::isfinite(dock->scene()->balance().margin));  // no support judged
+    selectRow(*w, 1);
+    QVERIFY(!dock->scene()->lyingShown());
+    r = dock->scene()->edited().body_rotation(root);
+    QVERIFY2(r[8] > 0.9, "pose 2 stands");
+    // what a simulation found: pose 2 lying on its front
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::vector<char> lying(static_cast<std::size_t>(w->document()->poseCount()), 0);
+    std::vector<std::array<double, 2>> angles(lying.size(), {nan, nan});
+    lying[1] = 1;
+    angles[1] = {0.0, M_PI / 2};
+    w->sequence()->model()->setLying(lying, QStringLiteral("starting face up"), angles);
+    QVERIFY(dock->scene()->lyingShown());  // redrawn at once
+    r = dock->scene()->edited().body_rotation(root);
+    QVERIFY2(r[6] < -0.95, "pose 2 on its front, as found");
+    QVERIFY(std::fabs(lowest()) < 1e-6);
   }
 
   void presetsFrameTheWholeRobot() {

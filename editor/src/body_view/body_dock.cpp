@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <string>
 
 #include <QAction>
 #include <QCheckBox>
@@ -152,6 +154,8 @@ BodyDock::BodyDock(MainWindow* window) : QDockWidget(QStringLiteral("3D View"), 
   Document* doc = window_->document();
   RobotLink* link = window_->link();
   connect(doc, &Document::poseChanged, this, &BodyDock::showPose);
+  // a simulation found poses lying (or an edit made that stale): draw them as found
+  connect(window_->sequence()->model(), &PoseTableModel::lyingChanged, this, &BodyDock::showPose);
   connect(doc, &Document::robotChanged, this, &BodyDock::rebuildScene);
   // another motion: the robot back in the middle of the view
   connect(doc, &Document::motionReset, this, [this] {
@@ -397,10 +401,25 @@ void BodyDock::applyPreset(int preset) {
   view_->update();
 }
 
+// how the robot lies in pose `row`: as the Simulation check found it, else, for the first pose of
+// a motion that starts lying in it (its .kmotion "start"), as kme-server lays it down
+std::optional<std::array<double, 2>> BodyDock::lyingIn(int row) const {
+  if (auto found = window_->sequence()->model()->lyingAngles(row)) return found;
+  const std::string& start = window_->document()->motion().start;
+  if (row != 0) return std::nullopt;
+  constexpr double quarter = std::numbers::pi / 2;
+  const std::array<std::array<double, 2>, 4> angles = {{{0, -quarter}, {0, quarter}, {-quarter, 0}, {quarter, 0}}};
+  for (std::size_t k = 0; k < kme::lying_start_words.size(); ++k) {
+    const std::string_view word = kme::lying_start_words[k];
+    if (start == word || start == std::string(word) + "@1") return angles[k];
+  }
+  return std::nullopt;
+}
+
 void BodyDock::showPose() {
   if (!scene_) return;
   shown_ = window_->document()->pose();
-  scene_->setPose(shown_);
+  scene_->setPose(shown_, lyingIn(window_->document()->currentRow()));
   // the bodies that collide in this pose are drawn red (the CoM and polygon turn red outside)
   std::vector<int> colliding;
   if (collision_) {
@@ -439,7 +458,12 @@ void BodyDock::refreshInfo() {
   }
   const body::Balance& b = scene_->balance();
   QString text;
-  if (!scene_->model()->feet().empty()) {
+  if (scene_->lyingShown()) {
+    text = QStringLiteral("<b>Lying</b> <span style=\"color:#606060\">(%1; no support judged)</span>")
+               .arg(window_->sequence()->model()->lyingAngles(window_->document()->currentRow())
+                        ? QStringLiteral("as the simulation check found it")
+                        : QStringLiteral("as the motion starts"));
+  } else if (!scene_->model()->feet().empty()) {
     const QColor c = to_qcolor(body::margin_colour(b.margin)).darker(140);
     const QString margin = std::isfinite(b.margin) ? QStringLiteral("%1%2 mm").arg(b.margin >= 0 ? "+" : "").arg(1000 * b.margin, 0, 'f', 0)
                                                    : QStringLiteral("no support");

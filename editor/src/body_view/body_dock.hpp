@@ -52,6 +52,7 @@ class BodyDock final : public QDockWidget {
  private:
   void rebuildScene();
   void showPose();
+  std::optional<std::array<double, 2>> lyingIn(int row) const;
   void showLive(const std::vector<double>& values);
   void refreshInfo();
   void selectBody(int body);

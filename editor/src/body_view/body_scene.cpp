@@ -81,10 +81,37 @@ bool BodyScene::anchorTo(body::BodyState& state, int foot) const {
 void BodyScene::resetPlacement() {
   places_.clear();
   anchor_ = -1;
-  setPose(edited_.pose());
+  setPose(edited_.pose(), lying_ ? std::optional<std::array<double, 2>>(lying_angles_) : std::nullopt);
 }
 
-void BodyScene::setPose(std::span<const double> values) {
+void BodyScene::lie(body::BodyState& state, double roll, double pitch, double x, double y) {
+  // the root turned by pitch (about y) after roll (about x), then laid on the ground at (x, y)
+  mjtNum qx[4] = {std::cos(roll / 2), std::sin(roll / 2), 0, 0};
+  mjtNum qy[4] = {std::cos(pitch / 2), 0, std::sin(pitch / 2), 0};
+  mjtNum q[4];
+  mju_mulQuat(q, qy, qx);
+  state.set_root({0, 0, 0}, {q[0], q[1], q[2], q[3]});
+  const mjModel* m = state.model();
+  double lowest = INFINITY;
+  for (int g = 0; g < m->ngeom; ++g)
+    if (m->geom_bodyid[g] != 0) lowest = std::min(lowest, body::geom_lowest_z(m, state.data(), g));
+  if (std::isfinite(lowest)) state.set_root({x, y, -lowest}, {q[0], q[1], q[2], q[3]});
+}
+
+void BodyScene::setPose(std::span<const double> values, std::optional<std::array<double, 2>> lying) {
+  lying_ = lying.has_value() && model_->root_qpos() >= 0;
+  if (lying_) {
+    lying_angles_ = *lying;
+    // lying as the robot would (a simulation found it so, or the motion starts lying): no feet
+    // carry it, so no support polygon and no margin; the feet's places are kept for the next pose
+    edited_.set_pose(values);
+    const body::Vec3 at = edited_.body_position(model_->root_body());
+    lie(edited_, (*lying)[0], (*lying)[1], at[0], at[1]);
+    balance_ = body::Balance{};
+    balance_.margin = -INFINITY;
+    compareLive();
+    return;
+  }
   if (model_->root_qpos() >= 0) edited_.set_root({0, 0, 0}, {1, 0, 0, 0});  // as the IK's start
   edited_.set_pose(values);
   body::rest_on_ground(edited_);
@@ -123,20 +150,9 @@ void BodyScene::setLive(std::span<const double> values, std::optional<std::array
     compareLive();
     return;
   }
-  // the root turned by pitch (about y) after roll (about x), then laid on the ground
-  const double roll = (*torso_roll_pitch)[0], pitch = (*torso_roll_pitch)[1];
-  mjtNum qx[4] = {std::cos(roll / 2), std::sin(roll / 2), 0, 0};
-  mjtNum qy[4] = {std::cos(pitch / 2), 0, std::sin(pitch / 2), 0};
-  mjtNum q[4];
-  mju_mulQuat(q, qy, qx);
-  live_.set_root({0, 0, 0}, {q[0], q[1], q[2], q[3]});
-  const mjModel* m = live_.model();
-  double lowest = INFINITY;
-  for (int g = 0; g < m->ngeom; ++g)
-    if (m->geom_bodyid[g] != 0) lowest = std::min(lowest, body::geom_lowest_z(m, live_.data(), g));
-  // lying where the edited robot stands
+  // lying where the edited robot is
   const body::Vec3 at = edited_.body_position(model_->root_body());
-  if (std::isfinite(lowest)) live_.set_root({at[0], at[1], -lowest}, {q[0], q[1], q[2], q[3]});
+  lie(live_, (*torso_roll_pitch)[0], (*torso_roll_pitch)[1], at[0], at[1]);
   compareLive();
 }
 

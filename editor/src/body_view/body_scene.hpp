@@ -34,7 +34,11 @@ class BodyScene {
   // the edited pose (description values, wire order), standing on its soles. From one pose to the
   // next a foot that carries in both stays where it was on the ground (its place and heading), so
   // the robot does not slide under a drag that keeps its feet; resetPlacement() recentres it
-  void setPose(std::span<const double> values);
+  // Given `lying` (the torso's roll and pitch, rad: as a simulation found the robot in this pose,
+  // or as a lying start lays it), it lies so on the ground instead, where it is, with no support
+  // polygon (balance().margin is -infinity, lyingShown() true)
+  void setPose(std::span<const double> values, std::optional<std::array<double, 2>> lying = {});
+  bool lyingShown() const { return lying_; }
   void resetPlacement();
   // the live robot (its measured joints; NaN keeps the reference pose's), standing on its soles or,
   // given the torso's roll and pitch (the IMU's angle.x / angle.y), tilted so and lying on the ground
@@ -103,6 +107,10 @@ class BodyScene {
   std::vector<FootPlace> places_;
   int anchor_ = -1;  // the foot (index into feet()) the edited pose was placed by
   bool anchorTo(body::BodyState& state, int foot) const;
+  // the root turned by roll (about x), then pitch (about y), its lowest point on the ground at (x, y)
+  static void lie(body::BodyState& state, double roll, double pitch, double x, double y);
+  bool lying_ = false;
+  std::array<double, 2> lying_angles_{};
   bool live_shown_ = false, live_differs_ = false;
   std::vector<bool> differs_;  // per body: the live one is elsewhere
   void compareLive();

@@ -1,8 +1,10 @@
 #include "sim_check/sim_check_dock.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -250,8 +252,16 @@ void SimCheckDock::show(std::shared_ptr<analysis::SimReport> report, const QStri
     std::vector<char> lying(poses, 0);
     bool any = false;
     for (std::size_t p = 0; p < poses; ++p) any = any || (lying[p] = all[p] > 0 && 2 * off[p] > all[p]);
+    // how the torso lay when the robot reached each pose (the last cycle moving into it)
+    constexpr double unknown = std::numeric_limits<double>::quiet_NaN();
+    std::vector<std::array<double, 2>> angles(poses, {unknown, unknown});
+    for (std::size_t c = 0; c < r.series.pose.size() && c < r.series.roll.size() && c < r.series.pitch.size(); ++c) {
+      const int p = r.series.pose[c];
+      if (p >= 0 && static_cast<std::size_t>(p) < poses) angles[static_cast<std::size_t>(p)] = {r.series.roll[c], r.series.pitch[c]};
+    }
     window_->sequence()->model()->setLying(any ? std::move(lying) : std::vector<char>{},
-                                           QStringLiteral("starting %1").arg(QString::fromStdString(r.start)));
+                                           QStringLiteral("starting %1").arg(QString::fromStdString(r.start)),
+                                           std::move(angles));
   }
   // the verdict for the goal (stand-up from a lying start, else stay-up): green only when met
   const QString verdict = QString::fromStdString(r.verdict).toHtmlEscaped();

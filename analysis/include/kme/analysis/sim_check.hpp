@@ -132,6 +132,9 @@ struct SimSeries {
   // per cycle: the robot stands on its feet (they bear 80 % of its weight or more, the torso within
   // 45 degrees of upright); 0 while it lies, sits, kneels or is in the air
   std::vector<char> on_feet;
+  // per cycle: the torso's roll (about x) and pitch (about y), rad, as MujocoSim::torso_angles and
+  // the live robot's sensors give them (the editor's 3D view draws a pose lying as it was found)
+  std::vector<double> roll, pitch;
 };
 
 // the stretches [from, to) of the motion's time (s since it started) in which a run found the robot
