@@ -105,6 +105,14 @@ CLI::Validator format_validator() {
       motion_format_names());
 }
 
+CLI::Option* add_format_option(CLI::App* sub, std::string* format, bool with_from) {
+  return sub
+      ->add_option(with_from ? "--format,--from" : "--format", *format,
+                   "input format " + motion_format_names() + " (default: by the file's extension; 'kme formats' lists them)")
+      ->check(format_validator())
+      ->option_text("FORMAT");
+}
+
 CLI::Validator positive_factor_validator() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
@@ -123,7 +131,7 @@ MotionReadOptions& read_options() {
 LoadedMotion load_motion(const std::string& path, const std::optional<RobotDescription>& robot,
                          std::optional<MotionFormat> forced_format) {
   LoadedMotion out;
-  out.format = format_of(path, forced_format, "--from");
+  out.format = format_of(path, forced_format, "--format");
   out.read = read_motion_for_robot(path, robot ? &*robot : nullptr, nullptr, out.format, read_options());
   if (robot) {
     out.robot_note = "given with --robot";

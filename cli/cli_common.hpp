@@ -59,6 +59,10 @@ std::optional<MotionFormat> format_option(const std::string& name, const char* o
 // the format of `path`: `forced` if set, else by extension; fails naming the file and `option`
 MotionFormat format_of(const std::string& path, std::optional<MotionFormat> forced, const char* option);
 CLI::Validator format_validator();
+// the input format option of every command that reads a motion file, one spelling everywhere:
+// --format NAME (overrides the extension). with_from: --from is taken too, the name it had in
+// check, info, convert, fix and robust (not where --from means a pose)
+CLI::Option* add_format_option(CLI::App* sub, std::string* format, bool with_from = true);
 CLI::Validator positive_factor_validator();
 
 struct LoadedMotion {

@@ -117,9 +117,7 @@ void add_balance_command(CLI::App& app, std::vector<Command>& commands) {
   sub->add_option("--robot", o->robot, "the robot (a bundled name or a description file); default: the one the file "
                                        "names or matches")
       ->option_text("NAME|FILE");
-  sub->add_option("--format", o->format, "input format " + motion_format_names() + " (default: by FILE's extension)")
-      ->check(format_validator())
-      ->option_text("FORMAT");
+  add_format_option(sub, &o->format, false);
   sub->add_option("--rate", o->rate, "samples per second along playback (default 50)")
       ->check(positive_factor_validator())
       ->option_text("HZ");

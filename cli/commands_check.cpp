@@ -121,7 +121,7 @@ void lying_stretches(const Motion& motion, const RobotDescription& robot, const 
 // start: --start, where the robot is when the motion begins ("" = the motion's own start)
 int run_check(const CheckCmdOptions& o, const std::string& start_option) {
   auto robot_choice = robot_option(o.robot);
-  auto loaded = load_motion(o.file, robot_choice, format_option(o.from, "--from"));
+  auto loaded = load_motion(o.file, robot_choice, format_option(o.from, "--format"));
   const auto& read = loaded.read.diagnostics;
   if (!loaded.read.motion || read.has_errors()) fail(error_line(read, o.file) + "; not checked");
   if (!loaded.robot()) fail(o.file + ": the robot is not known (" + loaded.robot_note + ")");
@@ -271,9 +271,7 @@ void add_check_command(CLI::App& app, std::vector<Command>& commands) {
   sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ")")->required();
   sub->add_option("--robot", o->robot, "robot: a bundled name (see 'kme robots') or a robot description file")
       ->option_text("NAME|FILE");
-  sub->add_option("--from", o->from, "input format " + motion_format_names() + " (default: by the input's extension)")
-      ->check(format_validator())
-      ->option_text("FORMAT");
+  add_format_option(sub, &o->from);
   sub->add_option("--checks", o->checks,
                   "run only these checks, comma-separated: limit, velocity, acceleration, time, collision, balance, zmp, "
                   "torque (default: all)")

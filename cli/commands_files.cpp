@@ -13,7 +13,34 @@ namespace kme::cli {
 namespace {
 
 const char* const robot_help = "robot: a bundled name (see 'kme robots') or a robot description file";
-std::string from_help() { return "input format " + motion_format_names() + " (default: by the input's extension)"; }
+
+// ---- kme formats --------------------------------------------------------------------------
+
+// the motion formats: name, extension, read/write, robots, what each cannot hold (motion_formats())
+int run_formats(bool json) {
+  if (json) {
+    auto list = nlohmann::ordered_json::array();
+    for (const auto& f : motion_formats()) {
+      auto names = nlohmann::ordered_json::array({std::string(f.name)});
+      for (auto alias : {f.alias1, f.alias2})
+        if (!alias.empty()) names.push_back(std::string(alias));
+      list.push_back({{"name", std::string(f.name)}, {"names", names}, {"extension", std::string(f.extension)},
+                      {"title", std::string(f.title)}, {"read", true}, {"write", f.writes},
+                      {"robots", std::string(f.robots)}, {"loses", std::string(f.loses)}});
+    }
+    std::cout << list.dump(2) << "\n";
+    return exit_ok;
+  }
+  for (const auto& f : motion_formats()) {
+    std::string names(f.name);
+    for (auto alias : {f.alias1, f.alias2})
+      if (!alias.empty()) names += ", " + std::string(alias);
+    std::cout << f.name << "  " << f.extension << "  " << f.title << " (" << (f.writes ? "read and write" : "read only")
+              << ")\n  names:  " << names << "\n  robots: " << f.robots
+              << "\n  loses:  " << (f.loses.empty() ? std::string_view("nothing") : f.loses) << "\n";
+  }
+  return exit_ok;
+}
 
 // ---- kme info -----------------------------------------------------------------------------
 
@@ -24,7 +51,7 @@ struct InfoOptions {
 
 int run_info(const InfoOptions& o) {
   auto robot = robot_option(o.robot);
-  auto loaded = load_motion(o.file, robot, format_option(o.from, "--from"));
+  auto loaded = load_motion(o.file, robot, format_option(o.from, "--format"));
   const auto& read = loaded.read.diagnostics;
   // nothing read (a missing file, not a motion): one error, no report
   if (!loaded.read.motion) fail(error_line(read, o.file));
@@ -85,7 +112,7 @@ int run_convert(const ConvertOptions& o) {
   auto robot = robot_option(o.robot);
   // the output's format first: a wrong name is found before any work is done
   const MotionFormat out_format = format_of(o.out, format_option(o.to, "--to"), "--to");
-  auto loaded = load_motion(o.in, robot, format_option(o.from, "--from"));
+  auto loaded = load_motion(o.in, robot, format_option(o.from, "--format"));
   const auto& read = loaded.read.diagnostics;
   if (!loaded.read.motion) fail(error_line(read, o.in));
   if (read.has_errors() && !o.keep_going) {
@@ -139,7 +166,7 @@ void add_io_options(CLI::App* sub, ConvertOptions& o) {
   sub->add_option("--to", o.to, "output format " + motion_format_names(true) + " (default: by OUT's extension)")
       ->check(format_validator())
       ->option_text("FORMAT");
-  sub->add_option("--from", o.from, from_help())->check(format_validator())->option_text("FORMAT");
+  add_format_option(sub, &o.from);
   sub->add_option("--resample-ms", o.resample_ms,
                   "writing .kme (linear poses only): cut other interpolation kinds into steps of about MS "
                   "milliseconds, at least 200 (the original KME played a shorter time as 1 s; default 200); the "
@@ -163,11 +190,19 @@ void add_in_out(CLI::App* sub, ConvertOptions& o) {
 
 void add_file_commands(CLI::App& app, std::vector<Command>& commands) {
   {
+    auto json = std::make_shared<bool>(false);
+    auto* sub = app.add_subcommand("formats", "the motion file formats KME reads and writes, and what each cannot hold");
+    sub->add_flag("--json", *json, "print JSON: per format name, names, extension, title, read, write, robots, loses");
+    sub->footer("Every command that reads a motion takes the format from the file's extension; --format NAME "
+                "overrides it. Exit status: 0.");
+    commands.push_back({sub, [json] { return run_formats(*json); }});
+  }
+  {
     auto o = std::make_shared<InfoOptions>();
     auto* sub = app.add_subcommand("info", "summary of a motion file: robot, joints, poses, duration, findings");
     sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ")")->required();
     sub->add_option("--robot", o->robot, robot_help)->option_text("NAME|FILE");
-    sub->add_option("--from", o->from, from_help())->check(format_validator())->option_text("FORMAT");
+    add_format_option(sub, &o->from);
     sub->add_flag("--json", o->json, "print JSON: robot, joints, poses, duration, warnings, errors");
     sub->footer("Exit status: 0 read without errors (warnings are fine), 1 read errors (what was read is "
                 "still shown), 2 usage error.");

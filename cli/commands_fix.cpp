@@ -36,7 +36,7 @@ std::vector<FindingKind> stretch_kinds(const std::vector<std::string>& names) {
 int run_fix(const FixCmdOptions& o) {
   if (!o.stretch && !o.clamp) fail("say what to fix: --stretch, --clamp or both", exit_usage);
   const MotionFormat out_format = format_of(o.out, format_option(o.to, "--to"), "--to");
-  auto loaded = load_motion(o.in, robot_option(o.robot), format_option(o.from, "--from"));
+  auto loaded = load_motion(o.in, robot_option(o.robot), format_option(o.from, "--format"));
   const auto& read = loaded.read.diagnostics;
   if (!loaded.read.motion || read.has_errors()) fail(error_line(read, o.in) + "; nothing written");
   if (!loaded.robot()) fail(o.in + ": the robot is not known (" + loaded.robot_note + "); say --robot; nothing written");
@@ -141,9 +141,7 @@ void add_fix_command(CLI::App& app, std::vector<Command>& commands) {
       ->option_text("FILE.json");
   sub->add_option("--robot", o->robot, "robot: a bundled name (see 'kme robots') or a robot description file")
       ->option_text("NAME|FILE");
-  sub->add_option("--from", o->from, "input format " + motion_format_names() + " (default: by the input's extension)")
-      ->check(format_validator())
-      ->option_text("FORMAT");
+  add_format_option(sub, &o->from);
   sub->add_option("--to", o->to, "output format " + motion_format_names(true) + " (default: by OUT's extension)")
       ->check(format_validator())
       ->option_text("FORMAT");

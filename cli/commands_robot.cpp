@@ -357,9 +357,7 @@ void add_server_commands(CLI::App& app, std::vector<Command>& commands) {
                     "read FILE for this robot (a bundled name or a description file); default: an original .kme "
                     "file is read for the server's robot, other files name their own")
         ->option_text("NAME|FILE");
-    sub->add_option("--format", o->format, "input format " + motion_format_names() + " (default: by FILE's extension)")
-        ->check(format_validator())
-        ->option_text("FORMAT");
+    add_format_option(sub, &o->format, false);
     add_playback_options(sub, o->play);
     sub->add_flag("--release", o->release, "release the stiffness at the end (the robot goes limp: it falls unless held)");
     sub->add_flag("--take-control", o->take_control, take_control_help);

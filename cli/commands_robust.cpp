@@ -174,9 +174,7 @@ void add_robust_command(CLI::App& app, std::vector<Command>& commands) {
   sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ")")->required();
   sub->add_option("--robot", o->robot, "robot: a bundled name (see 'kme robots') or a robot description file")
       ->option_text("NAME|FILE");
-  sub->add_option("--from", o->from, "input format " + motion_format_names() + " (default: by the input's extension)")
-      ->check(format_validator())
-      ->option_text("FORMAT");
+  add_format_option(sub, &o->from);
   sub->add_option("--trials", o->trials, "number of randomized trials (default 20)")->check(CLI::Range(1, 100000))->option_text("N");
   sub->add_option("--seed", o->seed, "seed: the same seed gives the same report, whatever --jobs (default 1)")->option_text("S");
   sub->add_option("--jobs", o->jobs, "threads (default: every core)")->check(CLI::Range(1, 1024))->option_text("J");

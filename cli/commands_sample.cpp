@@ -224,9 +224,7 @@ void add_model_commands(CLI::App& app, std::vector<Command>& commands) {
     auto* sub = app.add_subcommand("sample", "print the resolved trajectory: every joint's target at each control cycle");
     sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ")")->required();
     sub->add_option("--robot", o->robot, robot_help)->option_text("NAME|FILE");
-    sub->add_option("--format", o->format, "input format " + motion_format_names() + " (default: by FILE's extension)")
-        ->check(format_validator())
-        ->option_text("FORMAT");
+    add_format_option(sub, &o->format, false);  // (--from is the first pose here)
     sub->add_option("--rate", o->rate, "control rate in Hz (default 100, kme-server's)")
         ->check(positive_factor_validator())
         ->option_text("HZ");
@@ -259,9 +257,7 @@ void add_model_commands(CLI::App& app, std::vector<Command>& commands) {
     sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ")")->required();
     sub->add_option("-o,--output", o->out, "the .kmx file to write (default: FILE with .kmx)")->option_text("OUT");
     sub->add_option("--robot", o->robot, robot_help)->option_text("NAME|FILE");
-    sub->add_option("--format", o->format, "input format " + motion_format_names() + " (default: by FILE's extension)")
-        ->check(format_validator())
-        ->option_text("FORMAT");
+    add_format_option(sub, &o->format, false);  // (--from is the first pose here)
     sub->add_option("--velocity-scale", o->velocity_scale, "as kme-server's --velocity-scale (default 1)")
         ->check(positive_factor_validator())
         ->option_text("F");

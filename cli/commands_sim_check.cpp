@@ -63,7 +63,7 @@ int run_sim_check(const SimCheckCmdOptions&, const SimCheckInput&) {
 #else
 
 SimMotion load_sim_motion(const std::string& file, const std::string& robot_name, const std::string& from) {
-  auto loaded = load_motion(file, robot_option(robot_name), format_option(from, "--from"));
+  auto loaded = load_motion(file, robot_option(robot_name), format_option(from, "--format"));
   const auto& read = loaded.read.diagnostics;
   if (!loaded.read.motion || read.has_errors()) fail(error_line(read, file) + "; not simulated");
   if (!loaded.robot()) fail(file + ": the robot is not known (" + loaded.robot_note + ")");

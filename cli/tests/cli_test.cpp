@@ -101,6 +101,25 @@ void expect_near_motion(const kme::Motion& a, const kme::Motion& b, double toler
 
 // ---- top level ----------------------------------------------------------------------------
 
+TEST_F(Cli, FormatsListsEveryFormatWithWhatItCannotHold) {
+  auto r = kme({"formats"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* line : {"kme  .kme  Original KME (read and write)", "kmotion  .kmotion  KME native (read and write)",
+                           "csv  .csv  CSV (read and write)", "pos  .pos  rUNSWift pos (read only)", "loses:  nothing"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+  auto doc = kme_json({"formats", "--json"});
+  ASSERT_TRUE(doc.is_array());
+  ASSERT_EQ(doc.size(), 4u) << doc;
+  EXPECT_EQ(doc[0]["name"], "kme");
+  EXPECT_NE(doc[0]["loses"].get<std::string>().find("Bezier handles"), std::string::npos) << doc;
+  EXPECT_EQ(doc[3]["write"], false);
+  // every input format option of every command says where the list is
+  for (const char* command : {"info", "check", "convert", "fix", "robust", "sample", "compile", "play", "balance"}) {
+    auto help = kme({command, "--help"});
+    EXPECT_NE(help.out.find("--format"), std::string::npos) << command << "\n" << help.out;
+  }
+}
+
 TEST_F(Cli, Version) {
   auto r = kme({"--version"});
   EXPECT_EQ(r.code, 0);
@@ -388,7 +407,12 @@ TEST_F(Cli, UnknownExtension) {
   r = kme({"convert", path("in.txt"), path("out.kme")});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("in.txt"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("--from"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--format"), std::string::npos) << r.err;  // one spelling in every command
+  // it overrides the extension (and --from, its name before, is still taken)
+  spit(path("motion.txt"), kme::testing::slurp(legacy("editor-3-decimals.kme")));
+  auto with_format = kme({"convert", path("motion.txt"), path("out.kme"), "--format", "kme"});
+  EXPECT_EQ(with_format.code, 0) << with_format.err;
+  EXPECT_EQ(kme({"convert", path("motion.txt"), path("out2.kme"), "--from", "kme"}).code, 0);
 
   r = kme({"convert", legacy("editor-3-decimals.kme"), path("out.kme"), "--to", "bogus"});
   EXPECT_EQ(r.code, 2);

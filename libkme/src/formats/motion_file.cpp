@@ -16,10 +16,16 @@ namespace fs = std::filesystem;
 
 const std::vector<MotionFormatInfo>& motion_formats() {
   static const std::vector<MotionFormatInfo> formats = {
-      {MotionFormat::legacy_kme, "kme", "original", "legacy", ".kme", "Original KME", true},
-      {MotionFormat::native, "kmotion", "native", "", ".kmotion", "KME native", true},
-      {MotionFormat::csv, "csv", "", "", ".csv", "CSV", true},
-      {MotionFormat::runswift_pos, "pos", "runswift", "", ".pos", "rUNSWift pos", false},
+      {MotionFormat::legacy_kme, "kme", "original", "legacy", ".kme", "Original KME", true,
+       "any robot: values in its description's joint order, the robot known by their count",
+       "interpolation kinds other than linear (resampled into linear steps of at least 200 ms), Bezier handles, "
+       "unset joints (filled in), pose names, the comment, goal and start; times under 0.2 s play as 1 s"},
+      {MotionFormat::native, "kmotion", "native", "", ".kmotion", "KME native", true,
+       "any robot: it names the robot and its joints", ""},
+      {MotionFormat::csv, "csv", "", "", ".csv", "CSV", true, "any robot: joints named in the header",
+       "interpolation kinds and Bezier handles, pose names, the comment, goal and start"},
+      {MotionFormat::runswift_pos, "pos", "runswift", "", ".pos", "rUNSWift pos", false,
+       "Nao V6 (nao-v6; nao-rc reads it too)", "read only; its stiffness lines are not kept"},
   };
   return formats;
 }

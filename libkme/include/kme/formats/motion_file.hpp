@@ -28,6 +28,8 @@ struct MotionFormatInfo {
   std::string_view extension;  // ".kme"
   std::string_view title;      // for people and file dialogs: "Original KME"
   bool writes;                 // KME writes it too
+  std::string_view robots;     // the robots it is for (kme formats)
+  std::string_view loses;      // what it cannot hold of a KME motion, "" nothing (kme formats, docs/formats.md)
 };
 // every format, in the order they are offered (the native one first in file dialogs is the caller's choice)
 const std::vector<MotionFormatInfo>& motion_formats();
