@@ -12,6 +12,7 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QDir>
 #include <QFile>
 #include <QFileInfo>
 #include <QTemporaryDir>
@@ -207,6 +208,19 @@ class BodyViewTest : public QObject {
     // a small tilt is only the robot standing: drawn on its soles
     s->setLive(robot.rest_pose(), std::array<double, 2>{0.02, 0.03});
     QVERIFY(!s->liveDiffers());
+  }
+
+  // MuJoCo's warnings are the editor's messages, not a MUJOCO_LOG.TXT in the working directory
+  void mujocoWarningsGoToMessagesNotALogFile() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    QTemporaryDir dir;
+    const QString before = QDir::currentPath();
+    QDir::setCurrent(dir.path());
+    mju_warning("kme test warning 42");
+    QDir::setCurrent(before);
+    QVERIFY(waitFor([&] { return w->messages()->text().contains(QStringLiteral("MuJoCo: kme test warning 42")); }, 2000));
+    QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("MUJOCO_LOG.TXT"))));
   }
 
   // a stand-up's first pose lies: the 3D view draws it lying as the motion starts (a .kmotion's
@@ -735,6 +749,23 @@ class BodyViewTest : public QObject {
     const quint64 idle = dock->view()->framesRendered();
     QTest::qWait(300);
     QCOMPARE(dock->view()->framesRendered(), idle);
+    // floated and docked again (Qt makes the view a new OpenGL context each time), and resized
+    // smaller: still the robot, not a black picture (MuJoCo's objects were the old context's)
+    const auto brightShare = [&] {
+      const QImage picture = dock->view()->grabFramebuffer();
+      int lit = 0, all = 0;
+      for (int y = 0; y < picture.height(); y += 4)
+        for (int x = 0; x < picture.width(); x += 4, ++all) lit += picture.pixelColor(x, y).lightness() > 200;
+      return all > 0 ? static_cast<double>(lit) / all : 0.0;
+    };
+    for (bool floating : {true, false}) {
+      dock->setFloating(floating);
+      if (floating) dock->resize(500, 400);
+      const quint64 before = dock->view()->framesRendered();
+      dock->view()->update();
+      QVERIFY(waitFor([&] { return dock->view()->framesRendered() > before; }, 5000));
+      QVERIFY2(brightShare() > 0.02, floating ? "floating: the 3D view is blank" : "docked again: the 3D view is blank");
+    }
   }
 };
 

@@ -2,6 +2,7 @@
 #include "body_dock.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -35,6 +36,7 @@
 #include "kme/interpolation/trajectory.hpp"
 #include "main_window.hpp"
 #include "motion_findings.hpp"
+#include "panels/message_panel.hpp"
 #include "panels/sequence_panel.hpp"
 #include "panels/slider_panel.hpp"
 #include "pose_table_model.hpp"
@@ -510,7 +512,26 @@ bool openGLAvailable(QString* why) {
   return true;
 }
 
+namespace {
+// MuJoCo's warnings (an OpenGL error, a model problem) go to the editor's Messages, not into a
+// MUJOCO_LOG.TXT in the user's working directory; from any thread (the Simulation check runs
+// MuJoCo in a worker), queued to the window's thread
+std::atomic<MainWindow*> g_warnings_to{nullptr};
+void forward_mujoco_warning(const char* text) {
+  MainWindow* window = g_warnings_to.load();
+  if (!window) return;
+  const QString line = QStringLiteral("MuJoCo: %1").arg(QString::fromUtf8(text).trimmed());
+  QMetaObject::invokeMethod(window, [window, line] { window->messages()->add(line, false); }, Qt::QueuedConnection);
+}
+}  // namespace
+
 BodyDock* installBodyView(MainWindow* window) {
+  g_warnings_to.store(window);
+  mju_user_warning = forward_mujoco_warning;
+  QObject::connect(window, &QObject::destroyed, [window] {
+    MainWindow* expected = window;
+    g_warnings_to.compare_exchange_strong(expected, nullptr);
+  });
   auto* dock = new BodyDock(window);
   window->addDockWidget(Qt::RightDockWidgetArea, dock);
   window->resizeDocks({dock}, {275}, Qt::Horizontal);

@@ -101,6 +101,18 @@ double BodyView::aspect() const { return static_cast<double>(std::max(1, width()
 void BodyView::initializeGL() {
   initializeOpenGLFunctions();
   gl_initialized_ = true;
+  // a new OpenGL context: the first, or one Qt made when the dock floated or docked again. MuJoCo's
+  // textures and framebuffers belong to the context they were made in: freed with it (while it is
+  // still current), and made again in this one at the next paint (they were drawn into a dead
+  // framebuffer: a black view and "OpenGL error 0x506")
+  context_made_ = context_ready_ = false;
+  off_width_ = off_height_ = 0;
+  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
+    if (!context_made_) return;
+    makeCurrent();
+    freeMujocoContext();
+    doneCurrent();
+  }, Qt::DirectConnection);
   const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   renderer_ = QString::fromUtf8(name ? name : "");
   software_ = renderer_.contains(QLatin1String("llvmpipe"), Qt::CaseInsensitive) ||
