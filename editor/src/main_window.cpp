@@ -282,6 +282,7 @@ void MainWindow::wire() {
     if (fallen) showMessage(text, true);
   });
   connect(controller_, &RobotController::message, this, &MainWindow::showMessage);
+  connect(simulator_, &SimulatorMenu::message, this, &MainWindow::showMessage);
   connect(controller_, &RobotController::cursorChanged, sequence_, &SequencePanel::setCursorRow);
   connect(sequence_, &SequencePanel::sendSelectedToggled, controller_, &RobotController::setSendSelected);
 

@@ -98,9 +98,17 @@ void RobotController::step() {
 
 void RobotController::stop() {
   if (!link_->isConnected()) return;
+  const bool wasPlaying = playing_ != Playing::idle;
   link_->stop();
   setPlaying(Playing::idle);
   sync_->release();  // the sliders show where it stopped
+  // said, and it replaces "Playing from pose 1 of 6" in the status bar
+  const int at = document_->currentRow();
+  emit message(wasPlaying && at >= 0 ? QStringLiteral("Stopped: the robot holds where it was, moving into pose %1 of %2.")
+                                           .arg(at + 1)
+                                           .arg(document_->poseCount())
+                                     : QStringLiteral("Stopped: the robot holds where it is."),
+               false);
 }
 
 void RobotController::sendPose(int row) {

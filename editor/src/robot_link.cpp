@@ -365,6 +365,10 @@ class LinkWorker final : public QObject {
       QString h = QString::fromStdString(*holder);
       if (m.fields[1] == "lost")
         message(QStringLiteral("Client %1 took control of the robot; press \"Take control\" to get it back.").arg(h), true);
+      else if (m.fields[1] == "holder")
+        message(QStringLiteral("Client %1 took control of the robot.").arg(h), false);
+      else
+        message(QStringLiteral("Nobody controls the robot now (the client in control let go or left)."), false);
       post([h](RobotLink& l) { emit l.controlChanged(h); });
     }
   }

@@ -46,11 +46,19 @@ SimulatorMenu::SimulatorMenu(RobotLink* link, QWidget* parent)
     pace->addAction(a);
   }
 
-  connect(standUp, &QAction::triggered, this, [this] { link_->simReset(SimPlacement::standing); emit fellChanged(false, {}); });
-  connect(layFaceUp, &QAction::triggered, this, [this] { link_->simReset(SimPlacement::faceUp); });
-  connect(layFaceDown, &QAction::triggered, this, [this] { link_->simReset(SimPlacement::faceDown); });
-  connect(laySideLeft, &QAction::triggered, this, [this] { link_->simReset(SimPlacement::sideLeft); });
-  connect(laySideRight, &QAction::triggered, this, [this] { link_->simReset(SimPlacement::sideRight); });
+  connect(standUp, &QAction::triggered, this, [this] {
+    link_->simReset(SimPlacement::standing);
+    emit fellChanged(false, {});
+    emit message(QStringLiteral("The simulated robot stands at its rest pose again (what ran stopped)."), false);
+  });
+  const auto lay = [this](SimPlacement how, const QString& where) {
+    link_->simReset(how);
+    emit message(QStringLiteral("The simulated robot lies %1, its joints as they were.").arg(where), false);
+  };
+  connect(layFaceUp, &QAction::triggered, this, [lay] { lay(SimPlacement::faceUp, QStringLiteral("face up")); });
+  connect(layFaceDown, &QAction::triggered, this, [lay] { lay(SimPlacement::faceDown, QStringLiteral("face down")); });
+  connect(laySideLeft, &QAction::triggered, this, [lay] { lay(SimPlacement::sideLeft, QStringLiteral("on its left side")); });
+  connect(laySideRight, &QAction::triggered, this, [lay] { lay(SimPlacement::sideRight, QStringLiteral("on its right side")); });
   connect(pause, &QAction::triggered, this, [this](bool on) { link_->simPause(on); });
   connect(pace, &QActionGroup::triggered, this, [this](QAction* a) { link_->simTimeFactor(a->data().toDouble()); });
   connect(link_, &RobotLink::simStatusChanged, this, &SimulatorMenu::onStatus);

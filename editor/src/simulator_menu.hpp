@@ -33,6 +33,8 @@ class SimulatorMenu final : public QObject {
  signals:
   // the simulator reported a fall (the window shows it); cleared: the robot stands again
   void fellChanged(bool fallen, const QString& text);
+  // what an action did ("The simulated robot lies face up"), for the status bar and Messages
+  void message(const QString& text, bool isError);
 
  private:
   void onStatus(const SimStatus& status);

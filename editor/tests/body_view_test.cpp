@@ -509,6 +509,7 @@ class BodyViewTest : public QObject {
     QVERIFY(waitFor([&] { return dock->scene()->hasLive(); }, 5000));
     // lying on its back: the ghost lies too (from the IMU's angles)
     sim->layFaceUp->trigger();
+    QVERIFY(w->messages()->text().contains(QStringLiteral("The simulated robot lies face up")));  // not silent
     const int root = dock->scene()->model()->root_body();
     QVERIFY(waitFor([&] { return std::fabs(dock->scene()->live().body_rotation(root)[8]) < 0.3; }, 8000));
     QVERIFY(dock->view()->bannerText().isEmpty());  // lying down on request is no fall
@@ -524,7 +525,11 @@ class BodyViewTest : public QObject {
     QVERIFY(waitFor([&] { auto st = observer.status(); return st && !st->paused && st->time_factor == 0.5; }, 5000));
     // standing, then limp: it falls, and the editor says so
     sim->standUp->trigger();
+    QVERIFY(w->messages()->text().contains(QStringLiteral("The simulated robot stands at its rest pose again")));
     QVERIFY(waitFor([&] { return std::fabs(dock->scene()->live().body_rotation(root)[8]) > 0.9; }, 8000));
+    // another client taking control is said too
+    QVERIFY(observer.take_control());
+    QVERIFY(waitFor([&] { return w->messages()->text().contains(QStringLiteral("took control of the robot")); }, 5000));
     QVERIFY(observer.take_control());
     QVERIFY(observer.stiffness_all(0));
     QVERIFY(waitFor([&] { return dock->view()->bannerText().contains(QStringLiteral("fell")); }, 15000));

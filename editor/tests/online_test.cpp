@@ -30,6 +30,8 @@
 #include "kme/testing/server_process.hpp"
 #include "main_window.hpp"
 #include "panels/connection_panel.hpp"
+#include <QStatusBar>
+
 #include "panels/message_panel.hpp"
 #include "panels/playback_panel.hpp"
 #include "panels/sensor_panel.hpp"
@@ -269,6 +271,10 @@ class OnlineTest : public QObject {
     QTest::qWait(800);
     action(*w, "Stop")->trigger();
     QCOMPARE(w->controller()->playing(), RobotController::Playing::idle);
+    // said, in the status bar (not "Playing from pose …" any more) and in Messages
+    QVERIFY2(w->statusBar()->currentMessage().startsWith(QStringLiteral("Stopped: the robot holds where it was")),
+             qPrintable(w->statusBar()->currentMessage()));
+    QVERIFY(w->messages()->text().contains(QStringLiteral("Stopped: the robot holds where it was")));
     QTest::qWait(300);
     const auto held = obs.pose();
     QTest::qWait(500);
