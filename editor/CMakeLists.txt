@@ -28,6 +28,7 @@ set(KME_EDITOR_SOURCES
   src/panels/sequence_panel.cpp
   src/panels/playback_panel.cpp
   src/panels/sync_bar.cpp
+  src/panels/status_label.cpp
   src/panels/message_panel.cpp
   src/panels/flow_layout.cpp
   src/panels/curves_panel.cpp

@@ -32,6 +32,9 @@
 #include "kme/formats/motion_file.hpp"
 #include "kme/transform.hpp"
 #include "main_window.hpp"
+#include "panels/playback_panel.hpp"
+#include "panels/status_label.hpp"
+#include "panels/sync_bar.hpp"
 #include "panels/coupling_panel.hpp"
 #include "panels/message_panel.hpp"
 #include "panels/sequence_panel.hpp"
@@ -74,6 +77,39 @@ class OfflineTest : public QObject {
   void init() {
     clearRecoveryDir();
     QSettings().remove(QStringLiteral("poseTable"));  // every test starts with all columns
+  }
+
+  // a status text that changes (idle, playing, synced, differing) never moves a button or the
+  // pose table under the user's next click (issue 25: the next click landed on the wrong row)
+  void noStatusTextMovesAWidget() {
+    auto w = window();
+    w->resize(1280, 800);
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    QTest::qWait(50);
+    auto* table = w->sequence()->table();
+    auto* play = w->findChild<QAction*>(QStringLiteral("actionPlay"));
+    QVERIFY(play);
+    const auto where = [&](QWidget* widget) { return widget->mapTo(w.get(), QPoint(0, 0)); };
+    QWidget* sliders = w->sliders();
+    const QPoint tableAt = where(table), slidersAt = where(sliders);
+    const QSize tableSize = table->size();
+    const QString longText = QStringLiteral("a status that says a great deal more than fits on its line, and then some more, "
+                                            "so that a label growing with its text would wrap and push what is below it");
+    for (QLabel* label : {static_cast<QLabel*>(w->playback()->stateLabel()), static_cast<QLabel*>(w->syncBar()->stateLabel())}) {
+      const int height = label->height();
+      static_cast<StatusLabel*>(label)->setStatus(longText);
+      QTest::qWait(30);
+      QCOMPARE(label->height(), height);
+      QCOMPARE(label->toolTip(), longText);  // the whole of it, where a cut one can be read
+      QCOMPARE(where(table), tableAt);
+      QCOMPARE(table->size(), tableSize);
+      QCOMPARE(where(sliders), slidersAt);
+      static_cast<StatusLabel*>(label)->setStatus(QStringLiteral("short"));
+      QTest::qWait(30);
+      QCOMPARE(where(table), tableAt);
+    }
   }
 
   void opensBundledMotions_data() {

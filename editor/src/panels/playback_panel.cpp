@@ -1,5 +1,7 @@
 #include "panels/playback_panel.hpp"
 
+#include "panels/status_label.hpp"
+
 #include <QAction>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
@@ -42,9 +44,8 @@ PlaybackPanel::PlaybackPanel(Document* document, RobotController* controller, co
   scale_->setToolTip(QStringLiteral("every transition time is multiplied by this when playing: 2 = twice as slow"));
   scaleLayout->addWidget(scale_);
   layout->addWidget(scaleBox);
-  state_ = new QLabel;
+  state_ = new StatusLabel(1);  // one line whatever it says: the buttons and the table stay put
   state_->setObjectName(QStringLiteral("playbackState"));
-  state_->setMinimumHeight(28);
   layout->addWidget(state_);
 
   connect(scale_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
@@ -63,10 +64,10 @@ void PlaybackPanel::refresh() {
   const int at = controller_->cursor();
   const QString where = at >= 0 ? QStringLiteral("pose %1 of %2").arg(at + 1).arg(n) : QStringLiteral("%1 poses").arg(n);
   switch (controller_->playing()) {
-    case RobotController::Playing::motion: state_->setText(QStringLiteral("playing… ") + where); break;
-    case RobotController::Playing::step: state_->setText(QStringLiteral("stepping to ") + where); break;
+    case RobotController::Playing::motion: state_->setStatus(QStringLiteral("playing… ") + where); break;
+    case RobotController::Playing::step: state_->setStatus(QStringLiteral("stepping to ") + where); break;
     case RobotController::Playing::idle:
-      state_->setText(QStringLiteral("idle — %1 poses, %2 s at this time scale").arg(n).arg(document_->motion().duration() * controller_->timeScale(), 0, 'f', 2) +
+      state_->setStatus(QStringLiteral("idle — %1 poses, %2 s at this time scale").arg(n).arg(document_->motion().duration() * controller_->timeScale(), 0, 'f', 2) +
                       (at >= 0 ? QStringLiteral(" — cursor at pose %1").arg(at + 1) : QString()));
       break;
   }

@@ -4,10 +4,14 @@
 
 #include <QWidget>
 
+#include "panels/status_label.hpp"
+
 class QDoubleSpinBox;
 class QLabel;
 
 namespace kme::editor {
+
+
 
 class Document;
 class RobotController;
@@ -26,7 +30,7 @@ class PlaybackPanel final : public QWidget {
   Document* document_;
   RobotController* controller_;
   QDoubleSpinBox* scale_;
-  QLabel* state_;
+  StatusLabel* state_;
 };
 
 }  // namespace kme::editor

@@ -7,6 +7,7 @@
 #include <QToolButton>
 
 #include "editor_actions.hpp"
+#include "panels/status_label.hpp"
 #include "robot_controller.hpp"
 #include "robot_sync.hpp"
 
@@ -16,9 +17,8 @@ SyncBar::SyncBar(RobotController* controller, const EditorActions& a, QWidget* p
     : QWidget(parent), controller_(controller), sync_(controller->sync()) {
   auto* layout = new QHBoxLayout(this);
   layout->setContentsMargins(6, 0, 6, 0);
-  state_ = new QLabel;
+  state_ = new StatusLabel(3);  // a narrow window wraps it onto its three lines, never more
   state_->setObjectName(QStringLiteral("syncState"));
-  state_->setWordWrap(true);  // a narrow window wraps it instead of growing
   layout->addWidget(state_, 1);
   for (QAction* action : {a.sendSliders, a.showRobot}) {
     auto* b = new QToolButton;
@@ -58,7 +58,7 @@ void SyncBar::refresh() {
     colour = QStringLiteral("#B05000");
   }
   if (state_->text() == text) return;
-  state_->setText(text);
+  state_->setStatus(text);
   state_->setStyleSheet(QStringLiteral("color: %1; font-weight: bold;").arg(colour));
 }
 

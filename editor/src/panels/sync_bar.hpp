@@ -4,10 +4,14 @@
 
 #include <QWidget>
 
+#include "panels/status_label.hpp"
+
 class QDoubleSpinBox;
 class QLabel;
 
 namespace kme::editor {
+
+
 
 class RobotSync;
 class RobotController;
@@ -25,7 +29,7 @@ class SyncBar final : public QWidget {
 
   RobotController* controller_;
   RobotSync* sync_;
-  QLabel* state_;
+  StatusLabel* state_;
   QDoubleSpinBox* time_;
 };
 
