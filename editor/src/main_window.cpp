@@ -1,5 +1,7 @@
 #include "main_window.hpp"
 
+#include <QSettings>
+
 #include <cstdio>
 
 #include <QAction>
@@ -21,6 +23,7 @@
 #include <QVBoxLayout>
 
 #include "document.hpp"
+#include "kme/formats/motion_file.hpp"
 #include "file_actions.hpp"
 #include "panels/connection_panel.hpp"
 #include "panels/curves_panel.hpp"
@@ -204,6 +207,10 @@ void MainWindow::buildMenus() {
     toggle->setObjectName(QStringLiteral("action") + d->objectName());
     view->addAction(toggle);
   }
+  view->addSeparator();
+  auto* reset = view->addAction(QStringLiteral("&Reset Layout"), this, &MainWindow::resetLayout);
+  reset->setObjectName(QStringLiteral("actionResetLayout"));
+  reset->setToolTip(QStringLiteral("the docks as the editor first showed them (the layout is kept between sessions)"));
 
   auto* help = menuBar()->addMenu(QStringLiteral("&Help"));
   help->addAction(QStringLiteral("Keyboard shortcuts"), this, [this] {
@@ -370,19 +377,44 @@ void MainWindow::showEvent(QShowEvent* event) {
   const int total = rightSplit_->height();
   const int top = std::max(160, std::min(sliders_->sizeHint().height() + syncBar_->sizeHint().height() + 32, total - 260));
   rightSplit_->setSizes({top, std::max(100, total - top)});
+  // the layout as built, for View > Reset Layout; then the user's own from the last session
+  defaultLayout_ = saveState();
+  defaultSplit_ = rightSplit_->saveState();
+  QSettings settings;
+  if (const QByteArray state = settings.value(QStringLiteral("layout/docks")).toByteArray(); !state.isEmpty())
+    restoreState(state);
+  if (const QByteArray split = settings.value(QStringLiteral("layout/split")).toByteArray(); !split.isEmpty())
+    rightSplit_->restoreState(split);
+}
+
+void MainWindow::saveLayout() const {
+  QSettings settings;
+  settings.setValue(QStringLiteral("layout/docks"), saveState());
+  settings.setValue(QStringLiteral("layout/split"), rightSplit_->saveState());
+}
+
+void MainWindow::resetLayout() {
+  if (defaultLayout_.isEmpty()) return;
+  restoreState(defaultLayout_);
+  rightSplit_->restoreState(defaultSplit_);
+  for (auto* d : findChildren<QDockWidget*>()) d->setFloating(false);
+  restoreState(defaultLayout_);
+  QSettings().remove(QStringLiteral("layout"));
+  showMessage(QStringLiteral("The layout is back as the editor first showed it."), false);
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  if (files_->maybeSave()) event->accept();
-  else event->ignore();
+  if (!files_->maybeSave()) return event->ignore();
+  if (sized_) saveLayout();  // the docks, their sizes and places, for the next session
+  event->accept();
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
   const auto urls = event->mimeData()->urls();
   if (!urls.isEmpty() && urls.first().isLocalFile()) {
-    const QString suffix = QFileInfo(urls.first().toLocalFile()).suffix().toLower();
-    if (suffix == QLatin1String("kmotion") || suffix == QLatin1String("kme") || suffix == QLatin1String("csv") ||
-        suffix == QLatin1String("xml"))
+    // a motion file of any format KME reads (libkme's one table), or a robot description
+    const QString path = urls.first().toLocalFile();
+    if (kme::format_from_path(path.toStdString()) || path.endsWith(QLatin1String(".xml"), Qt::CaseInsensitive))
       event->acceptProposedAction();
   }
 }

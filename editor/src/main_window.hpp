@@ -4,6 +4,7 @@
 #pragma once
 
 #include <QList>
+#include <QByteArray>
 #include <QMainWindow>
 
 #include "editor_actions.hpp"
@@ -63,6 +64,10 @@ class MainWindow final : public QMainWindow {
   // offers the autosaves of crashed sessions (called by the constructor)
   void checkRecovery();
   void showMessage(const QString& text, bool isError);
+  // the docks, their places and sizes: kept per user between sessions (QSettings "layout"), saved
+  // on a clean quit; View > Reset Layout brings back the layout as first shown
+  void saveLayout() const;
+  void resetLayout();
 
  protected:
   void closeEvent(QCloseEvent* event) override;
@@ -98,6 +103,7 @@ class MainWindow final : public QMainWindow {
   StoreScopeButton* storeScope_ = nullptr;
   QSplitter* rightSplit_ = nullptr;
   bool sized_ = false;
+  QByteArray defaultLayout_, defaultSplit_;
   QLabel* linkStatus_ = nullptr;
   QLabel* fileStatus_ = nullptr;
   QList<RecoveryEntry> orphans_;

@@ -24,6 +24,7 @@
 #include <QTableView>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QDockWidget>
 #include <QUndoStack>
 #include <QUrl>
 
@@ -251,6 +252,55 @@ class OfflineTest : public QObject {
     doc->undoStack()->undo();  // mirrored
     QCOMPARE(kind->currentText(), QStringLiteral("none"));
     QVERIFY(w->sliders()->spinBox(l)->isEnabled());
+  }
+
+  // couplings are chosen once: kept per user and robot across sessions; all of them in one click
+  void couplingsAreKeptAndCoupleAllIsOneStep() {
+    {
+      auto w = window();
+      auto* doc = w->document();
+      const int steps = doc->undoStack()->count();
+      w->couplings()->coupleAllButton()->click();
+      QCOMPARE(doc->undoStack()->count(), steps + 1);  // one undo step
+      for (int k = 0; k < w->couplings()->pairCount(); ++k)
+        QVERIFY2(w->couplings()->kindBox(k)->currentText() != QLatin1String("none"),
+                 qPrintable(w->couplings()->kindBox(k)->objectName()));
+      // the mirror map decides: shoulder pitch matches, shoulder roll mirrors
+      QCOMPARE(w->findChild<QComboBox*>(QStringLiteral("coupling_ShoulderPitch"))->currentText(), QStringLiteral("matching"));
+      QCOMPARE(w->findChild<QComboBox*>(QStringLiteral("coupling_ShoulderRoll"))->currentText(), QStringLiteral("mirrored"));
+      doc->undoStack()->undo();
+      QCOMPARE(w->findChild<QComboBox*>(QStringLiteral("coupling_ShoulderRoll"))->currentText(), QStringLiteral("none"));
+      auto* roll = w->findChild<QComboBox*>(QStringLiteral("coupling_ElbowRoll"));
+      roll->setCurrentIndex(roll->findText(QStringLiteral("mirrored")));
+    }
+    // the next session (a new window) starts with them
+    auto w = window();
+    QCOMPARE(w->findChild<QComboBox*>(QStringLiteral("coupling_ElbowRoll"))->currentText(), QStringLiteral("mirrored"));
+    QCOMPARE(w->findChild<QComboBox*>(QStringLiteral("coupling_ShoulderRoll"))->currentText(), QStringLiteral("none"));
+    QCOMPARE(w->document()->undoStack()->count(), 0);  // restoring is no edit
+  }
+
+  // the dock layout is kept across a clean quit; View > Reset Layout brings the first one back
+  void theLayoutIsKeptAndCanBeReset() {
+    {
+      auto w = window();
+      w->resize(1280, 800);
+      w->show();
+      QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+      auto* curves = w->findChild<QDockWidget*>(QStringLiteral("curvesDock"));
+      QVERIFY(curves && curves->isVisible());
+      curves->hide();
+      QVERIFY(w->close());
+    }
+    auto w = window();
+    w->resize(1280, 800);
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    auto* curves = w->findChild<QDockWidget*>(QStringLiteral("curvesDock"));
+    QVERIFY2(!curves->isVisible(), "the hidden dock came back hidden");
+    w->findChild<QAction*>(QStringLiteral("actionResetLayout"))->trigger();
+    QVERIFY(curves->isVisible());
+    QVERIFY(!QSettings().contains(QStringLiteral("layout/docks")));
   }
 
   void keyboardShortcuts() {

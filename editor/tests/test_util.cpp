@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <QDir>
+#include <QSettings>
 #include <QFile>
 #include <QTest>
 
@@ -72,6 +73,12 @@ int runTestClass(QObject& tests, int argc, char** argv) {
   return QTest::qExec(&tests, static_cast<int>(args.size()), args.data());
 }
 
-void clearRecoveryDir() { QDir(Recovery::defaultDir()).removeRecursively(); }
+void clearRecoveryDir() {
+  QDir(Recovery::defaultDir()).removeRecursively();
+  // what the editor keeps per user between sessions: every test starts without it
+  QSettings settings;
+  settings.remove(QStringLiteral("couplings"));
+  settings.remove(QStringLiteral("layout"));
+}
 
 }  // namespace kme::editor::test

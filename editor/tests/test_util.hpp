@@ -20,6 +20,7 @@ double maxDifference(const kme::Motion& a, const kme::Motion& b);
 // spins the event loop until pred() or timeout
 bool waitFor(const std::function<bool()>& pred, int timeoutMs = 5000);
 // removes every autosave of earlier test runs
+// removes the recovery files and the settings kept per user (couplings, layout)
 void clearRecoveryDir();
 
 // QTest::qExec for one test class; test function names among the arguments that the class does not

@@ -1,6 +1,10 @@
 #include "panels/coupling_panel.hpp"
 
 #include <QComboBox>
+#include <QHBoxLayout>
+#include <QPushButton>
+#include <QSettings>
+#include <QUndoStack>
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QLabel>
@@ -26,8 +30,69 @@ CouplingPanel::CouplingPanel(Document* document, QWidget* parent) : QWidget(pare
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   connect(document_, &Document::robotChanged, this, &CouplingPanel::rebuild);
-  connect(document_, &Document::couplingsChanged, this, &CouplingPanel::refresh);
+  connect(document_, &Document::couplingsChanged, this, [this] {
+    refresh();
+    save();
+  });
   rebuild();
+}
+
+static QString settingsKey(const kme::RobotDescription& robot, int left) {
+  return QStringLiteral("couplings/%1/%2")
+      .arg(QString::fromStdString(robot.name), QString::fromStdString(robot.joints[static_cast<std::size_t>(left)].name));
+}
+
+void CouplingPanel::save() const {
+  if (restoring_) return;
+  QSettings settings;
+  const auto& robot = document_->robot();
+  const auto& couplings = document_->couplings();
+  for (std::size_t k = 0; k < couplings.pairs().size(); ++k) {
+    const auto& s = couplings.state(k);
+    settings.setValue(settingsKey(robot, couplings.pairs()[k].left),
+                      QStringLiteral("%1,%2").arg(static_cast<int>(s.kind)).arg(s.left_dominant ? 1 : 0));
+  }
+}
+
+void CouplingPanel::restore() {
+  QSettings settings;
+  const auto& robot = document_->robot();
+  const auto& pairs = document_->couplings().pairs();
+  restoring_ = true;  // (what is restored is saved already; saving half of it would lose the rest)
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const QStringList parts = settings.value(settingsKey(robot, pairs[k].left)).toString().split(QLatin1Char(','));
+    if (parts.size() != 2 || kinds_[k]->property("mechanical").toBool()) continue;
+    bool ok = false;
+    const int kind = parts[0].toInt(&ok);
+    if (!ok || kind < 0 || kind > static_cast<int>(kme::CouplingKind::mirrored)) continue;
+    kme::CouplingState s;
+    s.kind = static_cast<kme::CouplingKind>(kind);
+    s.left_dominant = parts[1] != QLatin1String("0");
+    document_->applyCouplingState(static_cast<int>(k), s);  // no undo step: the editor starts so
+  }
+  restoring_ = false;
+  refresh();
+}
+
+void CouplingPanel::coupleAll() {
+  const auto& pairs = document_->couplings().pairs();
+  document_->undoStack()->beginMacro(QStringLiteral("couple all symmetric pairs"));
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (kinds_[k]->property("mechanical").toBool()) continue;
+    kme::CouplingState s;
+    s.kind = pairs[k].offered;
+    s.left_dominant = true;
+    document_->setCoupling(static_cast<int>(k), s);
+  }
+  document_->undoStack()->endMacro();
+}
+
+void CouplingPanel::uncoupleAll() {
+  const auto& pairs = document_->couplings().pairs();
+  document_->undoStack()->beginMacro(QStringLiteral("uncouple all pairs"));
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if (!kinds_[k]->property("mechanical").toBool()) document_->setCoupling(static_cast<int>(k), kme::CouplingState{});
+  document_->undoStack()->endMacro();
 }
 
 void CouplingPanel::rebuild() {
@@ -52,6 +117,20 @@ void CouplingPanel::rebuild() {
     l->setStyleSheet(QStringLiteral("color: #505050;"));
     grid->addWidget(l, 0, col);
   };
+  // every pair at once, as the mirror map offers them
+  coupleAll_ = new QPushButton(QStringLiteral("Couple all"));
+  coupleAll_->setObjectName(QStringLiteral("coupleAll"));
+  coupleAll_->setToolTip(QStringLiteral("couple every symmetric pair as the robot's mirror map offers it (matching or "
+                                        "mirrored), the left side leading: one undo step"));
+  auto* none = new QPushButton(QStringLiteral("Uncouple all"));
+  none->setObjectName(QStringLiteral("uncoupleAll"));
+  connect(coupleAll_, &QPushButton::clicked, this, &CouplingPanel::coupleAll);
+  connect(none, &QPushButton::clicked, this, &CouplingPanel::uncoupleAll);
+  auto* all = new QHBoxLayout;
+  all->addWidget(coupleAll_);
+  all->addWidget(none);
+  all->addStretch(1);
+  grid->addLayout(all, static_cast<int>(pairs.size()) + 1, 0, 1, 3);
   head(QStringLiteral("pair (L / R)"), 0);
   head(QStringLiteral("coupling"), 1);
   head(QStringLiteral("leading side"), 2);
@@ -91,7 +170,7 @@ void CouplingPanel::rebuild() {
     connect(kind, &QComboBox::currentIndexChanged, this, [this, pair] { edited(pair); });
     connect(dominant, &QComboBox::currentIndexChanged, this, [this, pair] { edited(pair); });
   }
-  refresh();
+  restore();
 }
 
 void CouplingPanel::refresh() {

@@ -7,6 +7,7 @@
 #include <QWidget>
 
 class QComboBox;
+class QPushButton;
 class QGridLayout;
 
 namespace kme::editor {
@@ -20,16 +21,27 @@ class CouplingPanel final : public QWidget {
   int pairCount() const { return static_cast<int>(kinds_.size()); }
   QComboBox* kindBox(int pair) const { return kinds_.at(pair); }
   QComboBox* dominantBox(int pair) const { return dominants_.at(pair); }
+  // every pair coupled as the robot's mirror map offers it (left leads), one undo step; and all
+  // off again (but the ones a motor shares)
+  void coupleAll();
+  void uncoupleAll();
+  QPushButton* coupleAllButton() const { return coupleAll_; }
 
  private:
   void rebuild();
   void refresh();
   void edited(int pair);
+  // the couplings are kept per user and robot (QSettings "couplings/<robot>/<left joint>"): chosen
+  // once, there at the next start
+  void save() const;
+  void restore();
 
   Document* document_;
   QWidget* body_ = nullptr;
   std::vector<QComboBox*> kinds_, dominants_;
+  QPushButton* coupleAll_ = nullptr;
   bool updating_ = false;
+  bool restoring_ = false;
 };
 
 }  // namespace kme::editor
