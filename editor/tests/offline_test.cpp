@@ -303,6 +303,28 @@ class OfflineTest : public QObject {
     QVERIFY(!QSettings().contains(QStringLiteral("layout/docks")));
   }
 
+  // a click on the selected row loads it into the sliders again: what the user looks at is what
+  // Send to Robot sends
+  void reclickingTheSelectedRowReloadsItIntoTheSliders() {
+    auto w = window();
+    w->resize(1280, 800);
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    auto* doc = w->document();
+    selectRow(*w, 1);
+    const int j = doc->robot().index_of("RShoulderPitch");
+    const double inRow = *doc->motion().poses[1].values[static_cast<std::size_t>(j)];
+    QCOMPARE(doc->jointValue(j), inRow);
+    doc->setJoint(j, inRow + 0.3);  // a slider edit: the sliders differ from the row
+    QCOMPARE(doc->jointValue(j), inRow + 0.3);
+    auto* table = w->sequence()->table();
+    const QRect cell = table->visualRect(table->model()->index(1, PoseTableModel::nameColumn));
+    QTest::mouseClick(table->viewport(), Qt::LeftButton, Qt::NoModifier, cell.center());
+    QCOMPARE(doc->currentRow(), 1);
+    QCOMPARE(doc->jointValue(j), inRow);
+  }
+
   void keyboardShortcuts() {
     auto w = window();
     w->show();

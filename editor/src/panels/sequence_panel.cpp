@@ -115,6 +115,11 @@ SequencePanel::SequencePanel(Document* document, const EditorActions& a, QWidget
     if (!selecting_) document_->setCurrentRow(current.isValid() ? current.row() : -1);
   });
   connect(document_, &Document::currentRowChanged, this, &SequencePanel::selectRow);
+  // a click on the row already selected loads it into the sliders again (after a slider edit or a
+  // capture the sliders differ from it, and Send to Robot sends the sliders)
+  connect(table_, &QAbstractItemView::clicked, this, [this](const QModelIndex& index) {
+    if (index.isValid() && index.row() == document_->currentRow()) document_->loadPoseIntoSliders(index.row());
+  });
   connect(model_, &QAbstractItemModel::modelReset, this, [this] {
     fitColumns();
     refreshColumnsButton();
