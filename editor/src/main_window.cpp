@@ -1,6 +1,11 @@
 #include "main_window.hpp"
 
 #include <QSettings>
+#include <algorithm>
+#include <QTableWidget>
+#include <QHeaderView>
+#include <QDialogButtonBox>
+#include <QDialog>
 
 #include <cstdio>
 
@@ -213,13 +218,8 @@ void MainWindow::buildMenus() {
   reset->setToolTip(QStringLiteral("the docks as the editor first showed them (the layout is kept between sessions)"));
 
   auto* help = menuBar()->addMenu(QStringLiteral("&Help"));
-  help->addAction(QStringLiteral("Keyboard shortcuts"), this, [this] {
-    QString text;
-    for (QAction* x : {actions_.store, actions_.insert, actions_.update, actions_.capture, actions_.remove, actions_.up,
-                       actions_.down, actions_.play, actions_.step, actions_.stop, actions_.sendSliders, actions_.showRobot})
-      text += QStringLiteral("%1\t%2\n").arg(x->text(), x->shortcut().toString(QKeySequence::NativeText));
-    QMessageBox::information(this, QStringLiteral("Keyboard shortcuts"), text);
-  });
+  auto* keys = help->addAction(QStringLiteral("Keyboard shortcuts"), this, &MainWindow::showShortcuts);
+  keys->setObjectName(QStringLiteral("actionShortcuts"));
 }
 
 void MainWindow::wire() {
@@ -385,6 +385,44 @@ void MainWindow::showEvent(QShowEvent* event) {
     restoreState(state);
   if (const QByteArray split = settings.value(QStringLiteral("layout/split")).toByteArray(); !split.isEmpty())
     rightSplit_->restoreState(split);
+}
+
+std::vector<std::pair<QString, QString>> MainWindow::shortcutList() const {
+  // every action with a shortcut, from the actions themselves (none is forgotten), by name
+  std::vector<std::pair<QString, QString>> out;
+  for (QAction* a : findChildren<QAction*>()) {
+    if (a->shortcuts().isEmpty()) continue;
+    QStringList keys;
+    for (const QKeySequence& k : a->shortcuts()) keys << k.toString(QKeySequence::NativeText);
+    const QString name = a->text().remove(QLatin1Char('&')).remove(QStringLiteral("…")).trimmed();
+    const std::pair<QString, QString> row{name, keys.join(QStringLiteral(", "))};
+    if (std::find(out.begin(), out.end(), row) == out.end()) out.push_back(row);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void MainWindow::showShortcuts() {
+  QDialog dialog(this);
+  dialog.setWindowTitle(QStringLiteral("Keyboard shortcuts"));
+  auto* layout = new QVBoxLayout(&dialog);
+  const auto list = shortcutList();
+  auto* table = new QTableWidget(static_cast<int>(list.size()), 2, &dialog);
+  table->setHorizontalHeaderLabels({QStringLiteral("Action"), QStringLiteral("Keys")});
+  table->verticalHeader()->hide();
+  table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    table->setItem(static_cast<int>(i), 0, new QTableWidgetItem(list[i].first));
+    table->setItem(static_cast<int>(i), 1, new QTableWidgetItem(list[i].second));
+  }
+  table->resizeColumnsToContents();
+  table->horizontalHeader()->setStretchLastSection(true);
+  layout->addWidget(table);
+  auto* close = new QDialogButtonBox(QDialogButtonBox::Close, &dialog);
+  connect(close, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  layout->addWidget(close);
+  dialog.resize(460, 520);
+  dialog.exec();
 }
 
 void MainWindow::saveLayout() const {

@@ -5,6 +5,8 @@
 
 #include <QList>
 #include <QByteArray>
+#include <vector>
+#include <utility>
 #include <QMainWindow>
 
 #include "editor_actions.hpp"
@@ -67,6 +69,9 @@ class MainWindow final : public QMainWindow {
   // the docks, their places and sizes: kept per user between sessions (QSettings "layout"), saved
   // on a clean quit; View > Reset Layout brings back the layout as first shown
   void saveLayout() const;
+  // Help > Keyboard shortcuts: every action with a shortcut (name, keys), generated from the actions
+  std::vector<std::pair<QString, QString>> shortcutList() const;
+  void showShortcuts();
   void resetLayout();
 
  protected:

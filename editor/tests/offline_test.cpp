@@ -325,6 +325,21 @@ class OfflineTest : public QObject {
     QCOMPARE(doc->jointValue(j), inRow);
   }
 
+  // Help > Keyboard shortcuts lists every shortcut there is, from the actions themselves
+  void theShortcutListHasEveryShortcut() {
+    auto w = window();
+    const auto list = w->shortcutList();
+    int withKeys = 0;
+    for (QAction* a : w->findChildren<QAction*>()) withKeys += !a->shortcuts().isEmpty();
+    QVERIFY(withKeys > 12);  // more than the twelve the old list had
+    for (QAction* a : w->findChildren<QAction*>()) {
+      if (a->shortcuts().isEmpty()) continue;
+      const QString keys = a->shortcut().toString(QKeySequence::NativeText);
+      const bool listed = std::any_of(list.begin(), list.end(), [&](const auto& row) { return row.second.contains(keys); });
+      QVERIFY2(listed, qPrintable(a->text() + QStringLiteral(" ") + keys));
+    }
+  }
+
   void keyboardShortcuts() {
     auto w = window();
     w->show();

@@ -125,6 +125,24 @@ class SimCheckDockTest : public QObject {
     QVERIFY2(text.contains(QStringLiteral("starting face up")), qPrintable(text));
   }
 
+  // a report of another motion, or of the motion before an edit, is marked out of date
+  void anOldReportIsMarkedOutOfDate() {
+    SimCheckDock* dock = nullptr;
+    auto w = editor(&dock);
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/bow.kmotion"))));
+    dock->checkAction()->trigger();
+    QVERIFY(checked(dock));
+    QVERIFY(!dock->stale());
+    QVERIFY(w->document()->retimePose(0, 1.5).isEmpty());
+    QVERIFY(dock->stale());
+    QVERIFY2(dock->summary()->text().contains(QStringLiteral("Out of date: the motion was edited since")),
+             qPrintable(dock->summary()->text()));
+    dock->checkAction()->trigger();
+    QVERIFY(checked(dock) && waitFor([&] { return !dock->stale(); }, 60000));
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    QVERIFY(dock->summary()->text().contains(QStringLiteral("Out of date: another motion was opened")));
+  }
+
   // an ambiguous shortcut fires neither action (Qt says "Ambiguous shortcut overload"): F6 was
   // both Step and Check in simulation
   void everyShortcutBelongsToOneAction() {

@@ -113,6 +113,11 @@ SimCheckDock::SimCheckDock(MainWindow* window) : QDockWidget(QStringLiteral("Sim
       window_->document()->setCurrentRow(pose);
   });
 
+  // a report of another motion, or of the motion before an edit, says it is out of date
+  connect(window_->document(), &Document::motionReset, this,
+          [this] { markStale(QStringLiteral("another motion was opened")); });
+  connect(window_->document(), &Document::motionEdited, this,
+          [this] { markStale(QStringLiteral("the motion was edited since")); });
   // a motion that says how it starts (a .kmotion's "start") is checked from there
   connect(window_->document(), &Document::motionReset, this, [this] {
     const std::string& start = window_->document()->motion().start;
@@ -228,8 +233,20 @@ void SimCheckDock::tryOnRobot() {
   if (!thread_) summary_->setText(std::exchange(tried_, QString()) + QLatin1Char(' ') + summary_->text());
 }
 
+void SimCheckDock::markStale(const QString& why) {
+  if (!report_ || stale_ || thread_) return;
+  stale_ = true;
+  summary_->setText(QStringLiteral("<i style='color:#a05000'>Out of date: %1. Press Check in simulation (F7) again.</i><br>%2")
+                        .arg(why, summary_->text()));
+  findings_->setEnabled(false);
+  joints_->setEnabled(false);
+}
+
 void SimCheckDock::show(std::shared_ptr<analysis::SimReport> report, const QString& robot) {
   report_ = std::move(report);
+  stale_ = false;
+  findings_->setEnabled(true);
+  joints_->setEnabled(true);
   const analysis::SimReport& r = *report_;
   findings_->setRowCount(0);
   joints_->setRowCount(0);

@@ -41,6 +41,8 @@ class SimCheckDock final : public QDockWidget {
   QTableWidget* findings() const { return findings_; }
   QTableWidget* joints() const { return joints_; }
   bool running() const { return thread_ != nullptr; }
+  // the report shown is of another motion, or of this one before an edit
+  bool stale() const { return stale_; }
   // the last report (nullptr before the first check ends)
   const analysis::SimReport* report() const { return report_.get(); }
 
@@ -54,6 +56,7 @@ class SimCheckDock final : public QDockWidget {
 
  private:
   void show(std::shared_ptr<analysis::SimReport> report, const QString& robot);
+  void markStale(const QString& why);
 
   MainWindow* window_;
   QAction* check_ = nullptr;
@@ -65,6 +68,7 @@ class SimCheckDock final : public QDockWidget {
   QTableWidget* joints_ = nullptr;
   QThread* thread_ = nullptr;
   std::shared_ptr<analysis::SimReport> report_;
+  bool stale_ = false;
 };
 
 SimCheckDock* installSimCheck(MainWindow* window);
