@@ -185,30 +185,9 @@ int run_compile(const CompileOptions& o) {
   ExecutorFileOptions options;
   options.velocity_scale = o.velocity_scale;
   options.approach_scale = o.play.approach;
-  const std::string text = executor_file_text(played.motion, in.robot(), options);
   const std::string out = o.out.empty() ? std::filesystem::path(o.file).replace_extension(".kmx").string() : o.out;
-  // nothing the executor would refuse is written (its rule: values within limits, bounded times)
-  std::string refused;
-  if (!executor_accepts(text, in.robot().size(), out, &refused))
-    fail(o.file + ": cannot be compiled for the executor, which would refuse it: " + refused + "; nothing written");
-  // atomically: a temporary file, then rename
-  const std::string temporary = out + ".tmp";
-  {
-    std::ofstream f(temporary, std::ios::binary | std::ios::trunc);
-    if (!f) fail(out + ": cannot write (does the folder exist? is it writable?)");
-    f << text;
-    f.close();
-    if (!f) {
-      std::filesystem::remove(temporary);
-      fail(out + ": writing failed (is the disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, out, ec);
-  if (ec) {
-    std::filesystem::remove(temporary);
-    fail(out + ": cannot write: " + ec.message());
-  }
+  if (const std::string error = write_executor_file(out, played.motion, in.robot(), options); !error.empty())
+    fail(o.file + ": cannot be compiled for the executor: " + error);
   std::cerr << "kme: wrote " << out << " (" << played.motion.poses.size() << " poses for robot " << in.robot().name
             << "; load it with kme::exec::Executor::load_file)\n";
   return exit_ok;

@@ -90,7 +90,7 @@ if(KME_BUILD_TESTS)
     tests/test_util.cpp)
   set_target_properties(editor_test PROPERTIES AUTOMOC ON)
   target_include_directories(editor_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  target_link_libraries(editor_test PRIVATE kme_editor_lib kme::testing Qt6::Test)
+  target_link_libraries(editor_test PRIVATE kme_editor_lib kme::testing kme::executor Qt6::Test)
   target_compile_definitions(editor_test PRIVATE
     KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
   if(TARGET kme-server)

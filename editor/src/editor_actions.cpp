@@ -32,6 +32,8 @@ EditorActions createEditorActions(QObject* p) {
                           QStringLiteral("Write the motion mirrored in the sagittal plane (left and right exchanged)"));
   a.exportScaled = make(p, "ExportScaled", QStringLiteral("Export &time-scaled…"), {},
                         QStringLiteral("Write the motion with its times multiplied by a factor"));
+  a.exportExecutor = make(p, "ExportExecutor", QStringLiteral("Export for the &executor (.kmx)…"), {},
+                          QStringLiteral("Write the motion for the executor your robot controller embeds (as kme compile)"));
   a.robotFile = make(p, "RobotFile", QStringLiteral("Robot description &file…"), {},
                      QStringLiteral("Use a robot description (.xml) from a file"));
   a.quit = make(p, "Quit", QStringLiteral("&Quit"), {QKeySequence::Quit}, {});

@@ -16,6 +16,7 @@ struct EditorActions {
   QAction* exportKme = nullptr;
   QAction* exportMirrored = nullptr;
   QAction* exportScaled = nullptr;
+  QAction* exportExecutor = nullptr;
   QAction* robotFile = nullptr;
   QAction* quit = nullptr;
   // sequence

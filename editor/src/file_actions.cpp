@@ -10,6 +10,7 @@
 #include <QStringList>
 
 #include "kme/formats/motion_file.hpp"
+#include "kme/interpolation/executor_file.hpp"
 
 namespace kme::editor {
 
@@ -163,6 +164,34 @@ bool FileActions::exportFile(ExportKind kind, const QString& givenPath, std::opt
     return false;
   }
   emit message(QStringLiteral("%1: wrote %2").arg(caption, path), false);
+  emit status(QStringLiteral("Exported %1").arg(path));
+  return true;
+}
+
+bool FileActions::exportExecutor(const QString& givenPath) {
+  const QString caption = QStringLiteral("Export for the executor");
+  const QString base = document_->filePath().isEmpty() ? QStringLiteral("motion") : QFileInfo(document_->filePath()).completeBaseName();
+  const QString dir = document_->filePath().isEmpty() ? QString() : QFileInfo(document_->filePath()).absolutePath() + QLatin1Char('/');
+  QString path = givenPath.isEmpty()
+                     ? askPath(caption, QStringLiteral("KME executor motions (*.kmx)"), true, dir + base + QStringLiteral(".kmx"))
+                     : givenPath;
+  if (path.isEmpty()) return false;
+  path = withSuffix(path, QStringLiteral(".kmx"));
+  const kme::Motion motion = document_->motion();
+  if (motion.poses.empty()) {
+    emit message(QStringLiteral("Cannot export %1: the sequence has no poses").arg(path), true);
+    return false;
+  }
+  const std::string error = kme::write_executor_file(path.toStdString(), motion, document_->robot());
+  if (!error.empty()) {
+    emit message(QStringLiteral("Cannot export %1: %2").arg(path, QString::fromStdString(error)), true);
+    return false;
+  }
+  emit message(QStringLiteral("%1: wrote %2 (%3 poses for robot %4; load it with kme::exec::Executor::load_file)")
+                   .arg(caption, path)
+                   .arg(motion.poses.size())
+                   .arg(QString::fromStdString(document_->robot().name)),
+               false);
   emit status(QStringLiteral("Exported %1").arg(path));
   return true;
 }

@@ -42,6 +42,9 @@ class FileActions final : public QObject {
   bool saveAs();
   bool saveTo(const QString& path);
   bool exportFile(ExportKind kind, const QString& path = {}, std::optional<double> scale = {});
+  // the motion for the executor a robot controller embeds (.kmx, as kme compile writes it: only
+  // what the executor accepts); path "" asks
+  bool exportExecutor(const QString& path = {});
   bool chooseRobot(const QString& nameOrPath);
   bool chooseRobotFile();
 

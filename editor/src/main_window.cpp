@@ -173,6 +173,7 @@ void MainWindow::buildMenus() {
   exportMenu->addAction(a.exportKme);
   exportMenu->addAction(a.exportMirrored);
   exportMenu->addAction(a.exportScaled);
+  exportMenu->addAction(a.exportExecutor);
   file->addSeparator();
   auto* robots = file->addMenu(QStringLiteral("Ro&bot description"));
   connect(robots, &QMenu::aboutToShow, this, [this, robots] {
@@ -231,6 +232,7 @@ void MainWindow::wire() {
   connect(a.exportKme, &QAction::triggered, this, [this] { files_->exportFile(FileActions::ExportKind::originalKme); });
   connect(a.exportMirrored, &QAction::triggered, this, [this] { files_->exportFile(FileActions::ExportKind::mirrored); });
   connect(a.exportScaled, &QAction::triggered, this, [this] { files_->exportFile(FileActions::ExportKind::timeScaled); });
+  connect(a.exportExecutor, &QAction::triggered, this, [this] { files_->exportExecutor(); });
   connect(a.robotFile, &QAction::triggered, files_, &FileActions::chooseRobotFile);
   connect(a.quit, &QAction::triggered, this, &QWidget::close);
   connect(a.store, &QAction::triggered, document_, &Document::storePose);

@@ -32,6 +32,7 @@
 #include "file_actions.hpp"
 #include "kme/formats/motion_file.hpp"
 #include "kme/transform.hpp"
+#include "kme/executor.hpp"
 #include "main_window.hpp"
 #include "panels/playback_panel.hpp"
 #include "panels/status_label.hpp"
@@ -372,6 +373,20 @@ class OfflineTest : public QObject {
     QVERIFY(!w->document()->isDirty());
     auto copy = readFile(dir.filePath(QStringLiteral("copy.kmotion")));
     QVERIFY(copy == w->document()->motion());
+  }
+
+  // File > Export > for the executor: the .kmx kme compile writes, loaded by the executor itself
+  void exportForTheExecutor() {
+    auto w = window();
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("wave.kmx"));
+    QVERIFY2(w->files()->exportExecutor(path), qPrintable(w->messages()->text()));
+    kme::exec::Executor ex(w->document()->robot().size());
+    std::string error;
+    QVERIFY2(ex.load_file("wave", path.toStdString(), &error), error.c_str());
+    QCOMPARE(ex.pose_count(0), static_cast<std::size_t>(w->document()->poseCount()));
+    QVERIFY(w->findChild<QAction*>(QStringLiteral("actionExportExecutor")));
   }
 
   void mirroredAndTimeScaledExport() {

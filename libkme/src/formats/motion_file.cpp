@@ -292,6 +292,10 @@ std::string write_motion_file(const std::string& path, const Motion& motion, con
       if (d.severity == Severity::error) return path + ": " + d.message;
   }
 
+  return write_file_atomically(path, written.text);
+}
+
+std::string write_file_atomically(const std::string& path, const std::string& text) {
   // write beside the target, flush to disk, then rename over it: a crash never leaves half a file
   auto target = fs::path(path);
   auto tmp = target;
@@ -299,7 +303,7 @@ std::string write_motion_file(const std::string& path, const Motion& motion, con
   {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) return path + ": cannot open for writing (check the folder exists and is writable)";
-    bool ok = std::fwrite(written.text.data(), 1, written.text.size(), f) == written.text.size();
+    bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
     ok = std::fflush(f) == 0 && ok;
     ok = ::fsync(fileno(f)) == 0 && ok;
     ok = std::fclose(f) == 0 && ok;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "kme/executor.hpp"
+#include "kme/formats/motion_file.hpp"
 #include "kme/interpolation/prepared_motion.hpp"
 #include "kme/numbers.hpp"
 
@@ -44,6 +45,16 @@ std::string executor_file_text(const Motion& motion, const RobotDescription& rob
 bool executor_accepts(const std::string& text, std::size_t joints, const std::string& source, std::string* error) {
   exec::Executor executor(joints);
   return executor.load_text("motion", text, error, source);
+}
+
+std::string write_executor_file(const std::string& path, const Motion& motion, const RobotDescription& robot,
+                                const ExecutorFileOptions& options) {
+  const std::string text = executor_file_text(motion, robot, options);
+  // nothing the executor would refuse is written (its rule: values within limits, bounded times)
+  std::string refused;
+  if (!executor_accepts(text, robot.size(), path, &refused))
+    return "the executor would refuse it: " + refused + "; nothing written";
+  return write_file_atomically(path, text);
 }
 
 }  // namespace kme

@@ -101,6 +101,10 @@ WriteResult write_motion_text(const Motion& motion, const RobotDescription* robo
 std::string write_motion_file(const std::string& path, const Motion& motion, const RobotDescription* robot,
                               MotionFormat format, Diagnostics* warnings = nullptr);
 
+// writes text to path beside it, flushed to disk, then renamed over it: a crash never leaves half
+// a file, and a failure leaves the old one; "" or the error ("<path>: ...")
+std::string write_file_atomically(const std::string& path, const std::string& text);
+
 // limits on untrusted input
 inline constexpr std::size_t max_motion_file_bytes = 64u << 20;
 inline constexpr std::size_t max_motion_line_bytes = 64u << 10;

@@ -33,4 +33,9 @@ std::string executor_file_text(const Motion& motion, const RobotDescription& rob
 // naming the file. kme compile writes nothing this refuses
 bool executor_accepts(const std::string& text, std::size_t joints, const std::string& source, std::string* error);
 
+// the .kmx of a motion written to path (atomically), only when the executor accepts it; "" or
+// why not (nothing written then). kme compile and the editor's Export for the executor
+std::string write_executor_file(const std::string& path, const Motion& motion, const RobotDescription& robot,
+                                const ExecutorFileOptions& options = {});
+
 }  // namespace kme
