@@ -9,6 +9,7 @@
 #include <QStyle>
 
 #include "document.hpp"
+#include "number_text.hpp"
 #include "kme/motion.hpp"
 #include "joint_columns.hpp"
 #include "motion_findings.hpp"
@@ -128,7 +129,7 @@ QVariant PoseTableModel::data(const QModelIndex& index, int role) const {
     }
     const auto& v = pose.values[j];
     if (!v) return role == Qt::EditRole ? QVariant(QString()) : QVariant(QString());
-    return role == Qt::EditRole ? QVariant(*v) : QVariant(QString::number(*v, 'f', 3));
+    return role == Qt::EditRole ? QVariant(*v) : QVariant(fixedText(*v, 3));
   }
   if (role == Qt::TextAlignmentRole && c == kindColumn) return int(Qt::AlignLeft | Qt::AlignVCenter);
   if (role == Qt::TextAlignmentRole && c >= timeColumn) return int(Qt::AlignRight | Qt::AlignVCenter);

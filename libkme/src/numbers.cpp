@@ -52,6 +52,7 @@ bool spells_too_large(std::string_view text) {
 }
 
 std::string format_double(double value) {
+  if (value == 0.0) return "0";  // -0.0 too: a file never says "-0"
   char buf[64];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);
   if (ec != std::errc()) return "nan";

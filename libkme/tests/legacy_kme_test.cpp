@@ -227,6 +227,8 @@ TEST(LegacyKme, ExportFillsPartialPosesWithTheValueReached) {
 }
 
 TEST(Numbers, OverflowIsInfiniteUnderflowIsZeroAndHugeValuesPrintInFull) {
+  EXPECT_EQ(format_double(-0.0), "0");  // files never say "-0" (issue 25)
+  EXPECT_EQ(format_fixed(-0.0001, 3), "0.000");
   EXPECT_EQ(parse_double("1e400"), HUGE_VAL);
   EXPECT_EQ(parse_double("-1e400"), -HUGE_VAL);
   EXPECT_EQ(parse_double("1e-400"), 0.0);

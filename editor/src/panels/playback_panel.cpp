@@ -44,7 +44,8 @@ PlaybackPanel::PlaybackPanel(Document* document, RobotController* controller, co
   scale_->setToolTip(QStringLiteral("every transition time is multiplied by this when playing: 2 = twice as slow"));
   scaleLayout->addWidget(scale_);
   layout->addWidget(scaleBox);
-  state_ = new StatusLabel(1);  // one line whatever it says: the buttons and the table stay put
+  // one line of room for the longest it says, whatever it says: the buttons and the table stay put
+  state_ = new StatusLabel(1, 60);
   state_->setObjectName(QStringLiteral("playbackState"));
   layout->addWidget(state_);
 

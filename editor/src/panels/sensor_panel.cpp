@@ -1,5 +1,7 @@
 #include "panels/sensor_panel.hpp"
 
+#include "number_text.hpp"
+
 #include <QHeaderView>
 #include <QLabel>
 #include <QTableWidget>
@@ -55,7 +57,7 @@ void SensorPanel::show(const SensorValues& values) {
     } else {
       row = *it;
     }
-    table_->item(row, 1)->setText(QString::number(value, 'f', 3));
+    table_->item(row, 1)->setText(fixedText(value, 3));
   }
 }
 

@@ -11,7 +11,11 @@ namespace kme::editor {
 class StatusLabel final : public QLabel {
   Q_OBJECT
  public:
-  explicit StatusLabel(int lines, QWidget* parent = nullptr);
+  // chars > 0: it asks for room for that many characters whatever it says (a flow layout then
+  // places it the same way for every text); 0: as wide as its layout makes it
+  explicit StatusLabel(int lines, int chars = 0, QWidget* parent = nullptr);
+  QSize sizeHint() const override;
+  QSize minimumSizeHint() const override;
   // the text, and the same as the tooltip (where a cut one can be read whole)
   void setStatus(const QString& text);
 
@@ -20,7 +24,7 @@ class StatusLabel final : public QLabel {
 
  private:
   void fixHeight();
-  int lines_;
+  int lines_, chars_;
 };
 
 }  // namespace kme::editor

@@ -20,7 +20,7 @@ std::optional<long long> parse_integer(std::string_view text, long long lo, long
 // true when parse_double's infinity came from digits (1e999) rather than a spelled "inf"
 bool spells_too_large(std::string_view text);
 
-// shortest text that reads back to exactly the same double
+// shortest text that reads back to exactly the same double ("0" for -0.0 too: no file says "-0")
 std::string format_double(double value);
 
 // fixed-point text with the given number of decimals ("-0.097" for 3), "-0" shown as "0"
