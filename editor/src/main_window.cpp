@@ -191,6 +191,17 @@ void MainWindow::buildMenus() {
   auto* redo = document_->undoStack()->createRedoAction(this, QStringLiteral("&Redo"));
   redo->setShortcuts({QKeySequence::Redo, QKeySequence(QStringLiteral("Ctrl+Y"))});
   redo->setObjectName(QStringLiteral("actionRedo"));
+  // a long step's name (a fix that names every joint it moved) is cut in the menu, whole in the
+  // tooltip: the Edit menu was 800 px wide
+  const auto shorten = [](QAction* action, const QString& prefix, const QString& step) {
+    const QString full = step.isEmpty() ? prefix : prefix + QLatin1Char(' ') + step;
+    action->setToolTip(QString(full).remove(QLatin1Char('&')));
+    action->setText(full.size() > 60 ? full.left(58) + QStringLiteral("…") : full);
+  };
+  connect(document_->undoStack(), &QUndoStack::undoTextChanged, undo,
+          [undo, shorten](const QString& step) { shorten(undo, QStringLiteral("&Undo"), step); });
+  connect(document_->undoStack(), &QUndoStack::redoTextChanged, redo,
+          [redo, shorten](const QString& step) { shorten(redo, QStringLiteral("&Redo"), step); });
   edit->addAction(undo);
   edit->addAction(redo);
   edit->addSeparator();

@@ -24,6 +24,8 @@
 #include <QTableView>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QUndoCommand>
+#include <QUndoStack>
 #include <QDockWidget>
 #include <QUndoStack>
 #include <QUrl>
@@ -339,6 +341,18 @@ class OfflineTest : public QObject {
       const bool listed = std::any_of(list.begin(), list.end(), [&](const auto& row) { return row.second.contains(keys); });
       QVERIFY2(listed, qPrintable(a->text() + QStringLiteral(" ") + keys));
     }
+  }
+
+  // a step with a long name keeps the Edit menu narrow: cut in the menu, whole in the tooltip
+  void aLongUndoTextIsCutInTheMenu() {
+    auto w = window();
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    // (a step's text as a fix writes it: every joint it moved)
+    w->document()->undoStack()->push(new QUndoCommand(QStringLiteral("fix: stretch ") + QString(300, QLatin1Char('x'))));
+    auto* undo = w->findChild<QAction*>(QStringLiteral("actionUndo"));
+    QVERIFY(undo);
+    QVERIFY2(undo->text().size() <= 60, qPrintable(undo->text()));
+    QVERIFY(undo->toolTip().size() > 60);
   }
 
   void keyboardShortcuts() {
