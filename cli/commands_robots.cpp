@@ -138,7 +138,7 @@ void add_robot_commands(CLI::App& app, std::vector<Command>& commands) {
     auto json = std::make_shared<bool>(false);
     auto* sub = app.add_subcommand("robots", "list the bundled robots");
     sub->add_flag("--json", *json, "print JSON: a list of {name, joints, description, file}");
-    sub->footer("Robots are looked up in $KME_ROBOT_PATH, <kme>/../share/kme/robots and the source tree. "
+    sub->footer("Robots are looked up in $KME_ROBOT_PATH, then <kme>/../share/kme/robots (build/share/kme in a build). "
                 "Exit status: 0 listed, 1 a description could not be read.");
     commands.push_back({sub, [json] { return run_robots(*json); }});
   }

@@ -32,8 +32,9 @@ target_include_directories(kme_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # the ones libkme reads numbers and .kme text with
 target_link_libraries(kme_core PRIVATE kme::executor pugixml::pugixml nlohmann_json::nlohmann_json)
 target_compile_features(kme_core PUBLIC cxx_std_20)
-# bundled robots are found from the source tree too, so tests and build/bin work without installing
-target_compile_definitions(kme_core PRIVATE KME_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+# bundled robots are found beside the program (<bin>/../share/kme/robots: build/share/kme, which
+# the build keeps up to date, or an installed prefix), never by a build-tree path compiled in
+add_dependencies(kme_core kme_data)
 set_target_properties(kme_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(KME_BUILD_TESTS)

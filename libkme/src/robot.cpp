@@ -2,15 +2,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include "kme/robot.hpp"
 
 #include <limits>
 
-#ifndef KME_SOURCE_DATA_DIR
-#define KME_SOURCE_DATA_DIR ""
-#endif
 
 namespace kme {
 
@@ -147,6 +146,38 @@ RobotLoadResult load_robot_file(const std::string& path) {
   return result;
 }
 
+namespace {
+
+// a bundled robot, read once per file version: finding a motion's robot by its joints tries every
+// bundled robot, and every reader and command asks again (each read parses the XML)
+RobotLoadResult load_bundled(const fs::path& file, const std::string& name) {
+  struct Entry {
+    fs::file_time_type modified;
+    std::uintmax_t size = 0;
+    RobotLoadResult result;
+  };
+  static std::mutex mutex;
+  static std::map<std::string, Entry> cache;
+  std::error_code ec;
+  const auto modified = fs::last_write_time(file, ec);
+  const auto size = ec ? 0 : fs::file_size(file, ec);
+  const std::string key = file.string() + "\n" + name;
+  {
+    std::lock_guard lock(mutex);
+    if (const auto it = cache.find(key); !ec && it != cache.end() && it->second.modified == modified && it->second.size == size)
+      return it->second.result;
+  }
+  auto result = load_robot_file(file.string());
+  if (result.robot) result.robot->name = name;
+  if (!ec) {
+    std::lock_guard lock(mutex);
+    cache[key] = Entry{modified, size, result};
+  }
+  return result;
+}
+
+}  // namespace
+
 std::vector<std::string> robot_search_path() {
   std::vector<std::string> dirs;
   if (const char* env = std::getenv("KME_ROBOT_PATH")) {
@@ -157,8 +188,6 @@ std::vector<std::string> robot_search_path() {
   std::error_code ec;
   auto exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) dirs.push_back((exe.parent_path() / ".." / "share" / "kme" / "robots").lexically_normal().string());
-  std::string source = KME_SOURCE_DATA_DIR;
-  if (!source.empty()) dirs.push_back(source + "/robots");
   return dirs;
 }
 
@@ -213,11 +242,7 @@ RobotLoadResult find_robot(const std::string& name_or_path) {
   if (looks_like_path || fs::is_regular_file(name_or_path, ec)) return load_robot_file(name_or_path);
   for (const auto& dir : robot_search_path()) {
     auto candidate = fs::path(dir) / (name_or_path + ".robot.xml");
-    if (fs::is_regular_file(candidate, ec)) {
-      auto result = load_robot_file(candidate.string());
-      if (result.robot) result.robot->name = name_or_path;
-      return result;
-    }
+    if (fs::is_regular_file(candidate, ec)) return load_bundled(candidate, name_or_path);
   }
   RobotLoadResult result;
   std::string known;

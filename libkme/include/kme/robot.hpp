@@ -166,8 +166,9 @@ RobotLoadResult load_robot_text(std::string_view xml, const std::string& display
 // description; model_file is written as it is (make it relative to where the file goes first)
 std::string write_robot_text(const RobotDescription& robot);
 
-// where bundled robots are looked up: $KME_ROBOT_PATH (':'-separated), then <exe>/../share/kme/robots,
-// then the source tree's data/robots
+// where bundled robots are looked up: $KME_ROBOT_PATH (':'-separated), then <exe>/../share/kme/robots
+// (build/share/kme, which the build keeps, or the installed prefix). Each file is read once per
+// version (its time and size): asking again costs no parse
 std::vector<std::string> robot_search_path();
 // names of the bundled robots found on the search path, sorted
 std::vector<std::string> bundled_robot_names();
