@@ -49,6 +49,9 @@ BodyView::BodyView(QWidget* parent) : QOpenGLWidget(parent) {
 }
 
 BodyView::~BodyView() {
+  // (QOpenGLWidget's destructor destroys the context after this one: its signal must not reach
+  // a BodyView that is gone)
+  disconnect(context_gone_);
   if (context_made_ && context()) {
     makeCurrent();
     freeMujocoContext();
@@ -107,7 +110,8 @@ void BodyView::initializeGL() {
   // framebuffer: a black view and "OpenGL error 0x506")
   context_made_ = context_ready_ = false;
   off_width_ = off_height_ = 0;
-  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
+  disconnect(context_gone_);
+  context_gone_ = connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
     if (!context_made_) return;
     makeCurrent();
     freeMujocoContext();

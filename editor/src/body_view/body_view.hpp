@@ -72,6 +72,7 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
 
   BodyScene* scene_ = nullptr;
   mjrContext con_;
+  QMetaObject::Connection context_gone_;  // the GL context's aboutToBeDestroyed: frees MuJoCo's objects
   bool context_made_ = false, context_ready_ = false, gl_initialized_ = false;
   int off_width_ = 0, off_height_ = 0;
   QString glProblem_;
