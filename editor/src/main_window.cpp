@@ -446,10 +446,8 @@ void MainWindow::saveLayout() const {
 
 void MainWindow::resetLayout() {
   if (defaultLayout_.isEmpty()) return;
-  restoreState(defaultLayout_);
+  restoreState(defaultLayout_);  // (floating, visibility, places and sizes of every dock)
   rightSplit_->restoreState(defaultSplit_);
-  for (auto* d : findChildren<QDockWidget*>()) d->setFloating(false);
-  restoreState(defaultLayout_);
   QSettings().remove(QStringLiteral("layout"));
   showMessage(QStringLiteral("The layout is back as the editor first showed it."), false);
 }

@@ -301,8 +301,12 @@ class OfflineTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(w.get()));
     auto* curves = w->findChild<QDockWidget*>(QStringLiteral("curvesDock"));
     QVERIFY2(!curves->isVisible(), "the hidden dock came back hidden");
+    auto* messages = w->findChild<QDockWidget*>(QStringLiteral("messagesDock"));
+    QVERIFY(messages);
+    messages->setFloating(true);
     w->findChild<QAction*>(QStringLiteral("actionResetLayout"))->trigger();
     QVERIFY(curves->isVisible());
+    QVERIFY2(!messages->isFloating(), "a floating dock is docked again");
     QVERIFY(!QSettings().contains(QStringLiteral("layout/docks")));
   }
 
