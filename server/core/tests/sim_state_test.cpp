@@ -36,9 +36,12 @@ TEST(SimState, SimBackendPublishesTheWholeQposEachCycle) {
   reader.join();
   EXPECT_GE(rig.loop->snapshot().cycle, c0 + 200);
   EXPECT_GT(copies.load(), 0);
+  // while the reader held the mirror the loop skipped publications (it never waits), so the
+  // mirror may be many cycles old here; with nobody reading, the next cycle publishes
+  rig.loop->wait_cycles(2);
   double t1 = 0;
   ASSERT_TRUE(rig.loop->copy_sim_state(q, t1));
-  EXPECT_GT(t1, t0 + 1.0);  // 200 cycles of 10 ms, give or take a skipped publication
+  EXPECT_GT(t1, t0 + 1.9);  // the 200 cycles of 10 ms waited for (less a timestep of remainder)
   for (double v : q) EXPECT_TRUE(std::isfinite(v));
 }
 
