@@ -21,23 +21,22 @@ int run_formats(bool json) {
   if (json) {
     auto list = nlohmann::ordered_json::array();
     for (const auto& f : motion_formats()) {
-      auto names = nlohmann::ordered_json::array({std::string(f.name)});
-      for (auto alias : {f.alias1, f.alias2})
-        if (!alias.empty()) names.push_back(std::string(alias));
-      list.push_back({{"name", std::string(f.name)}, {"names", names}, {"extension", std::string(f.extension)},
-                      {"title", std::string(f.title)}, {"read", true}, {"write", f.writes},
-                      {"robots", std::string(f.robots)}, {"loses", std::string(f.loses)}});
+      auto names = nlohmann::ordered_json::array({f.name});
+      for (const auto& alias : f.aliases) names.push_back(alias);
+      list.push_back({{"name", f.name}, {"names", names}, {"extension", f.extensions.front()},
+                      {"extensions", f.extensions}, {"title", f.title}, {"read", true}, {"write", f.writes},
+                      {"many", f.holds_many}, {"robots", f.robots}, {"loses", f.loses}});
     }
     std::cout << list.dump(2) << "\n";
     return exit_ok;
   }
   for (const auto& f : motion_formats()) {
-    std::string names(f.name);
-    for (auto alias : {f.alias1, f.alias2})
-      if (!alias.empty()) names += ", " + std::string(alias);
-    std::cout << f.name << "  " << f.extension << "  " << f.title << " (" << (f.writes ? "read and write" : "read only")
+    std::string names(f.name), extensions;
+    for (const auto& alias : f.aliases) names += ", " + alias;
+    for (const auto& e : f.extensions) extensions += (extensions.empty() ? "" : " ") + e;
+    std::cout << f.name << "  " << extensions << "  " << f.title << " (" << (f.writes ? "read and write" : "read only")
               << ")\n  names:  " << names << "\n  robots: " << f.robots
-              << "\n  loses:  " << (f.loses.empty() ? std::string_view("nothing") : f.loses) << "\n";
+              << "\n  loses:  " << (f.loses.empty() ? std::string("nothing") : f.loses) << "\n";
   }
   return exit_ok;
 }
@@ -147,9 +146,13 @@ int run_convert(const ConvertOptions& o) {
     written.warn("", 0, resample_note(resampled, motion, *r, o.resample_ms / 1000));
     motion = resampled.motion;
   }
-  auto error = write_motion_file(o.out, motion, r, out_format, &written);
+  std::vector<std::string> losses;
+  auto error = write_motion_file(o.out, motion, r, out_format, &written, &losses);
   if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);
   print_warnings(written, o.out);
+  // the loss report: what the file could not hold of this motion
+  for (const auto& lost : losses)
+    std::cerr << "kme: " << o.out << " (" << format_info(out_format).title << ") does not hold " << lost << "\n";
   if (std::any_of(written.all().begin(), written.all().end(),
                   [](const Diagnostic& d) { return d.group.starts_with("write limits "); }))
     std::cerr << "kme: values outside their limits are written exactly; --clamp writes them clamped\n";

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
                "original-format (.kme) files: play transition times as written, not as the original KME server "
                "did (under 0.2 s as 1 s)");
   app.footer(
-      "Motion formats: .kme (original KME), .kmotion (KME's JSON), .csv (time,<joints>).\n"
+      "Motion formats: " + kme::motion_file_types() + " ('kme formats' says what each holds).\n"
       "Run 'kme COMMAND --help' for a command's options.\n"
       "Exit status: 0 ok, 1 an input could not be read or an output not written (or the server could\n"
       "not be reached or refused), 2 usage error, 3 'kme check' has findings, 4 'kme play': the motion\n"

@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace kme;
   const auto text = fuzz::text_of(data, size);
   for (const RobotDescription* robot : {static_cast<const RobotDescription*>(nullptr), &fuzz::nao()}) {
-    auto read = read_motion_text(text, MotionFormat::runswift_pos, "fuzz.pos", robot);
+    auto read = read_motion_text(text, MotionFormat("pos"), "fuzz.pos", robot);
     fuzz::expect(read.motion.has_value() || read.diagnostics.has_errors(), "no motion only with an error");
     if (!read.motion) continue;
     fuzz::check_motion(*read.motion);

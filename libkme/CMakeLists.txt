@@ -21,10 +21,12 @@ add_library(kme_core STATIC
   src/interpolation/playback.cpp
   src/interpolation/resample.cpp
   src/formats/motion_file.cpp
+  src/formats/registry.cpp
   src/formats/legacy_kme.cpp
   src/formats/native.cpp
   src/formats/csv.cpp
   src/formats/runswift_pos.cpp
+  src/formats/webots_motion.cpp
 )
 add_library(kme::core ALIAS kme_core)
 target_include_directories(kme_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -105,11 +105,13 @@ TEST_F(Cli, FormatsListsEveryFormatWithWhatItCannotHold) {
   auto r = kme({"formats"});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* line : {"kme  .kme  Original KME (read and write)", "kmotion  .kmotion  KME native (read and write)",
-                           "csv  .csv  CSV (read and write)", "pos  .pos  rUNSWift pos (read only)", "loses:  nothing"})
+                           "csv  .csv  CSV (read and write)", "pos  .pos  rUNSWift pos (read only)",
+                           "webots  .motion  Webots motion (read and write)", "loses:  nothing"})
     EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
   auto doc = kme_json({"formats", "--json"});
   ASSERT_TRUE(doc.is_array());
-  ASSERT_EQ(doc.size(), 4u) << doc;
+  ASSERT_EQ(doc.size(), kme::motion_formats().size()) << doc;
+  ASSERT_GE(doc.size(), 5u) << doc;
   EXPECT_EQ(doc[0]["name"], "kme");
   EXPECT_NE(doc[0]["loses"].get<std::string>().find("Bezier handles"), std::string::npos) << doc;
   EXPECT_EQ(doc[3]["write"], false);

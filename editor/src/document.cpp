@@ -154,13 +154,24 @@ QString Document::save() {
   return saveAs(filePath_);
 }
 
+namespace {
+// one line of a writer's loss report, for Messages
+QString lossLine(const QString& path, kme::MotionFormat format, const std::string& lost) {
+  return QStringLiteral("%1 (%2) does not hold %3")
+      .arg(QFileInfo(path).fileName(), QString::fromStdString(kme::format_info(format).title), QString::fromStdString(lost));
+}
+}  // namespace
+
 QString Document::saveAs(const QString& path) {
   auto format = kme::format_from_path(path.toStdString());
-  if (!format) return QStringLiteral("%1: unknown file type (use .kmotion, .kme or .csv)").arg(path);
+  if (!format)
+    return QStringLiteral("%1: unknown file type (use %2)").arg(path, QString::fromStdString(kme::motion_file_types(true)));
   kme::Diagnostics warnings;
-  auto error = kme::write_motion_file(path.toStdString(), motion_, &robot_, *format, &warnings);
+  std::vector<std::string> losses;
+  auto error = kme::write_motion_file(path.toStdString(), motion_, &robot_, *format, &warnings, &losses);
   if (!error.empty()) return QString::fromStdString(error);
   for (const auto& w : warnings.all()) emit message(QString::fromStdString(w.to_string()), false);
+  for (const auto& lost : losses) emit message(lossLine(path, *format, lost), false);
   filePath_ = QFileInfo(path).absoluteFilePath();
   fileFormat_ = format;
   saved_ = motion_;
@@ -190,8 +201,12 @@ QString Document::exportTo(const QString& path, const ExportOptions& options, QS
   auto m = exportedMotion(options, &error);
   if (!error.isEmpty()) return error;
   kme::Diagnostics w;
-  auto e = kme::write_motion_file(path.toStdString(), m, &robot_, *format, &w);
-  if (warnings) *warnings = diagnosticLines(w);
+  std::vector<std::string> losses;
+  auto e = kme::write_motion_file(path.toStdString(), m, &robot_, *format, &w, &losses);
+  if (warnings) {
+    *warnings = diagnosticLines(w);
+    for (const auto& lost : losses) warnings->append(lossLine(path, *format, lost));
+  }
   return QString::fromStdString(e);
 }
 

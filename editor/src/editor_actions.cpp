@@ -1,5 +1,7 @@
 #include "editor_actions.hpp"
 
+#include "kme/formats/motion_file.hpp"
+
 #include <QAction>
 #include <QKeySequence>
 
@@ -23,7 +25,7 @@ QAction* make(QObject* parent, const char* name, const QString& text, const QLis
 EditorActions createEditorActions(QObject* p) {
   EditorActions a;
   a.newFile = make(p, "New", QStringLiteral("&New"), {QKeySequence::New}, {});
-  a.open = make(p, "Open", QStringLiteral("&Open…"), {QKeySequence::Open}, QStringLiteral("Open a .kmotion, original .kme or .csv motion"));
+  a.open = make(p, "Open", QStringLiteral("&Open…"), {QKeySequence::Open}, QStringLiteral("Open a motion: %1").arg(QString::fromStdString(kme::motion_file_types())));
   a.save = make(p, "Save", QStringLiteral("&Save"), {QKeySequence::Save}, {});
   a.saveAs = make(p, "SaveAs", QStringLiteral("Save &As…"), {QKeySequence(QStringLiteral("Ctrl+Shift+S"))}, {});
   a.exportKme = make(p, "ExportKme", QStringLiteral("Export as original &KME (.kme)…"), {},

@@ -16,9 +16,13 @@ namespace kme::editor {
 
 namespace {
 // the file dialogs' filters, from libkme's one list of formats: `first` leads, then the others
+QString patternsOf(const kme::MotionFormatInfo& f) {
+  QStringList patterns;
+  for (const auto& p : kme::motion_file_patterns(f.format)) patterns.append(QString::fromStdString(p));
+  return patterns.join(QLatin1Char(' '));
+}
 QString filterOf(const kme::MotionFormatInfo& f) {
-  return QStringLiteral("%1 (*%2)").arg(QString::fromUtf8(f.title.data(), static_cast<int>(f.title.size())),
-                                        QString::fromUtf8(f.extension.data(), static_cast<int>(f.extension.size())));
+  return QStringLiteral("%1 (%2)").arg(QString::fromStdString(f.title), patternsOf(f));
 }
 QString filters(kme::MotionFormat first, bool writable_only) {
   QStringList out;
@@ -30,7 +34,7 @@ QString filters(kme::MotionFormat first, bool writable_only) {
 QString openFilter() {
   QStringList all;
   for (const auto& f : kme::motion_formats())
-    all.append(QStringLiteral("*") + QString::fromUtf8(f.extension.data(), static_cast<int>(f.extension.size())));
+    all.append(patternsOf(f));
   return QStringLiteral("Motions (%1);;%2;;All files (*)").arg(all.join(QLatin1Char(' ')), filters(kme::MotionFormat::native, false));
 }
 const QString motionFilter = openFilter();

@@ -7,6 +7,7 @@
 #include <QTimer>
 
 #include "document.hpp"
+#include "kme/formats/motion_file.hpp"
 #include "file_actions.hpp"
 #include "kme/client/client.hpp"
 #include "main_window.hpp"
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription(QStringLiteral("KME motion editor: design robot motions as timed pose sequences"));
   parser.addHelpOption();
   parser.addVersionOption();
-  parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("motion to open (.kmotion, original .kme, .csv)"));
+  parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("motion to open (%1)").arg(QString::fromStdString(kme::motion_file_types())));
   QCommandLineOption robot(QStringLiteral("robot"), QStringLiteral("robot description: a bundled name (nao-rc) or a file"),
                            QStringLiteral("R"));
   QCommandLineOption connectTo(QStringLiteral("connect"), QStringLiteral("connect to a kme-server at start"),

@@ -172,10 +172,10 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(CsvFormat, HeaderAndCumulativeTimes) {
   auto rc = bundled("nao-rc");
   auto m = partial_motion(rc);
-  auto text = write_motion_text(m, &rc, MotionFormat::csv).text;
+  auto text = write_motion_text(m, &rc, MotionFormat("csv")).text;
   EXPECT_EQ(text.rfind("time,HeadYaw,HeadPitch,LShoulderPitch,", 0), 0u);
   EXPECT_THAT(text, HasSubstr("\n0.751,,,1.2345678901234567,"));  // 0.75 + 0.001, unset cells empty
-  auto back = read_motion_text(text, MotionFormat::csv, "m.csv", &rc);
+  auto back = read_motion_text(text, MotionFormat("csv"), "m.csv", &rc);
   ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
   ASSERT_EQ(back.motion->poses.size(), 2u);
   EXPECT_NEAR(back.motion->poses[1].time, 0.001, 1e-12);
@@ -184,7 +184,7 @@ TEST(CsvFormat, HeaderAndCumulativeTimes) {
 }
 
 TEST(CsvFormat, SpreadsheetFilesWithBomAndQuotes) {
-  auto r = read_motion_text("\xEF\xBB\xBF\"time\",\"HeadYaw\",HeadPitch\r\n\"0.5\", \"0.25\" ,\"-1\"\r\n", MotionFormat::csv, "m.csv", nullptr);
+  auto r = read_motion_text("\xEF\xBB\xBF\"time\",\"HeadYaw\",HeadPitch\r\n\"0.5\", \"0.25\" ,\"-1\"\r\n", MotionFormat("csv"), "m.csv", nullptr);
   ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
   EXPECT_FALSE(r.diagnostics.has_errors()) << r.diagnostics.to_string();
   EXPECT_EQ(r.motion->robot, "nao-rc");
@@ -192,31 +192,31 @@ TEST(CsvFormat, SpreadsheetFilesWithBomAndQuotes) {
   EXPECT_EQ(r.motion->poses[0].time, 0.5);
   EXPECT_EQ(r.motion->poses[0].values[0], 0.25);
   EXPECT_EQ(r.motion->poses[0].values[1], -1.0);
-  auto comma = read_motion_text("time,HeadYaw\n1,\"0,5\"\n", MotionFormat::csv, "m.csv", nullptr);
+  auto comma = read_motion_text("time,HeadYaw\n1,\"0,5\"\n", MotionFormat("csv"), "m.csv", nullptr);
   EXPECT_THAT(comma.diagnostics.to_string(), HasSubstr("m.csv:2: error: column 2 (HeadYaw): '0,5' is not a number"));
-  auto unknown = read_motion_text("time,Tail\n1,0\n", MotionFormat::csv, "m.csv", nullptr);
+  auto unknown = read_motion_text("time,Tail\n1,0\n", MotionFormat("csv"), "m.csv", nullptr);
   EXPECT_THAT(unknown.diagnostics.to_string(), HasSubstr("no bundled robot has all of these joints"));
 }
 
 TEST(CsvFormat, ChoosesTheRobotByJointNames) {
-  auto r = read_motion_text("time,HeadYaw,LHand\n1,0.1,0.5\n", MotionFormat::csv, "m.csv", nullptr);
+  auto r = read_motion_text("time,HeadYaw,LHand\n1,0.1,0.5\n", MotionFormat("csv"), "m.csv", nullptr);
   ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
   EXPECT_EQ(r.motion->robot, "nao-academics");  // the first bundled robot with an LHand
   EXPECT_EQ(r.robot_note, "robot nao-academics chosen by its joint names (the file has 2 of its 26 joints)");
-  auto rc = read_motion_text("time,HeadYaw\n1,0.1\n", MotionFormat::csv, "m.csv", nullptr);
+  auto rc = read_motion_text("time,HeadYaw\n1,0.1\n", MotionFormat("csv"), "m.csv", nullptr);
   EXPECT_EQ(rc.motion->robot, "nao-rc");  // the paper's robot wins ties
 }
 
 TEST(CsvFormat, BadRowsAreReportedAndSkipped) {
   auto rc = bundled("nao-rc");
-  auto r = read_motion_text("time,HeadYaw\n1,0.1\n0.5,0.2\n2,x\n3,0.3,9\n4,0.4\n", MotionFormat::csv, "m.csv", &rc);
+  auto r = read_motion_text("time,HeadYaw\n1,0.1\n0.5,0.2\n2,x\n3,0.3,9\n4,0.4\n", MotionFormat("csv"), "m.csv", &rc);
   ASSERT_TRUE(r.motion);
   EXPECT_EQ(r.motion->poses.size(), 2u);
   auto all = r.diagnostics.to_string();
   EXPECT_THAT(all, HasSubstr("m.csv:3: error: time '0.5' is not a number >= the previous row's (1); skipped"));
   EXPECT_THAT(all, HasSubstr("m.csv:4: error: column 2 (HeadYaw): 'x' is not a number; skipped"));
   EXPECT_THAT(all, HasSubstr("m.csv:5: error: has 3 cells, the header has 2; skipped"));
-  auto no_header = read_motion_text("0,1,2\n", MotionFormat::csv, "m.csv", &rc);
+  auto no_header = read_motion_text("0,1,2\n", MotionFormat("csv"), "m.csv", &rc);
   EXPECT_THAT(no_header.diagnostics.first_error(), HasSubstr("m.csv:1: error: the first column must be 'time'"));
 }
 
@@ -285,33 +285,33 @@ TEST(RunswiftPos, ReadsPosesAsRunswiftDoesAndSaysWhatItCannotKeep) {
   EXPECT_DOUBLE_EQ(*q.values[static_cast<std::size_t>(rc.index_of("RHipYawPitch"))], *q.values[static_cast<std::size_t>(rc.index_of("LHipYawPitch"))]);
   EXPECT_THAT(r.diagnostics.to_string(), HasSubstr("robot nao-rc has no LWristYaw, RWristYaw, LHand, RHand: those columns are not kept"));
   // KME does not write it (yet), and says what it writes
-  auto w = write_motion_text(*r.motion, &rc, MotionFormat::runswift_pos);
+  auto w = write_motion_text(*r.motion, &rc, MotionFormat("pos"));
   ASSERT_TRUE(w.diagnostics.has_errors());
-  EXPECT_THAT(w.diagnostics.first_error(), HasSubstr("KME reads rUNSWift pos files but does not write them yet; write .kme, .kmotion or .csv"));
+  EXPECT_THAT(w.diagnostics.first_error(), HasSubstr("KME reads rUNSWift pos files but does not write them; write .kme, .kmotion, .csv or .motion"));
 }
 
 TEST(MotionFiles, OneListOfFormatsForEveryMessage) {
-  EXPECT_EQ(motion_format_names(), "kme|kmotion|csv|pos");
-  EXPECT_EQ(motion_format_names(true), "kme|kmotion|csv");
-  EXPECT_EQ(motion_file_types(), ".kme, .kmotion, .csv or .pos");
+  EXPECT_EQ(motion_format_names(), "kme|kmotion|csv|pos|webots");
+  EXPECT_EQ(motion_format_names(true), "kme|kmotion|csv|webots");
+  EXPECT_EQ(motion_file_types(), ".kme, .kmotion, .csv, .pos or .motion");
   for (const auto& f : motion_formats()) {
     EXPECT_EQ(format_from_name(f.name), f.format);
-    EXPECT_EQ(format_from_path("a/b" + std::string(f.extension)), f.format);
+    for (const auto& e : f.extensions) EXPECT_EQ(format_from_path("a/b" + e), f.format);
     EXPECT_EQ(to_string(f.format), f.name);
   }
-  EXPECT_EQ(format_from_name("runswift"), MotionFormat::runswift_pos);
+  EXPECT_EQ(format_from_name("runswift"), MotionFormat("pos"));
   EXPECT_EQ(format_from_name(""), std::nullopt);
 }
 
 TEST(MotionFiles, FormatByExtensionAndName) {
   EXPECT_EQ(format_from_path("a/b.KME"), MotionFormat::legacy_kme);
   EXPECT_EQ(format_from_path("x.kmotion"), MotionFormat::native);
-  EXPECT_EQ(format_from_path("x.csv"), MotionFormat::csv);
+  EXPECT_EQ(format_from_path("x.csv"), MotionFormat("csv"));
   EXPECT_FALSE(format_from_path("x.txt"));
   EXPECT_EQ(format_from_name("native"), MotionFormat::native);
   EXPECT_EQ(format_from_name("kme"), MotionFormat::legacy_kme);
   auto r = read_motion_file("x.txt", nullptr);
-  EXPECT_THAT(r.diagnostics.first_error(), HasSubstr("x.txt: error: unknown motion file type (use .kme, .kmotion, .csv or .pos, or name the format)"));
+  EXPECT_THAT(r.diagnostics.first_error(), HasSubstr("x.txt: error: unknown motion file type (use .kme, .kmotion, .csv, .pos or .motion, or name the format)"));
 }
 
 TEST(MotionFiles, AtomicWriteLeavesNoTemporaryAndReportsBadFolders) {
@@ -345,7 +345,7 @@ TEST(GoldenFiles, EditorFileInEveryFormat) {
   auto rc = test::bundled("nao-rc");
   auto motion = *read_motion_file(test::legacy("editor-3-decimals.kme"), &rc).motion;
   EXPECT_EQ(write_motion_text(motion, &rc, MotionFormat::native).text, test::read_text(test::testdata("golden/editor-3-decimals.kmotion")));
-  EXPECT_EQ(write_motion_text(motion, &rc, MotionFormat::csv).text, test::read_text(test::testdata("golden/editor-3-decimals.csv")));
+  EXPECT_EQ(write_motion_text(motion, &rc, MotionFormat("csv")).text, test::read_text(test::testdata("golden/editor-3-decimals.csv")));
   // and each golden file reads back to the same motion
   auto native = read_motion_file(test::testdata("golden/editor-3-decimals.kmotion"), nullptr);
   EXPECT_EQ(*native.motion, motion);

@@ -120,7 +120,7 @@ TEST(HostileCsv, TooManyValuesStopWithAMessage) {
   const std::string commas(robot.size(), ',');
   text.reserve(text.size() + rows * 12);
   for (std::size_t i = 0; i < rows; ++i) text += std::to_string(i) + commas + "\n";
-  auto r = read_motion_text(text, MotionFormat::csv, "t.csv", &robot);
+  auto r = read_motion_text(text, MotionFormat("csv"), "t.csv", &robot);
   EXPECT_THAT(r.diagnostics.to_string(), HasSubstr("joint values"));
   EXPECT_THAT(r.diagnostics.to_string(), HasSubstr("split it"));
   ASSERT_TRUE(r.motion);

@@ -58,7 +58,9 @@ TEST(LegacyKme, TimesUnderAFifthOfASecondPlayAsOneSecondAsTheOriginalDid) {
   EXPECT_THAT(r.diagnostics.to_string(), HasSubstr("4 poses with times under 0.2 s play as 1 s, as the original KME did"));
   EXPECT_THAT(r.diagnostics.to_string(), HasSubstr("zero-times.kme:1:"));
   // literal times when asked
-  auto literal = read_motion_file(test::legacy("zero-times.kme"), nullptr, std::nullopt, {.literal_times = true});
+  MotionReadOptions literal_times;
+  literal_times.literal_times = true;
+  auto literal = read_motion_file(test::legacy("zero-times.kme"), nullptr, std::nullopt, literal_times);
   ASSERT_TRUE(literal.motion);
   for (const auto& p : literal.motion->poses) EXPECT_EQ(p.time, 0.0);
   EXPECT_EQ(literal.diagnostics.warning_count(), 0u);

@@ -52,7 +52,7 @@ std::vector<fs::path> files_in(const fs::path& dir) {
 TEST(FaultDisk, ASaveThatDoesNotFitLeavesTheOldFileWhole) {
   Scratch dir;
   const auto robot = find_robot("nao-rc").robot.value();
-  for (auto format : {MotionFormat::native, MotionFormat::legacy_kme, MotionFormat::csv}) {
+  for (auto format : {MotionFormat::native, MotionFormat::legacy_kme, MotionFormat("csv")}) {
     const auto path = dir.path / ("motion." + std::string(to_string(format)));
     ASSERT_EQ(write_motion_file(path.string(), big_motion(robot, 2), &robot, format), "");
     const auto before = testing::slurp(path);

@@ -188,4 +188,20 @@ WriteResult write_csv(const Motion& motion) {
   return out;
 }
 
+void register_csv(MotionFormatRegistry& registry) {
+  MotionFormatInfo info;
+  info.name = "csv";
+  info.extensions = {".csv"};
+  info.title = "CSV";
+  info.robots = "any robot: joints named in the header";
+  info.loses = "interpolation kinds and Bezier handles, pose names, the comment, goal and start";
+  info.holds.partial_poses = true;  // an empty cell
+  registry.add(std::make_unique<SimpleCodec>(
+      std::move(info),
+      [](std::string_view bytes, const std::string& file, const RobotDescription* robot, const MotionReadOptions&) {
+        return read_csv(bytes, file, robot);
+      },
+      [](const Motion& motion, const RobotDescription*) { return write_csv(motion); }));
+}
+
 }  // namespace kme::detail

@@ -5,6 +5,7 @@
 #include <string_view>
 #include <vector>
 
+#include "kme/formats/format_registry.hpp"
 #include "kme/formats/motion_file.hpp"
 
 namespace kme::detail {
@@ -27,6 +28,44 @@ class LineCursor {
 };
 // true if the bytes look like text (no NUL or other control bytes except tab)
 bool is_text(std::string_view line);
+
+// each format's registration (registry.cpp calls them, in the order kme formats lists them)
+void register_native(MotionFormatRegistry& registry);
+void register_legacy_kme(MotionFormatRegistry& registry);
+void register_csv(MotionFormatRegistry& registry);
+void register_runswift_pos(MotionFormatRegistry& registry);
+void register_webots_motion(MotionFormatRegistry& registry);
+
+// what of a motion a format that holds `holds` loses (the general part of every loss report)
+std::vector<std::string> losses_of(const Motion& motion, const FormatHolds& holds);
+// an original-format file's times under 0.2 s become 1 s, said once (MotionReadOptions::literal_times)
+void apply_original_timing(MotionReadResult& read, const std::string& file);
+
+// a codec made of a fixed information block and two functions (most formats are)
+class SimpleCodec : public MotionFormatCodec {
+ public:
+  using Reader = MotionReadResult (*)(std::string_view, const std::string&, const RobotDescription*,
+                                      const MotionReadOptions&);
+  using Writer = WriteResult (*)(const Motion&, const RobotDescription*);
+  SimpleCodec(MotionFormatInfo info, Reader reader, Writer writer = nullptr)
+      : info_(std::move(info)), reader_(reader), writer_(writer) {
+    info_.format = MotionFormat(info_.name);
+    info_.writes = writer_ != nullptr;
+  }
+  const MotionFormatInfo& info() const override { return info_; }
+  MotionReadResult read(std::string_view bytes, const std::string& file, const RobotDescription* robot,
+                        const MotionReadOptions& options) const override {
+    return reader_(bytes, file, robot, options);
+  }
+  WriteResult write(const Motion& motion, const RobotDescription* robot) const override {
+    return writer_ ? writer_(motion, robot) : MotionFormatCodec::write(motion, robot);
+  }
+
+ private:
+  MotionFormatInfo info_;
+  Reader reader_;
+  Writer writer_;
+};
 
 MotionReadResult read_legacy_kme(std::string_view text, const std::string& file, const RobotDescription* robot);
 WriteResult write_legacy_kme(const Motion& motion, const RobotDescription& robot);

@@ -241,4 +241,30 @@ WriteResult write_legacy_kme(const Motion& motion, const RobotDescription& robot
   return out;
 }
 
+void register_legacy_kme(MotionFormatRegistry& registry) {
+  MotionFormatInfo info;
+  info.name = "kme";
+  info.aliases = {"original", "legacy"};
+  info.extensions = {".kme"};
+  info.title = "Original KME";
+  info.robots = "any robot: values in its description's joint order, the robot known by their count";
+  info.loses =
+      "interpolation kinds other than linear (resampled into linear steps of at least 200 ms), Bezier handles, "
+      "unset joints (filled in), pose names, the comment, goal and start; times under 0.2 s play as 1 s";
+  info.holds.resamples_kinds = true;
+  registry.add(std::make_unique<SimpleCodec>(
+      std::move(info),
+      [](std::string_view bytes, const std::string& file, const RobotDescription* robot, const MotionReadOptions& options) {
+        MotionReadResult read = read_legacy_kme(bytes, file, robot);
+        if (!options.literal_times) apply_original_timing(read, file);
+        return read;
+      },
+      [](const Motion& motion, const RobotDescription* robot) {
+        if (robot) return write_legacy_kme(motion, *robot);
+        WriteResult r;
+        r.diagnostics.error("", 0, "writing a .kme file needs the robot description (its joint order)");
+        return r;
+      }));
+}
+
 }  // namespace kme::detail

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "formats_internal.hpp"
+#include "kme/formats/format_registry.hpp"
 #include "kme/executor.hpp"
 #include "kme/numbers.hpp"
 
@@ -15,57 +16,56 @@ namespace kme {
 namespace fs = std::filesystem;
 
 const std::vector<MotionFormatInfo>& motion_formats() {
-  static const std::vector<MotionFormatInfo> formats = {
-      {MotionFormat::legacy_kme, "kme", "original", "legacy", ".kme", "Original KME", true,
-       "any robot: values in its description's joint order, the robot known by their count",
-       "interpolation kinds other than linear (resampled into linear steps of at least 200 ms), Bezier handles, "
-       "unset joints (filled in), pose names, the comment, goal and start; times under 0.2 s play as 1 s"},
-      {MotionFormat::native, "kmotion", "native", "", ".kmotion", "KME native", true,
-       "any robot: it names the robot and its joints", ""},
-      {MotionFormat::csv, "csv", "", "", ".csv", "CSV", true, "any robot: joints named in the header",
-       "interpolation kinds and Bezier handles, pose names, the comment, goal and start"},
-      {MotionFormat::runswift_pos, "pos", "runswift", "", ".pos", "rUNSWift pos", false,
-       "Nao V6 (nao-v6; nao-rc reads it too)", "read only; its stiffness lines are not kept"},
-  };
+  static const std::vector<MotionFormatInfo> formats = [] {
+    std::vector<MotionFormatInfo> out;
+    for (const auto& codec : motion_format_registry().all()) {
+      out.push_back(codec->info());
+      out.back().format = MotionFormat(codec->info().name);  // views the codec's own name, which lives on
+    }
+    return out;
+  }();
   return formats;
 }
 
 const MotionFormatInfo& format_info(MotionFormat format) {
-  for (const auto& f : motion_formats())
-    if (f.format == format) return f;
-  return motion_formats().front();
+  static const MotionFormatInfo none;
+  const MotionFormatCodec* codec = motion_format_registry().find(format);
+  return codec ? codec->info() : none;
 }
 
 std::string motion_format_names(bool writable_only) {
   std::string out;
   for (const auto& f : motion_formats())
-    if (f.writes || !writable_only) out += (out.empty() ? "" : "|") + std::string(f.name);
+    if (f.writes || !writable_only) out += (out.empty() ? "" : "|") + f.name;
   return out;
 }
 
 std::string motion_file_types(bool writable_only) {
   std::vector<std::string_view> ext;
   for (const auto& f : motion_formats())
-    if (f.writes || !writable_only) ext.push_back(f.extension);
+    if (f.writes || !writable_only)
+      for (const auto& e : f.extensions) ext.push_back(e);
   std::string out;
   for (std::size_t i = 0; i < ext.size(); ++i)
     out += (i == 0 ? "" : i + 1 == ext.size() ? " or " : ", ") + std::string(ext[i]);
   return out;
 }
 
-std::string_view to_string(MotionFormat format) { return format_info(format).name; }
+std::vector<std::string> motion_file_patterns(MotionFormat format) {
+  std::vector<std::string> out;
+  for (const auto& e : format_info(format).extensions) out.push_back("*" + e);
+  return out;
+}
+
+std::string_view to_string(MotionFormat format) { return format.name(); }
 
 std::optional<MotionFormat> format_from_path(std::string_view path) {
-  auto ext = fs::path(path).extension().string();
-  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  for (const auto& f : motion_formats())
-    if (ext == f.extension) return f.format;
+  if (const MotionFormatCodec* codec = motion_format_registry().for_path(path)) return MotionFormat(codec->info().name);
   return std::nullopt;
 }
 
 std::optional<MotionFormat> format_from_name(std::string_view name) {
-  for (const auto& f : motion_formats())
-    if (!name.empty() && (name == f.name || name == f.alias1 || name == f.alias2)) return f.format;
+  if (const MotionFormatCodec* codec = motion_format_registry().find(name)) return MotionFormat(codec->info().name);
   return std::nullopt;
 }
 
@@ -85,8 +85,10 @@ void warn_of_long_times(MotionReadResult& read, const std::string& file) {
   }
 }
 
+}  // namespace
+
 // an original-format file plays as the original server played it: times under 0.2 s as 1 s
-void apply_original_timing(MotionReadResult& read, const std::string& file) {
+void detail::apply_original_timing(MotionReadResult& read, const std::string& file) {
   if (!read.motion) return;
   std::size_t count = 0;
   int first_line = 0;
@@ -105,20 +107,18 @@ void apply_original_timing(MotionReadResult& read, const std::string& file) {
   read.diagnostics.warn(file, first_line, what, "original timing", what);
 }
 
-}  // namespace
-
 double original_transition_time(double seconds) { return exec::kme_text::original_time(seconds); }
 
 MotionReadResult read_motion_text(std::string_view text, MotionFormat format, const std::string& file,
                                   const RobotDescription* robot, const MotionReadOptions& options) {
-  MotionReadResult read;
-  switch (format) {
-    case MotionFormat::legacy_kme: read = detail::read_legacy_kme(text, file, robot); break;
-    case MotionFormat::native: read = detail::read_native(text, file, robot); break;
-    case MotionFormat::csv: read = detail::read_csv(text, file, robot); break;
-    case MotionFormat::runswift_pos: read = detail::read_runswift_pos(text, file, robot); break;
+  const MotionFormatCodec* codec = motion_format_registry().find(format);
+  if (!codec) {
+    MotionReadResult unknown;
+    unknown.diagnostics.error(file, 0, "unknown motion format '" + std::string(format.name()) + "' (use " +
+                                           motion_format_names() + "; kme formats lists them)");
+    return unknown;
   }
-  if (format == MotionFormat::legacy_kme && !options.literal_times) apply_original_timing(read, file);
+  MotionReadResult read = codec->read(text, file, robot, options);
   warn_of_long_times(read, file);
   return read;
 }
@@ -176,9 +176,9 @@ MotionReadResult read_motion_for_robot(const std::string& path, const RobotDescr
   const auto read_for = [&](const RobotDescription* robot) {
     return read_motion_text(bytes.text, *format, path, robot, options);
   };
-  // 2. the robot a native file names
+  // 2. the robot a file names (a native file, a rUNSWift .pos for the Nao V6 ...)
   std::optional<MotionReadResult> own;
-  if (*format == MotionFormat::native) {
+  if (format_info(*format).names_robot) {
     own = read_for(nullptr);
     if (own->choice == RobotChoice::named_by_file && ok(*own)) return std::move(*own);
   }
@@ -255,7 +255,11 @@ WriteResult write_motion_text_unchecked(const Motion& motion, const RobotDescrip
 
 WriteResult write_motion_text(const Motion& motion, const RobotDescription* robot, MotionFormat format) {
   auto checked = check_before_writing(motion, robot);
-  if (checked.has_errors()) return {{}, checked};
+  if (checked.has_errors()) {
+    WriteResult refused;
+    refused.diagnostics = std::move(checked);
+    return refused;
+  }
   auto written = write_motion_text_unchecked(motion, robot, format);
   checked.append(written.diagnostics);
   written.diagnostics = std::move(checked);
@@ -264,29 +268,63 @@ WriteResult write_motion_text(const Motion& motion, const RobotDescription* robo
 
 namespace {
 WriteResult write_motion_text_unchecked(const Motion& motion, const RobotDescription* robot, MotionFormat format) {
-  switch (format) {
-    case MotionFormat::legacy_kme:
-      if (!robot) {
-        WriteResult r;
-        r.diagnostics.error("", 0, "writing a .kme file needs the robot description (its joint order)");
-        return r;
-      }
-      return detail::write_legacy_kme(motion, *robot);
-    case MotionFormat::native: return detail::write_native(motion);
-    case MotionFormat::csv: return detail::write_csv(motion);
-    case MotionFormat::runswift_pos: break;
+  if (const MotionFormatCodec* codec = motion_format_registry().find(format)) {
+    WriteResult written = codec->write(motion, robot);
+    if (!written.diagnostics.has_errors()) {
+      auto general = detail::losses_of(motion, codec->info().holds);
+      general.insert(general.end(), written.losses.begin(), written.losses.end());
+      written.losses = std::move(general);
+    }
+    return written;
   }
   WriteResult r;
-  r.diagnostics.error("", 0, std::string("KME reads ") + std::string(format_info(format).title) +
-                                 " files but does not write them yet; write " + motion_file_types(true));
+  r.diagnostics.error("", 0, "unknown motion format '" + std::string(format.name()) + "' (write " +
+                                 motion_file_types(true) + "; kme formats lists them)");
   return r;
 }
 }  // namespace
 
+WriteResult MotionFormatCodec::write(const Motion& /*motion*/, const RobotDescription* /*robot*/) const {
+  WriteResult r;
+  r.diagnostics.error("", 0, "KME reads " + info().title + " files but does not write them; write " +
+                                 motion_file_types(true));
+  return r;
+}
+
+std::vector<std::string> detail::losses_of(const Motion& motion, const FormatHolds& holds) {
+  std::vector<std::string> out;
+  std::size_t named = 0, partial = 0, handled = 0, other_kind = 0;
+  for (std::size_t p = 0; p < motion.poses.size(); ++p) {
+    const Pose& pose = motion.poses[p];
+    // (a reader of a format without names calls its poses "pose N": nothing to lose)
+    named += pose.name.empty() || pose.name == "pose " + std::to_string(p + 1) ? 0 : 1;
+    partial += pose.complete() ? 0 : 1;
+    handled += pose.has_handles() ? 1 : 0;
+    other_kind += std::find(holds.kinds.begin(), holds.kinds.end(), pose.interpolation) == holds.kinds.end() ? 1 : 0;
+  }
+  const auto poses = [](std::size_t n) { return std::to_string(n) + (n == 1 ? " pose" : " poses"); };
+  if (!holds.pose_names && named > 0) out.push_back("the names of " + poses(named));
+  if (!holds.comment && !motion.comment.empty()) out.push_back("the comment");
+  if (!holds.goal_and_start && (!motion.goal.empty() || !motion.start.empty()))
+    out.push_back("the goal and start (" + (motion.goal.empty() ? "-" : motion.goal) + ", " +
+                  (motion.start.empty() ? "-" : motion.start) + ")");
+  if (!holds.partial_poses && partial > 0)
+    out.push_back("unset joints in " + poses(partial) + " (written as the values they hold)");
+  if (!holds.handles && handled > 0) out.push_back("the Bezier handles of " + poses(handled));
+  if (other_kind > 0) {
+    std::string kinds;
+    for (Interpolation k : holds.kinds) kinds += (kinds.empty() ? "" : ", ") + std::string(to_string(k));
+    out.push_back("the interpolation of " + poses(other_kind) +
+                  (holds.resamples_kinds ? " (resampled into " + kinds + " steps)" : " (they play as linear)"));
+  }
+  return out;
+}
+
 std::string write_motion_file(const std::string& path, const Motion& motion, const RobotDescription* robot,
-                              MotionFormat format, Diagnostics* warnings) {
+                              MotionFormat format, Diagnostics* warnings, std::vector<std::string>* losses) {
   auto written = write_motion_text(motion, robot, format);
   if (warnings) warnings->append(written.diagnostics);
+  if (losses) *losses = written.losses;
   if (written.diagnostics.has_errors()) {
     for (const auto& d : written.diagnostics.all())
       if (d.severity == Severity::error) return path + ": " + d.message;

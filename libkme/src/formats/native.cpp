@@ -246,4 +246,21 @@ WriteResult write_native(const Motion& motion) {
   return out;
 }
 
+void register_native(MotionFormatRegistry& registry) {
+  MotionFormatInfo info;
+  info.name = "kmotion";
+  info.aliases = {"native"};
+  info.extensions = {".kmotion"};
+  info.title = "KME native";
+  info.names_robot = true;
+  info.robots = "any robot: it names the robot and its joints";
+  info.holds = {true, true, true, true, true, {all_interpolations, all_interpolations + std::size(all_interpolations)}};
+  registry.add(std::make_unique<SimpleCodec>(
+      std::move(info),
+      [](std::string_view bytes, const std::string& file, const RobotDescription* robot, const MotionReadOptions&) {
+        return read_native(bytes, file, robot);
+      },
+      [](const Motion& motion, const RobotDescription*) { return write_native(motion); }));
+}
+
 }  // namespace kme::detail

@@ -176,4 +176,17 @@ MotionReadResult read_runswift_pos(std::string_view text, const std::string& fil
   return result;
 }
 
+void register_runswift_pos(MotionFormatRegistry& registry) {
+  MotionFormatInfo info;
+  info.name = "pos";
+  info.aliases = {"runswift"};
+  info.extensions = {".pos"};
+  info.title = "rUNSWift pos";
+  info.robots = "Nao V6 (nao-v6; nao-rc reads it too)";
+  info.loses = "read only; its stiffness lines are not kept";
+  registry.add(std::make_unique<SimpleCodec>(
+      std::move(info), [](std::string_view bytes, const std::string& file, const RobotDescription* robot,
+                          const MotionReadOptions&) { return read_runswift_pos(bytes, file, robot); }));
+}
+
 }  // namespace kme::detail

@@ -1,11 +1,9 @@
 // Reading and writing motion files in every format KME knows.
 //
-//   .kme      the original KME format: play%v1%...%vN%t per line (legacy_kme.cpp)
-//   .kmotion  KME's native, self-describing JSON format (native.cpp)
-//   .csv      time,<joint names...> with cumulative times (csv.cpp)
-//   .pos      rUNSWift's Nao V6 poses, read only (runswift_pos.cpp)
-// docs/formats.md describes them. motion_formats() is the one list of them: names, extensions,
-// titles and what KME writes, for every command line option, message and file dialog.
+// The formats are in the registry (kme/formats/format_registry.hpp), one reader/writer per file
+// under libkme/src/formats/; `kme formats` and docs/formats.md list them. motion_formats() is
+// what every command line option, message and file dialog asks: names, extensions, titles, what
+// KME writes and what each cannot hold.
 #pragma once
 
 #include <optional>
@@ -19,30 +17,64 @@
 
 namespace kme {
 
-enum class MotionFormat { legacy_kme, native, csv, runswift_pos };
+// a motion format, known by its registered name ("kme", "kmotion", "webots" ...); the registry
+// has its reader and writer
+class MotionFormat {
+ public:
+  constexpr MotionFormat() = default;
+  constexpr explicit MotionFormat(std::string_view name) : name_(name) {}
+  constexpr std::string_view name() const { return name_; }
+  friend constexpr bool operator==(MotionFormat a, MotionFormat b) { return a.name_ == b.name_; }
+  // the two formats KME itself relies on: its own files (autosave, clipboard, bundled motions)
+  // and the original KME's (the original protocol, the original editor's files)
+  static const MotionFormat native;
+  static const MotionFormat legacy_kme;
+
+ private:
+  std::string_view name_;
+};
+inline constexpr MotionFormat MotionFormat::native{"kmotion"};
+inline constexpr MotionFormat MotionFormat::legacy_kme{"kme"};
+
+// what a format can hold of a KME motion; the writer's loss report compares a motion with it
+struct FormatHolds {
+  bool pose_names = false;
+  bool comment = false;
+  bool goal_and_start = false;  // Motion::goal, Motion::start
+  bool partial_poses = false;   // a joint left unset in a pose (else written as the value held)
+  bool handles = false;         // Bezier handles
+  std::vector<Interpolation> kinds{Interpolation::linear};  // the kinds it holds
+  bool resamples_kinds = false;  // the writer resamples other kinds into these (else they play as linear)
+};
 
 struct MotionFormatInfo {
   MotionFormat format;
-  std::string_view name;       // as --from / --to take it, and to_string says it: "kme"
-  std::string_view alias1, alias2;  // other names it is taken by ("" none)
-  std::string_view extension;  // ".kme"
-  std::string_view title;      // for people and file dialogs: "Original KME"
-  bool writes;                 // KME writes it too
-  std::string_view robots;     // the robots it is for (kme formats)
-  std::string_view loses;      // what it cannot hold of a KME motion, "" nothing (kme formats, docs/formats.md)
+  std::string name;                     // as --format takes it, and to_string says it: "kme"
+  std::vector<std::string> aliases;     // other names it is taken by
+  std::vector<std::string> extensions;  // ".kme"; the first is the one KME writes
+  std::string title;                    // for people and file dialogs: "Original KME"
+  bool writes = false;                  // KME writes it too
+  bool names_robot = false;             // its files say which robot they are for
+  bool holds_many = false;              // a file may hold several named motions (--motion picks one)
+  std::string robots;                   // the robots it is for (kme formats)
+  std::string loses;                    // what it cannot hold of a KME motion, "" nothing (kme formats, docs/formats.md)
+  FormatHolds holds;
 };
-// every format, in the order they are offered (the native one first in file dialogs is the caller's choice)
+// every format, in the order the registry has them
 const std::vector<MotionFormatInfo>& motion_formats();
+// the format's information; a format the registry lacks gets an empty one
 const MotionFormatInfo& format_info(MotionFormat format);
 // "kme|kmotion|csv|pos" (writable_only: those KME writes), for option help
 std::string motion_format_names(bool writable_only = false);
 // ".kme, .kmotion, .csv or .pos", for messages and help
 std::string motion_file_types(bool writable_only = false);
+// "*.kme *.kmotion ..." (file dialogs)
+std::vector<std::string> motion_file_patterns(MotionFormat format);
 
 std::string_view to_string(MotionFormat format);
-// by file extension (.kme, .kmotion, .csv, .pos)
+// by file extension (.kme, .kmotion, .csv, .pos ...)
 std::optional<MotionFormat> format_from_path(std::string_view path);
-// by name as --to takes it: kme, kmotion (or native), csv, pos (or runswift)
+// by name or alias as --format takes it: kme, kmotion (or native), csv, pos (or runswift) ...
 std::optional<MotionFormat> format_from_name(std::string_view name);
 
 // how the robot a motion was read for was chosen (read_motion_for_robot says the order)
@@ -54,6 +86,9 @@ struct MotionReadResult {
   Diagnostics diagnostics;                 // errors: parts not read; warnings: oddities
   std::string robot_note;                  // how the robot was chosen, e.g. "22 values per pose"
   RobotChoice choice = RobotChoice::none;
+  // a file holding several motions (MotionFormatInfo::holds_many): the names of all of them, in
+  // file order; `motion` is the one MotionReadOptions::motion named (or the only one)
+  std::vector<std::string> motions_in_file;
 };
 
 struct MotionReadOptions {
@@ -61,6 +96,9 @@ struct MotionReadOptions {
   // original KME server played them: a time under 0.2 s (the original editor's 0) as 1 s, said
   // once per file as a warning (group "original timing"); original_transition_time below
   bool literal_times = false;
+  // a file holding several motions: the one to read, by name (or its number from 1); "" reads the
+  // only one, and is an error naming them all when there are more
+  std::string motion;
 };
 // the original rule for one time: under 0.2 s, 1 s (kme-server's original dialect applies it too)
 double original_transition_time(double seconds);
@@ -91,15 +129,20 @@ MotionReadResult read_motion_for_robot(const std::string& path, const RobotDescr
 struct WriteResult {
   std::string text;
   Diagnostics diagnostics;  // warnings (e.g. partial poses filled in for .kme); an error means no text
+  // the loss report: what of this motion the file does not hold, one line each ("the names of 6
+  // poses"); empty when it holds everything
+  std::vector<std::string> losses;
 };
 // robot may be nullptr for the native format. What no robot plays is an error and nothing is
 // written: a transition time over max_transition_time or not a time, a value that is not a
 // number. A value outside its joint's limits (robot given, with the motion's joints) is written
 // exactly, with a warning (group "write limits JOINT"); clamp_to_limits clamps when asked.
 WriteResult write_motion_text(const Motion& motion, const RobotDescription* robot, MotionFormat format);
-// writes atomically (temporary file, then rename); returns "" or the error
+// writes atomically (temporary file, then rename); returns "" or the error; losses, when given,
+// gets the loss report (WriteResult::losses)
 std::string write_motion_file(const std::string& path, const Motion& motion, const RobotDescription* robot,
-                              MotionFormat format, Diagnostics* warnings = nullptr);
+                              MotionFormat format, Diagnostics* warnings = nullptr,
+                              std::vector<std::string>* losses = nullptr);
 
 // writes text to path beside it, flushed to disk, then renamed over it: a crash never leaves half
 // a file, and a failure leaves the old one; "" or the error ("<path>: ...")
