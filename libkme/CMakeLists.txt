@@ -27,6 +27,9 @@ add_library(kme_core STATIC
   src/formats/csv.cpp
   src/formats/runswift_pos.cpp
   src/formats/webots_motion.cpp
+  src/formats/choregraphe.cpp
+  src/formats/bhuman_mof.cpp
+  src/formats/robotis_action.cpp
 )
 add_library(kme::core ALIAS kme_core)
 target_include_directories(kme_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -35,6 +35,9 @@ void register_legacy_kme(MotionFormatRegistry& registry);
 void register_csv(MotionFormatRegistry& registry);
 void register_runswift_pos(MotionFormatRegistry& registry);
 void register_webots_motion(MotionFormatRegistry& registry);
+void register_choregraphe(MotionFormatRegistry& registry);  // may register several (Python export, timeline)
+void register_bhuman_mof(MotionFormatRegistry& registry);
+void register_robotis_action(MotionFormatRegistry& registry);
 
 // what of a motion a format that holds `holds` loses (the general part of every loss report)
 std::vector<std::string> losses_of(const Motion& motion, const FormatHolds& holds);

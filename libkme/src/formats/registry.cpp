@@ -55,6 +55,9 @@ const MotionFormatRegistry& motion_format_registry() {
     detail::register_csv(r);
     detail::register_runswift_pos(r);
     detail::register_webots_motion(r);
+    detail::register_choregraphe(r);
+    detail::register_bhuman_mof(r);
+    detail::register_robotis_action(r);
     return r;
   }();
   return registry;
