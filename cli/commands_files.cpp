@@ -73,6 +73,7 @@ int run_info(const InfoOptions& o) {
                           {"joints", motion.joints.size()},
                           {"poses", motion.poses.size()},
                           {"duration", motion.duration()},
+                          {"motions_in_file", loaded.read.motions_in_file},
                           {"warnings", warnings},
                           {"errors", to_json(read, true)}};
     std::cout << doc.dump(2) << "\n";
@@ -80,6 +81,10 @@ int run_info(const InfoOptions& o) {
     std::cout << "file:      " << o.file << " (" << to_string(loaded.format) << ")\n"
               << "robot:     " << (robot_name.empty() ? "unknown" : robot_name)
               << (loaded.robot_note.empty() ? "" : " (" + loaded.robot_note + ")") << "\n"
+              << (loaded.read.motions_in_file.size() > 1
+                      ? "motion:    " + (read_options().motion.empty() ? std::string("?") : read_options().motion) +
+                            " (the file holds " + std::to_string(loaded.read.motions_in_file.size()) + ")\n"
+                      : std::string())
               << "joints:    " << motion.joints.size() << "\n"
               << "poses:     " << motion.poses.size() << "\n"
               << "duration:  " << human_number(motion.duration()) << " s\n";

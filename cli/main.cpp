@@ -47,6 +47,10 @@ int main(int argc, char** argv) {
   app.add_flag("--literal-times", read_options().literal_times,
                "original-format (.kme) files: play transition times as written, not as the original KME server "
                "did (under 0.2 s as 1 s)");
+  app.add_option("--motion", read_options().motion,
+                 "a file holding several motions (a ROBOTIS action file's pages ...): the one to read, by name or "
+                 "number ('kme info FILE' lists them)")
+      ->option_text("NAME|N");
   app.footer(
       "Motion formats: " + kme::motion_file_types() + " ('kme formats' says what each holds).\n"
       "Run 'kme COMMAND --help' for a command's options.\n"

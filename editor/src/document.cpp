@@ -111,7 +111,7 @@ void Document::resetMotion(kme::Motion motion, const QString& path, bool clean) 
 
 void Document::newMotion() { resetMotion({}, {}, true); }
 
-LoadReport Document::open(const QString& path) {
+LoadReport Document::open(const QString& path, const QString& motion) {
   LoadReport r;
   const std::string file = path.toStdString();
   auto format = kme::format_from_path(file);
@@ -121,8 +121,11 @@ LoadReport Document::open(const QString& path) {
     return r;
   }
   // libkme's one rule for the robot of a file, with the editor's robot as the robot in use
-  kme::MotionReadResult read = kme::read_motion_for_robot(file, nullptr, &robot_, format);
+  kme::MotionReadOptions options;
+  options.motion = motion.toStdString();
+  kme::MotionReadResult read = kme::read_motion_for_robot(file, nullptr, &robot_, format, options);
   r.messages = diagnosticLines(read.diagnostics);
+  for (const auto& name : read.motions_in_file) r.motionsInFile << QString::fromStdString(name);
   if (!read.motion || read.diagnostics.has_errors()) {
     r.summary = QStringLiteral("Cannot open %1: %2")
                     .arg(QFileInfo(path).fileName(), QString::fromStdString(read.diagnostics.first_error()));

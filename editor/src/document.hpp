@@ -30,6 +30,7 @@ struct LoadReport {
   QString summary;        // one line for the status bar
   QStringList messages;   // diagnostics, one per line
   bool robotChanged = false;
+  QStringList motionsInFile;  // a file of several motions: their names (open(path, name) picks one)
 };
 
 // how a motion is exported (paper III.D: the motion or its mirror, nominal or scaled times)
@@ -66,7 +67,8 @@ class Document : public QObject {
   QUndoStack* undoStack() const { return undo_; }
 
   void newMotion();
-  LoadReport open(const QString& path);
+  // motion: in a file of several motions, the one to open (name or number); "" the only one
+  LoadReport open(const QString& path, const QString& motion = {});
   // "" or the error; save() needs a path (the caller asks for one when filePath() is empty or
   // the format cannot keep everything)
   QString save();

@@ -58,6 +58,13 @@ FileActions::FileActions(Document* document, QWidget* window) : QObject(window),
                                    QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
     return b == QMessageBox::Save ? Answer::save : b == QMessageBox::Discard ? Answer::discard : Answer::cancel;
   };
+  askMotion = [this](const QString& file, const QStringList& motions) {
+    bool ok = false;
+    auto choice = QInputDialog::getItem(window_, QStringLiteral("Open one motion"),
+                                        QStringLiteral("%1 holds %2 motions. Which one?").arg(file).arg(motions.size()),
+                                        motions, 0, false, &ok);
+    return ok ? choice : QString();
+  };
   askTimeScale = [this](double scale) -> std::optional<double> {
     QStringList items{QStringLiteral("scaled: times × %1 (the playback time scale) written into the file").arg(scale, 0, 'f', 2),
                       QStringLiteral("nominal: the times as designed (× 1)"),
@@ -102,25 +109,45 @@ bool FileActions::openDialog() {
   QString dir = document_->filePath().isEmpty() ? QString() : QFileInfo(document_->filePath()).absolutePath();
   QString path = askPath(QStringLiteral("Open motion"), motionFilter, false, dir);
   if (path.isEmpty()) return false;
-  auto r = document_->open(path);
-  if (r.ok) addRecent(document_->filePath());
-  return report(r);
+  return openAsking(path);
 }
 
 bool FileActions::openPath(const QString& path) {
   if (!maybeSave()) return false;
+  return openAsking(path);
+}
+
+bool FileActions::openAsking(const QString& path) {
   auto r = document_->open(path);
+  if (!r.ok && r.motionsInFile.size() > 1) {
+    const QString chosen = askMotion(QFileInfo(path).fileName(), r.motionsInFile);
+    if (chosen.isEmpty()) return false;
+    r = document_->open(path, chosen);
+  }
   if (r.ok) addRecent(document_->filePath());
   return report(r);
 }
 
+namespace {
+// a file Save cannot write back: a format KME only reads, or one of several motions in a file
+bool cannotSaveInPlace(const QString& path) {
+  const auto format = kme::format_from_path(path.toStdString());
+  return !format || !kme::format_info(*format).writes || kme::format_info(*format).holds_many;
+}
+}  // namespace
+
 bool FileActions::save() {
-  if (document_->filePath().isEmpty()) return saveAs();
+  if (document_->filePath().isEmpty() || cannotSaveInPlace(document_->filePath())) return saveAs();
   return saveTo(document_->filePath());
 }
 
 bool FileActions::saveAs() {
   QString suggestion = document_->filePath().isEmpty() ? QStringLiteral("motion.kmotion") : document_->filePath();
+  // a motion read from a format KME does not write is saved as a .kmotion beside it
+  if (!document_->filePath().isEmpty() && cannotSaveInPlace(suggestion)) {
+    const QFileInfo from(suggestion);
+    suggestion = from.absolutePath() + QLatin1Char('/') + from.completeBaseName() + QStringLiteral(".kmotion");
+  }
   QString path = askPath(QStringLiteral("Save motion as"), saveFilter, true, suggestion);
   if (path.isEmpty()) return false;
   return saveTo(withSuffix(path, QStringLiteral(".kmotion")));

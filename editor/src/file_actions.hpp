@@ -32,12 +32,19 @@ class FileActions final : public QObject {
   // time-scaled export: the factor to bake into the file, nullopt = cancelled
   std::function<std::optional<double>(double playbackScale)> askTimeScale;
   std::function<double()> playbackScale = [] { return 1.0; };
+  // a file holding several motions (a ROBOTIS action file's pages): the one to open, "" = cancelled
+  std::function<QString(const QString& file, const QStringList& motions)> askMotion;
 
   // ---- operations (true: done) ----
   bool maybeSave();  // unsaved changes: save, discard or cancel
   void newFile();
   bool openDialog();
   bool openPath(const QString& path);  // asks about unsaved changes first
+ private:
+  // opens path; a file of several motions asks which one (askMotion) and opens that
+  bool openAsking(const QString& path);
+
+ public:
   bool save();
   bool saveAs();
   bool saveTo(const QString& path);

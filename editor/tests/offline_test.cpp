@@ -506,6 +506,30 @@ class OfflineTest : public QObject {
     QCOMPARE(readFile(dir.filePath(QStringLiteral("kept.kmotion"))).poses.size(), std::size_t(1));
   }
 
+  void aMotionFromAFormatKmeOnlyReadsIsSavedAsAKmotionBesideIt() {
+    QTemporaryDir dir;
+    const QString pos = dir.filePath(QStringLiteral("getup.pos"));
+    {
+      QFile f(pos);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      // rUNSWift: 25 angles in degrees, then ms
+      f.write("! 0 10 90 10 0 0 0 0 0 -25 50 -25 0 0 -25 50 -25 0 90 -10 0 0 0 0 0 800\n"
+              "! 0 0 80 10 0 0 0 0 0 -25 50 -25 0 0 -25 50 -25 0 80 -10 0 0 0 0 0 500\n"
+              "! 0 0 90 10 0 0 0 0 0 -25 50 -25 0 0 -25 50 -25 0 90 -10 0 0 0 0 0 500\n");
+    }
+    auto w = window();
+    QVERIFY(w->files()->openPath(pos));
+    QString suggested;
+    w->files()->askPath = [&](const QString&, const QString&, bool save, const QString& suggestion) {
+      suggested = suggestion;
+      return save ? suggestion : QString();
+    };
+    QVERIFY(w->files()->save());  // Save, not Save As: it cannot write a .pos, so it asks
+    QCOMPARE(suggested, dir.filePath(QStringLiteral("getup.kmotion")));
+    QVERIFY(QFile::exists(dir.filePath(QStringLiteral("getup.kmotion"))));
+    QCOMPARE(readFile(dir.filePath(QStringLiteral("getup.kmotion"))).poses.size(), std::size_t(3));
+  }
+
   void dropAFileToOpenIt() {
     auto w = window();
     QMimeData mime;
