@@ -327,7 +327,8 @@ SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const S
     }
     r.cycles = cycle;
     r.simulated = t;
-    if (o.stop_at_fall && r.fell && t >= r.fall_time + 0.5) break;
+    // (a stand-up that falls back may still get up: only the end decides it)
+    if (o.stop_at_fall && r.fell && r.goal != SimGoal::stand_up && t >= r.fall_time + 0.5) break;
     if (ended_at >= 0 && t >= ended_at + o.settle - 1e-9) break;
     if (t >= limit_time) break;
   }
@@ -422,9 +423,13 @@ SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const S
   const bool held = r.ended_upright && r.stood_up_time >= 0 && r.simulated - r.stood_up_time >= hold - 1e-9;
   switch (r.goal) {
     case SimGoal::stand_up:
-      r.goal_met = held && !r.fell;
+      // upright at the end, held: a fall back before it got up for the last time does not undo
+      // that (upright and fallen exclude each other, so no fall lies inside the held stretch)
+      r.goal_met = held;
       if (r.goal_met)
-        r.verdict = r.started_upright ? "stayed up (it started upright)" : "stood up at " + fixed(r.stood_up_time, 2) + " s";
+        r.verdict = r.started_upright && !r.fell ? "stayed up (it started upright)"
+                                                 : "stood up at " + fixed(r.stood_up_time, 2) + " s" +
+                                                       (r.fell ? ", after falling back at " + fixed(r.fall_time, 2) + " s" : "");
       else if (r.fell)
         r.verdict = "did not stand up: it fell at " + fixed(r.fall_time, 2) + " s" + pose_text(r.fall_pose) + "; " + state;
       else if (r.ended_upright)
