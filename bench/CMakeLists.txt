@@ -14,6 +14,16 @@ target_link_libraries(bench_executor PRIVATE kme::executor kme_bench_report)
 add_executable(bench_executor_load bench_executor_load.cpp)
 target_link_libraries(bench_executor_load PRIVATE kme::executor kme_bench_report)
 
+# bench_formats: reading a 100,000-pose motion in each format against the same motion as CSV
+add_executable(bench_formats bench_formats.cpp)
+target_link_libraries(bench_formats PRIVATE kme::core kme_bench_report)
+add_custom_target(bench-formats
+  COMMAND bench_formats --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+  DEPENDS bench_formats
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  COMMENT "running bench_formats, updating docs/benchmarks.md"
+  USES_TERMINAL)
+
 add_custom_target(bench
   COMMAND bench_executor --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
   DEPENDS bench_executor

@@ -23,8 +23,6 @@
 #include <string>
 #include <thread>
 
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace {
@@ -53,40 +51,6 @@ std::size_t write_kmx(const std::string& path, std::size_t bytes) {
     ++poses;
   }
   return poses;
-}
-
-struct Child {
-  double seconds = 0;
-  double peak_mib = 0;
-  bool ok = false;
-};
-
-// runs work() in a child; its time (in the child) and peak RSS
-template <class Work>
-Child in_child(Work work) {
-  int fds[2];
-  if (pipe(fds) != 0) return {};
-  const pid_t pid = fork();
-  if (pid == 0) {
-    ::close(fds[0]);
-    const auto t0 = std::chrono::steady_clock::now();
-    const bool ok = work();
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const char c = ok ? '1' : '0';
-    if (::write(fds[1], &s, sizeof s) != sizeof s || ::write(fds[1], &c, 1) != 1) _exit(3);
-    _exit(0);
-  }
-  ::close(fds[1]);
-  Child r;
-  char c = '0';
-  if (::read(fds[0], &r.seconds, sizeof r.seconds) != sizeof r.seconds || ::read(fds[0], &c, 1) != 1) r.seconds = -1;
-  ::close(fds[0]);
-  int status = 0;
-  rusage usage{};
-  wait4(pid, &status, 0, &usage);
-  r.peak_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB on Linux
-  r.ok = c == '1' && WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  return r;
 }
 
 }  // namespace
@@ -124,13 +88,13 @@ int main(int argc, char** argv) {
   const double size_mib = static_cast<double>(std::filesystem::file_size(path)) / (1024.0 * 1024.0);
 
   // baseline: the bytes into a string; then the executor's load (which includes that)
-  const Child bytes = in_child([&] {
+  const kme::bench::ChildRun bytes = kme::bench::run_in_child([&] {
     std::ifstream in(path, std::ios::binary);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     return !text.empty();
   });
   std::string load_error;
-  const Child load = in_child([&] {
+  const kme::bench::ChildRun load = kme::bench::run_in_child([&] {
     kme::exec::Executor ex(kJoints);
     std::string error;
     const bool ok = ex.load_file("big", path, &error);

@@ -1,7 +1,12 @@
 // report.cpp - see report.hpp.
 #include "report.hpp"
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -11,6 +16,41 @@
 #include <sstream>
 
 namespace kme::bench {
+
+// ---- work in a child process ----------------------------------------------------------------
+
+ChildRun run_in_child(const std::function<bool()>& work) {
+  int fds[2];
+  if (pipe(fds) != 0) return {};
+  const pid_t pid = fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return {};
+  }
+  if (pid == 0) {
+    // the child: time the work, send the time and the outcome, exit without unwinding
+    ::close(fds[0]);
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = work();
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const char c = ok ? '1' : '0';
+    if (::write(fds[1], &s, sizeof s) != sizeof s || ::write(fds[1], &c, 1) != 1) _exit(3);
+    _exit(0);
+  }
+  // the parent: read them, then the child's peak memory from wait4
+  ::close(fds[1]);
+  ChildRun r;
+  char c = '0';
+  if (::read(fds[0], &r.seconds, sizeof r.seconds) != sizeof r.seconds || ::read(fds[0], &c, 1) != 1) r.seconds = -1;
+  ::close(fds[0]);
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  r.peak_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB on Linux
+  r.ok = c == '1' && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return r;
+}
 
 // ---- statistics and formatting ----------------------------------------------------------------
 

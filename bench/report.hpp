@@ -6,10 +6,20 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace kme::bench {
+
+// work() run in a forked child process of its own: its time (measured in the child), its peak RSS
+// (the child's ru_maxrss, so the figure is that work's alone) and whether it returned true
+struct ChildRun {
+  double seconds = 0;
+  double peak_mib = 0;
+  bool ok = false;
+};
+ChildRun run_in_child(const std::function<bool()>& work);
 
 // the median of v; NaN when v is empty
 double median(std::vector<double> v);

@@ -1,0 +1,175 @@
+// bench_formats.cpp - what reading a large motion costs in each format: time and peak memory of
+// kme::read_motion_file on a 100,000-pose motion of nao-rc written in every format KME writes
+// (and in the formats it only reads, generated here as their tools write them), against a
+// baseline measured in the same run: the same motion as CSV.
+//
+//   bench_formats [--poses N] [--write PATH]
+//
+// Each read runs in a child process of its own (run_in_child), so that each peak RSS is that
+// read's alone.
+#include "report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <locale>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "kme/formats/motion_file.hpp"
+#include "kme/robot.hpp"
+
+namespace {
+
+using kme::bench::fixed;
+
+const char* const kSection = "formats";
+
+// N linear poses of every joint, varied values within the limits, 20 ms apart
+kme::Motion big_motion(const kme::RobotDescription& robot, std::size_t poses) {
+  kme::Motion m;
+  m.robot = robot.name;
+  m.joints = robot.joint_names();
+  m.poses.resize(poses);
+  for (std::size_t p = 0; p < poses; ++p) {
+    m.poses[p].time = 0.02;
+    m.poses[p].values.resize(robot.size());
+    for (std::size_t j = 0; j < robot.size(); ++j) {
+      const auto& joint = robot.joints[j];
+      const double mid = 0.5 * (joint.min + joint.max), half = 0.4 * (joint.max - joint.min);
+      m.poses[p].values[j] = mid + half * std::sin(0.37 * static_cast<double>(j) + 0.011 * static_cast<double>(p));
+    }
+  }
+  return m;
+}
+
+// the same poses as rUNSWift writes a .pos (25 V6 columns in degrees, ms), for a format KME only reads
+std::string runswift_text(std::size_t poses) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  for (std::size_t p = 0; p < poses; ++p) {
+    out << "!";
+    for (int c = 0; c < 25; ++c) out << ' ' << fixed(20.0 * std::sin(0.37 * c + 0.011 * static_cast<double>(p)), 2);
+    out << " 20\n";
+  }
+  return out.str();
+}
+
+struct Row {
+  std::string format, title;
+  double mib = 0;
+  kme::bench::ChildRun read;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // options
+  std::size_t poses = 100000;
+  std::string write_path, command = argv[0];
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    command += " " + arg;
+    if (i + 1 < argc && (arg == "--poses" || arg == "--write")) {
+      const std::string value = argv[++i];
+      command += " " + value;
+      if (arg == "--poses") poses = static_cast<std::size_t>(std::atol(value.c_str()));
+      if (arg == "--write") write_path = value;
+    } else {
+      std::fprintf(stderr, "usage: %s [--poses N] [--write PATH]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (poses < 10 || poses > 500000) {
+    std::fprintf(stderr, "%s: --poses must be 10 ... 500000\n", argv[0]);
+    return 2;
+  }
+  auto found = kme::find_robot("nao-rc");
+  if (!found.robot) {
+    std::fprintf(stderr, "%s: the bundled robot nao-rc does not load\n", argv[0]);
+    return 1;
+  }
+  const kme::RobotDescription& robot = *found.robot;
+  const kme::Motion motion = big_motion(robot, poses);
+
+  // every format's file: written by KME's writer, or generated as its tool writes it
+  char dir_template[] = "/tmp/bench_formats_XXXXXX";
+  if (!mkdtemp(dir_template)) {
+    std::fprintf(stderr, "%s: cannot create a directory in /tmp\n", argv[0]);
+    return 1;
+  }
+  const std::string dir = dir_template;
+  std::vector<Row> rows;
+  std::string skipped;
+  for (const auto& f : kme::motion_formats()) {
+    const std::string path = dir + "/motion" + f.extensions.front();
+    std::string text;
+    if (f.writes) {
+      auto written = kme::write_motion_text(motion, &robot, f.format);
+      if (written.diagnostics.has_errors()) {
+        std::fprintf(stderr, "%s: writing %s: %s\n", argv[0], f.name.c_str(), written.diagnostics.first_error().c_str());
+        return 1;
+      }
+      text = std::move(written.text);
+    } else if (f.name == "pos") {
+      text = runswift_text(poses);
+    } else {
+      skipped += (skipped.empty() ? "" : ", ") + f.title;
+      continue;
+    }
+    std::ofstream(path, std::ios::binary) << text;
+    Row row{f.name, f.title, static_cast<double>(text.size()) / (1024.0 * 1024.0), {}};
+    const kme::MotionFormat format = f.format;
+    row.read = kme::bench::run_in_child([&] {
+      auto read = kme::read_motion_file(path, &robot, format);
+      return read.motion && read.motion->poses.size() == poses && !read.diagnostics.has_errors();
+    });
+    if (!row.read.ok) {
+      std::fprintf(stderr, "%s: reading %s failed\n", argv[0], path.c_str());
+      return 1;
+    }
+    rows.push_back(std::move(row));
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+
+  // the table, CSV the baseline
+  const Row* csv = nullptr;
+  for (const Row& r : rows)
+    if (r.format == "csv") csv = &r;
+  if (!csv) {
+    std::fprintf(stderr, "%s: no CSV baseline\n", argv[0]);
+    return 1;
+  }
+  std::ostringstream table;
+  table << "| format | file MiB | read s | poses/s | × CSV time | peak RSS MiB | × CSV peak |\n"
+           "|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const Row& r : rows)
+    table << "| " << r.title << (r.format == "csv" ? " (baseline)" : "") << " | " << fixed(r.mib, 1) << " | "
+          << fixed(r.read.seconds, 3) << " | " << fixed(static_cast<double>(poses) / r.read.seconds, 0) << " | "
+          << fixed(r.read.seconds / csv->read.seconds, 2) << " | " << fixed(r.read.peak_mib, 1) << " | "
+          << fixed(r.read.peak_mib / csv->read.peak_mib, 2) << " |\n";
+  std::printf("%zu poses x %zu joints\n%s", poses, robot.size(), table.str().c_str());
+  if (!skipped.empty()) std::printf("not measured (no generator here yet): %s\n", skipped.c_str());
+  if (write_path.empty()) return 0;
+
+  std::ostringstream out;
+  out << "## Reading a large motion in each format (`bench/bench_formats.cpp`)\n\n"
+      << "One motion of " << poses << " linear poses of nao-rc's " << robot.size()
+      << " joints, written by KME's writer for each format it writes (generated as rUNSWift writes them for "
+         "`.pos`), read back with `kme::read_motion_file` for nao-rc; the baseline, in the same run, is the "
+         "same motion as CSV. Each read runs in a child process of its own; peak RSS is the child's "
+         "`ru_maxrss` (the motion itself, 100,000 × 22 optional doubles, is about 35 MiB).\n\n"
+      << "- date: " << kme::bench::today_utc() << "\n"
+      << "- machine: " << std::thread::hardware_concurrency() << " cores (nproc), " << kme::bench::cpu_model()
+      << ", load " << kme::bench::load_average() << "\n"
+      << "- build: " << kme::bench::compiler() << ", " << kme::bench::build_config() << "\n"
+      << "- command: `" << command << "`\n\n"
+      << table.str()
+      << (skipped.empty() ? "" : "\nNot measured yet (no generator for their files here): " + skipped + ".\n");
+  return kme::bench::publish_section(argv[0], write_path, kSection, out.str()) ? 0 : 1;
+}
