@@ -9,6 +9,7 @@
 #include <QToolButton>
 
 #include "document.hpp"
+#include "kme/interpolation/trajectory.hpp"
 #include "editor_actions.hpp"
 #include "panels/flow_layout.hpp"
 #include "robot_controller.hpp"
@@ -60,6 +61,22 @@ PlaybackPanel::PlaybackPanel(Document* document, RobotController* controller, co
   refresh();
 }
 
+// the motion's length on the Curves view's axis (from pose 1, as played: velocity limits stretch
+// segments), then the time pose 1 takes from wherever the robot is
+QString PlaybackPanel::idleText(int poses) const {
+  const kme::Motion& m = document_->motion();
+  if (poses == 0 || m.joints != document_->robot().joint_names()) return QStringLiteral("idle — %1 poses").arg(poses);
+  kme::ResolveOptions options;
+  options.time_scale = controller_->timeScale();
+  const kme::Trajectory played = kme::resolve(m, kme::joint_limits(document_->robot()), options);
+  const double reach = m.poses.front().time * controller_->timeScale();
+  return QStringLiteral("idle — %1 poses, %2 s from pose 1 at this time scale (%3)")
+      .arg(poses)
+      .arg(played.duration(), 0, 'f', 2)
+      .arg(reach > 0 ? QStringLiteral("+%1 s to reach pose 1").arg(reach, 0, 'f', 2)
+                     : QStringLiteral("pose 1 reached at the joints' speed"));
+}
+
 void PlaybackPanel::refresh() {
   const int n = document_->poseCount();
   const int at = controller_->cursor();
@@ -68,8 +85,7 @@ void PlaybackPanel::refresh() {
     case RobotController::Playing::motion: state_->setStatus(QStringLiteral("playing… ") + where); break;
     case RobotController::Playing::step: state_->setStatus(QStringLiteral("stepping to ") + where); break;
     case RobotController::Playing::idle:
-      state_->setStatus(QStringLiteral("idle — %1 poses, %2 s at this time scale").arg(n).arg(document_->motion().duration() * controller_->timeScale(), 0, 'f', 2) +
-                      (at >= 0 ? QStringLiteral(" — cursor at pose %1").arg(at + 1) : QString()));
+      state_->setStatus(idleText(n) + (at >= 0 ? QStringLiteral(" — cursor at pose %1").arg(at + 1) : QString()));
       break;
   }
 }

@@ -26,6 +26,7 @@ class PlaybackPanel final : public QWidget {
 
  private:
   void refresh();
+  QString idleText(int poses) const;
 
   Document* document_;
   RobotController* controller_;

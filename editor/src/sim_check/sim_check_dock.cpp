@@ -102,9 +102,14 @@ SimCheckDock::SimCheckDock(MainWindow* window) : QDockWidget(QStringLiteral("Sim
   summary_ = new QLabel(QStringLiteral("Not checked yet: press Check in simulation (F7)."));
   summary_->setWordWrap(true);
   summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  findings_ = table({QStringLiteral("Finding"), QStringLiteral("Pose"), QStringLiteral("Time s"), QStringLiteral("What")});
+  // times on the Curves view's axis: seconds from pose 1 (the run's approach to it comes before 0)
+  findings_ = table({QStringLiteral("Finding"), QStringLiteral("Pose"), QStringLiteral("at s"), QStringLiteral("What")});
   joints_ = table({QStringLiteral("Joint"), QStringLiteral("Track peak rad"), QStringLiteral("at s"),
                    QStringLiteral("Torque peak N m"), QStringLiteral("RMS N m"), QStringLiteral("At limit")});
+  const QString axis = QStringLiteral("seconds from pose 1, on the Curves view's time axis (negative: while the robot "
+                                      "went to pose 1); the messages count from the start of the run");
+  findings_->horizontalHeaderItem(2)->setToolTip(axis);
+  joints_->horizontalHeaderItem(2)->setToolTip(axis);
   // a finding's pose becomes the current one in the pose table
   connect(findings_, &QTableWidget::cellClicked, this, [this](int row, int) {
     if (!report_ || row < 0 || row >= static_cast<int>(report_->findings.size())) return;
@@ -301,17 +306,20 @@ void SimCheckDock::show(std::shared_ptr<analysis::SimReport> report, const QStri
                fixed(degrees(r.roll), 1), fixed(degrees(r.pitch), 1), fixed(r.end_error, 3))
           .arg(r.findings.empty() ? QStringLiteral("No findings.")
                                   : QStringLiteral("%1 finding%2:").arg(r.findings.size()).arg(r.findings.size() > 1 ? "s" : "")));
+  // the run's times moved onto the motion's axis, as the Curves view draws it: 0 at pose 1
+  const double fromPose1 = kme::analysis::first_pose_time(r.series);
+  const auto motionTime = [&](double t) { return fixed(t - fromPose1, 2); };
   findings_->setRowCount(static_cast<int>(r.findings.size()));
   for (std::size_t i = 0; i < r.findings.size(); ++i) {
     const auto& f = r.findings[i];
     setRow(findings_, static_cast<int>(i),
-           {QString::fromStdString(f.kind), poseText(f.pose), fixed(f.time, 2), QString::fromStdString(f.message)});
+           {QString::fromStdString(f.kind), poseText(f.pose), motionTime(f.time), QString::fromStdString(f.message)});
   }
   joints_->setRowCount(static_cast<int>(r.joints.size()));
   for (std::size_t j = 0; j < r.joints.size(); ++j) {
     const auto& s = r.joints[j];
     setRow(joints_, static_cast<int>(j),
-           {QString::fromStdString(s.name), fixed(s.peak_error, 3), fixed(s.peak_error_time, 2), fixed(s.peak_torque, 2),
+           {QString::fromStdString(s.name), fixed(s.peak_error, 3), motionTime(s.peak_error_time), fixed(s.peak_torque, 2),
             fixed(s.rms_torque, 2), QStringLiteral("%1 %").arg(fixed(100 * s.saturated, 0))});
   }
   joints_->resizeColumnsToContents();
