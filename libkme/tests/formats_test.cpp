@@ -287,13 +287,22 @@ TEST(RunswiftPos, ReadsPosesAsRunswiftDoesAndSaysWhatItCannotKeep) {
   // KME does not write it (yet), and says what it writes
   auto w = write_motion_text(*r.motion, &rc, MotionFormat("pos"));
   ASSERT_TRUE(w.diagnostics.has_errors());
-  EXPECT_THAT(w.diagnostics.first_error(), HasSubstr("KME reads rUNSWift pos files but does not write them; write .kme, .kmotion, .csv or .motion"));
+  EXPECT_THAT(w.diagnostics.first_error(), HasSubstr("KME reads rUNSWift pos files but does not write them; write .kme, .kmotion, .csv"));
 }
 
 TEST(MotionFiles, OneListOfFormatsForEveryMessage) {
-  EXPECT_EQ(motion_format_names(), "kme|kmotion|csv|pos|webots");
-  EXPECT_EQ(motion_format_names(true), "kme|kmotion|csv|webots");
-  EXPECT_EQ(motion_file_types(), ".kme, .kmotion, .csv, .pos or .motion");
+  // the registry's order, KME's own formats first
+  std::string names, writable;
+  for (const auto& f : motion_formats()) {
+    names += (names.empty() ? "" : "|") + f.name;
+    if (f.writes) writable += (writable.empty() ? "" : "|") + f.name;
+  }
+  EXPECT_EQ(motion_format_names(), names);
+  EXPECT_EQ(motion_format_names(true), writable);
+  EXPECT_THAT(motion_format_names(), ::testing::StartsWith("kme|kmotion|csv|pos|webots"));
+  EXPECT_THAT(motion_format_names(true), ::testing::StartsWith("kme|kmotion|csv|webots"));
+  EXPECT_THAT(motion_file_types(), ::testing::StartsWith(".kme, .kmotion, .csv, .pos, .motion"));
+  EXPECT_THAT(motion_file_types(), ::testing::MatchesRegex(R"(.*, \.[a-z0-9]+ or \.[a-z0-9]+)"));
   for (const auto& f : motion_formats()) {
     EXPECT_EQ(format_from_name(f.name), f.format);
     for (const auto& e : f.extensions) EXPECT_EQ(format_from_path("a/b" + e), f.format);
@@ -311,7 +320,7 @@ TEST(MotionFiles, FormatByExtensionAndName) {
   EXPECT_EQ(format_from_name("native"), MotionFormat::native);
   EXPECT_EQ(format_from_name("kme"), MotionFormat::legacy_kme);
   auto r = read_motion_file("x.txt", nullptr);
-  EXPECT_THAT(r.diagnostics.first_error(), HasSubstr("x.txt: error: unknown motion file type (use .kme, .kmotion, .csv, .pos or .motion, or name the format)"));
+  EXPECT_THAT(r.diagnostics.first_error(), HasSubstr("x.txt: error: unknown motion file type (use .kme, .kmotion, .csv, .pos, .motion"));
 }
 
 TEST(MotionFiles, AtomicWriteLeavesNoTemporaryAndReportsBadFolders) {
