@@ -1,6 +1,7 @@
 # libkme: the toolkit-free core (no GUI, no sockets, no physics engine)
 find_package(pugixml REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(yaml-cpp REQUIRED)  # ROS 2 play_motion2 files
 
 add_library(kme_core STATIC
   src/diagnostics.cpp
@@ -30,12 +31,13 @@ add_library(kme_core STATIC
   src/formats/choregraphe.cpp
   src/formats/bhuman_mof.cpp
   src/formats/robotis_action.cpp
+  src/formats/play_motion2.cpp
 )
 add_library(kme::core ALIAS kme_core)
 target_include_directories(kme_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # kme::executor: its number rule (numbers.cpp) and its kme_text functions (legacy_kme.cpp) are
 # the ones libkme reads numbers and .kme text with
-target_link_libraries(kme_core PRIVATE kme::executor pugixml::pugixml nlohmann_json::nlohmann_json)
+target_link_libraries(kme_core PRIVATE kme::executor pugixml::pugixml nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_features(kme_core PUBLIC cxx_std_20)
 # bundled robots are found beside the program (<bin>/../share/kme/robots: build/share/kme, which
 # the build keeps up to date, or an installed prefix), never by a build-tree path compiled in

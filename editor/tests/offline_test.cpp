@@ -530,6 +530,22 @@ class OfflineTest : public QObject {
     QCOMPARE(readFile(dir.filePath(QStringLiteral("getup.kmotion"))).poses.size(), std::size_t(3));
   }
 
+  void aFileOfSeveralMotionsAsksWhichOneToOpen() {
+    const QString file = QStringLiteral(KME_FIXTURES_DIR "/foreign/two-motions.yaml");
+    auto w = window();
+    QStringList offered;
+    w->files()->askMotion = [&](const QString&, const QStringList& motions) {
+      offered = motions;
+      return QString();  // cancelled: nothing opened
+    };
+    QVERIFY(!w->files()->openPath(file));
+    QCOMPARE(offered, (QStringList{QStringLiteral("wave"), QStringLiteral("reach")}));
+    QCOMPARE(w->document()->poseCount(), 0);
+    w->files()->askMotion = [&](const QString&, const QStringList&) { return QStringLiteral("wave"); };
+    QVERIFY(w->files()->openPath(file));
+    QCOMPARE(w->document()->poseCount(), 3);
+  }
+
   void dropAFileToOpenIt() {
     auto w = window();
     QMimeData mime;

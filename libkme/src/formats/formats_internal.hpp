@@ -38,6 +38,7 @@ void register_webots_motion(MotionFormatRegistry& registry);
 void register_choregraphe(MotionFormatRegistry& registry);  // may register several (Python export, timeline)
 void register_bhuman_mof(MotionFormatRegistry& registry);
 void register_robotis_action(MotionFormatRegistry& registry);
+void register_play_motion2(MotionFormatRegistry& registry);
 
 // what of a motion a format that holds `holds` loses (the general part of every loss report)
 std::vector<std::string> losses_of(const Motion& motion, const FormatHolds& holds);

@@ -58,6 +58,7 @@ const MotionFormatRegistry& motion_format_registry() {
     detail::register_choregraphe(r);
     detail::register_bhuman_mof(r);
     detail::register_robotis_action(r);
+    detail::register_play_motion2(r);
     return r;
   }();
   return registry;

@@ -1,0 +1,311 @@
+// ROS 2 play_motion2 motion files (read and write): the YAML parameter files in which ROS 2 robots
+// (PAL's TIAGo, any ros2_control arm) keep named motions. What play_motion2's loader takes
+// (docs/formats.md "play_motion2"):
+//   /**:                       (any node name)
+//     ros__parameters:
+//       motions:
+//         wave:                (one motion per key)
+//           joints: [j1, j2]
+//           positions: [..]    row-major: one row of len(joints) values per time
+//           times_from_start: [1.0, 2.5]
+//           meta: {name: Wave, usage: demo, description: ...}
+// play_motion2 sends positions only, so joint_trajectory_controller interpolates linearly: KME
+// reads each row as a linear pose. A file holds several motions (MotionReadOptions::motion picks
+// one). Writing: one motion, complete rows, other kinds resampled into linear steps.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "formats_internal.hpp"
+#include "kme/interpolation/resample.hpp"
+#include "kme/numbers.hpp"
+
+namespace kme::detail {
+
+namespace {
+
+constexpr double kResamplePeriod = 0.04;  // s: other kinds become linear steps this long
+constexpr int kMaxNesting = 64;           // yaml-cpp parses nesting recursively: deeper input is refused
+
+int line_of(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
+
+// the deepest bracket or indentation nesting of the text (a cheap bound before yaml-cpp recurses)
+int nesting_of(std::string_view text) {
+  int depth = 0, deepest = 0;
+  std::size_t indent = 0;
+  bool line_start = true;
+  for (char c : text) {
+    if (c == '\n') {
+      line_start = true;
+      indent = 0;
+      continue;
+    }
+    if (line_start && (c == ' ' || c == '-')) {
+      ++indent;
+      deepest = std::max(deepest, static_cast<int>(indent / 2));
+      continue;
+    }
+    line_start = false;
+    if (c == '[' || c == '{') deepest = std::max(deepest, ++depth);
+    if ((c == ']' || c == '}') && depth > 0) --depth;
+  }
+  return deepest;
+}
+
+// the `motions` map: under a node's ros__parameters, or at the top
+YAML::Node motions_of(const YAML::Node& root) {
+  if (!root.IsMap()) return {};
+  if (root["motions"] && root["motions"].IsMap()) return root["motions"];
+  for (const auto& entry : root)
+    if (entry.second.IsMap() && entry.second["ros__parameters"] && entry.second["ros__parameters"].IsMap() &&
+        entry.second["ros__parameters"]["motions"] && entry.second["ros__parameters"]["motions"].IsMap())
+      return entry.second["ros__parameters"]["motions"];
+  return {};
+}
+
+// a sequence of numbers or strings, or the error
+template <class T>
+std::optional<std::vector<T>> list_of(const YAML::Node& node, const char* what, const std::string& file,
+                                      const std::string& motion, Diagnostics& diags) {
+  if (!node || !node.IsSequence()) {
+    diags.error(file, node ? line_of(node) : 0,
+                "motion '" + motion + "': " + what + " must be a list (play_motion2 needs joints, positions and "
+                "times_from_start)");
+    return std::nullopt;
+  }
+  std::vector<T> out;
+  out.reserve(node.size());
+  for (const auto& item : node) {
+    try {
+      out.push_back(item.as<T>());
+    } catch (const YAML::Exception&) {
+      diags.error(file, line_of(item), "motion '" + motion + "': " + what + " holds '" + excerpt(YAML::Dump(item)) +
+                                           "', not a " + (std::is_same_v<T, std::string> ? "name" : "number"));
+      return std::nullopt;
+    }
+    if constexpr (std::is_same_v<T, double>) {
+      if (!std::isfinite(out.back())) {
+        diags.error(file, line_of(item), "motion '" + motion + "': " + what + " holds a value that is not finite");
+        return std::nullopt;
+      }
+    }
+  }
+  return out;
+}
+
+// one motion of the file, for `robot` (or for its own joints when no robot has them)
+void read_one(const std::string& key, const YAML::Node& node, const std::string& file, const RobotDescription* robot,
+              MotionReadResult& result) {
+  auto& diags = result.diagnostics;
+  const auto joints = list_of<std::string>(node["joints"], "joints", file, key, diags);
+  const auto positions = list_of<double>(node["positions"], "positions", file, key, diags);
+  const auto times = list_of<double>(node["times_from_start"], "times_from_start", file, key, diags);
+  if (!joints || !positions || !times) return;
+  if (joints->empty() || times->empty()) {
+    diags.error(file, line_of(node), "motion '" + key + "' has no joints or no times");
+    return;
+  }
+  // play_motion2's own check: one row of positions per time
+  if (positions->size() != times->size() * joints->size()) {
+    diags.error(file, line_of(node["positions"]),
+                "motion '" + key + "': " + std::to_string(positions->size()) + " positions for " +
+                    std::to_string(times->size()) + " times x " + std::to_string(joints->size()) +
+                    " joints (play_motion2 needs one row of positions per time)");
+    return;
+  }
+  if (too_many_values(times->size(), joints->size())) {
+    diags.error(file, line_of(node), too_many_values_message(joints->size()));
+    return;
+  }
+  // the robot: given, else the bundled one with these joints, else the file's own joint names
+  std::optional<RobotDescription> chosen;
+  if (robot) {
+    chosen = *robot;
+    result.choice = RobotChoice::given;
+  } else if ((chosen = bundled_robot_with_joints(*joints))) {
+    result.choice = RobotChoice::joint_names;
+    result.robot_note = "joint names of motion '" + key + "'";
+  }
+  Motion motion;
+  std::vector<int> target(joints->size(), -1);
+  std::string dropped;
+  if (chosen) {
+    motion.robot = chosen->name;
+    motion.joints = chosen->joint_names();
+    for (std::size_t c = 0; c < joints->size(); ++c) {
+      target[c] = chosen->index_of((*joints)[c]);
+      if (target[c] < 0) dropped += (dropped.empty() ? "" : ", ") + (*joints)[c];
+    }
+  } else {
+    motion.joints = *joints;  // no robot has them: kept as named (commands that need limits say so)
+    for (std::size_t c = 0; c < joints->size(); ++c) target[c] = static_cast<int>(c);
+    diags.warn(file, line_of(node["joints"]),
+               "no bundled robot has the joints of motion '" + key + "'; read with its own joint names (say --robot "
+               "for limits and a body)");
+  }
+  double last = 0;
+  const int time_line = line_of(node["times_from_start"]);
+  for (std::size_t r = 0; r < times->size(); ++r) {
+    const double t = (*times)[r];
+    if (t < 0 || (r > 0 && t <= last)) {
+      diags.error(file, time_line, "motion '" + key + "': times_from_start[" + std::to_string(r) + "] = " +
+                                       format_double(t) + " is not after the time before it; nothing read of it");
+      return;
+    }
+    Pose pose;
+    pose.source_line = time_line;
+    pose.name = "pose " + std::to_string(r + 1);
+    pose.time = t - (r == 0 ? 0.0 : last);
+    pose.values.assign(motion.joints.size(), std::nullopt);
+    for (std::size_t c = 0; c < joints->size(); ++c)
+      if (target[c] >= 0) pose.values[static_cast<std::size_t>(target[c])] = (*positions)[r * joints->size() + c];
+    motion.poses.push_back(std::move(pose));
+    last = t;
+  }
+  // meta: the comment
+  if (const YAML::Node meta = node["meta"]; meta && meta.IsMap()) {
+    std::string comment;
+    for (const char* field : {"name", "usage", "description"})
+      if (meta[field] && meta[field].IsScalar())
+        comment += (comment.empty() ? "" : "; ") + std::string(field) + ": " + meta[field].as<std::string>();
+    motion.comment = comment;
+  }
+  if (!dropped.empty())
+    diags.warn(file, line_of(node["joints"]), "robot " + chosen->name + " has no " + dropped + ": those columns are not kept");
+  result.motion = std::move(motion);
+  if (chosen) result.robot = std::move(chosen);
+}
+
+MotionReadResult read_play_motion2(std::string_view text, const std::string& file, const RobotDescription* robot,
+                                   const MotionReadOptions& options) {
+  MotionReadResult result;
+  auto& diags = result.diagnostics;
+  if (text.find('\0') != std::string_view::npos) {
+    diags.error(file, 0, "not a text file; is this a play_motion2 YAML file?");
+    return result;
+  }
+  if (nesting_of(text) > kMaxNesting) {
+    diags.error(file, 0, "nested more than " + std::to_string(kMaxNesting) + " levels deep; not a play_motion2 file");
+    return result;
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    diags.error(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "not valid YAML: " + e.msg);
+    return result;
+  }
+  const YAML::Node motions = motions_of(root);
+  if (!motions || motions.size() == 0) {
+    diags.error(file, 1, "no 'motions' map (play_motion2 keeps them under <node>: ros__parameters: motions:)");
+    return result;
+  }
+  // the motions, by key; the one asked for
+  std::vector<std::pair<std::string, YAML::Node>> all;
+  for (const auto& entry : motions) {
+    if (!entry.first.IsScalar()) continue;
+    all.emplace_back(entry.first.as<std::string>(), entry.second);
+    result.motions_in_file.push_back(all.back().first);
+  }
+  std::size_t pick = 0;
+  if (!options.motion.empty()) {
+    const auto named = std::find_if(all.begin(), all.end(), [&](const auto& m) { return m.first == options.motion; });
+    const auto number = parse_double(options.motion);
+    if (named != all.end()) pick = static_cast<std::size_t>(named - all.begin());
+    else if (number && *number >= 1 && *number <= static_cast<double>(all.size()) && *number == std::floor(*number))
+      pick = static_cast<std::size_t>(*number) - 1;
+    else {
+      std::string names;
+      for (const auto& m : all) names += (names.empty() ? "" : ", ") + m.first;
+      diags.error(file, 0, "no motion '" + excerpt(options.motion) + "' in the file (it holds " + excerpt(names, 200) + ")");
+      return result;
+    }
+  } else if (all.size() > 1) {
+    std::string names;
+    for (std::size_t i = 0; i < all.size() && i < 20; ++i) names += (i ? ", " : "") + all[i].first;
+    diags.error(file, 0, "the file holds " + std::to_string(all.size()) + " motions (" + names +
+                             (all.size() > 20 ? ", ..." : "") + "); choose one with --motion NAME or a number");
+    return result;
+  }
+  if (all.empty() || !all[pick].second.IsMap()) {
+    diags.error(file, all.empty() ? 0 : line_of(all[pick].second), "a motion must be a map of joints, positions, times_from_start");
+    return result;
+  }
+  read_one(all[pick].first, all[pick].second, file, robot, result);
+  return result;
+}
+
+// a motion key play_motion2 and ROS 2 parameter names take: letters, digits, '_'
+std::string key_of(const Motion& motion) {
+  std::string key = motion.robot.empty() ? "motion" : motion.robot + "_motion";
+  for (char& c : key)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return key;
+}
+
+WriteResult write_play_motion2(const Motion& given, const RobotDescription* robot) {
+  WriteResult out;
+  Motion motion = given;
+  if (!motion.all_linear()) {
+    if (!robot || motion.joints != robot->joint_names()) {
+      out.diagnostics.error("", 0, "the motion has non-linear transitions, which play_motion2 cannot hold; resampling "
+                                   "them needs the robot's description (say --robot)");
+      return out;
+    }
+    const Resampled r = resample_linear(motion, joint_limits(*robot), kResamplePeriod);
+    out.diagnostics.warn("", 0, resample_note(r, motion, *robot, kResamplePeriod));
+    motion = r.motion;
+  }
+  // every row complete: a joint unset so far is at the robot's rest pose (or 0 without a robot)
+  std::vector<double> held(motion.joints.size(), 0.0);
+  if (robot && motion.joints == robot->joint_names()) held = robot->rest_pose();
+  YAML::Emitter y;
+  y << YAML::BeginMap << YAML::Key << "/**" << YAML::Value << YAML::BeginMap << YAML::Key << "ros__parameters"
+    << YAML::Value << YAML::BeginMap << YAML::Key << "motions" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << key_of(motion) << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "joints" << YAML::Value << YAML::Flow << motion.joints;
+  std::vector<double> positions, times;
+  double t = 0;
+  for (const Pose& pose : motion.poses) {
+    t += pose.time;
+    times.push_back(t);
+    for (std::size_t j = 0; j < motion.joints.size(); ++j) {
+      if (j < pose.values.size() && pose.values[j]) held[j] = *pose.values[j];
+      positions.push_back(held[j]);
+    }
+  }
+  y << YAML::Key << "positions" << YAML::Value << YAML::Flow << positions;
+  y << YAML::Key << "times_from_start" << YAML::Value << YAML::Flow << times;
+  y << YAML::Key << "meta" << YAML::Value << YAML::BeginMap << YAML::Key << "name" << YAML::Value << key_of(motion);
+  if (!motion.comment.empty()) y << YAML::Key << "description" << YAML::Value << motion.comment;
+  y << YAML::EndMap << YAML::EndMap << YAML::EndMap << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  if (!y.good()) {
+    out.diagnostics.error("", 0, "writing YAML failed: " + y.GetLastError());
+    return out;
+  }
+  out.text = std::string(y.c_str()) + "\n";
+  if (!motion.poses.empty() && motion.poses.front().time <= 0)
+    out.losses.push_back("the first pose's 0 s (play_motion2 computes its own approach to the first row)");
+  return out;
+}
+
+}  // namespace
+
+void register_play_motion2(MotionFormatRegistry& registry) {
+  MotionFormatInfo info;
+  info.name = "play_motion2";
+  info.aliases = {"ros2", "play-motion2"};
+  info.extensions = {".yaml", ".yml"};
+  info.title = "ROS 2 play_motion2";
+  info.holds_many = true;
+  info.robots = "any ros2_control robot: joints named (a bundled robot with them, else the file's own names)";
+  info.loses = "interpolation kinds other than linear (resampled into 40 ms linear steps), Bezier handles, unset "
+               "joints (written as held), pose names, goal and start; other motions of the file when writing";
+  info.holds.comment = true;  // meta description
+  info.holds.resamples_kinds = true;
+  registry.add(std::make_unique<SimpleCodec>(std::move(info), read_play_motion2, write_play_motion2));
+}
+
+}  // namespace kme::detail
