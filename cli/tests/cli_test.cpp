@@ -197,7 +197,7 @@ TEST_F(Cli, InfoJsonOnEachSample) {
     ASSERT_TRUE(doc.is_object());
     std::set<std::string> keys;
     for (const auto& [k, v] : doc.items()) keys.insert(k);
-    EXPECT_EQ(keys, (std::set<std::string>{"robot", "joints", "poses", "duration", "warnings", "errors"}));
+    EXPECT_EQ(keys, (std::set<std::string>{"robot", "joints", "poses", "duration", "motions_in_file", "warnings", "errors"}));
     EXPECT_EQ(doc["robot"], "nao-rc");
     EXPECT_EQ(doc["joints"], 22);
     EXPECT_EQ(doc["poses"], count_lines(text));
