@@ -11,6 +11,7 @@ add_executable(kme
   main.cpp
   cli_common.cpp
   commands_files.cpp
+  commands_retarget.cpp
   commands_robots.cpp
   commands_robot.cpp
   commands_sim.cpp
@@ -30,7 +31,7 @@ if(TARGET kme_body)
   target_link_libraries(kme PRIVATE kme::body)
   target_compile_definitions(kme PRIVATE KME_HAVE_BODY=1)
 endif()
-# kme check's analysis (collision, balance, ZMP, torque), fix, robust and check --sim
+# kme check's analysis (collision, balance, ZMP, torque), fix, robust, refine and check --sim
 if(TARGET kme_analysis)
   target_sources(kme PRIVATE commands_fix.cpp)
   target_link_libraries(kme PRIVATE kme::analysis)

@@ -84,6 +84,7 @@ struct Command {
 };
 void add_file_commands(CLI::App& app, std::vector<Command>& commands);   // info, check, convert, mirror, scale
 void add_robot_commands(CLI::App& app, std::vector<Command>& commands);  // robots, robot
+void add_retarget_command(CLI::App& app, std::vector<Command>& commands);  // retarget (commands_retarget.cpp)
 void add_check_command(CLI::App& app, std::vector<Command>& commands);   // check (commands_check.cpp)
 void add_fix_command(CLI::App& app, std::vector<Command>& commands);     // fix (commands_fix.cpp, with the analysis)
 

@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
 
   std::vector<Command> commands;
   add_file_commands(app, commands);
+  add_retarget_command(app, commands);
   add_robot_commands(app, commands);
   add_server_commands(app, commands);
   add_servo_commands(app, commands);

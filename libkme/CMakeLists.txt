@@ -14,6 +14,7 @@ add_library(kme_core STATIC
   src/motion_edit.cpp
   src/coupling.cpp
   src/transform.cpp
+  src/retarget.cpp
   src/check.cpp
   src/interpolation/joint_limits.cpp
   src/interpolation/prepared_motion.cpp

@@ -277,6 +277,32 @@ TEST_F(Cli, InfoAndCheckTellARepeatedFindingOnce) {
   EXPECT_EQ(doc["findings"][0]["lines"].size(), 48u);
 }
 
+TEST_F(Cli, RetargetMovesAMotionOntoAnotherRobotAndSaysWhatChanged) {
+  // nao-rc onto nao-v6 by name, and back: the joints both have are the same
+  auto r = kme({"retarget", legacy("recorded-10hz.kme"), path("v6.kmotion"), "--robot", "nao-v6", "--literal-times"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("onto nao-v6: 60 poses"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("dropped (robot nao-v6 has no such joint): RHipYawPitch"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("unset (nothing maps onto them; they hold where they are): LWristYaw"), std::string::npos) << r.out;
+  ASSERT_EQ(kme({"retarget", path("v6.kmotion"), path("rc.kme"), "--robot", "nao-rc"}).code, 0);
+  auto original = read_back(legacy("recorded-10hz.kme")), back = read_back(path("rc.kme"));
+  ASSERT_EQ(back.poses.size(), original.poses.size());
+  const auto knee = std::find(original.joints.begin(), original.joints.end(), "LKneePitch") - original.joints.begin();
+  for (std::size_t p = 0; p < original.poses.size(); ++p)
+    EXPECT_NEAR(*back.poses[p].values[knee], *original.poses[p].values[knee], 1e-9);
+  // a map with a sign and an offset; a bad one is said with its line, nothing written
+  std::ofstream(path("arms.map")) << "LShoulderPitch RShoulderPitch - 0.1\n";
+  r = kme({"retarget", legacy("recorded-10hz.kme"), path("mapped.kmotion"), "--robot", "nao-rc", "--map",
+           path("arms.map"), "--literal-times"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("mapped: LShoulderPitch = 0.1 - RShoulderPitch"), std::string::npos) << r.out;
+  std::ofstream(path("bad.map")) << "LShoulderPitch RShoulderPitch sideways\n";
+  r = kme({"retarget", legacy("recorded-10hz.kme"), path("none.kmotion"), "--robot", "nao-rc", "--map", path("bad.map")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("bad.map:1: sign 'sideways' is not + or -; nothing written"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(path("none.kmotion")));
+}
+
 TEST_F(Cli, MirrorKeepsTheSharedHipMotor) {
   auto r = kme({"mirror", legacy("recorded-10hz.kme"), path("right.kme"), "--literal-times"});
   ASSERT_EQ(r.code, 0) << r.err;
