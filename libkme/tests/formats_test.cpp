@@ -1,5 +1,6 @@
 // Native (.kmotion) and CSV formats, round trips between all formats, file handling.
 #include <cmath>
+#include <fstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -321,6 +322,23 @@ TEST(MotionFiles, FormatByExtensionAndName) {
   EXPECT_EQ(format_from_name("kme"), MotionFormat::legacy_kme);
   auto r = read_motion_file("x.txt", nullptr);
   EXPECT_THAT(r.diagnostics.first_error(), HasSubstr("x.txt: error: unknown motion file type (use .kme, .kmotion, .csv, .pos, .motion"));
+}
+
+TEST(MotionFiles, AFileOfSeveralMotionsIsNeverWrittenOver) {
+  auto rc = bundled("nao-rc");
+  test::TempDir dir;
+  auto m = partial_motion(rc);
+  for (const auto& f : motion_formats()) {
+    if (!f.holds_many || !f.writes) continue;
+    const std::string path = dir.file("motions" + f.extensions.front());
+    std::ofstream(path) << "the user's file\n";
+    EXPECT_THAT(write_motion_file(path, m, &rc, f.format), HasSubstr("exists, and a " + f.title + " holds several motions"))
+        << f.name;
+    std::ifstream in(path);
+    std::string kept;
+    std::getline(in, kept);
+    EXPECT_EQ(kept, "the user's file") << f.name;
+  }
 }
 
 TEST(MotionFiles, AtomicWriteLeavesNoTemporaryAndReportsBadFolders) {

@@ -322,6 +322,12 @@ std::vector<std::string> detail::losses_of(const Motion& motion, const FormatHol
 
 std::string write_motion_file(const std::string& path, const Motion& motion, const RobotDescription* robot,
                               MotionFormat format, Diagnostics* warnings, std::vector<std::string>* losses) {
+  // a file of several motions is written fresh: over an existing one it would lose the others
+  std::error_code ec;
+  if (format_info(format).holds_many && fs::exists(path, ec))
+    return path + ": exists, and a " + format_info(format).title +
+           " holds several motions; KME writes a fresh file with this one only, which would replace all of them. "
+           "Write to a new file";
   auto written = write_motion_text(motion, robot, format);
   if (warnings) warnings->append(written.diagnostics);
   if (losses) *losses = written.losses;
