@@ -59,6 +59,18 @@ std::string runswift_text(std::size_t poses) {
   return out.str();
 }
 
+// the same poses as B-Human writes a .mof (26 columns in degrees, Int 1 = linear, ms)
+std::string mof_text(std::size_t poses) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << "motion_id = bench\nlabel start\n";
+  for (std::size_t p = 0; p < poses; ++p) {
+    for (int c = 0; c < 26; ++c) out << fixed(20.0 * std::sin(0.37 * c + 0.011 * static_cast<double>(p)), 1) << ' ';
+    out << "1 20\n";
+  }
+  return out.str();
+}
+
 struct Row {
   std::string format, title;
   double mib = 0;
@@ -111,14 +123,17 @@ int main(int argc, char** argv) {
     if (f.writes) {
       auto written = kme::write_motion_text(motion, &robot, f.format);
       if (written.diagnostics.has_errors()) {
-        std::fprintf(stderr, "%s: writing %s: %s\n", argv[0], f.name.c_str(), written.diagnostics.first_error().c_str());
-        return 1;
+        // a format that cannot hold this many poses (a ROBOTIS file holds 1,785 steps)
+        skipped += (skipped.empty() ? "" : "; ") + f.title + " (" + written.diagnostics.first_error() + ")";
+        continue;
       }
       text = std::move(written.text);
     } else if (f.name == "pos") {
       text = runswift_text(poses);
+    } else if (f.name == "mof") {
+      text = mof_text(poses);
     } else {
-      skipped += (skipped.empty() ? "" : ", ") + f.title;
+      skipped += (skipped.empty() ? "" : "; ") + f.title + " (no generator for its files here yet)";
       continue;
     }
     std::ofstream(path, std::ios::binary) << text;
@@ -154,7 +169,7 @@ int main(int argc, char** argv) {
           << fixed(r.read.seconds / csv->read.seconds, 2) << " | " << fixed(r.read.peak_mib, 1) << " | "
           << fixed(r.read.peak_mib / csv->read.peak_mib, 2) << " |\n";
   std::printf("%zu poses x %zu joints\n%s", poses, robot.size(), table.str().c_str());
-  if (!skipped.empty()) std::printf("not measured (no generator here yet): %s\n", skipped.c_str());
+  if (!skipped.empty()) std::printf("not measured: %s\n", skipped.c_str());
   if (write_path.empty()) return 0;
 
   std::ostringstream out;
@@ -170,6 +185,6 @@ int main(int argc, char** argv) {
       << "- build: " << kme::bench::compiler() << ", " << kme::bench::build_config() << "\n"
       << "- command: `" << command << "`\n\n"
       << table.str()
-      << (skipped.empty() ? "" : "\nNot measured yet (no generator for their files here): " + skipped + ".\n");
+      << (skipped.empty() ? "" : "\nNot measured: " + skipped + ".\n");
   return kme::bench::publish_section(argv[0], write_path, kSection, out.str()) ? 0 : 1;
 }
