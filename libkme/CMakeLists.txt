@@ -22,6 +22,7 @@ add_library(kme_core STATIC
   src/interpolation/executor_file.cpp
   src/interpolation/playback.cpp
   src/interpolation/resample.cpp
+  src/interpolation/reduce.cpp
   src/formats/motion_file.cpp
   src/formats/registry.cpp
   src/formats/legacy_kme.cpp
@@ -33,6 +34,7 @@ add_library(kme_core STATIC
   src/formats/bhuman_mof.cpp
   src/formats/robotis_action.cpp
   src/formats/play_motion2.cpp
+  src/formats/pypot_move.cpp
 )
 add_library(kme::core ALIAS kme_core)
 target_include_directories(kme_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -39,6 +39,7 @@ void register_choregraphe(MotionFormatRegistry& registry);  // may register seve
 void register_bhuman_mof(MotionFormatRegistry& registry);
 void register_robotis_action(MotionFormatRegistry& registry);
 void register_play_motion2(MotionFormatRegistry& registry);
+void register_pypot_move(MotionFormatRegistry& registry);
 
 // what of a motion a format that holds `holds` loses (the general part of every loss report)
 std::vector<std::string> losses_of(const Motion& motion, const FormatHolds& holds);

@@ -59,6 +59,7 @@ const MotionFormatRegistry& motion_format_registry() {
     detail::register_bhuman_mof(r);
     detail::register_robotis_action(r);
     detail::register_play_motion2(r);
+    detail::register_pypot_move(r);
     return r;
   }();
   return registry;

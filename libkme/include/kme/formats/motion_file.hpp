@@ -99,6 +99,9 @@ struct MotionReadOptions {
   // a file holding several motions: the one to read, by name (or its number from 1); "" reads the
   // only one, and is an error naming them all when there are more
   std::string motion;
+  // sampled formats (a pypot move): the samples become linear keyframes whose replay stays within
+  // this of every sample, rad (kme/interpolation/reduce.hpp)
+  double tolerance = 0.01;
 };
 // the original rule for one time: under 0.2 s, 1 s (kme-server's original dialect applies it too)
 double original_transition_time(double seconds);
