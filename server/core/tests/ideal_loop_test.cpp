@@ -465,17 +465,8 @@ TEST(IdealLoop, PacedByTheWallClock) {
   EXPECT_GT(rate, 100.0);
 }
 
-TEST(IdealLoop, FreeRunningCycleCost) {
-  Rig rig("nao-rc", "ideal");
-  rig.loop->wait_cycles(10);
-  const auto c0 = rig.loop->snapshot().cycle;
-  const auto t0 = std::chrono::steady_clock::now();
-  rig.loop->wait_cycles(20000);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto cycles = rig.loop->snapshot().cycle - c0;
-  std::printf("ideal nao-rc free-running: %.2f us per cycle\n", 1e6 * wall / static_cast<double>(cycles));
-  EXPECT_GE(cycles, 20000u);
-}
+// (the cost of a cycle is a benchmark's figure, not a test's: bench_motion measures the loop's cycle
+// idle and with a 10,000-pose motion, docs/benchmarks.md)
 
 // a backend that fails after a while
 class FailingHardware final : public RobotHardware {
