@@ -105,12 +105,53 @@ CLI::Validator format_validator() {
       motion_format_names());
 }
 
+namespace {
+// an old spelling still taken: listed apart in --help, and said when used
+void old_spelling(CLI::Option* option, std::string now) {
+  option->group("Old spellings (still taken; they will go)");
+  option->description("now " + now);
+  option->option_text(" ");
+  option->each([now = std::move(now), name = option->get_name()](const std::string&) {
+    std::cerr << "kme: " << name << " is " << now << " now; the old spelling will go\n";
+  });
+}
+}  // namespace
+
 CLI::Option* add_format_option(CLI::App* sub, std::string* format, bool with_from) {
-  return sub
-      ->add_option(with_from ? "--format,--from" : "--format", *format,
-                   "input format " + motion_format_names() + " (default: by the file's extension; 'kme formats' lists them)")
-      ->check(format_validator())
-      ->option_text("FORMAT");
+  auto* option = sub->add_option("--format", *format,
+                                 "input format " + motion_format_names() +
+                                     " (default: by the file's extension; 'kme formats' lists them)")
+                     ->check(format_validator())
+                     ->option_text("FORMAT");
+  // --from named the input format before --format did (where it does not name a pose)
+  if (with_from) old_spelling(sub->add_option("--from", *format)->check(format_validator()), "--format");
+  return option;
+}
+
+CLI::Option* add_out_format_option(CLI::App* sub, std::string* format) {
+  auto* option = sub->add_option("--out-format", *format,
+                                 "output format " + motion_format_names(true) + " (default: by OUT's extension)")
+                     ->check(format_validator())
+                     ->option_text("FORMAT");
+  old_spelling(sub->add_option("--to", *format)->check(format_validator()), "--out-format");
+  return option;
+}
+
+CLI::Option* add_time_scale_option(CLI::App* sub, double* scale, TimeScaleOld old, const std::string& what) {
+  auto* option = sub->add_option("--time-scale", *scale,
+                                 what + "every transition time multiplied by F, the editor's time scale (2: twice as "
+                                        "slow, 0.5: twice as fast; default 1)")
+                     ->check(positive_factor_validator())
+                     ->option_text("F>0");
+  if (old == TimeScaleOld::speed) {
+    // --speed F played F times as fast: the time scale 1/F
+    auto* speed = sub->add_option_function<double>("--speed", [scale](double f) { *scale = 1.0 / f; })
+                      ->check(positive_factor_validator());
+    old_spelling(speed, "--time-scale 1/F");
+  } else if (old == TimeScaleOld::scale) {
+    old_spelling(sub->add_option("--scale", *scale)->check(positive_factor_validator()), "--time-scale");
+  }
+  return option;
 }
 
 CLI::Validator positive_factor_validator() {

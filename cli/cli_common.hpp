@@ -59,6 +59,12 @@ std::optional<MotionFormat> format_option(const std::string& name, const char* o
 // the format of `path`: `forced` if set, else by extension; fails naming the file and `option`
 MotionFormat format_of(const std::string& path, std::optional<MotionFormat> forced, const char* option);
 CLI::Validator format_validator();
+// the output format, --out-format FORMAT (--to, its old spelling, still taken with a note)
+CLI::Option* add_out_format_option(CLI::App* sub, std::string* format);
+// the paper's time-scale factor, --time-scale F in every command (every transition time times F);
+// the old spellings still taken with a note: --speed F (= --time-scale 1/F) or --scale F
+enum class TimeScaleOld { none, speed, scale };
+CLI::Option* add_time_scale_option(CLI::App* sub, double* scale, TimeScaleOld old, const std::string& what = "");
 // the input format option of every command that reads a motion file, one spelling everywhere:
 // --format NAME (overrides the extension). with_from: --from is taken too, the name it had in
 // check, info, convert, fix and robust (not where --from means a pose)

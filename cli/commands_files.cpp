@@ -115,7 +115,7 @@ struct ConvertOptions {
 int run_convert(const ConvertOptions& o) {
   auto robot = robot_option(o.robot);
   // the output's format first: a wrong name is found before any work is done
-  const MotionFormat out_format = format_of(o.out, format_option(o.to, "--to"), "--to");
+  const MotionFormat out_format = format_of(o.out, format_option(o.to, "--out-format"), "--out-format");
   auto loaded = load_motion(o.in, robot, format_option(o.from, "--format"));
   const auto& read = loaded.read.diagnostics;
   if (!loaded.read.motion) fail(error_line(read, o.in));
@@ -171,9 +171,7 @@ int run_convert(const ConvertOptions& o) {
 // options convert, mirror and scale share
 void add_io_options(CLI::App* sub, ConvertOptions& o) {
   sub->add_option("--robot", o.robot, robot_help)->option_text("NAME|FILE");
-  sub->add_option("--to", o.to, "output format " + motion_format_names(true) + " (default: by OUT's extension)")
-      ->check(format_validator())
-      ->option_text("FORMAT");
+  add_out_format_option(sub, &o.to);
   add_format_option(sub, &o.from);
   sub->add_option("--resample-ms", o.resample_ms,
                   "writing .kme (linear poses only): cut other interpolation kinds into steps of about MS "
@@ -225,9 +223,7 @@ void add_file_commands(CLI::App& app, std::vector<Command>& commands) {
     auto* sub = app.add_subcommand("convert", "convert a motion between formats, optionally mirrored or retimed");
     add_in_out(sub, *o);
     sub->add_flag("--mirror", o->mirror, "mirror in the sagittal plane (left and right exchanged)");
-    sub->add_option("--scale", o->scale, "multiply every transition time by F (2 plays twice as slow)")
-        ->check(positive_factor_validator())
-        ->option_text("F>0");
+    add_time_scale_option(sub, &o->scale, TimeScaleOld::scale);
     add_io_options(sub, *o);
     sub->footer("Read errors abort (nothing is written) unless --keep-going. Exit status: 0 written, 1 read or "
                 "write error, 2 usage error.");

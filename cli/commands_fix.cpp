@@ -35,7 +35,7 @@ std::vector<FindingKind> stretch_kinds(const std::vector<std::string>& names) {
 
 int run_fix(const FixCmdOptions& o) {
   if (!o.stretch && !o.clamp) fail("say what to fix: --stretch, --clamp or both", exit_usage);
-  const MotionFormat out_format = format_of(o.out, format_option(o.to, "--to"), "--to");
+  const MotionFormat out_format = format_of(o.out, format_option(o.to, "--out-format"), "--out-format");
   auto loaded = load_motion(o.in, robot_option(o.robot), format_option(o.from, "--format"));
   const auto& read = loaded.read.diagnostics;
   if (!loaded.read.motion || read.has_errors()) fail(error_line(read, o.in) + "; nothing written");
@@ -142,9 +142,7 @@ void add_fix_command(CLI::App& app, std::vector<Command>& commands) {
   sub->add_option("--robot", o->robot, "robot: a bundled name (see 'kme robots') or a robot description file")
       ->option_text("NAME|FILE");
   add_format_option(sub, &o->from);
-  sub->add_option("--to", o->to, "output format " + motion_format_names(true) + " (default: by OUT's extension)")
-      ->check(format_validator())
-      ->option_text("FORMAT");
+  add_out_format_option(sub, &o->to);
   sub->add_flag("--json", o->json, "print JSON: written, fixes (pose, joint, what, before, after, kind, message), unfixed");
   sub->footer("Exit status: 0 written and nothing of the fixed kinds left, 3 written but some findings could not be "
               "fixed (listed), 1 read or write error (nothing written), 2 usage error. docs/safety.md says how.");

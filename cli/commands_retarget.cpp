@@ -18,7 +18,7 @@ int run_retarget(const RetargetOptions& o) {
   // the target robot and the output's format first: a wrong name is found before any work
   auto target = robot_option(o.robot);
   if (!target) fail("--robot: the robot to retarget onto is required", exit_usage);
-  const MotionFormat out_format = format_of(o.out, format_option(o.to, "--to"), "--to");
+  const MotionFormat out_format = format_of(o.out, format_option(o.to, "--out-format"), "--out-format");
   auto source = robot_option(o.from_robot);
   auto loaded = load_motion(o.in, source, format_option(o.from, "--format"));
   const auto& read = loaded.read.diagnostics;
@@ -73,9 +73,7 @@ void add_retarget_command(CLI::App& app, std::vector<Command>& commands) {
   sub->add_option("--map", o->map,
                   "joint map: one line 'TO FROM [SIGN [OFFSET [SCALE]]]' per target joint (default: by name)")
       ->option_text("FILE");
-  sub->add_option("--to", o->to, "output format " + motion_format_names(true) + " (default: by OUT's extension)")
-      ->check(format_validator())
-      ->option_text("FORMAT");
+  add_out_format_option(sub, &o->to);
   add_format_option(sub, &o->from);
   sub->footer("Joints the target lacks are dropped, joints it has in addition stay unset, values are clamped to its "
               "limits, a follower of one motor takes its leader's value; each is said. Exit status: 0 written, 1 "

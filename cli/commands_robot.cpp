@@ -178,8 +178,8 @@ int run_play(const PlayOptions& o) {
   if (g_signal) return error_exit("interrupted before the motion started", exit_interrupted);
 
   // a server of protocol 1 has no approach field: its own ease-in applies
-  auto planned = s->info.protocol_version >= 2 ? c.run_motion(1.0 / o.play.speed, 0, o.play.approach, s->timeout)
-                                               : c.run_motion(1.0 / o.play.speed, 0, s->timeout);
+  auto planned = s->info.protocol_version >= 2 ? c.run_motion(o.play.time_scale, 0, o.play.approach, s->timeout)
+                                               : c.run_motion(o.play.time_scale, 0, s->timeout);
   if (!planned) s->fail_with(planned.error(), "motion_run");
 
   ProgressBar bar(motion.poses.size(), o.quiet);

@@ -23,10 +23,7 @@ void add_playback_options(CLI::App* sub, PlaybackCli& o, bool with_speed) {
   sub->add_option("--rest-time", o.rest_time, "seconds for the return to the rest pose (default 2; longer where a joint needs it)")
       ->check(positive_factor_validator())
       ->option_text("S");
-  if (with_speed)
-    sub->add_option("--speed", o.speed, "play F times as fast (2: twice as fast, 0.5: half as fast; default 1)")
-        ->check(positive_factor_validator())
-        ->option_text("F>0");
+  if (with_speed) add_time_scale_option(sub, &o.time_scale, TimeScaleOld::speed);
   sub->add_option("--approach-speed", o.approach,
                   "the ease-in from where the robot is to the first pose moves each joint at most at F x its velocity "
                   "limit (0 < F <= 1; default 0.5)")
@@ -134,7 +131,7 @@ int run_sample(const SampleOptions& o) {
   const PlaybackMotion played = played_motion(in.motion(), &robot, o.play, o.file);
   std::vector<double> start;
   ResolveOptions ro;
-  ro.time_scale = 1.0 / o.play.speed;
+  ro.time_scale = o.play.time_scale;
   ro.approach_scale = o.play.approach;
   if (!o.start_pose.empty()) {
     start = read_start_pose(o.start_pose, robot);

@@ -17,11 +17,11 @@ struct PlaybackCli {
   int loops = 1;
   bool rest = false;       // return to the robot's rest pose at the end
   double rest_time = 2.0;  // s
-  double speed = 1.0;      // 2: twice as fast
+  double time_scale = 1.0;  // every transition time times this (2: twice as slow)
   double approach = kme::default_approach_scale;
 };
-// --from, --to, --reverse, --loop, --rest, --rest-time, --speed, --approach-speed (with_speed:
-// compile has no --speed, the executor takes a time scale)
+// --from, --to, --reverse, --loop, --rest, --rest-time, --time-scale, --approach-speed (with_speed:
+// compile has no --time-scale, the executor takes a time scale when it plays)
 void add_playback_options(CLI::App* sub, PlaybackCli& o, bool with_speed = true);
 // the motion as played; fails (usage error) for a range outside the motion, naming `file`.
 // robot: for --rest (nullptr: --rest fails)

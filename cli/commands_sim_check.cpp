@@ -38,9 +38,7 @@ void add_sim_check_options(CLI::App* sub, SimCheckCmdOptions& o, bool with_flag)
   sub->add_option("--settle", o.settle, "simulation: seconds simulated after the motion ends (default 1)")
       ->check(CLI::Range(0.0, 60.0))
       ->option_text("S");
-  sub->add_option("--scale", o.scale, "simulation: the motion's times times this, as 'kme play --scale' (default 1)")
-      ->check(CLI::Range(0.01, 100.0))
-      ->option_text("X");
+  add_time_scale_option(sub, &o.scale, TimeScaleOld::scale, "simulation: ")->check(CLI::Range(0.01, 100.0));
   sub->add_option("--max-tracking", o.max_tracking,
                   "simulation: a joint more than RAD behind its command is a finding (default 0.25)")
       ->check(CLI::Range(0.0, 10.0))

@@ -184,7 +184,7 @@ TEST_F(CliRobot, SpeedTwoHalvesTheDuration) {
   auto normal_wall = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_EQ(normal.code, 0) << normal.err;
   t0 = Clock::now();
-  auto fast = kme({"play", wave, "--speed", "2", "--server", server_arg(server)});
+  auto fast = kme({"play", wave, "--time-scale", "0.5", "--server", server_arg(server)});
   auto fast_wall = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_EQ(fast.code, 0) << fast.err;
   const double normal_total = total_seconds(normal.err), fast_total = total_seconds(fast.err);
@@ -194,7 +194,7 @@ TEST_F(CliRobot, SpeedTwoHalvesTheDuration) {
   EXPECT_LT(fast_wall, normal_wall * 0.8) << normal_wall << " s vs " << fast_wall << " s";
   EXPECT_GT(fast_wall, normal_wall * 0.3) << normal_wall << " s vs " << fast_wall << " s";
 
-  auto bad = kme({"play", wave, "--speed", "0", "--server", server_arg(server)});
+  auto bad = kme({"play", wave, "--time-scale", "0", "--server", server_arg(server)});
   EXPECT_EQ(bad.code, 2) << bad.err;
 }
 
@@ -298,7 +298,7 @@ TEST_F(CliRobot, PlayCommandsWhatSampleSays) {
 TEST_F(CliRobot, CtrlCStopsAndTheRobotHolds) {
   START_SERVER(server, "1");
   // the rest pose is the wave's first: 3 s in at half speed, the right arm is rising (pose 2)
-  auto pid = spawn({"play", wave, "--speed", "0.5", "--server", server_arg(server)}, "play");
+  auto pid = spawn({"play", wave, "--time-scale", "2", "--server", server_arg(server)}, "play");
   std::this_thread::sleep_for(3000ms);
   kill(pid, SIGINT);
   auto t0 = Clock::now();

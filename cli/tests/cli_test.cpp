@@ -128,6 +128,18 @@ TEST_F(Cli, Version) {
   EXPECT_EQ(r.out, "kme 0.1.0\n");
 }
 
+TEST_F(Cli, OldSpellingsStillWorkAndSaySo) {
+  // --speed 2 (twice as fast) is --time-scale 0.5; --to and --from name formats as before
+  auto r = kme({"sample", legacy("editor-3-decimals.kme"), "--speed", "2"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("kme: --speed is --time-scale 1/F now"), std::string::npos) << r.err;
+  auto same = kme({"sample", legacy("editor-3-decimals.kme"), "--time-scale", "0.5"});
+  EXPECT_EQ(r.out, same.out);
+  r = kme({"convert", legacy("editor-3-decimals.kme"), path("o.txt"), "--to", "csv"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("kme: --to is --out-format now"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, HelpExitsZero) {
   auto r = kme({"--help"});
   EXPECT_EQ(r.code, 0) << r.err;
@@ -135,7 +147,7 @@ TEST_F(Cli, HelpExitsZero) {
     EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
   r = kme({"convert", "--help"});
   EXPECT_EQ(r.code, 0) << r.err;
-  for (const char* opt : {"--mirror", "--scale", "--to", "--robot", "--keep-going"})
+  for (const char* opt : {"--mirror", "--time-scale", "--out-format", "--robot", "--keep-going"})
     EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
   for (const char* cmd : {"info", "mirror", "scale", "check", "robots", "robot"})
     EXPECT_EQ(kme({cmd, "--help"}).code, 0) << cmd;
@@ -428,7 +440,7 @@ TEST_F(Cli, UnknownExtension) {
   EXPECT_TRUE(one_line(r.err)) << r.err;
   EXPECT_NE(r.err.find("out.xyz"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("unknown motion file type"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("--to"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--out-format"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(path("out.xyz")));
 
   spit(path("in.txt"), "play%1%2\n");
@@ -488,11 +500,13 @@ TEST_F(Cli, KeepGoingWritesTheRest) {
 TEST_F(Cli, ScaleMustBePositiveAndFinite) {
   for (const char* f : {"0", "-1", "nan", "inf", "abc", "-0"}) {
     SCOPED_TRACE(f);
-    auto r = kme({"convert", legacy("editor-3-decimals.kme"), path("out.kme"), "--scale", f});
-    EXPECT_NE(r.code, 0);
-    EXPECT_TRUE(one_line(r.err)) << r.err;
-    EXPECT_NE(r.err.find("--scale"), std::string::npos) << r.err;
-    r = kme({"scale", legacy("editor-3-decimals.kme"), path("out.kme"), f});
+    for (const char* option : {"--time-scale", "--scale"}) {  // (--scale: its old spelling)
+      auto r = kme({"convert", legacy("editor-3-decimals.kme"), path("out.kme"), option, f});
+      EXPECT_NE(r.code, 0);
+      EXPECT_TRUE(one_line(r.err)) << r.err;
+      EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
+    }
+    auto r = kme({"scale", legacy("editor-3-decimals.kme"), path("out.kme"), f});
     EXPECT_NE(r.code, 0);
     EXPECT_TRUE(one_line(r.err)) << r.err;
     EXPECT_FALSE(fs::exists(path("out.kme")));
