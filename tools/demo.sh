@@ -42,7 +42,7 @@ run "$bin/kme" check "$motions/wave.kmotion" || true
 run "$bin/kme" play "$motions/wave.kmotion" --server "$address"
 run "$bin/kme" capture --server "$address"
 run "$bin/kme" convert "$motions/wave.kmotion" "$out/wave-left.kme" --mirror
-run "$bin/kme" play "$out/wave-left.kme" --server "$address" --speed 1.5
+run "$bin/kme" play "$out/wave-left.kme" --server "$address" --time-scale 0.67
 run "$bin/kme" sensors --server "$address"
 run "$bin/kme" stiffness off --chain LArm --server "$address"
 sleep 1
