@@ -382,13 +382,14 @@ void MainWindow::showEvent(QShowEvent* event) {
   QMainWindow::showEvent(event);
   if (sized_) return;
   sized_ = true;
-  // the joints get their natural height unless the sequence would keep less than ~260 px
+  // the curves a quarter of the window (160 to 300 px), the joints their natural height unless the
+  // sequence would keep less than ~280 px (at 1280x800: about four rows of poses)
   if (auto* curves = findChild<QDockWidget*>(QStringLiteral("curvesDock"))) {
-    resizeDocks({curves}, {300}, Qt::Vertical);
+    resizeDocks({curves}, {std::clamp(height() / 4, 160, 300)}, Qt::Vertical);
     layout()->activate();
   }
   const int total = rightSplit_->height();
-  const int top = std::max(160, std::min(sliders_->sizeHint().height() + syncBar_->sizeHint().height() + 32, total - 260));
+  const int top = std::max(160, std::min(sliders_->sizeHint().height() + syncBar_->sizeHint().height() + 32, total - 280));
   rightSplit_->setSizes({top, std::max(100, total - top)});
   // the layout as built, for View > Reset Layout; then the user's own from the last session
   defaultLayout_ = saveState();

@@ -61,8 +61,8 @@ PlaybackPanel::PlaybackPanel(Document* document, RobotController* controller, co
   refresh();
 }
 
-// the motion's length on the Curves view's axis (from pose 1, as played: velocity limits stretch
-// segments), then the time pose 1 takes from wherever the robot is
+// the motion's length on the Curves view's axis (from pose 1, as played at this time scale:
+// velocity limits stretch segments), then the time pose 1 takes from wherever the robot is
 QString PlaybackPanel::idleText(int poses) const {
   const kme::Motion& m = document_->motion();
   if (poses == 0 || m.joints != document_->robot().joint_names()) return QStringLiteral("idle — %1 poses").arg(poses);
@@ -70,11 +70,11 @@ QString PlaybackPanel::idleText(int poses) const {
   options.time_scale = controller_->timeScale();
   const kme::Trajectory played = kme::resolve(m, kme::joint_limits(document_->robot()), options);
   const double reach = m.poses.front().time * controller_->timeScale();
-  return QStringLiteral("idle — %1 poses, %2 s from pose 1 at this time scale (%3)")
+  return QStringLiteral("idle — %1 poses, %2 s from pose 1 (%3)")
       .arg(poses)
       .arg(played.duration(), 0, 'f', 2)
-      .arg(reach > 0 ? QStringLiteral("+%1 s to reach pose 1").arg(reach, 0, 'f', 2)
-                     : QStringLiteral("pose 1 reached at the joints' speed"));
+      .arg(reach > 0 ? QStringLiteral("+%1 s to reach it").arg(reach, 0, 'f', 2)
+                     : QStringLiteral("reached at the joints' speed"));
 }
 
 void PlaybackPanel::refresh() {
