@@ -286,7 +286,7 @@ TEST(Analysis, NaoHoldingADeepBowHeatsTheLegMotorsWithinTheWindow) {
 }
 
 TEST(Analysis, WithoutAModelOnlyTheKinematicChecksRunAndANoteSaysSo) {
-  auto robot = test::bundled("op3");
+  auto robot = test::bundled("so101");  // an arm with no physics model
   auto m = motion_of(robot, {{1, robot.rest_pose()}, {1, robot.rest_pose()}});
   auto r = analyze(m, robot, {});
   EXPECT_TRUE(r.ran_check(FindingKind::limit));

@@ -485,7 +485,7 @@ class BodyViewTest : public QObject {
   void aRobotWithoutAModelSaysSoAndHidesTheMargins() {
     BodyDock* dock = nullptr;
     auto w = editorWithView(&dock);
-    QVERIFY(w->files()->chooseRobot(QStringLiteral("op3")));
+    QVERIFY(w->files()->chooseRobot(QStringLiteral("so101")));  // an arm with no physics model
     QVERIFY(!dock->scene());
     QVERIFY(!w->sequence()->model()->hasBalance());
     QVERIFY(w->sequence()->table()->isColumnHidden(PoseTableModel::balanceColumn));
