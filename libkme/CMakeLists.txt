@@ -31,6 +31,9 @@ add_library(kme_core STATIC
   src/formats/runswift_pos.cpp
   src/formats/webots_motion.cpp
   src/formats/choregraphe.cpp
+  src/formats/choregraphe_keys.cpp
+  src/formats/choregraphe_python.cpp
+  src/formats/choregraphe_timeline.cpp
   src/formats/bhuman_mof.cpp
   src/formats/robotis_action.cpp
   src/formats/play_motion2.cpp
