@@ -105,7 +105,7 @@ TEST_F(Cli, FormatsListsEveryFormatWithWhatItCannotHold) {
   auto r = kme({"formats"});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* line : {"kme  .kme  Original KME (read and write)", "kmotion  .kmotion  KME native (read and write)",
-                           "csv  .csv  CSV (read and write)", "pos  .pos  rUNSWift pos (read only)",
+                           "csv  .csv  CSV (read and write)", "pos  .pos  rUNSWift pos (read and write)",
                            "webots  .motion  Webots motion (read and write)", "loses:  nothing"})
     EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
   auto doc = kme_json({"formats", "--json"});
@@ -114,7 +114,8 @@ TEST_F(Cli, FormatsListsEveryFormatWithWhatItCannotHold) {
   ASSERT_GE(doc.size(), 5u) << doc;
   EXPECT_EQ(doc[0]["name"], "kme");
   EXPECT_NE(doc[0]["loses"].get<std::string>().find("Bezier handles"), std::string::npos) << doc;
-  EXPECT_EQ(doc[3]["write"], false);
+  EXPECT_EQ(doc[3]["write"], true);  // rUNSWift .pos
+  EXPECT_EQ(doc[8]["write"], false);  // B-Human .mof
   // every input format option of every command says where the list is
   for (const char* command : {"info", "check", "convert", "fix", "robust", "sample", "compile", "play", "balance"}) {
     auto help = kme({command, "--help"});

@@ -285,10 +285,22 @@ TEST(RunswiftPos, ReadsPosesAsRunswiftDoesAndSaysWhatItCannotKeep) {
   const auto& q = r.motion->poses[0];
   EXPECT_DOUBLE_EQ(*q.values[static_cast<std::size_t>(rc.index_of("RHipYawPitch"))], *q.values[static_cast<std::size_t>(rc.index_of("LHipYawPitch"))]);
   EXPECT_THAT(r.diagnostics.to_string(), HasSubstr("robot nao-rc has no LWristYaw, RWristYaw, LHand, RHand: those columns are not kept"));
-  // KME does not write it (yet), and says what it writes
-  auto w = write_motion_text(*r.motion, &rc, MotionFormat("pos"));
-  ASSERT_TRUE(w.diagnostics.has_errors());
-  EXPECT_THAT(w.diagnostics.first_error(), HasSubstr("KME reads rUNSWift pos files but does not write them; write .kme, .kmotion, .csv"));
+  // written back as rUNSWift reads it: degrees, whole ms, every column; the V6 reads the same poses
+  auto w = write_motion_text(*v6.motion, &*v6.robot, MotionFormat("pos"));
+  ASSERT_FALSE(w.diagnostics.has_errors()) << w.diagnostics.to_string();
+  EXPECT_THAT(w.text, HasSubstr("! 0.000 10.000 "));
+  auto back = read_motion_text(w.text, MotionFormat("pos"), "back.pos", &*v6.robot);
+  ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
+  ASSERT_EQ(back.motion->poses.size(), v6.motion->poses.size());
+  for (std::size_t p = 0; p < back.motion->poses.size(); ++p) {
+    EXPECT_DOUBLE_EQ(back.motion->poses[p].time, v6.motion->poses[p].time);
+    for (std::size_t j = 0; j < v6.robot->size(); ++j)
+      EXPECT_NEAR(*back.motion->poses[p].values[j], *v6.motion->poses[p].values[j], 1e-6);
+  }
+  // for a robot that is not a Nao, a clear error
+  const auto op3 = bundled("op3");
+  EXPECT_THAT(write_motion_text(test::empty_motion(op3), &op3, MotionFormat("pos")).diagnostics.first_error(),
+              HasSubstr("robot op3 is not a Nao"));
 }
 
 TEST(MotionFiles, OneListOfFormatsForEveryMessage) {
@@ -301,7 +313,7 @@ TEST(MotionFiles, OneListOfFormatsForEveryMessage) {
   EXPECT_EQ(motion_format_names(), names);
   EXPECT_EQ(motion_format_names(true), writable);
   EXPECT_THAT(motion_format_names(), ::testing::StartsWith("kme|kmotion|csv|pos|webots"));
-  EXPECT_THAT(motion_format_names(true), ::testing::StartsWith("kme|kmotion|csv|webots"));
+  EXPECT_THAT(motion_format_names(true), ::testing::StartsWith("kme|kmotion|csv|pos|webots"));
   EXPECT_THAT(motion_file_types(), ::testing::StartsWith(".kme, .kmotion, .csv, .pos, .motion"));
   EXPECT_THAT(motion_file_types(), ::testing::MatchesRegex(R"(.*, \.[a-z0-9]+ or \.[a-z0-9]+)"));
   for (const auto& f : motion_formats()) {

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "formats_internal.hpp"
+#include "kme/interpolation/resample.hpp"
 #include "kme/numbers.hpp"
 
 namespace kme::detail {
@@ -176,6 +177,54 @@ MotionReadResult read_runswift_pos(std::string_view text, const std::string& fil
   return result;
 }
 
+namespace {
+
+// the motion as rUNSWift reads it: every pose a '!' line of the 25 V6 columns in degrees (a joint
+// the motion does not set holds its value; before any value, the robot's rest pose), then its
+// duration in whole ms; other kinds resampled into linear steps
+WriteResult write_runswift_pos(const Motion& given, const RobotDescription* robot) {
+  WriteResult out;
+  if (!robot || given.joints != robot->joint_names()) {
+    out.diagnostics.error("", 0, "writing a .pos file needs the motion's robot (a Nao: say --robot)");
+    return out;
+  }
+  std::array<int, kColumns.size()> column{};
+  std::string missing;
+  for (std::size_t c = 0; c < kColumns.size(); ++c) {
+    column[c] = robot->index_of(kColumns[c]);
+    if (column[c] < 0) missing += (missing.empty() ? "" : ", ") + std::string(kColumns[c]);
+  }
+  if (column[0] < 0 && column[2] < 0) {  // neither HeadYaw nor LShoulderPitch
+    out.diagnostics.error("", 0, "robot " + robot->name + " is not a Nao: a .pos file holds the Nao V6's 25 joints");
+    return out;
+  }
+  Motion motion = given;
+  if (!motion.all_linear()) {
+    const Resampled r = resample_linear(motion, joint_limits(*robot), 0.05);
+    out.diagnostics.warn("", 0, resample_note(r, motion, *robot, 0.05));
+    motion = r.motion;
+  }
+  std::vector<double> held = robot->rest_pose();
+  out.text = "  HY    HP    LSP   LSR   LEY   LER   LWY   LHYP  LHR   LHP   LKP   LAP   LAR   RHR   RHP   RKP   RAP   "
+             "RAR   RSP   RSR   REY   RER   RWY   LH    RH    DUR\n";
+  int rounded = 0;
+  for (const Pose& pose : motion.poses) {
+    for (std::size_t j = 0; j < held.size() && j < pose.values.size(); ++j)
+      if (pose.values[j]) held[j] = *pose.values[j];
+    std::string line = "!";
+    for (std::size_t c = 0; c < kColumns.size(); ++c)
+      line += " " + format_fixed(column[c] >= 0 ? held[static_cast<std::size_t>(column[c])] * 180.0 / std::numbers::pi : 0.0, 3);
+    const double ms = std::round(pose.time * 1000.0);
+    if (std::abs(ms - pose.time * 1000.0) > 1e-6) ++rounded;
+    out.text += line + " " + format_double(ms) + "\n";
+  }
+  if (!missing.empty()) out.losses.push_back("nothing for " + missing + " (robot " + robot->name + " has no such joints; written as 0)");
+  if (rounded > 0) out.losses.push_back("exact times (" + std::to_string(rounded) + " rounded to whole milliseconds)");
+  return out;
+}
+
+}  // namespace
+
 void register_runswift_pos(MotionFormatRegistry& registry) {
   MotionFormatInfo info;
   info.name = "pos";
@@ -183,10 +232,15 @@ void register_runswift_pos(MotionFormatRegistry& registry) {
   info.extensions = {".pos"};
   info.title = "rUNSWift pos";
   info.robots = "Nao V6 (nao-v6; nao-rc reads it too)";
-  info.loses = "read only; its stiffness lines are not kept";
+  info.loses = "reading: its stiffness lines; writing: interpolation kinds other than linear (resampled into 50 ms "
+               "steps), Bezier handles, unset joints (written as held), pose names, the comment, goal and start";
+  info.holds.resamples_kinds = true;
   registry.add(std::make_unique<SimpleCodec>(
-      std::move(info), [](std::string_view bytes, const std::string& file, const RobotDescription* robot,
-                          const MotionReadOptions&) { return read_runswift_pos(bytes, file, robot); }));
+      std::move(info),
+      [](std::string_view bytes, const std::string& file, const RobotDescription* robot, const MotionReadOptions&) {
+        return read_runswift_pos(bytes, file, robot);
+      },
+      write_runswift_pos));
 }
 
 }  // namespace kme::detail
