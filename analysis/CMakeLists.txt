@@ -1,7 +1,8 @@
 # analysis/ - kme_analysis: is a motion safe to play? Feasibility along the resolved trajectory
 # (limits, speeds, accelerations, self-collision, balance, ZMP, torques by inverse dynamics), fixes
-# (stretch, clamp), the physics check on the simulator and randomized robustness trials. Stands on
-# libkme, the body layer and the simulator; no Qt, no sockets.
+# (stretch, clamp), the physics check on the simulator, randomized robustness trials, and refining a
+# motion by CMA-ES over them (kme refine). Stands on libkme, the body layer and the simulator; no Qt,
+# no sockets.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
@@ -12,6 +13,8 @@ add_library(kme_analysis STATIC
   src/fix.cpp
   src/sim_check.cpp
   src/robust.cpp
+  src/cmaes.cpp
+  src/refine.cpp
 )
 add_library(kme::analysis ALIAS kme_analysis)
 target_include_directories(kme_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -23,7 +26,7 @@ target_compile_features(kme_analysis PUBLIC cxx_std_20)
 if(KME_BUILD_TESTS)
   file(GLOB KME_ANALYSIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
   add_executable(analysis_test ${KME_ANALYSIS_TESTS})
-  target_link_libraries(analysis_test PRIVATE kme::analysis GTest::gtest GTest::gtest_main)
+  target_link_libraries(analysis_test PRIVATE kme::analysis Eigen3::Eigen GTest::gtest GTest::gtest_main)
   target_include_directories(analysis_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_compile_definitions(analysis_test PRIVATE KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
     KME_ANALYSIS_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/testdata")

@@ -22,6 +22,7 @@ add_executable(kme
   commands_check.cpp
   commands_sim_check.cpp
   commands_robust.cpp
+  commands_refine.cpp
 )
 target_link_libraries(kme PRIVATE kme::core kme::client kme::servo_bus CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(kme PRIVATE KME_VERSION="${KME_CLI_VERSION}")

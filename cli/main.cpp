@@ -4,6 +4,7 @@
 
 #include "cli_common.hpp"
 #include "commands_body.hpp"
+#include "commands_refine.hpp"
 #include "commands_robot.hpp"
 #include "commands_servo.hpp"
 #include "commands_sample.hpp"
@@ -66,6 +67,7 @@ int main(int argc, char** argv) {
   add_servo_commands(app, commands);
   add_sim_commands(app, commands);
   add_robust_command(app, commands);  // kme robust: commands_robust.cpp
+  add_refine_command(app, commands);  // kme refine: commands_refine.cpp
   add_body_commands(app, commands);
   add_model_commands(app, commands);
 
