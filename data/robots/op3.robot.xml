@@ -5,6 +5,7 @@
 	<manufacturer>ROBOTIS</manufacturer>
 	<type>OP3</type>
 	<description>ROBOTIS OP3: 20 x XM430-W350, Dynamixel Protocol 2.0; values in servo id order (1 r_sho_pitch .. 20 head_tilt)</description>
+	<model>../models/op3.xml</model>
 	<limits>the joints' mechanical motion range as ROBOTIS Japan's OP3 joint table gives it, converted to the servos' direction (the URDF's own limits are placeholders)</limits>
 	<JointNumber>20</JointNumber>
 
@@ -373,6 +374,10 @@
 		<maxEffort>4.1</maxEffort>
 		<stallTorque>4.1</stallTorque>
 	</Joint>
+
+	<!-- the soles, for balance (support polygon); bodies and geoms of data/models/op3.xml -->
+	<Foot body="l_ank_roll_link" geom="l_sole"/>
+	<Foot body="r_ank_roll_link" geom="r_sole"/>
 
 	<!-- 20 x XM430-W350 on one Protocol 2.0 bus at 1 Mbaud; ids as ROBOTIS numbers them; joint angle 0 is
 	     servo position 2048 (ROBOTIS OP3 home position), angles in the servos' own direction -->

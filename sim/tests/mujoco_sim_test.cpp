@@ -479,3 +479,62 @@ TEST(NaoSim, PerturbedServosAndMasses) {
     sim->step(0.5);
     EXPECT_FALSE(sim->fallen());
 }
+
+namespace {
+
+// The ROBOTIS OP3 (data/models/op3.xml): 20 XM430-W350 servos in servo id order, the URDF's mass,
+// standing on its soles at rest and lying when laid face down. Kept short (4.5 s of physics).
+std::unique_ptr<MujocoSim> load_op3() {
+    std::string error;
+    auto sim = MujocoSim::load(robot(std::string(KME_DATA_DIR) + "/robots/op3.robot.xml"), &error);
+    EXPECT_NE(sim, nullptr) << error;
+    return sim;
+}
+
+TEST(Op3Sim, LoadsItsServosInIdOrderWithTheUrdfMass) {
+    auto sim = load_op3();
+    ASSERT_TRUE(sim);
+    const std::vector<std::string> ids = {
+        "r_sho_pitch", "l_sho_pitch", "r_sho_roll",  "l_sho_roll",  "r_el",       "l_el",        "r_hip_yaw",
+        "l_hip_yaw",   "r_hip_roll",  "l_hip_roll",  "r_hip_pitch", "l_hip_pitch", "r_knee",     "l_knee",
+        "r_ank_pitch", "l_ank_pitch", "r_ank_roll",  "l_ank_roll",  "head_pan",   "head_tilt"};
+    EXPECT_EQ(sim->joint_names(), ids);
+    for (int j = 0; j < sim->joint_count(); ++j) EXPECT_DOUBLE_EQ(sim->effort_limit(j), 4.1) << ids[static_cast<std::size_t>(j)];
+    // robotis_op3.inertia.xacro: 21 links, 3.14747 kg
+    EXPECT_NEAR(sim->total_mass(), 3.14747, 0.02 * 3.14747);
+    EXPECT_TRUE(sim->has_imu());
+    EXPECT_DOUBLE_EQ(sim->joint_max(joint(*sim, "r_hip_pitch")), 2.35619);
+}
+
+TEST(Op3Sim, StandsThreeSecondsInRestPoseAndLiesWhenLaidDown) {
+    auto sim = load_op3();
+    ASSERT_TRUE(sim);
+    const double h0 = sim->torso_height();
+    EXPECT_GT(h0, 0.2);
+    EXPECT_LT(h0, 0.4);
+    sim->step(3.0);
+    EXPECT_FALSE(sim->fallen());
+    EXPECT_NEAR(sim->torso_height(), h0, 0.02);
+    const auto a = sim->torso_angles();
+    EXPECT_LT(std::fabs(a[0]), 0.05);
+    EXPECT_LT(std::fabs(a[1]), 0.05);
+    const auto acc = sim->accelerometer();
+    EXPECT_NEAR(std::sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]), 9.81, 0.3);
+    // standing on its soles: both sole boxes rest on the floor (centre at half their height)
+    const mjModel* m = sim->model();
+    const mjData* d = sim->data();
+    for (const char* sole : {"l_sole", "r_sole"}) {
+        const int g = mj_name2id(m, mjOBJ_GEOM, sole);
+        ASSERT_GE(g, 0) << sole;
+        EXPECT_NEAR(d->geom_xpos[3 * g + 2], 0.0075, 0.003) << sole;
+    }
+    sim->reset();
+    sim->lay(MujocoSim::Lying::face_down);
+    sim->step(1.5);
+    EXPECT_TRUE(sim->fallen());
+    EXPECT_LT(sim->torso_height(), 0.5 * h0);
+    const mjtNum* xmat = sim->data()->xmat + 9 * sim->body().root_body();
+    EXPECT_LT(xmat[6], -0.7);  // the trunk's x axis points down: on its front
+}
+
+}  // namespace
