@@ -163,7 +163,6 @@ TEST(BodyModel, Op3MapsItsServosAndCrouchesLikeRobotisSittingPose) {
   set("r_ank_pitch", -70), set("l_ank_pitch", 70);
   BodyState sitting(model);
   sitting.set_pose(pose);
-  const int trunk = b.root_body();
   for (const FootGeoms& f : b.feet()) {
     const Mat3 r = sitting.body_rotation(f.body);
     EXPECT_NEAR(r[8], 1.0, 0.01) << f.name;  // sole parallel to the trunk (2 deg of ROBOTIS's rounding)

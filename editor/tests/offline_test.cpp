@@ -508,14 +508,13 @@ class OfflineTest : public QObject {
 
   void aMotionFromAFormatKmeOnlyReadsIsSavedAsAKmotionBesideIt() {
     QTemporaryDir dir;
-    const QString pos = dir.filePath(QStringLiteral("getup.pos"));
+    const QString pos = dir.filePath(QStringLiteral("getup.mof"));
     {
       QFile f(pos);
       QVERIFY(f.open(QIODevice::WriteOnly));
-      // rUNSWift: 25 angles in degrees, then ms
-      f.write("! 0 10 90 10 0 0 0 0 0 -25 50 -25 0 0 -25 50 -25 0 90 -10 0 0 0 0 0 800\n"
-              "! 0 0 80 10 0 0 0 0 0 -25 50 -25 0 0 -25 50 -25 0 80 -10 0 0 0 0 0 500\n"
-              "! 0 0 90 10 0 0 0 0 0 -25 50 -25 0 0 -25 50 -25 0 90 -10 0 0 0 0 0 500\n");
+      // B-Human (KME reads it only): 26 angles in degrees, Int 1 (linear), then ms
+      const QByteArray row = "0 0 90 10 0 0 0 0 90 -10 0 0 0 0 0 0 -25 50 -25 0 0 0 -25 50 -25 0 1 ";
+      f.write("motion_id = getup\nlabel start\n" + row + "800\n" + row + "500\n" + row + "500\n");
     }
     auto w = window();
     QVERIFY(w->files()->openPath(pos));
