@@ -241,12 +241,14 @@ TEST(RobotisAction, AMotionIsChosenByNameOrPageNumber) {
   f.motion(7, "");
   f.motion(9, "sit");  // a name taken before: ROBOTIS plays the first; this one is "page 9"
   f.motion(11, "12");  // a name that reads as a number is not used as one
+  f.motion(13, "get_up\n");  // ROBOTIS's editor keeps the line end (its own motion_4095.bin does)
   f.position(7, 0, 13, 1111);
   auto any = read(f);
   EXPECT_FALSE(any.motion);
-  EXPECT_THAT(any.motions_in_file, ElementsAre("sit", "page 7", "page 9", "page 11"));
+  EXPECT_THAT(any.motions_in_file, ElementsAre("sit", "page 7", "page 9", "page 11", "get_up"));
   EXPECT_THAT(any.diagnostics.first_error(),
-              HasSubstr("this file holds 4 motions: sit, page 7, page 9, page 11; say which with --motion NAME"));
+              HasSubstr("this file holds 5 motions: sit, page 7, page 9, page 11, get_up; say which with --motion NAME"));
+  EXPECT_TRUE(read(f, "get_up").motion);
   EXPECT_EQ(read(f, "sit").motion->poses[0].name, "sit step 0");
   auto seven = read(f, "7");
   ASSERT_TRUE(seven.motion);
@@ -255,7 +257,7 @@ TEST(RobotisAction, AMotionIsChosenByNameOrPageNumber) {
   EXPECT_TRUE(read(f, "page 9").motion);
   EXPECT_TRUE(read(f, "page 11").motion);
   EXPECT_THAT(read(f, "stand").diagnostics.first_error(),
-              HasSubstr("no motion 'stand' in this file; it holds sit, page 7, page 9, page 11; say which with --motion"));
+              HasSubstr("no motion 'stand' in this file; it holds sit, page 7, page 9, page 11, get_up; say which with --motion"));
   EXPECT_THAT(read(f, "0").diagnostics.first_error(), HasSubstr("no page 0 to play"));
   EXPECT_THAT(read(f, "256").diagnostics.first_error(), HasSubstr("no page 256 to play: pages 1..255"));
   EXPECT_THAT(read(f, "12").diagnostics.first_error(), HasSubstr("page 12 is empty (no steps)"));

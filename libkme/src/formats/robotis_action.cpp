@@ -109,12 +109,15 @@ class Page {
   // what ROBOTIS's player starts: a page that passes its checksum, with steps and a repeat
   bool playable() const { return checksum_ok() && repeat() > 0 && stepnum() > 0; }
   // the name, "" when it has none or a byte that is not printable
+  // the name up to its NUL; ROBOTIS's action editor keeps the line end it read the name with
+  // ("f_get_up\n" in ROBOTIS's own motion_4095.bin), so a line end ends it too; "" if not text
   std::string name() const {
     std::string out;
-    for (std::size_t i = 0; i < kNameBytes && bytes_[i] != '\0'; ++i) {
+    for (std::size_t i = 0; i < kNameBytes && bytes_[i] != '\0' && bytes_[i] != '\n' && bytes_[i] != '\r'; ++i) {
       if (bytes_[i] < 0x20 || bytes_[i] > 0x7e) return "";
       out += bytes_[i];
     }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
     return out;
   }
   // "page 81 (f_get_up)" for messages
