@@ -28,7 +28,7 @@ address="$(sed -n 's/^listening on //p' "$TMP/srv.out" | head -1)"
 "$BIN/kme-editor" "$ROOT/data/motions/wave.kmotion" --connect "$address" > "$TMP/editor.out" 2>&1 &
 PIDS+=($!)
 sleep 5
-xdotool mousemove 435 453 click 1   # ▶ Play
+xdotool mousemove 435 483 click 1   # ▶ Play
 sleep 2.2
 import -window root "$OUT/editor.png"
 kill "${PIDS[1]}"
@@ -37,10 +37,10 @@ wait "${PIDS[1]}" 2>/dev/null || true
 "$BIN/kme-editor" "$ROOT/data/motions/wave-smooth.kmotion" --connect "$address" > "$TMP/editor.out" 2>&1 &
 PIDS+=($!)
 sleep 5
-# the curves view fills the bottom of the 1600x1000 window: its ruler is at y 727, 0 s at x 343
+# the curves view fills the bottom of the 1600x1000 window: its ruler is at y 777, 0 s at x 343
 # and 4 s at x 1556 (the motion lasts 3.99 s, fitted with 2 % on each side)
 x_of() { python3 -c "print(round(343 + ($1 + 0.0798) / 4.1492 * 1217))"; }
-xdotool mousemove "$(x_of 1.42)" 727 click 1
+xdotool mousemove "$(x_of 1.42)" 777 click 1
 sleep 3
 xdotool mousemove "$(x_of 0.3)" 860
 sleep 2.5
