@@ -83,6 +83,17 @@ TEST(WebotsMotion, NotAWebotsFileIsSaidOnLineOne) {
               HasSubstr("no bundled robot has the joints of this motion (ArmUpperL, ShoulderL); say --robot"));
 }
 
+TEST(WebotsMotion, ANameWhoseBytesAreNotUtf8IsKeptWithReplacementsAndSaid) {
+  // a pose name in Latin-1 ("Bras lev\xE9s"): every writer (the native one is JSON) needs UTF-8
+  const auto rc = bundled("nao-rc");
+  auto r = read_motion_text("#WEBOTS_MOTION,V1.0,HeadYaw\n0,Bras lev\xE9s,0.1\n", webots, "latin1.motion", &rc);
+  ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
+  EXPECT_EQ(r.motion->poses[0].name, "Bras lev\xEF\xBF\xBDs");
+  EXPECT_THAT(r.diagnostics.to_string(), HasSubstr("1 names or comments were not UTF-8 text"));
+  auto w = write_motion_text(*r.motion, &rc, MotionFormat::native);
+  EXPECT_FALSE(w.diagnostics.has_errors()) << w.diagnostics.to_string();
+}
+
 TEST(WebotsMotion, WrittenFilesReadBackAndTheLossesAreReported) {
   const auto rc = bundled("nao-rc");
   Motion m = test::empty_motion(rc);

@@ -229,6 +229,13 @@ bool TimelineReader::read_key(pugi::xml_node node, const Clock& clock, double sc
         return false;
       }
       h = {*x / fps, *y * scale};
+      // a left handle reaches back in time, a right one forward (libalmath's qianim check)
+      if (left ? h.dt > 0 : h.dt < 0) {
+        error_(line_of(t), std::string("a ") + (left ? "left" : "right") + " <Tangent>'s abscissaParam must be " +
+                               (left ? "0 or less" : "0 or more") + ", not " + excerpt(t.attribute("abscissaParam").value()) +
+                               " (a handle cannot point the other way in time); key skipped");
+        return false;
+      }
     }
     (left ? key.in : key.out) = h;
     (left ? key.in_side : key.out_side) = kind;

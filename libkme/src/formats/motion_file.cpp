@@ -87,6 +87,56 @@ void warn_of_long_times(MotionReadResult& read, const std::string& file) {
 
 }  // namespace
 
+namespace {
+
+// the length of the UTF-8 sequence at s[i], 0 if it is not one (overlong, surrogate, > U+10FFFF)
+std::size_t utf8_length(std::string_view s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = b(i);
+  if (c < 0x80) return 1;
+  const std::size_t n = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+  if (n == 0 || i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((b(i + k) & 0xC0) != 0x80) return 0;
+  if (n == 3 && ((c == 0xE0 && b(i + 1) < 0xA0) || (c == 0xED && b(i + 1) > 0x9F))) return 0;
+  if (n == 4 && ((c == 0xF0 && b(i + 1) < 0x90) || (c == 0xF4 && b(i + 1) > 0x8F))) return 0;
+  return n;
+}
+
+// text with every byte that is not UTF-8 replaced by U+FFFD; true if any was
+bool make_utf8(std::string& text) {
+  std::string out;
+  bool changed = false;
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = utf8_length(text, i);
+    if (n == 0) {
+      out += "\xEF\xBF\xBD";
+      changed = true;
+      ++i;
+    } else {
+      out.append(text, i, n);
+      i += n;
+    }
+  }
+  if (changed) text = std::move(out);
+  return changed;
+}
+
+// the names and the comment a reader kept are UTF-8 for every writer (the native format is JSON),
+// said once
+void keep_text_utf8(MotionReadResult& read, const std::string& file) {
+  if (!read.motion) return;
+  int replaced = 0;
+  for (Pose& pose : read.motion->poses) replaced += make_utf8(pose.name) ? 1 : 0;
+  for (std::string& joint : read.motion->joints) replaced += make_utf8(joint) ? 1 : 0;
+  replaced += make_utf8(read.motion->comment) ? 1 : 0;
+  if (replaced > 0)
+    read.diagnostics.warn(file, 0, std::to_string(replaced) + " names or comments were not UTF-8 text: their other bytes "
+                                   "are kept as U+FFFD (save the file as UTF-8 to keep them)");
+}
+
+}  // namespace
+
 // an original-format file plays as the original server played it: times under 0.2 s as 1 s
 void detail::apply_original_timing(MotionReadResult& read, const std::string& file) {
   if (!read.motion) return;
@@ -119,6 +169,7 @@ MotionReadResult read_motion_text(std::string_view text, MotionFormat format, co
     return unknown;
   }
   MotionReadResult read = codec->read(text, file, robot, options);
+  keep_text_utf8(read, file);
   warn_of_long_times(read, file);
   return read;
 }

@@ -17,7 +17,8 @@ constexpr int native_version = 2;
 constexpr const char* native_format_name = "kme-motion";
 using json = nlohmann::json;
 
-std::string quoted(const std::string& s) { return json(s).dump(); }
+// (every reader gives UTF-8 names; a byte that is not becomes U+FFFD rather than an exception)
+std::string quoted(const std::string& s) { return json(s).dump(-1, ' ', false, json::error_handler_t::replace); }
 }  // namespace
 
 namespace {
