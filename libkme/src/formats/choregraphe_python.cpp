@@ -278,6 +278,13 @@ bool make_track(const PyLists& lists, std::size_t i, Errors& error, Track& track
       error(keys.line, which + "an angle or handle is not a number of at most 1e6; joint skipped");
       return false;
     }
+    // [angle, [type, dTime, dAngle] before the key, [type, dTime, dAngle] after it]
+    if (key.in.dt > 0 || key.out.dt < 0) {
+      error(keys.line, which + "its first handle's dTime must be 0 or less (before the key) and its second's 0 or more "
+                               "(after it), not " + format_double(key.in.dt) + " and " + format_double(key.out.dt) +
+                               "; joint skipped");
+      return false;
+    }
   }
   return true;
 }
