@@ -27,7 +27,7 @@ MotionReadResult read_pypot(std::string_view text, const std::string& file, cons
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse errors, numbers beyond a double
     diags.error(file, 0, std::string("not valid JSON: ") + e.what());
     return result;
   }
