@@ -97,6 +97,11 @@ MotionFormat format_of(const std::string& path, std::optional<MotionFormat> forc
   fail(path + ": unknown motion file type (use " + motion_file_types() + ", or say " + option + " " + motion_format_names() + ")");
 }
 
+void print_losses(const std::string& out, MotionFormat format, const std::vector<std::string>& losses) {
+  for (const auto& lost : losses)
+    std::cerr << "kme: " << out << " (" << format_info(format).title << ") does not hold " << lost << "\n";
+}
+
 CLI::Validator format_validator() {
   return CLI::Validator(
       [](std::string& s) -> std::string {

@@ -59,6 +59,8 @@ std::optional<MotionFormat> format_option(const std::string& name, const char* o
 // the format of `path`: `forced` if set, else by extension; fails naming the file and `option`
 MotionFormat format_of(const std::string& path, std::optional<MotionFormat> forced, const char* option);
 CLI::Validator format_validator();
+// a writer's loss report on stderr: "kme: OUT (Webots motion) does not hold the comment", a line each
+void print_losses(const std::string& out, MotionFormat format, const std::vector<std::string>& losses);
 // the output format, --out-format FORMAT (--to, its old spelling, still taken with a note)
 CLI::Option* add_out_format_option(CLI::App* sub, std::string* format);
 // the paper's time-scale factor, --time-scale F in every command (every transition time times F);

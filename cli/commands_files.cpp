@@ -155,9 +155,7 @@ int run_convert(const ConvertOptions& o) {
   auto error = write_motion_file(o.out, motion, r, out_format, &written, &losses);
   if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);
   print_warnings(written, o.out);
-  // the loss report: what the file could not hold of this motion
-  for (const auto& lost : losses)
-    std::cerr << "kme: " << o.out << " (" << format_info(out_format).title << ") does not hold " << lost << "\n";
+  print_losses(o.out, out_format, losses);  // what the file could not hold of this motion
   if (std::any_of(written.all().begin(), written.all().end(),
                   [](const Diagnostic& d) { return d.group.starts_with("write limits "); }))
     std::cerr << "kme: values outside their limits are written exactly; --clamp writes them clamped\n";

@@ -174,8 +174,7 @@ void write_out(const RefineCmdOptions& o, Motion motion, const RobotDescription&
   const std::string error = write_motion_file(o.out, motion, &robot, format, &written, &losses);
   if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);
   print_warnings(written, o.out);
-  for (const auto& lost : losses)
-    std::cerr << "kme: " << o.out << " (" << format_info(format).title << ") does not hold " << lost << "\n";
+  print_losses(o.out, format, losses);
 }
 
 int run_refine(const RefineCmdOptions& o) {

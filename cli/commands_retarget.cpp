@@ -53,8 +53,7 @@ int run_retarget(const RetargetOptions& o) {
   std::cout << "retargeted " << o.in << " (" << (motion.robot.empty() ? "its joints" : motion.robot) << ") onto "
             << target->name << ": " << result.motion->poses.size() << " poses\n";
   for (const auto& line : result.report) std::cout << "  " << line << "\n";
-  for (const auto& lost : losses)
-    std::cerr << "kme: " << o.out << " (" << format_info(out_format).title << ") does not hold " << lost << "\n";
+  print_losses(o.out, out_format, losses);
   return exit_ok;
 }
 

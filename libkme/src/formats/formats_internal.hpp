@@ -41,6 +41,13 @@ void register_robotis_action(MotionFormatRegistry& registry);
 void register_play_motion2(MotionFormatRegistry& registry);
 void register_pypot_move(MotionFormatRegistry& registry);
 
+// a writer's motion as linear poses, for a format that holds only those (`what`: "a Webots
+// motion"): unchanged when it is linear already, else resampled into steps of `period` s with the
+// largest deviation said in `out`; that needs the motion's robot, and without it the error goes
+// into `out` and the result is false
+bool make_linear_for_writing(Motion& motion, const RobotDescription* robot, double period, const std::string& what,
+                             WriteResult& out);
+
 // what of a motion a format that holds `holds` loses (the general part of every loss report)
 std::vector<std::string> losses_of(const Motion& motion, const FormatHolds& holds);
 // an original-format file's times under 0.2 s become 1 s, said once (MotionReadOptions::literal_times)

@@ -9,6 +9,7 @@
 #include "formats_internal.hpp"
 #include "kme/formats/format_registry.hpp"
 #include "kme/executor.hpp"
+#include "kme/interpolation/resample.hpp"
 #include "kme/numbers.hpp"
 
 namespace kme {
@@ -340,6 +341,20 @@ WriteResult MotionFormatCodec::write(const Motion& /*motion*/, const RobotDescri
   r.diagnostics.error("", 0, "KME reads " + info().title + " files but does not write them; write " +
                                  motion_file_types(true));
   return r;
+}
+
+bool detail::make_linear_for_writing(Motion& motion, const RobotDescription* robot, double period,
+                                     const std::string& what, WriteResult& out) {
+  if (motion.all_linear()) return true;
+  if (!robot || motion.joints != robot->joint_names()) {
+    out.diagnostics.error("", 0, "the motion has non-linear transitions, which " + what +
+                                     " cannot hold; resampling them needs the robot's description (say --robot)");
+    return false;
+  }
+  const Resampled r = resample_linear(motion, joint_limits(*robot), period);
+  out.diagnostics.warn("", 0, resample_note(r, motion, *robot, period));
+  motion = r.motion;
+  return true;
 }
 
 std::vector<std::string> detail::losses_of(const Motion& motion, const FormatHolds& holds) {

@@ -19,7 +19,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include "formats_internal.hpp"
-#include "kme/interpolation/resample.hpp"
 #include "kme/numbers.hpp"
 
 namespace kme::detail {
@@ -248,16 +247,7 @@ std::string key_of(const Motion& motion) {
 WriteResult write_play_motion2(const Motion& given, const RobotDescription* robot) {
   WriteResult out;
   Motion motion = given;
-  if (!motion.all_linear()) {
-    if (!robot || motion.joints != robot->joint_names()) {
-      out.diagnostics.error("", 0, "the motion has non-linear transitions, which play_motion2 cannot hold; resampling "
-                                   "them needs the robot's description (say --robot)");
-      return out;
-    }
-    const Resampled r = resample_linear(motion, joint_limits(*robot), kResamplePeriod);
-    out.diagnostics.warn("", 0, resample_note(r, motion, *robot, kResamplePeriod));
-    motion = r.motion;
-  }
+  if (!make_linear_for_writing(motion, robot, kResamplePeriod, "play_motion2", out)) return out;
   // every row complete: a joint unset so far is at the robot's rest pose (or 0 without a robot)
   std::vector<double> held(motion.joints.size(), 0.0);
   if (robot && motion.joints == robot->joint_names()) held = robot->rest_pose();

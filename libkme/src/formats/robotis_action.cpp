@@ -27,7 +27,6 @@
 #include <utility>
 
 #include "formats_internal.hpp"
-#include "kme/interpolation/resample.hpp"
 #include "kme/numbers.hpp"
 
 namespace kme::detail {
@@ -553,16 +552,7 @@ WriteResult write_robotis(const Motion& given, const RobotDescription* robot) {
   WriteResult out;
   Motion motion = given;
   // the player's steps are linear here: other kinds become linear steps
-  if (!motion.all_linear()) {
-    if (!robot || motion.joints != robot->joint_names()) {
-      out.diagnostics.error("", 0, "the motion has non-linear transitions, which a ROBOTIS action file cannot hold; "
-                                   "resampling them needs the robot's description (say --robot)");
-      return out;
-    }
-    const Resampled r = resample_linear(motion, joint_limits(*robot), kResamplePeriod);
-    out.diagnostics.warn("", 0, resample_note(r, motion, *robot, kResamplePeriod));
-    motion = r.motion;
-  }
+  if (!make_linear_for_writing(motion, robot, kResamplePeriod, "a ROBOTIS action file", out)) return out;
   std::array<int, kIds> column{};
   column.fill(-1);
   int found = 0;

@@ -17,7 +17,6 @@
 #include <sstream>
 
 #include "formats_internal.hpp"
-#include "kme/interpolation/resample.hpp"
 #include "kme/numbers.hpp"
 
 namespace kme::detail {
@@ -199,11 +198,7 @@ WriteResult write_runswift_pos(const Motion& given, const RobotDescription* robo
     return out;
   }
   Motion motion = given;
-  if (!motion.all_linear()) {
-    const Resampled r = resample_linear(motion, joint_limits(*robot), 0.05);
-    out.diagnostics.warn("", 0, resample_note(r, motion, *robot, 0.05));
-    motion = r.motion;
-  }
+  if (!make_linear_for_writing(motion, robot, 0.05, "a .pos file", out)) return out;
   std::vector<double> held = robot->rest_pose();
   out.text = "  HY    HP    LSP   LSR   LEY   LER   LWY   LHYP  LHR   LHP   LKP   LAP   LAR   RHR   RHP   RKP   RAP   "
              "RAR   RSP   RSR   REY   RER   RWY   LH    RH    DUR\n";

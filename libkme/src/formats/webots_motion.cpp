@@ -13,7 +13,6 @@
 #include <regex>
 
 #include "formats_internal.hpp"
-#include "kme/interpolation/resample.hpp"
 #include "kme/numbers.hpp"
 
 namespace kme::detail {
@@ -247,17 +246,7 @@ WriteResult write_webots(const Motion& given, const RobotDescription* robot) {
   WriteResult out;
   Motion motion = given;
   // Webots plays linear segments: other kinds become linear steps
-  if (!motion.all_linear()) {
-    if (!robot || motion.joints != robot->joint_names()) {
-      out.diagnostics.error("", 0, "the motion has non-linear transitions, which a Webots motion cannot hold; resampling "
-                                   "them needs the robot's description (say --robot)");
-      return out;
-    }
-    const Resampled r = resample_linear(motion, joint_limits(*robot), kResamplePeriod);
-    out.diagnostics.warn("", 0, resample_note(r, motion, *robot, kResamplePeriod));
-    // the resampled poses are complete and unnamed; keep the keyframes' names where they fall
-    motion = r.motion;
-  }
+  if (!make_linear_for_writing(motion, robot, kResamplePeriod, "a Webots motion", out)) return out;
   out.text = std::string(kHeader) + "," + std::string(kVersion);
   for (const auto& j : motion.joints) out.text += "," + j;
   out.text += "\n";
