@@ -1,6 +1,7 @@
 // kme robust FILE --trials N --seed S [--jobs J]: the physics check on N randomized robots in
 // parallel (kme::analysis::run_trials); the success rate, where failures start, the weakest
 // parameters. Deterministic for a seed whatever --jobs. docs/safety.md "Robustness".
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -30,7 +31,7 @@ struct RobustCmdOptions {
 
 #ifdef KME_HAVE_ANALYSIS
 
-std::string pose_name(int pose) { return pose >= 0 ? "pose " + std::to_string(pose + 1) : "after the motion"; }
+std::string pose_name(int pose) { return pose >= 0 ? "in pose " + std::to_string(pose + 1) : "after the motion"; }
 
 nlohmann::json pose_json(int pose) { return pose >= 0 ? nlohmann::json(pose + 1) : nlohmann::json(nullptr); }
 
@@ -136,14 +137,14 @@ int run_robust(const RobustCmdOptions& o) {
       std::cout << "\nfailures start:\n";
       for (const auto& f : r.failure_poses)
         std::cout << "  " << pad_left(std::to_string(f.count), 4) << "  "
-                  << (f.kind == "fall"       ? "fell in " + pose_name(f.pose)
+                  << (f.kind == "fall"       ? "fell " + pose_name(f.pose)
                       : f.kind == "stand_up" ? std::string("did not stand up")
                                              : std::string("did not end at the last pose"))
                   << "\n";
       std::cout << "\nweakest parameters (failure rate in the worst third of the trials vs the rest):\n";
       for (const auto& e : r.parameters)
-        std::cout << "  " << pad(e.name, 9) << " " << pad(e.worst_third, 6) << " (" << format_double(e.low) << " .. "
-                  << format_double(e.high) << "): " << format_fixed(100 * e.worst_failure_rate, 0) << " % vs "
+        std::cout << "  " << pad(e.name, 9) << " " << pad(e.worst_third, 6) << " (" << human_number(std::round(e.low * 1000) / 1000) << " .. "
+                  << human_number(std::round(e.high * 1000) / 1000) << "): " << format_fixed(100 * e.worst_failure_rate, 0) << " % vs "
                   << format_fixed(100 * e.rest_failure_rate, 0) << " %\n";
     }
     if (o.verbose) {
@@ -151,7 +152,7 @@ int run_robust(const RobustCmdOptions& o) {
       for (const auto& t : r.results)
         std::cout << pad_left(std::to_string(t.trial + 1), 5) << "  "
                   << (t.success ? std::string("ok")
-                                : t.fell ? "fell at " + format_fixed(t.fall_time, 2) + " s in " + pose_name(t.fall_pose)
+                                : t.fell ? "fell at " + format_fixed(t.fall_time, 2) + " s " + pose_name(t.fall_pose)
                                          : t.verdict)
                   << "\n";
     }

@@ -63,8 +63,13 @@ std::vector<Variable> make_variables(const Motion& motion, const RobotDescriptio
     std::vector<char> taken(values.size(), 0);
     for (int j = 0; j < static_cast<int>(values.size()); ++j) {
       if (taken[static_cast<std::size_t>(j)] || !values[static_cast<std::size_t>(j)] || !wanted(robot, j, o.joints)) continue;
-      Variable v{false, p, {{j, 1.0}}};
       taken[static_cast<std::size_t>(j)] = 1;
+      // a joint that is its own mirror with the sign turned (HeadYaw) stays as it is in a mirrored
+      // search: any offset would turn the motion to one side
+      const auto ju = static_cast<std::size_t>(j);
+      if (!o.asymmetric && ju < robot.mirror_index.size() && robot.mirror_index[ju] == j && robot.joints[ju].mirror_sign < 0)
+        continue;
+      Variable v{false, p, {{j, 1.0}}};
       const auto [m, sign] = partner_of(robot, j, o.asymmetric);
       if (m >= 0 && m < static_cast<int>(values.size()) && !taken[static_cast<std::size_t>(m)] &&
           values[static_cast<std::size_t>(m)]) {
@@ -166,7 +171,7 @@ Rollout summarize(const SimReport& s) {
   r.success = s.error.empty() && s.goal_met;
   r.fell = s.fell;
   r.fall_time = s.fall_time;
-  r.stood_up_time = s.ended_upright && !s.fell ? s.stood_up_time : -1;
+  r.stood_up_time = s.ended_upright ? s.stood_up_time : -1;  // also after falling back: only the end decides
   r.height = s.standing_height > 0 ? std::clamp(s.torso_height / s.standing_height, 0.0, 1.0) : 0.0;
   r.end_error = s.end_error;
   for (const auto& j : s.joints)

@@ -136,7 +136,7 @@ RobustReport run_trials(const Motion& motion, const body::BodyModelPtr& body, co
       t.end_error = s.end_error;
       t.success = s.error.empty() && s.goal_met;
       t.verdict = s.verdict;
-      t.stood_up = s.ended_upright && s.stood_up_time >= 0 && !s.fell;
+      t.stood_up = s.ended_upright && s.stood_up_time >= 0;
     }
   };
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -65,7 +65,7 @@ std::string posture_of(const std::array<double, 3>& up, bool upright, double til
   if (std::fabs(up[0]) >= std::fabs(up[1]) && std::fabs(up[0]) >= std::fabs(up[2]))
     return up[0] > 0 ? "lying on its back" : "lying on its front";
   if (std::fabs(up[1]) >= std::fabs(up[2])) return up[1] > 0 ? "lying on its right side" : "lying on its left side";
-  return "upside down";
+  return up[2] > 0 ? "bent over" : "upside down";
 }
 
 }  // namespace
@@ -224,8 +224,12 @@ SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const S
   const double dt = loop.period();
   std::vector<double> error_sq(n, 0.0), torque_sq;  // torque_sq: cycles x joints
   std::vector<double> saturated(n, 0.0), loaded(feet.size(), 0.0);
+  std::vector<double> slide(feet.size(), -1.0);  // each loaded foot's sliding speed in this cycle (-1: not loaded)
   std::vector<int> poses;
-  bool was_fallen = down();
+  // up: high and within 45 degrees of vertical; a fall is down after having been up since the last
+  // time down (a stand-up's pike, head down with the hips high, is neither up nor a fall)
+  auto up = [&] { return !s->fallen() && s->torso_height() >= 0.6 * standing; };
+  bool up_since_down = up();
   r.started_upright = upright();
   double upright_since = r.started_upright ? 0.0 : -1.0;  // s: the current upright stretch began
   double ended_at = -1, limit_time = -1;
@@ -278,6 +282,7 @@ SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const S
 
     // feet: the force on each sole from the floor, and how fast its contact point slides
     double feet_force = 0;
+    std::fill(slide.begin(), slide.end(), -1.0);
     for (std::size_t f = 0; f < feet.size(); ++f) {
       const int fb = feet[f].body;
       double force = 0, point[3] = {0, 0, 0};
@@ -301,25 +306,31 @@ SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const S
       const double rx = point[0] - o3[0], ry = point[1] - o3[1], rz = point[2] - o3[2];
       const double vx = vel[3] + vel[1] * rz - vel[2] * ry, vy = vel[4] + vel[2] * rx - vel[0] * rz;
       const double speed = std::hypot(vx, vy);
-      r.feet[f].slip += speed * dt;
-      r.feet[f].peak_slip_speed = std::max(r.feet[f].peak_slip_speed, speed);
+      slide[f] = speed;
+    }
+    // slip counts only on its feet: a stand-up drags its feet while it gathers its legs
+    const bool on_feet = feet_force >= 8.0 * loaded_force && s->torso_up_components()[2] >= std::cos(std::numbers::pi / 4);
+    for (std::size_t f = 0; f < feet.size(); ++f) {
+      if (!on_feet || slide[f] < 0) continue;
+      r.feet[f].slip += slide[f] * dt;
+      r.feet[f].peak_slip_speed = std::max(r.feet[f].peak_slip_speed, slide[f]);
     }
 
-    // a fall: upright before, fallen now
+    // a fall: up before, down now
     const bool fallen = down();
-    if (fallen && !was_fallen && !r.fell) {
+    if (fallen && up_since_down && !r.fell) {
       r.fell = true;
       r.fall_time = t;
       r.fall_pose = pose >= 0 ? pose : (ended_at >= 0 ? -1 : last_pose);
     }
-    was_fallen = fallen;
+    if (fallen) up_since_down = false;
+    else if (up()) up_since_down = true;
     if (!upright()) upright_since = -1;
     else if (upright_since < 0) upright_since = t;
     if (o.keep_series) {
       r.series.time.push_back(t);
       r.series.torso_height.push_back(s->torso_height());
       r.series.pose.push_back(pose);
-      const bool on_feet = feet_force >= 8.0 * loaded_force && s->torso_up_components()[2] >= std::cos(std::numbers::pi / 4);
       r.series.on_feet.push_back(on_feet ? 1 : 0);
       const auto angles = s->torso_angles();
       r.series.roll.push_back(angles[0]);

@@ -68,7 +68,9 @@ TEST_F(NaoRefine, NeverWorseThanTheSeedAndWithinBounds) {
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_LE(r.after.score, r.before.score);
   EXPECT_GE(r.after.success_rate, r.before.success_rate);
-  EXPECT_EQ(r.variables, 3 + 3 * 14);  // per pose: its time, and 26 joints: 2 central, 12 mirrored pairs
+  // per pose: its time, and 26 joints: HeadPitch and 12 mirrored pairs (HeadYaw, its own mirror with
+  // the sign turned, stays: an offset would turn the motion to one side)
+  EXPECT_EQ(r.variables, 3 + 3 * 13);
   ASSERT_EQ(r.motion.poses.size(), seed.poses.size());
   for (std::size_t p = 0; p < seed.poses.size(); ++p) {
     const auto &a = seed.poses[p], &b = r.motion.poses[p];

@@ -80,4 +80,23 @@ TEST_F(CliRobust, RangesAreOptions) {
   EXPECT_EQ(r.code, 2);
 }
 
+// the stand-ups KME ships stand the simulated Nao up from the start they store, on the nominal
+// robot and on randomized ones (docs/standups.md gives the 100-trial figures)
+TEST_F(CliRobust, TheBundledStandUpsStandTheNaoUp) {
+  for (const char* name : {"stand-up-from-front"}) {
+    const std::string file = std::string(KME_DATA_DIR) + "/motions/" + name + ".kmotion";
+    // (its findings, exit 3, are a stand-up's cost: servos at their limits pushing on the floor)
+    auto r = kme({"check", "--sim", "--json", file});
+    ASSERT_TRUE(r.code == 0 || r.code == 3) << name << "\n" << r.out << r.err;
+    const json doc = parse(r.out);
+    EXPECT_EQ(doc["goal"], "stand-up") << name;
+    EXPECT_EQ(doc["goal_met"], true) << name;
+    EXPECT_EQ(doc["fell"], false) << name;
+    EXPECT_THAT(doc["verdict"].get<std::string>(), HasSubstr("stood up at")) << name;
+    r = kme({"robust", "--json", "--trials", "30", "--seed", "3", "--min-success", "0.9", file});
+    EXPECT_EQ(r.code, 0) << name << "\n" << r.out.substr(0, 400) << r.err;
+    EXPECT_GE(parse(r.out)["success_rate"].get<double>(), 0.9) << name;
+  }
+}
+
 }  // namespace
