@@ -5,6 +5,7 @@ add_executable(executor_test
   executor_load_test.cpp
   executor_refuse_test.cpp
   executor_alloc_test.cpp
+  behaviour_test.cpp
   kernel_copy_test.cpp)
 target_link_libraries(executor_test PRIVATE kme::executor kme::testing GTest::gmock GTest::gtest_main)
 set_target_properties(executor_test PROPERTIES

@@ -176,5 +176,32 @@ TEST(ExecutorAllocation, LegacySamplesRunWithoutAllocating) {
   EXPECT_EQ(counted, 0);
 }
 
+TEST(ExecutorAllocation, BehaviourStartAndTicksDoNotAllocate) {
+  // a get-up that chooses on the IMU, retries, loops and waits; loaded up front
+  Executor ex(22);
+  std::string err;
+  ASSERT_TRUE(ex.load_text("getup-back", test::synthetic_motion(22, 12), &err)) << err;
+  ASSERT_TRUE(ex.load_text("getup-front", test::synthetic_motion(22, 5), &err)) << err;
+  BehaviourPlayer player;
+  const std::string text =
+      "kme-behaviour 1\ncondition on-back: lying face-up\nloop\n  retry 2\n    choose\n      when on-back\n"
+      "        motion getup-back.kmotion speed 2\n      otherwise\n        motion getup-front.kmotion\n"
+      "    wait until upright timeout 0.5\n  stiffness 0.8\n  wait 0.1\n";
+  ASSERT_TRUE(player.load_text(text, "getup.kbeh", ex, &err)) << err;
+  std::vector<double> pose(22, 0.1), out(22, 0.0);
+  Sensors s;
+  s.joints = pose.data();
+  const long before = allocations();
+  for (int round = 0; round < 3; ++round) {
+    ASSERT_TRUE(player.start(pose.data()));
+    for (int k = 0; k < 5000; ++k) {
+      s.torso_roll = 0;
+      s.torso_pitch = (k / 300) % 2 ? -1.5 : 0.0;
+      player.tick(0.01, s, out.data());
+    }
+  }
+  EXPECT_EQ(allocations() - before, 0);
+}
+
 }  // namespace
 }  // namespace kme::exec

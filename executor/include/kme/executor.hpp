@@ -57,6 +57,9 @@
 // (aarch64, or x86-64 with -march=haswell and later). The CMake target kme::executor adds
 // -ffp-contract=off; if you copy this header, add it yourself.
 //
+// Behaviours (.kbeh: motions in sequences, loops, waits and branches on sensors) are read and run
+// by BehaviourPlayer at the end of this file.
+//
 // Real-time contract: start() and tick() (and stop(), the queries, find()) never allocate, never
 // lock and do no I/O; all buffers are sized at construction and load time. start() costs
 // O(poses x joints), tick() O(joints). Loading may allocate. An Executor is not thread-safe: load
@@ -1399,6 +1402,769 @@ class Executor {
   double elapsed_ = 0.0;
   double duration_ = 0.0;
   State state_ = State::idle;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Behaviours: motions composed into a small tree that branches on the robot's sensors (.kbeh,
+// docs/formats.md "Behaviours"). This section is KME's one reader and one runner of behaviours:
+// libkme, kme-server, `kme check --sim` and a controller embedding this header all use it.
+//
+//   kme::exec::Executor ex(22);
+//   ex.load_file("stand-up-from-front", "stand-up-from-front.kmx", &err);   // every motion it names
+//   kme::exec::BehaviourPlayer getup;
+//   if (!getup.load_file("get-up.kbeh", ex, &err)) { log(err); }
+//   getup.start(measured_angles);                                           // allocation-free
+//   kme::exec::Sensors s;  // each cycle: torso roll and pitch from the IMU, joints, buttons
+//   while (getup.tick(0.01, s, targets) == kme::exec::BehaviourStatus::running) send(targets);
+//
+// The text, one node per line, children indented under their parent (spaces; '#' starts a comment):
+//   kme-behaviour 1
+//   robot nao-rc                                  (optional: the robot it is written for)
+//   condition on-back: lying face-up within 45deg (named conditions, before the nodes)
+//   retry 1
+//     choose
+//       when on-back
+//         motion stand-up-from-back.kmotion speed 1
+//       otherwise
+//         motion stand-up-from-front.kmotion
+//     wait until upright timeout 2
+// Nodes: motion FILE [speed F] | sequence | repeat N | loop | wait S | wait until COND [timeout S]
+// | choose (its children: when COND / otherwise) | retry N | stiffness V | stop. A node with
+// children runs them in order (a sequence) and fails at the first that fails.
+// Conditions: [not] fallen [beyond A] | upright [within A] | lying face-up|face-down|side-left|
+// side-right [within A] | com-margin below M | button NAME | joint NAME above|below A |
+// time above S | a condition's name. Angles are radians, or degrees with "deg" (45deg).
+// Real-time contract: start() and tick() never allocate, lock or do I/O; loading may allocate.
+
+namespace behaviour {
+
+enum class Op : unsigned char { sequence, motion, repeat, loop, wait, wait_until, choose, when, retry, stiffness, stop };
+enum class Test : unsigned char { fallen, upright, face_up, face_down, side_left, side_right, com_margin_below,
+                                  button, joint_above, joint_below, time_above, named };
+
+struct Condition {
+  Test test = Test::fallen;
+  bool negate = false;
+  double value = 0;         // the threshold (an angle in rad, metres, seconds)
+  std::string subject;      // a button, joint or condition name as written
+  int index = -1;           // the button (in Tree::buttons), joint (set by the host) or condition
+  std::size_t line = 0;
+};
+
+struct Node {
+  Op op = Op::sequence;
+  std::size_t line = 0;
+  int depth = 0;
+  int parent = -1, first_child = -1, next_sibling = -1;
+  double number = 0;        // motion speed, repeat/retry count, wait seconds, stiffness
+  double timeout = std::numeric_limits<double>::infinity();
+  int condition = -1;       // wait until, when (-1 on otherwise: always)
+  std::string motion;       // as written (a file name); motion_index is the host's
+  int motion_index = -1;
+};
+
+// a behaviour read from its text: nodes[0] is the root (a sequence of the top-level nodes)
+struct Tree {
+  int version = 0;
+  std::string robot;
+  std::vector<Node> nodes;
+  std::vector<Condition> conditions;         // the named ones first, then those written inline
+  std::vector<std::string> condition_names;  // of the named ones, in order
+  std::vector<std::string> buttons;          // every button a condition names (bit i of Sensors::buttons)
+  int max_depth = 0;
+};
+
+inline const char* op_name(Op op) noexcept {
+  switch (op) {
+    case Op::sequence: return "sequence";
+    case Op::motion: return "motion";
+    case Op::repeat: return "repeat";
+    case Op::loop: return "loop";
+    case Op::wait: return "wait";
+    case Op::wait_until: return "wait until";
+    case Op::choose: return "choose";
+    case Op::when: return "when";
+    case Op::retry: return "retry";
+    case Op::stiffness: return "stiffness";
+    case Op::stop: return "stop";
+  }
+  return "?";
+}
+
+// splits a line into words at blanks; a word "NAME:" keeps its colon
+inline std::vector<std::string_view> words(std::string_view s) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && detail::is_blank(s[i])) ++i;
+    std::size_t j = i;
+    while (j < s.size() && !detail::is_blank(s[j])) ++j;
+    if (j > i) out.push_back(s.substr(i, j - i));
+    i = j;
+  }
+  return out;
+}
+
+// a number, optionally in degrees ("45deg"; "45 deg" when the next word is "deg": *used = 2)
+inline bool read_value(const std::vector<std::string_view>& w, std::size_t at, bool angle, double* v, std::size_t* used,
+                       std::string* why) {
+  if (at >= w.size()) return detail::fail(why, "a number is missing");
+  std::string_view s = w[at];
+  double scale = 1;
+  *used = 1;
+  if (angle && s.size() > 3 && s.substr(s.size() - 3) == "deg") {
+    s.remove_suffix(3);
+    scale = 3.14159265358979323846 / 180;
+  } else if (angle && s.size() > 3 && s.substr(s.size() - 3) == "rad") {
+    s.remove_suffix(3);
+  } else if (angle && at + 1 < w.size() && (w[at + 1] == "deg" || w[at + 1] == "rad")) {
+    if (w[at + 1] == "deg") scale = 3.14159265358979323846 / 180;
+    *used = 2;
+  }
+  if (detail::parse_number(s, v) != detail::NumberStatus::ok) return detail::fail(why, detail::quote(w[at]) + " is not a number");
+  *v *= scale;
+  return true;
+}
+
+// a condition from words [at, end): its tests and thresholds; *c is filled, false with *why
+inline bool read_condition(const std::vector<std::string_view>& w, std::size_t at, std::size_t end, Condition* c,
+                           std::string* why) {
+  const double pi = 3.14159265358979323846;
+  if (at < end && w[at] == "not") c->negate = true, ++at;
+  if (at >= end) return detail::fail(why, "a condition is missing");
+  const std::string_view k = w[at++];
+  std::size_t used = 0;
+  auto angle_after = [&](std::string_view word, double fallback) {
+    c->value = fallback;
+    if (at == end) return true;
+    if (w[at] != word) return detail::fail(why, "expected '" + std::string(word) + " ANGLE' after the test, not " + detail::quote(w[at]));
+    if (!read_value(w, at + 1, true, &c->value, &used, why)) return false;
+    at += 1 + used;
+    if (!(c->value > 0 && c->value < pi)) return detail::fail(why, "the angle must be between 0 and 180 degrees");
+    return true;
+  };
+  if (k == "fallen") {
+    c->test = Test::fallen;
+    if (!angle_after("beyond", pi / 4)) return false;
+  } else if (k == "upright") {
+    c->test = Test::upright;
+    if (!angle_after("within", 20 * pi / 180)) return false;
+  } else if (k == "lying") {
+    if (at == end) return detail::fail(why, "lying what? face-up, face-down, side-left or side-right");
+    const std::string_view side = w[at++];
+    if (side == "face-up") c->test = Test::face_up;
+    else if (side == "face-down") c->test = Test::face_down;
+    else if (side == "side-left") c->test = Test::side_left;
+    else if (side == "side-right") c->test = Test::side_right;
+    else return detail::fail(why, "lying " + detail::quote(side) + ": expected face-up, face-down, side-left or side-right");
+    if (!angle_after("within", pi / 4)) return false;
+  } else if (k == "com-margin") {
+    c->test = Test::com_margin_below;
+    if (at == end || w[at] != "below") return detail::fail(why, "expected 'com-margin below METRES'");
+    if (!read_value(w, at + 1, false, &c->value, &used, why)) return false;
+    at += 1 + used;
+  } else if (k == "button") {
+    c->test = Test::button;
+    if (at == end) return detail::fail(why, "which button? e.g. 'button ChestButton'");
+    c->subject = std::string(w[at++]);
+  } else if (k == "joint") {
+    if (at + 1 >= end || (w[at + 1] != "above" && w[at + 1] != "below"))
+      return detail::fail(why, "expected 'joint NAME above|below ANGLE'");
+    c->subject = std::string(w[at]);
+    c->test = w[at + 1] == "above" ? Test::joint_above : Test::joint_below;
+    if (!read_value(w, at + 2, true, &c->value, &used, why)) return false;
+    at += 2 + used;
+  } else if (k == "time") {
+    c->test = Test::time_above;
+    if (at == end || w[at] != "above") return detail::fail(why, "expected 'time above SECONDS'");
+    if (!read_value(w, at + 1, false, &c->value, &used, why)) return false;
+    at += 1 + used;
+  } else {
+    c->test = Test::named;
+    c->subject = std::string(k);
+  }
+  if (at != end) return detail::fail(why, "unexpected " + detail::quote(w[at]) + " after the condition");
+  return true;
+}
+
+// a whole number of times (repeat, retry) from a word
+inline bool read_count(std::string_view s, double* n, std::string* why) {
+  if (detail::parse_number(s, n) != detail::NumberStatus::ok || *n < 0 || *n > 1e6 || std::floor(*n) != *n)
+    return detail::fail(why, detail::quote(s) + " is not a count (a whole number 0..1000000)");
+  return true;
+}
+
+// reads a behaviour; errors are "<source>:<line>: <reason>", all of them, one per line of *errors
+inline bool parse(std::string_view text, const std::string& source, Tree* tree, std::string* errors) {
+  Tree t;
+  std::vector<std::pair<std::size_t, std::string>> found;  // the errors, by line
+  auto error = [&](std::size_t line, const std::string& why) { found.emplace_back(line, why); };
+  Node root;
+  root.op = Op::sequence;
+  root.depth = -1;
+  t.nodes.push_back(root);
+  std::vector<int> open = {0};        // the nodes that may take children, by depth
+  std::vector<std::size_t> indents = {0};  // their children's indentation
+  bool header = false, nodes_begun = false;
+  int last_node = 0;
+  std::size_t last_indent = 0;
+  std::size_t skip_deeper = std::string_view::npos;  // the lines under a node that did not read
+  std::size_t line_no = 0, at = 0;
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") at = 3;
+  while (at <= text.size()) {
+    const std::size_t eol = std::min(text.find('\n', at), text.size());
+    std::string_view line = text.substr(at, eol - at);
+    at = eol + 1;
+    ++line_no;
+    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    while (!line.empty() && detail::is_blank(line.back())) line.remove_suffix(1);
+    std::size_t indent = 0;
+    while (indent < line.size() && line[indent] == ' ') ++indent;
+    if (indent == line.size()) {
+      if (eol == text.size()) break;
+      continue;
+    }
+    if (line[indent] == '\t') {
+      error(line_no, "a tab in the indentation: indent with spaces");
+      continue;
+    }
+    const auto w = words(line);
+    const std::string_view key = w[0];
+    std::string why;
+    // the header and the definitions
+    if (!header) {
+      if (key != "kme-behaviour" || w.size() != 2) {
+        error(line_no, "not a KME behaviour: the first line must be 'kme-behaviour 1'");
+        break;
+      }
+      double v = 0;
+      if (detail::parse_number(w[1], &v) != detail::NumberStatus::ok || v != 1) {
+        error(line_no, "version " + detail::quote(w[1]) + " of the behaviour format is not known (this reader takes 1)");
+        break;
+      }
+      t.version = 1;
+      header = true;
+      continue;
+    }
+    if (key == "robot" && !nodes_begun && indent == 0) {
+      if (w.size() != 2) error(line_no, "expected 'robot NAME'");
+      else t.robot = std::string(w[1]);
+      continue;
+    }
+    if (key == "condition" && indent == 0) {
+      if (nodes_begun) {
+        error(line_no, "conditions are defined before the first node");
+        continue;
+      }
+      if (w.size() < 3 || w[1].size() < 2 || w[1].back() != ':') {
+        error(line_no, "expected 'condition NAME: TEST ...'");
+        continue;
+      }
+      const std::string name(w[1].substr(0, w[1].size() - 1));
+      if (std::find(t.condition_names.begin(), t.condition_names.end(), name) != t.condition_names.end()) {
+        error(line_no, "condition '" + name + "' is defined twice");
+        continue;
+      }
+      Condition c;
+      c.line = line_no;
+      if (!read_condition(w, 2, w.size(), &c, &why)) {
+        error(line_no, why);
+        continue;
+      }
+      t.condition_names.push_back(name);
+      t.conditions.push_back(std::move(c));
+      continue;
+    }
+    // a node: its parent is the open node whose children sit at this indentation
+    nodes_begun = true;
+    if (skip_deeper != std::string_view::npos && indent > skip_deeper) continue;
+    skip_deeper = std::string_view::npos;
+    if (indent > last_indent && last_node != open.back()) {
+      // the first child of the node above
+      const Node& above = t.nodes[static_cast<std::size_t>(last_node)];
+      const bool container = above.op == Op::sequence || above.op == Op::repeat || above.op == Op::loop ||
+                             above.op == Op::choose || above.op == Op::when || above.op == Op::retry;
+      if (!container) {
+        error(line_no, "'" + std::string(op_name(above.op)) + "' (line " + std::to_string(above.line) + ") takes no nodes under it");
+        continue;
+      }
+      open.push_back(last_node);
+      indents.push_back(indent);
+    }
+    while (open.size() > 1 && indent < indents.back()) open.pop_back(), indents.pop_back();
+    if (indent != indents.back()) {
+      error(line_no, "the indentation matches no node above: indent children under their parent, siblings alike");
+      continue;
+    }
+    Node n;
+    n.line = line_no;
+    n.parent = open.back();
+    n.depth = static_cast<int>(open.size()) - 1;
+    const Op parent_op = t.nodes[static_cast<std::size_t>(n.parent)].op;
+    bool ok = true;
+    auto expect_words = [&](std::size_t count, const char* form) {
+      if (w.size() == count) return true;
+      why = std::string("expected '") + form + "'";
+      return false;
+    };
+    if (key == "motion") {
+      n.op = Op::motion;
+      n.number = 1;
+      if (w.size() == 2 || (w.size() == 4 && w[2] == "speed")) {
+        n.motion = std::string(w[1]);
+        std::size_t used = 0;
+        if (w.size() == 4) ok = read_value(w, 3, false, &n.number, &used, &why);
+        if (ok && !(n.number >= 0.01 && n.number <= 100)) ok = false, why = "the speed must be between 0.01 and 100";
+      } else {
+        ok = false, why = "expected 'motion FILE [speed F]'";
+      }
+    } else if (key == "sequence" || key == "loop" || key == "choose" || key == "otherwise" || key == "stop") {
+      n.op = key == "sequence" ? Op::sequence : key == "loop" ? Op::loop : key == "choose" ? Op::choose
+           : key == "otherwise" ? Op::when : Op::stop;
+      ok = expect_words(1, std::string(key).c_str());
+    } else if (key == "repeat" || key == "retry") {
+      n.op = key == "repeat" ? Op::repeat : Op::retry;
+      ok = expect_words(2, key == "repeat" ? "repeat N" : "retry N") && read_count(w[1], &n.number, &why);
+    } else if (key == "wait" && w.size() >= 2 && w[1] == "until") {
+      n.op = Op::wait_until;
+      std::size_t end = w.size();
+      if (end >= 4 && w[end - 2] == "timeout") {
+        std::size_t used = 0;
+        ok = read_value(w, end - 1, false, &n.timeout, &used, &why);
+        if (ok && !(n.timeout >= 0)) ok = false, why = "the timeout must be 0 or more seconds";
+        end -= 2;
+      }
+      Condition c;
+      c.line = line_no;
+      if (ok) ok = read_condition(w, 2, end, &c, &why);
+      if (ok) n.condition = static_cast<int>(t.conditions.size()), t.conditions.push_back(std::move(c));
+    } else if (key == "wait") {
+      n.op = Op::wait;
+      std::size_t used = 0;
+      ok = expect_words(2, "wait SECONDS or wait until CONDITION [timeout SECONDS]") &&
+           read_value(w, 1, false, &n.number, &used, &why);
+      if (ok && !(n.number >= 0 && n.number <= 86400)) ok = false, why = "a wait lasts 0 to 86400 seconds";
+    } else if (key == "when") {
+      n.op = Op::when;
+      Condition c;
+      c.line = line_no;
+      ok = read_condition(w, 1, w.size(), &c, &why);
+      if (ok) n.condition = static_cast<int>(t.conditions.size()), t.conditions.push_back(std::move(c));
+    } else if (key == "stiffness") {
+      n.op = Op::stiffness;
+      std::size_t used = 0;
+      ok = expect_words(2, "stiffness VALUE (0..1)") && read_value(w, 1, false, &n.number, &used, &why);
+      if (ok && !(n.number >= 0 && n.number <= 1)) ok = false, why = "stiffness is between 0 and 1";
+    } else {
+      ok = false;
+      why = "unknown node " + detail::quote(key) +
+            " (motion, sequence, repeat, loop, wait, wait until, choose, when, otherwise, retry, stiffness, stop)";
+    }
+    if (ok && (n.op == Op::when) != (parent_op == Op::choose))
+      ok = false, why = n.op == Op::when ? "'" + std::string(key) + "' belongs under 'choose'"
+                                         : "under 'choose' every branch is 'when CONDITION' or 'otherwise'";
+    if (!ok) {
+      error(line_no, why);
+      skip_deeper = indent;  // its children are not read (nor reported)
+      continue;
+    }
+    // link it as the last child of its parent
+    const int id = static_cast<int>(t.nodes.size());
+    Node& parent = t.nodes[static_cast<std::size_t>(n.parent)];
+    if (parent.first_child < 0) {
+      parent.first_child = id;
+    } else {
+      int c = parent.first_child;
+      while (t.nodes[static_cast<std::size_t>(c)].next_sibling >= 0) c = t.nodes[static_cast<std::size_t>(c)].next_sibling;
+      t.nodes[static_cast<std::size_t>(c)].next_sibling = id;
+    }
+    t.max_depth = std::max(t.max_depth, n.depth + 1);
+    t.nodes.push_back(std::move(n));
+    last_node = id;
+    last_indent = indent;
+  }
+  if (!header && found.empty()) error(line_no, "empty: a behaviour begins with 'kme-behaviour 1'");
+  if (header && t.nodes.size() == 1 && found.empty()) error(line_no, "the behaviour has no nodes");
+  // what must hold when every line has been read: names resolve, containers are not empty
+  for (auto& c : t.conditions) {
+    if (c.test == Test::named) {
+      const auto it = std::find(t.condition_names.begin(), t.condition_names.end(), c.subject);
+      if (it == t.condition_names.end()) {
+        error(c.line, "no condition named " + detail::quote(c.subject) + " (define it with 'condition " + c.subject + ": ...')");
+        continue;
+      }
+      c.index = static_cast<int>(it - t.condition_names.begin());
+      if (t.conditions[static_cast<std::size_t>(c.index)].test == Test::named)
+        error(c.line, "condition " + detail::quote(c.subject) + " names another condition; write its test");
+    } else if (c.test == Test::button) {
+      auto it = std::find(t.buttons.begin(), t.buttons.end(), c.subject);
+      if (it == t.buttons.end()) {
+        if (t.buttons.size() == 64) {
+          error(c.line, "more than 64 buttons");
+          continue;
+        }
+        t.buttons.push_back(c.subject);
+        it = t.buttons.end() - 1;
+      }
+      c.index = static_cast<int>(it - t.buttons.begin());
+    }
+  }
+  for (const auto& n : t.nodes)
+    if (n.first_child < 0 && (n.op == Op::choose || n.op == Op::repeat || n.op == Op::loop || n.op == Op::retry || n.op == Op::when))
+      error(n.line, "'" + std::string(op_name(n.op)) + "' has no nodes under it");
+  if (!found.empty()) {
+    std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::string all;
+    for (const auto& [line, why] : found) all += (all.empty() ? "" : "\n") + source + ":" + std::to_string(line) + ": " + why;
+    if (errors) *errors = all;
+    return false;
+  }
+  *tree = std::move(t);
+  return true;
+}
+
+}  // namespace behaviour
+
+// what the controller measures, each cycle; NaN (or nullptr) where it does not know: a condition
+// on an unknown value is false
+struct Sensors {
+  double torso_roll = std::numeric_limits<double>::quiet_NaN();   // rad, about the torso's x (forward)
+  double torso_pitch = std::numeric_limits<double>::quiet_NaN();  // rad, about its y (left); + leans forward
+  double com_margin = std::numeric_limits<double>::quiet_NaN();   // m, the CoM's distance inside the support polygon
+  const double* joints = nullptr;                                 // joint_count measured angles, wire order
+  unsigned long long buttons = 0;                                 // bit i: BehaviourPlayer::buttons()[i] is pressed
+};
+
+enum class BehaviourStatus { idle, running, succeeded, failed };
+
+// what a behaviour asks of its host in one tick (at most one)
+struct BehaviourCommand {
+  enum Kind { none, start_motion, stop_motion, set_stiffness } kind = none;
+  int motion = -1;      // start_motion: Node::motion_index
+  double value = 0;     // start_motion: the speed; set_stiffness: the stiffness
+};
+
+// the tree walker: allocation-free once loaded; the host plays the motions it asks for
+class BehaviourRunner {
+ public:
+  // takes a parsed tree whose motion nodes have motion_index set (and joint conditions' index)
+  void load(behaviour::Tree tree) {
+    tree_ = std::move(tree);
+    stack_.assign(static_cast<std::size_t>(tree_.max_depth) + 2, Frame{});
+    depth_ = 0;
+    status_ = BehaviourStatus::idle;
+  }
+  const behaviour::Tree& tree() const noexcept { return tree_; }
+
+  void start() noexcept {
+    time_ = 0;
+    depth_ = 0;
+    push(0);
+    status_ = BehaviourStatus::running;
+    motion_failed_ = false;
+  }
+  // the host could not play the motion it was asked for: that motion node fails
+  void motion_failed() noexcept { motion_failed_ = true; }
+  // the node running now (its line: tree().nodes[i].line), -1 when not running
+  int current_node() const noexcept { return depth_ > 0 ? stack_[depth_ - 1].node : -1; }
+  BehaviourStatus status() const noexcept { return status_; }
+  double time() const noexcept { return time_; }
+
+  // one cycle: dt seconds, the sensors, and whether the motion it started still plays
+  BehaviourStatus tick(double dt, const Sensors& s, std::size_t joint_count, bool motion_playing,
+                       BehaviourCommand* out) noexcept {
+    *out = BehaviourCommand{};
+    if (status_ != BehaviourStatus::running) return status_;
+    if (dt > 0) time_ += dt;
+    using behaviour::Op;
+    // instant nodes run one after the other; a bound keeps a loop of them from taking the cycle
+    for (std::size_t budget = 4 * tree_.nodes.size() + 8; budget > 0 && depth_ > 0; --budget) {
+      Frame& f = stack_[depth_ - 1];
+      const behaviour::Node& n = tree_.nodes[static_cast<std::size_t>(f.node)];
+      switch (n.op) {
+        case Op::motion:
+          if (!f.entered) {
+            f.entered = true;
+            motion_failed_ = false;
+            *out = {BehaviourCommand::start_motion, n.motion_index, n.number};
+            return status_;
+          }
+          if (motion_failed_) {
+            finish(false);
+            continue;
+          }
+          if (motion_playing) return status_;
+          finish(true);
+          continue;
+        case Op::wait:
+          if (time_ - f.started + 1e-9 >= n.number) {
+            finish(true);
+            continue;
+          }
+          return status_;
+        case Op::wait_until:
+          if (holds(n.condition, s, joint_count, time_ - f.started)) {
+            finish(true);
+            continue;
+          }
+          if (time_ - f.started + 1e-9 >= n.timeout) {
+            finish(false);
+            continue;
+          }
+          return status_;
+        case Op::stiffness:
+          *out = {BehaviourCommand::set_stiffness, -1, n.number};
+          finish(true);
+          return status_;
+        case Op::stop:
+          *out = {BehaviourCommand::stop_motion, -1, 0};
+          depth_ = 0;
+          status_ = BehaviourStatus::succeeded;
+          return status_;
+        case Op::choose: {
+          if (f.entered) {  // its branch ended (finish() passes the result on)
+            finish(f.result);
+            continue;
+          }
+          f.entered = true;
+          int branch = n.first_child;
+          while (branch >= 0) {
+            const behaviour::Node& b = tree_.nodes[static_cast<std::size_t>(branch)];
+            if (b.condition < 0 || holds(b.condition, s, joint_count, time_ - f.started)) break;
+            branch = b.next_sibling;
+          }
+          if (branch < 0) {
+            finish(false);
+            continue;
+          }
+          push(branch);
+          continue;
+        }
+        default:  // containers: sequence, when, repeat, loop, retry; finish() moves them on
+          if (!f.entered) {
+            f.entered = true;
+            if (n.first_child < 0 || ((n.op == Op::repeat) && n.number < 1)) {
+              finish(true);
+              continue;
+            }
+            push(n.first_child);
+            continue;
+          }
+          return status_;  // not reached: a container's child is on top
+      }
+    }
+    return status_;
+  }
+
+ private:
+  struct Frame {
+    int node = 0;
+    int child = -1;        // the child running
+    double count = 0;      // rounds done (repeat, loop) or tries failed (retry)
+    double started = 0;
+    bool entered = false;
+    bool result = true;    // choose: its branch's result
+  };
+
+  void push(int node) noexcept {
+    if (depth_ >= stack_.size()) return;  // not reached: the stack is the tree's depth
+    Frame& f = stack_[depth_++];
+    f = Frame{};
+    f.node = node;
+    f.started = time_;
+    if (depth_ > 1) stack_[depth_ - 2].child = node;
+  }
+
+  // the node on top ended with `ok`: its parent decides what runs next
+  void finish(bool ok) noexcept {
+    using behaviour::Op;
+    --depth_;
+    while (depth_ > 0) {
+      Frame& p = stack_[depth_ - 1];
+      const behaviour::Node& n = tree_.nodes[static_cast<std::size_t>(p.node)];
+      const int next = tree_.nodes[static_cast<std::size_t>(p.child)].next_sibling;
+      if (n.op == Op::choose) {
+        p.result = ok;
+        return;  // tick() passes it on
+      }
+      if (n.op == Op::retry && !ok) {
+        p.count += 1;
+        if (p.count <= n.number) {
+          push(n.first_child);
+          return;
+        }
+        --depth_;
+        continue;  // out of tries: the retry fails
+      }
+      if (!ok) {
+        --depth_;
+        continue;  // a sequence fails at its first failing child
+      }
+      if (next >= 0) {
+        push(next);
+        return;
+      }
+      // its last child succeeded
+      p.count += 1;
+      if (n.op == Op::loop || (n.op == Op::repeat && p.count < n.number)) {
+        push(n.first_child);
+        return;
+      }
+      --depth_;
+      ok = true;
+    }
+    status_ = ok ? BehaviourStatus::succeeded : BehaviourStatus::failed;
+  }
+
+  // the torso's axes: the world-up components of its x (chest), y (left) and z (head)
+  static void up_components(const Sensors& s, double* x, double* y, double* z) noexcept {
+    const double r = s.torso_roll, p = s.torso_pitch;
+    *x = -std::sin(p);
+    *y = std::cos(p) * std::sin(r);
+    *z = std::cos(p) * std::cos(r);
+  }
+
+  bool holds(int index, const Sensors& s, std::size_t joint_count, double in_node) const noexcept {
+    using behaviour::Test;
+    if (index < 0 || static_cast<std::size_t>(index) >= tree_.conditions.size()) return false;
+    const behaviour::Condition& c = tree_.conditions[static_cast<std::size_t>(index)];
+    if (c.test == Test::named) {
+      const bool inner = holds(c.index, s, joint_count, in_node);
+      return c.negate ? !inner : inner;
+    }
+    bool known = true, v = false;
+    double x = 0, y = 0, z = 0;
+    const bool imu = std::isfinite(s.torso_roll) && std::isfinite(s.torso_pitch);
+    if (imu) up_components(s, &x, &y, &z);
+    switch (c.test) {
+      case Test::fallen: known = imu, v = z < std::cos(c.value); break;
+      case Test::upright: known = imu, v = z >= std::cos(c.value); break;
+      case Test::face_up: known = imu, v = x >= std::cos(c.value); break;
+      case Test::face_down: known = imu, v = -x >= std::cos(c.value); break;
+      case Test::side_left: known = imu, v = -y >= std::cos(c.value); break;
+      case Test::side_right: known = imu, v = y >= std::cos(c.value); break;
+      case Test::com_margin_below: known = std::isfinite(s.com_margin), v = s.com_margin < c.value; break;
+      case Test::button: v = c.index >= 0 && c.index < 64 && ((s.buttons >> c.index) & 1ULL) != 0; break;
+      case Test::joint_above:
+      case Test::joint_below: {
+        known = s.joints != nullptr && c.index >= 0 && static_cast<std::size_t>(c.index) < joint_count &&
+                std::isfinite(s.joints[c.index]);
+        if (known) v = c.test == Test::joint_above ? s.joints[c.index] > c.value : s.joints[c.index] < c.value;
+        break;
+      }
+      case Test::time_above: v = in_node > c.value; break;
+      case Test::named: break;
+    }
+    if (!known) return false;
+    return c.negate ? !v : v;
+  }
+
+  behaviour::Tree tree_;
+  std::vector<Frame> stack_;
+  std::size_t depth_ = 0;
+  double time_ = 0;
+  bool motion_failed_ = false;
+  BehaviourStatus status_ = BehaviourStatus::idle;
+};
+
+// a behaviour played with an Executor's motions: what a controller embeds
+class BehaviourPlayer {
+ public:
+  // reads a .kbeh and finds each motion it names among ex's loaded motions, by the file's name
+  // without folder and extension ("motions/stand-up-from-back.kmotion": "stand-up-from-back");
+  // joint conditions name joints of `joint_names` (wire order; may be empty when none is used)
+  bool load_text(std::string_view text, const std::string& source, Executor& ex, std::string* error,
+                 const std::vector<std::string>& joint_names = {}) {
+#if KME_EXEC_HAS_EXCEPTIONS
+    try {
+#endif
+      behaviour::Tree tree;
+      if (!behaviour::parse(text, source, &tree, error)) return false;
+      std::string missing;
+      for (auto& n : tree.nodes) {
+        if (n.op != behaviour::Op::motion) continue;
+        const std::string name = motion_name(n.motion);
+        const std::size_t m = ex.find(name);
+        if (m == Executor::npos)
+          missing += source + ":" + std::to_string(n.line) + ": motion '" + name + "' is not loaded in the executor\n";
+        n.motion_index = static_cast<int>(m);
+      }
+      for (auto& c : tree.conditions) {
+        if (c.test != behaviour::Test::joint_above && c.test != behaviour::Test::joint_below) continue;
+        const auto it = std::find(joint_names.begin(), joint_names.end(), c.subject);
+        if (it == joint_names.end())
+          missing += source + ":" + std::to_string(c.line) + ": no joint named '" + c.subject + "'\n";
+        c.index = static_cast<int>(it - joint_names.begin());
+      }
+      if (!missing.empty()) return detail::fail(error, missing.substr(0, missing.size() - 1));
+      ex_ = &ex;
+      runner_.load(std::move(tree));
+      last_.assign(ex.joint_count(), 0.0);
+      stiffness_ = std::numeric_limits<double>::quiet_NaN();
+      return true;
+#if KME_EXEC_HAS_EXCEPTIONS
+    } catch (const std::exception& e) {
+      return detail::fail(error, source + ": cannot load: " + e.what());
+    }
+#endif
+  }
+  bool load_file(const std::string& path, Executor& ex, std::string* error, const std::vector<std::string>& joint_names = {}) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return detail::fail(error, path + ": cannot open file");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.size() > (std::size_t(1) << 20)) return detail::fail(error, path + ": larger than 1 MiB, not a behaviour");
+    return load_text(text, path, ex, error, joint_names);
+  }
+
+  // the motion a node's file name means: its name without folder and extension
+  static std::string motion_name(const std::string& file) {
+    std::string name = file.substr(file.find_last_of("/\\") == std::string::npos ? 0 : file.find_last_of("/\\") + 1);
+    const std::size_t dot = name.rfind('.');
+    if (dot != std::string::npos && dot > 0) name.resize(dot);
+    return name;
+  }
+
+  // begins at current_pose (joint_count values); false when nothing is loaded or the pose is null
+  bool start(const double* current_pose) noexcept {
+    if (ex_ == nullptr || current_pose == nullptr) return false;
+    for (std::size_t j = 0; j < last_.size(); ++j) last_[j] = current_pose[j];
+    ex_->stop();
+    runner_.start();
+    return true;
+  }
+
+  // one cycle: writes joint_count targets to out (the pose held while no motion plays)
+  BehaviourStatus tick(double dt, const Sensors& s, double* out) noexcept {
+    bool playing = false;
+    if (ex_ == nullptr) return BehaviourStatus::idle;
+    if (ex_->running()) {
+      playing = ex_->tick(dt, last_.data());
+    }
+    BehaviourCommand c;
+    const BehaviourStatus st = runner_.tick(dt, s, last_.size(), playing, &c);
+    if (c.kind == BehaviourCommand::start_motion) {
+      if (!ex_->start(static_cast<std::size_t>(c.motion), 1.0 / c.value, last_.data())) runner_.motion_failed();
+      else ex_->tick(0.0, last_.data());
+    } else if (c.kind == BehaviourCommand::stop_motion) {
+      ex_->stop();
+    } else if (c.kind == BehaviourCommand::set_stiffness) {
+      stiffness_ = c.value;
+    }
+    for (std::size_t j = 0; j < last_.size(); ++j) out[j] = last_[j];
+    return st;
+  }
+
+  // the stiffness the behaviour asked for in the last tick (NaN: none); the host applies it
+  double stiffness_request() const noexcept { return stiffness_; }
+  void clear_stiffness_request() noexcept { stiffness_ = std::numeric_limits<double>::quiet_NaN(); }
+  const BehaviourRunner& runner() const noexcept { return runner_; }
+  const std::vector<std::string>& buttons() const noexcept { return runner_.tree().buttons; }
+
+ private:
+  Executor* ex_ = nullptr;
+  BehaviourRunner runner_;
+  std::vector<double> last_;
+  double stiffness_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace kme::exec
