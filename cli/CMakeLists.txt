@@ -21,6 +21,7 @@ add_executable(kme
   commands_sample.cpp
   commands_check.cpp
   commands_sim_check.cpp
+  commands_behaviour.cpp
   commands_robust.cpp
   commands_refine.cpp
 )

@@ -8,7 +8,9 @@
 
 #include "cli_common.hpp"
 #include "commands_sample.hpp"
+#include "commands_behaviour.hpp"
 #include "commands_sim_check.hpp"
+#include "kme/behaviour_file.hpp"
 #include "kme/check.hpp"
 #include "kme/interpolation/trajectory.hpp"
 #include "kme/numbers.hpp"
@@ -319,6 +321,8 @@ void add_check_command(CLI::App& app, std::vector<Command>& commands) {
   auto sim = std::make_shared<SimCheckCmdOptions>();  // --sim: commands_sim_check.cpp
   add_sim_check_options(sub, *sim, true);
   commands.push_back({sub, [o, sim] {
+                        if (is_behaviour_path(o->file))  // a .kbeh: commands_behaviour.cpp
+                          return run_behaviour_check(o->file, o->robot, o->json, sim->sim, *sim, o->rate);
                         return sim->sim ? run_sim_check(*sim, {o->file, o->robot, o->from, o->json, o->rate,
                                                                 o->torque_window, o->start_pose})
                                         : run_check(*o, sim->start);

@@ -16,6 +16,7 @@ add_library(kme_core STATIC
   src/transform.cpp
   src/retarget.cpp
   src/check.cpp
+  src/behaviour_file.cpp
   src/interpolation/joint_limits.cpp
   src/interpolation/prepared_motion.cpp
   src/interpolation/trajectory.cpp
@@ -44,6 +45,9 @@ target_include_directories(kme_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # kme::executor: its number rule (numbers.cpp) and its kme_text functions (legacy_kme.cpp) are
 # the ones libkme reads numbers and .kme text with
 target_link_libraries(kme_core PRIVATE kme::executor pugixml::pugixml nlohmann_json::nlohmann_json yaml-cpp)
+# behaviour_file.hpp hands out the executor's behaviour tree: its header is public, its
+# -ffp-contract=off stays with the code that interpolates
+target_include_directories(kme_core PUBLIC $<TARGET_PROPERTY:kme_executor,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_features(kme_core PUBLIC cxx_std_20)
 # bundled robots are found beside the program (<bin>/../share/kme/robots: build/share/kme, which
 # the build keeps up to date, or an installed prefix), never by a build-tree path compiled in

@@ -58,6 +58,8 @@ std::string pose_text(int pose) { return pose >= 0 ? " in pose " + std::to_strin
 
 double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
 
+}  // namespace
+
 // how the robot rests, from the world-up components of its torso's axes (x forward, y left, z up)
 std::string posture_of(const std::array<double, 3>& up, bool upright, double tilt_limit) {
   if (upright) return "upright";
@@ -67,8 +69,6 @@ std::string posture_of(const std::array<double, 3>& up, bool upright, double til
   if (std::fabs(up[1]) >= std::fabs(up[2])) return up[1] > 0 ? "lying on its right side" : "lying on its left side";
   return up[2] > 0 ? "bent over" : "upside down";
 }
-
-}  // namespace
 
 const char* to_string(SimStart::Kind kind) {
   switch (kind) {

@@ -154,6 +154,14 @@ TEST(Behaviour, ChoosesTheStandUpFromTheImu) {
     const auto st = rig.run([&](double t) { return t < 0.6 ? (side == 0 ? lying_back() : lying_front()) : standing(); });
     EXPECT_EQ(st, BehaviourStatus::succeeded) << side;
     EXPECT_DOUBLE_EQ(rig.out[0], side == 0 ? 1.0 : 2.0) << side;
+    // the nodes that ended, innermost first: the motion, its branch, choose, the wait, retry, the root
+    const auto& r = rig.player.runner();
+    std::vector<int> ended;
+    for (std::uint64_t k = 0; k < r.event_count(); ++k) {
+      EXPECT_TRUE(r.event(k).ok);
+      ended.push_back(r.event(k).node);
+    }
+    EXPECT_EQ(ended, (std::vector<int>{side == 0 ? 4 : 6, side == 0 ? 3 : 5, 2, 7, 1, 0})) << side;
   }
 }
 

@@ -69,7 +69,9 @@
 #define KME_EXECUTOR_HPP
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstddef>
 #include <exception>
 #include <fstream>
@@ -1844,9 +1846,21 @@ struct BehaviourCommand {
   double value = 0;     // start_motion: the speed; set_stiffness: the stiffness
 };
 
+// a node that ended: its index in Tree::nodes, whether it succeeded, and when (behaviour time)
+struct BehaviourEvent {
+  int node = -1;
+  bool ok = false;
+  double time = 0;
+};
+
 // the tree walker: allocation-free once loaded; the host plays the motions it asks for
 class BehaviourRunner {
  public:
+  // the last events_kept nodes that ended: event(k) for max(0, event_count() - events_kept) <= k < event_count()
+  static constexpr std::size_t events_kept = 64;
+  std::uint64_t event_count() const noexcept { return event_count_; }
+  const BehaviourEvent& event(std::uint64_t k) const noexcept { return events_[k % events_kept]; }
+
   // takes a parsed tree whose motion nodes have motion_index set (and joint conditions' index)
   void load(behaviour::Tree tree) {
     tree_ = std::move(tree);
@@ -1858,6 +1872,7 @@ class BehaviourRunner {
 
   void start() noexcept {
     time_ = 0;
+    event_count_ = 0;
     depth_ = 0;
     push(0);
     status_ = BehaviourStatus::running;
@@ -1918,6 +1933,7 @@ class BehaviourRunner {
           return status_;
         case Op::stop:
           *out = {BehaviourCommand::stop_motion, -1, 0};
+          record(f.node, true);
           depth_ = 0;
           status_ = BehaviourStatus::succeeded;
           return status_;
@@ -1975,9 +1991,15 @@ class BehaviourRunner {
     if (depth_ > 1) stack_[depth_ - 2].child = node;
   }
 
+  void record(int node, bool ok) noexcept {
+    events_[event_count_ % events_kept] = BehaviourEvent{node, ok, time_};
+    ++event_count_;
+  }
+
   // the node on top ended with `ok`: its parent decides what runs next
   void finish(bool ok) noexcept {
     using behaviour::Op;
+    record(stack_[depth_ - 1].node, ok);
     --depth_;
     while (depth_ > 0) {
       Frame& p = stack_[depth_ - 1];
@@ -1993,10 +2015,12 @@ class BehaviourRunner {
           push(n.first_child);
           return;
         }
+        record(p.node, false);
         --depth_;
         continue;  // out of tries: the retry fails
       }
       if (!ok) {
+        record(p.node, false);
         --depth_;
         continue;  // a sequence fails at its first failing child
       }
@@ -2010,6 +2034,7 @@ class BehaviourRunner {
         push(n.first_child);
         return;
       }
+      record(p.node, true);
       --depth_;
       ok = true;
     }
@@ -2060,6 +2085,8 @@ class BehaviourRunner {
   }
 
   behaviour::Tree tree_;
+  std::array<BehaviourEvent, events_kept> events_{};
+  std::uint64_t event_count_ = 0;
   std::vector<Frame> stack_;
   std::size_t depth_ = 0;
   double time_ = 0;

@@ -178,6 +178,10 @@ struct SimReport {
   bool ok() const { return error.empty() && findings.empty(); }
 };
 
+// how the robot rests, from the world-up components of its torso's axes (x forward, y left, z up):
+// "upright" (when `upright`), "sitting or kneeling", "lying on its back", ..., "bent over", "upside down"
+std::string posture_of(const std::array<double, 3>& up, bool upright, double tilt_limit);
+
 // Plays the motion on the body's model. `perturbation` (optional) randomizes the robot.
 SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const SimCheckOptions& options,
                    const SimPerturbation* perturbation = nullptr);

@@ -1,0 +1,175 @@
+#include "kme/analysis/behaviour_sim.hpp"
+
+#include <cmath>
+#include <memory>
+
+#include "kme/numbers.hpp"
+#include "kme/server/control_loop.hpp"
+#include "kme/server/sim_hardware.hpp"
+#include "kme/sim/mujoco_sim.hpp"
+#include "sim_check_hardware.hpp"
+
+namespace kme::analysis {
+
+namespace {
+
+// a condition as the file names it: its name, or its test
+std::string condition_text(const exec::behaviour::Tree& t, int c) {
+  using exec::behaviour::Test;
+  if (c < 0 || static_cast<std::size_t>(c) >= t.conditions.size()) return "?";
+  const auto& k = t.conditions[static_cast<std::size_t>(c)];
+  std::string s = k.negate ? "not " : "";
+  switch (k.test) {
+    case Test::named: return s + k.subject;
+    case Test::fallen: return s + "fallen";
+    case Test::upright: return s + "upright";
+    case Test::face_up: return s + "lying face-up";
+    case Test::face_down: return s + "lying face-down";
+    case Test::side_left: return s + "lying side-left";
+    case Test::side_right: return s + "lying side-right";
+    case Test::com_margin_below: return s + "com-margin below " + format_double(k.value);
+    case Test::button: return s + "button " + k.subject;
+    case Test::joint_above: return s + "joint " + k.subject + " above " + format_double(k.value);
+    case Test::joint_below: return s + "joint " + k.subject + " below " + format_double(k.value);
+    case Test::time_above: return s + "time above " + format_double(k.value);
+  }
+  return s;
+}
+
+// what a node is, for the report: its keyword and what it names
+std::string describe(const exec::behaviour::Tree& t, const exec::behaviour::Node& n) {
+  using exec::behaviour::Op;
+  switch (n.op) {
+    case Op::wait_until: return "wait until " + condition_text(t, n.condition);
+    case Op::motion: return "motion " + n.motion + (n.number != 1 ? " speed " + format_double(n.number) : std::string());
+    case Op::wait: return "wait " + format_double(n.number) + " s";
+    case Op::repeat: return "repeat " + format_double(n.number);
+    case Op::retry: return "retry " + format_double(n.number);
+    case Op::stiffness: return "stiffness " + format_double(n.number);
+    case Op::when: return n.condition < 0 ? "otherwise" : "when " + condition_text(t, n.condition);
+    default: return exec::behaviour::op_name(n.op);
+  }
+}
+
+}  // namespace
+
+BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const body::BodyModelPtr& body,
+                                      const SimCheckOptions& o, double limit, const SimPerturbation* perturbation) {
+  BehaviourSimReport r;
+  if (!behaviour.tree || behaviour.diagnostics.has_errors()) {
+    r.error = "the behaviour did not read: " + behaviour.diagnostics.first_error();
+    return r;
+  }
+  if (!body) {
+    r.error = "no physics model";
+    return r;
+  }
+  const RobotDescription& robot = body->robot();
+  for (const auto& m : behaviour.motions)
+    if (m.joints != robot.joint_names()) {
+      r.error = "a motion's joints are not those of robot '" + robot.name + "'";
+      return r;
+    }
+  std::string why;
+  auto made = sim::MujocoSim::load(body, &why);
+  if (!made) {
+    r.error = why;
+    return r;
+  }
+  sim::MujocoSim* s = made.get();
+  const double standing = s->torso_height();
+  r.standing_height = standing;
+  auto upright = [&] {
+    return s->torso_height() >= o.upright_height * standing && s->torso_up_components()[2] >= std::cos(o.upright_tilt);
+  };
+  auto down = [&] { return s->fallen() && s->torso_height() < 0.6 * standing; };
+  auto up = [&] { return !s->fallen() && s->torso_height() >= 0.6 * standing; };
+
+  // kme-server's loop over the simulated robot, laid where the check starts
+  auto hardware = std::make_unique<detail::SimCheckHardware>(server::make_sim_hardware(std::move(made)), s, o.start,
+                                                            perturbation);
+  server::LoopOptions lo;
+  lo.rate_hz = o.rate;
+  lo.time_factor = 0;
+  server::ControlLoop loop(robot, std::move(hardware), lo);
+  if (!loop.start_lock_step(&why)) {
+    r.error = why;
+    return r;
+  }
+  r.start = to_string(o.start.kind);
+
+  // the behaviour: the executor's walker over the tree the file gave
+  exec::BehaviourRunner runner;
+  runner.load(*behaviour.tree);
+  runner.start();
+  const auto& nodes = runner.tree().nodes;
+  const double dt = loop.period();
+  const std::size_t n = robot.size();
+  std::uint64_t plan = 0, seen_events = 0;
+  bool up_since_down = up();
+  double ended_at = -1;
+  exec::BehaviourStatus status = exec::BehaviourStatus::running;
+  for (std::size_t cycle = 1;; ++cycle) {
+    if (!loop.step()) {
+      r.error = "the simulator failed at " + format_fixed(static_cast<double>(cycle) * dt, 2) + " s";
+      return r;
+    }
+    const double t = static_cast<double>(cycle) * dt;
+    const server::Snapshot snap = loop.snapshot();
+    // falls, as the physics check counts them
+    if (down()) {
+      if (up_since_down) ++r.falls;
+      up_since_down = false;
+    } else if (up()) {
+      up_since_down = true;
+    }
+    if (ended_at < 0) {
+      // one step of the behaviour with what the robot measures now
+      exec::Sensors sensors;
+      const auto angles = s->torso_angles();
+      sensors.torso_roll = angles[0];
+      sensors.torso_pitch = angles[1];
+      sensors.joints = snap.position.size() == n ? snap.position.data() : nullptr;
+      const bool playing = plan != 0 && snap.moving && snap.plan_id == plan;
+      exec::BehaviourCommand command;
+      status = runner.tick(dt, sensors, n, playing, &command);
+      switch (command.kind) {
+        case exec::BehaviourCommand::start_motion: {
+          const auto m = static_cast<std::size_t>(command.motion);
+          plan = m < behaviour.motions.size() ? loop.run_motion(behaviour.motions[m], 1.0 / command.value, 0) : 0;
+          if (plan == 0) runner.motion_failed();
+          break;
+        }
+        case exec::BehaviourCommand::stop_motion: loop.hold(); break;
+        case exec::BehaviourCommand::set_stiffness: loop.set_stiffness(-1, command.value); break;
+        case exec::BehaviourCommand::none: break;
+      }
+      // the nodes that ended in this step
+      for (; seen_events < runner.event_count(); ++seen_events) {
+        const exec::BehaviourEvent& e = runner.event(seen_events);
+        if (e.node <= 0) continue;  // the root: the behaviour's own end
+        const auto& node = nodes[static_cast<std::size_t>(e.node)];
+        r.runs.push_back({e.node, node.line, describe(runner.tree(), node), t, e.ok});
+      }
+      if (status != exec::BehaviourStatus::running || t >= limit) ended_at = t;
+    }
+    if (ended_at >= 0 && t >= ended_at + o.settle - 1e-9) {
+      r.simulated = t;
+      break;
+    }
+  }
+  r.ended = ended_at;
+  r.succeeded = status == exec::BehaviourStatus::succeeded;
+  r.status = status == exec::BehaviourStatus::succeeded ? "succeeded"
+             : status == exec::BehaviourStatus::failed  ? "failed"
+                                                        : "still running after " + format_fixed(limit, 0) + " s";
+  r.ended_upright = upright();
+  r.posture = posture_of(s->torso_up_components(), r.ended_upright, o.upright_tilt);
+  r.torso_height = s->torso_height();
+  r.verdict = "the behaviour " + r.status + " at " + format_fixed(r.ended, 2) + " s; the robot is " + r.posture +
+              " at the end (torso at " + format_fixed(r.torso_height, 3) + " m" +
+              (r.falls ? ", after " + std::to_string(r.falls) + (r.falls == 1 ? " fall" : " falls") : std::string()) + ")";
+  return r;
+}
+
+}  // namespace kme::analysis
