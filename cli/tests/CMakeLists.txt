@@ -49,7 +49,7 @@ endif()
 # kme_cli_check_test: kme check's analysis (collision, balance, ZMP, torque), fix, robust, refine, check --sim
 if(TARGET kme_analysis)
 add_executable(kme_cli_check_test cli_check_test.cpp cli_fix_test.cpp cli_sim_check_test.cpp cli_robust_test.cpp
-  cli_refine_test.cpp)
+  cli_refine_test.cpp cli_behaviour_test.cpp)
 target_link_libraries(kme_cli_check_test PRIVATE kme::testing nlohmann_json::nlohmann_json GTest::gmock
   GTest::gtest GTest::gtest_main)
 add_dependencies(kme_cli_check_test kme kme_data)
