@@ -2,11 +2,16 @@
 // every motion it names exists, reads and suits the robot, its joint conditions name the robot's
 // joints. With --sim: it runs on the simulated robot (analysis::simulate_behaviour) and each node
 // that ended is listed with when and how.
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "commands_behaviour.hpp"
+#include "commands_robot.hpp"
+#include "kme/client/client.hpp"
+#include "server_session.hpp"
 #include "kme/behaviour_file.hpp"
 #include "kme/numbers.hpp"
 
@@ -115,6 +120,63 @@ int run_behaviour_check(const std::string& file, const std::string& robot_name, 
   }
   return r.succeeded ? exit_ok : exit_findings;
 #endif
+}
+
+int run_play_behaviour(const ServerOptions& server, const std::string& file, const std::string& robot_name,
+                       bool detach, bool take_control, bool quiet) {
+  auto s = open_session(server, "kme play");
+  // read for the server's robot, known by its hello, unless --robot says otherwise
+  const RobotDescription server_robot = robot_for_joints(s->info.robot, s->info.joints);
+  const std::string robot = robot_name.empty() ? std::string() : robot_name;
+  LoadedBehaviour b = robot.empty() ? load_behaviour(file, &server_robot) : load_or_fail(file, robot);
+  if (robot.empty()) {
+    for (const auto& d : b.diagnostics.all())
+      if (d.severity == Severity::warning && d.message.find("written for robot") == std::string::npos)
+        std::cerr << d.to_string() << "\n";
+    if (b.diagnostics.has_errors()) fail(b.diagnostics.first_error() + "; not played");
+  }
+  if (b.robot->joint_names() != s->info.joints)
+    fail(file + ": its motions are for robot '" + b.robot->name + "', the server drives '" + s->info.robot + "'");
+  auto& c = s->connection;
+  take_control_if(*s, take_control);
+  // the text, line by line, and each motion by the name the behaviour finds it by
+  auto request = [&](const std::string& line, const char* doing) {
+    if (auto r = c.request(line, s->timeout); !r) s->fail_with(r.error(), doing);
+  };
+  request("behaviour_clear", "behaviour_clear");
+  for (std::size_t m = 0; m < b.motions.size(); ++m) {
+    if (auto up = c.upload_motion(b.motions[m], s->timeout); !up) s->fail_with(up.error(), "uploading " + b.motion_files[m]);
+    request("behaviour_motion%" + b.motion_names[m], "behaviour_motion");
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);  // comments stay here
+    request("behaviour_line%" + line, "behaviour_line");
+  }
+  if (auto drained = c.poll_events(client::Millis(0)); !drained) s->fail_with(drained.error());
+  request(detach ? "behaviour_run%detached" : "behaviour_run", "behaviour_run");
+  if (detach) {
+    if (!quiet) std::cerr << "kme: " << file << " runs on " << s->where() << ", detached: it goes on without this client\n";
+    return exit_ok;
+  }
+  // its progress: the node it is in, until it ends
+  while (true) {
+    auto events = c.poll_events(client::Millis(100));
+    if (!events) s->fail_with(events.error(), "while the behaviour runs");
+    for (const auto& e : *events) {
+      // event%behaviour%node%<line>%<keyword>, event%behaviour%end%<how>
+      if (client::event_kind(e) != "behaviour" || e.fields.size() < 3) continue;
+      if (e.fields[1] == "node" && e.fields.size() >= 4 && !quiet)
+        std::cerr << "kme: line " << e.fields[2] << ": " << e.fields[3] << "\n";
+      if (e.fields[1] == "end") {
+        const std::string& how = e.fields[2];
+        if (!quiet) std::cerr << "kme: the behaviour " << how << "\n";
+        return how == "succeeded" ? exit_ok : how == "failed" ? exit_findings : exit_not_completed;
+      }
+    }
+  }
 }
 
 }  // namespace kme::cli

@@ -4,11 +4,17 @@
 #include <string>
 
 #include "commands_sim_check.hpp"
+#include "server_session.hpp"
 
 namespace kme::cli {
 
 // exit 0: it reads (and with sim: it succeeded), 3: it failed or still ran at the limit
 int run_behaviour_check(const std::string& file, const std::string& robot, bool json, bool sim,
                         const SimCheckCmdOptions& sim_options, double rate);
+
+// kme play FILE.kbeh --server ADDR: uploads the behaviour and its motions and runs it on kme-server;
+// exit 0 succeeded, 3 failed, 4 stopped (or at once with detach: it runs on without this client)
+int run_play_behaviour(const ServerOptions& server, const std::string& file, const std::string& robot, bool detach,
+                       bool take_control, bool quiet);
 
 }  // namespace kme::cli

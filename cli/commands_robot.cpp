@@ -11,7 +11,9 @@
 #include <iostream>
 #include <memory>
 
+#include "commands_behaviour.hpp"
 #include "commands_sample.hpp"
+#include "kme/behaviour_file.hpp"
 #include "kme/client/client.hpp"
 #include "kme/numbers.hpp"
 #include "server_session.hpp"
@@ -59,7 +61,7 @@ struct PlayOptions {
   ServerOptions server;
   std::string file, robot, format;
   PlaybackCli play;
-  bool quiet = false, take_control = false, release = false;
+  bool quiet = false, take_control = false, release = false, detach = false;
 };
 
 // the motion read for the server's robot, and that robot's description when it is known here
@@ -152,6 +154,9 @@ class ProgressBar {
 int run_play(const PlayOptions& o) {
   // a missing file is reported before anything else
   if (!std::ifstream(o.file)) fail(o.file + ": cannot open for reading (does it exist? is it readable?)");
+  if (is_behaviour_path(o.file))  // a .kbeh: kme-server runs it (commands_behaviour.cpp)
+    return run_play_behaviour(o.server, o.file, o.robot, o.detach, o.take_control, o.quiet);
+  if (o.detach) fail("--detach is for behaviours (.kbeh); a motion stops when kme play ends", exit_usage);
   (void)format_of(o.file, format_option(o.format, "--format"), "--format");
   auto s = open_session(o.server, "kme play");
   std::optional<RobotDescription> robot;
@@ -351,7 +356,7 @@ void add_server_commands(CLI::App& app, std::vector<Command>& commands) {
   {
     auto o = std::make_shared<PlayOptions>();
     auto* sub = app.add_subcommand("play", "play a motion file on the robot of a kme-server");
-    sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ")")->required();
+    sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ") or behaviour (.kbeh)")->required();
     add_server_options(sub, o->server);
     sub->add_option("--robot", o->robot,
                     "read FILE for this robot (a bundled name or a description file); default: an original .kme "
@@ -362,7 +367,11 @@ void add_server_commands(CLI::App& app, std::vector<Command>& commands) {
     sub->add_flag("--release", o->release, "release the stiffness at the end (the robot goes limp: it falls unless held)");
     sub->add_flag("--take-control", o->take_control, take_control_help);
     sub->add_flag("-q,--quiet", o->quiet, "no progress bar on stderr");
+    sub->add_flag("--detach", o->detach,
+                  "a behaviour (.kbeh): start it and return; kme-server runs it on without this client");
     sub->footer(
+        "A behaviour (.kbeh, docs/formats.md) is uploaded with its motions and run by kme-server; the node it is in\n"
+        "is shown on stderr; exit 0 it succeeded, 3 it failed, 4 it was stopped.\n"
         "The robot goes from its current pose to pose N by an ease-in (each joint at most at --approach-speed x its\n"
         "velocity limit), then plays on to the end (--to); joints a pose leaves unset stay where they are. 'kme sample'\n"
         "with the same options and --start-pose prints exactly what the server commands. A progress line\n"

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "kme/numbers.hpp"
+#include "kme/server/behaviour_host.hpp"
 #include "kme/server/control_loop.hpp"
 #include "kme/server/sim_hardware.hpp"
 #include "kme/sim/mujoco_sim.hpp"
@@ -98,17 +99,14 @@ BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const bo
   }
   r.start = to_string(o.start.kind);
 
-  // the behaviour: the executor's walker over the tree the file gave
-  exec::BehaviourRunner runner;
-  runner.load(*behaviour.tree);
-  runner.start();
-  const auto& nodes = runner.tree().nodes;
+  // the behaviour, as kme-server runs it: the host steps it at each cycle's snapshot
+  server::BehaviourHost host(loop, *behaviour.tree, behaviour.motions);
+  const auto& nodes = host.tree().nodes;
   const double dt = loop.period();
-  const std::size_t n = robot.size();
-  std::uint64_t plan = 0, seen_events = 0;
+  std::uint64_t seen_events = 0;
   bool up_since_down = up();
   double ended_at = -1;
-  exec::BehaviourStatus status = exec::BehaviourStatus::running;
+  server::BehaviourEnd end = server::BehaviourEnd::running;
   for (std::size_t cycle = 1;; ++cycle) {
     if (!loop.step()) {
       r.error = "the simulator failed at " + format_fixed(static_cast<double>(cycle) * dt, 2) + " s";
@@ -116,6 +114,7 @@ BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const bo
     }
     const double t = static_cast<double>(cycle) * dt;
     const server::Snapshot snap = loop.snapshot();
+    if (cycle == 1) host.start(snap);
     // falls, as the physics check counts them
     if (down()) {
       if (up_since_down) ++r.falls;
@@ -124,34 +123,16 @@ BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const bo
       up_since_down = true;
     }
     if (ended_at < 0) {
-      // one step of the behaviour with what the robot measures now
-      exec::Sensors sensors;
-      const auto angles = s->torso_angles();
-      sensors.torso_roll = angles[0];
-      sensors.torso_pitch = angles[1];
-      sensors.joints = snap.position.size() == n ? snap.position.data() : nullptr;
-      const bool playing = plan != 0 && snap.moving && snap.plan_id == plan;
-      exec::BehaviourCommand command;
-      status = runner.tick(dt, sensors, n, playing, &command);
-      switch (command.kind) {
-        case exec::BehaviourCommand::start_motion: {
-          const auto m = static_cast<std::size_t>(command.motion);
-          plan = m < behaviour.motions.size() ? loop.run_motion(behaviour.motions[m], 1.0 / command.value, 0) : 0;
-          if (plan == 0) runner.motion_failed();
-          break;
-        }
-        case exec::BehaviourCommand::stop_motion: loop.hold(); break;
-        case exec::BehaviourCommand::set_stiffness: loop.set_stiffness(-1, command.value); break;
-        case exec::BehaviourCommand::none: break;
-      }
+      end = host.step(snap);
       // the nodes that ended in this step
+      const auto& runner = host.runner();
       for (; seen_events < runner.event_count(); ++seen_events) {
         const exec::BehaviourEvent& e = runner.event(seen_events);
         if (e.node <= 0) continue;  // the root: the behaviour's own end
         const auto& node = nodes[static_cast<std::size_t>(e.node)];
-        r.runs.push_back({e.node, node.line, describe(runner.tree(), node), t, e.ok});
+        r.runs.push_back({e.node, node.line, describe(host.tree(), node), t, e.ok});
       }
-      if (status != exec::BehaviourStatus::running || t >= limit) ended_at = t;
+      if (end != server::BehaviourEnd::running || t >= limit) ended_at = t;
     }
     if (ended_at >= 0 && t >= ended_at + o.settle - 1e-9) {
       r.simulated = t;
@@ -159,10 +140,8 @@ BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const bo
     }
   }
   r.ended = ended_at;
-  r.succeeded = status == exec::BehaviourStatus::succeeded;
-  r.status = status == exec::BehaviourStatus::succeeded ? "succeeded"
-             : status == exec::BehaviourStatus::failed  ? "failed"
-                                                        : "still running after " + format_fixed(limit, 0) + " s";
+  r.succeeded = end == server::BehaviourEnd::succeeded;
+  r.status = end == server::BehaviourEnd::running ? "still running after " + format_fixed(limit, 0) + " s" : to_string(end);
   r.ended_upright = upright();
   r.posture = posture_of(s->torso_up_components(), r.ended_upright, o.upright_tilt);
   r.torso_height = s->torso_height();

@@ -8,6 +8,7 @@ add_library(kme_server_core STATIC
   src/motion_plan.cpp
   src/control_loop.cpp
   src/loop_thread.cpp
+  src/behaviour_host.cpp
 )
 add_library(kme::server_core ALIAS kme_server_core)
 target_include_directories(kme_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -15,6 +15,7 @@ endif()
 add_library(kme_server_net STATIC
   src/server.cpp
   src/events.cpp
+  src/commands_behaviour.cpp
   src/session.cpp
   src/limits.cpp
   src/heartbeat.cpp

@@ -116,8 +116,10 @@ void Session::dispatch(const Message& m) {
     clear_upload();
     return send("ok%motion_clear");
   }
+  if (w.rfind("behaviour_", 0) == 0) return cmd_behaviour(m, w);
   if (w == "stop") {
     if (!expect_fields(m, 0, 0, "no fields") || !commanding_allowed()) return;
+    if (server_.behaviour) server_.stop_behaviour("stop");
     server_.loop.hold();
     return send("ok%stop");
   }

@@ -32,6 +32,7 @@ void NetServer::Impl::tick() {
   const auto now = Clock::now();
   close_idle(now);
   watch_heartbeat(s, now);
+  if (behaviour) step_behaviour(s);
   // copy: a send may close a session, which erases it from `sessions`
   std::vector<std::shared_ptr<Session>> all;
   all.reserve(sessions.size());

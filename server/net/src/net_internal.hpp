@@ -16,6 +16,7 @@
 
 #include "kme/motion.hpp"
 #include "kme/protocol/protocol.hpp"
+#include "kme/server/behaviour_host.hpp"
 #include "kme/server/control_loop.hpp"
 #include "kme/server/net/server.hpp"
 
@@ -84,6 +85,19 @@ struct NetServer::Impl {
   std::vector<std::pair<std::string, Clock::time_point>> faults_told;
   Clock::time_point next_tick{};
 
+  // the behaviour running on the robot (commands_behaviour.cpp): its host, the session that started
+  // it (0 once that one has gone, for a detached one), whether it outlives its session, the node
+  // last told in events
+  std::unique_ptr<BehaviourHost> behaviour;
+  int behaviour_owner = 0;
+  bool behaviour_detached = false;
+  int behaviour_node = -1;
+  // one step at the tick's snapshot, events for a new node and for the end
+  void step_behaviour(const Snapshot& s);
+  // ends it (stopped, holding the robot) and tells the sessions
+  void stop_behaviour(const std::string& why);
+  void tell_all(const std::string& event);  // every extended session
+
   void log(const std::string& line) const;
   void accept();
   // limits.cpp: room for a connection from `address` (making it by closing an idle observer), or
@@ -139,6 +153,9 @@ class Session : public std::enable_shared_from_this<Session> {
   bool heartbeating = false;  // sent `heartbeat`: its silence while the robot moves holds it (heartbeat.cpp)
   bool held_for_silence = false;  // the robot was held for its silence; cleared by its next line
   Motion uploaded;
+  // a behaviour being uploaded (behaviour_line, behaviour_motion): its text and its motions by name
+  std::string behaviour_text;
+  std::vector<std::pair<std::string, Motion>> behaviour_motions;
   std::vector<TrackedPlan> plans;
   Subscription pose_sub, sensors_sub, target_sub;
   std::vector<double> last_target;  // the last event%target sent (only changes are sent)
@@ -183,6 +200,8 @@ class Session : public std::enable_shared_from_this<Session> {
   void cmd_sim_time(const protocol::Message& m);  // sim_pause, sim_resume, sim_time_factor
   void cmd_status(const protocol::Message& m);
   void cmd_control(const protocol::Message& m, const std::string& word);
+  // commands_behaviour.cpp: behaviour_clear, behaviour_line, behaviour_motion, behaviour_run, behaviour_stop
+  void cmd_behaviour(const protocol::Message& m, const std::string& word);
   bool commanding_allowed();  // control + backend health; sends the error when refused
   void reply_error(const protocol::Error& e);
   void reply_error(int code, const std::string& text);

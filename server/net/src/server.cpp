@@ -52,6 +52,11 @@ void NetServer::Impl::session_closed(Session& s, const std::string& why) {
   const bool big = s.uploaded.poses.size() + s.play_queue.size() > 1000;
   s.clear_plays();
   s.clear_upload();
+  // its behaviour ends with it, unless it was started detached (then it runs on, owned by none)
+  if (behaviour && behaviour_owner == s.id) {
+    if (behaviour_detached) behaviour_owner = 0;
+    else stop_behaviour("its client disconnected");
+  }
   if (controller == s.id) {
     loop.enter_safe_state();  // holds; releases after the hold time where the backend says so
     controller = 0;
