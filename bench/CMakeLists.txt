@@ -44,6 +44,13 @@ if(TARGET kme_server_core)
     USES_TERMINAL)
 endif()
 
+# bench_behaviour: a behaviour's cost per cycle in the executor and on kme-server's loop, against
+# the cycle without it
+if(TARGET kme_server_core)
+  add_executable(bench_behaviour bench_behaviour.cpp)
+  target_link_libraries(bench_behaviour PRIVATE kme::core kme::server_core kme_bench_report)
+endif()
+
 # bench_server: kme-server's round trip, slider latency and backlog against a raw TCP echo baseline
 # in the same run (starts the real kme-server); `--target bench-server` updates docs/benchmarks.md
 if(TARGET kme-server AND TARGET kme_client)
@@ -174,4 +181,22 @@ if(TARGET kme-server AND TARGET kme)
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
     COMMENT "running bench_resources, updating docs/benchmarks.md"
     USES_TERMINAL)
+endif()
+
+# bench_mpi: kme robust and kme refine under mpirun -np 1 and 2 against threads only, the time per
+# rollout of a bundled stand-up and the cost of 1,000 and 10,000 trials; `--target bench-mpi`
+if(TARGET kme AND TARGET kme_analysis_mpi)
+  find_program(KME_MPIRUN NAMES mpirun mpiexec DOC "Open MPI's mpirun, for kme_cli_mpi_test and bench_mpi")
+  if(KME_MPIRUN)
+    add_executable(bench_mpi bench_mpi.cpp)
+    target_link_libraries(bench_mpi PRIVATE kme_bench_report)
+    target_compile_definitions(bench_mpi PRIVATE KME_CLI_BINARY="$<TARGET_FILE:kme>" KME_MPIRUN="${KME_MPIRUN}")
+    add_dependencies(bench_mpi kme)
+    add_custom_target(bench-mpi
+      COMMAND bench_mpi --motion ${CMAKE_SOURCE_DIR}/data/motions/stand-up-from-front.kmotion --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+      DEPENDS bench_mpi
+      WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+      COMMENT "running bench_mpi, updating docs/benchmarks.md"
+      USES_TERMINAL)
+  endif()
 endif()
