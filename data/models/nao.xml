@@ -23,7 +23,14 @@
   * Foot sole: a 0.16 x 0.09 m box whose lower face is FootHeight below the ankle. Its placement
     (x -0.06 ... 0.10, y -0.04 ... 0.05 for the left foot in the ankle frame) is chosen to contain
     the FSR positions of the Aldebaran "FSRs" page (e.g. LFsrFL 0.07025/0.0299,
-    LFsrRR -0.02965/-0.0191). Collision shapes of the other links are rough capsules/boxes.
+    LFsrRR -0.02965/-0.0191). Collision shapes of the other links are rough capsules/boxes; the
+    chest front (chest), the lower pelvis (pelvis) and the upper arms are sized to the V6 shell
+    (issue 18) from B-Human's SimRobot Nao V6 (BH at the geoms: bhuman/BHumanCodeRelease@d89d603,
+    Config/Scenes/Includes/NaoV6H25.rsi3: its collision primitives and the bounding boxes of its V6
+    shell meshes) and Webots' Nao (WB: cyberbotics/webots@953c154, projects/robots/softbank/nao/protos/
+    Nao.proto: boundingObject shapes); numbers at each geom. Not yet: the hands and the rear of the
+    hip shells (the sources disagree on the hands' section, and the stand-ups from the back turn on
+    both; docs/standups.md "Colliders").
   * Actuators: one <position> servo per joint, forcerange = +-effort of the facts sheet. kp (servo
     gain), damping and armature are TUNED ESTIMATES, not vendor data:
       - armature ~ rotor inertia x gear ratio^2 (order of magnitude; ratios from the sheet's motor
@@ -125,6 +132,21 @@
       <freejoint name="root"/>
       <inertial pos="-0.00413 0 0.04342" mass="1.04956" diaginertia="0.00308361 0.0028835 0.0015924"/>
       <geom name="torso" type="box" pos="-0.008 0 0.04" size="0.045 0.07 0.075"/>
+      <!-- shell (issue 18): the chest, in front of the torso box (x 0.037..0.056, y +-0.044,
+           z 0.015..0.090); the waist below it (front +0.037..0.041 at z -0.03..0.01) stays the torso box.
+           Sources: V6 shell mesh (naoTorsoV6_0/_jersey in BH): front +0.054..+0.057 over z 0.030..0.080
+           at |y| < 0.032, beyond +0.050 over z 0.020..0.090 at |y| < 0.044; Webots Nao torso
+           boundingObject, a capsule of radius 0.055 about the torso z axis, cylinder z 0.040..0.070
+           (front +0.055 there, +0.049 at z 0.015) (WB); B-Human SimRobot torso box, depth 100 mm
+           (front +0.050) (BH). -->
+      <geom name="chest" type="box" pos="0.0465 0 0.0525" size="0.0095 0.044 0.0375"/>
+      <!-- shell (issue 18): the lower torso shell below the torso box, fixed to the torso,
+           x -0.040..0.049, y +-0.036, z -0.066..-0.035. Source: V6 mesh naoTorsoV6_0 in BH:
+           x -0.041..+0.050 over z -0.06..-0.03, y +-0.036 at z -0.05..-0.04 (+-0.027 at -0.055,
+           +-0.024 at -0.065; the crotch narrows down to z -0.096); B-Human's SimRobot torso box reaches
+           down to z -0.075 with its front at +0.050 (BH). The rear of the HipYawPitch shells, lower
+           still when the robot lies on its back, is not modelled yet (docs/standups.md "Colliders"). -->
+      <geom name="pelvis" type="box" pos="0.0045 0 -0.0505" size="0.0445 0.036 0.0155"/>
       <site name="imu" pos="-0.008 0.006 0.027" size="0.005" type="sphere"/>
 
       <!-- head -->
@@ -146,7 +168,12 @@
         <body name="LBicep" pos="0 0 0">
           <joint name="LShoulderRoll" class="arm173" damping="0.248" axis="0 0 1" range="-0.314159 1.32645"/>
           <inertial pos="0.02455 0.00563 0.0033" mass="0.15777" diaginertia="5e-5 1.7e-4 1.7e-4"/>
-          <geom name="l_bicep" type="capsule" fromto="0.01 0 0 0.085 0.01 0" size="0.025"/>
+          <!-- shell (issue 18): upper arm from x -0.043 (behind the shoulder axis) to +0.095, tilted 7 deg outward,
+               radius 0.025 (was x -0.015..0.110). Sources: Webots LShoulder boundingObject capsule r 0.024,
+               height 0.09, centre (0.027, 0.005, 0), axis (0.993, 0.121, 0) = x -0.042..0.096 (WB);
+               B-Human LUpperArm box 140 x 50 x 50 mm at x 0.025, turned 10 deg about z = x -0.044..0.094
+               (BH). V6 mesh naoLShoulderRollV6: x -0.047..0.122, tube z +-0.025..0.029. -->
+          <geom name="l_bicep" type="capsule" fromto="-0.018 0 0 0.070 0.011 0" size="0.025"/>
           <body name="LElbow" pos="0.105 0.015 0">
             <joint name="LElbowYaw" class="arm150" damping="0.187" axis="1 0 0" range="-2.08567 2.08567"/>
             <inertial pos="-0.02744 0 -0.00014" mass="0.06483" diaginertia="1e-5 2e-5 2e-5"/>
@@ -177,7 +204,8 @@
         <body name="RBicep" pos="0 0 0">
           <joint name="RShoulderRoll" class="arm173" damping="0.248" axis="0 0 1" range="-1.32645 0.314159"/>
           <inertial pos="0.02455 -0.00563 0.0033" mass="0.15777" diaginertia="5e-5 1.7e-4 1.7e-4"/>
-          <geom name="r_bicep" type="capsule" fromto="0.01 0 0 0.085 -0.01 0" size="0.025"/>
+          <!-- shell (issue 18): the left upper arm mirrored in y (sources there) -->
+          <geom name="r_bicep" type="capsule" fromto="-0.018 0 0 0.070 -0.011 0" size="0.025"/>
           <body name="RElbow" pos="0.105 -0.015 0">
             <joint name="RElbowYaw" class="arm150" damping="0.187" axis="1 0 0" range="-2.08567 2.08567"/>
             <inertial pos="-0.02744 0 -0.00014" mass="0.06483" diaginertia="1e-5 2e-5 2e-5"/>
