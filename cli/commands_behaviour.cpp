@@ -2,6 +2,7 @@
 // every motion it names exists, reads and suits the robot, its joint conditions name the robot's
 // joints. With --sim: it runs on the simulated robot (analysis::simulate_behaviour) and each node
 // that ended is listed with when and how.
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -13,6 +14,8 @@
 #include "kme/client/client.hpp"
 #include "server_session.hpp"
 #include "kme/behaviour_file.hpp"
+#include "kme/formats/motion_file.hpp"
+#include "kme/interpolation/executor_file.hpp"
 #include "kme/numbers.hpp"
 
 #ifdef KME_HAVE_ANALYSIS
@@ -177,6 +180,39 @@ int run_play_behaviour(const ServerOptions& server, const std::string& file, con
       }
     }
   }
+}
+
+int run_compile_behaviour(const std::string& file, const std::string& robot_name, const std::string& out_path,
+                          double velocity_scale, double approach) {
+  const LoadedBehaviour b = load_or_fail(file, robot_name);
+  ExecutorFileOptions options;
+  options.velocity_scale = velocity_scale;
+  options.approach_scale = approach;
+  // the bundle: every motion as the executor's .kmx, then the behaviour's text as written
+  std::string bundle = "kbx%1\n# " + file + " for robot " + b.robot->name + ", written by kme compile: load it with "
+                       "kme::exec::BehaviourPlayer::load_file\n";
+  for (std::size_t m = 0; m < b.motions.size(); ++m) {
+    const std::string kmx = executor_file_text(b.motions[m], *b.robot, options);
+    std::string why;
+    if (!executor_accepts(kmx, b.robot->size(), b.motion_files[m], &why))
+      fail(b.motion_files[m] + ": cannot be compiled for the executor: " + why);
+    bundle += "motion%" + b.motion_names[m] + "\n" + kmx + (kmx.empty() || kmx.back() == '\n' ? "" : "\n") + "end%motion\n";
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!text.empty() && text.back() != '\n') text += '\n';
+  bundle += "behaviour\n" + text + "end%behaviour\n";
+  // the executor loads what is written, or nothing is written
+  exec::Executor ex(b.robot->size());
+  exec::BehaviourPlayer player;
+  std::string why;
+  const std::string out = out_path.empty() ? std::filesystem::path(file).replace_extension(".kbx").string() : out_path;
+  if (!player.load_bundle(bundle, out, ex, &why)) fail(file + ": the executor would not load the bundle: " + why);
+  if (const std::string error = write_file_atomically(out, bundle); !error.empty()) fail(error);
+  std::cerr << "kme: wrote " << out << " (the behaviour and its " << b.motions.size() << " motion"
+            << (b.motions.size() == 1 ? "" : "s") << " for robot " << b.robot->name
+            << "; load it with kme::exec::BehaviourPlayer::load_file)\n";
+  return exit_ok;
 }
 
 }  // namespace kme::cli

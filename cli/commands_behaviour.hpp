@@ -17,4 +17,9 @@ int run_behaviour_check(const std::string& file, const std::string& robot, bool 
 int run_play_behaviour(const ServerOptions& server, const std::string& file, const std::string& robot, bool detach,
                        bool take_control, bool quiet);
 
+// kme compile FILE.kbeh [-o OUT.kbx]: the behaviour with its motions compiled (.kmx) in one file
+// that kme::exec::BehaviourPlayer::load_file loads
+int run_compile_behaviour(const std::string& file, const std::string& robot, const std::string& out,
+                          double velocity_scale, double approach);
+
 }  // namespace kme::cli

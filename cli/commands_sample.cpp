@@ -1,5 +1,7 @@
 // kme sample: the resolved trajectory, exactly what kme-server commands; kme compile: a motion
 // prepared for the executor (.kmx). Both use libkme's one motion model.
+#include "commands_behaviour.hpp"
+#include "kme/behaviour_file.hpp"
 #include "commands_sample.hpp"
 
 #include <filesystem>
@@ -177,6 +179,8 @@ struct CompileOptions {
 };
 
 int run_compile(const CompileOptions& o) {
+  if (is_behaviour_path(o.file))  // a .kbeh and its motions in one .kbx (commands_behaviour.cpp)
+    return run_compile_behaviour(o.file, o.robot, o.out, o.velocity_scale, o.play.approach);
   const ModelInput in = load_for_model(o.file, o.robot, o.format, "compiled");
   const PlaybackMotion played = played_motion(in.motion(), &in.robot(), o.play, o.file);
   ExecutorFileOptions options;
@@ -229,8 +233,8 @@ void add_model_commands(CLI::App& app, std::vector<Command>& commands) {
   }
   {
     auto o = std::make_shared<CompileOptions>();
-    auto* sub = app.add_subcommand("compile", "prepare a motion for the executor of your robot controller (.kmx)");
-    sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ")")->required();
+    auto* sub = app.add_subcommand("compile", "prepare a motion (.kmx) or a behaviour with its motions (.kbx) for the executor of your robot controller");
+    sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ") or behaviour (.kbeh)")->required();
     sub->add_option("-o,--output", o->out, "the .kmx file to write (default: FILE with .kmx)")->option_text("OUT");
     sub->add_option("--robot", o->robot, robot_help)->option_text("NAME|FILE");
     add_format_option(sub, &o->format, false);  // (--from is the first pose here)

@@ -1,6 +1,7 @@
 // kme check FILE.kbeh: the built kme program reads a behaviour and the motions it names (errors at
 // their lines), and with --sim runs it on the simulated Nao: the bundled front stand-up chosen by
 // the simulated IMU stands the robot up from lying face down; lying face up, no branch holds.
+#include <filesystem>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -69,6 +70,24 @@ TEST_F(CliBehaviour, TheFrontStandUpChosenFromTheSimulatedImu) {
   EXPECT_EQ(r.code, 3) << r.err << r.out;
   EXPECT_THAT(r.out, HasSubstr("the behaviour failed"));
   EXPECT_THAT(r.out, HasSubstr("lying on its back"));
+}
+
+TEST_F(CliBehaviour, CompilesWithItsMotionsIntoOneFileTheExecutorLoads) {
+  motion("wave.kmotion", {{0.5, kRest}, {0.5, kme::testing::nao_rc_rest_with({{"RShoulderPitch", -0.5}})}});
+  const auto file = write("wave.kbeh", "kme-behaviour 1\nrobot nao-rc\nrepeat 2\n  motion wave.kmotion\n");
+  auto r = kme({"compile", file, "-o", path("wave.kbx")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("the behaviour and its 1 motion for robot nao-rc"));
+  const std::string bundle = kme::testing::slurp(path("wave.kbx"));
+  EXPECT_EQ(bundle.rfind("kbx%1\n", 0), 0u);
+  EXPECT_THAT(bundle, HasSubstr("motion%wave\nkmx%1\n"));
+  EXPECT_THAT(bundle, HasSubstr("behaviour\nkme-behaviour 1\n"));
+  // a motion that is not for the robot compiles nothing
+  write("v6.kmotion", R"({"format": "kme-motion", "version": 1, "robot": "nao-v6", "poses": [{"time": 1, "values": {"HeadYaw": 0.1}}]})");
+  r = kme({"compile", write("bad.kbeh", "kme-behaviour 1\nrobot nao-rc\nmotion v6.kmotion\n"), "-o", path("bad.kbx")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr("bad.kbeh:3: error: motion v6.kmotion"));
+  EXPECT_FALSE(std::filesystem::exists(path("bad.kbx")));
 }
 
 }  // namespace

@@ -246,5 +246,35 @@ TEST(Behaviour, StiffnessJointAndTimeConditions) {
   EXPECT_NEAR(t, 0.5 + 0.3, 0.05);
 }
 
+TEST(Behaviour, ABundleCarriesItsMotions) {
+  // what kme compile FILE.kbeh writes: each motion's text, then the behaviour
+  const std::string bundle = "kbx%1\n# a comment\nmotion%back\n" + test::pose_line({1, 1, 1}, 0.5) + "end%motion\n" +
+                             "motion%front\n" + test::pose_line({2, 2, 2}, 0.5) + "end%motion\nbehaviour\n" + kGetUp +
+                             "end%behaviour\n";
+  ASSERT_TRUE(BehaviourPlayer::is_bundle(bundle));
+  Executor ex(kJoints);
+  BehaviourPlayer player;
+  std::string err;
+  ASSERT_TRUE(player.load_bundle(bundle, "get-up.kbx", ex, &err)) << err;
+  EXPECT_TRUE(ex.has_motion("back"));
+  EXPECT_TRUE(ex.has_motion("front"));
+  const std::vector<double> zero(kJoints, 0.0);
+  std::vector<double> out(kJoints, 0.0);
+  player.start(zero.data());
+  BehaviourStatus st = BehaviourStatus::running;
+  for (double t = 0; t < 10 && st == BehaviourStatus::running; t += 0.01)
+    st = player.tick(0.01, t < 0.6 ? lying_front() : standing(), out.data());
+  EXPECT_EQ(st, BehaviourStatus::succeeded);
+  EXPECT_DOUBLE_EQ(out[0], 2.0);
+  // cut short, a wrong section, a motion that does not load: each an error with its place
+  Executor ex2(kJoints);
+  EXPECT_FALSE(player.load_bundle(bundle.substr(0, bundle.size() - 15), "cut.kbx", ex2, &err));
+  EXPECT_THAT(err, HasSubstr("this section has no end"));
+  EXPECT_FALSE(player.load_bundle("kbx%1\nmotions%x\n", "w.kbx", ex2, &err));
+  EXPECT_THAT(err, HasSubstr("w.kbx:2: expected 'motion%NAME' or 'behaviour'"));
+  EXPECT_FALSE(player.load_bundle("kbx%1\nmotion%x\nplay%1%2\nend%motion\n", "m.kbx", ex2, &err));
+  EXPECT_THAT(err, HasSubstr("m.kbx (motion x from line 3)"));
+}
+
 }  // namespace
 }  // namespace kme::exec

@@ -2135,12 +2135,77 @@ class BehaviourPlayer {
     }
 #endif
   }
+  // a .kbeh (its motions already in ex), or a .kbx bundle written by `kme compile FILE.kbeh`: the
+  // behaviour with every motion it plays, which this loads into ex first
   bool load_file(const std::string& path, Executor& ex, std::string* error, const std::vector<std::string>& joint_names = {}) {
     std::ifstream in(path, std::ios::binary);
     if (!in) return detail::fail(error, path + ": cannot open file");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (text.size() > (std::size_t(1) << 20)) return detail::fail(error, path + ": larger than 1 MiB, not a behaviour");
+    if (text.size() > (std::size_t(64) << 20)) return detail::fail(error, path + ": larger than 64 MiB, not a behaviour");
+    if (is_bundle(text)) return load_bundle(text, path, ex, error);
     return load_text(text, path, ex, error, joint_names);
+  }
+
+  // the bundle: "kbx%1", then "motion%NAME" ... "end%motion" around each motion's .kmx text, then
+  // "behaviour" ... "end%behaviour" around the .kbeh text; errors name the bundle's own lines
+  static bool is_bundle(std::string_view text) noexcept { return text.substr(0, 6) == "kbx%1\n" || text.substr(0, 7) == "kbx%1\r\n"; }
+  bool load_bundle(std::string_view text, const std::string& source, Executor& ex, std::string* error) {
+#if KME_EXEC_HAS_EXCEPTIONS
+    try {
+#endif
+      std::string section, name, behaviour;
+      std::vector<std::string> joints;
+      std::size_t line_no = 0, section_line = 0;
+      enum { none, motion, tree } in = none;
+      bool have_behaviour = false;
+      for (std::size_t at = 0; at < text.size();) {
+        const std::size_t eol = std::min(text.find('\n', at), text.size());
+        std::string_view line = text.substr(at, eol - at);
+        at = eol + 1;
+        ++line_no;
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        if (line_no == 1) continue;  // kbx%1
+        if (in == none) {
+          if (line.empty() || line[0] == '#') continue;
+          if (line.substr(0, 7) == "motion%" && line.size() > 7) {
+            in = motion, name = std::string(line.substr(7)), section.clear(), section_line = line_no;
+          } else if (line == "behaviour") {
+            in = tree, behaviour.clear(), section_line = line_no;
+          } else {
+            return detail::fail(error, source + ":" + std::to_string(line_no) + ": expected 'motion%NAME' or 'behaviour'");
+          }
+          continue;
+        }
+        if (in == motion && line == "end%motion") {
+          // its joints' names (the behaviour's joint conditions name them), from the first motion
+          if (joints.empty())
+            for (std::size_t k = 0; k < section.size();) {
+              const std::size_t e = std::min(section.find('\n', k), section.size());
+              const std::string_view l = std::string_view(section).substr(k, e - k);
+              if (l.substr(0, 6) == "joint%") joints.emplace_back(l.substr(6, l.find('%', 6) - 6));
+              k = e + 1;
+            }
+          if (!ex.load_text(name, section, error, source + " (motion " + name + " from line " + std::to_string(section_line + 1) + ")"))
+            return false;
+          in = none;
+          continue;
+        }
+        if (in == tree && line == "end%behaviour") {
+          in = none;
+          have_behaviour = true;
+          continue;
+        }
+        (in == motion ? section : behaviour).append(line.data(), line.size()).push_back('\n');
+      }
+      if (in != none)
+        return detail::fail(error, source + ":" + std::to_string(section_line) + ": this section has no end (a file cut short?)");
+      if (!have_behaviour) return detail::fail(error, source + ": no behaviour in the bundle");
+      return load_text(behaviour, source + " (behaviour from line " + std::to_string(section_line + 1) + ")", ex, error, joints);
+#if KME_EXEC_HAS_EXCEPTIONS
+    } catch (const std::exception& e) {
+      return detail::fail(error, source + ": cannot load: " + e.what());
+    }
+#endif
   }
 
   // the motion a node's file name means: its name without folder and extension
