@@ -50,8 +50,9 @@ if(KME_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
-# copy bundled robots and motions beside the programs (build/share/kme)
-file(GLOB KME_DATA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/robots/* ${CMAKE_SOURCE_DIR}/data/motions/*)
+# copy bundled robots, motions and behaviours beside the programs (build/share/kme)
+file(GLOB KME_DATA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/robots/* ${CMAKE_SOURCE_DIR}/data/motions/*
+  ${CMAKE_SOURCE_DIR}/data/behaviours/*)
 add_custom_target(kme_data ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_SOURCE_DIR}/data ${KME_SHARE_DIR}
   DEPENDS ${KME_DATA_FILES}

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -214,5 +215,49 @@ int run_compile_behaviour(const std::string& file, const std::string& robot_name
             << "; load it with kme::exec::BehaviourPlayer::load_file)\n";
   return exit_ok;
 }
+
+#ifdef KME_HAVE_ANALYSIS
+int run_robust_behaviour(const std::string& file, const std::string& robot_name, const SimCheckCmdOptions& sim,
+                         double rate, analysis::RobustOptions ro, double min_success, bool json) {
+  const LoadedBehaviour b = load_or_fail(file, robot_name);
+  if (b.motions.empty()) fail(file + ": the behaviour plays no motion; nothing to simulate");
+  if (b.robot->model_file.empty()) fail("robot '" + b.robot->name + "' names no physics model: nothing to simulate");
+  const SimMotion m{b.motions.front(), *b.robot, {}};
+  SimCheckCmdOptions opts = sim;
+  opts.start = behaviour_start(sim.start);
+  ro.check = sim_check_options(opts, rate, 5.0, m);
+  std::string error;
+  const auto body = body::BodyModel::load(*b.robot, &error);
+  if (!body) fail("robot '" + b.robot->name + "': " + error);
+  const auto r = analysis::robust_behaviour(b, body, ro);
+  if (!r.error.empty()) fail(file + ": not simulated: " + r.error);
+  // what the failures were: the behaviour's end and where the robot was
+  std::map<std::string, int> failures;
+  for (const auto& t : r.results)
+    if (!t.success) ++failures["the behaviour " + t.status + ", the robot " + t.posture];
+  if (json) {
+    nlohmann::json results = nlohmann::json::array(), fails = nlohmann::json::array();
+    for (const auto& t : r.results)
+      results.push_back({{"trial", t.trial}, {"success", t.success}, {"status", t.status}, {"posture", t.posture},
+                         {"falls", t.falls}, {"ended", t.ended}});
+    for (const auto& [what, count] : failures) fails.push_back({{"what", what}, {"count", count}});
+    std::cout << nlohmann::json{{"file", file}, {"robot", b.robot->name}, {"seed", ro.seed}, {"trials", r.trials},
+                                {"successes", r.successes}, {"success_rate", r.success_rate}, {"failures", fails},
+                                {"results", results}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << file << " on " << b.robot->name << ", " << r.trials << " randomized trials (seed " << ro.seed
+              << ", starting " << analysis::to_string(ro.check.start.kind) << "): " << r.successes << " succeeded ("
+              << format_fixed(100 * r.success_rate, 0) << " %: the behaviour succeeded and the robot stands) in "
+              << format_fixed(r.wall, 1) << " s on " << r.jobs << " thread" << (r.jobs > 1 ? "s" : "") << "\n";
+    if (!failures.empty()) {
+      std::cout << "\nfailures:\n";
+      for (const auto& [what, count] : failures) std::cout << "  " << count << "  " << what << "\n";
+    }
+  }
+  return r.success_rate + 1e-12 >= min_success ? exit_ok : exit_findings;
+}
+#endif
 
 }  // namespace kme::cli

@@ -4,6 +4,9 @@
 #include <string>
 
 #include "commands_sim_check.hpp"
+#ifdef KME_HAVE_ANALYSIS
+#include "kme/analysis/robust.hpp"
+#endif
 #include "server_session.hpp"
 
 namespace kme::cli {
@@ -21,5 +24,12 @@ int run_play_behaviour(const ServerOptions& server, const std::string& file, con
 // that kme::exec::BehaviourPlayer::load_file loads
 int run_compile_behaviour(const std::string& file, const std::string& robot, const std::string& out,
                           double velocity_scale, double approach);
+
+#ifdef KME_HAVE_ANALYSIS
+// kme robust FILE.kbeh: the behaviour on ro.trials randomized robots (ro.check is set here from
+// `sim` as kme check --sim sets it for a behaviour); exit 3 below min_success
+int run_robust_behaviour(const std::string& file, const std::string& robot, const SimCheckCmdOptions& sim, double rate,
+                         analysis::RobustOptions ro, double min_success, bool json);
+#endif
 
 }  // namespace kme::cli

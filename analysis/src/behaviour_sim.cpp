@@ -1,6 +1,10 @@
 #include "kme/analysis/behaviour_sim.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <memory>
 
 #include "kme/numbers.hpp"
@@ -148,6 +152,47 @@ BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const bo
   r.verdict = "the behaviour " + r.status + " at " + format_fixed(r.ended, 2) + " s; the robot is " + r.posture +
               " at the end (torso at " + format_fixed(r.torso_height, 3) + " m" +
               (r.falls ? ", after " + std::to_string(r.falls) + (r.falls == 1 ? " fall" : " falls") : std::string()) + ")";
+  return r;
+}
+
+BehaviourRobustReport robust_behaviour(const LoadedBehaviour& behaviour, const body::BodyModelPtr& body,
+                                       const RobustOptions& o, double limit) {
+  BehaviourRobustReport r;
+  const auto wall_start = std::chrono::steady_clock::now();
+  if (!body) {
+    r.error = "no physics model";
+    return r;
+  }
+  r.trials = std::max(0, o.trials);
+  r.results.resize(static_cast<std::size_t>(r.trials));
+  // the trials, each with its own simulator, taken in turn by the threads
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int i = next++; i < r.trials; i = next++) {
+      const SimPerturbation p = draw_perturbation(*body, o.ranges, o.check.rate, o.seed, i, nullptr);
+      const BehaviourSimReport s = simulate_behaviour(behaviour, body, o.check, limit, &p);
+      BehaviourTrial& t = r.results[static_cast<std::size_t>(i)];
+      t.trial = i + 1;
+      t.error = s.error;
+      t.status = s.status;
+      t.posture = s.posture;
+      t.falls = s.falls;
+      t.ended = s.ended;
+      t.success = s.error.empty() && s.succeeded && s.ended_upright;
+    }
+  };
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  r.jobs = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, std::max(1, r.trials));
+  std::vector<std::thread> threads;
+  for (int k = 1; k < r.jobs; ++k) threads.emplace_back(work);
+  work();
+  for (auto& th : threads) th.join();
+  for (const auto& t : r.results) {
+    if (!t.error.empty() && r.error.empty()) r.error = "trial " + std::to_string(t.trial) + ": " + t.error;
+    r.successes += t.success ? 1 : 0;
+  }
+  r.success_rate = r.trials > 0 ? static_cast<double>(r.successes) / r.trials : 0.0;
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return r;
 }
 

@@ -90,4 +90,24 @@ TEST_F(CliBehaviour, CompilesWithItsMotionsIntoOneFileTheExecutorLoads) {
   EXPECT_FALSE(std::filesystem::exists(path("bad.kbx")));
 }
 
+// the bundled get-up: the simulated IMU picks the stand-up, from either side, and it ends standing
+TEST_F(CliBehaviour, TheBundledGetUpStandsTheNaoUpFromBothSides) {
+  const std::string getup = std::string(KME_DATA_DIR) + "/behaviours/get-up.kbeh";
+  auto r = kme({"check", getup});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* side : {"face-up", "face-down"}) {
+    r = kme({"check", "--sim", "--json", "--start", side, getup});
+    ASSERT_EQ(r.code, 0) << side << "\n" << r.err << r.out.substr(0, 600);
+    const json doc = parse(r.out);
+    EXPECT_EQ(doc["succeeded"], true) << side;
+    EXPECT_EQ(doc["ended_upright"], true) << side;
+    bool played = false;
+    for (const auto& run : doc["runs"])
+      if (run["node"].get<std::string>().find(std::string(side) == "face-up" ? "stand-up-from-back" : "stand-up-from-front") !=
+          std::string::npos)
+        played = run["ok"].get<bool>();
+    EXPECT_TRUE(played) << side << ": the wrong stand-up, or it did not end\n" << r.out.substr(0, 600);
+  }
+}
+
 }  // namespace

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "kme/analysis/robust.hpp"
 #include "kme/analysis/sim_check.hpp"
 #include "kme/behaviour_file.hpp"
 #include "kme/body/model.hpp"
@@ -41,5 +42,24 @@ struct BehaviourSimReport {
 BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const body::BodyModelPtr& body,
                                       const SimCheckOptions& options, double limit = 60.0,
                                       const SimPerturbation* perturbation = nullptr);
+
+// kme robust FILE.kbeh: the behaviour on `options.trials` randomized robots (trial i draws what
+// kme robust's trial i draws: draw_perturbation(seed, i)), in parallel threads; a trial succeeds
+// when the behaviour succeeded and the robot is upright at the end
+struct BehaviourTrial {
+  int trial = 0;
+  bool success = false;
+  std::string status, posture, error;
+  int falls = 0;
+  double ended = 0;
+};
+struct BehaviourRobustReport {
+  std::string error;
+  int trials = 0, successes = 0, jobs = 1;
+  double success_rate = 0, wall = 0;
+  std::vector<BehaviourTrial> results;  // by trial
+};
+BehaviourRobustReport robust_behaviour(const LoadedBehaviour& behaviour, const body::BodyModelPtr& body,
+                                       const RobustOptions& options, double limit = 60.0);
 
 }  // namespace kme::analysis
