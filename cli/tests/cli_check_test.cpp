@@ -164,7 +164,7 @@ TEST_F(CliCheck, AfterChecksTheJumpFromAnotherMotionsEnd) {
 }
 
 TEST_F(CliCheck, TheBundledNaoMotionsAreClean) {
-  for (const char* name : {"squat", "bow", "wave", "stand-up-from-front"}) {
+  for (const char* name : {"squat", "bow", "wave", "stand-up-from-front", "stand-up-from-back"}) {
     auto r = kme({"check", std::string(KME_DATA_DIR) + "/motions/" + name + ".kmotion"});
     EXPECT_EQ(r.code, 0) << name << "\n" << r.out << r.err;
   }

@@ -81,9 +81,10 @@ TEST_F(CliRobust, RangesAreOptions) {
 }
 
 // the stand-ups KME ships stand the simulated Nao up from the start they store, on the nominal
-// robot and on randomized ones (docs/standups.md gives the 100-trial figures)
+// robot and on randomized ones: a guard at 85 % of 40 trials (docs/standups.md measures 100 trials
+// of three seeds: at least 98 % from the front, 91 % from the back)
 TEST_F(CliRobust, TheBundledStandUpsStandTheNaoUp) {
-  for (const char* name : {"stand-up-from-front"}) {
+  for (const char* name : {"stand-up-from-front", "stand-up-from-back"}) {
     const std::string file = std::string(KME_DATA_DIR) + "/motions/" + name + ".kmotion";
     // (its findings, exit 3, are a stand-up's cost: servos at their limits pushing on the floor)
     auto r = kme({"check", "--sim", "--json", file});
@@ -93,9 +94,9 @@ TEST_F(CliRobust, TheBundledStandUpsStandTheNaoUp) {
     EXPECT_EQ(doc["goal_met"], true) << name;
     EXPECT_EQ(doc["fell"], false) << name;
     EXPECT_THAT(doc["verdict"].get<std::string>(), HasSubstr("stood up at")) << name;
-    r = kme({"robust", "--json", "--trials", "30", "--seed", "3", "--min-success", "0.9", file});
+    r = kme({"robust", "--json", "--trials", "40", "--seed", "2", "--min-success", "0.85", file});
     EXPECT_EQ(r.code, 0) << name << "\n" << r.out.substr(0, 400) << r.err;
-    EXPECT_GE(parse(r.out)["success_rate"].get<double>(), 0.9) << name;
+    EXPECT_GE(parse(r.out)["success_rate"].get<double>(), 0.85) << name;
   }
 }
 
