@@ -17,6 +17,8 @@ option(KME_BUILD_TESTS "build the unit and integration tests" ON)
 option(KME_BUILD_BENCH "build the benchmarks in bench/" ON)
 # without MuJoCo (e.g. on a robot's own computer): no sim backend, no viewer, kinematic emulators
 option(KME_WITH_MUJOCO "build the MuJoCo simulation (sim backend, viewer, physics in kme-emu)" ON)
+# kme robust and kme refine over the processes of mpirun / srun, where Open MPI is found (docs/refine.md)
+option(KME_WITH_MPI "spread kme robust's and kme refine's rollouts over processes with Open MPI, where found" ON)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer (with float-cast-overflow, which GCC's "undefined"
 # leaves out) on everything, editor included; the first finding ends the program (preset "sanitize",

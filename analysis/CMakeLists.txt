@@ -14,6 +14,7 @@ add_library(kme_analysis STATIC
   src/sim_check.cpp
   src/behaviour_sim.cpp
   src/robust.cpp
+  src/rollout_runner.cpp
   src/cmaes.cpp
   src/refine.cpp
 )
@@ -23,6 +24,21 @@ target_link_libraries(kme_analysis PUBLIC kme::core kme::body kme::sim PRIVATE E
 # the physics check plays on kme-server's control loop and sim backend (sim_check.cpp)
 target_link_libraries(kme_analysis PRIVATE kme_hw_sim kme::server_core)
 target_compile_features(kme_analysis PUBLIC cxx_std_20)
+
+# kme_analysis_mpi: the Open MPI rollout runner (mpi_runner.hpp), only where MPI is found; kme links it
+# and initializes MPI only when mpirun or srun started it
+if(KME_WITH_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # MPI's C interface from C++, without the deprecated C++ bindings
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    add_library(kme_analysis_mpi STATIC src/mpi_runner.cpp)
+    add_library(kme::analysis_mpi ALIAS kme_analysis_mpi)
+    target_link_libraries(kme_analysis_mpi PUBLIC kme::analysis PRIVATE MPI::MPI_CXX Threads::Threads)
+    message(STATUS "kme robust / kme refine: MPI ${MPI_CXX_VERSION} found, rollouts over mpirun's processes")
+  else()
+    message(STATUS "kme robust / kme refine: no MPI found (Debian: libopenmpi-dev), threads only")
+  endif()
+endif()
 
 if(KME_BUILD_TESTS)
   file(GLOB KME_ANALYSIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)

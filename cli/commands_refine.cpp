@@ -2,7 +2,8 @@
 // motion as the seed of a CMA-ES search in simulation over its transition times and joint offsets,
 // every candidate scored on the same K randomized robots of kme robust (kme::analysis::refine).
 // OUT is written in its format; progress on stderr; the before/after report on stdout (or JSON).
-// Deterministic for a seed whatever --jobs. docs/refine.md.
+// Deterministic for a seed whatever --jobs, and whatever the number of processes under mpirun or
+// srun (rank 0 writes OUT and prints; docs/refine.md "Beyond one machine"). docs/refine.md.
 #include "commands_refine.hpp"
 
 #include <iostream>
@@ -18,6 +19,9 @@
 #include "kme/body/model.hpp"
 #include "kme/interpolation/resample.hpp"
 #endif
+#ifdef KME_HAVE_MPI
+#include "kme/analysis/mpi_runner.hpp"
+#endif
 
 namespace kme::cli {
 
@@ -28,7 +32,7 @@ struct RefineCmdOptions {
   long budget = 1000;
   int trials = 8, jobs = 0;
   std::uint64_t seed = 1;
-  double rate = 100, max_offset = 0.3, min_scale = 0.5, max_scale = 2.0;
+  double rate = 100, max_offset = 0.3, min_scale = 0.5, max_scale = 2.0, mpi_timeout = 300;
   std::vector<std::string> vary = {"time", "joints"}, joints;
   bool asymmetric = false, json = false, quiet = false;
   SimCheckCmdOptions sim;
@@ -86,7 +90,8 @@ nlohmann::json report_json(const analysis::RefineReport& r, const RefineCmdOptio
           {"joint_changes", joints},
           {"pose_changes", poses},
           {"wall", r.wall},
-          {"jobs", r.jobs}};
+          {"jobs", r.jobs},
+          {"processes", r.processes}};
 }
 
 void print_report(const analysis::RefineReport& r, const RefineCmdOptions& o, const std::string& robot,
@@ -94,8 +99,9 @@ void print_report(const analysis::RefineReport& r, const RefineCmdOptions& o, co
   std::cout << o.file << " on " << robot << ", refined for " << analysis::to_string(r.goal) << " starting " << start
             << ": " << r.candidates << " candidates (" << r.rejected << " rejected: " << r.rejected_kinematic
             << " by limits, speeds or times, " << r.rejected_collision << " by self-collision), "
-            << r.rollouts << " of " << o.budget << " rollouts, " << format_fixed(r.wall, 1) << " s on " << r.jobs
-            << " thread" << (r.jobs > 1 ? "s" : "") << "\n";
+            << r.rollouts << " of " << o.budget << " rollouts, " << format_fixed(r.wall, 1) << " s on "
+            << (r.processes > 1 ? std::to_string(r.processes) + " processes x " : std::string()) << r.jobs << " thread"
+            << (r.jobs > 1 ? "s" : "") << "\n";
   std::cout << "variables: " << r.variables << " (" << r.time_variables << " transition times, " << r.joint_variables
             << " joint offsets" << (o.asymmetric ? "" : ", mirrored pairs together") << "), population " << r.lambda
             << ", " << r.generations << " generations, seed " << o.seed << "\n";
@@ -131,11 +137,12 @@ void print_report(const analysis::RefineReport& r, const RefineCmdOptions& o, co
   std::cout << "\nwrote " << o.out << "; check it with: kme robust " << o.out << " --trials 100\n";
 }
 
-analysis::RefineOptions refine_options(const RefineCmdOptions& o, const SimMotion& m) {
+analysis::RefineOptions refine_options(const RefineCmdOptions& o, const SimMotion& m, analysis::RolloutRunner* runner) {
   analysis::RefineOptions ro;
   ro.trials.trials = o.trials;
   ro.trials.seed = o.seed;
   ro.trials.jobs = o.jobs;
+  ro.trials.runner = runner;
   ro.trials.check = sim_check_options(o.sim, o.rate, 5.0, m);
   ro.budget = o.budget;
   ro.seed = o.seed;
@@ -152,7 +159,7 @@ analysis::RefineOptions refine_options(const RefineCmdOptions& o, const SimMotio
   ro.max_offset = o.max_offset;
   ro.min_time_scale = o.min_scale;
   ro.max_time_scale = o.max_scale;
-  if (!o.quiet)
+  if (!o.quiet && (!runner || runner->root()))
     ro.progress = [](const analysis::RefineProgress& p) {
       std::cerr << "kme refine: generation " << p.generation << ": " << p.candidates << " candidates (" << p.rejected
                 << " rejected), " << p.rollouts
@@ -177,14 +184,16 @@ void write_out(const RefineCmdOptions& o, Motion motion, const RobotDescription&
   print_losses(o.out, format, losses);
 }
 
-int run_refine(const RefineCmdOptions& o) {
+// the search on `runner` (null: this process's threads); only the root (rank 0) writes and prints
+int refine_on(const RefineCmdOptions& o, analysis::RolloutRunner* runner) {
+  const bool root = !runner || runner->root();
   const MotionFormat out_format = format_of(o.out, format_option(o.to, "--out-format"), "--out-format");
   const SimMotion m = load_sim_motion(o.file, o.robot, o.from);
-  const analysis::RefineOptions ro = refine_options(o, m);
+  const analysis::RefineOptions ro = refine_options(o, m, runner);
   std::string error;
   const auto body = body::BodyModel::load(m.robot, &error);
   if (!body) fail("robot '" + m.robot.name + "': " + error);
-  if (!o.json) print_warnings(m.warnings, o.file);
+  if (!o.json && root) print_warnings(m.warnings, o.file);
   const analysis::RefineReport r = analysis::refine(m.motion, body, ro);
   if (!r.error.empty()) fail(o.file + ": not refined: " + r.error + "; nothing written");
   // the refined motion says what it was refined for, where the seed did not
@@ -192,12 +201,36 @@ int run_refine(const RefineCmdOptions& o) {
   Motion out = r.motion;
   if (out.goal.empty()) out.goal = analysis::to_string(r.goal);
   if (out.start.empty() && is_motion_start(start)) out.start = start;
+  if (!root) return exit_ok;  // the other ranks write and print nothing
   write_out(o, out, m.robot, out_format);
   if (o.json)
     std::cout << report_json(r, o, m.robot.name, start).dump(2) << "\n";
   else
     print_report(r, o, m.robot.name, start);
   return exit_ok;
+}
+
+int run_refine(const RefineCmdOptions& o) {
+  const int launched = analysis::mpi_launch_size();
+#ifdef KME_HAVE_MPI
+  if (launched == 0) return refine_on(o, nullptr);
+  // started by mpirun or srun: one rank of the job; a failure ends every rank
+  analysis::MpiRunner mpi(o.jobs, o.mpi_timeout);
+  if (!mpi.error().empty()) fail("Open MPI did not start: " + mpi.error());
+  try {
+    return refine_on(o, &mpi);
+  } catch (const std::exception& e) {
+    if (mpi.processes() == 1) throw;
+    const auto* f = dynamic_cast<const Failure*>(&e);
+    const std::string what = f ? e.what() : std::string("internal error: ") + e.what();
+    mpi.abort(error_exit(mpi.root() ? what : mpi.name_of(mpi.rank()) + ": " + what, f ? f->code : exit_failure));
+  }
+#else
+  if (launched > 1)
+    fail("this kme was built without Open MPI: each of the " + std::to_string(launched) +
+         " processes would run the whole search; run it without mpirun (or build it with libopenmpi-dev, KME_WITH_MPI)");
+  return refine_on(o, nullptr);
+#endif
 }
 
 #else
@@ -228,9 +261,16 @@ void add_refine_command(CLI::App& app, std::vector<Command>& commands) {
       ->option_text("K");
   sub->add_option("--seed", o->seed, "seed of the robots and of the search: the same seed gives the same OUT (default 1)")
       ->option_text("S");
-  sub->add_option("--jobs", o->jobs, "threads (default: every core); the result does not depend on it")
+  sub->add_option("--jobs", o->jobs,
+                  "threads (default: every core; under mpirun: per process, the host's cores shared); the result does "
+                  "not depend on it")
       ->check(CLI::Range(1, 1024))
       ->option_text("J");
+  sub->add_option("--mpi-timeout", o->mpi_timeout,
+                  "under mpirun or srun: a process silent this long while it owes rollouts is lost, and the job ends "
+                  "naming it (default 300)")
+      ->check(CLI::Range(0.1, 1e6))
+      ->option_text("S");
   sub->add_option("--vary", o->vary, "what to vary: time (each transition's), joints (offsets per pose); default both")
       ->delimiter(',')
       ->check(CLI::IsMember({"time", "joints"}))
@@ -254,12 +294,14 @@ void add_refine_command(CLI::App& app, std::vector<Command>& commands) {
   sub->add_flag("--json", o->json,
                 "print JSON: file, out, robot, start, goal, seed, trials_per_candidate, budget, variables, population, "
                 "generations, candidates, rejected (rejected_kinematic, rejected_collision), rollouts, improved, before and after (score, successes, "
-                "success_rate, upright_time, fall_time, peak_torque), joint_changes, pose_changes, wall, jobs");
+                "success_rate, upright_time, fall_time, peak_torque), joint_changes, pose_changes, wall, jobs, processes");
   sub->footer("The trials are kme robust's (its default ranges), robot i of every candidate drawn from (--seed, i). "
               "Before/after are measured on those same trials; check OUT on fresh ones with 'kme robust OUT --trials 100 "
               "--seed 2'. Objective, bounds: docs/refine.md.\n"
               "Exit status: 0 OUT written (also when nothing beat the seed: then OUT is the seed), 1 the file could "
-              "not be read or OUT not written, 2 usage error.");
+              "not be read or OUT not written, 2 usage error.\n"
+              "Under 'mpirun -np N kme refine ...' (or srun) the rollouts are spread over the N processes, OUT is the "
+              "same byte for byte, and only rank 0 writes it and prints (docs/refine.md).");
   commands.push_back({sub, [o] { return run_refine(*o); }});
 }
 

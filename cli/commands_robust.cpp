@@ -1,16 +1,22 @@
 // kme robust FILE --trials N --seed S [--jobs J]: the physics check on N randomized robots in
 // parallel (kme::analysis::run_trials); the success rate, where failures start, the weakest
-// parameters. Deterministic for a seed whatever --jobs. docs/safety.md "Robustness".
+// parameters. Deterministic for a seed whatever --jobs, and whatever the number of processes under
+// mpirun or srun (rank 0 prints; docs/refine.md "Beyond one machine"). docs/safety.md "Robustness".
 #include <cmath>
 #include <iostream>
 #include <memory>
 
+#include "commands_behaviour.hpp"
 #include "commands_sim_check.hpp"
+#include "kme/behaviour_file.hpp"
 #include "kme/numbers.hpp"
 
 #ifdef KME_HAVE_ANALYSIS
 #include "kme/analysis/robust.hpp"
 #include "kme/body/model.hpp"
+#endif
+#ifdef KME_HAVE_MPI
+#include "kme/analysis/mpi_runner.hpp"
 #endif
 
 namespace kme::cli {
@@ -21,7 +27,7 @@ struct RobustCmdOptions {
   std::string file, robot, from;
   int trials = 20, jobs = 0;
   std::uint64_t seed = 1;
-  double rate = 100, min_success = 1.0;
+  double rate = 100, min_success = 1.0, mpi_timeout = 300;
   bool json = false, verbose = false;
   SimCheckCmdOptions sim;
   // percent, ms, rad as on the command line
@@ -89,13 +95,12 @@ nlohmann::json report_json(const analysis::RobustReport& r, const RobustCmdOptio
           {"results", trials}};
 }
 
-int run_robust(const RobustCmdOptions& o) {
-  const SimMotion m = load_sim_motion(o.file, o.robot, o.from);
+// the trials, seed, threads and ranges of the command line
+analysis::RobustOptions robust_options(const RobustCmdOptions& o) {
   analysis::RobustOptions ro;
   ro.trials = o.trials;
   ro.seed = o.seed;
   ro.jobs = o.jobs;
-  ro.check = sim_check_options(o.sim, o.rate, 5.0, m);
   analysis::RobustRanges& g = ro.ranges;
   g.mass = o.mass / 100;
   g.com = o.com / 100;
@@ -108,23 +113,35 @@ int run_robust(const RobustCmdOptions& o) {
   g.jitter = o.jitter;
   g.lying_tilt = o.lying_tilt;
   g.drop = o.drop;
+  return ro;
+}
+
+// the trials on `runner` (null: this process's threads); only the root (rank 0) prints
+int robust_on(const RobustCmdOptions& o, analysis::RolloutRunner* runner) {
+  const bool root = !runner || runner->root();
+  const SimMotion m = load_sim_motion(o.file, o.robot, o.from);
+  analysis::RobustOptions ro = robust_options(o);
+  ro.runner = runner;
+  ro.check = sim_check_options(o.sim, o.rate, 5.0, m);
+  const analysis::RobustRanges& g = ro.ranges;
   std::string error;
   const auto body = body::BodyModel::load(m.robot, &error);
   if (!body) fail("robot '" + m.robot.name + "': " + error);
   const analysis::RobustReport r = analysis::run_trials(m.motion, body, ro);
   if (!r.error.empty()) fail(o.file + ": not simulated: " + r.error);
   const std::string start = effective_start(o.sim, m);
-  if (o.json) {
+  if (root && o.json) {
     std::cout << report_json(r, o, g, m, start, analysis::resolve_goal(ro.check.goal, ro.check.start, true)).dump(2)
               << "\n";
-  } else {
+  } else if (root) {  // the other ranks print nothing
     print_warnings(m.warnings, o.file);
     std::cout << o.file << " on " << m.robot.name << ", " << r.trials << " randomized trials (seed " << o.seed
               << ", starting " << start << ", goal "
               << analysis::to_string(analysis::resolve_goal(ro.check.goal, ro.check.start, true)) << "): " << r.successes
               << " succeeded ("
-              << format_fixed(100 * r.success_rate, 0) << " %) in " << format_fixed(r.wall, 1) << " s on " << r.jobs
-              << " thread" << (r.jobs > 1 ? "s" : "") << "\n";
+              << format_fixed(100 * r.success_rate, 0) << " %) in " << format_fixed(r.wall, 1) << " s on "
+              << (r.processes > 1 ? std::to_string(r.processes) + " processes x " : std::string()) << r.jobs << " thread"
+              << (r.jobs > 1 ? "s" : "") << "\n";
     std::cout << "ranges: mass +-" << human_number(o.mass) << " %, CoM +-" << human_number(o.com) << " % of the link, friction +-"
               << human_number(o.friction) << " %, servo strength +-" << human_number(o.strength) << " %, damping +-"
               << human_number(o.damping) << " %, latency 0-" << human_number(o.latency_ms) << " ms, noise 0-"
@@ -160,6 +177,34 @@ int run_robust(const RobustCmdOptions& o) {
   return r.success_rate + 1e-12 >= o.min_success ? exit_ok : exit_findings;
 }
 
+int run_robust(const RobustCmdOptions& o) {
+  const int launched = analysis::mpi_launch_size();
+  // a behaviour: its own trials, threads only (commands_behaviour.cpp)
+  if (is_behaviour_path(o.file)) {
+    if (launched > 1) fail("kme robust FILE.kbeh runs on one machine's threads; run it without mpirun", exit_usage);
+    return run_robust_behaviour(o.file, o.robot, o.sim, o.rate, robust_options(o), o.min_success, o.json);
+  }
+#ifdef KME_HAVE_MPI
+  if (launched == 0) return robust_on(o, nullptr);
+  // started by mpirun or srun: one rank of the job; a failure ends every rank
+  analysis::MpiRunner mpi(o.jobs, o.mpi_timeout);
+  if (!mpi.error().empty()) fail("Open MPI did not start: " + mpi.error());
+  try {
+    return robust_on(o, &mpi);
+  } catch (const std::exception& e) {
+    if (mpi.processes() == 1) throw;
+    const auto* f = dynamic_cast<const Failure*>(&e);
+    const std::string what = f ? e.what() : std::string("internal error: ") + e.what();
+    mpi.abort(error_exit(mpi.root() ? what : mpi.name_of(mpi.rank()) + ": " + what, f ? f->code : exit_failure));
+  }
+#else
+  if (launched > 1)
+    fail("this kme was built without Open MPI: each of the " + std::to_string(launched) +
+         " processes would run every trial; run it without mpirun (or build it with libopenmpi-dev, KME_WITH_MPI)");
+  return robust_on(o, nullptr);
+#endif
+}
+
 #else
 
 int run_robust(const RobustCmdOptions&) { fail("kme robust needs the simulator: this kme was built without MuJoCo"); }
@@ -178,7 +223,14 @@ void add_robust_command(CLI::App& app, std::vector<Command>& commands) {
   add_format_option(sub, &o->from);
   sub->add_option("--trials", o->trials, "number of randomized trials (default 20)")->check(CLI::Range(1, 100000))->option_text("N");
   sub->add_option("--seed", o->seed, "seed: the same seed gives the same report, whatever --jobs (default 1)")->option_text("S");
-  sub->add_option("--jobs", o->jobs, "threads (default: every core)")->check(CLI::Range(1, 1024))->option_text("J");
+  sub->add_option("--jobs", o->jobs, "threads (default: every core; under mpirun: per process, the host's cores shared)")
+      ->check(CLI::Range(1, 1024))
+      ->option_text("J");
+  sub->add_option("--mpi-timeout", o->mpi_timeout,
+                  "under mpirun or srun: a process silent this long while it owes trials is lost, and the job ends "
+                  "naming it (default 300)")
+      ->check(CLI::Range(0.1, 1e6))
+      ->option_text("S");
   sub->add_option("--rate", o->rate, "control rate in Hz (default 100, kme-server's)")->check(CLI::Range(1.0, 10000.0))->option_text("HZ");
   sub->add_option("--min-success", o->min_success, "exit 3 when fewer trials than this share succeed (default 1: any failure)")
       ->check(CLI::Range(0.0, 1.0))
@@ -207,7 +259,9 @@ void add_robust_command(CLI::App& app, std::vector<Command>& commands) {
   sub->footer("A trial succeeds when its --goal is met: by default, from a lying start, when the robot stood up and "
               "stayed up; else when it did not fall and ended within --end-tolerance of the last pose.\n"
               "Exit status: 0 every trial succeeded (or --min-success was met), 3 not, 1 the file could not be read, "
-              "2 usage error. Ranges: docs/safety.md.");
+              "2 usage error. Ranges: docs/safety.md.\n"
+              "Under 'mpirun -np N kme robust ...' (or srun) the trials are spread over the N processes, the report "
+              "is the same byte for byte, and only rank 0 prints (docs/refine.md).");
   commands.push_back({sub, [o] { return run_robust(*o); }});
 }
 

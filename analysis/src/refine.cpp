@@ -1,15 +1,14 @@
 // kme refine: CMA-ES (cmaes.cpp) over a motion's transition times and joint offsets, every candidate
 // scored on the same K randomized robots (robust.cpp's draw_perturbation with one seed: common
-// random numbers). Each (candidate, trial) rollout writes into its own slot, so the result does not
-// depend on the number of threads. The objective and the bounds: docs/refine.md.
+// random numbers). Each (candidate, trial) rollout lands in its own slot (rollout_runner.hpp), so
+// the result does not depend on the number of threads or processes. The objective and the bounds:
+// docs/refine.md.
 #include "kme/analysis/refine.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
-#include <thread>
 
 #include "kme/analysis/analysis.hpp"
 #include "kme/analysis/cmaes.hpp"
@@ -24,13 +23,6 @@ struct Variable {
   bool time = false;
   int pose = -1;
   std::vector<std::pair<int, double>> joints;  // joint index, sign
-};
-
-// what one rollout reports, kept small
-struct Rollout {
-  bool success = false, fell = false;
-  double fall_time = 0, stood_up_time = -1, height = 0, torque = 0, end_error = 0;
-  std::string error;
 };
 
 // the joint that moves with `j` (and its sign), or -1: the motor it shares, else its mirror partner
@@ -165,23 +157,9 @@ std::size_t new_pairs(const Kinematics& k, const Kinematics& seed) {
   return n;
 }
 
-Rollout summarize(const SimReport& s) {
-  Rollout r;
-  r.error = s.error;
-  r.success = s.error.empty() && s.goal_met;
-  r.fell = s.fell;
-  r.fall_time = s.fall_time;
-  r.stood_up_time = s.ended_upright ? s.stood_up_time : -1;  // also after falling back: only the end decides
-  r.height = s.standing_height > 0 ? std::clamp(s.torso_height / s.standing_height, 0.0, 1.0) : 0.0;
-  r.end_error = s.end_error;
-  for (const auto& j : s.joints)
-    if (j.effort > 0) r.torque = std::max(r.torque, std::min(1.0, j.peak_torque / j.effort));
-  return r;
-}
-
 // a trial's secondary cost in [0, 1]: successes below 0.5 (faster, less torque), failures above
 // (nearer to success); docs/refine.md
-double secondary(const Rollout& r, SimGoal goal, double horizon, double tolerance) {
+double secondary(const RolloutResult& r, SimGoal goal, double horizon, double tolerance) {
   const double late = horizon > 0 ? std::min(1.0, r.fall_time / horizon) : 0.0;  // a later fall is nearer
   if (goal == SimGoal::stand_up) {
     if (r.success) return 0.5 * (0.8 * std::min(1.0, std::max(0.0, r.stood_up_time) / horizon) + 0.2 * r.torque);
@@ -196,7 +174,7 @@ double secondary(const Rollout& r, SimGoal goal, double horizon, double toleranc
   return 0.5 + 0.25 * std::min(1.0, r.end_error);
 }
 
-RefineScore score_of(const std::vector<Rollout>& rs, SimGoal goal, double horizon, double tolerance) {
+RefineScore score_of(const std::vector<RolloutResult>& rs, SimGoal goal, double horizon, double tolerance) {
   RefineScore s;
   s.trials = static_cast<int>(rs.size());
   double sec = 0, up = 0, fall = 0;
@@ -217,23 +195,23 @@ RefineScore score_of(const std::vector<Rollout>& rs, SimGoal goal, double horizo
   return s;
 }
 
-// the rollouts of every candidate on every trial, by as many threads as asked
-std::vector<std::vector<Rollout>> simulate_all(const std::vector<const Motion*>& motions, const body::BodyModelPtr& body,
-                                               const SimCheckOptions& check, const std::vector<SimPerturbation>& robots,
-                                               int jobs) {
-  const std::size_t k = robots.size(), total = motions.size() * k;
-  std::vector<std::vector<Rollout>> out(motions.size(), std::vector<Rollout>(k));
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i = next++; i < total; i = next++)
-      out[i / k][i % k] = summarize(simulate(*motions[i / k], body, check, &robots[i % k]));
-  };
-  const int threads = std::clamp(jobs, 1, static_cast<int>(std::max<std::size_t>(1, total)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
-  return out;
+// the rollouts of every candidate on every trial, by the runner: rollout i is candidate i / K on
+// trial i % K; "" or why not every result came back
+std::string simulate_all(const std::vector<const Motion*>& motions, const body::BodyModelPtr& body, const SimCheckOptions& check,
+                         const std::vector<SimPerturbation>& robots, RolloutRunner& runner,
+                         std::vector<std::vector<RolloutResult>>& out) {
+  const std::size_t k = robots.size();
+  std::uint64_t batch = fingerprint_bytes(&k, sizeof k);
+  for (const auto& p : robots) batch = fingerprint_bytes(&p.noise_seed, sizeof p.noise_seed, batch);  // drawn from the seed
+  for (const Motion* m : motions) batch = fingerprint_motion(*m, batch);
+  std::vector<RolloutResult> flat;
+  const std::string error = runner.run(
+      motions.size() * k, batch, [&](std::size_t i) { return rollout_result(simulate(*motions[i / k], body, check, &robots[i % k])); },
+      flat);
+  out.assign(motions.size(), std::vector<RolloutResult>(k));
+  if (!error.empty()) return error;
+  for (std::size_t i = 0; i < flat.size(); ++i) out[i / k][i % k] = std::move(flat[i]);
+  return {};
 }
 
 // the largest change per joint (over the poses) and per pose (over the joints)
@@ -293,8 +271,10 @@ RefineReport refine(const Motion& motion, const body::BodyModelPtr& body, const 
   std::vector<SimPerturbation> robots;
   for (int i = 0; i < o.trials.trials; ++i)
     robots.push_back(draw_perturbation(*body, o.trials.ranges, check.rate, o.trials.seed, i, nullptr));
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  r.jobs = o.trials.jobs > 0 ? o.trials.jobs : cores;
+  ThreadRunner threads(o.trials.jobs);
+  RolloutRunner& runner = o.trials.runner ? *o.trials.runner : threads;
+  r.jobs = runner.threads();
+  r.processes = runner.processes();
   const double horizon = o.max_time_scale * motion.duration() + check.settle;
 
   // the variables
@@ -309,7 +289,12 @@ RefineReport refine(const Motion& motion, const body::BodyModelPtr& body, const 
   // the seed, on the same trials
   const std::vector<double> seed_need = needed_times(motion, robot);
   const Kinematics seed_kin = kinematics(motion, body, o);
-  const auto seed_rollouts = simulate_all({&motion}, body, check, robots, r.jobs).front();
+  std::vector<std::vector<RolloutResult>> seed_results;
+  if (const std::string lost = simulate_all({&motion}, body, check, robots, runner, seed_results); !lost.empty()) {
+    r.error = "not simulated: " + lost;
+    return r;
+  }
+  const auto& seed_rollouts = seed_results.front();
   for (const auto& t : seed_rollouts)
     if (!t.error.empty()) {
       r.error = "not simulated: " + t.error;
@@ -354,7 +339,11 @@ RefineReport refine(const Motion& motion, const body::BodyModelPtr& body, const 
       simulated.push_back(&motions[c]);
       which.push_back(c);
     }
-    const auto results = simulate_all(simulated, body, check, robots, r.jobs);
+    std::vector<std::vector<RolloutResult>> results;
+    if (const std::string lost = simulate_all(simulated, body, check, robots, runner, results); !lost.empty()) {
+      r.error = "not simulated: " + lost;
+      return r;
+    }
     for (std::size_t s = 0; s < results.size(); ++s) {
       const RefineScore score = score_of(results[s], check.goal, horizon, check.end_tolerance);
       values[which[s]] = score.score;

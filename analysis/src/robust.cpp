@@ -1,15 +1,14 @@
 // Robustness trials: the physics check (sim_check.cpp) on randomized robots, in parallel. Each
 // trial draws its robot from its own generator, seeded from (seed, trial), in a fixed order, and
-// writes its result into its own slot: the report is the same whatever the number of threads.
+// its result lands in its own slot (rollout_runner.hpp): the report is the same whatever the number
+// of threads or processes.
 #include "kme/analysis/robust.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <numeric>
-#include <thread>
 
 #include <mujoco/mujoco.h>
 
@@ -120,31 +119,43 @@ RobustReport run_trials(const Motion& motion, const body::BodyModelPtr& body, co
   check.keep_series = false;
   check.goal = resolve_goal(check.goal, check.start, true);
 
-  // every thread takes the next trial until none is left
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int i = next++; i < o.trials; i = next++) {
-      TrialResult& t = r.results[static_cast<std::size_t>(i)];
-      t.trial = i;
-      const SimPerturbation p = draw_perturbation(*body, o.ranges, check.rate, o.seed, i, &t.parameters);
-      const SimReport s = simulate(motion, body, check, &p);
-      t.error = s.error;
-      t.fell = s.fell;
-      t.completed = s.completed;
-      t.fall_time = s.fall_time;
-      t.fall_pose = s.fall_pose;
-      t.end_error = s.end_error;
-      t.success = s.error.empty() && s.goal_met;
-      t.verdict = s.verdict;
-      t.stood_up = s.ended_upright && s.stood_up_time >= 0;
-    }
-  };
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  r.jobs = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, o.trials);
-  std::vector<std::thread> threads;
-  for (int k = 1; k < r.jobs; ++k) threads.emplace_back(work);
-  work();
-  for (auto& th : threads) th.join();
+  // the runner runs every trial (this process's threads, or every process of an MPI job); trial i
+  // draws from (seed, i) wherever it runs
+  ThreadRunner threads(o.jobs);
+  RolloutRunner& runner = o.runner ? *o.runner : threads;
+  r.jobs = std::clamp(runner.threads(), 1, o.trials);
+  r.processes = runner.processes();
+  std::vector<RolloutResult> rollouts;
+  std::uint64_t batch = fingerprint_bytes(&o.seed, sizeof o.seed);  // the seed, the ranges, the timing, the motion
+  batch = fingerprint_bytes(&o.ranges, sizeof o.ranges, batch);
+  for (const double v : {check.rate, check.settle}) batch = fingerprint_bytes(&v, sizeof v, batch);
+  batch = fingerprint_motion(motion, batch);
+  const std::string lost = runner.run(
+      r.results.size(), batch,
+      [&](std::size_t i) {
+        const SimPerturbation p = draw_perturbation(*body, o.ranges, check.rate, o.seed, static_cast<int>(i), nullptr);
+        return rollout_result(simulate(motion, body, check, &p));
+      },
+      rollouts);
+  if (!lost.empty()) {
+    r.error = lost;
+    return r;
+  }
+  for (std::size_t i = 0; i < r.results.size(); ++i) {
+    TrialResult& t = r.results[i];
+    const RolloutResult& s = rollouts[i];
+    t.trial = static_cast<int>(i);
+    draw_perturbation(*body, o.ranges, check.rate, o.seed, t.trial, &t.parameters);  // its summary, drawn again
+    t.error = s.error;
+    t.fell = s.fell;
+    t.completed = s.completed;
+    t.fall_time = s.fall_time;
+    t.fall_pose = s.fall_pose;
+    t.end_error = s.end_error;
+    t.success = s.success;
+    t.verdict = s.verdict;
+    t.stood_up = s.stood_up_time >= 0;
+  }
   for (const auto& t : r.results)
     if (!t.error.empty()) {
       r.error = "trial " + std::to_string(t.trial + 1) + ": " + t.error;

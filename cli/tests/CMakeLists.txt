@@ -57,3 +57,21 @@ target_compile_definitions(kme_cli_check_test PRIVATE KME_EXE="$<TARGET_FILE:kme
   KME_DATA_DIR="${PROJECT_SOURCE_DIR}/data" KME_CLI_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/testdata")
 gtest_discover_tests(kme_cli_check_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS analysis)
 endif()
+
+# kme_cli_mpi_test: kme robust and refine under mpirun on 1, 2 and 3 processes (byte-identical
+# results, rank 0 alone prints, a lost rank named); skipped, saying why, without mpirun or MPI
+if(TARGET kme_analysis)
+  find_program(KME_MPIRUN NAMES mpirun mpiexec DOC "Open MPI's mpirun, for kme_cli_mpi_test")
+  add_executable(kme_cli_mpi_test cli_mpi_test.cpp)
+  target_link_libraries(kme_cli_mpi_test PRIVATE kme::testing nlohmann_json::nlohmann_json GTest::gmock GTest::gtest
+    GTest::gtest_main)
+  add_dependencies(kme_cli_mpi_test kme kme_data)
+  target_compile_definitions(kme_cli_mpi_test PRIVATE KME_EXE="$<TARGET_FILE:kme>"
+    KME_MPIRUN="$<$<BOOL:${KME_MPIRUN}>:${KME_MPIRUN}>")
+  if(TARGET kme_analysis_mpi)
+    target_compile_definitions(kme_cli_mpi_test PRIVATE KME_HAVE_MPI=1)
+  endif()
+  # Open MPI's allocations still held at exit are no leak of kme's (ASan builds)
+  gtest_discover_tests(kme_cli_mpi_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "analysis;mpi" TIMEOUT 300
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()

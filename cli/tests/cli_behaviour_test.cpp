@@ -108,6 +108,13 @@ TEST_F(CliBehaviour, TheBundledGetUpStandsTheNaoUpFromBothSides) {
         played = run["ok"].get<bool>();
     EXPECT_TRUE(played) << side << ": the wrong stand-up, or it did not end\n" << r.out.substr(0, 600);
   }
+  // on randomized robots, as kme robust draws them for a motion
+  r = kme({"robust", "--json", "--trials", "6", "--seed", "2", "--start", "face-down", "--min-success", "0.8", getup});
+  ASSERT_EQ(r.code, 0) << r.err << r.out.substr(0, 600);
+  const json doc = parse(r.out);
+  EXPECT_EQ(doc["trials"], 6);
+  EXPECT_GE(doc["success_rate"].get<double>(), 0.8);
+  ASSERT_EQ(doc["results"].size(), 6u);
 }
 
 }  // namespace

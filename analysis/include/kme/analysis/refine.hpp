@@ -2,7 +2,8 @@
 // CMA-ES (cmaes.hpp) varies each transition's time and each pose's joint offsets (mirrored pairs
 // together) and scores every candidate on the same K randomized robots of `kme robust` (common
 // random numbers: trial i of every candidate draws from (seed, i)). The best motion found is
-// returned, never worse on those trials than the seed. Deterministic for a seed, whatever `jobs`.
+// returned, never worse on those trials than the seed. Deterministic for a seed, whatever `jobs` or
+// the runner (trials.runner: the processes of an MPI job, rollout_runner.hpp).
 //
 //   kme::analysis::RefineOptions o;  o.check.start.kind = SimStart::Kind::face_down;
 //   o.check.goal = SimGoal::stand_up;  o.budget = 2000;  o.trials = 8;
@@ -29,8 +30,8 @@ struct RefineProgress {
 };
 
 struct RefineOptions {
-  // K (trials.trials), the robots' seed (trials.seed), jobs, ranges, and the sim check with its start
-  // and goal (automatic resolved as kme robust does)
+  // K (trials.trials), the robots' seed (trials.seed), jobs or runner, ranges, and the sim check with
+  // its start and goal (automatic resolved as kme robust does)
   RobustOptions trials;
   long budget = 1000;                 // rollouts (simulated trials) in all, the seed's included
   std::uint64_t seed = 1;             // CMA-ES's generator (trials.seed seeds the robots)
@@ -81,7 +82,8 @@ struct RefineReport {
   std::vector<RefineJointChange> joint_changes;  // joints that changed, largest first
   std::vector<RefinePoseChange> pose_changes;    // by pose
   double wall = 0;           // s
-  int jobs = 0;
+  int jobs = 0;              // threads per process
+  int processes = 1;         // the runner's (an MPI job's ranks; RefineOptions::trials.runner)
 };
 
 RefineReport refine(const Motion& motion, const body::BodyModelPtr& body, const RefineOptions& options);

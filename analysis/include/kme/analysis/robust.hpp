@@ -2,7 +2,7 @@
 // checks (sim_check.hpp) on randomized robots: the mass and centre of mass of each link, friction,
 // each servo's strength and damping, command latency, sensor noise, the start pose. Trials run in
 // parallel (each with its own simulator), and the result depends on the seed only, not on the
-// number of threads: trial i draws from a generator seeded with (seed, i).
+// number of threads or processes: trial i draws from a generator seeded with (seed, i).
 //
 //   kme::analysis::RobustOptions o;  o.trials = 100;  o.seed = 7;
 //   auto r = kme::analysis::run_trials(motion, body, o);
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "kme/analysis/rollout_runner.hpp"
 #include "kme/analysis/sim_check.hpp"
 
 namespace kme::analysis {
@@ -38,6 +39,7 @@ struct RobustOptions {
   int trials = 20;
   std::uint64_t seed = 1;
   int jobs = 0;                  // threads; 0 = every core
+  RolloutRunner* runner = nullptr;  // who runs the trials (an MPI job's processes); null = this process's `jobs` threads
   RobustRanges ranges;
   SimCheckOptions check;         // the start, rate, settle, end tolerance of every trial
 };
@@ -94,7 +96,8 @@ struct RobustReport {
   std::vector<TrialResult> results;        // by trial
   std::vector<FailurePose> failure_poses;  // most first
   std::vector<ParameterEffect> parameters; // weakest first (largest worst - rest)
-  int jobs = 0;
+  int jobs = 0;                   // threads per process
+  int processes = 1;              // the runner's (an MPI job's ranks)
   double wall = 0;                // s
 };
 
