@@ -71,7 +71,7 @@ if(TARGET kme_analysis)
   if(TARGET kme_analysis_mpi)
     target_compile_definitions(kme_cli_mpi_test PRIVATE KME_HAVE_MPI=1)
   endif()
-  # Open MPI's allocations still held at exit are no leak of kme's (ASan builds)
-  gtest_discover_tests(kme_cli_mpi_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "analysis;mpi" TIMEOUT 300
-    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  # (the test turns LeakSanitizer off for the ranks itself: Open MPI's allocations held at exit are
+  # no leak of kme's; a list of labels here would split the PROPERTIES pairs)
+  gtest_discover_tests(kme_cli_mpi_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS mpi TIMEOUT 300)
 endif()

@@ -8,6 +8,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <cstdlib>
 #include <string>
 #include <thread>
 #include <vector>
@@ -39,6 +40,11 @@ class CliMpi : public kme::testing::KmeCliTest {
     GTEST_SKIP() << "this kme was built without Open MPI (KME_WITH_MPI off or libopenmpi-dev missing)";
 #endif
     KmeCliTest::SetUp();
+    // Open MPI keeps allocations until exit that LeakSanitizer reports as leaks of the ranks (ASan
+    // builds, tools/test.sh --sanitize): not kme's. The ranks inherit this; every other ASan and
+    // UBSan check stays on, and kme's own leaks are checked by every other test
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    ::setenv("ASAN_OPTIONS", ((asan && *asan ? std::string(asan) + ":" : std::string()) + "detect_leaks=0").c_str(), 1);
   }
 
   // mpirun -np n kme args..., started (stdout and stderr into tag.out, tag.err)
