@@ -82,13 +82,9 @@ BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const bo
     return r;
   }
   sim::MujocoSim* s = made.get();
-  const double standing = s->torso_height();
-  r.standing_height = standing;
-  auto upright = [&] {
-    return s->torso_height() >= o.upright_height * standing && s->torso_up_components()[2] >= std::cos(o.upright_tilt);
-  };
-  auto down = [&] { return s->fallen() && s->torso_height() < 0.6 * standing; };
-  auto up = [&] { return !s->fallen() && s->torso_height() >= 0.6 * standing; };
+  // down, up, upright and falls, as the physics check of a motion judges them
+  detail::TorsoWatch torso(*s, o);
+  r.standing_height = torso.standing();
 
   // kme-server's loop over the simulated robot, laid where the check starts
   auto hardware = std::make_unique<detail::SimCheckHardware>(server::make_sim_hardware(std::move(made)), s, o.start,
@@ -108,7 +104,7 @@ BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const bo
   const auto& nodes = host.tree().nodes;
   const double dt = loop.period();
   std::uint64_t seen_events = 0;
-  bool up_since_down = up();
+  torso.begin();
   double ended_at = -1;
   server::BehaviourEnd end = server::BehaviourEnd::running;
   for (std::size_t cycle = 1;; ++cycle) {
@@ -119,13 +115,7 @@ BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const bo
     const double t = static_cast<double>(cycle) * dt;
     const server::Snapshot snap = loop.snapshot();
     if (cycle == 1) host.start(snap);
-    // falls, as the physics check counts them
-    if (down()) {
-      if (up_since_down) ++r.falls;
-      up_since_down = false;
-    } else if (up()) {
-      up_since_down = true;
-    }
+    if (torso.sample()) ++r.falls;
     if (ended_at < 0) {
       end = host.step(snap);
       // the nodes that ended in this step
@@ -146,7 +136,7 @@ BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const bo
   r.ended = ended_at;
   r.succeeded = end == server::BehaviourEnd::succeeded;
   r.status = end == server::BehaviourEnd::running ? "still running after " + format_fixed(limit, 0) + " s" : to_string(end);
-  r.ended_upright = upright();
+  r.ended_upright = torso.upright();
   r.posture = posture_of(s->torso_up_components(), r.ended_upright, o.upright_tilt);
   r.torso_height = s->torso_height();
   r.verdict = "the behaviour " + r.status + " at " + format_fixed(r.ended, 2) + " s; the robot is " + r.posture +

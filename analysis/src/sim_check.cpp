@@ -168,14 +168,10 @@ SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const S
     return r;
   }
   sim::MujocoSim* s = made.get();
-  // down: the sim's fallen() (torso more than 45 degrees from upright) and the torso below 60 % of
-  // its standing height; a deep bow tilts the torso past 45 degrees without falling
-  const double standing = s->torso_height();
-  auto down = [&] { return s->fallen() && s->torso_height() < 0.6 * standing; };
-  // upright: high enough and near vertical (sitting or kneeling is neither)
-  auto upright = [&] {
-    return s->torso_height() >= o.upright_height * standing && s->torso_up_components()[2] >= std::cos(o.upright_tilt);
-  };
+  // down, up, upright and falls, by the one rule (sim_check_hardware.hpp)
+  detail::TorsoWatch torso(*s, o);
+  const double standing = torso.standing();
+  auto upright = [&] { return torso.upright(); };
   r.standing_height = standing;
   r.goal = resolve_goal(o.goal, o.start);
   if (perturbation) perturb(*s, *perturbation);
@@ -226,10 +222,7 @@ SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const S
   std::vector<double> saturated(n, 0.0), loaded(feet.size(), 0.0);
   std::vector<double> slide(feet.size(), -1.0);  // each loaded foot's sliding speed in this cycle (-1: not loaded)
   std::vector<int> poses;
-  // up: high and within 45 degrees of vertical; a fall is down after having been up since the last
-  // time down (a stand-up's pike, head down with the hips high, is neither up nor a fall)
-  auto up = [&] { return !s->fallen() && s->torso_height() >= 0.6 * standing; };
-  bool up_since_down = up();
+  torso.begin();
   r.started_upright = upright();
   double upright_since = r.started_upright ? 0.0 : -1.0;  // s: the current upright stretch began
   double ended_at = -1, limit_time = -1;
@@ -317,14 +310,11 @@ SimReport simulate(const Motion& motion, const body::BodyModelPtr& body, const S
     }
 
     // a fall: up before, down now
-    const bool fallen = down();
-    if (fallen && up_since_down && !r.fell) {
+    if (torso.sample() && !r.fell) {
       r.fell = true;
       r.fall_time = t;
       r.fall_pose = pose >= 0 ? pose : (ended_at >= 0 ? -1 : last_pose);
     }
-    if (fallen) up_since_down = false;
-    else if (up()) up_since_down = true;
     if (!upright()) upright_since = -1;
     else if (upright_since < 0) upright_since = t;
     if (o.keep_series) {

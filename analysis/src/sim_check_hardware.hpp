@@ -34,6 +34,40 @@ struct Random {
   }
 };
 
+// the physics check's rule for where the torso is (docs/safety.md "Goals"), for the check of a
+// motion and of a behaviour alike. down: the sim's fallen() (more than 45 degrees from upright) and
+// below 60 % of its standing height (a deep bow tilts past 45 degrees without falling); up: within
+// 45 degrees and at least 60 %; upright: SimCheckOptions' height and tilt (sitting or kneeling is
+// neither). A fall is down after having been up since it was last down: a stand-up's pike, head
+// down with the hips high, is neither up nor a fall
+class TorsoWatch {
+ public:
+  // measures the standing height: make it while the model stands at rest, before the start places it
+  TorsoWatch(const sim::MujocoSim& sim, const SimCheckOptions& o)
+      : sim_(sim), standing_(sim.torso_height()), upright_height_(o.upright_height), upright_cos_(std::cos(o.upright_tilt)) {}
+  // where the robot starts (after the start placed it)
+  void begin() { up_since_down_ = up(); }
+  double standing() const { return standing_; }
+  bool down() const { return sim_.fallen() && sim_.torso_height() < 0.6 * standing_; }
+  bool up() const { return !sim_.fallen() && sim_.torso_height() >= 0.6 * standing_; }
+  bool upright() const {
+    return sim_.torso_height() >= upright_height_ * standing_ && sim_.torso_up_components()[2] >= upright_cos_;
+  }
+  // one sample: true when the robot fell in it
+  bool sample() {
+    const bool is_down = down();
+    const bool fell = is_down && up_since_down_;
+    if (is_down) up_since_down_ = false;
+    else if (up()) up_since_down_ = true;
+    return fell;
+  }
+
+ private:
+  const sim::MujocoSim& sim_;
+  double standing_, upright_height_, upright_cos_;
+  bool up_since_down_ = false;
+};
+
 class SimCheckHardware final : public server::RobotHardware {
  public:
   SimCheckHardware(std::unique_ptr<server::RobotHardware> backend, sim::MujocoSim* sim, SimStart start,
