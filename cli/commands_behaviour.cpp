@@ -177,7 +177,9 @@ int run_play_behaviour(const ServerOptions& server, const std::string& file, con
       if (e.fields[1] == "end") {
         const std::string& how = e.fields[2];
         if (!quiet) std::cerr << "kme: the behaviour " << how << "\n";
-        return how == "succeeded" ? exit_ok : how == "failed" ? exit_findings : exit_not_completed;
+        if (how == "succeeded") return exit_ok;
+        if (how == "failed") return exit_findings;
+        return exit_not_completed;
       }
     }
   }

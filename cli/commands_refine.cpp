@@ -19,9 +19,6 @@
 #include "kme/body/model.hpp"
 #include "kme/interpolation/resample.hpp"
 #endif
-#ifdef KME_HAVE_MPI
-#include "kme/analysis/mpi_runner.hpp"
-#endif
 
 namespace kme::cli {
 
@@ -211,26 +208,8 @@ int refine_on(const RefineCmdOptions& o, analysis::RolloutRunner* runner) {
 }
 
 int run_refine(const RefineCmdOptions& o) {
-  const int launched = analysis::mpi_launch_size();
-#ifdef KME_HAVE_MPI
-  if (launched == 0) return refine_on(o, nullptr);
-  // started by mpirun or srun: one rank of the job; a failure ends every rank
-  analysis::MpiRunner mpi(o.jobs, o.mpi_timeout);
-  if (!mpi.error().empty()) fail("Open MPI did not start: " + mpi.error());
-  try {
-    return refine_on(o, &mpi);
-  } catch (const std::exception& e) {
-    if (mpi.processes() == 1) throw;
-    const auto* f = dynamic_cast<const Failure*>(&e);
-    const std::string what = f ? e.what() : std::string("internal error: ") + e.what();
-    mpi.abort(error_exit(mpi.root() ? what : mpi.name_of(mpi.rank()) + ": " + what, f ? f->code : exit_failure));
-  }
-#else
-  if (launched > 1)
-    fail("this kme was built without Open MPI: each of the " + std::to_string(launched) +
-         " processes would run the whole search; run it without mpirun (or build it with libopenmpi-dev, KME_WITH_MPI)");
-  return refine_on(o, nullptr);
-#endif
+  return on_rollout_runner(o.jobs, o.mpi_timeout, "run the whole search",
+                           [&](analysis::RolloutRunner* runner) { return refine_on(o, runner); });
 }
 
 #else

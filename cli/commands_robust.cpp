@@ -15,9 +15,6 @@
 #include "kme/analysis/robust.hpp"
 #include "kme/body/model.hpp"
 #endif
-#ifdef KME_HAVE_MPI
-#include "kme/analysis/mpi_runner.hpp"
-#endif
 
 namespace kme::cli {
 
@@ -184,25 +181,8 @@ int run_robust(const RobustCmdOptions& o) {
     if (launched > 1) fail("kme robust FILE.kbeh runs on one machine's threads; run it without mpirun", exit_usage);
     return run_robust_behaviour(o.file, o.robot, o.sim, o.rate, robust_options(o), o.min_success, o.json);
   }
-#ifdef KME_HAVE_MPI
-  if (launched == 0) return robust_on(o, nullptr);
-  // started by mpirun or srun: one rank of the job; a failure ends every rank
-  analysis::MpiRunner mpi(o.jobs, o.mpi_timeout);
-  if (!mpi.error().empty()) fail("Open MPI did not start: " + mpi.error());
-  try {
-    return robust_on(o, &mpi);
-  } catch (const std::exception& e) {
-    if (mpi.processes() == 1) throw;
-    const auto* f = dynamic_cast<const Failure*>(&e);
-    const std::string what = f ? e.what() : std::string("internal error: ") + e.what();
-    mpi.abort(error_exit(mpi.root() ? what : mpi.name_of(mpi.rank()) + ": " + what, f ? f->code : exit_failure));
-  }
-#else
-  if (launched > 1)
-    fail("this kme was built without Open MPI: each of the " + std::to_string(launched) +
-         " processes would run every trial; run it without mpirun (or build it with libopenmpi-dev, KME_WITH_MPI)");
-  return robust_on(o, nullptr);
-#endif
+  return on_rollout_runner(o.jobs, o.mpi_timeout, "run every trial",
+                           [&](analysis::RolloutRunner* runner) { return robust_on(o, runner); });
 }
 
 #else

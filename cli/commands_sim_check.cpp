@@ -15,6 +15,9 @@
 #ifdef KME_HAVE_ANALYSIS
 #include "kme/body/model.hpp"
 #endif
+#ifdef KME_HAVE_MPI
+#include "kme/analysis/mpi_runner.hpp"
+#endif
 
 namespace kme::cli {
 
@@ -294,6 +297,33 @@ int run_sim_check(const SimCheckCmdOptions& o, const SimCheckInput& in) {
   else
     print_report(r, m, in.file);
   return r.findings.empty() ? exit_ok : exit_findings;
+}
+
+int on_rollout_runner(int jobs, double mpi_timeout, const std::string& each_would,
+                      const std::function<int(analysis::RolloutRunner*)>& run) {
+  const int launched = analysis::mpi_launch_size();
+#ifdef KME_HAVE_MPI
+  (void)each_would;
+  if (launched == 0) return run(nullptr);
+  // started by mpirun or srun: one rank of the job; a failure ends every rank
+  analysis::MpiRunner mpi(jobs, mpi_timeout);
+  if (!mpi.error().empty()) fail("Open MPI did not start: " + mpi.error());
+  try {
+    return run(&mpi);
+  } catch (const std::exception& e) {
+    if (mpi.processes() == 1) throw;
+    const auto* f = dynamic_cast<const Failure*>(&e);
+    const std::string what = f ? e.what() : std::string("internal error: ") + e.what();
+    mpi.abort(error_exit(mpi.root() ? what : mpi.name_of(mpi.rank()) + ": " + what, f ? f->code : exit_failure));
+  }
+#else
+  (void)jobs;
+  (void)mpi_timeout;
+  if (launched > 1)
+    fail("this kme was built without Open MPI: each of the " + std::to_string(launched) + " processes would " +
+         each_would + "; run it without mpirun (or build it with libopenmpi-dev, KME_WITH_MPI)");
+  return run(nullptr);
+#endif
 }
 
 #endif

@@ -3,6 +3,7 @@
 // start (--start), the thresholds.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "kme/motion.hpp"
 
 #ifdef KME_HAVE_ANALYSIS
+#include "kme/analysis/rollout_runner.hpp"
 #include "kme/analysis/sim_check.hpp"
 #endif
 
@@ -58,6 +60,11 @@ analysis::SimCheckOptions sim_check_options(const SimCheckCmdOptions& o, double 
                                             const SimMotion& m);
 // --start as given, else the motion's own start, else standing
 std::string effective_start(const SimCheckCmdOptions& o, const SimMotion& m);
+// kme robust and kme refine: `run` on this process's threads (no runner), or, started by mpirun
+// or srun, as one rank of the job, where a failure ends every rank naming the rank. `each_would`
+// says what every process would repeat in a kme built without Open MPI ("run every trial")
+int on_rollout_runner(int jobs, double mpi_timeout, const std::string& each_would,
+                      const std::function<int(analysis::RolloutRunner*)>& run);
 #endif
 
 }  // namespace kme::cli
