@@ -78,67 +78,21 @@ SimMotion load_sim_motion(const std::string& file, const std::string& robot_name
   return m;
 }
 
-namespace {
-
-// pose k (1-based) of the motion, unset values at the rest pose
-std::vector<double> motion_pose(const SimMotion& m, const std::string& text, const std::string& number) {
-  char* end = nullptr;
-  const long k = std::strtol(number.c_str(), &end, 10);
-  if (number.empty() || *end != '\0' || k < 1 || static_cast<std::size_t>(k) > m.motion.poses.size())
-    fail("--start " + excerpt(text) + ": takes a pose of the motion, 1 to " + std::to_string(m.motion.poses.size()),
-         exit_usage);
-  return analysis::whole_pose(m.motion, m.robot, static_cast<std::size_t>(k - 1));
-}
-
-bool is_pose_file(const std::string& text) {
-  return text.find('.') != std::string::npos || text.find('/') != std::string::npos;
-}
-
-}  // namespace
-
 analysis::SimStart parse_sim_start(const std::string& text, const SimMotion& m) {
-  analysis::SimStart s;
-  if (text == "standing" || text.empty()) return s;
-  if (text.rfind("pose:", 0) == 0) {
-    s.pose = motion_pose(m, text, text.substr(5));
-    return s;
-  }
-  // lying: in the motion's first pose, unless told otherwise
-  if (const auto lying = analysis::split_lying(text)) {
-    const std::string rest(lying->rest);
-    s.kind = lying->kind;
-    if (rest == ":rest") return s;  // lying in the rest pose
-    const bool file = rest.size() > 1 && rest[0] == ':';
-    if (rest.empty() || rest[0] == '@' || file) {
-      s.pose = file ? read_start_pose(rest.substr(1), m.robot) : motion_pose(m, text, rest.empty() ? "1" : rest.substr(1));
-      return s;
-    }
-    s.kind = analysis::SimStart::Kind::standing;  // not a lying start after all
-  }
-  if (is_pose_file(text)) {
-    s.pose = read_start_pose(text, m.robot);
-    return s;
-  }
-  fail("--start " + excerpt(text) +
-           ": not a start (standing, pose:N, a pose file FILE.json, or face-up, face-down, side-left, side-right, "
-           "each optionally :rest, @N or :FILE)",
-       exit_usage);
+  std::string error;
+  const auto read = [&m](const std::string& path) { return read_start_pose(path, m.robot); };
+  const auto start = analysis::parse_start(text, m.motion, m.robot, read, &error);
+  if (!start) fail("--start " + excerpt(text) + ": " + error, exit_usage);
+  return *start;
 }
 
-std::string effective_start(const SimCheckCmdOptions& o, const SimMotion& m) {
-  if (!o.start.empty()) return o.start;
-  return m.motion.start.empty() ? "standing" : m.motion.start;
-}
-
-analysis::SimGoal parse_sim_goal(const std::string& text) {
-  return analysis::goal_named(text).value_or(analysis::SimGoal::automatic);
-}
+std::string effective_start(const SimCheckCmdOptions& o, const SimMotion& m) { return analysis::start_text(o.start, m.motion); }
 
 analysis::SimCheckOptions sim_check_options(const SimCheckCmdOptions& o, double rate, double torque_window,
                                             const SimMotion& m) {
   analysis::SimCheckOptions so;
   so.start = parse_sim_start(effective_start(o, m), m);
-  so.goal = parse_sim_goal(o.goal == "auto" && !m.motion.goal.empty() ? m.motion.goal : o.goal);
+  so.goal = analysis::goal_for(o.goal, m.motion);
   so.rate = rate;
   so.time_scale = o.scale;
   so.settle = o.settle;

@@ -318,6 +318,11 @@ RefineReport refine(const Motion& motion, const body::BodyModelPtr& body, const 
   const long k = o.trials.trials;
   const long max_generations = o.budget / k + 1;  // rejected candidates cost no rollout: bound the loop
   while (r.rollouts + es.lambda() * k <= o.budget && r.generations < max_generations) {
+    // stopped from outside: the best so far, between generations only (deterministic)
+    if (o.cancelled && o.cancelled()) {
+      r.cancelled = true;
+      break;
+    }
     const auto& xs = es.ask();
     std::vector<Motion> motions;
     std::vector<double> values(xs.size());

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <iterator>
 #include <numbers>
 
@@ -136,6 +137,70 @@ std::vector<double> whole_pose(const Motion& motion, const RobotDescription& rob
   for (std::size_t j = 0; j < pose.size() && j < values.size(); ++j)
     if (values[j]) pose[j] = *values[j];
   return pose;
+}
+
+namespace {
+
+// pose k (1-based, as text) of the motion as a whole pose, or nullopt and why
+std::optional<std::vector<double>> motion_pose(const Motion& motion, const RobotDescription& robot,
+                                               const std::string& number, std::string* error) {
+  char* end = nullptr;
+  const long k = std::strtol(number.c_str(), &end, 10);
+  if (number.empty() || *end != '\0' || k < 1 || static_cast<std::size_t>(k) > motion.poses.size()) {
+    *error = "takes a pose of the motion, 1 to " + std::to_string(motion.poses.size());
+    return std::nullopt;
+  }
+  return whole_pose(motion, robot, static_cast<std::size_t>(k - 1));
+}
+
+bool is_pose_file(std::string_view text) { return text.find_first_of("./") != std::string_view::npos; }
+
+}  // namespace
+
+std::optional<SimStart> parse_start(std::string_view text, const Motion& motion, const RobotDescription& robot,
+                                    const PoseFileReader& read_pose_file, std::string* error) {
+  std::string ignored;
+  if (!error) error = &ignored;
+  SimStart s;
+  if (text == "standing" || text.empty()) return s;
+  // a file's joints, or nullopt where none may be read here
+  const auto file_pose = [&](std::string_view path) -> std::optional<std::vector<double>> {
+    if (read_pose_file) return read_pose_file(std::string(path));
+    *error = "a pose file as the start is not read here";
+    return std::nullopt;
+  };
+  const auto with_pose = [&](std::optional<std::vector<double>> pose) -> std::optional<SimStart> {
+    if (!pose) return std::nullopt;
+    s.pose = std::move(*pose);
+    return s;
+  };
+  if (text.rfind("pose:", 0) == 0) return with_pose(motion_pose(motion, robot, std::string(text.substr(5)), error));
+  // lying: in the motion's first pose, unless told otherwise
+  if (const auto lying = split_lying(text)) {
+    const std::string_view rest = lying->rest;
+    s.kind = lying->kind;
+    if (rest == ":rest") return s;  // lying in the rest pose
+    const bool file = rest.size() > 1 && rest[0] == ':';
+    if (file) return with_pose(file_pose(rest.substr(1)));
+    if (rest.empty() || rest[0] == '@')
+      return with_pose(motion_pose(motion, robot, rest.empty() ? "1" : std::string(rest.substr(1)), error));
+    s.kind = SimStart::Kind::standing;  // not a lying start after all
+  }
+  if (is_pose_file(text)) return with_pose(file_pose(text));
+  *error =
+      "not a start (standing, pose:N, a pose file FILE.json, or face-up, face-down, side-left, side-right, each "
+      "optionally :rest, @N or :FILE)";
+  return std::nullopt;
+}
+
+std::string start_text(std::string_view given, const Motion& motion) {
+  if (!given.empty()) return std::string(given);
+  return motion.start.empty() ? "standing" : motion.start;
+}
+
+SimGoal goal_for(std::string_view given, const Motion& motion) {
+  const std::string_view word = (given.empty() || given == "auto") && !motion.goal.empty() ? motion.goal : given;
+  return goal_named(word).value_or(SimGoal::automatic);
 }
 
 SimGoal resolve_goal(SimGoal goal, const SimStart& start, bool robust) {

@@ -1,6 +1,7 @@
 // kme refine on the simulated Nao, with small budgets: the same seed gives the same motion with one
 // or two threads; the result is never worse than the seed on its trials; every change is within its
-// bounds; mirrored joints move together; a motion that falls for its timing is made to stay up.
+// bounds; mirrored joints move together; a motion that falls for its timing is made to stay up;
+// a search cancelled between generations returns the best so far.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -126,6 +127,33 @@ TEST_F(NaoRefine, ALeanThatFallsIsMadeToStayUp) {
   ASSERT_FALSE(r.joint_changes.empty());
   EXPECT_EQ(r.joint_changes.front().joint.substr(1), "AnklePitch");
   EXPECT_GT(r.joint_changes.front().after, r.joint_changes.front().before);  // leaning less
+}
+
+TEST_F(NaoRefine, CancelledAfterTheFirstGenerationIsTheBestSoFar) {
+  // cancelled once generation 1 has been reported: the result is what that one generation found
+  RefineOptions o = options(60, 2);
+  int reported = 0, asked = 0;
+  o.progress = [&](const RefineProgress& p) { reported = p.generation; };
+  o.cancelled = [&] {
+    ++asked;
+    return reported >= 1;
+  };
+  const RefineReport r = refine(arms(), body, o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_EQ(r.generations, 1);
+  EXPECT_EQ(asked, 2);  // before generation 1 and before generation 2
+  EXPECT_EQ(r.rollouts, 3 + 4 * 3);
+  EXPECT_LE(r.after.score, r.before.score);
+  // the same as a search whose budget ends after one generation (cancelled only between them)
+  RefineOptions one = options(3 + 4 * 3, 2);
+  const RefineReport full = refine(arms(), body, one);
+  EXPECT_FALSE(full.cancelled);
+  EXPECT_EQ(full.generations, 1);
+  EXPECT_EQ(r.motion, full.motion);
+  EXPECT_EQ(r.after.score, full.after.score);
+  // never asked to stop: not cancelled
+  EXPECT_FALSE(refine(arms(), body, options(30, 2)).cancelled);
 }
 
 TEST_F(NaoRefine, SaysWhatIsWrong) {

@@ -44,6 +44,11 @@ struct RefineOptions {
   int lambda = 0;                     // population; 0 = 4 + floor(3 ln n)
   bool check_collisions = true;       // reject candidates where body pairs collide that do not in the seed
   std::function<void(const RefineProgress&)> progress;  // after each generation (optional)
+  // asked before each generation (optional): true stops the search there, the best so far is the
+  // result (RefineReport::cancelled). Only between generations, so a cancelled search is the same
+  // as one with the budget of the generations it ran. Under an MPI runner it must answer alike on
+  // every rank (the editor, its one user, runs no MPI)
+  std::function<bool()> cancelled;
 };
 
 // one motion on the K trials
@@ -79,6 +84,7 @@ struct RefineReport {
   // of the rejected: with more limit, speed or time findings than the seed; colliding pairs it has not
   long rejected_kinematic = 0, rejected_collision = 0;
   bool improved = false;
+  bool cancelled = false;    // RefineOptions::cancelled stopped it before the budget was spent
   std::vector<RefineJointChange> joint_changes;  // joints that changed, largest first
   std::vector<RefinePoseChange> pose_changes;    // by pose
   double wall = 0;           // s

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -46,6 +47,16 @@ struct LyingText {
 std::optional<LyingText> split_lying(std::string_view text);
 // pose k (0-based) of the motion as a whole pose: its unset joints at the robot's rest pose
 std::vector<double> whole_pose(const Motion& motion, const RobotDescription& robot, std::size_t k);
+// a start as kme check --sim --start and a .kmotion's "start" write it, for this motion: standing,
+// pose:N (standing at pose N, 1-based), a pose file, or a lying word (face-up, face-down, side-left,
+// side-right) in the motion's first pose, LYING:rest (in the rest pose), LYING@N (pose N) or
+// LYING:FILE. `read_pose_file` reads a file's joints (description order) and reports its own
+// errors; without it a file is an error. nullopt: not a start, and *error says why (not the text)
+using PoseFileReader = std::function<std::vector<double>(const std::string& path)>;
+std::optional<SimStart> parse_start(std::string_view text, const Motion& motion, const RobotDescription& robot,
+                                    const PoseFileReader& read_pose_file, std::string* error);
+// the start's text: `given`, else the motion's own ("start"), else "standing"
+std::string start_text(std::string_view given, const Motion& motion);
 
 // what the motion is for, and so what success is (docs/safety.md "Goals")
 enum class SimGoal {
@@ -58,6 +69,8 @@ const char* to_string(SimGoal goal);  // "auto", "stay-up", "stand-up", "end-pos
 std::optional<SimGoal> goal_named(std::string_view word);  // to_string's words; nullopt for another
 // automatic resolved for a start; `robust`: its default when standing is end_pose
 SimGoal resolve_goal(SimGoal goal, const SimStart& start, bool robust = false);
+// the goal: `given` (to_string's words); "auto" or "" takes the motion's own goal when it names one
+SimGoal goal_for(std::string_view given, const Motion& motion);
 
 // a randomized robot for one robustness trial; the defaults are the model as it is
 struct SimPerturbation {
