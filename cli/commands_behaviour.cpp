@@ -143,24 +143,13 @@ int run_play_behaviour(const ServerOptions& server, const std::string& file, con
     fail(file + ": its motions are for robot '" + b.robot->name + "', the server drives '" + s->info.robot + "'");
   auto& c = s->connection;
   take_control_if(*s, take_control);
-  // the text, line by line, and each motion by the name the behaviour finds it by
-  auto request = [&](const std::string& line, const char* doing) {
-    if (auto r = c.request(line, s->timeout); !r) s->fail_with(r.error(), doing);
-  };
-  request("behaviour_clear", "behaviour_clear");
-  for (std::size_t m = 0; m < b.motions.size(); ++m) {
-    if (auto up = c.upload_motion(b.motions[m], s->timeout); !up) s->fail_with(up.error(), "uploading " + b.motion_files[m]);
-    request("behaviour_motion%" + b.motion_names[m], "behaviour_motion");
-  }
+  // each motion by the name the behaviour finds it by, then the text (kme::client: the editor's upload too)
   std::ifstream in(file, std::ios::binary);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);  // comments stay here
-    request("behaviour_line%" + line, "behaviour_line");
-  }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (auto up = c.upload_behaviour(text, b.motions, b.motion_names, s->timeout); !up)
+    s->fail_with(up.error(), "uploading " + file);
   if (auto drained = c.poll_events(client::Millis(0)); !drained) s->fail_with(drained.error());
-  request(detach ? "behaviour_run%detached" : "behaviour_run", "behaviour_run");
+  if (auto run = c.run_behaviour(detach, s->timeout); !run) s->fail_with(run.error(), "behaviour_run");
   if (detach) {
     if (!quiet) std::cerr << "kme: " << file << " runs on " << s->where() << ", detached: it goes on without this client\n";
     return exit_ok;

@@ -17,6 +17,7 @@ add_library(kme_core STATIC
   src/retarget.cpp
   src/check.cpp
   src/behaviour_file.cpp
+  src/behaviour_text.cpp
   src/interpolation/joint_limits.cpp
   src/interpolation/prepared_motion.cpp
   src/interpolation/trajectory.cpp

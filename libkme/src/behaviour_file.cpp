@@ -47,7 +47,12 @@ LoadedBehaviour load_behaviour(const std::string& path, const RobotDescription* 
     out.diagnostics.error(path, 0, "cannot open file");
     return out;
   }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return load_behaviour_text(text, path, robot);
+}
+
+LoadedBehaviour load_behaviour_text(const std::string& text, const std::string& path, const RobotDescription* robot) {
+  LoadedBehaviour out;
   if (text.size() > (std::size_t(1) << 20)) {
     out.diagnostics.error(path, 0, "larger than 1 MiB, not a behaviour");
     return out;

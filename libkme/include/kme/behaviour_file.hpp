@@ -31,6 +31,9 @@ struct LoadedBehaviour {
 // robot: the user's choice (--robot); else the one the behaviour names ("robot NAME"), else the
 // robot its first motion is read for
 LoadedBehaviour load_behaviour(const std::string& path, const RobotDescription* robot);
+// the same from the text (an editor's, unsaved): path names it in messages and its folder is where
+// the motions are found
+LoadedBehaviour load_behaviour_text(const std::string& text, const std::string& path, const RobotDescription* robot);
 
 // a behaviour's path: ends in .kbeh (the registry of motion formats does not hold behaviours)
 bool is_behaviour_path(const std::string& path);

@@ -251,6 +251,16 @@ class Connection {
   Status sim_reset(SimPlacement placement, const PoseValues& pose, Millis timeout = default_timeout);
   Status sim_pause(bool pause, Millis timeout = default_timeout);  // sim_pause / sim_resume
   Status sim_time_factor(double factor, Millis timeout = default_timeout);  // 1 real time, 0.25 slow
+  // ---- behaviours (docs/protocol.md behaviour_*; what kme play FILE.kbeh and the editor send) ----
+  // behaviour_clear, each motion (wire order) uploaded and named by behaviour_motion%<name> (the
+  // name a motion node finds it by), then the .kbeh text, every line with its comment cut off (so
+  // the server's line numbers are the file's); an error names the motion or line it concerns
+  Status upload_behaviour(std::string_view text, const std::vector<Motion>& motions,
+                          const std::vector<std::string>& names, Millis timeout = default_timeout);
+  // behaviour_run[%detached]: runs the uploaded behaviour; returns its node count. Its nodes and its
+  // end come as event%behaviour%node%<line>%<keyword> and event%behaviour%end%<how>
+  Result<int> run_behaviour(bool detached, Millis timeout = default_timeout);
+  Status stop_behaviour(Millis timeout = default_timeout);  // behaviour_stop
 
   // at most this many events are kept for poll_events (the oldest go first)
   static constexpr std::size_t max_queued_events = 100000;
