@@ -62,7 +62,8 @@ endif()
 
 # "Check in simulation" (kme check --sim in a dock): its own library over the analysis (MuJoCo)
 if(TARGET kme_analysis)
-  add_library(kme_editor_sim_check STATIC src/sim_check/sim_check_dock.cpp)
+  add_library(kme_editor_sim_check STATIC src/sim_check/sim_check_dock.cpp
+    src/refine/refine_dialog.cpp src/refine/refine_curves.cpp)  # and Simulator > Refine... (kme refine)
   set_target_properties(kme_editor_sim_check PROPERTIES AUTOMOC ON)
   target_link_libraries(kme_editor_sim_check PUBLIC kme_editor_lib kme::analysis kme::body)
 endif()
@@ -159,4 +160,17 @@ if(KME_BUILD_TESTS AND TARGET kme_editor_sim_check)
   add_test(NAME editor_sim_check_test COMMAND editor_sim_check_test)
   set_tests_properties(editor_sim_check_test PROPERTIES
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home" TIMEOUT 120 LABELS analysis)
+endif()
+
+# Simulator > Refine...: kme refine on the open motion in the dialog, Apply as one undo step (offscreen)
+if(KME_BUILD_TESTS AND TARGET kme_editor_sim_check)
+  add_executable(editor_refine_test tests/refine_dialog_test.cpp tests/test_util.cpp)
+  set_target_properties(editor_refine_test PROPERTIES AUTOMOC ON)
+  target_include_directories(editor_refine_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(editor_refine_test PRIVATE kme_editor_sim_check kme::testing Qt6::Test)
+  target_compile_definitions(editor_refine_test PRIVATE KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+                                                        KME_EDITOR_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
+  add_test(NAME editor_refine_test COMMAND editor_refine_test)
+  set_tests_properties(editor_refine_test PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home" TIMEOUT 180 LABELS analysis)
 endif()

@@ -15,6 +15,7 @@
 #include "body_view/body_dock.hpp"
 #endif
 #if KME_HAVE_SIM_CHECK
+#include "refine/refine_dialog.hpp"
 #include "sim_check/sim_check_dock.hpp"
 #endif
 
@@ -52,6 +53,7 @@ int main(int argc, char** argv) {
 #endif
 #if KME_HAVE_SIM_CHECK
   kme::editor::installSimCheck(&window);
+  kme::editor::installRefine(&window);
 #endif
   auto* files = window.files();
   if (parser.isSet(robot)) files->chooseRobot(parser.value(robot));
