@@ -563,6 +563,101 @@ class BodyViewTest : public QObject {
     QVERIFY(w->document()->pose() != start);
   }
 
+  // a stand-up's first pose lies on its back: a drag poses it as it lies, not as if it stood on its
+  // soles. Every body off the dragged chain stays where it is, and nothing is pushed into the floor.
+  void aDragOnALyingPoseKeepsTheBodiesOnTheFloorInPlace() {
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/stand-up-from-back.kmotion"))));
+    selectRow(*w, 0);
+    auto* scene = dock->scene();
+    QVERIFY(scene->lyingShown());
+    const auto& model = *scene->model();
+    const auto& robot = w->document()->robot();
+    const int nbody = model.model()->nbody;
+    const auto where = [&] {
+      std::vector<body::Vec3> p;
+      for (int b = 0; b < nbody; ++b) p.push_back(scene->edited().body_position(b));
+      return p;
+    };
+    const auto lowest = [&] {
+      double z = INFINITY;
+      const mjModel* mm = model.model();
+      for (int g = 0; g < mm->ngeom; ++g)
+        if (mm->geom_bodyid[g] != 0) z = std::min(z, body::geom_lowest_z(mm, scene->edited().data(), g));
+      return z;
+    };
+    // what the old rule did: the feet kept as if standing, the CoM over them; both are on by default
+    QVERIFY(dock->drag()->keepFeet && dock->drag()->keepCom);
+    // the chains on the floor (the legs, at least) are locked for a drag of the left hand
+    const auto options = dock->drag()->optionsFor(model.body_id("LWrist"));
+    QVERIFY(!options.keep_feet && !options.keep_com);
+    const auto chainLocked = [&](const char* name) {
+      for (int j : robot.chains[static_cast<std::size_t>(robot.chain_index(name))].joints)
+        if (!options.locked[static_cast<std::size_t>(j)]) return false;
+      return true;
+    };
+    QVERIFY(chainLocked("LLeg") && chainLocked("RLeg"));
+    QVERIFY(!chainLocked("LArm"));
+    const auto start = w->document()->pose();
+    const auto before = where();
+    const auto moves = [&](const char* chain, int b) {
+      for (int c = model.chain_of_body(b); c >= 0;) return c == robot.chain_index(chain);
+      return false;
+    };
+    // the left hand (its arm straight along the body) 4 cm up and 3 cm towards the shoulder
+    const int wrist = model.body_id("LWrist");
+    const body::Vec3 w0 = before[static_cast<std::size_t>(wrist)];
+    const body::Vec3 s0 = before[static_cast<std::size_t>(model.body_id("LShoulder"))];
+    const double along = std::hypot(s0[0] - w0[0], s0[1] - w0[1]);
+    const body::Vec3 delta{0.03 * (s0[0] - w0[0]) / along, 0.03 * (s0[1] - w0[1]) / along, 0.04};
+    dragBody(*dock, wrist, delta);
+    QVERIFY(dock->drag()->posedLying());
+    QVERIFY2(dock->drag()->lastResult().error < 0.002, qPrintable(QString::number(dock->drag()->lastResult().error)));
+    QVERIFY(scene->lyingShown());
+    QVERIFY(dist(scene->edited().body_position(wrist), {w0[0] + delta[0], w0[1] + delta[1], w0[2] + delta[2]}) < 0.003);
+    int changed = 0;
+    for (std::size_t j = 0; j < robot.size(); ++j) {
+      if (robot.joints[j].chain == "LArm") changed += w->document()->pose()[j] != start[j];
+      else QCOMPARE(w->document()->pose()[j], start[j]);
+    }
+    QVERIFY(changed >= 1);
+    const auto after = where();
+    for (int b = 1; b < nbody; ++b)
+      if (!moves("LArm", b))
+        QVERIFY2(dist(after[static_cast<std::size_t>(b)], before[static_cast<std::size_t>(b)]) < 0.001, model.body_name(b).c_str());
+    QVERIFY(std::fabs(lowest()) < 1e-6);
+    // pushed 20 cm into the floor the hand stops at it: the robot is not lifted off its back
+    const auto pushed = where();
+    dragBody(*dock, wrist, {0, 0, -0.2});
+    QVERIFY(dock->drag()->stoppedAtFloor());
+    QVERIFY(dock->drag()->lastResult().error > 0.05);
+    const auto down = where();
+    for (int b = 1; b < nbody; ++b)
+      if (!moves("LArm", b))
+        QVERIFY2(dist(down[static_cast<std::size_t>(b)], pushed[static_cast<std::size_t>(b)]) < 0.0015, model.body_name(b).c_str());
+    QVERIFY(lowest() > -0.0015);
+    // the left foot (the leg straight) lifted 5 cm: the torso, the arms and the head stay
+    const int foot = model.body_id("LFoot");
+    const auto legStart = where();
+    const body::Vec3 f0 = legStart[static_cast<std::size_t>(foot)];
+    // (the foot swings about the hip: 5 cm up brings it L (1 - cos a) nearer, sin a = 0.05 / L)
+    const body::Vec3 h0 = legStart[static_cast<std::size_t>(model.body_id("LHip"))];
+    const double leg = std::hypot(h0[0] - f0[0], h0[1] - f0[1]);
+    const double nearer = leg * (1 - std::cos(std::asin(0.05 / leg)));
+    const body::Vec3 lift{nearer * (h0[0] - f0[0]) / leg, nearer * (h0[1] - f0[1]) / leg, 0.05};
+    dragBody(*dock, foot, lift);
+    QVERIFY2(dock->drag()->lastResult().error < 0.002, qPrintable(QString::number(dock->drag()->lastResult().error)));
+    QVERIFY(dist(scene->edited().body_position(foot), {f0[0] + lift[0], f0[1] + lift[1], f0[2] + lift[2]}) < 0.003);
+    const auto legAfter = where();
+    for (int b = 1; b < nbody; ++b)
+      if (!moves("LLeg", b) && !moves("RLeg", b))
+        QVERIFY2(dist(legAfter[static_cast<std::size_t>(b)], legStart[static_cast<std::size_t>(b)]) < 0.001, model.body_name(b).c_str());
+    // three drags, three undo steps, back to the pose as it was
+    for (int k = 0; k < 3; ++k) w->document()->undoStack()->undo();
+    QCOMPARE(w->document()->pose(), start);
+  }
+
   void aHandDragMovesTheArmAloneWhereItCan() {
     BodyDock* dock = nullptr;
     auto w = editorWithView(&dock);

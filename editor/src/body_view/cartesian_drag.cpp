@@ -1,12 +1,14 @@
 // cartesian_drag.cpp - IK drags and typed targets in the 3D view, as undo steps or a hand.
 #include "cartesian_drag.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <QTimer>
 #include <QUndoStack>
 
 #include "body_scene.hpp"
+#include "kme/body/geometry.hpp"
 #include "kme/body/motion_balance.hpp"
 #include "document.hpp"
 #include "robot_link.hpp"
@@ -18,6 +20,8 @@ namespace {
 
 constexpr double kReached = 0.001;  // m: a target nearer than this counts as reached
 constexpr double kUnmoved = 1e-9;   // rad: a joint the solve changed by less than this did not move
+constexpr double kOnFloor = 0.005;  // m above the floor that still counts as touching (balance.hpp's)
+constexpr double kIntoFloor = 0.001;  // m below the floor a lying drag may push a body
 
 body::Quat conjugate(const body::Quat& q) { return {q[0], -q[1], -q[2], -q[3]}; }
 
@@ -151,7 +155,89 @@ body::IkOptions CartesianDrag::optionsFor(int body) const {
       continue;
     o.ties.push_back({dominant, follower, s.kind == CouplingKind::mirrored ? -1 : 1});
   }
+  if (lyingNow()) {
+    // lying: the torso stays as it lies (its root does not float), so neither feet nor CoM apply;
+    // the chains on the floor stay, but the dragged one and the chains tied to it
+    o.keep_feet = o.keep_com = false;
+    o.free_feet.clear();
+    const auto chain_of_joint = [&](int j) { return robot.chain_index(robot.joints[static_cast<std::size_t>(j)].chain); };
+    std::vector<bool> involved(robot.chains.size(), false);
+    if (chain >= 0) involved[static_cast<std::size_t>(chain)] = true;
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (const body::SharedMotor& t : o.ties) {
+        const int a = chain_of_joint(t.dominant), b = chain_of_joint(t.follower);
+        if (a < 0 || b < 0 || involved[static_cast<std::size_t>(a)] == involved[static_cast<std::size_t>(b)]) continue;
+        involved[static_cast<std::size_t>(a)] = involved[static_cast<std::size_t>(b)] = true;
+        grew = true;
+      }
+    }
+    for (int c : chainsOnFloor())
+      if (!involved[static_cast<std::size_t>(c)])
+        for (int j : robot.chains[static_cast<std::size_t>(c)].joints) o.locked[static_cast<std::size_t>(j)] = true;
+  }
   return o;
+}
+
+bool CartesianDrag::lyingNow() const { return !handMode && scene_ && scene_->lyingShown(); }
+
+std::vector<int> CartesianDrag::chainsOnFloor() const {
+  std::vector<int> chains;
+  if (!scene_) return chains;
+  const mjModel* m = model_->model();
+  const body::BodyState& st = scene_->edited();
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int b = m->geom_bodyid[g];
+    if (b == 0 || body::geom_lowest_z(m, st.data(), g) > kOnFloor) continue;
+    const int c = model_->chain_of_body(b);
+    if (c >= 0 && std::find(chains.begin(), chains.end(), c) == chains.end()) chains.push_back(c);
+  }
+  return chains;
+}
+
+double CartesianDrag::lowestAsLying(const std::vector<double>& pose) const {
+  body::BodyState s(model_);
+  s.set_pose(pose);
+  s.set_root(*rootPos_, rootQuat_);
+  const mjModel* m = model_->model();
+  double lowest = INFINITY;
+  for (int g = 0; g < m->ngeom; ++g)
+    if (m->geom_bodyid[g] != 0) lowest = std::min(lowest, body::geom_lowest_z(m, s.data(), g));
+  return lowest;
+}
+
+// A body pushed into the floor would lift the lying robot off the bodies that carry it (the view
+// lays each pose on its lowest point): the result goes back along the way from the start until
+// nothing is below the floor, and its error is measured again there.
+void CartesianDrag::keepAboveFloor(body::IkResult& result, const body::IkTarget& target) {
+  atFloor_ = false;
+  if (!rootPos_ || start_.size() != result.pose.size() || lowestAsLying(result.pose) >= -kIntoFloor) return;
+  atFloor_ = true;
+  const auto between = [&](double f) {
+    std::vector<double> v = start_;
+    for (std::size_t j = 0; j < v.size(); ++j)
+      if (std::isfinite(result.pose[j]) && std::isfinite(start_[j])) v[j] = start_[j] + f * (result.pose[j] - start_[j]);
+    return v;
+  };
+  double lo = 0, hi = 1;
+  for (int k = 0; k < 16; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (lowestAsLying(between(mid)) >= -kIntoFloor ? lo : hi) = mid;
+  }
+  result.pose = between(lo);
+  // how far the grab point is from the target now
+  body::BodyState s(model_);
+  s.set_pose(result.pose);
+  s.set_root(*rootPos_, rootQuat_);
+  const body::Vec3 o = s.body_position(target.body);
+  const body::Mat3 r = s.body_rotation(target.body);
+  const body::Vec3& p = target.point;
+  const body::Vec3 at{o[0] + r[0] * p[0] + r[1] * p[1] + r[2] * p[2], o[1] + r[3] * p[0] + r[4] * p[1] + r[5] * p[2],
+                      o[2] + r[6] * p[0] + r[7] * p[1] + r[8] * p[2]};
+  const body::Vec3 goal = s.from_root(target.position);
+  result.error = std::hypot(at[0] - goal[0], at[1] - goal[1], at[2] - goal[2]);
+  if (!result.position_errors.empty()) result.position_errors.front() = result.error;
+  result.converged = false;
 }
 
 void CartesianDrag::begin(int body, const body::Vec3& point) {
@@ -169,8 +255,10 @@ void CartesianDrag::begin(int body, const body::Vec3& point) {
   local_ = into_frame(point, st.body_position(body), st.body_quaternion(body));
   target_ = into_frame(point, *rootPos_, rootQuat_);
   keepQuat_.reset();
+  lying_ = lyingNow();
+  atFloor_ = false;
   for (const auto& f : model_->feet())
-    if (f.body == body) keepQuat_ = multiply(conjugate(rootQuat_), st.body_quaternion(body));  // a foot stays level
+    if (f.body == body && !lying_) keepQuat_ = multiply(conjugate(rootQuat_), st.body_quaternion(body));  // a foot stays level
   if (!handMode) {
     document_->beginDrag();
     serial_ = document_->dragSerial();
@@ -202,6 +290,7 @@ void CartesianDrag::solveNow() {
   t.position = target_;
   t.orientation = keepQuat_;
   last_ = solveTarget(t);
+  if (lying_) keepAboveFloor(last_, t);
   const RobotDescription& robot = model_->robot();
   if (handMode) {
     const int chain = model_->chain_of_body(body_);
@@ -219,6 +308,8 @@ void CartesianDrag::solveNow() {
                      .arg(last_.error <= kReached ? QStringLiteral("on target")
                                                   : QStringLiteral("%1 mm short (out of reach)").arg(1000 * last_.error, 0, 'f', 1));
   if (handMode) text += QStringLiteral(" (hand)");
+  else if (atFloor_) text += QStringLiteral(" (stopped at the floor)");
+  else if (lying_) text += QStringLiteral(" (lying: the bodies on the floor stay)");
   else if (wholeBody_) text += QStringLiteral(" (whole body)");
   emit solved(text);
 }
@@ -245,7 +336,7 @@ body::IkResult CartesianDrag::solveTarget(const body::IkTarget& target) {
       if (!moves[j]) alone.locked[j] = true;
     body::IkResult r = solver_->solve(start_, std::span(&target, 1), alone);
     bool good = r.error <= kReached;
-    if (good && keepCom && !model_->feet().empty()) {
+    if (good && keepCom && !lying_ && !model_->feet().empty()) {
       // standing as the result would, the CoM still over the feet it had
       body::BodyState s(model_);
       const double before = body::standing_balance(s, start_).margin;
@@ -294,9 +385,14 @@ QString CartesianDrag::reach(const QString& name, const body::Vec3& position, bo
   start_ = document_->pose();
   body_ = t->body;
   serial_ = 0;  // one step of its own
+  lying_ = lyingNow();
+  rootPos_ = st.body_position(model_->root_body());
+  rootQuat_ = st.body_quaternion(model_->root_body());
   last_ = solveTarget(*t);
+  if (lying_) keepAboveFloor(last_, *t);
   applyEdit(last_.pose);
   body_ = -1;
+  rootPos_.reset();
   if (last_.error > kReached)
     return QStringLiteral("%1 cannot reach there: the nearest pose is %2 mm short").arg(name).arg(1000 * last_.error, 0, 'f', 1);
   return {};

@@ -7,6 +7,10 @@
 //   - locked chains: the ones chosen, and while connected every chain whose stiffness is off;
 //   - ties: the document's active couplings, and in mirror mode the dragged chain's mirror
 //     partners (drag the left foot, the right one follows mirrored).
+// A pose drawn lying (a stand-up's start, or where a simulation found the robot lying) is posed as
+// it lies: the torso stays as it lies, the chains with a body on the floor stay where they are
+// (unless the drag is of them, or tied to it), and no drag pushes a body into the floor (it would
+// lift the robot off the bodies that carry it): the drag stops at the floor.
 // Each drag is one undo step (a CartesianDragCommand that merges while the drag lasts); the moved
 // joints go to the robot as a slider's do (only stiff ones). In hand mode (the simulator) a drag
 // moves the live robot's limp chain with the protocol's sim_hand instead, and edits nothing.
@@ -80,6 +84,9 @@ class CartesianDrag final : public QObject {
   bool usedWholeBody() const { return wholeBody_; }
   // the options a drag of `body` gets now (locks, ties, free feet), for tests and the info line
   body::IkOptions optionsFor(int body) const;
+  // the last solve was of a pose drawn lying (feet and CoM do not apply), and stopped at the floor
+  bool posedLying() const { return lying_; }
+  bool stoppedAtFloor() const { return atFloor_; }
 
  signals:
   void solved(const QString& summary);  // after each step: "LFoot 0.4 mm off, margin 31 mm"
@@ -89,6 +96,13 @@ class CartesianDrag final : public QObject {
   void solveNow();
   body::IkResult solveTarget(const body::IkTarget& target);
   std::vector<bool> lockedJoints() const;
+  bool lyingNow() const;
+  // chains (indices) with a body within the contact tolerance of the floor, the pose as drawn
+  std::vector<int> chainsOnFloor() const;
+  // the pose as it lies (root as at the start), its lowest point's height (m; 0 = on the floor)
+  double lowestAsLying(const std::vector<double>& pose) const;
+  // a lying drag's result pulled back towards the start, just enough to keep every body above the floor
+  void keepAboveFloor(body::IkResult& result, const body::IkTarget& target);
   void applyEdit(const std::vector<double>& pose);
 
   Document* document_;
@@ -109,6 +123,7 @@ class CartesianDrag final : public QObject {
   std::vector<int> handJoints_;        // joints the hand holds
   body::IkResult last_;
   bool wholeBody_ = false;
+  bool lying_ = false, atFloor_ = false;
 };
 
 }  // namespace kme::editor
