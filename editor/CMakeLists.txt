@@ -81,6 +81,29 @@ if(TARGET kme_editor_sim_check)
 endif()
 install(TARGETS kme-editor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# the Behaviour view (issue 21): a .kbeh as an outline edited node by node, played on the connected
+# kme-server; the editor's core only (no MuJoCo). Its test drives the dock offscreen and a real server
+add_library(kme_editor_behaviour STATIC src/behaviour/behaviour_model.cpp src/behaviour/behaviour_dock.cpp)
+set_target_properties(kme_editor_behaviour PROPERTIES AUTOMOC ON)
+target_link_libraries(kme_editor_behaviour PUBLIC kme_editor_lib)
+target_link_libraries(kme-editor PRIVATE kme_editor_behaviour)
+if(KME_BUILD_TESTS)
+  add_executable(editor_behaviour_test tests/behaviour_view_test.cpp tests/test_util.cpp)
+  set_target_properties(editor_behaviour_test PROPERTIES AUTOMOC ON)
+  target_include_directories(editor_behaviour_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(editor_behaviour_test PRIVATE kme_editor_behaviour kme::testing Qt6::Test)
+  target_compile_definitions(editor_behaviour_test PRIVATE KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+                             KME_EDITOR_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests")
+  if(TARGET kme-server)
+    add_dependencies(editor_behaviour_test kme-server)
+  else()
+    target_compile_definitions(editor_behaviour_test PRIVATE KME_SERVER_BINARY="kme-server-not-built")
+  endif()
+  add_test(NAME editor_behaviour_test COMMAND editor_behaviour_test)
+  set_tests_properties(editor_behaviour_test PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home" TIMEOUT 120)
+endif()
+
 if(KME_BUILD_TESTS)
   add_executable(editor_test
     tests/editor_test_main.cpp

@@ -6,7 +6,9 @@
 #include <QStyleFactory>
 #include <QTimer>
 
+#include "behaviour/behaviour_dock.hpp"
 #include "document.hpp"
+#include "kme/behaviour_file.hpp"
 #include "kme/formats/motion_file.hpp"
 #include "file_actions.hpp"
 #include "kme/client/client.hpp"
@@ -30,7 +32,7 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription(QStringLiteral("KME motion editor: design robot motions as timed pose sequences"));
   parser.addHelpOption();
   parser.addVersionOption();
-  parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("motion to open (%1)").arg(QString::fromStdString(kme::motion_file_types())));
+  parser.addPositionalArgument(QStringLiteral("FILE"), QStringLiteral("motion to open (%1), or a behaviour (.kbeh) for the Behaviour view").arg(QString::fromStdString(kme::motion_file_types())));
   QCommandLineOption robot(QStringLiteral("robot"), QStringLiteral("robot description: a bundled name (nao-rc) or a file"),
                            QStringLiteral("R"));
   QCommandLineOption connectTo(QStringLiteral("connect"), QStringLiteral("connect to a kme-server at start"),
@@ -55,9 +57,15 @@ int main(int argc, char** argv) {
   kme::editor::installSimCheck(&window);
   kme::editor::installRefine(&window);
 #endif
+  auto* behaviour = kme::editor::installBehaviourView(&window);
   auto* files = window.files();
   if (parser.isSet(robot)) files->chooseRobot(parser.value(robot));
-  if (!parser.positionalArguments().isEmpty()) files->openPath(parser.positionalArguments().first());
+  // a .kbeh opens in the Behaviour view, a motion in the pose editor
+  if (!parser.positionalArguments().isEmpty()) {
+    const QString path = parser.positionalArguments().first();
+    if (kme::is_behaviour_path(path.toStdString())) behaviour->openPath(path);
+    else files->openPath(path);
+  }
   if (parser.isSet(connectTo)) {
     std::string error;
     auto endpoint = kme::client::parse_endpoint(parser.value(connectTo).toStdString(), &error);

@@ -164,6 +164,17 @@ class LinkWorker final : public QObject {
       if (auto s = conn_.sim_hand(name, angle, strength); !s) return fail("hold " + name + " by hand", s.error());
   }
 
+  void call(const std::function<kme::client::Status(kme::client::Connection&)>& job, const std::string& what,
+            const std::function<void(bool)>& done) {
+    bool ok = false;
+    if (ready()) {
+      flushTarget();
+      const auto s = job(conn_);
+      if (!(ok = s.ok())) fail(what, s.error());
+    }
+    if (done) post([done, ok](RobotLink&) { done(ok); });
+  }
+
   void release(std::vector<std::string> joints) {
     if (!ready()) return;
     for (const auto& name : joints)
@@ -370,6 +381,10 @@ class LinkWorker final : public QObject {
       else
         message(QStringLiteral("Nobody controls the robot now (the client in control let go or left)."), false);
       post([h](RobotLink& l) { emit l.controlChanged(h); });
+    } else if (!kind.empty()) {
+      QStringList fields;
+      for (const auto& f : m.fields) fields << QString::fromStdString(f);
+      post([fields](RobotLink& l) { emit l.eventReceived(fields); });
     }
   }
 
@@ -557,6 +572,11 @@ void RobotLink::takeControl() {
 
 void RobotLink::pressButton(const QString& name) {
   post([n = name.toStdString()](LinkWorker& w) { w.button(n); });
+}
+
+void RobotLink::request(std::function<kme::client::Status(kme::client::Connection&)> job, const QString& what,
+                        std::function<void(bool)> done) {
+  post([job = std::move(job), w = what.toStdString(), done = std::move(done)](LinkWorker& worker) { worker.call(job, w, done); });
 }
 
 namespace {

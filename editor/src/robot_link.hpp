@@ -23,6 +23,7 @@
 #include <QString>
 #include <QStringList>
 
+#include "kme/client/client.hpp"
 #include "kme/motion.hpp"
 
 class QThread;
@@ -84,6 +85,11 @@ class RobotLink final : public QObject {
   void requestPose(int tag);
   void takeControl();
   void pressButton(const QString& name);  // simulate a robot button (tests, demos)
+  // a request of another part of the editor (the Behaviour view's upload), run on the link's thread
+  // when connected; a failure shows as errorMessage ("The robot refused to <what>: …"); done(ok)
+  // then runs in the window's thread (ok false too when not connected)
+  void request(std::function<kme::client::Status(kme::client::Connection&)> job, const QString& what,
+               std::function<void(bool)> done = {});
 
   // ---- the simulator (docs/protocol.md: sim_reset, sim_pause, sim_time_factor, sim_hand) ----
   const SimStatus& simStatus() const { return simStatus_; }
@@ -116,6 +122,7 @@ class RobotLink final : public QObject {
   void controlChanged(const QString& holder);         // "you", "none", or another client's id
   void errorMessage(const QString& text);             // the robot refused something, or the link failed
   void infoMessage(const QString& text);
+  void eventReceived(const QStringList& fields);  // an event the link does not take itself (behaviour%…)
 
  private:
   friend class LinkWorker;
