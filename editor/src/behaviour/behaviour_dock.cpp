@@ -126,9 +126,9 @@ BehaviourDock::BehaviourDock(MainWindow* window)
   view_->setUniformRowHeights(true);
   view_->setContextMenuPolicy(Qt::CustomContextMenu);
   view_->header()->setSectionResizeMode(BehaviourModel::nodeColumn, QHeaderView::ResizeToContents);
-  view_->header()->setSectionResizeMode(BehaviourModel::parametersColumn, QHeaderView::Stretch);
-  view_->header()->setSectionResizeMode(BehaviourModel::fileColumn, QHeaderView::ResizeToContents);
-  view_->header()->setStretchLastSection(false);
+  // the parameters as wide as they are, the motion file close beside them
+  view_->header()->setSectionResizeMode(BehaviourModel::parametersColumn, QHeaderView::ResizeToContents);
+  view_->header()->setStretchLastSection(true);
   connect(view_, &QWidget::customContextMenuRequested, this, &BehaviourDock::contextMenu);
   connect(view_, &QAbstractItemView::doubleClicked, this, [this](const QModelIndex& i) {
     if (i.column() == BehaviourModel::fileColumn && model_->isMotion(i)) openMotion(i);
