@@ -1,6 +1,6 @@
 // The physics check on the real simulated Nao (data/models/nao.xml through nao-academics): a
 // motion that stays standing, motions that fall, a start lying face up, a start at a pose. Each
-// run is a few simulated seconds.
+// run is a few simulated seconds. And the start and goal texts of kme check --sim and kme refine.
 #include <gtest/gtest.h>
 
 #include "fixture.hpp"
@@ -168,6 +168,45 @@ TEST_F(Nao, MotionForAnotherRobotIsAnError) {
   other.joints = {"a", "b"};
   const SimReport r = simulate(other, body, SimCheckOptions{});
   EXPECT_NE(r.error.find("not those of robot"), std::string::npos) << r.error;
+}
+
+TEST_F(Nao, StartAndGoalTextsAsTheCommandLineTakesThem) {
+  const auto up = pose_with(robot, {{"LShoulderPitch", 0.2}});
+  Motion m = motion_of(robot, {{0.5, robot.rest_pose()}, {0.5, up}});
+  std::string error;
+  // standing, pose:N, lying in pose 1, @N or the rest pose
+  EXPECT_FALSE(parse_start("standing", m, robot, nullptr, &error)->lying());
+  EXPECT_EQ(parse_start("pose:2", m, robot, nullptr, &error)->pose, whole_pose(m, robot, 1));
+  const auto down = parse_start("face-down", m, robot, nullptr, &error);
+  ASSERT_TRUE(down);
+  EXPECT_EQ(down->kind, SimStart::Kind::face_down);
+  EXPECT_EQ(down->pose, whole_pose(m, robot, 0));
+  EXPECT_EQ(parse_start("side-left@2", m, robot, nullptr, &error)->pose, whole_pose(m, robot, 1));
+  EXPECT_TRUE(parse_start("face-up:rest", m, robot, nullptr, &error)->pose.empty());
+  // a file through the reader, and without one an error
+  const auto read = [&](const std::string& path) {
+    EXPECT_EQ(path, "lying.json");
+    return up;
+  };
+  EXPECT_EQ(parse_start("face-up:lying.json", m, robot, read, &error)->pose, up);
+  EXPECT_FALSE(parse_start("start.json", m, robot, nullptr, &error));
+  EXPECT_NE(error.find("pose file"), std::string::npos) << error;
+  // what is wrong, without the text (the caller names it)
+  EXPECT_FALSE(parse_start("face-down@3", m, robot, nullptr, &error));
+  EXPECT_EQ(error, "takes a pose of the motion, 1 to 2");
+  EXPECT_FALSE(parse_start("sideways", m, robot, nullptr, &error));
+  EXPECT_EQ(error.rfind("not a start (", 0), 0u) << error;
+  // the motion's own start and goal are the defaults; a given one wins
+  EXPECT_EQ(start_text("", m), "standing");
+  m.start = "face-up";
+  m.goal = "stand-up";
+  EXPECT_EQ(start_text("", m), "face-up");
+  EXPECT_EQ(start_text("pose:2", m), "pose:2");
+  EXPECT_EQ(goal_for("auto", m), SimGoal::stand_up);
+  EXPECT_EQ(goal_for("", m), SimGoal::stand_up);
+  EXPECT_EQ(goal_for("stay-up", m), SimGoal::stay_up);
+  m.goal.clear();
+  EXPECT_EQ(goal_for("auto", m), SimGoal::automatic);
 }
 
 }  // namespace

@@ -101,6 +101,7 @@ class RefineDialogTest : public QObject {
     QVERIFY(d->summary()->text().contains(QStringLiteral("AnklePitch (pose")));
     // the plot shows the joint that changed most, refined over the original
     QVERIFY(d->curves()->hasMotions());
+    QVERIFY(d->jointChoice()->isEnabled());
     QVERIFY2(d->jointChoice()->currentText().contains(QStringLiteral("AnklePitch")), qPrintable(d->jointChoice()->currentText()));
     QVERIFY(d->curves()->original().motion() == original);
     QVERIFY(d->curves()->refined().motion() == r.motion);

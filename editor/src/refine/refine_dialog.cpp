@@ -318,6 +318,7 @@ void RefineDialog::onFinished() {
   }
   if (!report_->error.empty()) fail(QStringLiteral("Not refined: %1.").arg(QString::fromStdString(report_->error)));
   else showReport();
+  setRunning(false);  // Apply and the joint choice as the report allows
   emit finished();
 }
 
@@ -325,14 +326,16 @@ void RefineDialog::showReport() {
   const analysis::RefineReport& r = *report_;
   progress_->setValue(static_cast<int>(std::min<long>(r.rollouts, progress_->maximum())));
   status_->setStyleSheet({});
-  status_->setText(QStringLiteral("%1 after %2 generations: %3 candidates (%4 rejected), %5 of %6 rollouts in %7 s.")
+  // the budget's rest: a generation that would pass it is not started
+  const bool rest = !r.cancelled && r.rollouts < progress_->maximum();
+  status_->setText(QStringLiteral("%1 after %2 generations: %3 candidates (%4 rejected), %5 of %6 rollouts in %7 s%8.")
                        .arg(r.cancelled ? QStringLiteral("Cancelled") : QStringLiteral("Done"))
                        .arg(r.generations)
                        .arg(r.candidates)
                        .arg(r.rejected)
                        .arg(r.rollouts)
                        .arg(progress_->maximum())
-                       .arg(fixed(r.wall, 1)));
+                       .arg(fixed(r.wall, 1), rest ? QStringLiteral(" (another generation would pass the budget)") : QString()));
   // before and after on the same trials, and the largest joint changes
   QString html = r.improved ? QStringLiteral("<b style='color:#27ae60'>Improved</b> on the same %1 randomized robots:")
                                   .arg(r.before.trials)
@@ -373,9 +376,25 @@ void RefineDialog::showReport() {
     listed[static_cast<std::size_t>(j)] = true;
     plotJoint_->addItem(QStringLiteral("%1  (%2 in pose %3)").arg(QString::fromStdString(c.joint), signedRad(c.after - c.before)).arg(c.pose + 1), j);
   }
-  for (std::size_t j = 0; j < robot_.size(); ++j)
-    if (!listed[j]) plotJoint_->addItem(QString::fromStdString(robot_.joints[j].name), static_cast<int>(j));
-  plotJoint_->setCurrentIndex(0);
+  // nothing changed: the joint the motion moves most is shown first
+  const int changed = plotJoint_->count();
+  int widest = 0;
+  double range = -1;
+  for (std::size_t j = 0; j < robot_.size(); ++j) {
+    if (listed[j]) continue;
+    plotJoint_->addItem(QString::fromStdString(robot_.joints[j].name), static_cast<int>(j));
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& p : seed_motion_.poses) {
+      if (j >= p.values.size() || !p.values[j]) continue;
+      lo = std::min(lo, *p.values[j]);
+      hi = std::max(hi, *p.values[j]);
+    }
+    if (hi - lo > range) {
+      range = hi - lo;
+      widest = plotJoint_->count() - 1;
+    }
+  }
+  plotJoint_->setCurrentIndex(changed > 0 ? 0 : widest);
   curves_->setMotions(seed_motion_, r.motion, robot_);
   curves_->setJoint(plotJoint_->currentData().toInt());
 }
