@@ -105,12 +105,27 @@ class BehaviourViewTest : public QObject {
     QVERIFY2(dock->status()->text().contains(QStringLiteral("the behaviour has no nodes")), qPrintable(dock->status()->text()));
     QCOMPARE(m->undoStack()->count(), steps);
     QCOMPARE(m->text(), edited);
-    // every step undone: the very text of the file; redone: the edited one
+    // the outline's keys: Delete and Ctrl+Z act on the behaviour, not on the pose editor
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/bow.kmotion"))));
+    w->document()->setCurrentRow(0);  // the window's Delete would delete this pose
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    dock->view()->setFocus();
+    dock->view()->setCurrentIndex(m->indexOfLine(16));
+    const int poses = w->document()->poseCount();
+    QCOMPARE(poses, 4);
+    QTest::keyClick(dock->view(), Qt::Key_Delete);
+    const std::string deleted = m->text();
+    QVERIFY(deleted != edited);
+    QCOMPARE(w->document()->poseCount(), poses);
+    QTest::keyClick(dock->view(), Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(m->text(), edited);
+    // every step undone: the very text of the file; redone: the edited one, the deletion last
     while (m->undoStack()->canUndo()) m->undoStack()->undo();
     QCOMPARE(m->text(), original);
     QVERIFY(!m->modified());
     while (m->undoStack()->canRedo()) m->undoStack()->redo();
-    QCOMPARE(m->text(), edited);
+    QCOMPARE(m->text(), deleted);
   }
 
   // a condition edited in place (double-click the cell): a good one taken, a bad one refused with

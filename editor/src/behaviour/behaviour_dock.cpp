@@ -6,6 +6,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHeaderView>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QMenu>
 #include <QMenuBar>
@@ -82,9 +83,6 @@ BehaviourDock::BehaviourDock(MainWindow* window)
   connect(delete_, &QAction::triggered, this, [this] { model_->removeRow(current()); });
   connect(addCondition_, &QAction::triggered, this, [this] { model_->addCondition(); });
   connect(openMotion_, &QAction::triggered, this, [this] { openMotion(current()); });
-  delete_->setShortcut(QKeySequence::Delete);
-  delete_->setShortcutContext(Qt::WidgetWithChildrenShortcut);
-  addAction(delete_);
 
   // Play and Stop: the connected kme-server runs it
   play_ = action(this, QStringLiteral("▶ Play"), QStringLiteral("actionBehaviourPlay"), {});
@@ -129,6 +127,7 @@ BehaviourDock::BehaviourDock(MainWindow* window)
   // the parameters as wide as they are, the motion file close beside them
   view_->header()->setSectionResizeMode(BehaviourModel::parametersColumn, QHeaderView::ResizeToContents);
   view_->header()->setStretchLastSection(true);
+  view_->installEventFilter(this);  // Delete, Ctrl+Z and Ctrl+Shift+Z act on the behaviour here
   connect(view_, &QWidget::customContextMenuRequested, this, &BehaviourDock::contextMenu);
   connect(view_, &QAbstractItemView::doubleClicked, this, [this](const QModelIndex& i) {
     if (i.column() == BehaviourModel::fileColumn && model_->isMotion(i)) openMotion(i);
@@ -366,6 +365,20 @@ void BehaviourDock::onEvent(const QStringList& fields) {
 }
 
 bool BehaviourDock::eventFilter(QObject* watched, QEvent* event) {
+  // the outline focused: its keys, before the window's shortcuts (Delete pose, the motion's undo)
+  if (watched == view_ && (event->type() == QEvent::ShortcutOverride || event->type() == QEvent::KeyPress)) {
+    auto* key = static_cast<QKeyEvent*>(event);
+    const bool del = key->matches(QKeySequence::Delete), undo = key->matches(QKeySequence::Undo);
+    const bool redo = key->matches(QKeySequence::Redo) || key->keyCombination() == QKeyCombination(Qt::CTRL, Qt::Key_Y);
+    if (!del && !undo && !redo) return QDockWidget::eventFilter(watched, event);
+    event->accept();
+    if (event->type() == QEvent::KeyPress) {
+      if (del) model_->removeRow(current());
+      else if (undo) model_->undoStack()->undo();
+      else model_->undoStack()->redo();
+    }
+    return true;
+  }
   if (watched == window_ && event->type() == QEvent::Close && !maybeSave()) {
     event->ignore();
     return true;
