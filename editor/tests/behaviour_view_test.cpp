@@ -193,13 +193,17 @@ class BehaviourViewTest : public QObject {
     QCOMPARE(asked, 2);
     QVERIFY(dock->model()->modified());
     QVERIFY(dock->model()->text().find("\nwait 1\n") != std::string::npos);
-    // Save As elsewhere writes the text
+    // Save As elsewhere writes the text, its motions rewritten to name the same files from there
+    const QString before = dock->model()->motionPath(dock->model()->indexOfLine(10));
+    QVERIFY(before.endsWith(QStringLiteral("data/motions/stand-up-from-back.kmotion")));
     QTemporaryDir dir;
     const QString copy = dir.filePath(QStringLiteral("copy.kbeh"));
     dock->askPath = [&](const QString&, const QString&, bool, const QString&) { return copy; };
     QVERIFY(dock->saveAs());
     QVERIFY(!dock->model()->modified());
     QCOMPARE(fileText(copy), dock->model()->text());
+    QCOMPARE(dock->model()->motionPath(dock->model()->indexOfLine(10)), before);
+    QVERIFY(dock->model()->text().find("motion ../motions/") == std::string::npos);
     // the motion node's file, through File > Open's path
     QVERIFY(dock->openPath(path));
     const QModelIndex file = dock->model()->indexOfLine(10, BehaviourModel::fileColumn);

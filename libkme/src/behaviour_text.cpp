@@ -1,6 +1,7 @@
 #include "kme/behaviour_text.hpp"
 
 #include <algorithm>
+#include <filesystem>
 
 namespace kme::behaviour_text {
 
@@ -269,6 +270,27 @@ Edit remove_condition(std::string_view text, const std::string& source, const Tr
   const std::size_t line = tree.conditions[static_cast<std::size_t>(condition)].line;
   lines.erase(lines.begin() + static_cast<long>(line - 1));
   return finish(lines, source, line);
+}
+
+Edit rebase_motions(std::string_view text, const std::string& source, const Tree& tree, const std::string& from,
+                    const std::string& to) {
+  namespace fs = std::filesystem;
+  auto lines = lines_of(text);
+  std::error_code ec;
+  const fs::path base = fs::absolute(from, ec), target = fs::absolute(to, ec);
+  for (const auto& n : tree.nodes) {
+    if (n.op != exec::behaviour::Op::motion || fs::path(n.motion).is_absolute()) continue;
+    const fs::path file = (base / n.motion).lexically_normal();
+    fs::path written = file.lexically_relative(target);
+    if (written.empty()) written = file;
+    // the line's file replaced, what follows it (speed) kept
+    LineParts p = split_line(lines[n.line - 1]);
+    const auto [keyword, rest] = split_keyword(p.content);
+    const std::size_t end = rest.find_first_of(" \t");
+    p.content = keyword + " " + written.generic_string() + (end == std::string::npos ? std::string() : rest.substr(end));
+    lines[n.line - 1] = std::string(p.indent, ' ') + p.content + p.comment;
+  }
+  return finish(lines, source, 0);
 }
 
 }  // namespace kme::behaviour_text

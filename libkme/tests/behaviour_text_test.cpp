@@ -134,5 +134,16 @@ TEST(BehaviourText, RemovalsAndConditions) {
   EXPECT_THAT(bt::remove_condition(text, "get-up.kbeh", tree, 0).error, HasSubstr("no condition named 'on-back'"));
 }
 
+// saved one folder up: the motions are written so that they name the same files
+TEST(BehaviourText, MotionPathsFollowTheBehaviourToAnotherFolder) {
+  const std::string text = "kme-behaviour 1\nmotion ../motions/a.kmotion speed 2  # fast\n  \nmotion /abs/b.kmotion\n";
+  const auto tree = tree_of(text);
+  const auto e = bt::rebase_motions(text, "t.kbeh", tree, "/x/data/behaviours", "/x/data");
+  ASSERT_TRUE(e.ok) << e.error;
+  EXPECT_EQ(e.text, "kme-behaviour 1\nmotion motions/a.kmotion speed 2  # fast\n  \nmotion /abs/b.kmotion\n");
+  EXPECT_EQ(bt::rebase_motions(e.text, "t.kbeh", e.tree, "/x/data", "/x/data/behaviours").text, text);
+  EXPECT_EQ(bt::rebase_motions(text, "t.kbeh", tree, "/x/data/behaviours", "/x/data/behaviours").text, text);
+}
+
 }  // namespace
 }  // namespace kme

@@ -87,6 +87,13 @@ bool BehaviourModel::load(const QString& path, QString* error) {
 }
 
 bool BehaviourModel::save(const QString& path, QString* error) {
+  // in another folder: the motions written relative to the new one (one undo step)
+  const QString from = path_.isEmpty() ? QDir::currentPath() : QFileInfo(path_).absolutePath();
+  const QString to = QFileInfo(path).absolutePath();
+  if (QDir(from) != QDir(to)) {
+    const auto e = bt::rebase_motions(text_, source().toStdString(), tree_, from.toStdString(), to.toStdString());
+    if (e.ok && e.text != text_) apply(e, QStringLiteral("Motion paths for %1").arg(to), 0);
+  }
   if (const std::string e = write_file_atomically(path.toStdString(), text_); !e.empty()) {
     if (error) *error = q(e);
     return false;

@@ -73,5 +73,9 @@ Edit outdent(std::string_view text, const std::string& source, const Tree& tree,
 // a named condition: added after the last one (named c1, c2, … the first free), or removed
 Edit add_condition(std::string_view text, const std::string& source, const Tree& tree, const std::string& test = "upright");
 Edit remove_condition(std::string_view text, const std::string& source, const Tree& tree, int condition);
+// the behaviour saved in another folder: each motion file written relative to `from` (the folder
+// it was in) rewritten relative to `to`, so that it names the same file; absolute ones stay
+Edit rebase_motions(std::string_view text, const std::string& source, const Tree& tree, const std::string& from,
+                    const std::string& to);
 
 }  // namespace kme::behaviour_text
