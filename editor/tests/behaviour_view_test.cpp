@@ -96,6 +96,7 @@ class BehaviourViewTest : public QObject {
     QVERIFY(m->removeRow(m->indexOfLine(13)));
     QCOMPARE(m->rowCount(m->index(0, 0, m->index(2, 0))), 2);
     QVERIFY(m->modified());
+    QCOMPARE(dock->windowTitle(), QStringLiteral("Behaviour *"));
     const std::string edited = m->text();
     // refused: moving the first node up, deleting the only top-level node (the reader's message)
     const int steps = m->undoStack()->count();
@@ -124,6 +125,7 @@ class BehaviourViewTest : public QObject {
     while (m->undoStack()->canUndo()) m->undoStack()->undo();
     QCOMPARE(m->text(), original);
     QVERIFY(!m->modified());
+    QCOMPARE(dock->windowTitle(), QStringLiteral("Behaviour"));
     while (m->undoStack()->canRedo()) m->undoStack()->redo();
     QCOMPARE(m->text(), deleted);
   }

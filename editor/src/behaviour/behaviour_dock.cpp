@@ -161,6 +161,9 @@ BehaviourDock::BehaviourDock(MainWindow* window)
     say(QStringLiteral("Refused: ") + e, true);
     window_->showMessage(QStringLiteral("Behaviour: refused: ") + e, true);
   });
+  // the tab says when the behaviour has unsaved changes
+  connect(model_->undoStack(), &QUndoStack::cleanChanged, this,
+          [this](bool clean) { setWindowTitle(clean ? QStringLiteral("Behaviour") : QStringLiteral("Behaviour *")); });
   RobotLink* link = window_->link();
   connect(link, &RobotLink::stateChanged, this, [this](LinkState s) {
     if (s != LinkState::connected && (running_ || starting_)) {
@@ -328,6 +331,7 @@ void BehaviourDock::play() {
   const std::string text = model_->text();
   const std::string path = (model_->path().isEmpty() ? QDir::current().absoluteFilePath(model_->source()) : model_->path()).toStdString();
   starting_ = true;
+  played_ = text;
   updateActions();
   say(QStringLiteral("Uploading %1 and its motions…").arg(model_->source()), false);
   QPointer<BehaviourDock> self(this);
@@ -350,10 +354,14 @@ void BehaviourDock::stop() {
 void BehaviourDock::onEvent(const QStringList& fields) {
   if (fields.size() < 3 || fields[0] != QLatin1String("behaviour") || !(running_ || starting_)) return;
   if (fields[1] == QLatin1String("node") && fields.size() >= 4) {
+    // highlighted while the outline is the text played (an edit since moves its lines)
     const auto line = static_cast<std::size_t>(fields[2].toULongLong());
-    model_->setRunningLine(line);
-    if (const QModelIndex i = model_->indexOfLine(line); i.isValid()) view_->scrollTo(i);
-    say(QStringLiteral("Running line %1: %2").arg(fields[2], fields[3]), false);
+    const bool same = model_->text() == played_;
+    model_->setRunningLine(same ? line : 0);
+    if (const QModelIndex i = model_->indexOfLine(line); same && i.isValid()) view_->scrollTo(i);
+    say(QStringLiteral("Running line %1: %2%3")
+            .arg(fields[2], fields[3], same ? QString() : QStringLiteral(" (of the text as played; edited since)")),
+        false);
   } else if (fields[1] == QLatin1String("end")) {
     running_ = starting_ = false;
     model_->setRunningLine(0);

@@ -78,6 +78,7 @@ class BehaviourDock final : public QDockWidget {
           *delete_ = nullptr, *addCondition_ = nullptr, *openMotion_ = nullptr;
   bool running_ = false;   // a behaviour this view started runs on the server
   bool starting_ = false;  // Play sent, its answer not yet in
+  std::string played_;     // the text Play sent: its line numbers are the events'
 };
 
 // the dock, tabbed beside the Curves; its file actions in File > Behaviour; its toggle in View
