@@ -67,6 +67,21 @@ if(TARGET kme-server AND TARGET kme_client)
     USES_TERMINAL)
 endif()
 
+# bench_record: a 100 Hz recording on the real kme-server (sim) against the plain pose stream in
+# the same run, and its reduction to keyframes; `--target bench-record` updates docs/benchmarks.md
+if(TARGET kme-server AND TARGET kme_client AND KME_WITH_MUJOCO)
+  add_executable(bench_record bench_record.cpp server/processes.cpp)
+  target_link_libraries(bench_record PRIVATE kme::client kme::protocol kme_bench_report Threads::Threads)
+  target_compile_definitions(bench_record PRIVATE KME_SERVER_BINARY="$<TARGET_FILE:kme-server>")
+  add_dependencies(bench_record kme-server)
+  add_custom_target(bench-record
+    COMMAND bench_record --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+    DEPENDS bench_record
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    COMMENT "running bench_record (about a minute), updating docs/benchmarks.md"
+    USES_TERMINAL)
+endif()
+
 # bench_admission: with --token, the holder's time to control and the controller's round trip
 # under a crowd of strangers, against the same with nobody else; `--target bench-admission`
 if(TARGET kme-server AND TARGET kme_client)

@@ -25,36 +25,6 @@ namespace {
 using client::Connection;
 using client::Millis;
 
-// ---- Ctrl-C ---------------------------------------------------------------------------------
-
-volatile std::sig_atomic_t g_signal = 0;
-
-extern "C" void on_signal(int signal) { g_signal = signal; }
-
-// while alive, SIGINT and SIGTERM set g_signal instead of killing the program (no SA_RESTART, so a
-// wait returns early)
-class SignalGuard {
- public:
-  SignalGuard() {
-    g_signal = 0;
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~SignalGuard() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  SignalGuard(const SignalGuard&) = delete;
-  SignalGuard& operator=(const SignalGuard&) = delete;
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
-};
-
 // ---- kme play -------------------------------------------------------------------------------
 
 struct PlayOptions {
@@ -180,7 +150,7 @@ int run_play(const PlayOptions& o) {
   if (auto up = c.upload_motion(played.motion, s->timeout); !up) s->fail_with(up.error(), "uploading the motion");
   // whatever ended before this run must not be taken for its end
   if (auto drained = c.poll_events(Millis(0)); !drained) s->fail_with(drained.error());
-  if (g_signal) return error_exit("interrupted before the motion started", exit_interrupted);
+  if (caught_signal()) return error_exit("interrupted before the motion started", exit_interrupted);
 
   // a server of protocol 1 has no approach field: its own ease-in applies
   auto planned = s->info.protocol_version >= 2 ? c.run_motion(o.play.time_scale, 0, o.play.approach, s->timeout)
@@ -194,8 +164,8 @@ int run_play(const PlayOptions& o) {
   int idle_checks = 0;
   std::string held_for;  // why the server held the robot (event%held%<why>), if it did
   while (true) {
-    if (g_signal) {
-      const int sig = g_signal;
+    if (caught_signal()) {
+      const int sig = caught_signal();
       bar.finish();
       auto stopped = c.stop(Millis(2000));
       if (!stopped) return error_exit("interrupted; stopping the motion failed: " + stopped.error().message());

@@ -12,5 +12,6 @@ enum RobotExit : int {
 };
 
 void add_server_commands(CLI::App& app, std::vector<Command>& commands);  // play, capture, sensors, stiffness
+void add_record_command(CLI::App& app, std::vector<Command>& commands);   // record (commands_record.cpp)
 
 }  // namespace kme::cli

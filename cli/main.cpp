@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
   add_retarget_command(app, commands);
   add_robot_commands(app, commands);
   add_server_commands(app, commands);
+  add_record_command(app, commands);  // kme record: commands_record.cpp
   add_servo_commands(app, commands);
   add_sim_commands(app, commands);
   add_robust_command(app, commands);  // kme robust: commands_robust.cpp

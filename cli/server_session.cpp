@@ -2,6 +2,7 @@
 #include "server_session.hpp"
 
 #include <algorithm>
+#include <csignal>
 
 namespace kme::cli {
 
@@ -75,5 +76,33 @@ std::string joined(const std::vector<std::string>& names, std::size_t max) {
   if (names.size() > max) out += ", ...";
   return out;
 }
+
+// ---- Ctrl-C ---------------------------------------------------------------------------------
+
+namespace {
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int signal) { g_signal = signal; }
+}  // namespace
+
+struct SignalGuard::Saved {
+  struct sigaction old_int {}, old_term {};
+};
+
+SignalGuard::SignalGuard() : saved_(std::make_unique<Saved>()) {
+  g_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  sigaction(SIGINT, &sa, &saved_->old_int);
+  sigaction(SIGTERM, &sa, &saved_->old_term);
+}
+
+SignalGuard::~SignalGuard() {
+  sigaction(SIGINT, &saved_->old_int, nullptr);
+  sigaction(SIGTERM, &saved_->old_term, nullptr);
+}
+
+int caught_signal() { return g_signal; }
 
 }  // namespace kme::cli

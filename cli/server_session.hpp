@@ -35,6 +35,21 @@ struct Session {
 std::unique_ptr<Session> open_session(const ServerOptions& o, const std::string& client_name);
 void take_control_if(Session& s, bool take);
 
+// while alive, SIGINT and SIGTERM are caught instead of killing the program (no SA_RESTART, so a
+// wait returns early): caught_signal() says which came (0: none)
+class SignalGuard {
+ public:
+  SignalGuard();
+  ~SignalGuard();
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  struct Saved;
+  std::unique_ptr<Saved> saved_;
+};
+int caught_signal();
+
 // "a, b, c, ..." (at most `max` names)
 std::string joined(const std::vector<std::string>& names, std::size_t max = 8);
 

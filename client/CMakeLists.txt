@@ -1,6 +1,6 @@
 # kme_client: a kme-server client library without Qt (TCP, the extended dialect of
 # docs/protocol.md), used by the kme command line tool, the tests and the editor
-add_library(kme_client STATIC src/connection.cpp src/messages.cpp src/requests.cpp src/behaviour.cpp)
+add_library(kme_client STATIC src/connection.cpp src/messages.cpp src/requests.cpp src/behaviour.cpp src/recorder.cpp)
 add_library(kme::client ALIAS kme_client)
 target_include_directories(kme_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kme_client PUBLIC kme::protocol kme::core)
@@ -10,7 +10,11 @@ set_target_properties(kme_client PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(KME_BUILD_TESTS)
   # against the real kme-server (started by kme::testing::ServerProcess)
   find_package(Threads REQUIRED)
-  add_executable(client_test tests/client_test.cpp tests/liveness_test.cpp)
+  set(KME_CLIENT_TESTS tests/client_test.cpp tests/liveness_test.cpp)
+  if(KME_WITH_MUJOCO)
+    list(APPEND KME_CLIENT_TESTS tests/recorder_test.cpp)  # a simulated hand on the sim backend
+  endif()
+  add_executable(client_test ${KME_CLIENT_TESTS})
   target_link_libraries(client_test PRIVATE kme::client kme::testing GTest::gtest GTest::gtest_main Threads::Threads)
   gtest_discover_tests(client_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS client)
   # kme-server is defined after this directory: depend on it once every target is known

@@ -31,7 +31,7 @@ endif()
 
 # kme_cli_sim_test: kme sim against the real kme-server on the MuJoCo Nao
 if(TARGET kme-server AND KME_WITH_MUJOCO)
-  add_executable(kme_cli_sim_test cli_sim_test.cpp)
+  add_executable(kme_cli_sim_test cli_sim_test.cpp cli_record_test.cpp)
   target_link_libraries(kme_cli_sim_test PRIVATE kme::client kme::testing nlohmann_json::nlohmann_json
     GTest::gtest GTest::gtest_main)
   add_dependencies(kme_cli_sim_test kme kme-server)

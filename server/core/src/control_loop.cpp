@@ -134,6 +134,7 @@ bool ControlLoop::start(std::string* error) {
     m.published.last_fault.reserve(HardwareFault::kMax + 1);
   }
   m.published_cycle.store(0);
+  m.history.size(n);
 
   if (m.lock_step) return true;  // the caller cycles (step)
   m.running.store(true, std::memory_order_release);
@@ -404,6 +405,10 @@ bool ControlLoop::set_time_factor(double factor) {
 Snapshot ControlLoop::snapshot() const {
   std::lock_guard lock(impl_->snap_mutex);
   return impl_->published;
+}
+
+std::uint64_t ControlLoop::measured_since(std::uint64_t after, std::vector<MeasuredSample>& out, std::uint64_t* lost) const {
+  return impl_->history.read(after, out, lost);
 }
 
 bool ControlLoop::copy_sim_state(std::vector<double>& qpos, double& time) const {

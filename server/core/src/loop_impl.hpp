@@ -19,6 +19,7 @@
 
 #include "backends.hpp"
 #include "kme/server/control_loop.hpp"
+#include "measured_ring.hpp"
 #include "motion_plan.hpp"
 
 namespace kme::server {
@@ -103,6 +104,7 @@ struct ControlLoop::Impl {
   mutable std::mutex snap_mutex;
   Snapshot published;
   std::atomic<std::uint64_t> published_cycle{0};
+  detail::MeasuredRing history;  // every cycle's measured angles, lock-free (measured_since)
 
   // --- thread ---
   std::thread thread;

@@ -347,6 +347,7 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
     ++work.button_count;
     work.last_button.assign(state.button);  // capacity reserved: no allocation
   }
+  history.write(work.cycle, work.time, work.position);
   if (!paused_now) ++advanced;
   time = static_cast<double>(advanced) * period;  // no drift from summing periods
   publish(false);

@@ -84,7 +84,7 @@ void Session::cmd_stiffness(const Message& m) {
 }
 
 void Session::cmd_subscribe(const Message& m) {
-  if (!expect_fields(m, 2, 2, "subscribe%pose%<hz>, subscribe%target%<hz> or subscribe%sensors%<hz>")) return;
+  if (!expect_fields(m, 2, 3, "subscribe%pose%<hz>[%stamped], subscribe%target%<hz> or subscribe%sensors%<hz>")) return;
   Subscription* sub = nullptr;
   if (m.fields[0] == "pose") sub = &pose_sub;
   if (m.fields[0] == "target") sub = &target_sub;
@@ -95,6 +95,16 @@ void Session::cmd_subscribe(const Message& m) {
   auto hz = protocol::parse_number(m.fields[1], "rate", &e);
   if (!hz) return reply_error(e);
   if (*hz < 0 || *hz > 100) return reply_error(protocol::out_of_range, "rate " + excerpt(m.fields[1]) + " is outside 0..100 Hz");
+  const bool stamped = m.fields.size() == 3;
+  if (stamped && (sub != &pose_sub || m.fields[2] != "stamped"))
+    return reply_error(protocol::malformed, "'" + excerpt(m.fields[2]) + "': only subscribe%pose%<hz>%stamped takes a third field");
+  if (sub == &pose_sub) {
+    // stamped: from the newest cycle on, on the loop's own clock
+    pose_stamped = stamped;
+    stamped_after = server_.loop.snapshot().cycle;
+    stamped_next = 0;
+    stamped_last = -1;
+  }
   sub->hz = *hz;
   sub->next = Clock::now();
   if (sub == &target_sub) last_target.clear();  // the first event comes whatever the target is

@@ -25,6 +25,22 @@ std::chrono::nanoseconds period(double hz) {
   return std::chrono::nanoseconds(static_cast<long long>(ns < century_ns ? ns : century_ns));
 }
 
+// subscribe%pose%<hz>%stamped: the cycles measured since the last tick, one every 1/hz s of the
+// loop's clock, each with the time it was measured at (a recording's samples, none missed)
+void send_stamped_poses(Session& p, const ControlLoop& loop) {
+  std::vector<MeasuredSample> samples;
+  p.stamped_after = loop.measured_since(p.stamped_after, samples);
+  const double step = 1.0 / p.pose_sub.hz;
+  for (const MeasuredSample& m : samples) {
+    if (m.time <= p.stamped_last || m.time + 1e-9 < p.stamped_next) continue;
+    // the first sample sets the phase; one a step or more behind it sets it again
+    const bool rephase = p.stamped_last < 0 || p.stamped_next + step <= m.time + 1e-9;
+    p.stamped_next = rephase ? m.time + step : p.stamped_next + step;
+    p.stamped_last = m.time;
+    p.send_stream(protocol::pose_line("event%pose_at%" + seconds_text(m.time), m.position));
+  }
+}
+
 }  // namespace
 
 void NetServer::Impl::tick() {
@@ -172,8 +188,10 @@ void NetServer::Impl::tick() {
       }
       continue;
     }
+    if (p->pose_stamped && p->pose_sub.hz > 0) send_stamped_poses(*p, loop);
     for (Subscription* sub : {&p->pose_sub, &p->target_sub, &p->sensors_sub}) {
       if (sub->hz <= 0 || now < sub->next) continue;
+      if (sub == &p->pose_sub && p->pose_stamped) continue;
       sub->next += period(sub->hz);
       if (sub->next < now) sub->next = now + period(sub->hz);  // fell behind: no burst to catch up
       if (sub == &p->pose_sub) {

@@ -158,6 +158,12 @@ class Session : public std::enable_shared_from_this<Session> {
   std::vector<std::pair<std::string, Motion>> behaviour_motions;
   std::vector<TrackedPlan> plans;
   Subscription pose_sub, sensors_sub, target_sub;
+  // subscribe%pose%<hz>%stamped: every measured cycle (decimated to the rate on the loop's clock)
+  // as event%pose_at%<time>%v1%…, none missed while the session keeps up
+  bool pose_stamped = false;
+  std::uint64_t stamped_after = 0;   // the last loop cycle looked at
+  double stamped_next = 0;           // loop time (s) of the next sample to send
+  double stamped_last = -1;          // loop time of the last one sent (a paused clock repeats none)
   std::vector<double> last_target;  // the last event%target sent (only changes are sent)
   Clock::time_point quiet_since;  // original dialect: last time a line came in or a pose went out
   Clock::time_point last_heard;   // last time a line came in (idle rules, limits.cpp)

@@ -51,6 +51,13 @@ struct PlanEndRecord {
 
 // what the loop is doing, copied out for other threads (which poll it: the loop itself never
 // calls out, so it cannot be slowed down by a handler)
+// one cycle's measured angles, as the loop read them (ControlLoop::measured_since)
+struct MeasuredSample {
+  std::uint64_t cycle = 0;
+  double time = 0;                 // loop time when measured, s (simulated time for sim)
+  std::vector<double> position;
+};
+
 struct Snapshot {
   std::uint64_t cycle = 0;
   double time = 0;                 // loop time, seconds since start (simulated time for sim)
@@ -178,6 +185,10 @@ class ControlLoop {
   static constexpr double kMinTimeFactor = 1e-3;
 
   Snapshot snapshot() const;
+  // every cycle's measured angles after cycle `after` that the loop still holds (the last 512
+  // cycles), oldest first, appended to out; returns the newest cycle looked at. *lost (if given)
+  // grows by the cycles overwritten before this read. Thread-safe; never slows the loop
+  std::uint64_t measured_since(std::uint64_t after, std::vector<MeasuredSample>& out, std::uint64_t* lost = nullptr) const;
   // the simulator's whole state for a viewer (RobotHardware::copy_sim_state); thread-safe, never
   // slows the loop; false on backends without a simulator
   bool copy_sim_state(std::vector<double>& qpos, double& time) const;
