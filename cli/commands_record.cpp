@@ -12,7 +12,6 @@
 #include "kme/formats/motion_file.hpp"
 #include "kme/interpolation/reduce.hpp"
 #include "kme/numbers.hpp"
-#include "kme/transform.hpp"
 #include "server_session.hpp"
 
 namespace kme::cli {
@@ -109,14 +108,9 @@ int run_record(const RecordOptions& o) {
   if (!o.raw.empty())
     if (auto e = write_file_atomically(o.raw, samples_csv(r)); !e.empty()) std::cerr << "kme: " << e << "\n";
   if (timing.samples < 2) fail("recorded " + std::to_string(timing.samples) + " samples: too few for a motion");
-  JointSamples shifted = r.samples();
-  const double first = shifted.times.front();
-  for (double& t : shifted.times) t = t - first + kFirstPoseTime;
-  ReducedMotion reduced = reduce_to_keyframes(shifted, r.joint_names(), o.tolerance);
-  reduced.motion.robot = robot.name;
-  // a limp joint can be pushed a little past its limit (a hand, gravity): the motion keeps within them
+  // the first pose reached in 1 s, within the limits (a hand or gravity can push a limp joint past one)
   Diagnostics clamped;
-  reduced.motion = clamp_to_limits(reduced.motion, robot, &clamped);
+  ReducedMotion reduced = client::recorded_motion(r.samples(), robot, o.tolerance, &clamped, kFirstPoseTime);
   print_warnings(clamped, o.out);
   reduced.motion.comment = "recorded by demonstration (kme record)";
   Diagnostics written;

@@ -19,7 +19,9 @@
 #include <vector>
 
 #include "kme/client/client.hpp"
+#include "kme/diagnostics.hpp"
 #include "kme/interpolation/reduce.hpp"
+#include "kme/robot.hpp"
 
 namespace kme::client {
 
@@ -51,6 +53,41 @@ struct HoldGap {
 };
 std::optional<HoldGap> hold_gap(const std::vector<double>& measured, const std::vector<double>& target,
                                 const std::vector<int>& recorded, double tolerance);
+
+// ---- the steps of a recording, shared by Recorder (`kme record`, which polls the connection) and
+// the editor's Record (which polls its own events and runs each step on its link's thread) ----
+
+// what start_recording noted before anything changed
+struct RecordStart {
+  std::vector<double> stiffness_before;  // every joint's, wire order
+  double loop_period = 0;                // s (0: unknown)
+};
+// checks the joints (wire indices) and the rate (0 < hz <= 100), takes control, notes each joint's
+// stiffness and subscribes to stamped poses at `rate` Hz; nothing is limp yet
+Result<RecordStart> start_recording(Connection& c, const std::vector<int>& recorded, double rate);
+// the recorded joints limp (the server ramps them); a hand moves them from now on
+Status make_limp(Connection& c, const std::vector<int>& recorded);
+// the stamped samples stop; resume_hz > 0: the plain measured-pose stream at that rate instead
+Status stop_samples(Connection& c, double resume_hz = 0);
+// the recorded joint furthest from the target the server holds it at (get_pose vs get_target,
+// hold_gap), nullopt when every one is within tolerance: stiffness may come back
+Result<std::optional<HoldGap>> check_hold(Connection& c, const std::vector<int>& recorded, double tolerance);
+// the recorded joints' stiffness back to what start_recording noted (RecordStart::stiffness_before)
+Status restore_stiffness(Connection& c, const std::vector<int>& recorded, const std::vector<double>& before);
+// "waiting for LElbowRoll (0.123 rad from its hold) before it is made stiff again"
+std::string hold_wait_text(const std::string& joint, double off_by);
+// "LElbowRoll is 0.2 rad from where the robot would hold it; it stays limp (…)"
+std::string stays_limp_text(const std::string& joint, double off_by);
+// a stamped pose of `joints` values as a row of the recording: the recorded joints' values, NaN
+// elsewhere; false (nothing kept) for a pose of another size or not newer than the last sample
+bool append_sample(JointSamples& samples, const StampedPose& pose, const std::vector<int>& recorded,
+                   std::size_t joints);
+// the recording as an editable motion of `robot` (the samples' columns are its joints): the times
+// shifted so the first pose is reached in first_pose_time s from wherever the robot is, linear
+// keyframes within `tolerance` (kme::reduce_to_keyframes), clamped to the joint limits (a limp joint
+// can be pushed a little past one; `clamped` says where). Fewer than 2 samples: no poses
+ReducedMotion recorded_motion(const JointSamples& samples, const RobotDescription& robot, double tolerance,
+                              Diagnostics* clamped = nullptr, double first_pose_time = 1.0);
 
 class Recorder {
  public:
