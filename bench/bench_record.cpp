@@ -102,20 +102,23 @@ int main(int argc, char** argv) {
     if (copy.rows.size() != r.samples().rows.size()) return 1;
   }
   struct Reduction {
-    double tolerance, ms, largest;
+    double tolerance;
+    bool spline;
+    double ms, largest;
     std::size_t keys;
   };
   std::vector<Reduction> reductions;
-  for (double tol : {0.005, 0.01, 0.02}) {
-    std::vector<double> ms;
-    kme::ReducedMotion reduced;
-    for (int k = 0; k < 5; ++k) {
-      const auto c0 = Clock::now();
-      reduced = kme::reduce_to_keyframes(r.samples(), r.joint_names(), tol);
-      ms.push_back(std::chrono::duration<double>(Clock::now() - c0).count() * 1000);
+  for (double tol : {0.005, 0.01, 0.02})
+    for (bool spline : {false, true}) {
+      std::vector<double> ms;
+      kme::ReducedMotion reduced;
+      for (int k = 0; k < 5; ++k) {
+        const auto c0 = Clock::now();
+        reduced = kme::reduce_to_keyframes(r.samples(), r.joint_names(), tol, kme::ReduceOptions{spline});
+        ms.push_back(std::chrono::duration<double>(Clock::now() - c0).count() * 1000);
+      }
+      reductions.push_back({tol, spline, median(ms), reduced.largest_error, reduced.motion.poses.size()});
     }
-    reductions.push_back({tol, median(ms), reduced.largest_error, reduced.motion.poses.size()});
-  }
 
   std::ostringstream out;
   out << "## Recording by demonstration (`bench/bench_record.cpp`)\n\n"
@@ -142,11 +145,12 @@ int main(int argc, char** argv) {
          "period exactly; the plain stream is sent by the server's 100 Hz network tick from the newest snapshot, "
          "so it repeats or skips cycles and its arrival times carry the network thread's and the client's "
          "scheduling.\n\n"
-      << "Reducing the recording (" << r.samples().times.size() << " samples × 4 joints) to linear keyframes "
-      << "(median of 5; copying the samples once: " << fixed(median(copy_ms), 3) << " ms):\n\n"
-      << "| tolerance rad | keyframes | samples per keyframe | largest error rad | ms |\n|---:|---:|---:|---:|---:|\n";
+      << "Reducing the recording (" << r.samples().times.size() << " samples × 4 joints) to keyframes: linear only "
+      << "(Douglas–Peucker, the baseline), and with spline keyframes where they need fewer (what `kme record` writes); "
+      << "median of 5; copying the samples once: " << fixed(median(copy_ms), 3) << " ms:\n\n"
+      << "| tolerance rad | reduction | keyframes | samples per keyframe | largest error rad | ms |\n|---:|---|---:|---:|---:|---:|\n";
   for (const auto& red : reductions)
-    out << "| " << fixed(red.tolerance, 3) << " | " << red.keys << " | "
+    out << "| " << fixed(red.tolerance, 3) << " | " << (red.spline ? "linear or spline (`kme record`)" : "linear only") << " | " << red.keys << " | "
         << fixed(static_cast<double>(r.samples().times.size()) / static_cast<double>(std::max<std::size_t>(red.keys, 1)), 1)
         << " | " << fixed(red.largest, 4) << " | " << fixed(red.ms, 2) << " |\n";
   std::fputs(out.str().c_str(), stdout);

@@ -120,7 +120,7 @@ int run_record(const RecordOptions& o) {
   print_losses(o.out, format, losses);
   std::cerr << "kme: " << timing.samples << " samples in " << human_number(timing.duration) << " s of the server's clock ("
             << timing.dropped << " dropped, gap jitter " << format_fixed(timing.jitter_rms * 1000, 3) << " ms RMS); "
-            << reduced.motion.poses.size() << " keyframes within " << human_number(o.tolerance) << " rad (largest "
+            << reduced.motion.poses.size() << " " << to_string(reduced.kind) << " keyframes within " << human_number(o.tolerance) << " rad (largest "
             << format_fixed(reduced.largest_error, 4) << " rad"
             << (reduced.joint >= 0 ? ", " + r.joint_names()[static_cast<std::size_t>(reduced.joint)] + " at " +
                                          human_number(reduced.time) + " s"
@@ -157,7 +157,8 @@ void add_record_command(CLI::App& app, std::vector<Command>& commands) {
       "simulator: kme-server's sim_hand). Samples carry the server's own timestamps (subscribe%pose%HZ%stamped).\n"
       "At the end each recorded joint is made stiff again where it is, once it is within 0.1 rad of the pose the\n"
       "server holds it at (it waits, and says for which joint); never a jump. The recording becomes linear\n"
-      "keyframes whose replay stays within --tolerance of every sample; the first is reached in 1 s.\n"
+      "keyframes (spline ones where they need fewer than linear) whose replay stays within --tolerance of\n"
+      "every sample; the first is reached in 1 s.\n"
       "Exit status: 0 written, 1 the server could not be reached or refused, a joint stayed limp (the motion is\n"
       "still written), or the file could not be written, 2 usage error.");
   commands.push_back({sub, [o] { return run_record(*o); }});

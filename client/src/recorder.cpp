@@ -117,7 +117,7 @@ ReducedMotion recorded_motion(const JointSamples& samples, const RobotDescriptio
   JointSamples shifted = samples;
   const double first = shifted.times.front();
   for (double& t : shifted.times) t = t - first + first_pose_time;
-  ReducedMotion reduced = reduce_to_keyframes(shifted, robot.joint_names(), tolerance);
+  ReducedMotion reduced = reduce_to_keyframes(shifted, robot.joint_names(), tolerance, ReduceOptions{});  // spline where fewer
   reduced.motion.robot = robot.name;
   reduced.motion = clamp_to_limits(reduced.motion, robot, clamped);
   return reduced;

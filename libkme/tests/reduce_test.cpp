@@ -6,6 +6,7 @@
 
 #include "kme/formats/motion_file.hpp"
 #include "kme/interpolation/reduce.hpp"
+#include "kme/interpolation/trajectory.hpp"
 #include "kme/testing/fixtures.hpp"
 
 namespace kme {
@@ -69,6 +70,66 @@ TEST(Reduce, AJointNeverRecordedIsUnsetAndGapsHold) {
   ASSERT_FALSE(r.motion.poses.empty());
   for (const auto& p : r.motion.poses) EXPECT_FALSE(p.values[1]);
   EXPECT_DOUBLE_EQ(*r.motion.poses.back().values[0], 1.0);
+}
+
+// limits that never stretch a segment: the replay is the motion's own timing
+JointLimits free_limits(std::size_t n) {
+  JointLimits l;
+  l.min.assign(n, -10);
+  l.max.assign(n, 10);
+  l.vmax.assign(n, 1e6);
+  l.amax.assign(n, 1e9);
+  l.rest.assign(n, 0);
+  l.follows.assign(n, -1);
+  l.follow_sign.assign(n, 1);
+  return l;
+}
+
+TEST(Reduce, ASmoothMovementTakesFewerSplineKeyframesWithinTheToleranceAsPlayed) {
+  // an arm waved by hand: two joints, 10 s at 100 Hz
+  JointSamples s;
+  for (int i = 0; i < 1000; ++i) {
+    const double t = 0.01 * i;
+    s.times.push_back(t);
+    s.rows.push_back({0.6 + 0.6 * std::sin(2 * M_PI * 0.5 * t), -0.8 + 0.5 * std::sin(2 * M_PI * 0.8 * t + 0.3)});
+  }
+  const std::vector<std::string> names{"a", "b"};
+  for (double tol : {0.005, 0.01, 0.02}) {
+    const auto linear = reduce_to_keyframes(s, names, tol);
+    const auto smooth = reduce_to_keyframes(s, names, tol, ReduceOptions{});
+    EXPECT_EQ(linear.kind, Interpolation::linear);
+    ASSERT_EQ(smooth.kind, Interpolation::spline) << tol;
+    EXPECT_LT(smooth.motion.poses.size() * 3, linear.motion.poses.size() * 2) << tol << ": " << smooth.motion.poses.size() << " vs " << linear.motion.poses.size();  // a third fewer at least
+    EXPECT_LE(smooth.largest_error, tol);
+    EXPECT_EQ(smooth.motion.poses.front().interpolation, Interpolation::linear);
+    for (std::size_t p = 1; p < smooth.motion.poses.size(); ++p)
+      EXPECT_EQ(smooth.motion.poses[p].interpolation, Interpolation::spline);
+    // played by KME's one trajectory model, from the first pose: every sample within the tolerance
+    std::vector<double> start{*smooth.motion.poses.front().values[0], *smooth.motion.poses.front().values[1]};
+    const Trajectory traj = resolve(smooth.motion, free_limits(2), {.start = &start});
+    const double offset = traj.segment(0).end();  // the ease-in to pose 1
+    double worst = 0;
+    std::vector<double> v(2);
+    for (std::size_t i = 0; i < s.times.size(); ++i) {
+      traj.value(offset + s.times[i], v);
+      for (std::size_t j = 0; j < 2; ++j) worst = std::max(worst, std::abs(v[j] - s.rows[i][j]));
+    }
+    EXPECT_LE(worst, tol + 1e-9) << tol;
+  }
+}
+
+TEST(Reduce, ACornerStaysLinearWhenTheSplineNeedsMore) {
+  // a zigzag: linear needs its corners only, a spline would need more
+  JointSamples s;
+  for (int i = 0; i <= 400; ++i) {
+    const double t = 0.01 * i, u = std::fmod(t, 1.0);
+    s.times.push_back(t);
+    s.rows.push_back({u < 0.5 ? u : 1.0 - u});
+  }
+  const auto r = reduce_to_keyframes(s, {"a"}, 0.001, ReduceOptions{});
+  EXPECT_EQ(r.kind, Interpolation::linear);
+  EXPECT_EQ(r.motion.poses.size(), 9u);
+  EXPECT_LE(r.largest_error, 0.001);
 }
 
 TEST(PypotMove, AMoveIsReducedToKeyframesAndSaysSo) {

@@ -84,7 +84,7 @@ bool append_sample(JointSamples& samples, const StampedPose& pose, const std::ve
                    std::size_t joints);
 // the recording as an editable motion of `robot` (the samples' columns are its joints): the times
 // shifted so the first pose is reached in first_pose_time s from wherever the robot is, linear
-// keyframes within `tolerance` (kme::reduce_to_keyframes), clamped to the joint limits (a limp joint
+// keyframes within `tolerance` (kme::reduce_to_keyframes: linear, or spline where that needs fewer), clamped to the joint limits (a limp joint
 // can be pushed a little past one; `clamped` says where). Fewer than 2 samples: no poses
 ReducedMotion recorded_motion(const JointSamples& samples, const RobotDescription& robot, double tolerance,
                               Diagnostics* clamped = nullptr, double first_pose_time = 1.0);
