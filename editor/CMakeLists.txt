@@ -104,6 +104,26 @@ if(KME_BUILD_TESTS)
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home" TIMEOUT 120)
 endif()
 
+# Record by demonstration (issue 22): the Record button, the Recording bar and the live trace over
+# kme::client's recording steps; its test records a limp arm the simulated hand moves (sim backend)
+add_library(kme_editor_record STATIC src/record/record_controller.cpp src/record/record_edit.cpp src/record/record_bar.cpp)
+set_target_properties(kme_editor_record PROPERTIES AUTOMOC ON)
+target_link_libraries(kme_editor_record PUBLIC kme_editor_lib)
+target_link_libraries(kme-editor PRIVATE kme_editor_record)
+if(KME_BUILD_TESTS AND KME_WITH_MUJOCO)
+  add_executable(editor_record_test tests/record_test.cpp tests/test_util.cpp)
+  set_target_properties(editor_record_test PROPERTIES AUTOMOC ON)
+  target_include_directories(editor_record_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(editor_record_test PRIVATE kme_editor_record kme::testing Qt6::Test)
+  target_compile_definitions(editor_record_test PRIVATE KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+  if(TARGET kme-server)
+    add_dependencies(editor_record_test kme-server)
+  endif()
+  add_test(NAME editor_record_test COMMAND editor_record_test)
+  set_tests_properties(editor_record_test PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home" TIMEOUT 120 LABELS client)
+endif()
+
 if(KME_BUILD_TESTS)
   add_executable(editor_test
     tests/editor_test_main.cpp
@@ -147,7 +167,7 @@ if(KME_BUILD_TESTS AND TARGET kme_editor_body)
   find_program(KME_XVFB_RUN xvfb-run)
   if(KME_XVFB_RUN)
     add_test(NAME editor_body_gl_test
-             COMMAND ${KME_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:editor_body_test> rendersTheRobotWithSoftwareOpenGL)
+             COMMAND ${KME_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:editor_body_test> rendersTheRobotWithSoftwareOpenGL anIdleConnectedEditorRepaintsNothing)
     set_tests_properties(editor_body_gl_test PROPERTIES ENVIRONMENT "KME_EDITOR_GL=1;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home" TIMEOUT 120 LABELS body)
     if(KME_SANITIZE)
       # Mesa's software driver (swrast_dri.so) is unloaded before exit, so LeakSanitizer cannot name

@@ -69,7 +69,7 @@ int CurvesView::shownIndex(int joint) const {
 
 void CurvesView::setJoints(const std::vector<int>& joints) {
   model_.setJoints(joints);
-  if (!rangeFrozen_) range_ = model_.valueRange();
+  if (!rangeFrozen_) range_ = shownRange();
   update();
 }
 
@@ -85,7 +85,7 @@ void CurvesView::rebuild() {
   const auto joints = model_.joints();
   model_.setMotion(document_->motion(), document_->robot(), timeScale_);
   model_.setJoints(joints);
-  if (!rangeFrozen_) range_ = model_.valueRange();
+  if (!rangeFrozen_) range_ = shownRange();
   if (!zoomed_) fit();
   playhead_ = std::clamp(playhead_, 0.0, model_.duration());
   update();
@@ -93,11 +93,43 @@ void CurvesView::rebuild() {
 
 void CurvesView::fit() {
   zoomed_ = false;
-  const double d = std::max(model_.duration(), 0.5);
+  const double d = std::max({model_.duration(), traceEnd_, 0.5});
   const double pad = 0.02 * d;
   t0_ = -pad;
   t1_ = d + pad;
   update();
+}
+
+void CurvesView::setTrace(Trace trace) {
+  trace_ = std::move(trace);
+  traceEnd_ = 0;
+  for (const auto& [joint, points] : trace_)
+    if (!points.empty()) traceEnd_ = std::max(traceEnd_, points.back().x());
+  if (!rangeFrozen_) range_ = shownRange();
+  if (!zoomed_) fit();
+  update();
+}
+
+std::pair<double, double> CurvesView::shownRange() const {
+  auto r = model_.valueRange();
+  if (model_.poseCount() == 0 && !trace_.empty()) r = {1e9, -1e9};
+  for (const auto& [joint, points] : trace_)
+    for (const QPointF& q : points) r = {std::min(r.first, q.y()), std::max(r.second, q.y())};
+  if (r.second - r.first < 0.1) r = {(r.first + r.second) / 2 - 0.05, (r.first + r.second) / 2 + 0.05};
+  return r;
+}
+
+// the samples: thin, in the joint's colour where it is plotted (grey where not), under the curves
+void CurvesView::paintTrace(QPainter& p, const CurvesMapping& m) const {
+  for (const auto& [joint, points] : trace_) {
+    const int shown = shownIndex(joint);
+    QColor c = shown >= 0 ? color(shown) : QColor(120, 120, 130);
+    c.setAlpha(150);
+    QPolygonF screen;
+    for (const QPointF& q : points) screen << m.toScreen(q.x(), q.y());
+    p.setPen(QPen(c, 3.0, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+    p.drawPolyline(screen);
+  }
 }
 
 void CurvesView::setPlayhead(double t) {
@@ -214,8 +246,13 @@ void CurvesView::paintEvent(QPaintEvent*) {
   p.fillRect(m.plot, Qt::white);
   if (model_.poseCount() == 0) {
     p.setPen(QColor(110, 110, 120));
-    p.drawText(m.plot, Qt::AlignCenter, QStringLiteral("No poses yet: store poses to see their curves"));
-    return;
+    if (trace_.empty())
+      return p.drawText(m.plot, Qt::AlignCenter, QStringLiteral("No poses yet: store poses to see their curves"));
+    // a recording into an empty motion: its samples alone
+    paintAxes(p, m);
+    p.setClipRect(m.plot);
+    p.setRenderHint(QPainter::Antialiasing, true);
+    return paintTrace(p, m);
   }
   paintSegments(p, m);
   paintFindings(p, m);
@@ -230,8 +267,9 @@ void CurvesView::paintEvent(QPaintEvent*) {
     p.setPen(k == document_->currentRow() ? QColor(20, 60, 170) : QColor(100, 100, 110));
     p.drawText(QRectF(x - 20, m.ruler.top() + 1, 40, 14), Qt::AlignCenter, QString::number(k + 1));
   }
-  // the resolved curves, one sample per pixel (and every keyframe time)
+  // the resolved curves, one sample per pixel (and every keyframe time), over a recording's samples
   p.setRenderHint(QPainter::Antialiasing, true);
+  paintTrace(p, m);
   const double a = std::max(m.t0, 0.0 - 1e-9), b = m.t1;
   const auto samples = model_.sample(a, b, std::max(2, static_cast<int>(m.plot.width())));
   const auto& joints = model_.joints();

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include <QColor>
@@ -41,6 +42,11 @@ class CurvesView final : public QWidget {
   void showKindMenu(int segment, int joint, QPoint globalPos);
   // what is under a point, in words (the tool tip and the panel's status line)
   QString describe(QPointF at) const;
+  // a recording's samples drawn under the curves as they come (record/): per joint (wire index) its
+  // (time, value) points on the motion's time axis; not part of the motion. Empty: none
+  using Trace = std::vector<std::pair<int, std::vector<QPointF>>>;
+  void setTrace(Trace trace);
+  const Trace& trace() const { return trace_; }
 
  signals:
   void scrubbed(double t, bool final);  // the user moved the playhead
@@ -68,6 +74,8 @@ class CurvesView final : public QWidget {
   void paintAxes(class QPainter& p, const CurvesMapping& m) const;
   void paintFindings(class QPainter& p, const CurvesMapping& m) const;
   void paintSegments(class QPainter& p, const CurvesMapping& m) const;
+  void paintTrace(class QPainter& p, const CurvesMapping& m) const;
+  std::pair<double, double> shownRange() const;  // the curves' values and the trace's
 
   Document* document_;
   CurvesModel model_;
@@ -87,6 +95,8 @@ class CurvesView final : public QWidget {
   CurvesModel originModel_;
   int selectedPose_ = -1, selectedJoint_ = -1;
   std::vector<std::vector<QPointF>> painted_;
+  Trace trace_;
+  double traceEnd_ = 0;  // the last sample's time
 };
 
 }  // namespace kme::editor

@@ -13,6 +13,7 @@
 #include "file_actions.hpp"
 #include "kme/client/client.hpp"
 #include "main_window.hpp"
+#include "record/record_bar.hpp"
 #if KME_HAVE_BODY_VIEW
 #include "body_view/body_dock.hpp"
 #endif
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
   kme::editor::installRefine(&window);
 #endif
   auto* behaviour = kme::editor::installBehaviourView(&window);
+  kme::editor::installRecorder(&window);  // Record beside Capture (issue 22)
   auto* files = window.files();
   if (parser.isSet(robot)) files->chooseRobot(parser.value(robot));
   // a .kbeh opens in the Behaviour view, a motion in the pose editor

@@ -10,6 +10,7 @@
 #include <QTimer>
 
 #include "kme/client/client.hpp"
+#include "kme/client/recorder.hpp"
 #include "kme/numbers.hpp"
 
 namespace kme::editor {
@@ -179,6 +180,10 @@ class LinkWorker final : public QObject {
     if (!ready()) return;
     for (const auto& name : joints)
       if (auto s = conn_.sim_release(name); !s) return fail("let go of " + name, s.error());
+  }
+
+  void refreshStiffness() {
+    if (ready()) readStiffness();
   }
 
  private:
@@ -362,6 +367,18 @@ class LinkWorker final : public QObject {
       if (measured->size() != conn_.info().joints.size()) return;
       auto values = fromServer(*measured);
       post([values](RobotLink& l) { emit l.measuredPoseReceived(values); });
+    } else if (auto stamped = kme::client::as_stamped_pose(m)) {
+      // a recording's samples (record/) go on as eventReceived; the 3D view's ghost follows them too,
+      // at the measured stream's rate
+      if (stamped->values.size() == conn_.info().joints.size() &&
+          Clock::now() - lastStamped_ >= Millis(static_cast<int>(1000 / RobotLink::measuredPoseHz))) {
+        lastStamped_ = Clock::now();
+        auto values = fromServer(stamped->values);
+        post([values](RobotLink& l) { emit l.measuredPoseReceived(values); });
+      }
+      QStringList fields;
+      for (const auto& f : m.fields) fields << QString::fromStdString(f);
+      post([fields](RobotLink& l) { emit l.eventReceived(fields); });
     } else if (kind == "fell") {
       const double t = m.fields.size() > 1 ? kme::parse_double(m.fields[1]).value_or(NAN) : NAN;
       post([t](RobotLink& l) {
@@ -447,9 +464,10 @@ class LinkWorker final : public QObject {
   std::vector<int> toServer_;  // document joint -> server index, -1 absent
   std::vector<double> serverTarget_;  // the last commanded pose streamed (server order)
   static constexpr double targetHz = 25;  // sliders follow a playback smoothly enough
-  static constexpr double measuredHz = 20;  // the 3D view's ghost of the live robot
+  static constexpr double measuredHz = RobotLink::measuredPoseHz;  // the 3D view's ghost of the live robot
   std::uint64_t dropped_ = 0;
   Clock::time_point lastAttempt_{}, lastPing_{}, lastSend_{};
+  Clock::time_point lastStamped_{};  // the last stamped sample the ghost took
 };
 
 RobotLink::RobotLink(QObject* parent) : QObject(parent), thread_(new QThread(this)), worker_(new LinkWorker(this)) {
@@ -564,6 +582,10 @@ void RobotLink::setStiffnessChain(const QString& chain, const std::vector<int>& 
 
 void RobotLink::requestPose(int tag) {
   post([tag](LinkWorker& w) { w.capture(tag); });
+}
+
+void RobotLink::refreshStiffness() {
+  post([](LinkWorker& w) { w.refreshStiffness(); });
 }
 
 void RobotLink::takeControl() {

@@ -81,6 +81,10 @@ class RobotLink final : public QObject {
   void setStiffnessChain(const QString& chain, const std::vector<int>& joints, bool on);
   const std::vector<double>& stiffness() const { return stiffness_; }  // per document joint, NaN unknown
   bool anyStiff() const;
+  // reads every joint's stiffness from the server again (stiffnessChanged), after another part of
+  // the editor changed it through request() (a recording's limp chains)
+  void refreshStiffness();
+  static constexpr double measuredPoseHz = 20;  // the measured pose stream (the 3D view's ghost)
   // reads the robot's measured joints; the answer comes as poseReceived(tag, ...)
   void requestPose(int tag);
   void takeControl();

@@ -9,6 +9,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QRadioButton>
+#include <QToolButton>
 #include <QVBoxLayout>
 
 #include "document.hpp"
@@ -54,6 +55,8 @@ StiffnessPanel::StiffnessPanel(Document* document, RobotLink* link, QWidget* par
 void StiffnessPanel::rebuild() {
   for (auto* c : chains_) delete c;
   chains_.clear();
+  for (auto* r : records_) delete r;
+  records_.clear();
   auto* grid = static_cast<QGridLayout*>(chainArea_->layout());
   const auto& robot = document_->robot();
   for (std::size_t c = 0; c < robot.chains.size(); ++c) {
@@ -66,15 +69,40 @@ void StiffnessPanel::rebuild() {
     // a small body, as in the joint area: the robot's right side on the left of the screen
     const int col = chain.side == "right" ? 0 : chain.side == "left" ? 2 : 1;
     int row = 0;
-    while (grid->itemAtPosition(row, col)) ++row;
+    while (grid->itemAtPosition(row, 2 * col)) ++row;
     row = std::max(row, chain.row);
-    while (grid->itemAtPosition(row, col)) ++row;
-    grid->addWidget(box, row, col);
+    while (grid->itemAtPosition(row, 2 * col)) ++row;
+    grid->addWidget(box, row, 2 * col);
     const int index = static_cast<int>(c);
     connect(box, &QCheckBox::clicked, this, [this, index](bool on) { setChain(index, on); });
     chains_.push_back(box);
+    // beside it, whether Record records the chain (limp while recording, stiff again after)
+    auto* rec = new QToolButton;
+    rec->setObjectName(QStringLiteral("record_") + QString::fromStdString(chain.name));
+    rec->setCheckable(true);
+    rec->setAutoRaise(true);
+    rec->setText(QStringLiteral("●"));
+    rec->setStyleSheet(QStringLiteral("QToolButton { color: #B8B8B8; padding: 0 2px; } QToolButton:checked { color: #D02020; }"));
+    rec->setToolTip(QStringLiteral("record %1: Record makes it limp after a countdown, records it as you move it by "
+                                   "hand, and makes it stiff again").arg(box->text()));
+    connect(rec, &QToolButton::toggled, this, &StiffnessPanel::recordChainsChanged);
+    grid->addWidget(rec, row, 2 * col + 1);
+    records_.push_back(rec);
   }
   refresh();
+  emit recordChainsChanged();
+}
+
+std::vector<int> StiffnessPanel::recordChains() const {
+  std::vector<int> out;
+  for (std::size_t c = 0; c < records_.size(); ++c)
+    if (records_[c]->isChecked()) out.push_back(static_cast<int>(c));
+  return out;
+}
+
+void StiffnessPanel::setRecordChains(const std::vector<int>& chains) {
+  for (std::size_t c = 0; c < records_.size(); ++c)
+    records_[c]->setChecked(std::find(chains.begin(), chains.end(), static_cast<int>(c)) != chains.end());
 }
 
 void StiffnessPanel::refresh() {

@@ -9,6 +9,7 @@
 class QCheckBox;
 class QLabel;
 class QRadioButton;
+class QToolButton;
 class QVBoxLayout;
 
 namespace kme::editor {
@@ -23,6 +24,13 @@ class StiffnessPanel final : public QWidget {
   QRadioButton* onButton() const { return on_; }
   QRadioButton* offButton() const { return off_; }
   QCheckBox* chainBox(int chain) const { return chains_.at(chain); }
+  // the chains Record records (record/): a ● beside each chain, ticked by the user
+  QToolButton* recordBox(int chain) const { return records_.at(chain); }
+  std::vector<int> recordChains() const;
+  void setRecordChains(const std::vector<int>& chains);
+
+ signals:
+  void recordChainsChanged();
 
  private:
   void rebuild();
@@ -37,6 +45,7 @@ class StiffnessPanel final : public QWidget {
   QLabel* note_;
   QWidget* chainArea_;
   std::vector<QCheckBox*> chains_;
+  std::vector<QToolButton*> records_;
   bool updating_ = false;
 };
 
