@@ -117,4 +117,36 @@ TEST_F(CliBehaviour, TheBundledGetUpStandsTheNaoUpFromBothSides) {
   ASSERT_EQ(doc["results"].size(), 6u);
 }
 
+// the bundled OP3 get-up (op3-get-up.kbeh): the simulated OP3's IMU picks its stand-up from either
+// side, it ends standing, and on randomized robots from both sides (a guard at 85 % of 20 trials;
+// docs/standups.md "OP3 stand-ups" measures 30 and 100)
+TEST_F(CliBehaviour, TheBundledOp3GetUpStandsTheOp3UpFromBothSides) {
+  const std::string getup = std::string(KME_DATA_DIR) + "/behaviours/op3-get-up.kbeh";
+  auto r = kme({"check", getup});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("on op3:"));
+  for (const char* side : {"face-up", "face-down"}) {
+    r = kme({"check", "--sim", "--json", "--start", side, getup});
+    ASSERT_EQ(r.code, 0) << side << "\n" << r.err << r.out.substr(0, 600);
+    json doc = parse(r.out);
+    EXPECT_EQ(doc["succeeded"], true) << side;
+    EXPECT_EQ(doc["ended_upright"], true) << side;
+    bool played = false, other = false;
+    for (const auto& run : doc["runs"]) {
+      const auto node = run["node"].get<std::string>();
+      const bool back = node.find("op3-stand-up-from-back") != std::string::npos;
+      const bool front = node.find("op3-stand-up-from-front") != std::string::npos;
+      if (std::string(side) == "face-up" ? back : front) played = run["ok"].get<bool>();
+      if (std::string(side) == "face-up" ? front : back) other = true;
+    }
+    EXPECT_TRUE(played) << side << ": the wrong stand-up, or it did not end\n" << r.out.substr(0, 600);
+    EXPECT_FALSE(other) << side << ": the other stand-up was played\n" << r.out.substr(0, 600);
+    r = kme({"robust", "--json", "--trials", "20", "--seed", "2", "--start", side, "--min-success", "0.85", getup});
+    ASSERT_EQ(r.code, 0) << side << "\n" << r.err << r.out.substr(0, 600);
+    doc = parse(r.out);
+    EXPECT_EQ(doc["trials"], 20) << side;
+    EXPECT_GE(doc["success_rate"].get<double>(), 0.85) << side;
+  }
+}
+
 }  // namespace

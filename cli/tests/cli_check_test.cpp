@@ -170,4 +170,12 @@ TEST_F(CliCheck, TheBundledNaoMotionsAreClean) {
   }
 }
 
+TEST_F(CliCheck, TheBundledOp3StandUpsAreClean) {
+  for (const char* name : {"op3-stand-up-from-front", "op3-stand-up-from-back"}) {
+    auto r = kme({"check", std::string(KME_DATA_DIR) + "/motions/" + name + ".kmotion"});
+    EXPECT_EQ(r.code, 0) << name << "\n" << r.out << r.err;
+    EXPECT_THAT(r.out, HasSubstr("against robot op3")) << name;
+  }
+}
+
 }  // namespace

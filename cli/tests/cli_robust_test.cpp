@@ -100,4 +100,24 @@ TEST_F(CliRobust, TheBundledStandUpsStandTheNaoUp) {
   }
 }
 
+// KME's OP3 stand-ups stand the simulated OP3 (op3.xml) up from the start they store, with no
+// finding, on the nominal robot and on randomized ones: a guard at 85 % of 30 trials
+// (docs/standups.md "OP3 stand-ups" measures 100 trials of three seeds: 100 % from either side)
+TEST_F(CliRobust, TheBundledStandUpsStandTheOp3Up) {
+  for (const char* name : {"op3-stand-up-from-front", "op3-stand-up-from-back"}) {
+    const std::string file = std::string(KME_DATA_DIR) + "/motions/" + name + ".kmotion";
+    auto r = kme({"check", "--sim", "--json", file});
+    ASSERT_EQ(r.code, 0) << name << "\n" << r.out << r.err;
+    const json doc = parse(r.out);
+    EXPECT_EQ(doc["robot"], "op3") << name;
+    EXPECT_EQ(doc["goal"], "stand-up") << name;
+    EXPECT_EQ(doc["goal_met"], true) << name;
+    EXPECT_EQ(doc["fell"], false) << name;
+    EXPECT_THAT(doc["verdict"].get<std::string>(), HasSubstr("stood up at")) << name;
+    r = kme({"robust", "--json", "--trials", "30", "--seed", "2", "--min-success", "0.85", file});
+    EXPECT_EQ(r.code, 0) << name << "\n" << r.out.substr(0, 400) << r.err;
+    EXPECT_GE(parse(r.out)["success_rate"].get<double>(), 0.85) << name;
+  }
+}
+
 }  // namespace
