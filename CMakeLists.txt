@@ -91,3 +91,47 @@ endif()
 if(KME_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# the CMake package: find_package(kme) gives kme::executor and kme::core (docs/package.md)
+include(CMakePackageConfigHelpers)
+set(KME_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/kme)
+install(EXPORT kmeExecutorTargets NAMESPACE kme:: DESTINATION ${KME_CMAKE_DIR} COMPONENT dev)
+install(EXPORT kmeCoreTargets NAMESPACE kme:: DESTINATION ${KME_CMAKE_DIR} COMPONENT dev)
+configure_package_config_file(cmake/kmeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/kmeConfig.cmake
+  INSTALL_DESTINATION ${KME_CMAKE_DIR} PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/kmeConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/kmeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/kmeConfigVersion.cmake
+  DESTINATION ${KME_CMAKE_DIR} COMPONENT dev)
+# Debian packages (cd build && cpack -G DEB): kme (the programs and the bundled data) and libkme-dev
+# (headers, the core library, the CMake package); docs/package.md
+set(CPACK_PACKAGE_NAME kme)
+set(CPACK_PACKAGE_VENDOR "KME developers")
+set(CPACK_PACKAGE_CONTACT "KME developers <kme@example.invalid>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "design motions for robots with many joints (Kouretes Motion Editor)")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)  # the debug information stays in the build
+set(CPACK_DEB_COMPONENT_INSTALL ON)
+set(CPACK_COMPONENTS_ALL Unspecified dev)
+set(CPACK_DEBIAN_UNSPECIFIED_PACKAGE_NAME kme)
+set(CPACK_DEBIAN_UNSPECIFIED_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_UNSPECIFIED_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_UNSPECIFIED_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_DEV_PACKAGE_NAME libkme-dev)
+set(CPACK_DEBIAN_DEV_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
+set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "libpugixml-dev, nlohmann-json3-dev, libyaml-cpp-dev")
+set(CPACK_DEBIAN_DEV_DESCRIPTION "KME's core library, its motion executor header and the CMake package find_package(kme)")
+include(CPack)
+
+if(KME_BUILD_TESTS)
+  # installed into a prefix, moved, then used by examples/controller and a program of one's own
+  # (a sanitized libkme needs the sanitizers in its users: there only the header-only executor)
+  set(KME_PACKAGE_TEST_CORE core)
+  if(KME_SANITIZE)
+    set(KME_PACKAGE_TEST_CORE "")
+  endif()
+  add_test(NAME package_install
+    COMMAND bash ${CMAKE_SOURCE_DIR}/testing/package_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${KME_PACKAGE_TEST_CORE})
+  set_tests_properties(package_install PROPERTIES TIMEOUT 600 LABELS package)
+endif()

@@ -9,7 +9,10 @@ target_compile_features(kme_executor INTERFACE cxx_std_17)
 # (GCC and Clang contract by default where the target has FMA; see the header)
 target_compile_options(kme_executor INTERFACE
   $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang,AppleClang>:-ffp-contract=off>)
-install(FILES include/kme/executor.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kme)
+install(FILES include/kme/executor.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kme COMPONENT dev)
+# find_package(kme) gives it as kme::executor (cmake/kmeConfig.cmake.in)
+set_target_properties(kme_executor PROPERTIES EXPORT_NAME executor)
+install(TARGETS kme_executor EXPORT kmeExecutorTargets COMPONENT dev)
 
 if(KME_BUILD_TESTS)
   add_subdirectory(tests)

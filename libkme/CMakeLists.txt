@@ -42,18 +42,22 @@ add_library(kme_core STATIC
   src/formats/pypot_move.cpp
 )
 add_library(kme::core ALIAS kme_core)
-target_include_directories(kme_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(kme_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # kme::executor: its number rule (numbers.cpp) and its kme_text functions (legacy_kme.cpp) are
 # the ones libkme reads numbers and .kme text with
 target_link_libraries(kme_core PRIVATE kme::executor pugixml::pugixml nlohmann_json::nlohmann_json yaml-cpp)
 # behaviour_file.hpp hands out the executor's behaviour tree: its header is public, its
 # -ffp-contract=off stays with the code that interpolates
-target_include_directories(kme_core PUBLIC $<TARGET_PROPERTY:kme_executor,INTERFACE_INCLUDE_DIRECTORIES>)
+target_include_directories(kme_core PUBLIC $<BUILD_INTERFACE:$<TARGET_PROPERTY:kme_executor,INTERFACE_INCLUDE_DIRECTORIES>>)
 target_compile_features(kme_core PUBLIC cxx_std_20)
 # bundled robots are found beside the program (<bin>/../share/kme/robots: build/share/kme, which
 # the build keeps up to date, or an installed prefix), never by a build-tree path compiled in
 add_dependencies(kme_core kme_data)
-set_target_properties(kme_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(kme_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
+# installed: the library, its headers and find_package(kme COMPONENTS core) (cmake/kmeConfig.cmake.in)
+install(TARGETS kme_core EXPORT kmeCoreTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+install(DIRECTORY include/kme DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
 
 if(KME_BUILD_TESTS)
   add_subdirectory(tests)

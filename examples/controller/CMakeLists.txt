@@ -1,6 +1,7 @@
 # kme-example-controller: a robot controller loop that replays a .kme motion with kme::executor.
-# builds inside the KME tree (target kme::executor) or on its own:
-#   cmake -S examples/controller -B /tmp/ctl && cmake --build /tmp/ctl
+# builds inside the KME tree (target kme::executor), against an installed KME:
+#   cmake -S examples/controller -B /tmp/ctl -DCMAKE_PREFIX_PATH=<prefix> && cmake --build /tmp/ctl
+# or on its own, from the header in this tree (no install, no package)
 cmake_minimum_required(VERSION 3.16)
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   project(kme_example_controller LANGUAGES CXX)
@@ -13,6 +14,9 @@ set_target_properties(kme-example-controller PROPERTIES
   CXX_STANDARD_REQUIRED ON
   CXX_EXTENSIONS OFF)
 
+if(NOT TARGET kme::executor)
+  find_package(kme QUIET)  # an installed KME (cmake --install): kme::executor and its options
+endif()
 if(TARGET kme::executor)
   target_link_libraries(kme-example-controller PRIVATE kme::executor)
 else()
