@@ -146,6 +146,25 @@ if(TARGET kme_editor_body AND TARGET kme-server AND TARGET kme_testing)
   endif()
 endif()
 
+# bench_editor_idle: kme-editor connected to an idle kme-server (ideal backend) under Xvfb at
+# 1280x800, its CPU from /proc, and what repaints while idle; `--target bench-editor-idle`
+if(TARGET kme_editor_body AND TARGET kme-server AND TARGET kme-editor AND TARGET kme_testing)
+  add_executable(bench_editor_idle bench_editor_idle.cpp)
+  target_link_libraries(bench_editor_idle PRIVATE kme_editor_body kme::testing kme_bench_report)
+  target_compile_definitions(bench_editor_idle PRIVATE KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+    KME_EDITOR_BINARY="$<TARGET_FILE:kme-editor>")
+  add_dependencies(bench_editor_idle kme-server kme-editor)
+  find_program(KME_BENCH_XVFB_RUN xvfb-run)
+  if(KME_BENCH_XVFB_RUN)
+    add_custom_target(bench-editor-idle
+      COMMAND ${KME_BENCH_XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:bench_editor_idle> --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+      DEPENDS bench_editor_idle
+      WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+      COMMENT "running bench_editor_idle under Xvfb, updating docs/benchmarks.md"
+      USES_TERMINAL)
+  endif()
+endif()
+
 # bench_analysis: kme check's analysis of a 10 s motion at 100 Hz on the Nao (whole and by part)
 # against bare mj_forward on the same samples; `--target bench-analysis`
 if(TARGET kme_analysis)

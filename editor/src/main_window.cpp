@@ -285,7 +285,6 @@ void MainWindow::wire() {
   connect(link_, &RobotLink::stateChanged, this, &MainWindow::onLinkState);
   connect(link_, &RobotLink::errorMessage, this, [this](const QString& t) { showMessage(t, true); });
   connect(link_, &RobotLink::infoMessage, this, [this](const QString& t) { showMessage(t, false); });
-  connect(link_, &RobotLink::latencyChanged, this, [this] { onLinkState(link_->state(), {}); });
   connect(link_, &RobotLink::serverInfoChanged, this, [this](const QString& robot, const QStringList& joints) {
     // the one rule: the server's robot is known by its joint names, in wire order, never by its name
     const auto& mine = document_->robot();

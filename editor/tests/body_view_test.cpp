@@ -17,6 +17,9 @@
 #include <QFileInfo>
 #include <QTemporaryDir>
 #include <QImage>
+#include <QLabel>
+#include <QPointer>
+#include <QStatusBar>
 #include <QStandardPaths>
 #include <QStyleFactory>
 #include <QTableView>
@@ -40,11 +43,14 @@
 #include "motion_findings.hpp"
 #include "curves_view.hpp"
 #include "panels/curves_panel.hpp"
+#include "panels/connection_panel.hpp"
 #include "panels/message_panel.hpp"
 #include "panels/sequence_panel.hpp"
 #include "panels/slider_panel.hpp"
 #include "pose_table_model.hpp"
+#include "robot_controller.hpp"
 #include "robot_link.hpp"
+#include "robot_sync.hpp"
 #include "simulator_menu.hpp"
 #include "test_util.hpp"
 
@@ -137,6 +143,16 @@ QString fastMotion(const QString& dir) {
 }
 
 bool glWanted() { return qEnvironmentVariable("KME_EDITOR_GL") == QLatin1String("1"); }
+
+// the widgets that get paint events while it watches
+class PaintSpy final : public QObject {
+ public:
+  QList<QPointer<QWidget>> painted;
+  bool eventFilter(QObject* watched, QEvent* event) override {
+    if (event->type() == QEvent::Paint && watched->isWidgetType()) painted << static_cast<QWidget*>(watched);
+    return false;
+  }
+};
 
 }  // namespace
 
@@ -806,6 +822,54 @@ class BodyViewTest : public QObject {
              qPrintable(QStringLiteral("LShoulderPitch %1 -> %2").arg(was).arg(dock->scene()->live().pose()[static_cast<std::size_t>(lsp)])));
     QCOMPARE(w->document()->undoStack()->count(), steps);  // the hand edits nothing
     dock->handAction()->setChecked(false);  // lets go
+  }
+
+  // connected to an idle robot the editor repaints nothing (in a window with an OpenGL view every
+  // repaint is composed with OpenGL, on a software rasteriser a dear one): with OpenGL (under Xvfb)
+  // the 3D view draws no frame; on the offscreen platform the window without it; either way no
+  // widget paints but the latency figure when the round trip moves by a quarter
+  void anIdleConnectedEditorRepaintsNothing() {
+    if (!QFileInfo::exists(QStringLiteral(KME_SERVER_BINARY))) QSKIP("kme-server is not built");
+    kme::testing::ServerProcess server({"--robot", "nao-rc", "--backend", "ideal"});
+    QVERIFY2(server.ok(), server.first_line().c_str());
+    BodyDock* dock = nullptr;
+    std::unique_ptr<MainWindow> w;
+    if (glWanted()) {
+      w = editorWithView(&dock);
+    } else {
+      w = std::make_unique<MainWindow>();  // (Qt cannot compose an OpenGL widget offscreen)
+      w->files()->askSave = [](const QString&) { return FileActions::Answer::discard; };
+    }
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    w->resize(1280, 800);
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    w->connectTo(QStringLiteral("127.0.0.1"), server.port());
+    QLabel* latency = w->connection()->latencyLabel();
+    QVERIFY(waitFor([&] { return w->link()->isConnected() && latency->text().contains(QStringLiteral("round trip")); }, 10000));
+    if (dock) QVERIFY(waitFor([&] { return dock->scene()->hasLive() && dock->view()->framesRendered() > 0; }, 10000));
+    QTest::qWait(1500);  // the streams' first values shown
+    w->statusBar()->clearMessage();
+    QTest::qWait(200);
+    PaintSpy spy;
+    qApp->installEventFilter(&spy);
+    const quint64 frames = dock ? dock->view()->framesRendered() : 0;
+    QTest::qWait(3000);
+    qApp->removeEventFilter(&spy);
+    if (dock) QCOMPARE(dock->view()->framesRendered(), frames);
+    for (const QPointer<QWidget>& p : spy.painted)
+      QVERIFY2(p && (p == latency || p->isAncestorOf(latency)),
+               qPrintable(QStringLiteral("%1 '%2' repainted while idle").arg(p ? p->metaObject()->className() : "?", p ? p->objectName() : QString())));
+    // and it is live: the robot moved by another client shows in the sliders
+    const int hy = w->document()->robot().index_of("HeadYaw");
+    kme::client::Connection mover;
+    QVERIFY(mover.connect("127.0.0.1", server.port(), 3s) && mover.hello("mover"));
+    QVERIFY(mover.take_control() && mover.stiffness_all(1));
+    kme::PoseValues moved(w->document()->robot().size());
+    moved[static_cast<std::size_t>(hy)] = 0.6;
+    QVERIFY(mover.go_to(moved, 0.3));
+    QVERIFY(waitFor([&] { return std::fabs(w->controller()->sync()->robotValue(hy) - 0.6) < 0.02; }, 5000));
+    if (dock) QVERIFY(waitFor([&] { return std::fabs(dock->scene()->live().pose()[static_cast<std::size_t>(hy)] - 0.6) < 0.02; }, 5000));
   }
 
   void rendersTheRobotWithSoftwareOpenGL() {

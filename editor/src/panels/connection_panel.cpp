@@ -1,5 +1,8 @@
 #include "panels/connection_panel.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -55,9 +58,7 @@ ConnectionPanel::ConnectionPanel(RobotLink* link, QWidget* parent) : QWidget(par
   connect(host_, &QLineEdit::returnPressed, connect_, &QPushButton::click);
   connect(control_, &QPushButton::clicked, link_, &RobotLink::takeControl);
   connect(link_, &RobotLink::stateChanged, this, &ConnectionPanel::onState);
-  connect(link_, &RobotLink::latencyChanged, this, [this](double ms) {
-    latency_->setText(ms < 0 ? QStringLiteral("no answer") : QStringLiteral("%1 ms round trip").arg(ms, 0, 'f', ms < 10 ? 2 : 1));
-  });
+  connect(link_, &RobotLink::latencyChanged, this, &ConnectionPanel::showLatency);
   connect(link_, &RobotLink::serverInfoChanged, this, [this](const QString& robot, const QStringList& joints, const QString& v) {
     robot_->setText(QStringLiteral("%1 (%2 joints), server %3").arg(robot).arg(joints.size()).arg(v));
   });
@@ -84,8 +85,20 @@ void ConnectionPanel::onState(LinkState state, const QString&) {
   host_->setEnabled(idle);
   port_->setEnabled(idle);
   control_->setEnabled(state == LinkState::connected);
-  if (state != LinkState::connected) latency_->setText(QStringLiteral("–"));
+  if (state != LinkState::connected) {
+    latency_->setText(QStringLiteral("–"));
+    shownMs_ = -1;
+  }
   if (idle) robot_->setText(QStringLiteral("–"));
+}
+
+// the ping's round trip, each second: the label changes only when the figure moves by more than a
+// quarter (and 0.2 ms), so an idle connection does not repaint the window every second
+void ConnectionPanel::showLatency(double ms) {
+  const bool moved = (ms < 0) != (shownMs_ < 0) || std::fabs(ms - shownMs_) > std::max(0.2, 0.25 * shownMs_);
+  if (!moved && latency_->text() != QStringLiteral("–")) return;
+  shownMs_ = ms;
+  latency_->setText(ms < 0 ? QStringLiteral("no answer") : QStringLiteral("%1 ms round trip").arg(ms, 0, 'f', ms < 10 ? 2 : 1));
 }
 
 }  // namespace kme::editor

@@ -37,6 +37,8 @@ class ConnectionPanel final : public QWidget {
   QLabel* state_;
   QLabel* latency_;
   QLabel* robot_;
+  double shownMs_ = -1;  // the round trip the latency label shows (-1: none)
+  void showLatency(double ms);
 };
 
 }  // namespace kme::editor
