@@ -55,7 +55,10 @@ CurvesPanel::CurvesPanel(Document* document, RobotLink* link, RobotController* c
   status_->setObjectName(QStringLiteral("curvesStatus"));
   status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   status_->setMinimumWidth(100);
-  rightLayout->addWidget(status_);
+  statusRow_ = new QHBoxLayout;
+  statusRow_->setContentsMargins(0, 0, 0, 0);
+  statusRow_->addWidget(status_, 1);
+  rightLayout->addLayout(statusRow_);
 
   auto* split = new QSplitter(Qt::Horizontal);
   split->addWidget(left);
@@ -135,6 +138,8 @@ void CurvesPanel::fillList() {
   filling_ = false;
   refreshSwatches();
 }
+
+void CurvesPanel::addStatusWidget(QWidget* widget, int stretch) { statusRow_->addWidget(widget, stretch); }
 
 std::vector<int> CurvesPanel::shownJoints() const { return view_->model().joints(); }
 

@@ -7,6 +7,7 @@
 
 #include <QWidget>
 
+class QHBoxLayout;
 class QLabel;
 class QListWidget;
 class QListWidgetItem;
@@ -27,6 +28,8 @@ class CurvesPanel final : public QWidget {
   Scrubber* scrubber() const { return scrubber_; }
   QListWidget* jointList() const { return list_; }
   QLabel* statusLine() const { return status_; }
+  // a widget beside the status line, sharing its row (the Recording bar, record/)
+  void addStatusWidget(QWidget* widget, int stretch = 0);
   std::vector<int> shownJoints() const;
   void showJoints(const std::vector<int>& joints);
   // up to `count` joints, those that travel furthest in the motion first
@@ -47,6 +50,7 @@ class CurvesPanel final : public QWidget {
   Scrubber* scrubber_;
   QListWidget* list_;
   QLabel* status_;
+  QHBoxLayout* statusRow_;
   bool filling_ = false;
   int progressPose_ = -1;       // the pose the playback approached at its last progress event
   double progressOffset_ = 0;  // playhead time - server elapsed time

@@ -1,5 +1,7 @@
 #include "record/record_bar.hpp"
 
+#include <algorithm>
+
 #include <QAction>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -31,12 +33,14 @@ RecordBar::RecordBar(RecordController* recorder, QWidget* parent) : QWidget(pare
   setObjectName(QStringLiteral("recordBar"));
   setAutoFillBackground(true);
   auto* layout = new QHBoxLayout(this);
-  layout->setContentsMargins(8, 3, 8, 3);
+  layout->setContentsMargins(6, 0, 4, 0);
   dot_ = new QLabel(QStringLiteral("●"));
   layout->addWidget(dot_);
   label_ = new QLabel;
   label_->setObjectName(QStringLiteral("recordStatus"));
   label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  label_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // a long summary never widens the window
+  label_->setMinimumWidth(120);
   layout->addWidget(label_, 1);
   toleranceLabel_ = new QLabel(QStringLiteral("tolerance"));
   layout->addWidget(toleranceLabel_);
@@ -74,7 +78,12 @@ void RecordBar::onTolerance(double value) {
 
 void RecordBar::refresh() {
   const State s = recorder_->state();
-  setVisible(s != State::idle || recorder_->hasRecording());
+  const bool shown = s != State::idle || recorder_->hasRecording();
+  setVisible(shown);
+  if (above_ && beside_) {
+    const int taller = std::max(0, sizeHint().height() - beside_->sizeHint().height());
+    above_->setMinimumHeight(shown && taller > 0 ? std::max(60, above_->minimumSizeHint().height() - taller) : 0);
+  }
   const bool after = s == State::idle;
   toleranceLabel_->setVisible(after);
   tolerance_->setVisible(after);
@@ -83,7 +92,7 @@ void RecordBar::refresh() {
   QPalette p = palette();
   p.setColor(QPalette::Window, live ? QColor(255, 232, 230) : s == State::countdown ? QColor(255, 244, 214) : QColor(236, 242, 250));
   setPalette(p);
-  dot_->setStyleSheet(QStringLiteral("color: %1; font-size: 14pt;").arg(live ? "#D02020" : s == State::countdown ? "#D08000" : "#7080A0"));
+  dot_->setStyleSheet(QStringLiteral("color: %1; font-size: 11pt;").arg(live ? "#D02020" : s == State::countdown ? "#D08000" : "#7080A0"));
   const QString chains = recorder_->recordingChains();
   switch (s) {
     case State::countdown:
@@ -105,6 +114,7 @@ void RecordBar::refresh() {
                                 QStringLiteral(" — the recorded poses were edited or undone: a new tolerance inserts them again"));
       break;
   }
+  label_->setToolTip(label_->text());
   const QSignalBlocker block(tolerance_);
   tolerance_->setValue(recorder_->tolerance());
 }
@@ -188,9 +198,12 @@ RecordUi installRecorder(MainWindow* window) {
   QObject::connect(stiffness, &StiffnessPanel::recordChainsChanged, r, chains);
   chains();
 
-  // the bar over the pose table
+  // the bar under the curves, where the trace and the recorded poses' curves are, beside their status line
+  CurvesPanel* curves = window->curves();
   ui.bar = new RecordBar(r);
-  if (auto* column = qobject_cast<QVBoxLayout*>(window->sequence()->layout())) column->insertWidget(1, ui.bar);
+  curves->addStatusWidget(ui.bar, 2);
+  ui.bar->takeRoomFrom(curves->view(), curves->statusLine());
+  ui.bar->refresh();
 
   // Esc (Stop) cancels the countdown or ends the recording too
   QObject::connect(window->actions().stop, &QAction::triggered, r, [r] {
@@ -202,7 +215,6 @@ RecordUi installRecorder(MainWindow* window) {
   window->installEventFilter(r);
 
   // the live trace: the recorded joints plotted, their samples under the curves (at most 10 times a second)
-  CurvesPanel* curves = window->curves();
   auto* traceTimer = new QTimer(r);
   traceTimer->setSingleShot(true);
   traceTimer->setInterval(100);
@@ -220,9 +232,10 @@ RecordUi installRecorder(MainWindow* window) {
   QObject::connect(r, &RecordController::samplesAdded, traceTimer, later);
   QObject::connect(r, &RecordController::resultChanged, traceTimer, later);
   QObject::connect(r, &RecordController::stateChanged, curves, [r, curves, window](State s) {
-    if (s != State::recording) return;
-    curves->showJoints(r->recordedJoints());
-    if (auto* dock = window->findChild<QDockWidget*>(QStringLiteral("curvesDock"))) dock->raise();
+    // the countdown and the recording in front, the recorded joints plotted
+    if (s == State::countdown)
+      if (auto* dock = window->findChild<QDockWidget*>(QStringLiteral("curvesDock"))) dock->raise();
+    if (s == State::recording) curves->showJoints(r->recordedJoints());
   });
   return ui;
 }

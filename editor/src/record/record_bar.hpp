@@ -1,6 +1,6 @@
 // The Record controls (thin: RecordController does the work): the Record button beside Capture
 // (Record, Cancel during the countdown, Stop while recording; its tool tip says why it cannot
-// start), the Recording bar over the pose table (the countdown, the recording's time and samples,
+// start), the Recording bar beside the Curves status line (the countdown, the recording's time and samples,
 // then the result and its tolerance), the live trace in the Curves view, and installRecorder(),
 // which puts them into the main window.
 #pragma once
@@ -26,9 +26,15 @@ class RecordBar final : public QWidget {
   QLabel* label() const { return label_; }
   QDoubleSpinBox* toleranceBox() const { return tolerance_; }
   QPushButton* doneButton() const { return done_; }
+  void refresh();  // shown or hidden, its words, from the recorder
+  // while the bar shows beside `beside`, `above` gives up of its minimum what the bar is taller, so
+  // the dock (and the window) keep their size
+  void takeRoomFrom(QWidget* above, QWidget* beside) {
+    above_ = above;
+    beside_ = beside;
+  }
 
  private:
-  void refresh();
   void onTolerance(double value);
 
   RecordController* recorder_;
@@ -37,6 +43,8 @@ class RecordBar final : public QWidget {
   QLabel* toleranceLabel_;
   QDoubleSpinBox* tolerance_;
   QPushButton* done_;
+  QWidget* above_ = nullptr;
+  QWidget* beside_ = nullptr;
   QElapsedTimer lastChange_;  // spin box steps in quick succession fold into one undo step
 };
 
@@ -47,7 +55,7 @@ struct RecordUi {
   RecordBar* bar = nullptr;
 };
 
-// the Record button beside Capture, the bar over the pose table, the chains from the Stiffness
+// the Record button beside Capture, the bar beside the Curves status line, the chains from the Stiffness
 // panel, the trace in the Curves view, Esc to cancel or stop, and the window's close waits for the
 // hold rule
 RecordUi installRecorder(MainWindow* window);
