@@ -26,6 +26,7 @@
 #include <QSignalSpy>
 #include <QTest>
 #include <QUndoStack>
+#include <QWheelEvent>
 
 #include "body_view/body_dock.hpp"
 #include "body_view/cartesian_drag.hpp"
@@ -822,6 +823,152 @@ class BodyViewTest : public QObject {
              qPrintable(QStringLiteral("LShoulderPitch %1 -> %2").arg(was).arg(dock->scene()->live().pose()[static_cast<std::size_t>(lsp)])));
     QCOMPARE(w->document()->undoStack()->count(), steps);  // the hand edits nothing
     dock->handAction()->setChecked(false);  // lets go
+  }
+
+  // the wheel zooms toward the point under the cursor, which stays under it (Blender's zoom to the
+  // mouse position): on the robot the point picked, elsewhere the view plane's through the lookat
+  void zoomingAtAPointOffCentreMovesTheLookatTowardIt() {
+    auto s = naoScene();
+    QVERIFY(s);
+    s->setPreset(BodyScene::Preset::front, 1.0);
+    s->update();
+    const auto lookat = [&] { return body::Vec3{s->camera().lookat[0], s->camera().lookat[1], s->camera().lookat[2]}; };
+    // the left hand, right of the middle of the picture
+    const QPointF at = project(*s, s->edited().body_position(s->model()->body_id("LWrist")), 1.0);
+    QVERIFY(at.x() > 0.6);
+    const auto picked = s->pick(at.x(), at.y(), 1.0);
+    QVERIFY(picked.body > 0);
+    const body::Vec3 l0 = lookat();
+    const double d0 = s->camera().distance;
+    s->zoomAt(at.x(), at.y(), 1.0, 2);  // two notches up
+    s->update();
+    QVERIFY2(s->camera().distance < 0.8 * d0, qPrintable(QStringLiteral("%1 -> %2").arg(d0).arg(s->camera().distance)));
+    QVERIFY(dist(lookat(), picked.point) < dist(l0, picked.point) - 0.02);
+    const auto near = [](const QPointF& a, const QPointF& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()) < 2e-3; };
+    QPointF now = project(*s, picked.point, 1.0);
+    QVERIFY2(near(now, at), qPrintable(QStringLiteral("(%1, %2) went to (%3, %4)").arg(at.x()).arg(at.y()).arg(now.x()).arg(now.y())));
+    // two notches down: back where it was
+    s->zoomAt(at.x(), at.y(), 1.0, -2);
+    s->update();
+    QVERIFY(std::fabs(s->camera().distance - d0) < 1e-6 && dist(lookat(), l0) < 1e-3);
+    // on nothing (the sky at the top right): toward the view plane's point there, which stays under the cursor
+    const QPointF sky(0.85, 0.95);
+    QCOMPARE(s->pick(sky.x(), sky.y(), 1.0).body, -1);
+    const body::Vec3 q = s->onViewPlane(sky.x(), sky.y(), 1.0, l0);
+    s->zoomAt(sky.x(), sky.y(), 1.0, 1);
+    s->update();
+    QVERIFY(s->camera().distance < d0 && dist(lookat(), q) < dist(l0, q));
+    now = project(*s, q, 1.0);
+    QVERIFY2(near(now, sky), qPrintable(QStringLiteral("(%1, %2)").arg(now.x()).arg(now.y())));
+  }
+
+  // a preset keeps a band at the top clear of the robot (the info lines over the picture): every
+  // geom's top below it, the robot still whole in the rest, from every side
+  void aPresetKeepsTheTopBandClearForTheInfoLines() {
+    auto s = naoScene();
+    QVERIFY(s);
+    const mjModel* m = s->model()->model();
+    constexpr double band = 0.25;
+    for (auto preset : {BodyScene::Preset::front, BodyScene::Preset::side, BodyScene::Preset::three_quarter}) {
+      s->setPreset(preset, 1.6, band);
+      s->update();
+      double highest = 0, lowest = 1;
+      for (int g = 0; g < m->ngeom; ++g) {
+        if (m->geom_bodyid[g] == 0) continue;
+        const mjtNum* c = s->edited().data()->geom_xpos + 3 * g;
+        highest = std::max(highest, project(*s, {c[0], c[1], c[2] + m->geom_rbound[g]}, 1.6).y());
+        lowest = std::min(lowest, project(*s, {c[0], c[1], c[2] - m->geom_rbound[g]}, 1.6).y());
+      }
+      QVERIFY2(highest < 1 - band && lowest > 0.0,
+               qPrintable(QStringLiteral("preset %1: from %2 to %3").arg(static_cast<int>(preset)).arg(lowest).arg(highest)));
+    }
+  }
+
+  // the view's wheel: up (away from you) closer, toward the mouse; the camera counts as moved
+  void theWheelUpZoomsInTowardTheMouse() {
+    auto s = naoScene();
+    QVERIFY(s);
+    BodyView view;
+    view.setScene(s.get());
+    view.resize(400, 300);
+    s->setPreset(BodyScene::Preset::front, view.aspect());
+    s->update();
+    const QPointF at = project(*s, s->edited().body_position(s->model()->body_id("RWrist")), view.aspect());
+    const QPointF pos(at.x() * view.width(), (1 - at.y()) * view.height());
+    const auto picked = s->pick(at.x(), at.y(), view.aspect());
+    QVERIFY(picked.body > 0);
+    const double d0 = s->camera().distance;
+    QSignalSpy changed(&view, &BodyView::viewChanged);
+    QWheelEvent up(pos, view.mapToGlobal(pos), QPoint(), QPoint(0, 120), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QCoreApplication::sendEvent(&view, &up);
+    s->update();
+    QVERIFY(s->camera().distance < d0);
+    QCOMPARE(changed.count(), 1);
+    const QPointF now = project(*s, picked.point, view.aspect());
+    QVERIFY(std::hypot(now.x() - at.x(), now.y() - at.y()) < 2e-3);
+    QWheelEvent down(pos, view.mapToGlobal(pos), QPoint(), QPoint(0, -240), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QCoreApplication::sendEvent(&view, &down);
+    QVERIFY(s->camera().distance > d0);
+  }
+
+  // the body under the mouse (the one a drag would grab) is lit; none while a button is down; the
+  // mouse leaving the view clears it
+  void hoverLightsTheBodyADragWouldGrabAndLeavingClearsIt() {
+    auto s = naoScene();
+    QVERIFY(s);
+    BodyView view;
+    view.setScene(s.get());
+    view.resize(400, 400);
+    s->setPreset(BodyScene::Preset::front, view.aspect());
+    s->update();
+    const int head = s->model()->body_id("Head");
+    body::Vec3 middle = s->edited().body_position(head);
+    middle[2] += 0.062;  // the middle of the head's sphere
+    const QPointF at = project(*s, middle, 1.0);
+    const QPointF pos(at.x() * view.width(), (1 - at.y()) * view.height());
+    QSignalSpy hovered(&view, &BodyView::hoverChanged);
+    auto mouse = [&](QEvent::Type type, const QPointF& p, Qt::MouseButton button, Qt::MouseButtons buttons) {
+      QMouseEvent e(type, p, view.mapToGlobal(p), button, buttons, Qt::NoModifier);
+      QCoreApplication::sendEvent(&view, &e);
+    };
+    mouse(QEvent::MouseMove, pos, Qt::NoButton, Qt::NoButton);
+    QCOMPARE(s->hoverBody(), -1);  // picked a moment later (throttled), not at each move
+    QTRY_COMPARE(s->hoverBody(), head);
+    QCOMPARE(hovered.last().at(0).toInt(), head);
+    // drawn lit: the head's geoms, and no other body's
+    s->update();
+    const mjModel* m = s->model()->model();
+    int lit = 0;
+    for (int i = 0; i < s->ghostBegin(); ++i) {
+      const mjvGeom& g = s->scene()->geoms[i];
+      if (g.objtype != mjOBJ_GEOM || g.objid < 0) continue;
+      const bool isHead = m->geom_bodyid[g.objid] == head;
+      QCOMPARE(g.emission == BodyScene::kHoverEmission, isHead);
+      lit += isHead;
+    }
+    QVERIFY(lit > 0);
+    // pressed (a drag of the head begins): no hover while the button is down
+    mouse(QEvent::MouseButtonPress, pos, Qt::LeftButton, Qt::LeftButton);
+    QCOMPARE(s->hoverBody(), -1);
+    mouse(QEvent::MouseMove, pos + QPointF(30, 0), Qt::NoButton, Qt::LeftButton);
+    QTest::qWait(100);
+    QCOMPARE(s->hoverBody(), -1);
+    // let go over the head: lit again
+    mouse(QEvent::MouseMove, pos, Qt::NoButton, Qt::LeftButton);
+    mouse(QEvent::MouseButtonRelease, pos, Qt::LeftButton, Qt::NoButton);
+    QTRY_COMPARE(s->hoverBody(), head);
+    // over the sky: nothing lit
+    mouse(QEvent::MouseMove, QPointF(pos.x(), 3), Qt::NoButton, Qt::NoButton);
+    QTRY_COMPARE(s->hoverBody(), -1);
+    // back on the head, then the mouse leaves the view: cleared at once
+    mouse(QEvent::MouseMove, pos, Qt::NoButton, Qt::NoButton);
+    QTRY_COMPARE(s->hoverBody(), head);
+    QEvent leave(QEvent::Leave);
+    QCoreApplication::sendEvent(&view, &leave);
+    QCOMPARE(s->hoverBody(), -1);
+    QCOMPARE(hovered.last().at(0).toInt(), -1);
+    s->update();
+    for (int i = 0; i < s->scene()->ngeom; ++i) QVERIFY(s->scene()->geoms[i].emission != BodyScene::kHoverEmission);
   }
 
   // connected to an idle robot the editor repaints nothing (in a window with an OpenGL view every

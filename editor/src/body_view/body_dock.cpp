@@ -399,7 +399,7 @@ void BodyDock::applyPreset(int preset) {
   preset_ = preset;
   cameraMoved_ = false;
   if (!scene_) return;
-  scene_->setPreset(static_cast<BodyScene::Preset>(preset), view_->aspect());
+  scene_->setPreset(static_cast<BodyScene::Preset>(preset), view_->aspect(), view_->infoShare());
   view_->update();
 }
 

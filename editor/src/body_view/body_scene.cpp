@@ -14,6 +14,8 @@ namespace {
 constexpr double kTiltShown = 0.25;  // rad: a live torso tilted more than this is drawn tilted (fallen)
 constexpr double kGhostDistance = 0.004;  // m: a live body nearer than this to the edited one is not drawn
 constexpr double kGhostAngle = 0.04;      // rad: ... and turned less than this
+constexpr double kZoomStep = 0.85;        // the distance to the lookat after a notch of the wheel up
+constexpr double kNearest = 0.05, kFarthest = 20;  // m: how near and far the camera may zoom
 
 bool has_ground_plane(const mjModel* m) {
   for (int g = 0; g < m->ngeom; ++g)
@@ -180,7 +182,7 @@ void BodyScene::compareLive() {
   }
 }
 
-void BodyScene::setPreset(Preset preset, double aspect) {
+void BodyScene::setPreset(Preset preset, double aspect, double top) {
   const mjModel* m = model_->model();
   const mjData* d = edited_.data();
   // look at the middle of the robot, from far enough to see all of it
@@ -202,7 +204,8 @@ void BodyScene::setPreset(Preset preset, double aspect) {
   const double across = preset == Preset::top ? half_y : std::max(half_x, half_y);
   const double depth = preset == Preset::top ? half_z : std::min(half_x, half_y);
   const double t = std::tan(0.5 * m->vis.global.fovy * mjPI / 180);
-  camera_.distance = std::max(0.3, 1.15 * std::max(up / t, across / (t * std::max(0.1, aspect))) + depth);
+  top = std::clamp(top, 0.0, 0.5);
+  camera_.distance = std::max(0.3, 1.15 * std::max(up / (t * (1 - top)), across / (t * std::max(0.1, aspect))) + depth);
   switch (preset) {
     case Preset::front:  // in front of the robot (it faces +x): its left side on the screen's right
       camera_.azimuth = 180;
@@ -221,11 +224,33 @@ void BodyScene::setPreset(Preset preset, double aspect) {
       camera_.elevation = -15;
       break;
   }
+  // the band at the top kept clear: the lookat moves up the screen (MuJoCo's camera up vector) by
+  // that share of the half-height seen there, so the robot is in the middle of the rest
+  const double az = camera_.azimuth * mjPI / 180, el = camera_.elevation * mjPI / 180;
+  const double screen_up[3] = {-std::sin(el) * std::cos(az), -std::sin(el) * std::sin(az), std::cos(el)};
+  for (int k = 0; k < 3; ++k) camera_.lookat[k] += screen_up[k] * top * t * camera_.distance;
 }
 
 void BodyScene::rotate(double dx, double dy) { mjv_moveCamera(model_->model(), mjMOUSE_ROTATE_V, dx, dy, &scene_, &camera_); }
 void BodyScene::pan(double dx, double dy) { mjv_moveCamera(model_->model(), mjMOUSE_MOVE_V, dx, dy, &scene_, &camera_); }
-void BodyScene::zoom(double amount) { mjv_moveCamera(model_->model(), mjMOUSE_ZOOM, 0, -amount, &scene_, &camera_); }
+
+void BodyScene::zoomAt(double relx, double rely, double aspect, double steps) {
+  const mjModel* m = model_->model();
+  mjData* d = const_cast<mjData*>(edited_.data());
+  // the scene's camera as the camera is now (a zoom since the last picture moved it)
+  mjv_updateCamera(m, d, &camera_, &scene_);
+  const body::Vec3 lookat{camera_.lookat[0], camera_.lookat[1], camera_.lookat[2]};
+  const Pick picked = pick(relx, rely, aspect);
+  const body::Vec3 target = picked.body > 0 ? picked.point : onViewPlane(relx, rely, aspect, lookat);
+  // the camera moves along the ray through the cursor: the lookat goes the same share of the way
+  // toward the target as the distance shrinks (or away from it as the distance grows)
+  const double before = camera_.distance;
+  const double after = std::clamp(before * std::pow(kZoomStep, steps), kNearest, kFarthest);
+  const double share = 1 - after / before;
+  for (int k = 0; k < 3; ++k) camera_.lookat[k] += share * (target[static_cast<std::size_t>(k)] - lookat[static_cast<std::size_t>(k)]);
+  camera_.distance = after;
+  mjv_updateCamera(m, d, &camera_, &scene_);
+}
 
 void BodyScene::update() {
   const mjModel* m = model_->model();
@@ -279,8 +304,28 @@ void BodyScene::update() {
     }
     scene_.ngeom = ghost_end_ = kept;
   }
+  lightHover();
   // the centre of mass over the support polygon, coloured by the margin
   if (!model_->feet().empty()) body::add_balance_overlay(&scene_, balance_);
+}
+
+// the body under the mouse lit and tinted cyan: of the edited pose, or of the ghost while
+// picking the live robot (the edited one where the ghost has none: the live body is there)
+void BodyScene::lightHover() {
+  if (hover_ <= 0) return;
+  const mjModel* m = model_->model();
+  auto light = [&](int from, int to) {
+    int lit = 0;
+    for (int i = from; i < to; ++i) {
+      mjvGeom& g = scene_.geoms[i];
+      if (g.objtype != mjOBJ_GEOM || g.objid < 0 || m->geom_bodyid[g.objid] != hover_) continue;
+      for (std::size_t k = 0; k < 3; ++k) g.rgba[k] = (1 - kHoverShare) * g.rgba[k] + kHoverShare * kHoverTint[k];
+      g.emission = kHoverEmission;
+      ++lit;
+    }
+    return lit;
+  };
+  if (!(pick_live_ && live_shown_ && light(ghost_begin_, ghost_end_) > 0)) light(0, ghost_begin_);
 }
 
 BodyScene::Pick BodyScene::pick(double relx, double rely, double aspect) const {

@@ -52,6 +52,14 @@ class BodyScene {
   // the bodies of a chain drawn highlighted (-1: none)
   void setHighlightChain(int chain) { highlight_ = chain; }
   int highlightChain() const { return highlight_; }
+  // the body under the mouse, the one a drag would grab, drawn lit (-1: none); of the live robot's
+  // ghost while picking the live robot
+  void setHoverBody(int body) { hover_ = body; }
+  int hoverBody() const { return hover_; }
+  // (cyan, opaque: not the amber of the chain chosen, nor the translucent blue of the ghost)
+  static constexpr float kHoverEmission = 0.3f;
+  static constexpr float kHoverShare = 0.65f;  // of the tint in the body's colour
+  static constexpr std::array<float, 3> kHoverTint{0.05f, 0.75f, 1.0f};
   // bodies drawn red: those that collide in the edited pose (kme check's self-collision)
   void setAlertBodies(std::vector<int> bodies) { alert_ = std::move(bodies); }
   const std::vector<int>& alertBodies() const { return alert_; }
@@ -59,12 +67,17 @@ class BodyScene {
 
   // ---- camera ----
   enum class Preset { front, side, top, three_quarter };
-  // aspect: the view's width / height, so the whole robot fits across too
-  void setPreset(Preset preset, double aspect = 1.0);
+  // aspect: the view's width / height, so the whole robot fits across too; top: the share of the
+  // view's height at its top kept clear of the robot (for the info lines drawn over the picture)
+  void setPreset(Preset preset, double aspect = 1.0, double top = 0.0);
   // mouse moves as fractions of the view's height (MuJoCo's mjv_moveCamera)
   void rotate(double dx, double dy);
   void pan(double dx, double dy);
-  void zoom(double amount);  // > 0: closer
+  // the wheel: `steps` notches (> 0: closer, the wheel turned up) toward the point under (relx, rely):
+  // the robot's body there, else the point on the plane through the lookat facing the camera; the
+  // lookat moves toward it as the distance shrinks, so it stays under the cursor (Blender's zoom to
+  // the mouse position; MuJoCo's own zoom goes toward the lookat)
+  void zoomAt(double relx, double rely, double aspect, double steps);
   const mjvCamera& camera() const { return camera_; }
 
   // ---- the scene for mjr_render: the edited pose, then the ghost, then the balance decor ----
@@ -114,8 +127,9 @@ class BodyScene {
   bool live_shown_ = false, live_differs_ = false;
   std::vector<bool> differs_;  // per body: the live one is elsewhere
   void compareLive();
-  int highlight_ = -1;
+  int highlight_ = -1, hover_ = -1;
   std::vector<int> alert_;
+  void lightHover();
   bool pick_live_ = false;
   mjvCamera camera_;
   mjvOption options_;

@@ -7,6 +7,7 @@
 #include <QLabel>
 #include <QMouseEvent>
 #include <QOpenGLContext>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <QWheelEvent>
 
@@ -46,6 +47,12 @@ BodyView::BodyView(QWidget* parent) : QOpenGLWidget(parent) {
   placeholder_ = overlay_label(this, QStringLiteral("QLabel { color: #404040; padding: 16px; }"));
   placeholder_->setWordWrap(true);
   placeholder_->setAlignment(Qt::AlignCenter);
+  // moves without a button pressed come too: the hover, picked at most every kHoverMs
+  setMouseTracking(true);
+  hoverTimer_ = new QTimer(this);
+  hoverTimer_->setSingleShot(true);
+  hoverTimer_->setInterval(kHoverMs);
+  connect(hoverTimer_, &QTimer::timeout, this, &BodyView::hoverNow);
 }
 
 BodyView::~BodyView() {
@@ -66,6 +73,8 @@ void BodyView::setScene(BodyScene* scene, const QString& why) {
     doneCurrent();
   }
   scene_ = scene;
+  hoverTimer_->stop();
+  if (scene_) scene_->setHoverBody(-1);
   context_ready_ = false;
   placeholder_->setText(why);
   placeholder_->setVisible(!scene_ && !why.isEmpty());
@@ -100,6 +109,12 @@ QPointF BodyView::relative(const QPointF& p) const {
 }
 
 double BodyView::aspect() const { return static_cast<double>(std::max(1, width())) / std::max(1, height()); }
+
+double BodyView::infoShare() const {
+  // its place (6 px), padding (3 + 3 px) and two lines of text
+  const double covered = 6 + 6 + 2 * info_->fontMetrics().lineSpacing();
+  return std::min(0.3, covered / std::max(1, height()));
+}
 
 void BodyView::initializeGL() {
   initializeOpenGLFunctions();
@@ -203,6 +218,9 @@ void BodyView::paintGL() {
 
 void BodyView::mousePressEvent(QMouseEvent* event) {
   if (!scene_) return;
+  // no hover while a button is down: the drag shows what it grabbed
+  hoverTimer_->stop();
+  setHover(-1);
   pressed_at_ = last_ = event->position();
   moved_ = false;
   press_body_ = -1;
@@ -212,6 +230,7 @@ void BodyView::mousePressEvent(QMouseEvent* event) {
     press_body_ = picked.body;
     grab_ = picked.point;
     gesture_ = picked.body > 0 && !(event->modifiers() & Qt::ShiftModifier) ? Gesture::drag : Gesture::orbit;
+    if (gesture_ == Gesture::drag) setCursor(Qt::ClosedHandCursor);
   } else if (event->button() == Qt::RightButton) {
     gesture_ = Gesture::pan;
   } else {
@@ -220,8 +239,14 @@ void BodyView::mousePressEvent(QMouseEvent* event) {
 }
 
 void BodyView::mouseMoveEvent(QMouseEvent* event) {
-  if (!scene_ || gesture_ == Gesture::none) return;
+  if (!scene_) return;
   const QPointF p = event->position();
+  // no button: the hover, picked when the timer fires (where the mouse is then)
+  if (gesture_ == Gesture::none) {
+    hoverAt_ = p;
+    if (event->buttons() == Qt::NoButton && !hoverTimer_->isActive()) hoverTimer_->start();
+    return;
+  }
   const bool first_move = !moved_ && (std::fabs(p.x() - pressed_at_.x()) + std::fabs(p.y() - pressed_at_.y()) > kClickSlop);
   if (!moved_ && !first_move) return;
   moved_ = true;
@@ -253,6 +278,10 @@ void BodyView::mouseReleaseEvent(QMouseEvent* event) {
   if (!scene_) return;
   const Gesture g = gesture_;
   gesture_ = Gesture::none;
+  unsetCursor();
+  // the hover again, where the mouse let go
+  hoverAt_ = event->position();
+  hoverTimer_->start();
   if (event->button() == Qt::LeftButton && !moved_) {
     emit bodyClicked(press_body_);
     return;
@@ -262,8 +291,35 @@ void BodyView::mouseReleaseEvent(QMouseEvent* event) {
 
 void BodyView::wheelEvent(QWheelEvent* event) {
   if (!scene_) return;
-  scene_->zoom(0.05 * event->angleDelta().y() / 120.0);
+  // a notch is 120; up (away from you) closer, toward what is under the mouse
+  const QPointF r = relative(event->position());
+  scene_->zoomAt(r.x(), r.y(), aspect(), event->angleDelta().y() / 120.0);
   emit viewChanged();
+  update();
+}
+
+void BodyView::leaveEvent(QEvent* event) {
+  QOpenGLWidget::leaveEvent(event);
+  hoverTimer_->stop();
+  setHover(-1);
+}
+
+void BodyView::hoverNow() {
+  if (!scene_ || gesture_ != Gesture::none) return;
+  // (let go outside the view: nothing under the mouse here)
+  const QPointF r = relative(hoverAt_);
+  setHover(rect().contains(hoverAt_.toPoint()) ? scene_->pick(r.x(), r.y(), aspect()).body : -1);
+}
+
+// the body lit, the cursor an open hand over it; a new picture only when the body changes
+void BodyView::setHover(int body) {
+  if (!scene_ || scene_->hoverBody() == body) return;
+  scene_->setHoverBody(body);
+  if (gesture_ == Gesture::none) {
+    if (body > 0) setCursor(Qt::OpenHandCursor);
+    else unsetCursor();
+  }
+  emit hoverChanged(body);
   update();
 }
 

@@ -3,8 +3,10 @@
 // is then blitted into the widget's; works with software OpenGL (Mesa llvmpipe under Xvfb).
 //
 // Mouse: left drag on the robot drags that body (signals; CartesianDrag turns them into poses),
-// left drag elsewhere (or with Shift) orbits, right drag pans, the wheel zooms; a click on a body
-// selects its chain. Renders only when asked (update()), so an idle editor costs nothing.
+// left drag elsewhere (or with Shift) orbits, right drag pans, the wheel zooms toward the point
+// under the mouse (up: closer); a click on a body selects its chain; the body a drag would grab is
+// lit while the mouse is over it (picked at most every kHoverMs). Renders only when asked
+// (update()), so an idle editor costs nothing.
 #pragma once
 
 #include <QOpenGLExtraFunctions>
@@ -15,6 +17,7 @@
 #include "kme/body/state.hpp"
 
 class QLabel;
+class QTimer;
 
 namespace kme::editor {
 
@@ -46,6 +49,8 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   // the picture in the widget's coordinates for (relx, rely) as MuJoCo wants them
   QPointF relative(const QPointF& widgetPos) const;
   double aspect() const;
+  // the share of the view's height at its top the info lines over the picture may cover (two lines)
+  double infoShare() const;
 
  signals:
   void bodyClicked(int body);
@@ -54,6 +59,7 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void dragMoved(const kme::body::Vec3& target);
   void dragFinished();
   void viewChanged();  // the camera moved
+  void hoverChanged(int body);  // the body under the mouse (-1: none)
   void resized();
 
  protected:
@@ -64,6 +70,7 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
+  void leaveEvent(QEvent* event) override;
 
  private:
   void makeMujocoContext(int width, int height);
@@ -90,6 +97,12 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   bool moved_ = false;
   int press_body_ = -1;
   kme::body::Vec3 grab_{};
+  // the hover: where the mouse was last seen, picked when the timer fires
+  static constexpr int kHoverMs = 40;
+  QTimer* hoverTimer_ = nullptr;
+  QPointF hoverAt_;
+  void hoverNow();
+  void setHover(int body);
 };
 
 }  // namespace kme::editor
