@@ -37,6 +37,8 @@ add_library(kme_core STATIC
   src/formats/choregraphe_python.cpp
   src/formats/choregraphe_timeline.cpp
   src/formats/bhuman_mof.cpp
+  src/formats/bhuman_keyframes.cpp
+  src/formats/container.cpp
   src/formats/robotis_action.cpp
   src/formats/play_motion2.cpp
   src/formats/pypot_move.cpp

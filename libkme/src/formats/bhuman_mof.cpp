@@ -411,27 +411,10 @@ void MofReader::finish() {
   result_.motion = std::move(motion_);
 }
 
-std::optional<RobotDescription> robot_for(MotionReadResult& result, const std::string& file,
-                                          const RobotDescription* given) {
-  if (given) {
-    result.choice = RobotChoice::given;
-    return *given;
-  }
-  auto found = find_robot("nao-academics");
-  if (!found.robot) {
-    result.diagnostics.error(file, 0, "the bundled robot nao-academics does not load; say --robot");
-    return std::nullopt;
-  }
-  result.choice = RobotChoice::value_count;
-  result.robot_note = "26 values per pose: a B-Human .mof drives the Nao's 26 joints, those of nao-academics (both "
-                      "HipYawPitch, wrists and hands)";
-  return std::move(found.robot);
-}
-
 MotionReadResult read_mof(std::string_view text, const std::string& file, const RobotDescription* robot,
                           const MotionReadOptions&) {
   MotionReadResult result;
-  auto chosen = robot_for(result, file, robot);
+  auto chosen = bhuman_robot_for(result, file, robot);
   if (!chosen) return result;
   bool any = false;
   for (const char* c : kColumns) any = any || chosen->index_of(c) >= 0;
@@ -453,6 +436,23 @@ MotionReadResult read_mof(std::string_view text, const std::string& file, const 
 }
 
 }  // namespace
+
+std::optional<RobotDescription> bhuman_robot_for(MotionReadResult& result, const std::string& file,
+                                                 const RobotDescription* given) {
+  if (given) {
+    result.choice = RobotChoice::given;
+    return *given;
+  }
+  auto found = find_robot("nao-academics");
+  if (!found.robot) {
+    result.diagnostics.error(file, 0, "the bundled robot nao-academics does not load; say --robot");
+    return std::nullopt;
+  }
+  result.choice = RobotChoice::value_count;
+  result.robot_note = "a B-Human file drives the Nao's 26 joints, those of nao-academics (both HipYawPitch, wrists "
+                      "and hands)";
+  return std::move(found.robot);
+}
 
 void register_bhuman_mof(MotionFormatRegistry& registry) {
   MotionFormatInfo info;

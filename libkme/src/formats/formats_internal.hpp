@@ -1,6 +1,7 @@
 // Shared pieces of the format readers and writers (not installed).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -86,6 +87,18 @@ WriteResult write_native(const Motion& motion);
 MotionReadResult read_csv(std::string_view text, const std::string& file, const RobotDescription* robot);
 WriteResult write_csv(const Motion& motion);
 MotionReadResult read_runswift_pos(std::string_view text, const std::string& file, const RobotDescription* robot);
+
+// the motion of a file that holds several (`names`, in file order) that `wanted` names: by name,
+// or by its number from 1; "" is the only one. nullopt, with the error said (which it holds, or
+// that it holds several and how to choose), when there is no such one
+std::optional<std::size_t> choose_motion(const std::vector<std::string>& names, const std::string& wanted,
+                                         const std::string& file, Diagnostics& diags);
+
+// the robot a B-Human file is read for: the one given, else nao-academics (the Nao's 26 joints,
+// both HipYawPitch, wrists and hands, as B-Human drives them); nullopt when that does not load (said)
+std::optional<RobotDescription> bhuman_robot_for(MotionReadResult& result, const std::string& file,
+                                                 const RobotDescription* given);
+void register_bhuman_keyframes(MotionFormatRegistry& registry);
 
 // the bundled robot whose joints are exactly these names, else one that has them all
 std::optional<RobotDescription> bundled_robot_with_joints(const std::vector<std::string>& names);

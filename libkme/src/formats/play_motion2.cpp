@@ -208,26 +208,9 @@ MotionReadResult read_play_motion2(std::string_view text, const std::string& fil
     all.emplace_back(entry.first.as<std::string>(), entry.second);
     result.motions_in_file.push_back(all.back().first);
   }
-  std::size_t pick = 0;
-  if (!options.motion.empty()) {
-    const auto named = std::find_if(all.begin(), all.end(), [&](const auto& m) { return m.first == options.motion; });
-    const auto number = parse_double(options.motion);
-    if (named != all.end()) pick = static_cast<std::size_t>(named - all.begin());
-    else if (number && *number >= 1 && *number <= static_cast<double>(all.size()) && *number == std::floor(*number))
-      pick = static_cast<std::size_t>(*number) - 1;
-    else {
-      std::string names;
-      for (const auto& m : all) names += (names.empty() ? "" : ", ") + m.first;
-      diags.error(file, 0, "no motion '" + excerpt(options.motion) + "' in the file (it holds " + excerpt(names, 200) + ")");
-      return result;
-    }
-  } else if (all.size() > 1) {
-    std::string names;
-    for (std::size_t i = 0; i < all.size() && i < 20; ++i) names += (i ? ", " : "") + all[i].first;
-    diags.error(file, 0, "the file holds " + std::to_string(all.size()) + " motions (" + names +
-                             (all.size() > 20 ? ", ..." : "") + "); choose one with --motion NAME or a number");
-    return result;
-  }
+  const auto chosen = choose_motion(result.motions_in_file, options.motion, file, diags);
+  if (!chosen) return result;
+  const std::size_t pick = *chosen;
   if (all.empty() || !all[pick].second.IsMap()) {
     diags.error(file, all.empty() ? 0 : line_of(all[pick].second), "a motion must be a map of joints, positions, times_from_start");
     return result;

@@ -57,6 +57,7 @@ const MotionFormatRegistry& motion_format_registry() {
     detail::register_webots_motion(r);
     detail::register_choregraphe(r);
     detail::register_bhuman_mof(r);
+    detail::register_bhuman_keyframes(r);
     detail::register_robotis_action(r);
     detail::register_play_motion2(r);
     detail::register_pypot_move(r);
