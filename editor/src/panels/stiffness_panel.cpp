@@ -81,6 +81,7 @@ void StiffnessPanel::rebuild() {
     rec->setObjectName(QStringLiteral("record_") + QString::fromStdString(chain.name));
     rec->setCheckable(true);
     rec->setAutoRaise(true);
+    rec->setMaximumHeight(box->sizeHint().height());  // the rows stay as tall as the check boxes
     rec->setText(QStringLiteral("●"));
     rec->setStyleSheet(QStringLiteral("QToolButton { color: #B8B8B8; padding: 0 2px; } QToolButton:checked { color: #D02020; }"));
     rec->setToolTip(QStringLiteral("record %1: Record makes it limp after a countdown, records it as you move it by "

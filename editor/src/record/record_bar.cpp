@@ -59,6 +59,9 @@ RecordBar::RecordBar(RecordController* recorder, QWidget* parent) : QWidget(pare
   done_->setObjectName(QStringLiteral("recordDone"));
   done_->setToolTip(QStringLiteral("keep the recorded poses as they are and close this bar (the samples are let go)"));
   layout->addWidget(done_);
+  // as tall as the status line beside it, near enough: the dock keeps its height
+  for (QWidget* w : std::initializer_list<QWidget*>{tolerance_, done_}) w->setMaximumHeight(20);
+  setMaximumHeight(22);
 
   connect(tolerance_, &QDoubleSpinBox::valueChanged, this, &RecordBar::onTolerance);
   connect(done_, &QPushButton::clicked, recorder_, &RecordController::discard);
@@ -92,7 +95,7 @@ void RecordBar::refresh() {
   QPalette p = palette();
   p.setColor(QPalette::Window, live ? QColor(255, 232, 230) : s == State::countdown ? QColor(255, 244, 214) : QColor(236, 242, 250));
   setPalette(p);
-  dot_->setStyleSheet(QStringLiteral("color: %1; font-size: 11pt;").arg(live ? "#D02020" : s == State::countdown ? "#D08000" : "#7080A0"));
+  dot_->setStyleSheet(QStringLiteral("color: %1; font-size: 10pt;").arg(live ? "#D02020" : s == State::countdown ? "#D08000" : "#7080A0"));
   const QString chains = recorder_->recordingChains();
   switch (s) {
     case State::countdown:
@@ -201,7 +204,7 @@ RecordUi installRecorder(MainWindow* window) {
   // the bar under the curves, where the trace and the recorded poses' curves are, beside their status line
   CurvesPanel* curves = window->curves();
   ui.bar = new RecordBar(r);
-  curves->addStatusWidget(ui.bar, 2);
+  curves->addStatusWidget(ui.bar, 3);
   ui.bar->takeRoomFrom(curves->view(), curves->statusLine());
   ui.bar->refresh();
 
