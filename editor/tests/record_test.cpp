@@ -3,7 +3,8 @@
 // simulated hand (sim_hand, sent through the editor's own link: the editor holds control), and a
 // second connection watches the stiffness. The poses come in as one undo step, a larger tolerance
 // gives fewer, the stiffness comes back as it was; a cancelled countdown leaves everything stiff and
-// nothing recorded; closing the window while recording makes the arm stiff before it closes.
+// nothing recorded; a broken connection keeps the samples and leaves the arm limp (the server holds);
+// closing the window while recording makes the arm stiff before it closes.
 #include <QAction>
 #include <QApplication>
 #include <QDoubleSpinBox>
@@ -220,6 +221,28 @@ class RecordTest : public QObject {
     QCOMPARE(d->undoStack()->index(), steps);
     QVERIFY(r.ui.bar->isHidden());
     QVERIFY2(r.w->messages()->text().contains(QStringLiteral("cancelled")), qPrintable(r.w->messages()->text()));
+  }
+
+  // the connection broken while recording: kme-server holds, the arm stays limp (no jump), the
+  // samples so far become poses and Messages say what to do
+  void aBrokenConnectionKeepsTheSamplesAndLeavesTheArmLimp() {
+    Rig r;
+    NEED_RIG(r);
+    r.ui.controller->countdownSeconds = 0;
+    QVERIFY(r.connect());
+    const int poses = r.w->document()->poseCount();
+    r.ui.action->trigger();
+    QVERIFY(waitFor([&] { return r.ui.controller->state() == State::recording; }, 5000));
+    QVERIFY(waitFor([&] { return r.ui.controller->samples().times.size() > 20; }, 3000));
+    r.w->link()->disconnectFrom();
+    QVERIFY(waitFor([&] { return r.ui.controller->state() == State::idle; }, 5000));
+    QVERIFY(r.ui.controller->hasRecording());
+    QVERIFY(r.w->document()->poseCount() > poses);
+    QVERIFY2(r.w->messages()->text().contains(QStringLiteral("The connection broke while recording LArm")),
+             qPrintable(r.w->messages()->text()));
+    QTest::qWait(700);
+    QCOMPARE(r.armStiffness(), 0.0);
+    QVERIFY(!r.ui.action->isEnabled());
   }
 
   // closing the window while recording: the arm is made stiff where it is held, then it closes
