@@ -127,7 +127,8 @@ class RecordTest : public QObject {
     record->trigger();
     QCOMPARE(r.ui.controller->state(), State::countdown);
     QVERIFY2(record->text().startsWith(QStringLiteral("Cancel")), qPrintable(record->text()));
-    QVERIFY(r.ui.bar->isVisible() || !r.ui.bar->isHidden());
+    QVERIFY(!r.ui.bar->isHidden());
+    QVERIFY2(r.ui.bar->label()->text().contains(QStringLiteral("Recording LArm in 1")), qPrintable(r.ui.bar->label()->text()));
     QVERIFY(waitFor([&] { return r.ui.controller->state() == State::recording; }, 5000));
     QVERIFY2(record->text().contains(QStringLiteral("Stop")), qPrintable(record->text()));
     QVERIFY(waitFor([&] { return r.armStiffness() == 0.0; }, 3000));
@@ -179,6 +180,10 @@ class RecordTest : public QObject {
     const int coarse = d->poseCount() - poses;
     QVERIFY2(coarse < fine, qPrintable(QStringLiteral("%1 vs %2").arg(coarse).arg(fine)));
     qInfo("%d samples: %d poses within 0.01 rad, %d within 0.002, %d within 0.1", int(samples), k, fine, coarse);
+    QCOMPARE(undo->index(), steps + 3);
+    QVERIFY(r.ui.controller->resultApplies());
+    // a change right after another (a spin box held) folds into it
+    QVERIFY(r.ui.controller->setTolerance(0.15, true).isEmpty());
     QCOMPARE(undo->index(), steps + 3);
     QVERIFY(r.ui.controller->resultApplies());
     // undone: the tolerances, then the recording: the motion exactly as it was
