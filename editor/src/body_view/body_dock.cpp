@@ -148,7 +148,7 @@ BodyDock::BodyDock(MainWindow* window) : QDockWidget(QStringLiteral("3D View"), 
   buildPoseTools();
   layout->addWidget(pose_);
   view_ = new BodyView;
-  view_->setToolTip(QStringLiteral("left drag: turn (on the robot: move that body) · right drag: move · wheel: zoom · "
+  view_->setToolTip(QStringLiteral("left drag: turn (on the robot: move that body) · right drag: move · wheel: zoom toward the mouse · "
                                    "click a body: its chain's sliders · Shift+drag: turn"));
   layout->addWidget(view_, 1);
   setWidget(content);
