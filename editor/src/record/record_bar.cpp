@@ -110,14 +110,23 @@ void RecordBar::refresh() {
     case State::stopping:
       label_->setText(QStringLiteral("<b>Stopping:</b> %1 is made stiff again once it is held where it is").arg(chains));
       break;
-    case State::idle:
-      label_->setText(recorder_->resultApplies()
-                          ? recorder_->summary()
-                          : recorder_->summary() +
-                                QStringLiteral(" — the recorded poses were edited or undone: a new tolerance inserts them again"));
+    case State::idle: {
+      // short: the tolerance is beside it, the whole summary in the tool tip and Messages
+      const auto n = recorder_->samples().times.size();
+      QString text = recorder_->resultApplies()
+                         ? QStringLiteral("<b>%1</b>: poses %2–%3 (%4) from %5 samples, %6 s; largest %7 rad")
+                               .arg(chains).arg(recorder_->firstRow() + 1).arg(recorder_->firstRow() + recorder_->poseCount())
+                               .arg(recorder_->poseCount()).arg(n).arg(recorder_->elapsed(), 0, 'f', 1)
+                               .arg(recorder_->reduced().largest_error, 0, 'f', 4)
+                         : QStringLiteral("<b>%1</b>: %2 samples, %3 s kept, not in the motion as recorded (edited, undone or refused): "
+                                          "a new tolerance inserts them again")
+                               .arg(chains).arg(n).arg(recorder_->elapsed(), 0, 'f', 1);
+      label_->setText(text);
+      label_->setToolTip(recorder_->summary());
       break;
+    }
   }
-  label_->setToolTip(label_->text());
+  if (s != State::idle) label_->setToolTip(label_->text());
   const QSignalBlocker block(tolerance_);
   tolerance_->setValue(recorder_->tolerance());
 }
