@@ -971,6 +971,40 @@ class BodyViewTest : public QObject {
     for (int i = 0; i < s->scene()->ngeom; ++i) QVERIFY(s->scene()->geoms[i].emission != BodyScene::kHoverEmission);
   }
 
+  // with the simulator's hand (the live robot picked) the hover lights the ghost's body, or the
+  // edited one where the live body is in the same place (no ghost there)
+  void theHandsHoverLightsTheLiveRobot() {
+    auto s = naoScene();
+    QVERIFY(s);
+    const auto robot = nao();
+    auto live = robot.rest_pose();
+    live[robot.index_of("LShoulderPitch")] = -1.0;  // the live left arm raised
+    s->setLive(live);
+    s->setPickLive(true);
+    const mjModel* m = s->model()->model();
+    const auto lit = [&](int body, int from, int to) {
+      int n = 0;
+      for (int i = from; i < to; ++i) {
+        const mjvGeom& g = s->scene()->geoms[i];
+        n += g.objtype == mjOBJ_GEOM && g.objid >= 0 && m->geom_bodyid[g.objid] == body && g.emission == BodyScene::kHoverEmission;
+      }
+      return n;
+    };
+    const int hand = s->model()->body_id("LWrist"), head = s->model()->body_id("Head");
+    s->setHoverBody(hand);
+    s->update();
+    QVERIFY(lit(hand, s->ghostBegin(), s->ghostEnd()) > 0);
+    QCOMPARE(lit(hand, 0, s->ghostBegin()), 0);
+    s->setHoverBody(head);  // the live head is where the edited one is
+    s->update();
+    QVERIFY(lit(head, 0, s->ghostBegin()) > 0);
+    s->setPickLive(false);  // posing: the edited arm
+    s->setHoverBody(hand);
+    s->update();
+    QVERIFY(lit(hand, 0, s->ghostBegin()) > 0);
+    QCOMPARE(lit(hand, s->ghostBegin(), s->ghostEnd()), 0);
+  }
+
   // connected to an idle robot the editor repaints nothing (in a window with an OpenGL view every
   // repaint is composed with OpenGL, on a software rasteriser a dear one): with OpenGL (under Xvfb)
   // the 3D view draws no frame; on the offscreen platform the window without it; either way no
