@@ -3,8 +3,9 @@
 // simulated hand (sim_hand, sent through the editor's own link: the editor holds control), and a
 // second connection watches the stiffness. The poses come in as one undo step, a larger tolerance
 // gives fewer, the stiffness comes back as it was; a cancelled countdown leaves everything stiff and
-// nothing recorded; a broken connection keeps the samples and leaves the arm limp (the server holds);
-// closing the window while recording makes the arm stiff before it closes.
+// nothing recorded; a joint that never reaches its hold is named and stays limp; a broken
+// connection keeps the samples and leaves the arm limp (the server holds); closing the window while
+// recording makes the arm stiff before it closes.
 #include <QAction>
 #include <QApplication>
 #include <QDoubleSpinBox>
@@ -226,6 +227,36 @@ class RecordTest : public QObject {
     QCOMPARE(d->undoStack()->index(), steps);
     QVERIFY(r.ui.bar->isHidden());
     QVERIFY2(r.w->messages()->text().contains(QStringLiteral("cancelled")), qPrintable(r.w->messages()->text()));
+  }
+
+  // a joint never close enough to its hold: the wait says which, then it stays limp (never a jump),
+  // and the recording still becomes poses
+  void aJointBeyondItsHoldIsNamedAndStaysLimp() {
+    Rig r;
+    NEED_RIG(r);
+    r.ui.controller->countdownSeconds = 0;
+    // a limp joint's hold follows it unless it moves faster than its speed limit: a tolerance below
+    // zero stands for a hand that never lets the arm rest
+    r.ui.controller->holdTolerance = -1.0;
+    r.ui.controller->holdTimeoutMs = 600;
+    QVERIFY(r.connect());
+    const int poses = r.w->document()->poseCount();
+    r.ui.action->trigger();
+    QVERIFY(waitFor([&] { return r.ui.controller->state() == State::recording; }, 5000));
+    const int pitch = r.doc("LShoulderPitch");
+    for (int k = 0; k < 10; ++k) {
+      r.w->link()->simHand({{pitch, k % 2 ? -1.0 : 1.0}});
+      QTest::qWait(40);
+    }
+    r.ui.action->trigger();
+    QVERIFY(waitFor([&] { return r.ui.controller->state() == State::idle; }, 8000));
+    const QString said = r.w->messages()->text();
+    QVERIFY2(said.contains(QStringLiteral("Waiting for L")) && said.contains(QStringLiteral("before it is made stiff again")),
+             qPrintable(said));
+    QVERIFY2(said.contains(QStringLiteral("stays limp")), qPrintable(said));
+    QVERIFY(r.w->document()->poseCount() > poses);
+    QTest::qWait(700);
+    QCOMPARE(r.armStiffness(), 0.0);
   }
 
   // the connection broken while recording: kme-server holds, the arm stays limp (no jump), the
