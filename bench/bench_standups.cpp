@@ -5,11 +5,15 @@
 //
 // ENTRY is FILE (every lying start it may be for: its own "start", else face down and face up) or
 // FILE@START (face-down, face-up, side-left, side-right, with :rest or @N as kme check --sim takes
-// them). Each file is read by KME's own reader for its format (.kme with the original timing rule,
-// .pos, .kmotion, .csv) for robot R (default nao-rc, the simulated Nao), and played by `kme check
-// --sim --goal stand-up` (kme::analysis::simulate) from that start. The table says whether it stood
-// up and when, or the verdict; the read warnings count what KME could not keep. --write puts the
-// table between the bench:standups markers of PATH (docs/standups.md).
+// them). A file that holds several motions (B-Human's keyframeMotionEngine.cfg, a ROBOTIS
+// motion_4095.bin) names one as FILE#MOTION or FILE#MOTION@START: MOTION as `kme --motion` takes
+// it (its name, or its number from 1), read alone (MotionReadOptions::motion), and the table's
+// "motion" column says FILE#MOTION. Each file is read by KME's own reader for its format (.kme with
+// the original timing rule, .pos, .kmotion, .csv, .cfg ...) for robot R (default nao-rc, the
+// simulated Nao), and played by `kme check --sim --goal stand-up` (kme::analysis::simulate) from
+// that start. The table says whether it stood up and when, or the verdict; the read warnings count
+// what KME could not keep. --write puts the table between the bench:standups markers of PATH
+// (docs/standups.md).
 #include <chrono>
 #include <cstdio>
 #include <sstream>
@@ -27,7 +31,34 @@ using kme::bench::fixed;
 
 struct Entry {
   std::string file, start;  // start "": the file's own, else face down and face up
+  std::string motion;       // "": the file's only motion; else the one of several (FILE#MOTION)
 };
+
+// FILE[#MOTION][@START]: '#' after the file's last '/' names the motion, and the first '@' after
+// it the start; without '#', the start is after the first '@' past the last '/' that no '.' or
+// '/' follows (a file name may hold '@'; the start may hold "@N")
+Entry entry_of(const std::string& arg) {
+  const std::size_t slash = arg.find_last_of('/');
+  const std::size_t name_from = slash == std::string::npos ? 0 : slash + 1;
+  Entry e;
+  const std::size_t hash = arg.find('#', name_from);
+  if (hash != std::string::npos) {
+    e.file = arg.substr(0, hash);
+    const std::string rest = arg.substr(hash + 1);
+    const std::size_t at = rest.find('@');
+    e.motion = rest.substr(0, at);
+    if (at != std::string::npos) e.start = rest.substr(at + 1);
+    return e;
+  }
+  for (std::size_t at = arg.find('@', name_from); at != std::string::npos; at = arg.find('@', at + 1))
+    if (arg.find_first_of("/.", at) == std::string::npos) {
+      e.file = arg.substr(0, at);
+      e.start = arg.substr(at + 1);
+      return e;
+    }
+  e.file = arg;
+  return e;
+}
 
 // the lying start as kme check --sim takes it (its words; the motion's pose 1 by default, :rest
 // the rest pose, @N pose N)
@@ -63,17 +94,15 @@ int main(int argc, char** argv) {
       command += " " + arg + " " + (arg == "--write" ? base_name(v) : v);
       (arg == "--robot" ? robot_name : write_path) = v;
     } else if (!arg.empty() && arg[0] != '-') {
-      const auto at = arg.rfind('@');
-      const bool has_start = at != std::string::npos && arg.find_first_of("/.", at) == std::string::npos;
-      entries.push_back({has_start ? arg.substr(0, at) : arg, has_start ? arg.substr(at + 1) : ""});
-      command += " " + base_name(arg);
+      entries.push_back(entry_of(arg));
+      command += " " + base_name(entries.back().file) + arg.substr(entries.back().file.size());
     } else {
-      std::fprintf(stderr, "usage: %s [--robot R] [--write PATH] FILE[@START]...\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--robot R] [--write PATH] FILE[#MOTION][@START]...\n", argv[0]);
       return 2;
     }
   }
   if (entries.empty()) {
-    std::fprintf(stderr, "%s: no motions given (FILE[@START]...)\n", argv[0]);
+    std::fprintf(stderr, "%s: no motions given (FILE[#MOTION][@START]...)\n", argv[0]);
     return 2;
   }
   auto loaded = find_robot(robot_name);
@@ -94,12 +123,16 @@ int main(int argc, char** argv) {
   int rows = 0, stood = 0;
   const auto wall_start = std::chrono::steady_clock::now();
   for (const Entry& e : entries) {
-    const auto read = read_motion_file(e.file, &robot);
-    const std::string name = base_name(e.file);
+    MotionReadOptions read_options;
+    read_options.motion = e.motion;
+    const auto read = read_motion_file(e.file, &robot, std::nullopt, read_options);
+    const std::string name = base_name(e.file) + (e.motion.empty() ? std::string() : "#" + e.motion);
     const auto format = format_from_path(e.file);
     const std::string as = format ? std::string(format_info(*format).title) : "?";
     if (!read.motion || read.diagnostics.has_errors() || read.motion->poses.empty()) {
-      table << "| " << name << " | " << as << " | - | not read | " << read.diagnostics.first_error() << " |\n";
+      std::string why = read.diagnostics.first_error();
+      if (why.starts_with(e.file)) why = base_name(e.file) + why.substr(e.file.size());  // bare names, as the command line
+      table << "| " << name << " | " << as << " | - | not read | " << why << " |\n";
       continue;
     }
     const Motion& motion = *read.motion;
