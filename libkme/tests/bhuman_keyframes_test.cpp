@@ -67,6 +67,10 @@ TEST(BhumanKeyframes, AMotionIsItsBlocksKeyframesInTurnWithUnitsKindsAndIgnore) 
                            "SinusZeroToMax", "10000 (off", "baseLimbStiffness", "rightLeg's HipYawPitch"})
     EXPECT_THAT(said, HasSubstr(what));
   EXPECT_THAT(said, HasSubstr("get-ups.cfg:43: warning: 1 keyframe: keyframe branches"));
+  EXPECT_THAT(said, HasSubstr("get-ups.cfg:6: warning: motion 'back' ends balancing out (balanceOut)"));
+  EXPECT_THAT(said, HasSubstr("get-ups.cfg:2: warning: maxTryCounter"));
+  EXPECT_THAT(said, HasSubstr("get-ups.cfg:23: warning: stiffness (baseLimbStiffness"));  // the block's, first
+  EXPECT_THAT(said, HasSubstr("torsoAngleBreakUpStart"));
 }
 
 TEST(BhumanKeyframes, TheFileHoldsManyMotionsChosenByNameOrNumber) {
@@ -114,6 +118,14 @@ TEST(BhumanKeyframes, BadFilesSayWhatAndWhere) {
   EXPECT_THAT(error("keyframeBlock = { m = { keyframes = [{interpolationType = Cubic;}]; }; };"),
               HasSubstr("interpolationType 'Cubic'"));
   EXPECT_THAT(error("keyframeBlock = { m = {"), HasSubstr("the file ends inside a record"));
+  // a comma before an array's closing bracket, as B-Human's grammar allows
+  {
+    MotionReadOptions o;
+    auto r = read_motion_text("keyframeBlock = { m = { keyframes = [{duration = 5; angles = {head = [1, 2,];};},]; }; };",
+                              keyframes, "comma.cfg", nullptr, o);
+    ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
+    EXPECT_EQ(r.motion->poses.size(), 1u);
+  }
   // nested beyond any real file: refused, no stack to spare
   EXPECT_THAT(error("keyframeBlock = " + std::string(200, '[')), HasSubstr("nested more than 64 deep"));
 }

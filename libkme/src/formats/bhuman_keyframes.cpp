@@ -173,6 +173,11 @@ class Parser {
         if (next == ']') return true;
         if (next != ',') return fail(next ? "expected ',' or ']' in an array, not '" + std::string(1, next) + "'"
                                           : "the file ends inside an array (']' missing)");
+        // a comma before the closing bracket, as B-Human's grammar allows
+        if (peek() == ']') {
+          ++pos_;
+          return true;
+        }
       }
     }
     auto w = word();
@@ -238,12 +243,12 @@ class MotionBuilder {
       return false;
     }
     const std::string kind = word_of(b->field("interpolationType"), "Linear");
+    if (const Value* s = b->field("baseLimbStiffness"); s && s->kind == Value::Kind::array && !s->items.empty())
+      stiffness_ = stiffness_ ? stiffness_ : s->line;
     if (const Value* ks = b->field("keyframes"); ks && ks->kind == Value::Kind::array) {
       for (const Value& k : ks->items)
         if (!keyframe(name, k, kind)) return false;
     }
-    if (const Value* s = b->field("baseLimbStiffness"); s && s->kind == Value::Kind::array && !s->items.empty())
-      stiffness_ = stiffness_ ? stiffness_ : s->line;
     return true;
   }
 
@@ -260,6 +265,9 @@ class MotionBuilder {
          "keyframes, KME plays the angles as they are");
     warn(compensation_, compensation_count_, "joint compensation (jointCompensation) not kept");
     warn(poses_, poses_count_, "Cartesian poses (robotPoses) not kept: only the joint angles are read");
+    warn(breakup_, breakup_count_,
+         "torso ranges (torsoAngleBreakUpStart, torsoAngleBreakUpEnd) not kept: B-Human abandons the try when the "
+         "torso leaves them, KME plays on");
     warn(zero_to_max_, zero_to_max_count_,
          "keyframes with SinusZeroToMax (an ease-out only, which KME has no kind for) played as sine (ease in and "
          "out): the same poses at the same times, a different way between them");
@@ -362,6 +370,7 @@ class MotionBuilder {
     if (non_empty(k.field("jointCompensation"))) said_once(k.line, compensation_, compensation_count_);
     if (non_empty(k.field("robotPoses"))) said_once(k.line, poses_, poses_count_);
     if (non_empty(k.field("singleMotorStiffnessChange"))) stiffness_ = stiffness_ ? stiffness_ : k.line;
+    if (k.field("torsoAngleBreakUpStart") || k.field("torsoAngleBreakUpEnd")) said_once(k.line, breakup_, breakup_count_);
     // the angles
     const Value* angles = k.field("angles");
     if (angles && angles->kind == Value::Kind::record) {
@@ -395,7 +404,7 @@ class MotionBuilder {
   std::map<std::string, int> index_in_block_;
   int branches_ = 0, branch_count_ = 0, waits_ = 0, wait_count_ = 0, balance_ = 0, balance_count_ = 0;
   int compensation_ = 0, compensation_count_ = 0, poses_ = 0, poses_count_ = 0, zero_to_max_ = 0, zero_to_max_count_ = 0;
-  int off_ = 0, off_count_ = 0, stiffness_ = 0, hyp_differs_ = 0;
+  int off_ = 0, off_count_ = 0, stiffness_ = 0, hyp_differs_ = 0, breakup_ = 0, breakup_count_ = 0;
 };
 
 MotionReadResult read_keyframes(std::string_view text, const std::string& file, const RobotDescription* robot,
@@ -444,6 +453,14 @@ MotionReadResult read_keyframes(std::string_view text, const std::string& file, 
     if (next && next->kind == Value::Kind::array && !next->items.empty())
       diags.warn(file, next->line, "motion '" + excerpt(name) + "' goes on to another motion on a condition "
                                    "(startAsNextPhaseMotion): not kept, KME reads this one alone");
+    const Value* out = m ? m->field("balanceOut") : nullptr;
+    if (out && out->kind == Value::Kind::word && out->word == "true")
+      diags.warn(file, out->line, "motion '" + excerpt(name) + "' ends balancing out (balanceOut): not kept, KME ends "
+                                  "on the last keyframe as it is");
+  }
+  if (const Value* tries = top->field("maxTryCounter"); tries && tries->kind == Value::Kind::word) {
+    diags.warn(file, tries->line, "maxTryCounter (B-Human tries a get-up again, up to " + excerpt(tries->word) +
+                                      " times) not kept: a .kbeh behaviour's retry does that in KME");
   }
   builder.finish(name);
   if (result.motion) result.robot = std::move(for_robot);
