@@ -197,11 +197,16 @@ class RefineDialogTest : public QObject {
     QVERIFY(!d->applyButton()->isEnabled());
   }
 
-  // KME_REFINE_SCREENSHOT=FILE.png: the dialog after a short run on the front stand-up, grabbed
-  // (run under xvfb-run with QT_QPA_PLATFORM=xcb for the real look; docs/refine.md's picture)
+};
+
+// KME_REFINE_SCREENSHOT=FILE.png: the dialog after a short run on the front stand-up, grabbed
+// (run under xvfb-run with QT_QPA_PLATFORM=xcb for the real look; docs/refine.md's picture). Not
+// a test: main runs it only when asked, so no run of the suite skips anything
+class RefineScreenshot : public QObject {
+  Q_OBJECT
+ private slots:
   void screenshot() {
     const QString path = qEnvironmentVariable("KME_REFINE_SCREENSHOT");
-    if (path.isEmpty()) QSKIP("KME_REFINE_SCREENSHOT names no file");
     auto w = editor();
     w->resize(1280, 800);
     w->show();
@@ -229,6 +234,10 @@ int main(int argc, char** argv) {
   QApplication::setApplicationName(QStringLiteral("kme-editor-refine-test"));
   QApplication::setOrganizationName(QStringLiteral("kme-test"));
   QApplication::setStyle(QStyleFactory::create(QStringLiteral("Fusion")));
+  if (!qEnvironmentVariableIsEmpty("KME_REFINE_SCREENSHOT")) {
+    kme::editor::test::RefineScreenshot shot;
+    return QTest::qExec(&shot, argc, argv);
+  }
   kme::editor::test::RefineDialogTest t;
   return QTest::qExec(&t, argc, argv);
 }

@@ -156,6 +156,7 @@ SimCheckDock::~SimCheckDock() {
 
 void SimCheckDock::check() {
   if (thread_) return;  // one at a time
+  raise();  // its tab in front: the report is what the user asked for
   const Document* doc = window_->document();
   const kme::Motion motion = doc->motion();
   const kme::RobotDescription robot = doc->robot();
@@ -328,7 +329,14 @@ void SimCheckDock::show(std::shared_ptr<analysis::SimReport> report, const QStri
 
 SimCheckDock* installSimCheck(MainWindow* window) {
   auto* dock = new SimCheckDock(window);
-  window->addDockWidget(Qt::RightDockWidgetArea, dock);
+  // a tab beside the Curves, so the 3D view has the right column to itself and the window fits
+  // 1280x800 (the Curves stay in front until a check runs, which brings its report forward)
+  if (auto* curves = window->findChild<QDockWidget*>(QStringLiteral("curvesDock"))) {
+    window->tabifyDockWidget(curves, dock);
+    curves->raise();
+  } else {
+    window->addDockWidget(Qt::BottomDockWidgetArea, dock);
+  }
   // the action in the Simulator menu, the dock's toggle in the View menu
   for (QAction* a : window->menuBar()->actions()) {
     if (!a->menu()) continue;
