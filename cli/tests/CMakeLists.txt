@@ -39,6 +39,10 @@ if(TARGET kme-server AND KME_WITH_MUJOCO)
   gtest_discover_tests(kme_cli_sim_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS client)
 endif()
 
+# the README's layout table names every top-level folder, and only those
+add_test(NAME readme_layout COMMAND bash ${CMAKE_SOURCE_DIR}/testing/readme_layout.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(readme_layout PROPERTIES TIMEOUT 30)
+
 # the README's shell snippets, run as printed (testing/readme_snippets.sh says how they are marked)
 if(TARGET kme-server)
   add_test(NAME readme_snippets
