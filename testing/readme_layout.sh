@@ -6,9 +6,13 @@ src=$1
 readme="$src/README.md"
 table=$(sed -n '/^## Layout/,/^## /p' "$readme")
 status=0
-for dir in "$src"/*/; do
-  name=$(basename "$dir")
-  case "$name" in build*) continue ;; esac
+# the folders under version control (a clone), else those on disk but the build folders
+if git -C "$src" rev-parse --is-inside-work-tree > /dev/null 2>&1; then
+  folders=$(git -C "$src" ls-files | sed -n 's|^\([^/.][^/]*\)/.*|\1|p' | sort -u)  # not hidden ones (.ci/)
+else
+  folders=$(for dir in "$src"/*/; do basename "$dir"; done | grep -v '^build')
+fi
+for name in $folders; do
   grep -q "^| \`$name/\` |" <<< "$table" || { echo "README's layout table does not name $name/"; status=1; }
 done
 while read -r name; do
