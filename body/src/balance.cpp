@@ -25,15 +25,6 @@ double lowest_of(const std::vector<P3>& points) {
   return z;
 }
 
-// the lowest point of every robot geom (not the world's, e.g. a floor)
-double lowest_robot_point(const BodyState& s) {
-  const mjModel* m = s.model();
-  double z = INFINITY;
-  for (int g = 0; g < m->ngeom; ++g)
-    if (m->geom_bodyid[g] != 0) z = std::min(z, geom_lowest_z(m, s.data(), g));
-  return z;
-}
-
 }  // namespace
 
 SupportPolygon support_polygon(const BodyState& state, const SupportOptions& options) {
@@ -179,7 +170,7 @@ bool rest_on_ground(BodyState& state) {
   // then down (or up) onto the ground
   double z = INFINITY;
   for (const auto& foot : sole_points(state)) z = std::min(z, lowest_of(foot));
-  if (!std::isfinite(z)) z = lowest_robot_point(state);
+  if (!std::isfinite(z)) z = lowest_robot_z(state.model(), state.data());
   lower_by(state, z);
   return true;
 }

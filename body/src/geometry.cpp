@@ -33,6 +33,13 @@ constexpr int kRimPoints = 16;  // per circle of a cylinder
 
 }  // namespace
 
+double lowest_robot_z(const mjModel* m, const mjData* d) {
+  double z = INFINITY;
+  for (int g = 0; g < m->ngeom; ++g)
+    if (m->geom_bodyid[g] != 0) z = std::min(z, geom_lowest_z(m, d, g));
+  return z;
+}
+
 double geom_lowest_z(const mjModel* m, const mjData* d, int g) {
   const mjtNum* r = d->geom_xmat + 9 * g;
   const mjtNum* s = m->geom_size + 3 * g;

@@ -191,9 +191,7 @@ bool write_sim_model(const mjModel* m, const mjData* d, const std::string& sourc
       body.prepend_child("freejoint").append_attribute("name") = "root";
     }
     // the lowest sole point on the floor
-    double lowest = INFINITY;
-    for (int g = 0; g < m->ngeom; ++g)
-      if (m->geom_bodyid[g] != 0) lowest = std::min(lowest, geom_lowest_z(m, d, g));
+    const double lowest = lowest_robot_z(m, d);
     std::istringstream pos(body.attribute("pos").as_string("0 0 0"));
     double x = 0, y = 0, z = 0;
     pos >> x >> y >> z;

@@ -93,10 +93,7 @@ void BodyScene::lie(body::BodyState& state, double roll, double pitch, double x,
   mjtNum q[4];
   mju_mulQuat(q, qy, qx);
   state.set_root({0, 0, 0}, {q[0], q[1], q[2], q[3]});
-  const mjModel* m = state.model();
-  double lowest = INFINITY;
-  for (int g = 0; g < m->ngeom; ++g)
-    if (m->geom_bodyid[g] != 0) lowest = std::min(lowest, body::geom_lowest_z(m, state.data(), g));
+  const double lowest = body::lowest_robot_z(state.model(), state.data());
   if (std::isfinite(lowest)) state.set_root({x, y, -lowest}, {q[0], q[1], q[2], q[3]});
 }
 

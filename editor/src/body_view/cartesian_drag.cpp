@@ -199,11 +199,7 @@ double CartesianDrag::lowestAsLying(const std::vector<double>& pose) const {
   body::BodyState s(model_);
   s.set_pose(pose);
   s.set_root(*rootPos_, rootQuat_);
-  const mjModel* m = model_->model();
-  double lowest = INFINITY;
-  for (int g = 0; g < m->ngeom; ++g)
-    if (m->geom_bodyid[g] != 0) lowest = std::min(lowest, body::geom_lowest_z(m, s.data(), g));
-  return lowest;
+  return body::lowest_robot_z(model_->model(), s.data());
 }
 
 // A body pushed into the floor would lift the lying robot off the bodies that carry it (the view

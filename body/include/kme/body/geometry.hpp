@@ -16,6 +16,9 @@ struct Point2 {
 // world z of the lowest point of geom g after kinematics (boxes, capsules, spheres, cylinders and
 // meshes exactly, other shapes by their bounding sphere); never allocates
 double geom_lowest_z(const mjModel* m, const mjData* d, int g);
+// world z of the lowest point of every robot geom (those of the world body, a floor, aside);
+// infinity when there is none; never allocates
+double lowest_robot_z(const mjModel* m, const mjData* d);
 
 // points of geom g's surface a support polygon is made of, in world coordinates: box corners,
 // mesh vertices, the rims of a cylinder, the lowest point of a sphere and of each capsule end
