@@ -377,6 +377,15 @@ void MainWindow::swapSelected() {
   }
 }
 
+void MainWindow::addBottomTab(QDockWidget* dock) {
+  if (auto* curves = findChild<QDockWidget*>(QStringLiteral("curvesDock"))) {
+    tabifyDockWidget(curves, dock);
+    curves->raise();
+  } else {
+    addDockWidget(Qt::BottomDockWidgetArea, dock);
+  }
+}
+
 void MainWindow::showEvent(QShowEvent* event) {
   QMainWindow::showEvent(event);
   if (sized_) return;

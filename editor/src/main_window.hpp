@@ -12,6 +12,7 @@
 #include "editor_actions.hpp"
 #include "recovery.hpp"
 
+class QDockWidget;
 class QLabel;
 class QMenu;
 class QSplitter;
@@ -41,6 +42,8 @@ class MainWindow final : public QMainWindow {
   Q_OBJECT
  public:
   explicit MainWindow(QWidget* parent = nullptr);
+  // a dock as a tab beside the Curves (which stay in front), or at the bottom without them
+  void addBottomTab(QDockWidget* dock);
   ~MainWindow() override;
 
   Document* document() const { return document_; }

@@ -397,12 +397,7 @@ bool BehaviourDock::eventFilter(QObject* watched, QEvent* event) {
 BehaviourDock* installBehaviourView(MainWindow* window) {
   auto* dock = new BehaviourDock(window);
   // a tab beside the Curves (the Curves stay in front until a behaviour is opened)
-  if (auto* curves = window->findChild<QDockWidget*>(QStringLiteral("curvesDock"))) {
-    window->tabifyDockWidget(curves, dock);
-    curves->raise();
-  } else {
-    window->addDockWidget(Qt::BottomDockWidgetArea, dock);
-  }
+  window->addBottomTab(dock);
   for (QAction* a : window->menuBar()->actions()) {
     if (!a->menu()) continue;
     const QString name = a->text().remove(QLatin1Char('&'));

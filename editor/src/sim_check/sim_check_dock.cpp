@@ -331,12 +331,7 @@ SimCheckDock* installSimCheck(MainWindow* window) {
   auto* dock = new SimCheckDock(window);
   // a tab beside the Curves, so the 3D view has the right column to itself and the window fits
   // 1280x800 (the Curves stay in front until a check runs, which brings its report forward)
-  if (auto* curves = window->findChild<QDockWidget*>(QStringLiteral("curvesDock"))) {
-    window->tabifyDockWidget(curves, dock);
-    curves->raise();
-  } else {
-    window->addDockWidget(Qt::BottomDockWidgetArea, dock);
-  }
+  window->addBottomTab(dock);
   // the action in the Simulator menu, the dock's toggle in the View menu
   for (QAction* a : window->menuBar()->actions()) {
     if (!a->menu()) continue;
