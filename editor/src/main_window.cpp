@@ -21,7 +21,6 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
-#include <QSplitter>
 #include <QStatusBar>
 #include <QUndoStack>
 #include <QHBoxLayout>
@@ -51,6 +50,7 @@ namespace kme::editor {
 namespace {
 QGroupBox* group(const QString& title, QWidget* content) {
   auto* box = new QGroupBox(title);
+  box->setObjectName(QStringLiteral("group") + QString(title).remove(QLatin1Char(' ')));
   box->setStyleSheet(QStringLiteral("QGroupBox { font-weight: bold; } QGroupBox > * { font-weight: normal; }"));
   auto* l = new QVBoxLayout(box);
   l->setContentsMargins(2, 2, 2, 2);
@@ -92,18 +92,27 @@ MainWindow::MainWindow(QWidget* parent)
 
 MainWindow::~MainWindow() = default;
 
+QDockWidget* MainWindow::makeDock(const QString& title, const char* name, QWidget* content) {
+  auto* dock = new QDockWidget(title, this);
+  dock->setObjectName(QLatin1String(name));
+  dock->setWidget(content);
+  return dock;
+}
+
 void MainWindow::buildLayout() {
+  // The workbench (issue 25): the joint sliders at the left (the connection and stiffness a tab
+  // behind them), the 3D robot beside them in the middle, the pose sequence at the right, and
+  // along the bottom the Curves, the time line, with Messages, Sensors and the Simulation check
+  // as tabs. Every part is a dock the user can move, hide or float; the layout is kept.
   connection_ = new ConnectionPanel(link_);
   stiffness_ = new StiffnessPanel(document_, link_);
   sensors_ = new SensorPanel(link_);
-  auto* left = new QWidget;
-  auto* leftLayout = new QVBoxLayout(left);
-  leftLayout->setContentsMargins(4, 4, 4, 4);
-  leftLayout->addWidget(group(QStringLiteral("Connection"), connection_));
-  leftLayout->addWidget(group(QStringLiteral("Stiffness"), stiffness_));
-  leftLayout->addWidget(group(QStringLiteral("Sensors"), sensors_), 1);
-  left->setMinimumWidth(300);
-  left->setMaximumWidth(420);
+  auto* robotSide = new QWidget;
+  auto* robotLayout = new QVBoxLayout(robotSide);
+  robotLayout->setContentsMargins(4, 4, 4, 4);
+  robotLayout->addWidget(group(QStringLiteral("Connection"), connection_));
+  robotLayout->addWidget(group(QStringLiteral("Stiffness"), stiffness_));
+  robotLayout->addStretch(1);
 
   sliders_ = new SliderPanel(document_);
   sliders_->setSync(controller_->sync());
@@ -112,44 +121,32 @@ void MainWindow::buildLayout() {
   syncBar_ = new SyncBar(controller_, actions_);
   // which joints a stored pose holds (partial poses) sits over the sliders it takes
   storeScope_ = new StoreScopeButton(document_, link_);
-  auto* bar = new QWidget;
-  auto* barLayout = new QHBoxLayout(bar);
-  barLayout->setContentsMargins(0, 0, 0, 0);
-  barLayout->addWidget(syncBar_, 1);
-  barLayout->addWidget(storeScope_);
-  auto* joints = stacked(bar, sliders_, 2);
+  syncBar_->setCornerWidget(storeScope_);
+  auto* joints = stacked(syncBar_, sliders_, 2);
+  joints->setMinimumWidth(300);
+
   sequence_ = new SequencePanel(document_, actions_);
   playback_ = new PlaybackPanel(document_, controller_, actions_);
-  auto* bottom = stacked(playback_, sequence_, 0);
+  auto* sequence = group(QStringLiteral("Pose sequence"), stacked(playback_, sequence_, 0));
+  sequence->setMinimumWidth(320);
+  setCentralWidget(sequence);
 
-  auto* right = rightSplit_ = new QSplitter(Qt::Vertical);
-  right->addWidget(group(QStringLiteral("Joints"), joints));
-  right->addWidget(group(QStringLiteral("Pose sequence"), bottom));
-  right->setStretchFactor(0, 0);  // the joints get their size, the sequence the rest
-  right->setStretchFactor(1, 1);
-  right->setChildrenCollapsible(false);
+  setDockNestingEnabled(true);
+  setCorner(Qt::BottomLeftCorner, Qt::BottomDockWidgetArea);
+  setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
+  auto* jointsDock = makeDock(QStringLiteral("Joints"), "jointsDock", joints);
+  addDockWidget(Qt::LeftDockWidgetArea, jointsDock);
+  auto* robotDock = makeDock(QStringLiteral("Robot"), "robotDock", robotSide);
+  tabifyDockWidget(jointsDock, robotDock);
+  jointsDock->raise();
 
-  auto* split = new QSplitter(Qt::Horizontal);
-  split->addWidget(left);
-  split->addWidget(right);
-  split->setStretchFactor(1, 1);
-  split->setChildrenCollapsible(false);
-  setCentralWidget(split);
-
-  messages_ = new MessagePanel;
-  auto* dock = new QDockWidget(QStringLiteral("Messages"), this);
-  dock->setObjectName(QStringLiteral("messagesDock"));
-  dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
-  dock->setWidget(messages_);
-  addDockWidget(Qt::BottomDockWidgetArea, dock);
-  resizeDocks({dock}, {110}, Qt::Vertical);
-
-  // the curves of the selected joints (issue 8): a tab beside the messages, in front
+  // the curves of the selected joints (issue 8), in front; messages and sensors as tabs beside
   curves_ = new CurvesPanel(document_, link_, controller_);
-  auto* curvesDock = new QDockWidget(QStringLiteral("Curves"), this);
-  curvesDock->setObjectName(QStringLiteral("curvesDock"));
-  curvesDock->setWidget(curves_);
-  tabifyDockWidget(dock, curvesDock);
+  auto* curvesDock = makeDock(QStringLiteral("Curves"), "curvesDock", curves_);
+  addDockWidget(Qt::BottomDockWidgetArea, curvesDock);
+  messages_ = new MessagePanel;
+  tabifyDockWidget(curvesDock, makeDock(QStringLiteral("Messages"), "messagesDock", messages_));
+  tabifyDockWidget(curvesDock, makeDock(QStringLiteral("Sensors"), "sensorsDock", sensors_));
   curvesDock->raise();
   poseOps_ = new PoseOperations(document_, this);
 
@@ -157,6 +154,30 @@ void MainWindow::buildLayout() {
   fileStatus_ = new QLabel;
   statusBar()->addPermanentWidget(fileStatus_);
   statusBar()->addPermanentWidget(linkStatus_);
+}
+
+void MainWindow::addCentreDock(QDockWidget* dock) {
+  // beside the joint sliders, between them and the pose sequence
+  if (auto* joints = findChild<QDockWidget*>(QStringLiteral("jointsDock"))) {
+    // (a tabbed dock cannot be split: Qt would add the dock as one more tab; so the tabs behind
+    // the sliders leave, the split is made, and they come back)
+    const QList<QDockWidget*> behind = tabifiedDockWidgets(joints);
+    for (QDockWidget* d : behind) removeDockWidget(d);
+    splitDockWidget(joints, dock, Qt::Horizontal);
+    for (QDockWidget* d : behind) {
+      tabifyDockWidget(joints, d);
+      d->show();
+    }
+    joints->raise();
+  } else {
+    addDockWidget(Qt::LeftDockWidgetArea, dock);
+  }
+}
+
+QMenu* MainWindow::menu(const QString& name) const {
+  for (QAction* a : menuBar()->actions())
+    if (a->menu() && a->text().remove(QLatin1Char('&')) == name) return a->menu();
+  return nullptr;
 }
 
 void MainWindow::buildMenus() {
@@ -390,23 +411,25 @@ void MainWindow::showEvent(QShowEvent* event) {
   QMainWindow::showEvent(event);
   if (sized_) return;
   sized_ = true;
-  // the curves a quarter of the window (160 to 300 px), the joints their natural height unless the
-  // sequence would keep less than ~280 px (at 1280x800: about four rows of poses)
-  if (auto* curves = findChild<QDockWidget*>(QStringLiteral("curvesDock"))) {
-    resizeDocks({curves}, {std::clamp(height() / 4, 160, 300)}, Qt::Vertical);
-    layout()->activate();
-  }
-  const int total = rightSplit_->height();
-  const int top = std::max(160, std::min(sliders_->sizeHint().height() + syncBar_->sizeHint().height() + 32, total - 280));
-  rightSplit_->setSizes({top, std::max(100, total - top)});
+  // at 1280x800: the sliders 340 px, the 3D view 530 and the pose sequence the rest (410), the
+  // time line a third of the height; a larger screen gives the 3D view and the curves the most
+  auto* joints = findChild<QDockWidget*>(QStringLiteral("jointsDock"));
+  auto* curves = findChild<QDockWidget*>(QStringLiteral("curvesDock"));
+  auto* centre = findChild<QDockWidget*>(QStringLiteral("bodyDock"));
+  const int w = width(), h = height();
+  const int jointsWidth = std::clamp(w / 4, 340, 460);
+  if (centre) resizeDocks({joints, centre}, {jointsWidth, std::clamp(w * 42 / 100, 530, 1000)}, Qt::Horizontal);
+  else if (joints) resizeDocks({joints}, {jointsWidth}, Qt::Horizontal);
+  if (curves) resizeDocks({curves}, {std::clamp(h * 34 / 100, 272, 420)}, Qt::Vertical);
+  layout()->activate();
+  // the keyboard starts on the pose table (arrows walk the poses), not in a field whose blinking
+  // cursor would repaint an idle window twice a second
+  sequence_->table()->setFocus(Qt::OtherFocusReason);
   // the layout as built, for View > Reset Layout; then the user's own from the last session
-  defaultLayout_ = saveState();
-  defaultSplit_ = rightSplit_->saveState();
+  defaultLayout_ = saveState(layoutVersion);
   QSettings settings;
   if (const QByteArray state = settings.value(QStringLiteral("layout/docks")).toByteArray(); !state.isEmpty())
-    restoreState(state);
-  if (const QByteArray split = settings.value(QStringLiteral("layout/split")).toByteArray(); !split.isEmpty())
-    rightSplit_->restoreState(split);
+    restoreState(state, layoutVersion);  // (a layout of an older editor is refused by its version)
 }
 
 std::vector<std::pair<QString, QString>> MainWindow::shortcutList() const {
@@ -449,14 +472,12 @@ void MainWindow::showShortcuts() {
 
 void MainWindow::saveLayout() const {
   QSettings settings;
-  settings.setValue(QStringLiteral("layout/docks"), saveState());
-  settings.setValue(QStringLiteral("layout/split"), rightSplit_->saveState());
+  settings.setValue(QStringLiteral("layout/docks"), saveState(layoutVersion));
 }
 
 void MainWindow::resetLayout() {
   if (defaultLayout_.isEmpty()) return;
-  restoreState(defaultLayout_);  // (floating, visibility, places and sizes of every dock)
-  rightSplit_->restoreState(defaultSplit_);
+  restoreState(defaultLayout_, layoutVersion);  // (floating, visibility, places and sizes of every dock)
   QSettings().remove(QStringLiteral("layout"));
   showMessage(QStringLiteral("The layout is back as the editor first showed it."), false);
 }

@@ -15,7 +15,6 @@
 class QDockWidget;
 class QLabel;
 class QMenu;
-class QSplitter;
 
 namespace kme::editor {
 
@@ -44,6 +43,10 @@ class MainWindow final : public QMainWindow {
   explicit MainWindow(QWidget* parent = nullptr);
   // a dock as a tab beside the Curves (which stay in front), or at the bottom without them
   void addBottomTab(QDockWidget* dock);
+  // the dock in the middle of the window, between the joint sliders and the pose sequence (the 3D view)
+  void addCentreDock(QDockWidget* dock);
+  // a menu of the menu bar by its name without the '&' ("View"); nullptr if there is none
+  QMenu* menu(const QString& name) const;
   ~MainWindow() override;
 
   Document* document() const { return document_; }
@@ -85,6 +88,7 @@ class MainWindow final : public QMainWindow {
 
  private:
   void buildLayout();
+  QDockWidget* makeDock(const QString& title, const char* name, QWidget* content);
   void buildMenus();
   void wire();
   void updateTitle();
@@ -109,9 +113,9 @@ class MainWindow final : public QMainWindow {
   CurvesPanel* curves_ = nullptr;
   PoseOperations* poseOps_ = nullptr;
   StoreScopeButton* storeScope_ = nullptr;
-  QSplitter* rightSplit_ = nullptr;
   bool sized_ = false;
-  QByteArray defaultLayout_, defaultSplit_;
+  static constexpr int layoutVersion = 2;  // of saveState: 2 since the 3D view sits in the middle
+  QByteArray defaultLayout_;
   QLabel* linkStatus_ = nullptr;
   QLabel* fileStatus_ = nullptr;
   QList<RecoveryEntry> orphans_;

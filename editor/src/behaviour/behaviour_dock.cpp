@@ -398,23 +398,18 @@ BehaviourDock* installBehaviourView(MainWindow* window) {
   auto* dock = new BehaviourDock(window);
   // a tab beside the Curves (the Curves stay in front until a behaviour is opened)
   window->addBottomTab(dock);
-  for (QAction* a : window->menuBar()->actions()) {
-    if (!a->menu()) continue;
-    const QString name = a->text().remove(QLatin1Char('&'));
-    if (name == QLatin1String("File")) {
-      QMenu* file = a->menu();
-      auto* sub = new QMenu(QStringLiteral("Be&haviour"), file);
-      sub->addActions({dock->newAction(), dock->openAction(), dock->saveAction(), dock->saveAsAction()});
-      QAction* before = file->actions().isEmpty() ? nullptr : file->actions().last();  // Quit
-      file->insertMenu(before, sub);
-      file->insertSeparator(before);
-    }
-    if (name == QLatin1String("View")) {
-      QAction* toggle = dock->toggleViewAction();
-      toggle->setText(QStringLiteral("&Behaviour"));
-      toggle->setObjectName(QStringLiteral("actionBehaviourDock"));
-      a->menu()->addAction(toggle);
-    }
+  if (QMenu* file = window->menu(QStringLiteral("File"))) {
+    auto* sub = new QMenu(QStringLiteral("Be&haviour"), file);
+    sub->addActions({dock->newAction(), dock->openAction(), dock->saveAction(), dock->saveAsAction()});
+    QAction* before = file->actions().isEmpty() ? nullptr : file->actions().last();  // Quit
+    file->insertMenu(before, sub);
+    file->insertSeparator(before);
+  }
+  if (QMenu* view = window->menu(QStringLiteral("View"))) {
+    QAction* toggle = dock->toggleViewAction();
+    toggle->setText(QStringLiteral("&Behaviour"));
+    toggle->setObjectName(QStringLiteral("actionBehaviourDock"));
+    view->addAction(toggle);
   }
   window->installEventFilter(dock);
   return dock;

@@ -533,18 +533,13 @@ BodyDock* installBodyView(MainWindow* window) {
     g_warnings_to.compare_exchange_strong(expected, nullptr);
   });
   auto* dock = new BodyDock(window);
-  window->addDockWidget(Qt::RightDockWidgetArea, dock);
-  window->resizeDocks({dock}, {275}, Qt::Horizontal);
+  window->addCentreDock(dock);
   // its toggle in the View menu (made here if the window has none yet)
-  QMenu* view = nullptr;
-  for (QAction* a : window->menuBar()->actions())
-    if (a->menu() && a->text().remove(QLatin1Char('&')) == QLatin1String("View")) view = a->menu();
+  QMenu* view = window->menu(QStringLiteral("View"));
   if (!view) {
-    QAction* before = nullptr;
-    for (QAction* a : window->menuBar()->actions())
-      if (a->text().remove(QLatin1Char('&')) == QLatin1String("Help")) before = a;
     view = new QMenu(QStringLiteral("&View"), window);
-    window->menuBar()->insertMenu(before, view);
+    QMenu* help = window->menu(QStringLiteral("Help"));
+    window->menuBar()->insertMenu(help ? help->menuAction() : nullptr, view);
   }
   QAction* toggle = dock->toggleViewAction();
   toggle->setText(QStringLiteral("&3D View"));

@@ -106,6 +106,8 @@ void CouplingPanel::rebuild() {
   layout()->addWidget(body_);
   auto* grid = new QGridLayout(body_);
   grid->setVerticalSpacing(2);
+  grid->setHorizontalSpacing(4);  // (narrow: the panel fits a side column)
+  grid->setContentsMargins(4, 4, 4, 4);
   const auto& robot = document_->robot();
   const auto& pairs = document_->couplings().pairs();
   if (pairs.empty()) {
@@ -133,7 +135,7 @@ void CouplingPanel::rebuild() {
   grid->addLayout(all, static_cast<int>(pairs.size()) + 1, 0, 1, 3);
   head(QStringLiteral("pair (L / R)"), 0);
   head(QStringLiteral("coupling"), 1);
-  head(QStringLiteral("leading side"), 2);
+  head(QStringLiteral("leads"), 2);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto& left = robot.joints[pairs[k].left].name;
     const auto& right = robot.joints[pairs[k].right].name;
@@ -147,8 +149,10 @@ void CouplingPanel::rebuild() {
     kind->addItem(QStringLiteral("mirrored"), static_cast<int>(kme::CouplingKind::mirrored));
     auto* dominant = new QComboBox;
     dominant->setObjectName(QStringLiteral("dominant_") + label->text());
-    dominant->addItem(QStringLiteral("left leads"), true);
-    dominant->addItem(QStringLiteral("right leads"), false);
+    // (short: the panel fits a side column)
+    dominant->addItem(QStringLiteral("left"), true);
+    dominant->addItem(QStringLiteral("right"), false);
+    dominant->setToolTip(QStringLiteral("the leading side: its slider drives its partner's"));
     grid->addWidget(label, static_cast<int>(k) + 1, 0);
     grid->addWidget(kind, static_cast<int>(k) + 1, 1);
     grid->addWidget(dominant, static_cast<int>(k) + 1, 2);

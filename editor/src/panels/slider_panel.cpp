@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include <QComboBox>
 #include <QCoreApplication>
@@ -18,7 +19,10 @@
 #include <QPainter>
 #include <QStyleOptionSlider>
 #include <QScrollArea>
+#include <QResizeEvent>
+#include <QSettings>
 #include <QSignalBlocker>
+#include <QToolButton>
 #include <QSlider>
 #include <QVBoxLayout>
 
@@ -102,17 +106,31 @@ void SliderPanel::setCentreWidget(QWidget* widget) {
 
 // a chain's box in its colour; the selected one (from the 3D view) with a thicker, darker frame
 QString SliderPanel::chainStyle(const QColor& colour, bool selected) {
-  return QStringLiteral("QGroupBox { border: %6px solid %1; border-radius: 5px; margin-top: 1.3em;"
-                        " background: rgba(%2, %3, %4, %7); font-weight: bold; }"
-                        "QGroupBox::title { subcontrol-origin: margin; left: 8px; padding: 0 4px;"
-                        " color: %5; }")
+  return QStringLiteral("QGroupBox { border: %5px solid %1; border-radius: 5px; margin-top: 0;"
+                        " background: rgba(%2, %3, %4, %6); }")
       .arg(selected ? colour.darker(140).name() : colour.name())
       .arg(colour.red())
       .arg(colour.green())
       .arg(colour.blue())
-      .arg(colour.darker(160).name())
       .arg(selected ? 4 : 2)
       .arg(selected ? 70 : 28);
+}
+
+QWidget* SliderPanel::chainBox(int chain) const {
+  const auto& robot = document_->robot();
+  if (!body_ || chain < 0 || chain >= static_cast<int>(robot.chains.size())) return nullptr;
+  return body_->findChild<QWidget*>(QStringLiteral("chain_") + QString::fromStdString(robot.chains[static_cast<std::size_t>(chain)].name));
+}
+
+bool SliderPanel::isChainOpen(int chain) const {
+  auto* box = chainBox(chain);
+  auto* fold = box ? box->findChild<QToolButton*>() : nullptr;
+  return fold && fold->isChecked();
+}
+
+void SliderPanel::setChainOpen(int chain, bool open) {
+  auto* box = chainBox(chain);
+  if (auto* fold = box ? box->findChild<QToolButton*>() : nullptr) fold->setChecked(open);
 }
 
 void SliderPanel::selectChain(int chain) {
@@ -120,11 +138,15 @@ void SliderPanel::selectChain(int chain) {
   if (chain >= static_cast<int>(robot.chains.size())) chain = -1;
   selectedChain_ = chain;
   for (std::size_t c = 0; c < robot.chains.size(); ++c) {
-    auto* box = body_ ? body_->findChild<QWidget*>(QStringLiteral("chain_") + QString::fromStdString(robot.chains[c].name))
-                      : nullptr;
+    auto* box = chainBox(static_cast<int>(c));
     if (!box) continue;
     box->setStyleSheet(chainStyle(toQColor(robot.chains[c].color), static_cast<int>(c) == chain));
-    if (static_cast<int>(c) == chain) scroll_->ensureWidgetVisible(box, 8, 8);
+  }
+  // the picked chain's sliders open and in view, all of them
+  if (auto* box = chainBox(chain)) {
+    setChainOpen(chain, true);
+    body_->layout()->activate();
+    scroll_->ensureWidgetVisible(box, 8, 8);
   }
   emit chainSelected(chain);
 }
@@ -133,11 +155,35 @@ QWidget* SliderPanel::makeChainBox(int c) {
   const auto& robot = document_->robot();
   const auto& chain = robot.chains[c];
   const QColor colour = toQColor(chain.color);
-  auto* box = new QGroupBox(QString::fromStdString(chain.name) + sideText(chain));
-  box->setObjectName(QStringLiteral("chain_") + QString::fromStdString(chain.name));
+  auto* box = new QGroupBox;
+  const QString name = QString::fromStdString(chain.name);
+  box->setObjectName(QStringLiteral("chain_") + name);
   box->setStyleSheet(chainStyle(colour, false));
-  auto* grid = new QGridLayout(box);
-  grid->setContentsMargins(8, 6, 8, 6);
+  auto* outer = new QVBoxLayout(box);
+  outer->setContentsMargins(6, 2, 6, 4);
+  outer->setSpacing(0);
+  // the chain's name folds its sliders away (kept per robot)
+  auto* fold = new QToolButton;
+  fold->setObjectName(QStringLiteral("fold_") + name);
+  fold->setText(name + sideText(chain));
+  fold->setToolTip(QStringLiteral("show or hide the sliders of %1").arg(name));
+  fold->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  fold->setArrowType(Qt::DownArrow);
+  fold->setAutoRaise(true);
+  fold->setCheckable(true);
+  fold->setChecked(true);
+  fold->setStyleSheet(QStringLiteral("QToolButton { font-weight: bold; color: %1; border: none; }").arg(colour.darker(160).name()));
+  outer->addWidget(fold, 0, Qt::AlignLeft);
+  auto* content = new QWidget;
+  content->setObjectName(QStringLiteral("joints_") + name);
+  outer->addWidget(content);
+  connect(fold, &QToolButton::toggled, this, [this, content, fold](bool open) {
+    content->setVisible(open);
+    fold->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
+    if (!updating_) saveFolds();
+  });
+  auto* grid = new QGridLayout(content);
+  grid->setContentsMargins(2, 2, 2, 2);
   grid->setVerticalSpacing(3);
   grid->setColumnStretch(1, 1);
   int line = 0;
@@ -153,7 +199,7 @@ QWidget* SliderPanel::makeChainBox(int c) {
     const int step = joint.step > 0 ? std::max(1, static_cast<int>(std::lround(joint.step * sliderScale))) : 10;
     row.slider->setSingleStep(step);
     row.slider->setPageStep(step * 10);
-    row.slider->setMinimumWidth(110);
+    row.slider->setMinimumWidth(60);
     QPalette pal = row.slider->palette();
     pal.setColor(QPalette::Highlight, colour);
     row.slider->setPalette(pal);
@@ -198,31 +244,90 @@ void SliderPanel::rebuild() {
   rows_.assign(robot.size(), Row{});
   selectedChain_ = -1;
   body_ = new QWidget;
-  auto* grid = new QGridLayout(body_);
-  grid->setHorizontalSpacing(10);
-  grid->setVerticalSpacing(8);
-
+  for (std::size_t c = 0; c < robot.chains.size(); ++c)
+    if (!robot.chains[c].joints.empty()) makeChainBox(static_cast<int>(c))->setParent(body_);
   bool sides = std::any_of(robot.chains.begin(), robot.chains.end(), [](const auto& c) { return c.side != "centre"; });
-  auto header = [&](const QString& text, int col, Qt::Alignment align) {
-    auto* l = new QLabel(text);
-    l->setAlignment(align);
+  const auto header = [&](const QString& text, const char* name) {
+    auto* l = new QLabel(text, body_);
+    l->setObjectName(QLatin1String(name));
     l->setStyleSheet(QStringLiteral("font-weight: bold; color: #404040;"));
-    grid->addWidget(l, 0, col);
   };
   if (sides) {
-    header(QStringLiteral("◀  ROBOT'S RIGHT side"), 0, Qt::AlignLeft);
-    header(QStringLiteral("front view: the robot faces you"), 1, Qt::AlignHCenter);
-    header(QStringLiteral("ROBOT'S LEFT side  ▶"), 2, Qt::AlignRight);
+    header(QStringLiteral("◀  ROBOT'S RIGHT side"), "headerRight");
+    header(QStringLiteral("front view: the robot faces you"), "headerCentre");
+    header(QStringLiteral("ROBOT'S LEFT side  ▶"), "headerLeft");
   } else {
-    header(QStringLiteral("%1 — %2 joints").arg(QString::fromStdString(robot.name)).arg(robot.size()), 1, Qt::AlignHCenter);
+    header(QStringLiteral("%1 — %2 joints").arg(QString::fromStdString(robot.name)).arg(robot.size()), "headerCentre");
   }
+  if (centre_) centre_->setParent(body_);
+  restoreFolds();
+  wide_ = false;
+  place(wideEnough());
+  scroll_->setWidget(body_);
+  QTimer::singleShot(0, this, &SliderPanel::guardWheel);  // after the coupling panel rebuilt too
+  refreshCouplings();
+  refreshValues();
+  refreshMarks();
+}
 
-  // one grid row per layout row of the description
+int SliderPanel::wideWidth() const {
+  // three columns side by side: the widest box of each column, the spacing, the scroll bar
+  if (!body_) return 0;
+  int widest = 0;
+  for (auto* box : body_->findChildren<QGroupBox*>(Qt::FindDirectChildrenOnly)) widest = std::max(widest, box->sizeHint().width());
+  if (centre_) widest = std::max(widest, centre_->sizeHint().width());
+  return 3 * widest + 2 * 10 + scroll_->verticalScrollBar()->sizeHint().width() + 12;
+}
+
+bool SliderPanel::wideEnough() const { return width() >= wideWidth(); }
+
+void SliderPanel::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  if (body_ && wideEnough() != wide_) place(!wide_);
+}
+
+void SliderPanel::place(bool wide) {
+  // the widgets stay; only where they sit changes (a new grid)
+  wide_ = wide;
+  delete body_->layout();
+  auto* grid = new QGridLayout(body_);
+  grid->setHorizontalSpacing(10);
+  grid->setVerticalSpacing(wide ? 8 : 4);
+  if (!wide) grid->setContentsMargins(2, 2, 4, 2);
+  const auto& robot = document_->robot();
+  const auto headerLabel = [&](const char* name) { return body_->findChild<QLabel*>(QLatin1String(name), Qt::FindDirectChildrenOnly); };
+  // the rows of the description, each right side, centre, left side (the robot faces you)
   std::set<int> layoutRows;
   for (const auto& c : robot.chains) layoutRows.insert(c.row);
   std::map<int, int> gridRow;
   int next = 1;
   for (int r : layoutRows) gridRow[r] = next++;
+  if (!wide) {
+    // one column: the chains in the robot's rows, right before left; the couplings after them
+    for (const char* name : {"headerRight", "headerCentre", "headerLeft"})
+      if (auto* l = headerLabel(name)) l->hide();
+    std::vector<std::pair<std::pair<int, int>, std::size_t>> order;
+    for (std::size_t c = 0; c < robot.chains.size(); ++c)
+      if (!robot.chains[c].joints.empty()) order.push_back({{robot.chains[c].row, columnOf(robot.chains[c])}, c});
+    std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    int line = 0;
+    for (const auto& [key, c] : order) grid->addWidget(chainBox(static_cast<int>(c)), line++, 0);
+    if (centre_) {
+      grid->addWidget(centre_, line++, 0);
+      centre_->show();
+    }
+    grid->setRowStretch(line, 1);
+    grid->setColumnStretch(0, 1);
+    return;
+  }
+  const bool sides = headerLabel("headerRight") != nullptr;
+  for (auto [name, col, align] : {std::tuple{"headerRight", 0, Qt::AlignLeft}, std::tuple{"headerCentre", 1, Qt::AlignHCenter},
+                                  std::tuple{"headerLeft", 2, Qt::AlignRight}})
+    if (auto* l = headerLabel(name)) {
+      l->setAlignment(align);
+      grid->addWidget(l, 0, col);
+      l->show();
+    }
   std::map<std::pair<int, int>, QVBoxLayout*> cells;
   for (std::size_t c = 0; c < robot.chains.size(); ++c) {
     if (robot.chains[c].joints.empty()) continue;
@@ -231,7 +336,7 @@ void SliderPanel::rebuild() {
       cells[key] = new QVBoxLayout;
       grid->addLayout(cells[key], key.first, key.second, Qt::AlignTop);
     }
-    cells[key]->addWidget(makeChainBox(static_cast<int>(c)));
+    cells[key]->addWidget(chainBox(static_cast<int>(c)));
   }
 
   // the centre widget goes where the torso is: the middle cells below the head that are free
@@ -254,11 +359,27 @@ void SliderPanel::rebuild() {
   }
   grid->setRowStretch(next, 1);
   for (int col = 0; col < 3; ++col) grid->setColumnStretch(col, sides || col == 1 ? 1 : 0);
-  scroll_->setWidget(body_);
-  QTimer::singleShot(0, this, &SliderPanel::guardWheel);  // after the coupling panel rebuilt too
-  refreshCouplings();
-  refreshValues();
-  refreshMarks();
+}
+
+QString SliderPanel::foldKey() const {
+  return QStringLiteral("sliders/%1/folded").arg(QString::fromStdString(document_->robot().name));
+}
+
+void SliderPanel::saveFolds() const {
+  QStringList folded;
+  const auto& robot = document_->robot();
+  for (std::size_t c = 0; c < robot.chains.size(); ++c)
+    if (chainBox(static_cast<int>(c)) && !isChainOpen(static_cast<int>(c))) folded << QString::fromStdString(robot.chains[c].name);
+  QSettings().setValue(foldKey(), folded);
+}
+
+void SliderPanel::restoreFolds() {
+  const QStringList folded = QSettings().value(foldKey()).toStringList();
+  const auto& robot = document_->robot();
+  updating_ = true;
+  for (std::size_t c = 0; c < robot.chains.size(); ++c)
+    setChainOpen(static_cast<int>(c), !folded.contains(QString::fromStdString(robot.chains[c].name)));
+  updating_ = false;
 }
 
 void SliderPanel::guardWheel() {

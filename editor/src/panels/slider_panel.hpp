@@ -1,6 +1,8 @@
-// One slider and numeric field per joint, laid out like the robot's body as seen from the front:
-// the robot faces you, so its left side is on the right of the screen (and labelled so). Each
-// chain is a box in its colour from the robot description. The area scrolls for big robots.
+// One slider and numeric field per joint, laid out like the robot's body as seen from the front
+// when the panel is wide enough: the robot faces you, so its left side is on the right of the
+// screen (and labelled so); in a narrow side panel the chains stack in one column, the robot's
+// rows in turn, right before left. Each chain is a box in its colour from the robot description,
+// folded away by a click on its name (kept per robot). The area scrolls for big robots.
 // While connected, a mark under each slider shows the robot's commanded value, and the fields of
 // joints whose slider differs from the robot are tinted (RobotSync).
 #pragma once
@@ -38,9 +40,14 @@ class SliderPanel final : public QWidget {
 
   static constexpr double sliderScale = 1000.0;  // slider units per radian
   QSize sizeHint() const override;  // the whole body when it fits (the scroll area caps its hint)
-  // a chain picked in the 3D view: its box stands out and scrolls into view (-1: none)
+  // a chain picked in the 3D view: its box stands out, opens and scrolls into view (-1: none)
   void selectChain(int chain);
   int selectedChain() const { return selectedChain_; }
+  QWidget* chainBox(int chain) const;
+  bool isChainOpen(int chain) const;
+  void setChainOpen(int chain, bool open);
+  bool isRobotShaped() const { return wide_; }  // three columns like the body (else one)
+  QScrollArea* scrollArea() const { return scroll_; }
 
  signals:
   void chainSelected(int chain);
@@ -48,6 +55,7 @@ class SliderPanel final : public QWidget {
  protected:
   // the mouse wheel scrolls the panel; it changes a slider, field or drop-down only when that has focus
   bool eventFilter(QObject* watched, QEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
 
  private:
   struct Row {
@@ -63,6 +71,12 @@ class SliderPanel final : public QWidget {
   void refreshCouplings();
   void refreshMarks();
   void guardWheel();
+  void place(bool wide);
+  int wideWidth() const;
+  bool wideEnough() const;
+  QString foldKey() const;
+  void saveFolds() const;
+  void restoreFolds();
 
   Document* document_;
   RobotSync* sync_ = nullptr;
@@ -72,6 +86,7 @@ class SliderPanel final : public QWidget {
   std::vector<Row> rows_;  // by joint (wire order)
   bool updating_ = false;
   int selectedChain_ = -1;
+  bool wide_ = false;
 };
 
 }  // namespace kme::editor

@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QDoubleSpinBox>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QToolButton>
@@ -15,18 +16,22 @@ namespace kme::editor {
 
 SyncBar::SyncBar(RobotController* controller, const EditorActions& a, QWidget* parent)
     : QWidget(parent), controller_(controller), sync_(controller->sync()) {
-  auto* layout = new QHBoxLayout(this);
-  layout->setContentsMargins(6, 0, 6, 0);
-  state_ = new StatusLabel(3);  // a narrow window wraps it onto its three lines, never more
+  // the state on its own line (a side panel is narrow), the buttons under it
+  grid_ = new QGridLayout(this);
+  grid_->setContentsMargins(6, 0, 6, 0);
+  grid_->setVerticalSpacing(2);
+  state_ = new StatusLabel(2);  // a narrow panel wraps it onto its two lines, never more
   state_->setObjectName(QStringLiteral("syncState"));
-  layout->addWidget(state_, 1);
+  grid_->addWidget(state_, 0, 0);
+  auto* buttons = new QHBoxLayout;
+  buttons->setContentsMargins(0, 0, 0, 0);
   for (QAction* action : {a.sendSliders, a.showRobot}) {
     auto* b = new QToolButton;
     b->setDefaultAction(action);
     b->setToolButtonStyle(Qt::ToolButtonTextOnly);
-    layout->addWidget(b);
+    buttons->addWidget(b);
     if (action == a.sendSliders) {
-      layout->addWidget(new QLabel(QStringLiteral("in")));
+      buttons->addWidget(new QLabel(QStringLiteral("in")));
       time_ = new QDoubleSpinBox;
       time_->setObjectName(QStringLiteral("goToTime"));
       time_->setRange(RobotSync::minimumTransition, 60.0);
@@ -35,13 +40,18 @@ SyncBar::SyncBar(RobotController* controller, const EditorActions& a, QWidget* p
       time_->setSuffix(QStringLiteral(" s"));
       time_->setValue(controller_->goToSeconds());
       time_->setToolTip(QStringLiteral("how long Send to robot takes (the server may stretch it to its velocity limits)"));
-      layout->addWidget(time_);
+      buttons->addWidget(time_);
     }
   }
+  buttons->addStretch(1);
+  grid_->addLayout(buttons, 1, 0, 1, 2);
+  grid_->setColumnStretch(0, 1);
   connect(time_, &QDoubleSpinBox::valueChanged, controller_, &RobotController::setGoToSeconds);
   connect(sync_, &RobotSync::changed, this, &SyncBar::refresh);
   refresh();
 }
+
+void SyncBar::setCornerWidget(QWidget* widget) { grid_->addWidget(widget, 0, 1, Qt::AlignTop | Qt::AlignRight); }
 
 void SyncBar::refresh() {
   QString text, colour;

@@ -194,11 +194,10 @@ RecordUi installRecorder(MainWindow* window) {
   a->setShortcut(QKeySequence(QStringLiteral("Ctrl+R")));
   QObject::connect(a, &QAction::triggered, r, &RecordController::toggle);
   placeBesideCapture(window, a);
-  for (QAction* m : window->menuBar()->actions())
-    if (m->menu() && m->text().remove(QLatin1Char('&')) == QLatin1String("Robot")) {
-      m->menu()->addSeparator();
-      m->menu()->addAction(a);
-    }
+  if (QMenu* robot = window->menu(QStringLiteral("Robot"))) {
+    robot->addSeparator();
+    robot->addAction(a);
+  }
   const auto update = [a, r] { refreshAction(a, r); };
   QObject::connect(r, &RecordController::availabilityChanged, a, update);
   QObject::connect(r, &RecordController::countdownChanged, a, update);

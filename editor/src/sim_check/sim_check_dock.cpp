@@ -333,19 +333,15 @@ SimCheckDock* installSimCheck(MainWindow* window) {
   // 1280x800 (the Curves stay in front until a check runs, which brings its report forward)
   window->addBottomTab(dock);
   // the action in the Simulator menu, the dock's toggle in the View menu
-  for (QAction* a : window->menuBar()->actions()) {
-    if (!a->menu()) continue;
-    const QString name = a->text().remove(QLatin1Char('&'));
-    if (name == QLatin1String("Simulator")) {
-      a->menu()->addSeparator();
-      a->menu()->addAction(dock->checkAction());
-      a->menu()->addAction(dock->tryAction());
-    }
-    if (name == QLatin1String("View")) {
-      QAction* toggle = dock->toggleViewAction();
-      toggle->setObjectName(QStringLiteral("actionSimCheckDock"));
-      a->menu()->addAction(toggle);
-    }
+  if (QMenu* simulator = window->menu(QStringLiteral("Simulator"))) {
+    simulator->addSeparator();
+    simulator->addAction(dock->checkAction());
+    simulator->addAction(dock->tryAction());
+  }
+  if (QMenu* view = window->menu(QStringLiteral("View"))) {
+    QAction* toggle = dock->toggleViewAction();
+    toggle->setObjectName(QStringLiteral("actionSimCheckDock"));
+    view->addAction(toggle);
   }
   window->addAction(dock->checkAction());  // its shortcut works with the menu closed
   window->addAction(dock->tryAction());
