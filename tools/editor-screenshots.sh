@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Screenshots of kme-editor on the simulated Nao (MuJoCo) behind kme-server:
-#  - docs/screenshots/editor.png: the wave playing (the README's picture);
+#  - docs/screenshots/editor.png: the back stand-up playing at 1600x1000 (the README's picture),
+#    and editor-1280x800.png the same on a laptop's screen;
 #  - editor-curves.png and the Curves dock alone, editor-curves-dock.png: the smooth wave open, the
 #    playhead clicked into the wave (the robot goes there at the ease-in speed) and the mouse
 #    resting on the stretched segment (its tool tip names the limiting joint).
@@ -17,6 +18,8 @@ cleanup() {
   rm -rf "$TMP"
 }
 trap cleanup EXIT
+# a fresh user: no layout or couplings kept from earlier sessions
+export HOME="$TMP/home"
 [ -n "${DISPLAY:-}" ] || { echo "run me under xvfb-run (see the top of this file)" >&2; exit 2; }
 
 "$BIN/kme-server" --robot nao-rc --backend sim --port 50870 > "$TMP/srv.out" 2> "$TMP/srv.err" &
@@ -25,25 +28,34 @@ for _ in $(seq 50); do grep -q '^listening on' "$TMP/srv.out" 2>/dev/null && bre
 address="$(sed -n 's/^listening on //p' "$TMP/srv.out" | head -1)"
 [ -n "$address" ] || { cat "$TMP/srv.err" >&2; exit 1; }
 
-"$BIN/kme-editor" "$ROOT/data/motions/wave.kmotion" --connect "$address" > "$TMP/editor.out" 2>&1 &
-PIDS+=($!)
-sleep 5
-xdotool mousemove 435 483 click 1   # ▶ Play
-sleep 2.2
-import -window root "$OUT/editor.png"
-kill "${PIDS[1]}"
-wait "${PIDS[1]}" 2>/dev/null || true
+# the window's size as it first opens (Qt's -geometry): the editor lays itself out for it
+shoot() {  # WIDTHxHEIGHT OUT
+  "$BIN/kme-editor" "$ROOT/data/motions/stand-up-from-back.kmotion" --connect "$address" -geometry "$1+0+0" > "$TMP/editor.out" 2>&1 &
+  local pid=$!
+  sleep 6
+  local window
+  window="$(xdotool search --name 'KME Motion Editor' | head -1)"
+  xdotool windowactivate --sync "$window" 2>/dev/null || true
+  xdotool windowfocus "$window" 2>/dev/null || true
+  xdotool key --window "$window" F5   # Play
+  sleep 3.5
+  import -window root -crop "$1+0+0" +repage "$2"
+  kill "$pid"
+  wait "$pid" 2>/dev/null || true
+}
+shoot 1600x1000 "$OUT/editor.png"
+shoot 1280x800 "$OUT/editor-1280x800.png"
 
 "$BIN/kme-editor" "$ROOT/data/motions/wave-smooth.kmotion" --connect "$address" > "$TMP/editor.out" 2>&1 &
 PIDS+=($!)
 sleep 5
-# the curves view fills the bottom of the 1600x1000 window: its ruler is at y 777, 0 s at x 343
-# and 4 s at x 1556 (the motion lasts 3.99 s, fitted with 2 % on each side)
-x_of() { python3 -c "print(round(343 + ($1 + 0.0798) / 4.1492 * 1217))"; }
-xdotool mousemove "$(x_of 1.42)" 777 click 1
+# the curves view fills the bottom of the 1600x1000 window: its pose ruler is at y 685, 0 s at
+# x 345 and 4 s at x 1561; the segments' kind labels at y 905
+x_of() { python3 -c "print(round(345 + $1 * 304))"; }
+xdotool mousemove "$(x_of 1.42)" 685 click 1
 sleep 3
-xdotool mousemove "$(x_of 0.3)" 860
+xdotool mousemove "$(x_of 0.3)" 905
 sleep 2.5
 import -window root "$OUT/editor-curves.png"
-convert "$OUT/editor-curves.png" -crop 1600x300+0+682 +repage "$OUT/editor-curves-dock.png"
-echo "wrote $OUT/editor.png, editor-curves.png and editor-curves-dock.png"
+convert "$OUT/editor-curves.png" -crop 1600x330+0+640 +repage "$OUT/editor-curves-dock.png"
+echo "wrote $OUT/editor.png, editor-1280x800.png, editor-curves.png and editor-curves-dock.png"

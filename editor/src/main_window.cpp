@@ -411,6 +411,24 @@ void MainWindow::showEvent(QShowEvent* event) {
   QMainWindow::showEvent(event);
   if (sized_) return;
   sized_ = true;
+  applyDefaultSizes();
+  // the keyboard starts on the pose table (arrows walk the poses), not in a field whose blinking
+  // cursor would repaint an idle window twice a second
+  sequence_->table()->setFocus(Qt::OtherFocusReason);
+  // the user's own layout from the last session
+  QSettings settings;
+  if (const QByteArray state = settings.value(QStringLiteral("layout/docks")).toByteArray(); !state.isEmpty())
+    restored_ = restoreState(state, layoutVersion);  // (a layout of an older editor is refused by its version)
+  // the window system may still give the window its size (-geometry, a tiling window manager)
+  settling_.setRemainingTime(1500);
+}
+
+void MainWindow::resizeEvent(QResizeEvent* event) {
+  QMainWindow::resizeEvent(event);
+  if (sized_ && !restored_ && !settling_.hasExpired()) applyDefaultSizes();
+}
+
+void MainWindow::applyDefaultSizes() {
   // at 1280x800: the sliders 340 px, the 3D view 530 and the pose sequence the rest (410), the
   // time line a third of the height; a larger screen gives the 3D view and the curves the most
   auto* joints = findChild<QDockWidget*>(QStringLiteral("jointsDock"));
@@ -422,14 +440,8 @@ void MainWindow::showEvent(QShowEvent* event) {
   else if (joints) resizeDocks({joints}, {jointsWidth}, Qt::Horizontal);
   if (curves) resizeDocks({curves}, {std::clamp(h * 34 / 100, 272, 420)}, Qt::Vertical);
   layout()->activate();
-  // the keyboard starts on the pose table (arrows walk the poses), not in a field whose blinking
-  // cursor would repaint an idle window twice a second
-  sequence_->table()->setFocus(Qt::OtherFocusReason);
-  // the layout as built, for View > Reset Layout; then the user's own from the last session
+  // the layout as built, for View > Reset Layout
   defaultLayout_ = saveState(layoutVersion);
-  QSettings settings;
-  if (const QByteArray state = settings.value(QStringLiteral("layout/docks")).toByteArray(); !state.isEmpty())
-    restoreState(state, layoutVersion);  // (a layout of an older editor is refused by its version)
 }
 
 std::vector<std::pair<QString, QString>> MainWindow::shortcutList() const {

@@ -7,6 +7,7 @@
 #include <QByteArray>
 #include <vector>
 #include <utility>
+#include <QDeadlineTimer>
 #include <QMainWindow>
 
 #include "editor_actions.hpp"
@@ -85,6 +86,7 @@ class MainWindow final : public QMainWindow {
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
   void showEvent(QShowEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
 
  private:
   void buildLayout();
@@ -114,6 +116,9 @@ class MainWindow final : public QMainWindow {
   PoseOperations* poseOps_ = nullptr;
   StoreScopeButton* storeScope_ = nullptr;
   bool sized_ = false;
+  bool restored_ = false;     // the user's layout of the last session was restored
+  QDeadlineTimer settling_;   // the first moments after the first show: its size may still change
+  void applyDefaultSizes();
   static constexpr int layoutVersion = 2;  // of saveState: 2 since the 3D view sits in the middle
   QByteArray defaultLayout_;
   QLabel* linkStatus_ = nullptr;
