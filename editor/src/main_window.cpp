@@ -7,6 +7,7 @@
 #include <QDialogButtonBox>
 #include <QDialog>
 
+#include <cmath>
 #include <cstdio>
 
 #include <QAction>
@@ -304,6 +305,27 @@ void MainWindow::wire() {
   });
 
   connect(link_, &RobotLink::stateChanged, this, &MainWindow::onLinkState);
+  // a limp chain says so over its sliders (the Stiffness panel is a tab behind them)
+  const auto markLimp = [this] {
+    const auto& robot = document_->robot();
+    const auto& stiffness = link_->stiffness();
+    for (std::size_t c = 0; c < robot.chains.size(); ++c) {
+      int limp = 0, known = 0;
+      for (int j : robot.chains[c].joints) {
+        const double s = static_cast<std::size_t>(j) < stiffness.size() ? stiffness[static_cast<std::size_t>(j)] : NAN;
+        if (std::isnan(s)) continue;
+        ++known;
+        limp += s < 0.05;
+      }
+      const QString note = !link_->isConnected() || known == 0 || limp == 0 ? QString()
+                           : limp == known                                   ? QStringLiteral("limp")
+                                                                             : QStringLiteral("partly limp");
+      sliders_->setChainNote(static_cast<int>(c), note);
+    }
+  };
+  connect(link_, &RobotLink::stiffnessChanged, this, markLimp);
+  connect(link_, &RobotLink::stateChanged, this, markLimp);
+  connect(document_, &Document::robotChanged, this, markLimp);
   connect(link_, &RobotLink::errorMessage, this, [this](const QString& t) { showMessage(t, true); });
   connect(link_, &RobotLink::infoMessage, this, [this](const QString& t) { showMessage(t, false); });
   connect(link_, &RobotLink::serverInfoChanged, this, [this](const QString& robot, const QStringList& joints) {

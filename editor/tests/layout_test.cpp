@@ -78,6 +78,8 @@ class LayoutTest : public QObject {
     // the Curves: 200 px of plot at least
     const int curves = w->curves()->view()->height();
     QVERIFY2(curves >= 200, qPrintable(QStringLiteral("the curves %1 px high").arg(curves)));
+    qInfo("%dx%d: 3D view %dx%d, %d pose rows in view, the curves %d px high", size.width(), size.height(), view.width(),
+          view.height(), rows, curves);
     // the sliders: no sideways scrolling, and every slider of the chain picked (the biggest) in view
     QScrollArea* scroll = w->sliders()->scrollArea();
     QVERIFY2(scroll->horizontalScrollBar()->maximum() == 0,

@@ -21,6 +21,7 @@
 #include <QTcpServer>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QToolButton>
 #include <QUndoStack>
 
 #include "document.hpp"
@@ -409,6 +410,25 @@ class OnlineTest : public QObject {
     QVERIFY2(maxDiff(obs.target(), kme::Pose::full(before)) < 1e-6, "switching stiffness on moved the robot");
     QCOMPARE(doc->jointValue(yaw), before[yaw] + 0.8);  // the edit is kept, still marked
     QVERIFY(w->sliders()->isMarkedDifferent(yaw));
+  }
+
+  // a limp chain says so over its sliders (the Stiffness panel is a tab behind them)
+  void aLimpChainSaysSoOverItsSliders() {
+    START_RIG(rig);
+    auto& w = rig.w;
+    const auto& robot = w->document()->robot();
+    int arm = -1;
+    for (std::size_t c = 0; c < robot.chains.size(); ++c)
+      if (robot.chains[c].name == "RArm") arm = static_cast<int>(c);
+    QVERIFY(arm >= 0);
+    auto* fold = w->sliders()->chainBox(arm)->findChild<QToolButton*>();
+    QVERIFY(fold);
+    if (!w->link()->anyStiff()) w->stiffness()->onButton()->click();
+    QVERIFY(waitFor([&] { return !fold->text().contains(QStringLiteral("limp")); }, 3000));
+    w->stiffness()->chainBox(arm)->click();  // RArm off
+    QVERIFY2(waitFor([&] { return fold->text().endsWith(QStringLiteral("·  limp")); }, 3000), qPrintable(fold->text()));
+    w->stiffness()->chainBox(arm)->click();
+    QVERIFY(waitFor([&] { return !fold->text().contains(QStringLiteral("limp")); }, 3000));
   }
 
   void robotButtonStoresThePose() {

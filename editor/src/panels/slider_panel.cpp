@@ -128,6 +128,15 @@ bool SliderPanel::isChainOpen(int chain) const {
   return fold && fold->isChecked();
 }
 
+void SliderPanel::setChainNote(int chain, const QString& note) {
+  auto* box = chainBox(chain);
+  auto* fold = box ? box->findChild<QToolButton*>() : nullptr;
+  if (!fold) return;
+  const auto& c = document_->robot().chains[static_cast<std::size_t>(chain)];
+  const QString text = QString::fromStdString(c.name) + sideText(c) + (note.isEmpty() ? QString() : QStringLiteral("  ·  ") + note);
+  if (fold->text() != text) fold->setText(text);
+}
+
 void SliderPanel::setChainOpen(int chain, bool open) {
   auto* box = chainBox(chain);
   if (auto* fold = box ? box->findChild<QToolButton*>() : nullptr) fold->setChecked(open);

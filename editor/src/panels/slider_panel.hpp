@@ -46,6 +46,8 @@ class SliderPanel final : public QWidget {
   QWidget* chainBox(int chain) const;
   bool isChainOpen(int chain) const;
   void setChainOpen(int chain, bool open);
+  // a word after the chain's name ("limp": the connection and stiffness are a tab away)
+  void setChainNote(int chain, const QString& note);
   bool isRobotShaped() const { return wide_; }  // three columns like the body (else one)
   QScrollArea* scrollArea() const { return scroll_; }
 
