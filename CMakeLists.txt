@@ -60,6 +60,9 @@ add_custom_target(kme_data ALL
   DEPENDS ${KME_DATA_FILES}
   COMMENT "copying bundled robots and motions to ${KME_SHARE_DIR}")
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kme)
+# the documentation, which the editor's Help > Documentation opens (share/doc/kme)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 
 # layers, each depending only on the ones above it
 add_subdirectory(executor)      # dependency-free header for robot controllers

@@ -6,6 +6,10 @@
 #include <QHeaderView>
 #include <QDialogButtonBox>
 #include <QDialog>
+#include <QDesktopServices>
+#include <QDir>
+#include <QUrl>
+#include <QCoreApplication>
 
 #include <cmath>
 #include <cstdio>
@@ -254,6 +258,27 @@ void MainWindow::buildMenus() {
   auto* help = menuBar()->addMenu(QStringLiteral("&Help"));
   auto* keys = help->addAction(QStringLiteral("Keyboard shortcuts"), this, &MainWindow::showShortcuts);
   keys->setObjectName(QStringLiteral("actionShortcuts"));
+  auto* docs = help->addAction(QStringLiteral("&Documentation"), this, [this] {
+    const QString readme = documentationPath();
+    if (readme.isEmpty() || !QDesktopServices::openUrl(QUrl::fromLocalFile(readme)))
+      showMessage(readme.isEmpty() ? QStringLiteral("The documentation is not installed beside this program: it is README.md and docs/ of KME's source")
+                                   : QStringLiteral("No program opens %1 here: read it in any text viewer").arg(readme),
+                  true);
+  });
+  docs->setObjectName(QStringLiteral("actionDocumentation"));
+  help->addSeparator();
+  auto* about = help->addAction(QStringLiteral("&About KME"), this, [this] {
+    const QString readme = documentationPath();
+    QMessageBox::about(this, QStringLiteral("About KME"),
+                       QStringLiteral("<b>KME Motion Editor %1</b><p>Design motion patterns for robots with many joints: "
+                                      "sliders laid out like the robot, the pose sequence, its curves over time, the 3D "
+                                      "body, and play on a real or simulated robot through kme-server.</p>"
+                                      "<p>A new implementation of the Kouretes Motion Editor (Pierris and Lagoudakis).</p>"
+                                      "<p>Qt %2%3</p>")
+                           .arg(QStringLiteral(KME_VERSION), QString::fromLatin1(qVersion()),
+                                readme.isEmpty() ? QString() : QStringLiteral("<br>Documentation: %1").arg(readme.toHtmlEscaped())));
+  });
+  about->setObjectName(QStringLiteral("actionAbout"));
 }
 
 void MainWindow::wire() {
@@ -363,6 +388,18 @@ void MainWindow::wire() {
     messages_->hideRecovery();
     if (!orphans_.isEmpty()) messages_->offerRecovery(orphans_.first().describe());
   });
+}
+
+QString MainWindow::documentationPath() {
+  // installed: <prefix>/share/doc/kme/README.md beside <prefix>/bin; in a build: the clone's README
+  // (the build folder anywhere under the clone)
+  const QDir bin(QCoreApplication::applicationDirPath());
+  if (const QString installed = bin.absoluteFilePath(QStringLiteral("../share/doc/kme/README.md")); QFileInfo::exists(installed))
+    return QDir::cleanPath(installed);
+  for (QDir d = bin; !d.isRoot(); d.cdUp())
+    if (QFileInfo::exists(d.filePath(QStringLiteral("README.md"))) && QFileInfo::exists(d.filePath(QStringLiteral("data/robots"))))
+      return d.filePath(QStringLiteral("README.md"));
+  return {};
 }
 
 void MainWindow::connectTo(const QString& host, int port) {

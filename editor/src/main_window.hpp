@@ -80,6 +80,8 @@ class MainWindow final : public QMainWindow {
   std::vector<std::pair<QString, QString>> shortcutList() const;
   void showShortcuts();
   void resetLayout();
+  // README.md of KME's documentation (installed beside the program, or the clone's); "" if none
+  static QString documentationPath();
 
  protected:
   void closeEvent(QCloseEvent* event) override;

@@ -347,6 +347,17 @@ class OfflineTest : public QObject {
     }
   }
 
+  // Help has the shortcuts, the documentation (the clone's README from a build) and About
+  void helpLeadsToTheDocumentation() {
+    auto w = window();
+    for (const char* name : {"Shortcuts", "Documentation", "About"}) QVERIFY2(w->findChild<QAction*>(QStringLiteral("action") + QLatin1String(name)), name);
+    const QString readme = MainWindow::documentationPath();
+    QVERIFY2(readme.endsWith(QStringLiteral("/README.md")) && QFileInfo::exists(readme), qPrintable(readme));
+    QFile file(readme);
+    QVERIFY(file.open(QIODevice::ReadOnly));
+    QVERIFY(file.readAll().contains("kme-editor"));
+  }
+
   // a step with a long name keeps the Edit menu narrow: cut in the menu, whole in the tooltip
   void aLongUndoTextIsCutInTheMenu() {
     auto w = window();
