@@ -5,6 +5,11 @@
 add_library(kme_bench_report STATIC report.cpp)
 target_include_directories(kme_bench_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(kme_bench_report PRIVATE KME_BENCH_CONFIG="$<CONFIG>")
+if(KME_BUILD_TESTS)
+  add_executable(bench_report_test tests/report_test.cpp)
+  target_link_libraries(bench_report_test PRIVATE kme_bench_report GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(bench_report_test DISCOVERY_TIMEOUT 60)
+endif()
 
 # bench_executor: Executor::tick against a bare 25-joint interpolation loop
 add_executable(bench_executor bench_executor.cpp)

@@ -171,10 +171,50 @@ bool write_section(const std::string& path, const std::string& name, const std::
   return true;
 }
 
+namespace {
+// the first line a command prints, without its newline ("" if it prints nothing or fails)
+std::string first_line_of(const std::string& command) {
+  std::string out;
+  if (FILE* p = ::popen(command.c_str(), "r")) {
+    char line[256];
+    if (std::fgets(line, sizeof line, p)) out = line;
+    ::pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+}  // namespace
+
+std::string measured_commit(const std::string& path) {
+  // the repository the written file is in (docs/ of a clone): its HEAD, and whether the tree differs
+  std::string dir = path.substr(0, path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/'));
+  if (dir.empty()) dir = ".";
+  const std::string git = "git -C " + quoted(dir) + " ";
+  const std::string head = first_line_of(git + "rev-parse --short=10 HEAD 2>/dev/null");
+  if (head.empty()) return {};
+  const bool dirty = !first_line_of(git + "status --porcelain --untracked-files=no 2>/dev/null").empty();
+  return "`" + head + "`" + (dirty ? " with uncommitted changes" : "");
+}
+
 bool publish_section(const std::string& program, const std::string& path, const std::string& name,
                      const std::string& body) {
   if (path.empty()) return true;
-  if (!write_section(path, name, body)) {
+  // the commit measured, after the section's date line (or at its end): a section not re-run keeps its own
+  std::string section = body;
+  if (const std::string commit = measured_commit(path); !commit.empty()) {
+    const std::string line = "- commit: " + commit + "\n";
+    const std::size_t date = section.find("- date: ");
+    const std::size_t after = date == std::string::npos ? std::string::npos : section.find('\n', date);
+    if (after == std::string::npos) section += "\n" + line;
+    else section.insert(after + 1, line);
+  }
+  if (!write_section(path, name, section)) {
     std::fprintf(stderr, "%s: cannot write %s\n", program.c_str(), path.c_str());
     return false;
   }

@@ -49,7 +49,12 @@ std::string end_marker(const std::string& name);
 // cannot be written.
 bool write_section(const std::string& path, const std::string& name, const std::string& body);
 
-// every benchmark's last step: with a path (its --write), write_section and "wrote PATH" on stdout;
+// the commit of the repository holding path ("`abcdef1234`", "… with uncommitted changes"), or ""
+// when path is not in a git work tree
+std::string measured_commit(const std::string& path);
+
+// every benchmark's last step: with a path (its --write), write_section (the section gets a
+// "- commit: …" line after its date line: the code it measured) and "wrote PATH" on stdout;
 // false, with "PROGRAM: cannot write PATH" on stderr, when the file cannot be written (main then
 // exits 1). true and nothing done when path is empty.
 bool publish_section(const std::string& program, const std::string& path, const std::string& name,
