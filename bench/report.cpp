@@ -207,6 +207,11 @@ bool publish_section(const std::string& program, const std::string& path, const 
   if (path.empty()) return true;
   // the commit measured, after the section's date line (or at its end): a section not re-run keeps its own
   std::string section = body;
+  // paths inside the clone as a reader's clone has them (the bench targets pass absolute ones)
+  std::string dir = path.substr(0, path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/'));
+  if (const std::string top = first_line_of("git -C " + quoted(dir.empty() ? "." : dir) + " rev-parse --show-toplevel 2>/dev/null");
+      !top.empty())
+    for (std::size_t at; (at = section.find(top + "/")) != std::string::npos;) section.erase(at, top.size() + 1);
   if (const std::string commit = measured_commit(path); !commit.empty()) {
     const std::string line = "- commit: " + commit + "\n";
     const std::size_t date = section.find("- date: ");

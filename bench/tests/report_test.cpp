@@ -54,6 +54,10 @@ TEST(PublishSection, aSectionRecordsTheCommitItMeasuredAfterItsDate) {
   EXPECT_NE(text.find("- date: 2026-12-24\n- commit: `" + head + "`\n- machine: m\n"), std::string::npos) << text;
   EXPECT_EQ(text.find("uncommitted"), std::string::npos) << text;
 
+  // a path inside the clone is written as from its top (a reader's clone is elsewhere)
+  ASSERT_TRUE(kme::bench::publish_section("test", docs.string(), "y", "## Y\n\n- command: `" + (repo / "build/bin/b").string() + " --write " + docs.string() + "`\n"));
+  EXPECT_NE(read_all(docs).find("- command: `build/bin/b --write docs/benchmarks.md`\n"), std::string::npos) << read_all(docs);
+
   // the file itself changed the tree: the next run says so
   ASSERT_TRUE(kme::bench::publish_section("test", docs.string(), "x", "## X\n\n- date: 2026-12-25\n"));
   EXPECT_NE(read_all(docs).find("- commit: `" + head + "` with uncommitted changes\n"), std::string::npos) << read_all(docs);
