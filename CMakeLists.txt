@@ -64,12 +64,17 @@ install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kme)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 
-# layers, each depending only on the ones above it
+# layers, each depending only on the ones above it (the order is cmake/layers.txt; the
+# layer_order test checks every target's links and every file's includes against it)
+include(cmake/kme_backends.cmake)
 add_subdirectory(executor)      # dependency-free header for robot controllers
 add_subdirectory(libkme)        # toolkit-free core
 if(KME_WITH_MUJOCO)
   add_subdirectory(body)        # the robot's body: kinematics, balance, IK on its MuJoCo model
   add_subdirectory(sim)         # MuJoCo physics of the robot's model (stands on body)
+endif()
+add_subdirectory(runtime)       # plays motions on hardware: the interface, ideal and sim backends, the control loop
+if(KME_WITH_MUJOCO)
   add_subdirectory(analysis)    # is a motion safe? feasibility, fixes, physics check, robustness
 endif()
 add_subdirectory(protocol)      # the wire protocol, no sockets
@@ -137,4 +142,14 @@ if(KME_BUILD_TESTS)
   add_test(NAME package_install
     COMMAND bash ${CMAKE_SOURCE_DIR}/testing/package_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${KME_PACKAGE_TEST_CORE})
   set_tests_properties(package_install PROPERTIES TIMEOUT 600 LABELS package)
+endif()
+
+# the layers go one way: what every target links, written for the layer_order test, which checks
+# it and every source file's includes against the order in cmake/layers.txt (docs/architecture.md)
+include(cmake/layer_links.cmake)
+kme_write_layer_links(${CMAKE_BINARY_DIR}/layer_links.txt)
+if(KME_BUILD_TESTS)
+  add_test(NAME layer_order
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR} -DLINKS=${CMAKE_BINARY_DIR}/layer_links.txt
+                   -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake)
 endif()

@@ -1,8 +1,8 @@
 # analysis/ - kme_analysis: is a motion safe to play? Feasibility along the resolved trajectory
 # (limits, speeds, accelerations, self-collision, balance, ZMP, torques by inverse dynamics), fixes
 # (stretch, clamp), the physics check on the simulator, randomized robustness trials, and refining a
-# motion by CMA-ES over them (kme refine). Stands on libkme, the body layer and the simulator; no Qt,
-# no sockets.
+# motion by CMA-ES over them (kme refine). Stands on libkme, the body layer, the simulator and the
+# runtime (its control loop and sim backend, which the physics check plays on); no Qt, no sockets.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
@@ -21,8 +21,8 @@ add_library(kme_analysis STATIC
 add_library(kme::analysis ALIAS kme_analysis)
 target_include_directories(kme_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kme_analysis PUBLIC kme::core kme::body kme::sim PRIVATE Eigen3::Eigen Threads::Threads)
-# the physics check plays on kme-server's control loop and sim backend (sim_check.cpp)
-target_link_libraries(kme_analysis PRIVATE kme_hw_sim kme::server_core)
+# the physics check plays on the runtime's control loop and sim backend, as kme-server does (sim_check.cpp)
+target_link_libraries(kme_analysis PRIVATE kme::runtime_sim kme::runtime)
 target_compile_features(kme_analysis PUBLIC cxx_std_20)
 
 # kme_analysis_mpi: the Open MPI rollout runner (mpi_runner.hpp), only where MPI is found; kme links it

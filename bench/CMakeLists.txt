@@ -38,9 +38,9 @@ add_custom_target(bench
 
 # bench_motion: the motion model per kind against a plain lerp, the server's cycle with a 10000-pose
 # spline motion against idle, resolving 100000 poses against copying them
-if(TARGET kme_server_core)
+if(TARGET kme_runtime)
   add_executable(bench_motion bench_motion.cpp)
-  target_link_libraries(bench_motion PRIVATE kme::core kme::server_core kme_bench_report)
+  target_link_libraries(bench_motion PRIVATE kme::core kme::runtime kme_bench_report)
   add_custom_target(bench-motion
     COMMAND bench_motion --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
     DEPENDS bench_motion
@@ -51,9 +51,9 @@ endif()
 
 # bench_behaviour: a behaviour's cost per cycle in the executor and on kme-server's loop, against
 # the cycle without it
-if(TARGET kme_server_core)
+if(TARGET kme_runtime)
   add_executable(bench_behaviour bench_behaviour.cpp)
-  target_link_libraries(bench_behaviour PRIVATE kme::core kme::server_core kme_bench_report)
+  target_link_libraries(bench_behaviour PRIVATE kme::core kme::runtime kme_bench_report)
 endif()
 
 # bench_server: kme-server's round trip, slider latency and backlog against a raw TCP echo baseline

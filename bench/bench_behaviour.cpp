@@ -24,9 +24,9 @@
 #include <vector>
 
 #include "kme/robot.hpp"
-#include "kme/server/behaviour_host.hpp"
-#include "kme/server/control_loop.hpp"
-#include "kme/server/hardware_registry.hpp"
+#include "kme/runtime/behaviour_host.hpp"
+#include "kme/runtime/control_loop.hpp"
+#include "kme/runtime/hardware_registry.hpp"
 #include "report.hpp"
 
 namespace {

@@ -25,8 +25,8 @@
 #include <vector>
 
 #include "kme/interpolation/trajectory.hpp"
-#include "kme/server/control_loop.hpp"
-#include "kme/server/hardware_registry.hpp"
+#include "kme/runtime/control_loop.hpp"
+#include "kme/runtime/hardware_registry.hpp"
 #include "report.hpp"
 
 // ---- heap accounting: every allocation of this process, for the peak during a resolve ----

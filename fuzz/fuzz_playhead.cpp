@@ -17,7 +17,7 @@
 
 #include "fuzz_common.hpp"
 #include "kme/interpolation/joint_limits.hpp"
-#include "kme/server/control_loop.hpp"
+#include "kme/runtime/control_loop.hpp"
 #include "kme/server/hardware_backends.hpp"
 
 namespace {

@@ -8,9 +8,9 @@
 #include <memory>
 
 #include "kme/numbers.hpp"
-#include "kme/server/behaviour_host.hpp"
-#include "kme/server/control_loop.hpp"
-#include "kme/server/sim_hardware.hpp"
+#include "kme/runtime/behaviour_host.hpp"
+#include "kme/runtime/control_loop.hpp"
+#include "kme/runtime/sim_hardware.hpp"
 #include "kme/sim/mujoco_sim.hpp"
 #include "sim_check_hardware.hpp"
 

@@ -17,8 +17,8 @@
 #include "kme/interpolation/joint_limits.hpp"
 #include "kme/interpolation/trajectory.hpp"
 #include "kme/numbers.hpp"
-#include "kme/server/control_loop.hpp"
-#include "kme/server/sim_hardware.hpp"
+#include "kme/runtime/control_loop.hpp"
+#include "kme/runtime/sim_hardware.hpp"
 #include "sim_check_hardware.hpp"
 
 namespace kme::analysis {

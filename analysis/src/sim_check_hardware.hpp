@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "kme/analysis/sim_check.hpp"
-#include "kme/server/hardware.hpp"
+#include "kme/runtime/hardware.hpp"
 #include "kme/sim/mujoco_sim.hpp"
 
 namespace kme::analysis::detail {

@@ -1,17 +1,8 @@
-# kme_server_hardware: the hardware backends behind the server's RobotHardware interface, one
-# folder each, found by name at run time (builtin_hardware()). A backend folder builds a library
-# defining register_<name>_backend(HardwareRegistry&) and announces it with kme_hardware_backend();
-# this file then writes builtin_backends.inc, so no code lists the backends.
-set_property(GLOBAL PROPERTY KME_HARDWARE_BACKENDS "")
-set_property(GLOBAL PROPERTY KME_HARDWARE_BACKEND_TARGETS "")
-function(kme_hardware_backend name target)
-  set_property(GLOBAL APPEND PROPERTY KME_HARDWARE_BACKENDS ${name})
-  set_property(GLOBAL APPEND PROPERTY KME_HARDWARE_BACKEND_TARGETS ${target})
-endfunction()
-
-if(KME_WITH_MUJOCO)
-  add_subdirectory(sim)     # the MuJoCo model of the robot
-endif()
+# kme_server_hardware: every hardware backend of this build behind the RobotHardware interface,
+# found by name at run time (builtin_hardware()): the runtime's (ideal, sim) and the real
+# hardware's here, one folder each. A backend folder builds a library defining
+# register_<name>_backend(HardwareRegistry&) and announces it with kme_hardware_backend()
+# (cmake/kme_backends.cmake); this file then writes builtin_backends.inc, so no code lists them.
 foreach(part servo lola)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
@@ -32,7 +23,7 @@ add_library(kme_server_hardware STATIC builtin_backends.cpp)
 add_library(kme::server_hardware ALIAS kme_server_hardware)
 target_include_directories(kme_server_hardware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(kme_server_hardware PUBLIC kme::server_core PRIVATE ${backend_targets})
+target_link_libraries(kme_server_hardware PUBLIC kme::runtime PRIVATE ${backend_targets})
 target_compile_features(kme_server_hardware PUBLIC cxx_std_20)
 set_target_properties(kme_server_hardware PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

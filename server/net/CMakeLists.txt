@@ -30,7 +30,7 @@ target_include_directories(kme_server_net PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_include_directories(kme_server_net SYSTEM PRIVATE ${KME_ASIO_INCLUDE_DIR})
 target_compile_definitions(kme_server_net PRIVATE ASIO_STANDALONE ASIO_NO_DEPRECATED
   KME_SERVER_VERSION="${KME_SERVER_VERSION}")
-target_link_libraries(kme_server_net PUBLIC kme::server_core kme::protocol Threads::Threads)
+target_link_libraries(kme_server_net PUBLIC kme::runtime kme::protocol Threads::Threads)
 target_compile_features(kme_server_net PUBLIC cxx_std_20)
 
 add_executable(kme-server main.cpp)

@@ -13,8 +13,8 @@
 #include <CLI/CLI.hpp>
 
 #include "kme/robot.hpp"
-#include "kme/server/control_loop.hpp"
-#include "kme/server/hardware.hpp"
+#include "kme/runtime/control_loop.hpp"
+#include "kme/runtime/hardware.hpp"
 #include "kme/server/hardware_backends.hpp"
 #include "kme/server/net/server.hpp"
 #ifdef KME_HAVE_VIEWER

@@ -16,7 +16,7 @@ endif()
 add_library(kme_server_viewer STATIC src/viewer.cpp)
 add_library(kme::server_viewer ALIAS kme_server_viewer)
 target_include_directories(kme_server_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(kme_server_viewer PUBLIC kme::server_core PRIVATE glfw OpenGL::GL kme::body)
+target_link_libraries(kme_server_viewer PUBLIC kme::runtime PRIVATE glfw OpenGL::GL kme::body)
 target_compile_features(kme_server_viewer PUBLIC cxx_std_20)
 # programs linking it know they have the viewer
 target_compile_definitions(kme_server_viewer PUBLIC KME_HAVE_VIEWER=1)

@@ -1,6 +1,6 @@
 # lola backend: a Nao V6 through its LoLA socket (MessagePack packets every 12 ms)
 add_library(kme_hw_lola STATIC lola_backend.cpp)
-target_link_libraries(kme_hw_lola PUBLIC kme::server_core PRIVATE kme::lola_protocol)
+target_link_libraries(kme_hw_lola PUBLIC kme::runtime PRIVATE kme::lola_protocol)
 target_compile_features(kme_hw_lola PUBLIC cxx_std_20)
 set_target_properties(kme_hw_lola PROPERTIES POSITION_INDEPENDENT_CODE ON)
 kme_hardware_backend(lola kme_hw_lola)

@@ -25,7 +25,7 @@
 
 #include "kme/lola/lola.hpp"
 #include "kme/numbers.hpp"
-#include "kme/server/hardware_registry.hpp"
+#include "kme/runtime/hardware_registry.hpp"
 
 namespace kme::server {
 namespace {

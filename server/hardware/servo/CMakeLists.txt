@@ -1,6 +1,6 @@
 # dynamixel and feetech backends: serial servo buses (one implementation, two names)
 add_library(kme_hw_servo STATIC servo_backend.cpp servo_config.cpp)
-target_link_libraries(kme_hw_servo PUBLIC kme::server_core PRIVATE kme::servo_bus)
+target_link_libraries(kme_hw_servo PUBLIC kme::runtime PRIVATE kme::servo_bus)
 target_compile_features(kme_hw_servo PUBLIC cxx_std_20)
 set_target_properties(kme_hw_servo PROPERTIES POSITION_INDEPENDENT_CODE ON)
 kme_hardware_backend(dynamixel kme_hw_servo)

@@ -20,7 +20,7 @@
 #include <memory>
 #include <vector>
 
-#include "kme/server/hardware_registry.hpp"
+#include "kme/runtime/hardware_registry.hpp"
 #include "kme/servo/bus.hpp"
 #include "servo_config.hpp"
 

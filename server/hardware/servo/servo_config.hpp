@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "kme/robot.hpp"
-#include "kme/server/hardware.hpp"
+#include "kme/runtime/hardware.hpp"
 #include "kme/servo/models.hpp"
 
 namespace kme::server::servo_backend {

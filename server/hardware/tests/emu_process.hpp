@@ -21,7 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "kme/server/control_loop.hpp"
+#include "kme/runtime/control_loop.hpp"
 #include "kme/testing/process.hpp"
 
 extern char** environ;

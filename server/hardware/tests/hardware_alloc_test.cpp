@@ -7,7 +7,7 @@
 
 #include "emu_process.hpp"
 #include "kme/robot.hpp"
-#include "kme/server/control_loop.hpp"
+#include "kme/runtime/control_loop.hpp"
 #include "kme/server/hardware_backends.hpp"
 #include "kme/testing/counting_allocator.hpp"
 

@@ -16,8 +16,8 @@
 
 #include "kme/motion.hpp"
 #include "kme/protocol/protocol.hpp"
-#include "kme/server/behaviour_host.hpp"
-#include "kme/server/control_loop.hpp"
+#include "kme/runtime/behaviour_host.hpp"
+#include "kme/runtime/control_loop.hpp"
 #include "kme/server/net/server.hpp"
 
 namespace kme::server {

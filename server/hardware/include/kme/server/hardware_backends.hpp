@@ -5,8 +5,8 @@
 #include <memory>
 #include <string>
 
-#include "kme/server/hardware.hpp"
-#include "kme/server/hardware_registry.hpp"
+#include "kme/runtime/hardware.hpp"
+#include "kme/runtime/hardware_registry.hpp"
 
 namespace kme::server {
 

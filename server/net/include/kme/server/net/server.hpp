@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "kme/server/control_loop.hpp"
+#include "kme/runtime/control_loop.hpp"
 
 namespace kme::server {
 

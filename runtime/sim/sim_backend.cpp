@@ -11,8 +11,8 @@
 #include <mutex>
 #include <vector>
 
-#include "kme/server/hardware_registry.hpp"
-#include "kme/server/sim_hardware.hpp"
+#include "kme/runtime/hardware_registry.hpp"
+#include "kme/runtime/sim_hardware.hpp"
 #include "kme/sim/mujoco_sim.hpp"
 
 namespace kme::server {

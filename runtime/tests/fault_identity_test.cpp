@@ -1,7 +1,7 @@
 // same_fault: which fault texts name one fault (the loop's fault_changes and the events use it).
 #include <gtest/gtest.h>
 
-#include "kme/server/hardware.hpp"
+#include "kme/runtime/hardware.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "kme/server/behaviour_host.hpp"
+#include "kme/runtime/behaviour_host.hpp"
 
 #include <algorithm>
 

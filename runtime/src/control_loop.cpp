@@ -1,6 +1,6 @@
 // ControlLoop: the callers' side. Commands become plans here (allocation is fine in the caller's
 // thread) and are handed to the loop thread through the inbox; see loop_thread.cpp for the cycle.
-#include "kme/server/control_loop.hpp"
+#include "kme/runtime/control_loop.hpp"
 
 #include <algorithm>
 #include <cerrno>

@@ -12,7 +12,7 @@
 
 #include "kme/executor.hpp"
 #include "kme/motion.hpp"
-#include "kme/server/control_loop.hpp"
+#include "kme/runtime/control_loop.hpp"
 
 namespace kme::server {
 

@@ -19,7 +19,7 @@
 #include "kme/interpolation/joint_limits.hpp"
 #include "kme/motion.hpp"
 #include "kme/robot.hpp"
-#include "kme/server/hardware.hpp"
+#include "kme/runtime/hardware.hpp"
 
 namespace kme::server {
 

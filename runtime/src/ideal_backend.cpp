@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "kme/server/hardware_registry.hpp"
+#include "kme/runtime/hardware_registry.hpp"
 
 namespace kme::server {
 namespace {

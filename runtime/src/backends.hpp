@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "kme/server/hardware.hpp"
+#include "kme/runtime/hardware.hpp"
 
 namespace kme::server::detail {
 

@@ -9,7 +9,7 @@
 #include <memory>
 #include <vector>
 
-#include "kme/server/control_loop.hpp"
+#include "kme/runtime/control_loop.hpp"
 
 namespace kme::server::detail {
 

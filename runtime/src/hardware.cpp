@@ -1,10 +1,10 @@
 // The registry of hardware backends and the safe-state description; no backend is named here.
-#include "kme/server/hardware.hpp"
+#include "kme/runtime/hardware.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "kme/server/hardware_registry.hpp"
+#include "kme/runtime/hardware_registry.hpp"
 
 namespace kme::server {
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "backends.hpp"
-#include "kme/server/control_loop.hpp"
+#include "kme/runtime/control_loop.hpp"
 #include "measured_ring.hpp"
 #include "motion_plan.hpp"
 

@@ -1,4 +1,4 @@
-// The loop's acceleration limits (kme/interpolation/follower.hpp, applied in server/core/src/
+// The loop's acceleration limits (kme/interpolation/follower.hpp, applied in runtime/src/
 // loop_thread.cpp): a reversed slider, a description's limit, a hold mid-motion.
 #include <gtest/gtest.h>
 

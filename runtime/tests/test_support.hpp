@@ -17,11 +17,32 @@
 
 #include "kme/robot.hpp"
 #include "kme/interpolation/joint_limits.hpp"
-#include "kme/server/control_loop.hpp"
-#include "kme/server/hardware.hpp"
-#include "kme/server/hardware_backends.hpp"
+#include "kme/runtime/control_loop.hpp"
+#include "kme/runtime/hardware.hpp"
+#include "kme/runtime/hardware_registry.hpp"
+#if KME_WITH_MUJOCO
+#include "kme/runtime/sim_hardware.hpp"
+#endif
 
 namespace kme::server::test {
+
+// the runtime's own backends by name (ideal; sim when built with MuJoCo): the tests of this
+// layer never reach up to kme-server's registry of every backend (server/hardware)
+inline const HardwareRegistry& runtime_hardware() {
+  static const HardwareRegistry registry = [] {
+    HardwareRegistry r;
+    register_ideal_backend(r);
+#if KME_WITH_MUJOCO
+    register_sim_backend(r);
+#endif
+    return r;
+  }();
+  return registry;
+}
+
+inline std::unique_ptr<RobotHardware> make_hardware(const std::string& backend, std::string* error) {
+  return runtime_hardware().make(backend, error);
+}
 
 inline RobotDescription bundled_robot(const std::string& name) {
   auto result = find_robot(name);

@@ -27,12 +27,12 @@ TEST(HardwareRegistry, RegistersByNameAndRefusesDuplicates) {
   EXPECT_EQ(error, "unknown hardware backend 'aibo' (known: ideal, other)");
 }
 
-TEST(HardwareRegistry, BuiltinBackendsOfThisBuild) {
-  const auto names = builtin_hardware().names();
+TEST(HardwareRegistry, TheRuntimesOwnBackends) {
+  const auto names = runtime_hardware().names();
   EXPECT_EQ(names.front(), "ideal");
   const bool has_sim = std::find(names.begin(), names.end(), "sim") != names.end();
   EXPECT_EQ(has_sim, KME_WITH_MUJOCO != 0);
-  for (const auto& b : builtin_hardware().all()) {
+  for (const auto& b : runtime_hardware().all()) {
     EXPECT_FALSE(b.summary.empty()) << b.name;
     auto hw = b.make();
     ASSERT_TRUE(hw) << b.name;

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "kme/server/hardware.hpp"
+#include "kme/runtime/hardware.hpp"
 
 namespace kme::server {
 
