@@ -117,6 +117,17 @@ struct ControlLoop::Impl {
   // loop thread (loop_thread.cpp)
   void run() noexcept;
   bool cycle(double measured_period) noexcept;  // false: the hardware failed
+  // the cycle's steps, in order (5. is the hardware's write)
+  struct PlanStep {
+    bool commanding = false;  // a plan gave this cycle's targets
+    bool over = false;        // and reached its end
+  };
+  bool apply_reset(SimulatorControls* sim) noexcept;                          // 0.
+  bool measure(double measured, SimulatorControls* sim, bool was_reset) noexcept;  // 1. false: failed
+  void take_commands(SimulatorControls* sim) noexcept;                        // 2.
+  PlanStep advance_plan(bool paused_now) noexcept;                            // 3.
+  void enforce_limits(bool paused_now, const PlanStep& step) noexcept;        // 4.
+  void publish_cycle(bool paused_now) noexcept;                               // 6.
   void begin_safe_state() noexcept;
   void end_safe_state() noexcept;
   bool take_inbox() noexcept;  // true: a new plan was picked up

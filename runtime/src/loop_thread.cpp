@@ -184,17 +184,30 @@ void ControlLoop::Impl::end_safe_state() noexcept {
 bool ControlLoop::Impl::cycle(double measured) noexcept {
   // paused (simulated time only): the cycle runs, but its clock, plans, ramps and physics stand still
   const bool paused_now = paused.load(std::memory_order_acquire);
-  const double dt = paused_now ? 0.0 : period;
   work.paused = paused_now;
-
-  // 0. a simulator reset, between cycles: the robot stands at rest again, or lies down
   SimulatorControls* sim = hw->simulator();
+  const bool was_reset = apply_reset(sim);
+  if (!measure(measured, sim, was_reset)) return false;
+  take_commands(sim);
+  const PlanStep step = advance_plan(paused_now);
+  enforce_limits(paused_now, step);
+  if (hw->write(time, paused_now ? 0.0 : measured, command) != ReturnType::ok) return false;
+  publish_cycle(paused_now);
+  return true;
+}
+
+// 0. a simulator reset, between cycles: the robot stands at rest again, or lies down
+bool ControlLoop::Impl::apply_reset(SimulatorControls* sim) noexcept {
   const bool was_reset =
       reset_work && sim &&
       sim->reset(reset_placement_work, reset_posed_work ? std::span<const double>(reset_pose_work) : std::span<const double>());
   reset_work = false;
+  return was_reset;
+}
 
-  // 1. measure; a fault the hardware survives puts the robot in its safe state
+// 1. measure; a fault the hardware survives puts the robot in its safe state; a fall is counted;
+// after a reset the pose it stands in now is commanded (no ramp back to the fallen one)
+bool ControlLoop::Impl::measure(double measured, SimulatorControls* sim, bool was_reset) noexcept {
   state.fault.clear();
   state.button.clear();  // keeps its capacity
   if (hw->read(time, measured, state) != ReturnType::ok) {
@@ -216,7 +229,7 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
     work.fallen = fallen;
   }
   if (was_reset) {
-    // command the pose it stands in now (no ramp back to the fallen one); what ran is over
+    // what ran is over
     for (std::size_t j = 0; j < n; ++j) {
       if (std::isfinite(state.position[j])) target[j] = limits.clamp(j, state.position[j]);
       planned[j] = planned_before[j] = target[j];
@@ -227,8 +240,12 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
       if (active->reports_end()) record_end(active->id(), PlanEnd::stopped);
     }
   }
+  return true;
+}
 
-  // 2. commands
+// 2. commands: a new plan, the safe state, the simulator's hand, a posted button press, and the
+// safe state's release
+void ControlLoop::Impl::take_commands(SimulatorControls* sim) noexcept {
   if (take_inbox()) {
     active->begin(target, velocity, limits, limits.amax);  // from the pose commanded now: never a jump
     for (std::size_t j = 0; j < n; ++j) planned_before[j] = target[j];
@@ -264,19 +281,26 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
     for (std::size_t j = 0; j < n; ++j) desired_stiffness[j] = 0.0;
     work.released = true;
   }
+}
 
-  // 3. advance the plan
-  bool commanding = false, plan_over = false;
+// 3. advance the plan one period
+ControlLoop::Impl::PlanStep ControlLoop::Impl::advance_plan(bool paused_now) noexcept {
+  PlanStep step;
   if (plan_running && !paused_now) {
     ++plan_cycles;
     const double t = static_cast<double>(plan_cycles) * period;  // the first step is one period in
-    plan_over = active->sample(t, planned);
-    commanding = true;
+    step.over = active->sample(t, planned);
+    step.commanding = true;
     work.pose_index = active->pose_index();
     work.elapsed = t < active->duration() ? t : active->duration();
   }
+  return step;
+}
 
-  // 4. safety, whatever the plan says
+// 4. safety, whatever the plan says: stiffness ramps, limp joints follow the measured angle, stiff
+// ones the plan within the position, velocity and acceleration limits; the command is filled
+void ControlLoop::Impl::enforce_limits(bool paused_now, const PlanStep& step) noexcept {
+  const double dt = paused_now ? 0.0 : period;
   const double ramp_step = paused_now ? 0.0 : opt.stiffness_ramp_s > 0 ? dt / opt.stiffness_ramp_s : 1.0;
   bool settled = true;  // every joint at its target, at rest
   for (std::size_t j = 0; j < n; ++j) {
@@ -296,9 +320,9 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
       // it is (a hand or gravity moved it) instead of snapping back; beyond the limits too, where
       // the follower brings it back when it is stiff again
       v = state.position[j];
-      const double step = limits.vmax[j] * dt;
-      if (v > previous + step) v = previous + step;
-      if (v < previous - step) v = previous - step;
+      const double limit = limits.vmax[j] * dt;
+      if (v > previous + limit) v = previous + limit;
+      if (v < previous - limit) v = previous - limit;
       planned[j] = planned_before[j] = v;
       velocity[j] = 0.0;
     } else {
@@ -308,7 +332,7 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
       if (!std::isfinite(r)) r = planned[j] = previous;
       r = limits.clamp(j, r);
       const double r_before = std::isfinite(planned_before[j]) ? limits.clamp(j, planned_before[j]) : r;
-      const double stop = commanding ? active->stop_point(j, velocity[j]) : r;
+      const double stop = step.commanding ? active->stop_point(j, velocity[j]) : r;
       const FollowLimits fl{limits.min[j], limits.max[j], limits.vmax[j], limits.amax[j]};
       const Followed f = follow(previous, velocity[j], r, r_before, stop, fl, period);
       settled = settled && arrived(f.position, f.velocity, r, fl.amax, period);
@@ -322,18 +346,17 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
   }
   // a plan is over when the joints have arrived (a little after its time where the acceleration
   // limit made them lag)
-  if (plan_over && settled) {
+  if (step.over && settled) {
     plan_running = false;
     for (std::size_t j = 0; j < n; ++j) velocity[j] = 0.0;  // arrived: at rest
     if (active->reports_end()) record_end(active->id(), PlanEnd::completed);
   }
   if (!plan_running) work.pose_index = -1;
   work.moving = plan_running;
+}
 
-  // 5. command
-  if (hw->write(time, paused_now ? 0.0 : measured, command) != ReturnType::ok) return false;
-
-  // 6. publish
+// 6. publish what this cycle measured and commanded; the clock advances (unless paused)
+void ControlLoop::Impl::publish_cycle(bool paused_now) noexcept {
   ++work.cycle;
   work.time = time;  // when `position` was measured
   for (std::size_t j = 0; j < n; ++j) {
@@ -351,7 +374,6 @@ bool ControlLoop::Impl::cycle(double measured) noexcept {
   if (!paused_now) ++advanced;
   time = static_cast<double>(advanced) * period;  // no drift from summing periods
   publish(false);
-  return true;
 }
 
 void ControlLoop::Impl::publish(bool block) noexcept {

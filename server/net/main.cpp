@@ -8,6 +8,8 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -64,131 +66,136 @@ void override_device(kme::RobotDescription& robot, const std::string& backend, c
   robot.hardware.push_back(std::move(info));
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const auto& backends = kme::server::builtin_hardware();
+// what the command line asks for
+struct Settings {
   std::string robot_name = "nao-rc";
-  std::string backend = backends.find("sim") ? "sim" : "ideal";
+  std::string backend;
   std::string device;
   kme::server::NetOptions net;
-  kme::server::LoopOptions loop_options;
-  bool view = false, realtime = false;
+  kme::server::LoopOptions loop;
+  bool view = false, realtime = false, insecure = false;
   int rt_priority = 80;
+  std::string token_file;
+};
 
+// the options into o; -1 to go on, else the exit status (0 after --help or --version, 2 a usage error)
+int parse_options(int argc, char** argv, const kme::server::HardwareRegistry& backends, Settings& o) {
+  o.backend = backends.find("sim") ? "sim" : "ideal";
   CLI::App app{"kme-server: drives a robot (simulated, ideal or real) for KME clients over TCP"};
   app.set_version_flag("--version", std::string(KME_SERVER_VERSION));
   std::string backend_help = "Backends (--backend):";
   for (const auto& b : backends.all()) backend_help += "\n  " + b.name + ": " + b.summary;
   app.footer(backend_help + "\nSettings of real hardware come from the robot description's <hardware> block; see "
                             "docs/hardware.md.");
-  app.add_option("--robot", robot_name, "robot description: a bundled name or a file")->capture_default_str();
-  app.add_option("--backend", backend, "robot backend (see below)")
+  app.add_option("--robot", o.robot_name, "robot description: a bundled name or a file")->capture_default_str();
+  app.add_option("--backend", o.backend, "robot backend (see below)")
       ->check(CLI::IsMember(backends.names()))
       ->capture_default_str();
-  app.add_option("--device", device,
+  app.add_option("--device", o.device,
                  "serial port or socket path of the hardware, instead of the one in the robot's <hardware> block");
-  app.add_option("--listen", net.listen, "address to listen on")->capture_default_str();
-  app.add_option("--port", net.port, "first port tried")->check(CLI::Range(1, 65535))->capture_default_str();
-  app.add_option("--port-tries", net.port_tries, "how many ports to try from --port upward")
+  app.add_option("--listen", o.net.listen, "address to listen on")->capture_default_str();
+  app.add_option("--port", o.net.port, "first port tried")->check(CLI::Range(1, 65535))->capture_default_str();
+  app.add_option("--port-tries", o.net.port_tries, "how many ports to try from --port upward")
       ->check(CLI::Range(1, 65535))
       ->capture_default_str();
-  app.add_option("--rate", loop_options.rate_hz, "control rate (Hz)")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
-  app.add_option("--time-factor", loop_options.time_factor, "1 = real time, 4 = four times faster, 0 = as fast as possible (clients change it with sim_time_factor)")
+  app.add_option("--rate", o.loop.rate_hz, "control rate (Hz)")->check(CLI::Range(1.0, 1000.0))->capture_default_str();
+  app.add_option("--time-factor", o.loop.time_factor, "1 = real time, 4 = four times faster, 0 = as fast as possible (clients change it with sim_time_factor)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
-  app.add_option("--velocity-scale", loop_options.velocity_scale, "fraction of each joint's maximum velocity allowed")
+  app.add_option("--velocity-scale", o.loop.velocity_scale, "fraction of each joint's maximum velocity allowed")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
-  app.add_option("--max-acceleration", loop_options.default_max_acceleration,
+  app.add_option("--max-acceleration", o.loop.default_max_acceleration,
                  "rad/s² a joint's speed may change by, for joints whose description gives no <maxAcceleration>")
       ->check(CLI::Range(0.1, 100000.0))
       ->capture_default_str();
-  app.add_flag("--rt", realtime,
+  app.add_flag("--rt", o.realtime,
                "run the control loop at real-time priority (SCHED_FIFO; needs root, CAP_SYS_NICE or an rtprio "
                "limit; without them a warning and normal priority)");
-  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority with --rt")
+  app.add_option("--rt-priority", o.rt_priority, "SCHED_FIFO priority with --rt")
       ->check(CLI::Range(1, 99))
       ->capture_default_str();
   // resource caps (docs/protocol.md, Limits)
-  app.add_option("--max-sessions", net.max_sessions, "connections at once (one more is refused with error 429)")
+  app.add_option("--max-sessions", o.net.max_sessions, "connections at once (one more is refused with error 429)")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str()
       ->group("Limits");
-  app.add_option("--max-sessions-per-address", net.max_sessions_per_address,
+  app.add_option("--max-sessions-per-address", o.net.max_sessions_per_address,
                  "connections at once from one remote address (loopback peers, this machine's own clients and ssh "
                  "tunnels, share one address: only --max-sessions bounds them)")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str()
       ->group("Limits");
-  app.add_option("--max-strangers", net.max_strangers,
+  app.add_option("--max-strangers", o.net.max_strangers,
                  "with --token: sessions without the token (and newcomers still to say hello) at once; one more "
                  "closes the quietest of them")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str()
       ->group("Limits");
-  app.add_option("--hello-timeout", net.hello_timeout_s,
+  app.add_option("--hello-timeout", o.net.hello_timeout_s,
                  "with --token: seconds a new connection has to say hello before it is closed (0 = no deadline; "
                  "not applied to the original dialect with --allow-original)")
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str()
       ->group("Limits");
-  app.add_option("--evict-idle", net.evict_idle_s,
+  app.add_option("--evict-idle", o.net.evict_idle_s,
                  "when the server is full, a session not in control that has sent nothing for this many seconds is "
                  "closed to make room for a new connection")
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str()
       ->group("Limits");
-  app.add_option("--max-uploaded-poses", net.max_uploaded_poses, "motion_add poses kept across all sessions")
+  app.add_option("--max-uploaded-poses", o.net.max_uploaded_poses, "motion_add poses kept across all sessions")
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str()
       ->group("Limits");
-  app.add_option("--max-queued-plays", net.max_queued_plays_total,
+  app.add_option("--max-queued-plays", o.net.max_queued_plays_total,
                  "original-dialect play lines waiting across all sessions")
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str()
       ->group("Limits");
-  std::string token_file;
-  bool insecure = false;
-  app.add_option("--token", token_file,
+  app.add_option("--token", o.token_file,
                  "file holding the token a client must give to command the robot (hello%1%<name>%token=<token>); "
                  "or set KME_TOKEN. Without one, anyone who can connect may command")
       ->group("Access");
-  app.add_flag("--allow-original", net.allow_original,
+  app.add_flag("--allow-original", o.net.allow_original,
                "with a token: original-dialect clients (which cannot give one) may command too")
       ->group("Access");
-  app.add_flag("--insecure", insecure,
+  app.add_flag("--insecure", o.insecure,
                "listen on an address other machines can reach without a token (anyone there may move the robot)")
       ->group("Access");
-  app.add_option("--heartbeat-timeout", net.heartbeat_timeout_s,
+  app.add_option("--heartbeat-timeout", o.net.heartbeat_timeout_s,
                  "seconds of silence from the client in control (once it sends heartbeats) after which a running "
                  "motion or moving target is held (0 = off)")
       ->check(CLI::Range(0.0, 60.0))
       ->capture_default_str()
       ->group("Access");
-  app.add_flag("--require-heartbeat", net.require_heartbeat,
+  app.add_flag("--require-heartbeat", o.net.require_heartbeat,
                "every extended client in control must send heartbeats, not only those that started to")
       ->group("Access");
-  app.add_option("--idle-timeout", net.idle_timeout_s,
+  app.add_option("--idle-timeout", o.net.idle_timeout_s,
                  "seconds after which an extended session not in control that sends nothing is closed (0 = never)")
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str()
       ->group("Limits");
-  app.add_flag("--view", view,
+  app.add_flag("--view", o.view,
                "show the robot live in a window (sim: the physics; ideal: the kinematic pose); "
                "closing it leaves the server running");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    int rc = app.exit(e);       // prints help/version, or the error
-    return rc == 0 ? 0 : 2;     // a usage error
+    const int rc = app.exit(e);  // prints help/version, or the error
+    return rc == 0 ? 0 : 2;      // a usage error
   }
+  return -1;
+}
 
-  // access (docs/protocol.md, Access): a token from --token or KME_TOKEN; no token, no network
-  if (!token_file.empty()) {
+// access (docs/protocol.md, Access): a token from --token or KME_TOKEN; no token, no network.
+// -1 to go on, else the exit status
+int settle_access(Settings& o) {
+  if (!o.token_file.empty()) {
     std::string error, warning;
-    net.token = kme::server::read_token_file(token_file, &error, &warning);
-    if (net.token.empty()) {
+    o.net.token = kme::server::read_token_file(o.token_file, &error, &warning);
+    if (o.net.token.empty()) {
       std::cerr << "kme-server: --token: " << error << "\n";
       return 2;
     }
@@ -199,38 +206,59 @@ int main(int argc, char** argv) {
       std::cerr << "kme-server: KME_TOKEN: " << error << "\n";
       return 2;
     }
-    net.token = env;
+    o.net.token = env;
   }
-  if (net.token.empty() && !insecure && !kme::server::is_loopback_address(net.listen)) {
-    std::cerr << "kme-server: refusing to listen on " << net.listen
+  if (o.net.token.empty() && !o.insecure && !kme::server::is_loopback_address(o.net.listen)) {
+    std::cerr << "kme-server: refusing to listen on " << o.net.listen
               << " without a token: anyone who can reach it could move the robot. Give --token FILE (clients send "
                  "the token; kme and kme-editor read KME_TOKEN), or --insecure on a network you trust, or listen on "
                  "127.0.0.1\n";
     return 2;
   }
-  if (net.allow_original && net.token.empty())
+  if (o.net.allow_original && o.net.token.empty())
     std::cerr << "kme-server: note: --allow-original has no effect without a token (everyone may command)\n";
+  return -1;
+}
+
+// the robot description by bundled name or file, its findings said one per line as
+// "kme-server: file:line: what"; nullopt when it cannot be used
+std::optional<kme::RobotDescription> load_robot(const std::string& name) {
+  auto loaded = kme::find_robot(name);
+  if (!loaded.robot) {
+    // one line per finding, each saying who speaks: "kme-server: file:line: what"
+    if (loaded.diagnostics.empty()) std::cerr << "kme-server: cannot load robot '" << name << "'\n";
+    for (const auto& d : loaded.diagnostics.all()) {
+      std::string where = d.file.empty() ? "" : d.file + (d.line > 0 ? ":" + std::to_string(d.line) : "") + ": ";
+      std::cerr << "kme-server: " << where << (d.severity == kme::Severity::warning ? "warning: " : "") << d.message << "\n";
+    }
+    return std::nullopt;
+  }
+  for (const auto& d : loaded.diagnostics.all())  // warnings of a description that loaded
+    std::cerr << "kme-server: " << d.file << (d.line > 0 ? ":" + std::to_string(d.line) : "") << ": warning: "
+              << d.message << "\n";
+  return *loaded.robot;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const auto& backends = kme::server::builtin_hardware();
+  Settings o;
+  if (const int rc = parse_options(argc, argv, backends, o); rc >= 0) return rc;
+  if (const int rc = settle_access(o); rc >= 0) return rc;
+  kme::server::NetOptions& net = o.net;
+  kme::server::LoopOptions& loop_options = o.loop;
+  const std::string& backend = o.backend;
 
   // a socket per session, plus room for refused connections on their way out, the robot's files,
   // serial ports and the simulator's
   if (std::string warning; !kme::server::ensure_file_limit(static_cast<std::size_t>(net.max_sessions) * 2 + 256, &warning))
     std::cerr << "kme-server: warning: " << warning << "\n";
 
-  auto loaded = kme::find_robot(robot_name);
-  if (!loaded.robot) {
-    // one line per finding, each saying who speaks: "kme-server: file:line: what"
-    if (loaded.diagnostics.empty()) std::cerr << "kme-server: cannot load robot '" << robot_name << "'\n";
-    for (const auto& d : loaded.diagnostics.all()) {
-      std::string where = d.file.empty() ? "" : d.file + (d.line > 0 ? ":" + std::to_string(d.line) : "") + ": ";
-      std::cerr << "kme-server: " << where << (d.severity == kme::Severity::warning ? "warning: " : "") << d.message << "\n";
-    }
-    return 1;
-  }
-  for (const auto& d : loaded.diagnostics.all())  // warnings of a description that loaded
-    std::cerr << "kme-server: " << d.file << (d.line > 0 ? ":" + std::to_string(d.line) : "") << ": warning: "
-              << d.message << "\n";
-  kme::RobotDescription robot = *loaded.robot;
-  if (!device.empty()) override_device(robot, backend, device);
+  auto loaded = load_robot(o.robot_name);
+  if (!loaded) return 1;
+  kme::RobotDescription robot = *loaded;
+  if (!o.device.empty()) override_device(robot, backend, o.device);
   std::string error;
   auto hardware = kme::server::make_hardware(backend, &error);
   if (!hardware) {
@@ -240,7 +268,7 @@ int main(int argc, char** argv) {
   // hardware that paces the loop sets its rate (LoLA: 83.3 Hz)
   const kme::server::HardwareTiming timing = hardware->timing();
   if (timing.pacing == kme::server::Pacing::hardware && timing.period > 0) loop_options.rate_hz = 1.0 / timing.period;
-  if (realtime) loop_options.realtime_priority = rt_priority;
+  if (o.realtime) loop_options.realtime_priority = o.rt_priority;
 
   net.version = KME_SERVER_VERSION;
   net.backend = backend;
@@ -256,18 +284,18 @@ int main(int argc, char** argv) {
     return 1;
   }
   server.catch_signals();
-  if (realtime && loop.scheduling().rfind("SCHED_FIFO", 0) != 0)
+  if (o.realtime && loop.scheduling().rfind("SCHED_FIFO", 0) != 0)
     std::cerr << "kme-server: warning: --rt: the control loop runs at " << loop.scheduling() << std::endl;
   std::cout << "listening on " << server.address() << std::endl;
   std::cerr << "kme-server: " << robot.name << " (" << robot.size() << " joints) on " << backend << " at "
             << 1.0 / loop.period() << " Hz"
             << (loop.timing().pacing == kme::server::Pacing::hardware ? " (paced by the hardware)" : "")
-            << (realtime ? ", " + loop.scheduling() : std::string()) << ", listening on " << server.address()
+            << (o.realtime ? ", " + loop.scheduling() : std::string()) << ", listening on " << server.address()
             << std::endl;
   if (loop.timing().real_time)
     std::cerr << "kme-server: safe state on stop, disconnect or a fault: " << loop.safe_state().describe() << std::endl;
 
-  serve(server, loop, backend, view);
+  serve(server, loop, backend, o.view);
   // what runs stops and the robot is left in its safe state, then the hardware is deactivated
   if (!loop.snapshot().hardware_failed)
     loop.shutdown();
