@@ -220,14 +220,15 @@ void Document::setJoint(int joint, double value) {
   value = robot_.joints[joint].clamp(value);
   std::vector<double> next = pose_;
   auto followers = couplings_.set_joint(robot_, next, joint, value);
-  SetJointCommand::Values before{{joint, pose_[joint]}}, after{{joint, next[joint]}};
+  JointValuesCommand::Values before{{joint, pose_[joint]}}, after{{joint, next[joint]}};
   for (int f : followers) {
     before.emplace_back(f, pose_[f]);
     after.emplace_back(f, next[f]);
   }
   if (before == after) return;
   const QString name = QString::fromStdString(robot_.joints[joint].name);
-  undo_->push(new SetJointCommand(this, joint, before, after, drag_, QStringLiteral("Move %1").arg(name)));
+  undo_->push(new JointValuesCommand(this, JointValuesCommand::Origin::slider, joint, before, after, drag_,
+                                      QStringLiteral("Move %1").arg(name)));
 }
 
 void Document::beginDrag() { drag_ = ++dragCounter_; }
@@ -235,14 +236,14 @@ void Document::endDrag() { drag_ = 0; }
 
 void Document::setPose(const std::vector<double>& values, const QString& text) {
   if (values.size() != pose_.size()) return;
-  SetJointCommand::Values before, after;
+  JointValuesCommand::Values before, after;
   for (std::size_t j = 0; j < values.size(); ++j) {
     if (!std::isfinite(values[j]) || values[j] == pose_[j]) continue;
     before.emplace_back(static_cast<int>(j), pose_[j]);
     after.emplace_back(static_cast<int>(j), robot_.joints[j].clamp(values[j]));
   }
   if (after.empty()) return;
-  undo_->push(new SetJointCommand(this, -1, before, after, 0, text));
+  undo_->push(new JointValuesCommand(this, JointValuesCommand::Origin::shownPose, -1, before, after, 0, text));
 }
 
 void Document::applyJointValues(const std::vector<std::pair<int, double>>& values, bool moved) {
@@ -301,7 +302,7 @@ void Document::setCoupling(int pair, kme::CouplingState state) {
   const auto& p = couplings_.pairs()[pair];
   int dominant = state.left_dominant ? p.left : p.right;
   next.set_joint(robot_, values, dominant, values[dominant]);
-  SetJointCommand::Values poseBefore, poseAfter;
+  JointValuesCommand::Values poseBefore, poseAfter;
   for (int j : {p.left, p.right})
     if (values[j] != pose_[j]) {
       poseBefore.emplace_back(j, pose_[j]);

@@ -32,19 +32,22 @@ bool MotionUndoCommand::mergeWith(const QUndoCommand* other) {
   return command_->merge_with(*next->command_);
 }
 
-SetJointCommand::SetJointCommand(Document* document, int joint, Values before, Values after, int drag,
-                                 const QString& text)
-    : document_(document), joint_(joint), before_(std::move(before)), after_(std::move(after)), drag_(drag) {
+JointValuesCommand::JointValuesCommand(Document* document, Origin origin, int joint, Values before, Values after,
+                                       int drag, const QString& text)
+    : document_(document), origin_(origin), joint_(joint), before_(std::move(before)), after_(std::move(after)),
+      drag_(drag) {
   setText(text);
 }
 
-// a slider edit (joint >= 0) moves the robot's joints; a whole pose (capture) only shows
-void SetJointCommand::redo() { document_->applyJointValues(after_, joint_ >= 0); }
-void SetJointCommand::undo() { document_->applyJointValues(before_, joint_ >= 0); }
+// a slider's or a drag's edit moves the robot's joints; a whole pose (capture) only shows
+void JointValuesCommand::redo() { document_->applyJointValues(after_, sends()); }
+void JointValuesCommand::undo() { document_->applyJointValues(before_, sends()); }
 
-bool SetJointCommand::mergeWith(const QUndoCommand* other) {
-  auto* next = dynamic_cast<const SetJointCommand*>(other);
-  if (!next || drag_ == 0 || next->drag_ != drag_ || next->joint_ != joint_) return false;
+bool JointValuesCommand::mergeWith(const QUndoCommand* other) {
+  auto* next = dynamic_cast<const JointValuesCommand*>(other);
+  // the same drag: of one slider, or one drag in the 3D view (whatever joints it reaches)
+  if (!next || drag_ == 0 || next->origin_ != origin_ || next->drag_ != drag_) return false;
+  if (origin_ == Origin::slider && next->joint_ != joint_) return false;
   // keep our "before" of every joint; take the newest "after", adding joints the drag reached
   for (const auto& [j, v] : next->after_) {
     bool found = false;
@@ -64,8 +67,8 @@ bool SetJointCommand::mergeWith(const QUndoCommand* other) {
 }
 
 SetCouplingCommand::SetCouplingCommand(Document* document, int pair, kme::CouplingState before,
-                                       kme::CouplingState after, SetJointCommand::Values poseBefore,
-                                       SetJointCommand::Values poseAfter)
+                                       kme::CouplingState after, JointValuesCommand::Values poseBefore,
+                                       JointValuesCommand::Values poseAfter)
     : document_(document), pair_(pair), before_(before), after_(after), poseBefore_(std::move(poseBefore)),
       poseAfter_(std::move(poseAfter)) {
   setText(QStringLiteral("Change coupling"));

@@ -32,23 +32,29 @@ class MotionUndoCommand final : public QUndoCommand {
   std::unique_ptr<kme::MotionCommand> command_;
 };
 
-// slider edits of one or more joints; successive edits during one drag merge into one step
-class SetJointCommand final : public QUndoCommand {
+// edits of joint values, the one command of the sliders and the 3D view's drags: successive
+// edits of one drag merge into one step
+class JointValuesCommand final : public QUndoCommand {
  public:
   using Values = std::vector<std::pair<int, double>>;  // (joint, value)
-  // joint: the joint the user moved (its edit goes to the robot), or -1 for a whole pose the
-  // sliders take (a capture: shown, never sent). drag: the document's drag serial (0 = no drag
-  // in progress: never merges)
-  SetJointCommand(Document* document, int joint, Values before, Values after, int drag, const QString& text);
+  // who edits: a slider (its joint, sent to the robot), a Cartesian drag in the 3D view (the
+  // joints it moved, sent), or a whole pose the sliders take (a capture: shown, never sent)
+  enum class Origin { slider, cartesianDrag, shownPose };
+  // joint: the slider's joint (else -1). drag: the document's or the 3D view's drag serial
+  // (0 = no drag in progress: never merges)
+  JointValuesCommand(Document* document, Origin origin, int joint, Values before, Values after, int drag,
+                     const QString& text);
   void redo() override;
   void undo() override;
-  int id() const override { return setJointId; }
+  int id() const override { return origin_ == Origin::cartesianDrag ? cartesianDragId : setJointId; }
   bool mergeWith(const QUndoCommand* other) override;
   int joint() const { return joint_; }
   int drag() const { return drag_; }
 
  private:
+  bool sends() const { return origin_ != Origin::shownPose; }
   Document* document_;
+  Origin origin_;
   int joint_;
   Values before_, after_;
   int drag_;
@@ -58,7 +64,7 @@ class SetJointCommand final : public QUndoCommand {
 class SetCouplingCommand final : public QUndoCommand {
  public:
   SetCouplingCommand(Document* document, int pair, kme::CouplingState before, kme::CouplingState after,
-                     SetJointCommand::Values poseBefore, SetJointCommand::Values poseAfter);
+                     JointValuesCommand::Values poseBefore, JointValuesCommand::Values poseAfter);
   void redo() override;
   void undo() override;
 
@@ -66,7 +72,7 @@ class SetCouplingCommand final : public QUndoCommand {
   Document* document_;
   int pair_;
   kme::CouplingState before_, after_;
-  SetJointCommand::Values poseBefore_, poseAfter_;
+  JointValuesCommand::Values poseBefore_, poseAfter_;
 };
 
 }  // namespace kme::editor

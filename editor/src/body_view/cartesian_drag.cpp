@@ -44,36 +44,6 @@ body::Vec3 into_frame(const body::Vec3& p, const body::Vec3& o, const body::Quat
 
 // ---- the undo step --------------------------------------------------------------------------
 
-CartesianDragCommand::CartesianDragCommand(Document* document, Values before, Values after, int drag, const QString& text)
-    : document_(document), before_(std::move(before)), after_(std::move(after)), drag_(drag) {
-  setText(text);
-}
-
-void CartesianDragCommand::redo() { document_->applyJointValues(after_, true); }
-void CartesianDragCommand::undo() { document_->applyJointValues(before_, true); }
-int CartesianDragCommand::id() const { return cartesianDragId; }
-
-bool CartesianDragCommand::mergeWith(const QUndoCommand* other) {
-  auto* next = dynamic_cast<const CartesianDragCommand*>(other);
-  if (!next || drag_ == 0 || next->drag_ != drag_) return false;
-  // our "before" of every joint; the newest "after", with the joints the drag reached since
-  for (const auto& [j, v] : next->after_) {
-    bool found = false;
-    for (auto& a : after_)
-      if (a.first == j) {
-        a.second = v;
-        found = true;
-      }
-    if (!found) after_.emplace_back(j, v);
-  }
-  for (const auto& [j, v] : next->before_) {
-    bool found = false;
-    for (const auto& b : before_) found = found || b.first == j;
-    if (!found) before_.emplace_back(j, v);
-  }
-  return true;
-}
-
 // ---- the drag -------------------------------------------------------------------------------
 
 CartesianDrag::CartesianDrag(Document* document, RobotLink* link, QObject* parent)
@@ -351,7 +321,7 @@ body::IkResult CartesianDrag::solveTarget(const body::IkTarget& target) {
 void CartesianDrag::applyEdit(const std::vector<double>& pose) {
   const std::vector<double>& now = document_->pose();
   if (pose.size() != now.size()) return;
-  CartesianDragCommand::Values before, after;
+  JointValuesCommand::Values before, after;
   const bool started = start_.size() == pose.size();
   for (std::size_t j = 0; j < pose.size(); ++j) {
     if (!std::isfinite(pose[j])) continue;
@@ -365,7 +335,8 @@ void CartesianDrag::applyEdit(const std::vector<double>& pose) {
   }
   if (after.empty()) return;
   const QString name = QString::fromStdString(model_->body_name(body_ > 0 ? body_ : model_->root_body()));
-  document_->undoStack()->push(new CartesianDragCommand(document_, before, after, serial_, QStringLiteral("Move %1").arg(name)));
+  document_->undoStack()->push(new JointValuesCommand(document_, JointValuesCommand::Origin::cartesianDrag, -1, before, after,
+                                                      serial_, QStringLiteral("Move %1").arg(name)));
 }
 
 QString CartesianDrag::reach(const QString& name, const body::Vec3& position, bool keepOrientation) {

@@ -11,7 +11,7 @@
 // it lies: the torso stays as it lies, the chains with a body on the floor stay where they are
 // (unless the drag is of them, or tied to it), and no drag pushes a body into the floor (it would
 // lift the robot off the bodies that carry it): the drag stops at the floor.
-// Each drag is one undo step (a CartesianDragCommand that merges while the drag lasts); the moved
+// Each drag is one undo step (a JointValuesCommand that merges while the drag lasts); the moved
 // joints go to the robot as a slider's do (only stiff ones). In hand mode (the simulator) a drag
 // moves the live robot's limp chain with the protocol's sim_hand instead, and edits nothing.
 #pragma once
@@ -22,7 +22,6 @@
 
 #include <QObject>
 #include <QString>
-#include <QUndoCommand>
 
 #include "kme/body/ik.hpp"
 
@@ -33,22 +32,6 @@ namespace kme::editor {
 class BodyScene;
 class Document;
 class RobotLink;
-
-// the joints a Cartesian drag changed; merges with the next step of the same drag
-class CartesianDragCommand final : public QUndoCommand {
- public:
-  using Values = std::vector<std::pair<int, double>>;
-  CartesianDragCommand(Document* document, Values before, Values after, int drag, const QString& text);
-  void redo() override;
-  void undo() override;
-  int id() const override;
-  bool mergeWith(const QUndoCommand* other) override;
-
- private:
-  Document* document_;
-  Values before_, after_;
-  int drag_;
-};
 
 class CartesianDrag final : public QObject {
   Q_OBJECT
