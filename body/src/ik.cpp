@@ -113,237 +113,223 @@ IkSolver::IkSolver(BodyModelPtr model) : state_(std::move(model)), work_(std::ma
 
 IkSolver::~IkSolver() = default;
 
-IkResult IkSolver::solve(std::span<const double> start, std::span<const IkTarget> targets, const IkOptions& options) {
-  const BodyModel& body = state_.body();
-  const mjModel* m = state_.model();
-  mjData* d = state_.data();
-  const int nv = m->nv;
-  Work& w = *work_;
-  const bool keep_feet = options.keep_feet || options.keep_com;
+namespace {
 
-  // the start pose: root upright at the origin, resting on the ground when feet matter
-  if (body.root_qpos() >= 0) state_.set_root({0, 0, 0}, {1, 0, 0, 0});
-  state_.set_pose(start);
-  if (keep_feet) rest_on_ground(state_);
+// the task errors after a step: the worst pin, the worst target (and CoM), each target's
+struct Errors {
+  double pin = 0, target = 0, worst = 0;
+  std::vector<double> pos, rot;
+};
 
-  // targets into the world frame (the root's frame at the start)
-  const int root = body.root_body();
-  const Quat root_q = state_.body_quaternion(root);
-  std::vector<IkTarget> goals(targets.begin(), targets.end());
-  for (IkTarget& t : goals) {
-    t.position = state_.from_root(t.position);
-    if (t.orientation) t.orientation = multiply(root_q, *t.orientation);
-  }
+// One solve: the problem prepared from the start pose, the targets and the options, then steps
+// until the errors are within the tolerance or stop improving, then the result.
+struct IkRun {
+  IkRun(BodyState& state, std::vector<double>& jacp, std::vector<double>& jacr, std::vector<double>& qvel,
+        const IkOptions& options)
+      : state_(state), body(state.body()), m(state.model()), d(state.data()), nv(m->nv), w{jacp, jacr, qvel},
+        options(options), keep_feet(options.keep_feet || options.keep_com) {}
 
-  // pinned bodies and where they stay
-  std::vector<int> pins = options.pinned;
-  std::vector<int> kept_feet;  // indices into feet(): the feet that keep their place
-  if (keep_feet)
-    for (std::size_t k = 0; k < body.feet().size(); ++k) {
-      const int b = body.feet()[k].body;
-      if (std::find(options.free_feet.begin(), options.free_feet.end(), b) != options.free_feet.end()) continue;
-      pins.push_back(b);
-      kept_feet.push_back(static_cast<int>(k));
+  // the problem: start pose, targets in the world frame, pinned bodies, the variables (root dofs,
+  // joints with the dofs they move, the ties), their ranges, the support polygon kept
+  void prepare(std::span<const double> start, std::span<const IkTarget> targets) {
+    // the start pose: root upright at the origin, resting on the ground when feet matter
+    if (body.root_qpos() >= 0) state_.set_root({0, 0, 0}, {1, 0, 0, 0});
+    state_.set_pose(start);
+    if (keep_feet) rest_on_ground(state_);
+
+    // targets into the world frame (the root's frame at the start)
+    root = body.root_body();
+    const Quat root_q = state_.body_quaternion(root);
+    goals.assign(targets.begin(), targets.end());
+    for (IkTarget& t : goals) {
+      t.position = state_.from_root(t.position);
+      if (t.orientation) t.orientation = multiply(root_q, *t.orientation);
     }
-  std::sort(pins.begin(), pins.end());
-  pins.erase(std::unique(pins.begin(), pins.end()), pins.end());
-  std::vector<Vec3> pin_pos;
-  std::vector<Quat> pin_quat;
-  for (int p : pins) {
-    pin_pos.push_back(state_.body_position(p));
-    pin_quat.push_back(state_.body_quaternion(p));
-  }
-  const bool floating = !pins.empty() && body.root_qpos() >= 0;
 
-  // the variables
-  std::vector<Var> vars;
-  if (floating) {
-    const int jnt = m->body_jntadr[root];
-    for (int k = 0; k < 6; ++k) vars.push_back(Var{-1, {{m->jnt_dofadr[jnt] + k, 1.0}}});
-  }
-  const std::size_t nj = body.joint_count();
-  std::vector<bool> locked(nj, false);
-  for (std::size_t i = 0; i < nj && i < options.locked.size(); ++i) locked[i] = options.locked[i];
-  std::vector<bool> follower(nj, false), shares(nj, false);
-  for (const SharedMotor& s : body.shared_motors()) {
-    const auto di = static_cast<std::size_t>(s.dominant), fi = static_cast<std::size_t>(s.follower);
-    follower[fi] = true;
-    shares[di] = shares[fi] = true;
-    if (locked[di] || locked[fi]) locked[di] = locked[fi] = true;
-  }
-  // the caller's ties, and each variable's range (a dominant keeps its followers within theirs)
-  std::vector<SharedMotor> ties;
-  std::vector<double> lo(nj), hi(nj);
-  for (std::size_t i = 0; i < nj; ++i) {
-    lo[i] = body.joint(i).min;
-    hi[i] = body.joint(i).max;
-  }
-  for (const SharedMotor& t : options.ties) {
-    if (t.dominant < 0 || t.follower < 0 || t.dominant == t.follower) continue;
-    const auto di = static_cast<std::size_t>(t.dominant), fi = static_cast<std::size_t>(t.follower);
-    if (di >= nj || fi >= nj || shares[di] || shares[fi] || follower[fi] || follower[di]) continue;
-    follower[fi] = true;
-    if (locked[di] || locked[fi]) locked[di] = locked[fi] = true;
-    const double a = t.sign > 0 ? body.joint(fi).min : -body.joint(fi).max;
-    const double b = t.sign > 0 ? body.joint(fi).max : -body.joint(fi).min;
-    if (std::max(lo[di], a) <= std::min(hi[di], b)) {
-      lo[di] = std::max(lo[di], a);
-      hi[di] = std::min(hi[di], b);
+    // pinned bodies and where they stay
+    pins = options.pinned;
+    if (keep_feet)
+      for (std::size_t k = 0; k < body.feet().size(); ++k) {
+        const int b = body.feet()[k].body;
+        if (std::find(options.free_feet.begin(), options.free_feet.end(), b) != options.free_feet.end()) continue;
+        pins.push_back(b);
+        kept_feet.push_back(static_cast<int>(k));
+      }
+    std::sort(pins.begin(), pins.end());
+    pins.erase(std::unique(pins.begin(), pins.end()), pins.end());
+    for (int p : pins) {
+      pin_pos.push_back(state_.body_position(p));
+      pin_quat.push_back(state_.body_quaternion(p));
     }
-    ties.push_back(t);
+    floating = !pins.empty() && body.root_qpos() >= 0;
+
+    // the variables
+    if (floating) {
+      const int jnt = m->body_jntadr[root];
+      for (int k = 0; k < 6; ++k) vars.push_back(Var{-1, {{m->jnt_dofadr[jnt] + k, 1.0}}});
+    }
+    nj = body.joint_count();
+    std::vector<bool> locked(nj, false);
+    for (std::size_t i = 0; i < nj && i < options.locked.size(); ++i) locked[i] = options.locked[i];
+    std::vector<bool> follower(nj, false), shares(nj, false);
+    for (const SharedMotor& s : body.shared_motors()) {
+      const auto di = static_cast<std::size_t>(s.dominant), fi = static_cast<std::size_t>(s.follower);
+      follower[fi] = true;
+      shares[di] = shares[fi] = true;
+      if (locked[di] || locked[fi]) locked[di] = locked[fi] = true;
+    }
+    // the caller's ties, and each variable's range (a dominant keeps its followers within theirs)
+    lo.assign(nj, 0.0);
+    hi.assign(nj, 0.0);
+    for (std::size_t i = 0; i < nj; ++i) {
+      lo[i] = body.joint(i).min;
+      hi[i] = body.joint(i).max;
+    }
+    for (const SharedMotor& t : options.ties) {
+      if (t.dominant < 0 || t.follower < 0 || t.dominant == t.follower) continue;
+      const auto di = static_cast<std::size_t>(t.dominant), fi = static_cast<std::size_t>(t.follower);
+      if (di >= nj || fi >= nj || shares[di] || shares[fi] || follower[fi] || follower[di]) continue;
+      follower[fi] = true;
+      if (locked[di] || locked[fi]) locked[di] = locked[fi] = true;
+      const double a = t.sign > 0 ? body.joint(fi).min : -body.joint(fi).max;
+      const double b = t.sign > 0 ? body.joint(fi).max : -body.joint(fi).min;
+      if (std::max(lo[di], a) <= std::min(hi[di], b)) {
+        lo[di] = std::max(lo[di], a);
+        hi[di] = std::min(hi[di], b);
+      }
+      ties.push_back(t);
+    }
+    for (std::size_t i = 0; i < nj; ++i) {
+      if (locked[i] || follower[i]) continue;
+      Var v{static_cast<int>(i), {{body.joint(i).dof, static_cast<double>(body.joint(i).sign)}}};
+      for (const SharedMotor& s : body.shared_motors())
+        if (s.dominant == static_cast<int>(i))
+          v.dofs.push_back({body.joint(static_cast<std::size_t>(s.follower)).dof,
+                            static_cast<double>(body.joint(static_cast<std::size_t>(s.follower)).sign * s.sign)});
+      for (const ModelFollower& f : body.model_followers())
+        if (f.leader == static_cast<int>(i)) v.dofs.push_back({f.dof, f.ratio * body.joint(i).sign});
+      for (const SharedMotor& t : ties) {
+        if (t.dominant != static_cast<int>(i)) continue;
+        const auto fi = static_cast<std::size_t>(t.follower);
+        v.dofs.push_back({body.joint(fi).dof, static_cast<double>(body.joint(fi).sign * t.sign)});
+        for (const ModelFollower& f : body.model_followers())
+          if (f.leader == t.follower) v.dofs.push_back({f.dof, f.ratio * body.joint(fi).sign * t.sign});
+      }
+      vars.push_back(std::move(v));
+    }
+    n = static_cast<int>(vars.size());
+
+    // the support polygon stays where the kept feet are
+    if (options.keep_com && !kept_feet.empty()) {
+      SupportOptions only;
+      only.only_feet = kept_feet;
+      support = support_polygon(state_, only);
+    }
+
+    values = state_.pose();
+    if (!ties.empty()) {
+      apply_ties(values);
+      state_.set_pose(values);
+    }
+    start_values = values;
+    rows1 = 6 * static_cast<int>(pins.size());
+    int rows2_max = options.keep_com ? 2 : 0;
+    for (const IkTarget& t : goals) rows2_max += t.orientation ? 6 : 3;
+    j1.resize(rows1, n);
+    j2.resize(rows2_max, n);
+    e1.resize(rows1);
+    e2.resize(rows2_max);
+
   }
+
   // the followers take their dominant's value
-  auto apply_ties = [&](std::vector<double>& v) {
+  void apply_ties(std::vector<double>& v) const {
     for (const SharedMotor& t : ties) {
       const auto di = static_cast<std::size_t>(t.dominant), fi = static_cast<std::size_t>(t.follower);
       v[di] = std::clamp(v[di], lo[di], hi[di]);
       v[fi] = std::clamp(t.sign * v[di], body.joint(fi).min, body.joint(fi).max);
     }
-  };
-  for (std::size_t i = 0; i < nj; ++i) {
-    if (locked[i] || follower[i]) continue;
-    Var v{static_cast<int>(i), {{body.joint(i).dof, static_cast<double>(body.joint(i).sign)}}};
-    for (const SharedMotor& s : body.shared_motors())
-      if (s.dominant == static_cast<int>(i))
-        v.dofs.push_back({body.joint(static_cast<std::size_t>(s.follower)).dof,
-                          static_cast<double>(body.joint(static_cast<std::size_t>(s.follower)).sign * s.sign)});
-    for (const ModelFollower& f : body.model_followers())
-      if (f.leader == static_cast<int>(i)) v.dofs.push_back({f.dof, f.ratio * body.joint(i).sign});
-    for (const SharedMotor& t : ties) {
-      if (t.dominant != static_cast<int>(i)) continue;
-      const auto fi = static_cast<std::size_t>(t.follower);
-      v.dofs.push_back({body.joint(fi).dof, static_cast<double>(body.joint(fi).sign * t.sign)});
-      for (const ModelFollower& f : body.model_followers())
-        if (f.leader == t.follower) v.dofs.push_back({f.dof, f.ratio * body.joint(fi).sign * t.sign});
-    }
-    vars.push_back(std::move(v));
   }
-  const int n = static_cast<int>(vars.size());
-
-  // the support polygon stays where the kept feet are
-  SupportPolygon support;
-  if (options.keep_com && !kept_feet.empty()) {
-    SupportOptions only;
-    only.only_feet = kept_feet;
-    support = support_polygon(state_, only);
-  }
-
-  std::vector<double> values = state_.pose();
-  if (!ties.empty()) {
-    apply_ties(values);
-    state_.set_pose(values);
-  }
-  const std::vector<double> start_values = values;
-  IkResult result;
 
   // a task's Jacobian rows in variable columns
-  auto columns = [&](const double* jac, int row, MatrixXd& out, int out_row, double scale) {
+  void columns(const double* jac, int row, MatrixXd& out, int out_row, double scale) const {
     for (int k = 0; k < n; ++k) {
       double sum = 0;
       for (const auto& [dof, c] : vars[static_cast<std::size_t>(k)].dofs) sum += c * jac[row * nv + dof];
       out(out_row, k) = scale * sum;
     }
-  };
-  const int rows1 = 6 * static_cast<int>(pins.size());
-  int rows2_max = options.keep_com ? 2 : 0;
-  for (const IkTarget& t : goals) rows2_max += t.orientation ? 6 : 3;
-  MatrixXd j1(rows1, n), j2(rows2_max, n);
-  VectorXd e1(rows1), e2(rows2_max);
+  }
 
-  struct Errors {
-    double pin = 0, target = 0, worst = 0;
-    std::vector<double> pos, rot;
-  };
-  auto measure = [&](bool fill) {
-    Errors e;
-    // level 1: pins
-    for (std::size_t p = 0; p < pins.size(); ++p) {
-      const Vec3 x = state_.body_position(pins[p]);
-      const Eigen::Vector3d dp(pin_pos[p][0] - x[0], pin_pos[p][1] - x[1], pin_pos[p][2] - x[2]);
-      const Eigen::Vector3d dr = rotation_error(pin_quat[p], state_.body_quaternion(pins[p]));
-      e.pin = std::max({e.pin, dp.norm(), dr.norm()});
-      if (!fill) continue;
-      mj_jacBody(m, d, w.jacp.data(), w.jacr.data(), pins[p]);
-      const int r = 6 * static_cast<int>(p);
-      for (int k = 0; k < 3; ++k) {
-        columns(w.jacp.data(), k, j1, r + k, 1.0);
-        columns(w.jacr.data(), k, j1, r + 3 + k, 1.0);
+  // the errors of every task now; with fill, the tasks' Jacobian rows and errors for the next step
+  std::pair<Errors, int> measure(bool fill) {
+      Errors e;
+      // level 1: pins
+      for (std::size_t p = 0; p < pins.size(); ++p) {
+        const Vec3 x = state_.body_position(pins[p]);
+        const Eigen::Vector3d dp(pin_pos[p][0] - x[0], pin_pos[p][1] - x[1], pin_pos[p][2] - x[2]);
+        const Eigen::Vector3d dr = rotation_error(pin_quat[p], state_.body_quaternion(pins[p]));
+        e.pin = std::max({e.pin, dp.norm(), dr.norm()});
+        if (!fill) continue;
+        mj_jacBody(m, d, w.jacp.data(), w.jacr.data(), pins[p]);
+        const int r = 6 * static_cast<int>(p);
+        for (int k = 0; k < 3; ++k) {
+          columns(w.jacp.data(), k, j1, r + k, 1.0);
+          columns(w.jacr.data(), k, j1, r + 3 + k, 1.0);
+        }
+        e1.segment<3>(r) = dp;
+        e1.segment<3>(r + 3) = dr;
       }
-      e1.segment<3>(r) = dp;
-      e1.segment<3>(r + 3) = dr;
-    }
-    // level 2: targets, then the centre of mass
-    int r = 0;
-    for (const IkTarget& t : goals) {
-      const Mat3 R = state_.body_rotation(t.body);
-      const Vec3 o = state_.body_position(t.body);
-      const Vec3 x{o[0] + R[0] * t.point[0] + R[1] * t.point[1] + R[2] * t.point[2],
-                   o[1] + R[3] * t.point[0] + R[4] * t.point[1] + R[5] * t.point[2],
-                   o[2] + R[6] * t.point[0] + R[7] * t.point[1] + R[8] * t.point[2]};
-      const Eigen::Vector3d dp(t.position[0] - x[0], t.position[1] - x[1], t.position[2] - x[2]);
-      e.pos.push_back(dp.norm());
-      e.target = std::max(e.target, dp.norm());
-      Eigen::Vector3d dr = Eigen::Vector3d::Zero();
-      if (t.orientation) dr = rotation_error(*t.orientation, state_.body_quaternion(t.body));
-      e.rot.push_back(dr.norm());
-      e.target = std::max(e.target, dr.norm() * kOrientationWeight);
-      if (!fill) continue;
-      state_.point_jacobian(t.body, x, w.jacp.data(), t.orientation ? w.jacr.data() : nullptr);
-      for (int k = 0; k < 3; ++k) columns(w.jacp.data(), k, j2, r + k, t.weight);
-      e2.segment<3>(r) = t.weight * dp;
-      r += 3;
-      if (t.orientation) {
-        const double s = t.weight * kOrientationWeight;
-        for (int k = 0; k < 3; ++k) columns(w.jacr.data(), k, j2, r + k, s);
-        e2.segment<3>(r) = s * dr;
+      // level 2: targets, then the centre of mass
+      int r = 0;
+      for (const IkTarget& t : goals) {
+        const Mat3 R = state_.body_rotation(t.body);
+        const Vec3 o = state_.body_position(t.body);
+        const Vec3 x{o[0] + R[0] * t.point[0] + R[1] * t.point[1] + R[2] * t.point[2],
+                     o[1] + R[3] * t.point[0] + R[4] * t.point[1] + R[5] * t.point[2],
+                     o[2] + R[6] * t.point[0] + R[7] * t.point[1] + R[8] * t.point[2]};
+        const Eigen::Vector3d dp(t.position[0] - x[0], t.position[1] - x[1], t.position[2] - x[2]);
+        e.pos.push_back(dp.norm());
+        e.target = std::max(e.target, dp.norm());
+        Eigen::Vector3d dr = Eigen::Vector3d::Zero();
+        if (t.orientation) dr = rotation_error(*t.orientation, state_.body_quaternion(t.body));
+        e.rot.push_back(dr.norm());
+        e.target = std::max(e.target, dr.norm() * kOrientationWeight);
+        if (!fill) continue;
+        state_.point_jacobian(t.body, x, w.jacp.data(), t.orientation ? w.jacr.data() : nullptr);
+        for (int k = 0; k < 3; ++k) columns(w.jacp.data(), k, j2, r + k, t.weight);
+        e2.segment<3>(r) = t.weight * dp;
         r += 3;
-      }
-    }
-    if (options.keep_com && !support.hull.empty()) {
-      const Vec3 c = state_.com();
-      const double margin = signed_distance(support.hull, {c[0], c[1]});
-      if (margin < options.com_margin - options.tolerance) {
-        const Point2 goal = pushed_inside(support.hull, {c[0], c[1]}, options.com_margin);
-        e.target = std::max(e.target, std::hypot(goal.x - c[0], goal.y - c[1]));
-        if (fill) {
-          state_.com_jacobian(w.jacp.data());
-          columns(w.jacp.data(), 0, j2, r, 1.0);
-          columns(w.jacp.data(), 1, j2, r + 1, 1.0);
-          e2(r) = goal.x - c[0];
-          e2(r + 1) = goal.y - c[1];
-          r += 2;
+        if (t.orientation) {
+          const double s = t.weight * kOrientationWeight;
+          for (int k = 0; k < 3; ++k) columns(w.jacr.data(), k, j2, r + k, s);
+          e2.segment<3>(r) = s * dr;
+          r += 3;
         }
       }
-    }
-    e.worst = std::max(e.pin, e.target);
-    return std::pair{e, r};
-  };
+      if (options.keep_com && !support.hull.empty()) {
+        const Vec3 c = state_.com();
+        const double margin = signed_distance(support.hull, {c[0], c[1]});
+        if (margin < options.com_margin - options.tolerance) {
+          const Point2 goal = pushed_inside(support.hull, {c[0], c[1]}, options.com_margin);
+          e.target = std::max(e.target, std::hypot(goal.x - c[0], goal.y - c[1]));
+          if (fill) {
+            state_.com_jacobian(w.jacp.data());
+            columns(w.jacp.data(), 0, j2, r, 1.0);
+            columns(w.jacp.data(), 1, j2, r + 1, 1.0);
+            e2(r) = goal.x - c[0];
+            e2(r + 1) = goal.y - c[1];
+            r += 2;
+          }
+        }
+      }
+      e.worst = std::max(e.pin, e.target);
+      return std::pair{e, r};
+  }
 
-  // the best pose seen: pins first, then targets
-  std::vector<double> best_values = values, best_qpos(state_.qpos().begin(), state_.qpos().end());
-  double best_score = INFINITY;
-  int since_better = 0;
-  Errors last;
-  for (int it = 0;; ++it) {
-    auto [err, rows2] = measure(true);
-    last = err;
-    const double score = 1e3 * err.pin + err.target;
-    if (score < best_score - 1e-9) {
-      best_score = score;
-      best_values = values;
-      best_qpos.assign(state_.qpos().begin(), state_.qpos().end());
-      since_better = 0;
-    } else {
-      ++since_better;
-    }
-    result.iterations = it;
-    if (err.worst <= options.tolerance) {
-      result.converged = true;
-      break;
-    }
-    if (it >= options.max_iterations || since_better >= kStallIterations || n == 0) break;
-
-    // the step, with joints at a limit that push outwards taken out (at most a few passes)
+  // the step, with joints at a limit that push outwards taken out (at most a few passes):
+  // level 1 (pins) by damped least squares, level 2 (targets, CoM) in its null space, the posture
+  // in what is left
+  VectorXd step_direction(int rows2) const {
     std::vector<bool> blocked(static_cast<std::size_t>(n), false);
     VectorXd dx(n);
     for (int pass = 0; pass < 3; ++pass) {
@@ -397,7 +383,11 @@ IkResult IkSolver::solve(std::span<const double> start, std::span<const IkTarget
         if (blocked[static_cast<std::size_t>(k)]) dx(k) = 0;
     }
 
-    // a trust region, then the step: the root by integration, joints within their limits
+    return dx;
+  }
+
+  // a trust region, then the step: the root by integration, joints within their limits
+  void take_step(VectorXd dx) {
     double scale = 1;
     for (int k = 0; k < n; ++k) {
       const Var& v = vars[static_cast<std::size_t>(k)];
@@ -420,24 +410,91 @@ IkResult IkSolver::solve(std::span<const double> start, std::span<const IkTarget
     state_.set_pose(values);
   }
 
-  // the best pose seen
-  if (!result.converged) {
-    values = best_values;
-    std::copy(best_qpos.begin(), best_qpos.end(), d->qpos);
-    state_.update();
-    last = measure(false).first;
+  // the result: the pose reached (the best seen when the solve did not converge) and its errors
+  IkResult finish(IkResult result, const std::vector<double>& best_values, const std::vector<double>& best_qpos, Errors last) {
+    if (!result.converged) {
+      values = best_values;
+      std::copy(best_qpos.begin(), best_qpos.end(), d->qpos);
+      state_.update();
+      last = measure(false).first;
+    }
+    result.pose = state_.pose();
+    result.position_errors = last.pos;
+    result.orientation_errors = last.rot;
+    result.error = 0;
+    for (double e : last.pos) result.error = std::max(result.error, e);
+    result.pin_error = last.pin;
+    if (options.keep_com) {
+      const Vec3 c = state_.com();
+      result.com_margin = signed_distance(support.hull, {c[0], c[1]});
+    }
+    return result;
   }
-  result.pose = state_.pose();
-  result.position_errors = last.pos;
-  result.orientation_errors = last.rot;
-  result.error = 0;
-  for (double e : last.pos) result.error = std::max(result.error, e);
-  result.pin_error = last.pin;
-  if (options.keep_com) {
-    const Vec3 c = state_.com();
-    result.com_margin = signed_distance(support.hull, {c[0], c[1]});
+
+  BodyState& state_;
+  const BodyModel& body;
+  const mjModel* m;
+  mjData* d;
+  const int nv;
+  struct Scratch {
+    std::vector<double>& jacp;  // 3 x nv, row-major (MuJoCo's layout)
+    std::vector<double>& jacr;
+    std::vector<double>& qvel;
+  } w;
+  const IkOptions& options;
+  const bool keep_feet;
+  // the problem
+  int root = 0;
+  std::vector<IkTarget> goals;  // in the world frame
+  std::vector<int> pins;        // pinned bodies (and the kept feet), where they stay
+  std::vector<int> kept_feet;   // indices into feet(): the feet that keep their place
+  std::vector<Vec3> pin_pos;
+  std::vector<Quat> pin_quat;
+  bool floating = false;        // the root moves (its 6 variables first)
+  std::vector<Var> vars;
+  std::size_t nj = 0;
+  std::vector<SharedMotor> ties;  // the caller's
+  std::vector<double> lo, hi;     // each joint variable's range
+  int n = 0;                      // variables
+  SupportPolygon support;         // where the kept feet are
+  std::vector<double> values, start_values;
+  int rows1 = 0;
+  MatrixXd j1, j2;
+  VectorXd e1, e2;
+};
+
+}  // namespace
+
+IkResult IkSolver::solve(std::span<const double> start, std::span<const IkTarget> targets, const IkOptions& options) {
+  IkRun run(state_, work_->jacp, work_->jacr, work_->qvel, options);
+  run.prepare(start, targets);
+  IkResult result;
+  // the best pose seen: pins first, then targets
+  std::vector<double> best_values = run.values, best_qpos(state_.qpos().begin(), state_.qpos().end());
+  double best_score = INFINITY;
+  int since_better = 0;
+  Errors last;
+  for (int it = 0;; ++it) {
+    auto [err, rows2] = run.measure(true);
+    last = err;
+    const double score = 1e3 * err.pin + err.target;
+    if (score < best_score - 1e-9) {
+      best_score = score;
+      best_values = run.values;
+      best_qpos.assign(state_.qpos().begin(), state_.qpos().end());
+      since_better = 0;
+    } else {
+      ++since_better;
+    }
+    result.iterations = it;
+    if (err.worst <= options.tolerance) {
+      result.converged = true;
+      break;
+    }
+    if (it >= options.max_iterations || since_better >= kStallIterations || run.n == 0) break;
+    run.take_step(run.step_direction(rows2));
   }
-  return result;
+  return run.finish(result, best_values, best_qpos, last);
 }
 
 }  // namespace kme::body
