@@ -146,11 +146,8 @@ int run_convert(const ConvertOptions& o) {
     fail(o.out + ": a .kme file has no joint names, so writing one needs the robot, which is not known; say --robot");
   Diagnostics written;
   // the original format holds linear poses: other kinds are resampled (and the deviation said)
-  if (out_format == MotionFormat::legacy_kme && !motion.all_linear() && motion.joints == r->joint_names()) {
-    const Resampled resampled = resample_linear(motion, joint_limits(*r), o.resample_ms / 1000);
-    written.warn("", 0, resample_note(resampled, motion, *r, o.resample_ms / 1000));
-    motion = resampled.motion;
-  }
+  if (out_format == MotionFormat::legacy_kme && motion.joints == r->joint_names())
+    motion = linear_poses(motion, *r, o.resample_ms / 1000, written);
   std::vector<std::string> losses;
   auto error = write_motion_file(o.out, motion, r, out_format, &written, &losses);
   if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);

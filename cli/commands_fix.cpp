@@ -75,15 +75,9 @@ int run_fix(const FixCmdOptions& o) {
     unfixed = std::move(stretched.unfixed);
   }
 
-  // the original format holds linear poses: other kinds are resampled (as kme convert does)
+  // (the original format holds linear poses: its writer resamples other kinds, as kme convert does)
   Diagnostics written;
-  Motion to_write = motion;
-  if (out_format == MotionFormat::legacy_kme && !to_write.all_linear()) {
-    const Resampled resampled = resample_linear(to_write, joint_limits(robot), default_resample_period);
-    written.warn("", 0, resample_note(resampled, to_write, robot, default_resample_period));
-    to_write = resampled.motion;
-  }
-  const std::string error = write_motion_file(o.out, to_write, &robot, out_format, &written);
+  const std::string error = write_motion_file(o.out, motion, &robot, out_format, &written);
   if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);
   print_warnings(written, o.out);
 

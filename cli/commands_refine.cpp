@@ -166,14 +166,9 @@ analysis::RefineOptions refine_options(const RefineCmdOptions& o, const SimMotio
   return ro;
 }
 
-// OUT in its format; the original .kme holds linear poses only: others are resampled, as kme fix does
-void write_out(const RefineCmdOptions& o, Motion motion, const RobotDescription& robot, MotionFormat format) {
+// OUT in its format; the original .kme holds linear poses only: its writer resamples others
+void write_out(const RefineCmdOptions& o, const Motion& motion, const RobotDescription& robot, MotionFormat format) {
   Diagnostics written;
-  if (format == MotionFormat::legacy_kme && !motion.all_linear()) {
-    const Resampled resampled = resample_linear(motion, joint_limits(robot), default_resample_period);
-    written.warn("", 0, resample_note(resampled, motion, robot, default_resample_period));
-    motion = resampled.motion;
-  }
   std::vector<std::string> losses;
   const std::string error = write_motion_file(o.out, motion, &robot, format, &written, &losses);
   if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);

@@ -204,6 +204,9 @@ QString Document::exportTo(const QString& path, const ExportOptions& options, QS
   auto m = exportedMotion(options, &error);
   if (!error.isEmpty()) return error;
   kme::Diagnostics w;
+  // the step chosen (kme convert --resample-ms): the writer would resample at the default one
+  if (*format == kme::MotionFormat::legacy_kme && m.joints == robot_.joint_names())
+    m = kme::linear_poses(m, robot_, options.resamplePeriod, w);
   std::vector<std::string> losses;
   auto e = kme::write_motion_file(path.toStdString(), m, &robot_, *format, &w, &losses);
   if (warnings) {

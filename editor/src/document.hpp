@@ -11,6 +11,7 @@
 #include <QStringList>
 #include <QTimer>
 
+#include "kme/interpolation/resample.hpp"
 #include "kme/coupling.hpp"
 #include "kme/formats/motion_file.hpp"
 #include "kme/motion.hpp"
@@ -38,6 +39,8 @@ struct ExportOptions {
   bool mirrored = false;
   double timeScale = 1.0;  // times in the file multiplied by this (1 = nominal)
   std::optional<kme::MotionFormat> format;  // default: by the file's extension
+  // the original .kme holds linear poses: other kinds are resampled every this many seconds
+  double resamplePeriod = kme::default_resample_period;
 };
 
 class MotionFindings;

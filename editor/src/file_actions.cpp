@@ -1,5 +1,7 @@
 #include "file_actions.hpp"
 
+#include <algorithm>
+
 #include <QActionGroup>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -78,6 +80,25 @@ FileActions::FileActions(Document* document, QWidget* window) : QObject(window),
     double f = QInputDialog::getDouble(window_, QStringLiteral("Export time-scaled"),
                                        QStringLiteral("Multiply every transition time by (2 = twice as slow):"), scale, 0.01, 100, 2, &ok);
     return ok ? std::optional<double>(f) : std::nullopt;
+  };
+  installExportDialogs();
+}
+
+void FileActions::installExportDialogs() {
+  askResampleStep = [this](double suggested) -> std::optional<double> {
+    bool ok = false;
+    const double ms = QInputDialog::getDouble(
+        window_, QStringLiteral("Export as original KME"),
+        QStringLiteral("The original KME plays linear poses only: the other kinds are cut into linear steps.\n"
+                       "Step in milliseconds (at least 200: the original KME played a shorter time as 1 s):"),
+        suggested * 1000, 200, 3600000, 0, &ok);
+    return ok ? std::optional<double>(ms / 1000) : std::nullopt;
+  };
+  showExportReport = [this](const QString& title, const QStringList& lines) {
+    QMessageBox box(QMessageBox::Information, title,
+                    QStringLiteral("Written. What the file does not hold exactly:"), QMessageBox::Ok, window_);
+    box.setInformativeText(lines.join(QStringLiteral("\n\n")));
+    box.exec();
   };
 }
 
@@ -171,6 +192,11 @@ bool FileActions::exportFile(ExportKind kind, const QString& givenPath, std::opt
   if (kind == ExportKind::originalKme) {
     options.format = kme::MotionFormat::legacy_kme;
     caption = QStringLiteral("Export as original KME");
+    if (!document_->motion().all_linear()) {
+      const auto step = askResampleStep(kme::default_resample_period);
+      if (!step) return false;
+      options.resamplePeriod = std::max(*step, kme::default_resample_period);
+    }
   } else if (kind == ExportKind::mirrored) {
     options.mirrored = true;
     caption = QStringLiteral("Export mirrored motion");
@@ -194,6 +220,7 @@ bool FileActions::exportFile(ExportKind kind, const QString& givenPath, std::opt
     emit message(QStringLiteral("Cannot export %1: %2").arg(path, error), true);
     return false;
   }
+  if (!warnings.isEmpty() && showExportReport) showExportReport(caption, warnings);
   emit message(QStringLiteral("%1: wrote %2").arg(caption, path), false);
   emit status(QStringLiteral("Exported %1").arg(path));
   return true;

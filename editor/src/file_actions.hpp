@@ -32,6 +32,12 @@ class FileActions final : public QObject {
   // time-scaled export: the factor to bake into the file, nullopt = cancelled
   std::function<std::optional<double>(double playbackScale)> askTimeScale;
   std::function<double()> playbackScale = [] { return 1.0; };
+  // the original .kme export of a motion with other kinds than linear: the resampling step in
+  // seconds (at least 0.2, as kme convert --resample-ms), nullopt = cancelled
+  std::function<std::optional<double>(double suggested)> askResampleStep;
+  // after an export: what the file could not hold exactly (the loss report, the resampling and
+  // its deviation), shown in the export's own dialog; not called when everything was kept
+  std::function<void(const QString& title, const QStringList& lines)> showExportReport;
   // a file holding several motions (a ROBOTIS action file's pages): the one to open, "" = cancelled
   std::function<QString(const QString& file, const QStringList& motions)> askMotion;
 
@@ -41,6 +47,7 @@ class FileActions final : public QObject {
   bool openDialog();
   bool openPath(const QString& path);  // asks about unsaved changes first
  private:
+  void installExportDialogs();  // the default askResampleStep and showExportReport
   // opens path; a file of several motions asks which one (askMotion) and opens that
   bool openAsking(const QString& path);
 

@@ -71,6 +71,8 @@ void selectRow(MainWindow& w, int row) {
 std::unique_ptr<MainWindow> window() {
   auto w = std::make_unique<MainWindow>();
   w->files()->askSave = [](const QString&) { return FileActions::Answer::discard; };
+  w->files()->askResampleStep = [](double suggested) { return std::optional<double>(suggested); };
+  w->files()->showExportReport = [](const QString&, const QStringList&) {};  // (tests read Messages)
   return w;
 }
 }  // namespace
@@ -402,6 +404,39 @@ class OfflineTest : public QObject {
     QVERIFY(!w->document()->isDirty());
     auto copy = readFile(dir.filePath(QStringLiteral("copy.kmotion")));
     QVERIFY(copy == w->document()->motion());
+  }
+
+  // the original .kme export of a smooth motion asks for the resampling step and reports in its
+  // own dialog what the file does not hold (the step, the deviation, the pose names)
+  void exportKmeAsksTheStepAndReportsTheLoss() {
+    QTemporaryDir dir;
+    auto w = window();
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave-smooth.kmotion"))));
+    QVERIFY(!w->document()->motion().all_linear());
+    double suggested = 0;
+    w->files()->askResampleStep = [&](double s) {
+      suggested = s;
+      return std::optional<double>(0.4);
+    };
+    QString title;
+    QStringList report;
+    w->files()->showExportReport = [&](const QString& t, const QStringList& lines) {
+      title = t;
+      report = lines;
+    };
+    const QString out = dir.filePath(QStringLiteral("smooth.kme"));
+    QVERIFY(w->files()->exportFile(FileActions::ExportKind::originalKme, out));
+    QCOMPARE(suggested, 0.2);
+    QCOMPARE(title, QStringLiteral("Export as original KME"));
+    const QString all = report.join(QLatin1Char('\n'));
+    QVERIFY2(all.contains(QStringLiteral("resampled every 400 ms")) && all.contains(QStringLiteral("largest deviation")), qPrintable(all));
+    QVERIFY2(all.contains(QStringLiteral("does not hold the names")), qPrintable(all));
+    // as kme convert --resample-ms 400 writes it: 8 poses became 10
+    QCOMPARE(readFile(out, &w->document()->robot()).poses.size(), std::size_t{10});
+    // cancelled: nothing written
+    w->files()->askResampleStep = [](double) { return std::optional<double>(); };
+    QVERIFY(!w->files()->exportFile(FileActions::ExportKind::originalKme, dir.filePath(QStringLiteral("not.kme"))));
+    QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("not.kme"))));
   }
 
   // File > Export > for the executor: the .kmx kme compile writes, loaded by the executor itself

@@ -59,6 +59,8 @@ bool serverBuilt() { return QFileInfo::exists(QStringLiteral(KME_SERVER_BINARY))
 std::unique_ptr<MainWindow> editor() {
   auto w = std::make_unique<MainWindow>();
   w->files()->askSave = [](const QString&) { return FileActions::Answer::discard; };
+  w->files()->askResampleStep = [](double suggested) { return std::optional<double>(suggested); };
+  w->files()->showExportReport = [](const QString&, const QStringList&) {};  // (tests read Messages)
   return w;
 }
 

@@ -210,9 +210,10 @@ WriteResult write_legacy_kme(const Motion& motion, const RobotDescription& robot
   }
   // the original executor knows linear poses only: other kinds are resampled (kme/interpolation/resample.hpp)
   if (!motion.all_linear()) {
-    const Resampled r = resample_linear(motion, joint_limits(robot));
-    out = write_legacy_kme(r.motion, robot);
-    out.diagnostics.warn("", 0, resample_note(r, motion, robot, default_resample_period));
+    Diagnostics notes;
+    const Motion linear = linear_poses(motion, robot, default_resample_period, notes);
+    out = write_legacy_kme(linear, robot);
+    for (const Diagnostic& d : notes.all()) out.diagnostics.warn(d.file, d.line, d.message);
     return out;
   }
   // a .kme pose is complete: unset joints take the value reached so far (the rest pose at first)

@@ -73,4 +73,11 @@ std::string resample_note(const Resampled& r, const Motion& original, const Robo
          std::to_string(r.motion.poses.size()) + "; largest deviation " + format_fixed(r.deviation, 4) + " rad" + where;
 }
 
+Motion linear_poses(const Motion& motion, const RobotDescription& robot, double period, Diagnostics& notes) {
+  if (motion.all_linear()) return motion;
+  Resampled r = resample_linear(motion, joint_limits(robot), period);
+  notes.warn("", 0, resample_note(r, motion, robot, period));
+  return std::move(r.motion);
+}
+
 }  // namespace kme

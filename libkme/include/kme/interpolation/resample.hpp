@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "kme/diagnostics.hpp"
 #include "kme/interpolation/joint_limits.hpp"
 #include "kme/motion.hpp"
 #include "kme/robot.hpp"
@@ -29,5 +30,11 @@ Resampled resample_linear(const Motion& motion, const JointLimits& limits, doubl
 // "resampled every 200 ms for linear playback: 9 poses became 61; largest deviation 0.0021 rad
 // (LShoulderPitch, 1.23 s after the first pose)"
 std::string resample_note(const Resampled& r, const Motion& original, const RobotDescription& robot, double period);
+
+// the motion as linear poses for a format that holds only them (the original .kme): a motion of
+// other kinds resampled every `period` s, with resample_note as a warning in `notes`; a linear one
+// as it is. The .kme writer calls it at the default period; kme convert --resample-ms and the
+// editor's export with the step chosen.
+Motion linear_poses(const Motion& motion, const RobotDescription& robot, double period, Diagnostics& notes);
 
 }  // namespace kme
