@@ -86,18 +86,19 @@ TEST(LolaBackend, AnswersEveryPacketInLockStepAt83Hz) {
   ASSERT_TRUE(loop) << error;
   EXPECT_DOUBLE_EQ(loop->period(), 0.012);
   EXPECT_EQ(loop->timing().pacing, kme::server::Pacing::hardware);
+  // 100 packets (1.2 s of LoLA's clock), counted, not timed: a loaded machine only makes them
+  // slower (the rate is a figure for bench_hardware)
   const auto c0 = loop->snapshot().cycle;
-  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  loop->wait_cycles(100);
   const Snapshot s = loop->snapshot();
   loop->stop();
   const std::string err = lola.emu->stop();
-  // 1.2 s at 12 ms: about 100 packets, each answered
-  EXPECT_NEAR(static_cast<double>(s.cycle - c0), 100, 12) << err;
+  EXPECT_GE(s.cycle - c0, 100u) << err;
   const auto log = read_log(lola.log);
   long sensors = 0, answers = 0;
   for (const auto& l : log) (l.kind == "sensor" ? sensors : answers) += 1;
-  EXPECT_GE(answers, sensors - 3) << err;  // the first (configure) and the last may go unanswered
-  EXPECT_NEAR(s.max_period, 0.012, 0.012);
+  EXPECT_GE(sensors, 100) << err;
+  EXPECT_GE(answers, sensors - 3) << err;  // each answered; the first (configure) and the last may not be
 }
 
 TEST(LolaBackend, TargetsReachLolaInItsJointOrder) {
@@ -111,7 +112,7 @@ TEST(LolaBackend, TargetsReachLolaInItsJointOrder) {
   p[static_cast<std::size_t>(r.index_of("HeadYaw"))] = 0.5;
   p[static_cast<std::size_t>(r.index_of("RElbowRoll"))] = 1.0;
   loop->go_to(p, 0.3);
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  loop->wait_cycles(60);  // 0.72 s of LoLA's packets: the 0.3 s transition and its arrival
   const Snapshot s = loop->snapshot();
   loop->stop();
   lola.emu->stop();
@@ -136,7 +137,7 @@ TEST(LolaBackend, ALimpJointIsSentItsMeasuredAngle) {
   ASSERT_TRUE(loop) << error;
   // the left arm limp: it falls, and each answer carries the angle of the packet it answers
   for (int j : r.chains[static_cast<std::size_t>(r.chain_index("LArm"))].joints) loop->set_stiffness(j, 0.0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  loop->wait_cycles(125);  // 1.5 s of packets
   loop->stop();
   lola.emu->stop();
   const auto log = read_log(lola.log);
@@ -156,7 +157,7 @@ TEST(LolaBackend, TheChestButtonIsTheRobotsButtonAndSensorsAreNamed) {
   std::string error;
   auto loop = start(lola.robot(), &error);
   ASSERT_TRUE(loop) << error;
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  loop->wait_cycles(125);  // 1.5 s of packets: the press at 1.0 s of the emulator's clock, and its release
   const Snapshot s = loop->snapshot();
   EXPECT_EQ(s.button_count, 1u);
   EXPECT_EQ(s.last_button, "chest");
@@ -235,7 +236,7 @@ TEST(LolaBackend, NaoRcOnAV6LeavesWristsAndHandsLimpAndReadsRHipYawPitch) {
   PoseValues p(r.size());
   p[static_cast<std::size_t>(r.index_of("LHipYawPitch"))] = -0.3;
   loop->go_to(p, 0.3);
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  loop->wait_cycles(67);  // 0.8 s of packets
   const Snapshot s = loop->snapshot();
   loop->stop();
   lola.emu->stop();

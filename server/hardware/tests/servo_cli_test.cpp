@@ -123,7 +123,12 @@ TEST(ServoCli, SetIdSetBaudAndTorque) {
   EXPECT_NE(r.err.find("cannot talk at 250000 baud"), std::string::npos) << r.err;
   r = kme(dir.path, {"servo", "torque", "on", "--port", port, "2", "30"});
   ASSERT_EQ(r.code, 0) << r.err;
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  // once the emulator has rewritten its state file (every 50 ms)
+  kme::testing::eventually([&] {
+    const std::string now = kme::testing::slurp(state);
+    return now.find("id 2 model XM430-W350 torque 1") != std::string::npos &&
+           now.find("id 30 model XM430-W350 torque 1") != std::string::npos;
+  });
   const std::string st = kme::testing::slurp(state);
   EXPECT_NE(st.find("id 2 model XM430-W350 torque 1"), std::string::npos) << st;
   EXPECT_NE(st.find("id 30 model XM430-W350 torque 1"), std::string::npos) << st;

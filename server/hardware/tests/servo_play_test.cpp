@@ -66,19 +66,24 @@ TEST(ServoPlay, KmePlayOnAnEmulatedOp3EndsAtTheLastPose) {
       "play", nullptr);
   const auto run = kme::testing::finish_program(pid, dir.path, "play", std::chrono::seconds(60));
   ASSERT_EQ(run.code, 0) << run.err;
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));  // the state file is rewritten every 50 ms
-  EXPECT_EQ(server.stop(), 0);
-  emu.stop();
-  // each servo's goal: 2048 + the last pose's angle at 4096 steps per turn (OP3: ids in wire order)
+  // each servo's goal: 2048 + the last pose's angle at 4096 steps per turn (OP3: ids in wire
+  // order), once the emulator has rewritten its state file (every 50 ms)
   auto robot = find_robot("op3").robot.value();
   auto read = read_motion_file(motion, &robot);
   ASSERT_TRUE(read.motion) << read.diagnostics.to_string();
   const auto& last = read.motion->poses.back().values;
-  for (std::size_t j = 0; j < robot.size(); ++j) {
-    const double angle = last[j].value_or(0.0);
-    const int expected = 2048 + static_cast<int>(std::lround(angle * 4096 / (2 * M_PI)));
-    EXPECT_EQ(goal_of(state, static_cast<int>(j) + 1), expected) << robot.joints[j].name;
-  }
+  const auto expected = [&](std::size_t j) {
+    return 2048 + static_cast<int>(std::lround(last[j].value_or(0.0) * 4096 / (2 * M_PI)));
+  };
+  kme::testing::eventually([&] {
+    for (std::size_t j = 0; j < robot.size(); ++j)
+      if (goal_of(state, static_cast<int>(j) + 1) != expected(j)) return false;
+    return true;
+  });
+  EXPECT_EQ(server.stop(), 0);
+  emu.stop();
+  for (std::size_t j = 0; j < robot.size(); ++j)
+    EXPECT_EQ(goal_of(state, static_cast<int>(j) + 1), expected(j)) << robot.joints[j].name;
 }
 
 TEST(ServoPlay, TheControllerGoneTheServosReleaseAfterTheirHoldTime) {
@@ -90,16 +95,22 @@ TEST(ServoPlay, TheControllerGoneTheServosReleaseAfterTheirHoldTime) {
       {"--robot", op3_copy(dir.path, "<param name=\"safe_state\">release</param><param name=\"hold_time\">0.2</param>").string(),
        "--backend", "dynamixel", "--device", emu.device()});
   ASSERT_TRUE(server.ok()) << server.first_line();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  EXPECT_EQ(torque_of(state, 7), 1);
+  EXPECT_TRUE(kme::testing::eventually([&] { return torque_of(state, 7) == 1; }));
   // a client takes control (stiffness on) and leaves: hold 0.2 s, the 0.5 s ramp, torque off
   const pid_t pid = kme::testing::spawn_program(
       KME_CLI_BINARY, {"stiffness", "on", "--server", "127.0.0.1:" + std::to_string(server.port())}, dir.path, "kme",
       nullptr);
   ASSERT_EQ(kme::testing::finish_program(pid, dir.path, "kme").code, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_EQ(torque_of(state, 7), 1);  // still holding
-  std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+  const auto left = std::chrono::steady_clock::now();
+  const auto all_off = [&] {
+    for (int id = 1; id <= 20; ++id)
+      if (torque_of(state, id) != 0) return false;
+    return true;
+  };
+  EXPECT_TRUE(kme::testing::eventually(all_off));
+  // it held first: a loaded machine makes the release later, never earlier
+  const double held = std::chrono::duration<double>(std::chrono::steady_clock::now() - left).count();
+  EXPECT_GE(held, 0.2);
   for (int id = 1; id <= 20; ++id) EXPECT_EQ(torque_of(state, id), 0) << id;
   server.stop();
 }

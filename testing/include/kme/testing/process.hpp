@@ -30,6 +30,18 @@ struct ProgramRun {
   bool timed_out = false;
 };
 
+// waits for a condition instead of a fixed time: true as soon as `done()` holds (checked every
+// 20 ms), false after `limit` (a loaded machine only makes it take longer, never fail)
+template <class Done>
+bool eventually(Done&& done, std::chrono::milliseconds limit = std::chrono::seconds(20)) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
