@@ -34,6 +34,18 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
+
+// the observer `c` sees a motion run for `seconds` of the server's clock: a slow start (a loaded
+// machine) only makes this wait longer, where a fixed sleep would interrupt before the motion began
+bool under_way(kme::client::Connection& c, double seconds) {
+  double since = -1;
+  return kme::testing::eventually([&] {
+    auto st = c.status();
+    if (!st || !st->moving) return false;
+    if (since < 0) since = st->time;
+    return st->time - since >= seconds;
+  });
+}
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 using kme::testing::ServerProcess;
@@ -298,8 +310,11 @@ TEST_F(CliRobot, PlayCommandsWhatSampleSays) {
 TEST_F(CliRobot, CtrlCStopsAndTheRobotHolds) {
   START_SERVER(server, "1");
   // the rest pose is the wave's first: 3 s in at half speed, the right arm is rising (pose 2)
+  kme::client::Connection w;
+  ASSERT_TRUE(w.connect("127.0.0.1", server.port(), 5s));
+  ASSERT_TRUE(w.hello("watcher"));
   auto pid = spawn({"play", wave, "--time-scale", "2", "--server", server_arg(server)}, "play");
-  std::this_thread::sleep_for(3000ms);
+  ASSERT_TRUE(under_way(w, 2.0));
   kill(pid, SIGINT);
   auto t0 = Clock::now();
   auto r = finish(pid, "play", 10s);
@@ -332,11 +347,11 @@ TEST_F(CliRobot, CtrlCStopsAndTheRobotHolds) {
 
 TEST_F(CliRobot, AnotherClientTakingOverEndsPlay) {
   START_SERVER(server, "1");
-  auto pid = spawn({"play", wave, "--server", server_arg(server)}, "play");
-  std::this_thread::sleep_for(1000ms);
   kme::client::Connection c;
   ASSERT_TRUE(c.connect("127.0.0.1", server.port(), 5s));
   ASSERT_TRUE(c.hello("intruder"));
+  auto pid = spawn({"play", wave, "--server", server_arg(server)}, "play");
+  ASSERT_TRUE(under_way(c, 0.3));
   ASSERT_TRUE(c.take_control());
   ASSERT_TRUE(c.stop());
   auto r = finish(pid, "play", 10s);
@@ -347,8 +362,16 @@ TEST_F(CliRobot, AnotherClientTakingOverEndsPlay) {
 TEST_F(CliRobot, ServerGoingAwayDuringPlay) {
   auto server = std::make_unique<ServerProcess>(ideal("1"));
   ASSERT_TRUE(server->ok());
-  auto pid = spawn({"play", wave, "--server", server_arg(*server)}, "play");
-  std::this_thread::sleep_for(800ms);
+  pid_t played = -1;
+  {
+    kme::client::Connection w;
+    ASSERT_TRUE(w.connect("127.0.0.1", server->port(), 5s));
+    ASSERT_TRUE(w.hello("watcher"));
+    const pid_t pid = spawn({"play", wave, "--server", server_arg(*server)}, "play");
+    ASSERT_TRUE(under_way(w, 0.3));
+    played = pid;
+  }
+  const pid_t pid = played;
   server.reset();
   auto t0 = Clock::now();
   auto r = finish(pid, "play", 10s);
