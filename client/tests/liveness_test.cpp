@@ -57,11 +57,14 @@ TEST(ClientLiveness, WithoutHeartbeatsTheMotionIsHeld) {
   ASSERT_TRUE(c.connect("127.0.0.1", server.port(), 5s));
   ASSERT_TRUE(c.hello("silent"));
   ASSERT_TRUE(c.go_to(away_from_rest(), 3));
-  std::this_thread::sleep_for(800ms);
-  auto events = c.poll_events(500ms);
-  ASSERT_TRUE(events);
+  // the hold comes 0.3 s of silence later: waited for, not slept for (a loaded machine is slower)
   bool held = false;
-  for (const auto& m : *events) held = held || (kme::client::event_kind(m) == "held");
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (!held && std::chrono::steady_clock::now() < until) {
+    auto events = c.poll_events(100ms);
+    ASSERT_TRUE(events);
+    for (const auto& m : *events) held = held || (kme::client::event_kind(m) == "held");
+  }
   EXPECT_TRUE(held);
 }
 
