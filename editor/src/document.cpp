@@ -165,7 +165,7 @@ QString lossLine(const QString& path, kme::MotionFormat format, const std::strin
 }
 }  // namespace
 
-QString Document::saveAs(const QString& path) {
+QString Document::saveAs(const QString& path, QStringList* notes) {
   auto format = kme::format_from_path(path.toStdString());
   if (!format)
     return QStringLiteral("%1: unknown file type (use %2)").arg(path, QString::fromStdString(kme::motion_file_types(true)));
@@ -173,8 +173,11 @@ QString Document::saveAs(const QString& path) {
   std::vector<std::string> losses;
   auto error = kme::write_motion_file(path.toStdString(), motion_, &robot_, *format, &warnings, &losses);
   if (!error.empty()) return QString::fromStdString(error);
-  for (const auto& w : warnings.all()) emit message(QString::fromStdString(w.to_string()), false);
-  for (const auto& lost : losses) emit message(lossLine(path, *format, lost), false);
+  QStringList lines;
+  for (const auto& w : warnings.all()) lines << QString::fromStdString(w.to_string());
+  for (const auto& lost : losses) lines << lossLine(path, *format, lost);
+  for (const QString& line : lines) emit message(line, false);
+  if (notes) *notes = lines;
   filePath_ = QFileInfo(path).absoluteFilePath();
   fileFormat_ = format;
   saved_ = motion_;

@@ -75,7 +75,8 @@ class Document : public QObject {
   // "" or the error; save() needs a path (the caller asks for one when filePath() is empty or
   // the format cannot keep everything)
   QString save();
-  QString saveAs(const QString& path);
+  // writes the motion to path in its format; `notes` (if given) gets what the file did not hold
+  QString saveAs(const QString& path, QStringList* notes = nullptr);
   // writes a transformed copy; the document itself is unchanged. warnings: libkme's notes
   QString exportTo(const QString& path, const ExportOptions& options, QStringList* warnings = nullptr) const;
   kme::Motion exportedMotion(const ExportOptions& options, QString* error = nullptr) const;

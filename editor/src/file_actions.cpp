@@ -171,16 +171,19 @@ bool FileActions::saveAs() {
   }
   QString path = askPath(QStringLiteral("Save motion as"), saveFilter, true, suggestion);
   if (path.isEmpty()) return false;
-  return saveTo(withSuffix(path, QStringLiteral(".kmotion")));
+  // saved into a format that holds less: what it lost, in the dialog (a later Save says it in Messages)
+  return saveTo(withSuffix(path, QStringLiteral(".kmotion")), true);
 }
 
-bool FileActions::saveTo(const QString& path) {
-  auto error = document_->saveAs(path);
+bool FileActions::saveTo(const QString& path, bool report) {
+  QStringList notes;
+  auto error = document_->saveAs(path, &notes);
   if (!error.isEmpty()) {
     emit message(QStringLiteral("Cannot save %1: %2").arg(path, error), true);
     emit status(QStringLiteral("Save failed: %1").arg(error));
     return false;
   }
+  if (report && !notes.isEmpty() && showExportReport) showExportReport(QStringLiteral("Save motion as"), notes);
   addRecent(document_->filePath());
   emit status(QStringLiteral("Saved %1").arg(document_->filePath()));
   return true;

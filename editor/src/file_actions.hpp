@@ -54,7 +54,8 @@ class FileActions final : public QObject {
  public:
   bool save();
   bool saveAs();
-  bool saveTo(const QString& path);
+  // report: what the file does not hold goes to showExportReport too (Save As), not only Messages
+  bool saveTo(const QString& path, bool report = false);
   bool exportFile(ExportKind kind, const QString& path = {}, std::optional<double> scale = {});
   // the motion for the executor a robot controller embeds (.kmx, as kme compile writes it: only
   // what the executor accepts); path "" asks

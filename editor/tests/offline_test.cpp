@@ -439,6 +439,26 @@ class OfflineTest : public QObject {
     QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("not.kme"))));
   }
 
+  // Save As into a format that holds less says what it lost in the dialog; Save again does not ask
+  void saveAsAnotherFormatReportsTheLoss() {
+    QTemporaryDir dir;
+    auto w = window();
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    const QString out = dir.filePath(QStringLiteral("wave.motion"));  // Webots: no pose names
+    w->files()->askPath = [&](const QString&, const QString&, bool, const QString&) { return out; };
+    QStringList report;
+    int shown = 0;
+    w->files()->showExportReport = [&](const QString&, const QStringList& lines) {
+      report = lines;
+      ++shown;
+    };
+    QVERIFY(w->files()->saveAs());
+    QCOMPARE(shown, 1);
+    QVERIFY2(report.join(QLatin1Char('\n')).contains(QStringLiteral("does not hold")), qPrintable(report.join(QLatin1Char('\n'))));
+    QVERIFY(w->files()->save());  // the same file again: said in Messages only
+    QCOMPARE(shown, 1);
+  }
+
   // File > Export > for the executor: the .kmx kme compile writes, loaded by the executor itself
   void exportForTheExecutor() {
     auto w = window();
