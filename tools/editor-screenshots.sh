@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Screenshots of kme-editor on the simulated Nao (MuJoCo) behind kme-server:
-#  - docs/screenshots/editor.png: the back stand-up playing at 1600x1000 (the README's picture),
-#    and editor-1280x800.png the same on a laptop's screen;
+#  - docs/screenshots/editor.png: the back stand-up playing at 1600x1000 on the Nao laid on its
+#    back (the README's picture), and editor-1280x800.png the same on a laptop's screen;
 #  - editor-curves.png and the Curves dock alone, editor-curves-dock.png: the smooth wave open, the
 #    playhead clicked into the wave (the robot goes there at the ease-in speed) and the mouse
 #    resting on the stretched segment (its tool tip names the limiting joint).
@@ -28,8 +28,11 @@ for _ in $(seq 50); do grep -q '^listening on' "$TMP/srv.out" 2>/dev/null && bre
 address="$(sed -n 's/^listening on //p' "$TMP/srv.out" | head -1)"
 [ -n "$address" ] || { cat "$TMP/srv.err" >&2; exit 1; }
 
-# the window's size as it first opens (Qt's -geometry): the editor lays itself out for it
+# the window's size as it first opens (Qt's -geometry): the editor lays itself out for it; the
+# simulated Nao lies on its back first (kme sim lay), so the stand-up stands it up
 shoot() {  # WIDTHxHEIGHT OUT
+  "$BIN/kme" sim lay face-up --server "$address" > /dev/null
+  sleep 1.5
   "$BIN/kme-editor" "$ROOT/data/motions/stand-up-from-back.kmotion" --connect "$address" -geometry "$1+0+0" > "$TMP/editor.out" 2>&1 &
   local pid=$!
   sleep 6
@@ -38,7 +41,7 @@ shoot() {  # WIDTHxHEIGHT OUT
   xdotool windowactivate --sync "$window" 2>/dev/null || true
   xdotool windowfocus "$window" 2>/dev/null || true
   xdotool key --window "$window" F5   # Play
-  sleep 3.5
+  sleep 5
   import -window root -crop "$1+0+0" +repage "$2"
   kill "$pid"
   wait "$pid" 2>/dev/null || true
