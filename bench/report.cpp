@@ -184,6 +184,12 @@ std::string first_line_of(const std::string& command) {
   return out;
 }
 
+// the folder of a file path ("." for a bare name), for git -C
+std::string folder_of(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos || slash == 0 ? std::string(".") : path.substr(0, slash);
+}
+
 std::string quoted(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -193,9 +199,7 @@ std::string quoted(const std::string& s) {
 
 std::string measured_commit(const std::string& path) {
   // the repository the written file is in (docs/ of a clone): its HEAD, and whether the tree differs
-  std::string dir = path.substr(0, path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/'));
-  if (dir.empty()) dir = ".";
-  const std::string git = "git -C " + quoted(dir) + " ";
+  const std::string git = "git -C " + quoted(folder_of(path)) + " ";
   const std::string head = first_line_of(git + "rev-parse --short=10 HEAD 2>/dev/null");
   if (head.empty()) return {};
   const bool dirty = !first_line_of(git + "status --porcelain --untracked-files=no 2>/dev/null").empty();
@@ -208,8 +212,7 @@ bool publish_section(const std::string& program, const std::string& path, const 
   // the commit measured, after the section's date line (or at its end): a section not re-run keeps its own
   std::string section = body;
   // paths inside the clone as a reader's clone has them (the bench targets pass absolute ones)
-  std::string dir = path.substr(0, path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/'));
-  if (const std::string top = first_line_of("git -C " + quoted(dir.empty() ? "." : dir) + " rev-parse --show-toplevel 2>/dev/null");
+  if (const std::string top = first_line_of("git -C " + quoted(folder_of(path)) + " rev-parse --show-toplevel 2>/dev/null");
       !top.empty())
     for (std::size_t at; (at = section.find(top + "/")) != std::string::npos;) section.erase(at, top.size() + 1);
   if (const std::string commit = measured_commit(path); !commit.empty()) {
