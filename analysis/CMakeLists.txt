@@ -43,7 +43,7 @@ endif()
 if(KME_BUILD_TESTS)
   file(GLOB KME_ANALYSIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
   add_executable(analysis_test ${KME_ANALYSIS_TESTS})
-  target_link_libraries(analysis_test PRIVATE kme::analysis Eigen3::Eigen GTest::gtest GTest::gtest_main)
+  target_link_libraries(analysis_test PRIVATE kme::analysis kme::testing Eigen3::Eigen GTest::gtest GTest::gtest_main)
   target_include_directories(analysis_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_compile_definitions(analysis_test PRIVATE KME_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
     KME_ANALYSIS_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/testdata")

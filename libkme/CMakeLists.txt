@@ -42,6 +42,7 @@ add_library(kme_core STATIC
   src/formats/robotis_action.cpp
   src/formats/play_motion2.cpp
   src/formats/pypot_move.cpp
+  src/formats/fcp_slots.cpp
 )
 add_library(kme::core ALIAS kme_core)
 target_include_directories(kme_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

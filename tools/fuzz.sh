@@ -7,7 +7,7 @@
 # of figures per target; exits 1 when any target crashed. KME_FUZZ_JOBS=N builds with N jobs.
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-all_targets=(kme executor playhead kmotion csv pos webots mof bhuman-keyframes play_motion2 robotis pypot choregraphe-py choregraphe qianim robot_xml urdf protocol servo lola)
+all_targets=(kme executor playhead kmotion csv pos webots mof bhuman-keyframes play_motion2 robotis pypot choregraphe-py choregraphe qianim fcp robot_xml urdf protocol servo lola)
 target="${1:-all}"
 seconds="${2:-30}"
 if [ "$target" = all ]; then targets=("${all_targets[@]}"); else targets=("$target"); fi

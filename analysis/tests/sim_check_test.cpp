@@ -5,6 +5,8 @@
 
 #include "fixture.hpp"
 #include "kme/analysis/sim_check.hpp"
+#include "kme/formats/motion_file.hpp"
+#include "kme/testing/fixtures.hpp"
 
 namespace kme::analysis {
 namespace {
@@ -94,6 +96,29 @@ TEST_F(Nao, ALegSwingFalls) {
   EXPECT_TRUE(r.fell);
   ASSERT_TRUE(has(r, "fall"));
   EXPECT_GE(r.fall_pose, 1);
+}
+
+// an FC Portugal crouch read onto the Nao keeps it standing; the same crouch with the hip and ankle
+// pitch signs not turned into the Nao's convention (hips bent back) falls: the reader's signs are
+// what holds it up, not luck
+TEST_F(Nao, AnFcPortugalCrouchStaysUpAndWithItsPitchSignsFlippedFalls) {
+  auto read = read_motion_file(kme::testing::fixture("foreign/crouch.xml"), &robot);
+  ASSERT_TRUE(read.motion) << read.diagnostics.to_string();
+  SimCheckOptions o;
+  o.settle = 0.5;
+  const SimReport crouch = simulate(*read.motion, body, o);
+  ASSERT_TRUE(crouch.error.empty()) << crouch.error;
+  EXPECT_FALSE(crouch.fell);
+  EXPECT_TRUE(crouch.ended_upright);
+  Motion flipped = *read.motion;
+  for (const char* name : {"LHipPitch", "RHipPitch", "LAnklePitch", "RAnklePitch"}) {
+    const auto j = static_cast<std::size_t>(robot.index_of(name));
+    for (auto& pose : flipped.poses)
+      if (pose.values[j]) pose.values[j] = -*pose.values[j];
+  }
+  const SimReport wrong = simulate(flipped, body, o);
+  ASSERT_TRUE(wrong.error.empty()) << wrong.error;
+  EXPECT_TRUE(wrong.fell);
 }
 
 TEST_F(Nao, FaceUpStartLiesOnItsBack) {

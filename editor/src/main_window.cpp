@@ -33,6 +33,7 @@
 
 #include "document.hpp"
 #include "kme/formats/motion_file.hpp"
+#include "kme/robot.hpp"
 #include "file_actions.hpp"
 #include "panels/connection_panel.hpp"
 #include "panels/curves_panel.hpp"
@@ -562,7 +563,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
   const auto urls = event->mimeData()->urls();
   if (!urls.isEmpty() && urls.first().isLocalFile()) {
-    // a motion file of any format KME reads (libkme's one table), or a robot description
+    // a motion file of any format KME reads (libkme's one table), or a robot description (.xml)
     const QString path = urls.first().toLocalFile();
     if (kme::format_from_path(path.toStdString()) || path.endsWith(QLatin1String(".xml"), Qt::CaseInsensitive))
       event->acceptProposedAction();
@@ -572,8 +573,11 @@ void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
 void MainWindow::dropEvent(QDropEvent* event) {
   const QString path = event->mimeData()->urls().first().toLocalFile();
   event->acceptProposedAction();
-  if (path.endsWith(QLatin1String(".xml"), Qt::CaseInsensitive)) files_->chooseRobot(path);
-  else files_->openPath(path);
+  // an .xml is a robot description when it loads as one, else a motion (an FC Portugal slot behavior)
+  if (path.endsWith(QLatin1String(".xml"), Qt::CaseInsensitive) && kme::find_robot(path.toStdString()).robot)
+    files_->chooseRobot(path);
+  else
+    files_->openPath(path);
 }
 
 }  // namespace kme::editor

@@ -621,6 +621,22 @@ class OfflineTest : public QObject {
     QDropEvent drop(QPointF(10, 10), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
     QApplication::sendEvent(w.get(), &drop);
     QCOMPARE(QFileInfo(w->document()->filePath()).fileName(), QStringLiteral("squat.kmotion"));
+    // an .xml: a robot description chooses the robot, an FC Portugal slot behavior opens as a motion
+    const auto dropFile = [&](const QString& file) {
+      QMimeData m;
+      m.setUrls({QUrl::fromLocalFile(file)});
+      QDragEnterEvent e(QPoint(10, 10), Qt::CopyAction, &m, Qt::LeftButton, Qt::NoModifier);
+      QApplication::sendEvent(w.get(), &e);
+      QVERIFY(e.isAccepted());
+      QDropEvent d(QPointF(10, 10), Qt::CopyAction, &m, Qt::LeftButton, Qt::NoModifier);
+      QApplication::sendEvent(w.get(), &d);
+    };
+    w->files()->askSave = [](const QString&) { return FileActions::Answer::discard; };
+    dropFile(QStringLiteral(KME_DATA_DIR "/robots/nao-academics.robot.xml"));
+    QCOMPARE(w->document()->robot().name, std::string("nao-academics"));
+    dropFile(QStringLiteral(KME_FIXTURES_DIR "/foreign/crouch.xml"));
+    QCOMPARE(QFileInfo(w->document()->filePath()).fileName(), QStringLiteral("crouch.xml"));
+    QCOMPARE(w->document()->poseCount(), 3);
   }
 
   void recentFiles() {

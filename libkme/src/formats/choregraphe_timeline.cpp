@@ -47,18 +47,11 @@ double shared_rate(pugi::xml_node curves) {
 class TimelineReader {
  public:
   TimelineReader(std::string_view text, const std::string& file, Diagnostics& diags)
-      : text_(text), file_(file), diags_(diags), error_(file, diags) {
-    for (std::size_t i = text.find('\n'); i != std::string_view::npos; i = text.find('\n', i + 1))
-      newlines_.push_back(i);
-  }
+      : text_(text), file_(file), diags_(diags), error_(file, diags), lines_(text) {}
   void read(const RobotDescription* robot, const MotionReadOptions& options, MotionReadResult& result);
 
  private:
-  int line_at(std::ptrdiff_t offset) const {
-    if (offset < 0) return 0;
-    return 1 + static_cast<int>(std::lower_bound(newlines_.begin(), newlines_.end(), static_cast<std::size_t>(offset)) -
-                                newlines_.begin());
-  }
+  int line_at(std::ptrdiff_t offset) const { return lines_.line_at(offset); }
   int line_of(pugi::xml_node node) const { return line_at(node.offset_debug()); }
   std::vector<Timeline> find_timelines(pugi::xml_node root);
   std::optional<std::size_t> choose(const std::vector<Timeline>& timelines, const std::string& wanted);
@@ -74,7 +67,7 @@ class TimelineReader {
   const std::string& file_;
   Diagnostics& diags_;
   Errors error_;  // of a key or a curve
-  std::vector<std::size_t> newlines_;
+  LineIndex lines_;
   bool qianim_ = false;
   // what is left out, said once each: how many, and the line of the first
   std::vector<std::string> muted_;

@@ -30,6 +30,17 @@ class LineCursor {
 // true if the bytes look like text (no NUL or other control bytes except tab)
 bool is_text(std::string_view line);
 
+// the line (from 1) of a byte offset in a text, for readers whose parser reports offsets (pugixml's
+// offset_debug, a parse error's offset); 0 for a negative offset
+class LineIndex {
+ public:
+  explicit LineIndex(std::string_view text);
+  int line_at(std::ptrdiff_t offset) const;
+
+ private:
+  std::vector<std::size_t> newlines_;
+};
+
 // each format's registration (registry.cpp calls them, in the order kme formats lists them)
 void register_native(MotionFormatRegistry& registry);
 void register_legacy_kme(MotionFormatRegistry& registry);
@@ -41,6 +52,7 @@ void register_bhuman_mof(MotionFormatRegistry& registry);
 void register_robotis_action(MotionFormatRegistry& registry);
 void register_play_motion2(MotionFormatRegistry& registry);
 void register_pypot_move(MotionFormatRegistry& registry);
+void register_fcp_slots(MotionFormatRegistry& registry);
 
 // a writer's motion as linear poses, for a format that holds only those (`what`: "a Webots
 // motion"): unchanged when it is linear already, else resampled into steps of `period` s with the

@@ -455,6 +455,16 @@ bool LineCursor::next(TextLine& out) {
   return true;
 }
 
+LineIndex::LineIndex(std::string_view text) {
+  for (std::size_t i = text.find('\n'); i != std::string_view::npos; i = text.find('\n', i + 1)) newlines_.push_back(i);
+}
+
+int LineIndex::line_at(std::ptrdiff_t offset) const {
+  if (offset < 0) return 0;
+  return 1 + static_cast<int>(std::lower_bound(newlines_.begin(), newlines_.end(), static_cast<std::size_t>(offset)) -
+                              newlines_.begin());
+}
+
 bool is_text(std::string_view line) {
   for (unsigned char c : line)
     if ((c < 0x20 && c != '\t') || c == 0x7f) return false;

@@ -61,6 +61,7 @@ const MotionFormatRegistry& motion_format_registry() {
     detail::register_robotis_action(r);
     detail::register_play_motion2(r);
     detail::register_pypot_move(r);
+    detail::register_fcp_slots(r);
     return r;
   }();
   return registry;
