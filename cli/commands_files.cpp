@@ -1,5 +1,6 @@
 // kme info, check, convert, mirror, scale: commands on motion files.
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -25,7 +26,7 @@ int run_formats(bool json) {
       for (const auto& alias : f.aliases) names.push_back(alias);
       list.push_back({{"name", f.name}, {"names", names}, {"extension", f.extensions.front()},
                       {"extensions", f.extensions}, {"title", f.title}, {"read", true}, {"write", f.writes},
-                      {"many", f.holds_many}, {"robots", f.robots}, {"loses", f.loses}});
+                      {"many", f.holds_many}, {"replaces_one", f.replaces_one}, {"robots", f.robots}, {"loses", f.loses}});
     }
     std::cout << list.dump(2) << "\n";
     return exit_ok;
@@ -35,6 +36,7 @@ int run_formats(bool json) {
     for (const auto& alias : f.aliases) names += ", " + alias;
     for (const auto& e : f.extensions) extensions += (extensions.empty() ? "" : " ") + e;
     std::cout << f.name << "  " << extensions << "  " << f.title << " (" << (f.writes ? "read and write" : "read only")
+              << (f.replaces_one ? "; one motion written into an existing file with kme convert --into" : "")
               << ")\n  names:  " << names << "\n  robots: " << f.robots
               << "\n  loses:  " << (f.loses.empty() ? std::string("nothing") : f.loses) << "\n";
   }
@@ -104,8 +106,16 @@ int run_info(const InfoOptions& o) {
 
 // ---- kme convert / mirror / scale ---------------------------------------------------------
 
+// "play_motion2": the formats KME writes one motion into, from the registry
+std::string replacing_formats() {
+  std::string out;
+  for (const auto& f : motion_formats())
+    if (f.replaces_one) out += (out.empty() ? "" : ", ") + f.name;
+  return out;
+}
+
 struct ConvertOptions {
-  std::string in, out, robot, to, from;
+  std::string in, out, robot, to, from, into;
   bool mirror = false;
   double scale = 1;
   double resample_ms = default_resample_period * 1000;
@@ -149,7 +159,20 @@ int run_convert(const ConvertOptions& o) {
   if (out_format == MotionFormat::legacy_kme && motion.joints == r->joint_names())
     motion = linear_poses(motion, *r, o.resample_ms / 1000, written);
   std::vector<std::string> losses;
-  auto error = write_motion_file(o.out, motion, r, out_format, &written, &losses);
+  std::string error;
+  if (!o.into.empty()) {
+    // one motion of an existing container replaced (or added), the others kept as they are
+    if (!format_info(out_format).replaces_one)
+      fail(o.out + ": --into writes one motion into a file that holds several (" + replacing_formats() + "); a " +
+           format_info(out_format).title + " file is written whole");
+    std::error_code ec;
+    if (!std::filesystem::exists(o.out, ec))
+      fail(o.out + ": does not exist; --into replaces or adds a motion in an existing file (without it KME writes "
+                   "a fresh one)");
+    error = write_motion_into_file(o.out, o.into, motion, r, out_format, &written, &losses);
+  } else {
+    error = write_motion_file(o.out, motion, r, out_format, &written, &losses);
+  }
   if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);
   print_warnings(written, o.out);
   print_losses(o.out, out_format, losses);  // what the file could not hold of this motion
@@ -167,6 +190,10 @@ int run_convert(const ConvertOptions& o) {
 void add_io_options(CLI::App* sub, ConvertOptions& o) {
   sub->add_option("--robot", o.robot, robot_help)->option_text("NAME|FILE");
   add_out_format_option(sub, &o.to);
+  sub->add_option("--into", o.into,
+                  "OUT exists and holds several motions (" + replacing_formats() +
+                      "): replace its motion NAME with this one, or add it, keeping every other byte of the file")
+      ->option_text("NAME");
   add_format_option(sub, &o.from);
   sub->add_option("--resample-ms", o.resample_ms,
                   "writing .kme (linear poses only): cut other interpolation kinds into steps of about MS "
@@ -193,7 +220,7 @@ void add_file_commands(CLI::App& app, std::vector<Command>& commands) {
   {
     auto json = std::make_shared<bool>(false);
     auto* sub = app.add_subcommand("formats", "the motion file formats KME reads and writes, and what each cannot hold");
-    sub->add_flag("--json", *json, "print JSON: per format name, names, extension, title, read, write, robots, loses");
+    sub->add_flag("--json", *json, "print JSON: per format name, names, extension, extensions, title, read, write, many, replaces_one, robots, loses");
     sub->footer("Every command that reads a motion takes the format from the file's extension; --format NAME "
                 "overrides it. Exit status: 0.");
     commands.push_back({sub, [json] { return run_formats(*json); }});

@@ -123,6 +123,32 @@ TEST_F(Cli, FormatsListsEveryFormatWithWhatItCannotHold) {
   }
 }
 
+// a motion of a play_motion2 file edited and written back into it: that motion replaced, the other
+// kept line for line; without --into an existing container is not written over
+TEST_F(Cli, ConvertIntoReplacesOneMotionOfAnExistingFile) {
+  const std::string file = write("robot_motions.yaml", slurp(kme::testing::fixture("foreign/two-motions.yaml")));
+  auto r = kme({"convert", "--motion", "wave", file, path("wave.kmotion")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = kme({"scale", path("wave.kmotion"), file, "2"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("kme convert --into NAME"), std::string::npos) << r.err;
+  r = kme({"scale", path("wave.kmotion"), file, "2", "--into", "wave"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("motion 'wave' replaced"), std::string::npos) << r.err;
+  const std::string now = slurp(file);
+  EXPECT_NE(now.find("times_from_start: [1.6, 4, 7]"), std::string::npos) << now;
+  EXPECT_NE(now.find("      reach:\n        joints: [torso_lift_joint, arm_1_joint]\n"), std::string::npos) << now;
+  r = kme({"--motion", "reach", "info", file});
+  EXPECT_EQ(r.code, 0) << r.err;
+  // --into needs an existing file of a format that holds several
+  r = kme({"convert", path("wave.kmotion"), path("new.yaml"), "--into", "wave"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  r = kme({"convert", path("wave.kmotion"), path("w.motion"), "--into", "wave"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--into writes one motion into a file that holds several (play_motion2)"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, Version) {
   auto r = kme({"--version"});
   EXPECT_EQ(r.code, 0);

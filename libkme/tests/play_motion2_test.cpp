@@ -1,5 +1,8 @@
 // ROS 2 play_motion2 YAML: every motion of a file found by name or number, read as play_motion2's
 // loader reads it; written so that it reads back.
+#include <fstream>
+#include <iterator>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -97,6 +100,86 @@ TEST(PlayMotion2, WrittenFilesReadBackWithWhatTheyLostSaid) {
   EXPECT_DOUBLE_EQ(*back.motion->poses[1].values[2], -0.4);
   EXPECT_DOUBLE_EQ(*back.motion->poses[1].values[0], 0.1);  // held, written out
   EXPECT_THAT(back.motion->comment, HasSubstr("lift"));
+}
+
+// the original file's lines [from, to)
+std::string lines_of(const std::string& text, std::size_t from, std::size_t to) {
+  std::string out;
+  std::size_t line = 0, at = 0;
+  while (at < text.size() && line < to) {
+    const std::size_t end = std::min(text.find('\n', at), text.size() - 1) + 1;
+    if (line >= from) out += text.substr(at, end - at);
+    at = end;
+    ++line;
+  }
+  return out;
+}
+
+std::string read_fixture() {
+  std::ifstream in(kme::testing::fixture("foreign/two-motions.yaml"), std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(PlayMotion2, WritingIntoAFileReplacesOneMotionAndKeepsEveryOtherByte) {
+  const std::string original = read_fixture();
+  auto wave = read_picking("wave");
+  ASSERT_TRUE(wave.motion);
+  Motion slower = *wave.motion;
+  for (auto& p : slower.poses) p.time *= 2;
+  const test::TempDir dir;
+  const std::string file = dir.write("motions.yaml", original);
+  Diagnostics said;
+  ASSERT_EQ(write_motion_into_file(file, "wave", slower, &*wave.robot, yaml, &said), "") << said.to_string();
+  EXPECT_THAT(said.to_string(), HasSubstr("motion 'wave' replaced; the file's other 1 motions are kept as they were"));
+  std::ifstream in(file, std::ios::binary);
+  const std::string now(std::istreambuf_iterator<char>(in), {});
+  // the comment, the node and the motions map before it, and reach after it, byte for byte
+  EXPECT_EQ(now.substr(0, lines_of(original, 0, 5).size()), lines_of(original, 0, 5));
+  EXPECT_TRUE(now.ends_with(lines_of(original, 16, 100))) << now;
+  EXPECT_THAT(now, HasSubstr("      wave:\n        joints: [RShoulderPitch, RShoulderRoll, RElbowRoll]\n"));
+  EXPECT_THAT(now, HasSubstr("        times_from_start: [1.6, 4, 7]\n"));
+  // its meta is kept as the file had it (the comment did not change)
+  EXPECT_THAT(now, HasSubstr("          usage: demo\n"));
+  MotionReadOptions pick;
+  pick.motion = "wave";
+  auto back = read_motion_file(file, &*wave.robot, std::nullopt, pick);
+  ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
+  EXPECT_THAT(back.motions_in_file, ElementsAre("wave", "reach"));
+  EXPECT_EQ(back.motion->poses, slower.poses);
+}
+
+TEST(PlayMotion2, WritingIntoAFileAddsAMotionItDoesNotHoldAfterTheLast) {
+  const std::string original = read_fixture();
+  auto wave = read_picking("wave");
+  ASSERT_TRUE(wave.motion);
+  const test::TempDir dir;
+  const std::string file = dir.write("motions.yaml", original);
+  ASSERT_EQ(write_motion_into_file(file, "wave_again", *wave.motion, &*wave.robot, yaml), "");
+  std::ifstream in(file, std::ios::binary);
+  const std::string now(std::istreambuf_iterator<char>(in), {});
+  EXPECT_TRUE(now.starts_with(original)) << now;
+  EXPECT_THAT(now.substr(original.size()), ::testing::StartsWith("      wave_again:\n        joints: [RShoulderPitch"));
+  auto all = read_motion_file(file, nullptr);
+  EXPECT_THAT(all.motions_in_file, ElementsAre("wave", "reach", "wave_again"));
+}
+
+TEST(PlayMotion2, WritingIntoAFileItCannotSpliceIsRefusedAndNothingIsWritten) {
+  auto wave = read_picking("wave");
+  ASSERT_TRUE(wave.motion);
+  const test::TempDir dir;
+  const std::string flow = "motions: {wave: {joints: [a], positions: [1], times_from_start: [1]}}\n";
+  const std::string flow_file = dir.write("flow.yaml", flow);
+  EXPECT_THAT(write_motion_into_file(flow_file, "wave", *wave.motion, &*wave.robot, yaml), HasSubstr("flow style"));
+  const std::string other = dir.write("other.yaml", "a: 1\n");
+  EXPECT_THAT(write_motion_into_file(other, "wave", *wave.motion, &*wave.robot, yaml),
+              HasSubstr("not a play_motion2 file KME can write into"));
+  std::ifstream in(flow_file, std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), flow);
+  // without a name, an existing file is not written over, and the way to replace one is said
+  EXPECT_THAT(write_motion_file(flow_file, *wave.motion, &*wave.robot, yaml), HasSubstr("kme convert --into NAME"));
+  // a format that holds one motion a file has no such writing
+  EXPECT_THAT(write_motion_into_file(flow_file, "wave", *wave.motion, &*wave.robot, MotionFormat("webots")),
+              HasSubstr("does not write one motion into an existing Webots motion file"));
 }
 
 }  // namespace

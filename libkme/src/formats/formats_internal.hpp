@@ -72,10 +72,13 @@ class SimpleCodec : public MotionFormatCodec {
   using Reader = MotionReadResult (*)(std::string_view, const std::string&, const RobotDescription*,
                                       const MotionReadOptions&);
   using Writer = WriteResult (*)(const Motion&, const RobotDescription*);
-  SimpleCodec(MotionFormatInfo info, Reader reader, Writer writer = nullptr)
-      : info_(std::move(info)), reader_(reader), writer_(writer) {
+  using Inserter = WriteResult (*)(std::string_view, const std::string&, const std::string&, const Motion&,
+                                   const RobotDescription*);
+  SimpleCodec(MotionFormatInfo info, Reader reader, Writer writer = nullptr, Inserter inserter = nullptr)
+      : info_(std::move(info)), reader_(reader), writer_(writer), inserter_(inserter) {
     info_.format = MotionFormat(info_.name);
     info_.writes = writer_ != nullptr;
+    info_.replaces_one = inserter_ != nullptr;
   }
   const MotionFormatInfo& info() const override { return info_; }
   MotionReadResult read(std::string_view bytes, const std::string& file, const RobotDescription* robot,
@@ -85,11 +88,17 @@ class SimpleCodec : public MotionFormatCodec {
   WriteResult write(const Motion& motion, const RobotDescription* robot) const override {
     return writer_ ? writer_(motion, robot) : MotionFormatCodec::write(motion, robot);
   }
+  WriteResult write_into(std::string_view existing, const std::string& file, const std::string& name,
+                         const Motion& motion, const RobotDescription* robot) const override {
+    return inserter_ ? inserter_(existing, file, name, motion, robot)
+                     : MotionFormatCodec::write_into(existing, file, name, motion, robot);
+  }
 
  private:
   MotionFormatInfo info_;
   Reader reader_;
   Writer writer_;
+  Inserter inserter_;
 };
 
 MotionReadResult read_legacy_kme(std::string_view text, const std::string& file, const RobotDescription* robot);

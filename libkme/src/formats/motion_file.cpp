@@ -343,6 +343,15 @@ WriteResult MotionFormatCodec::write(const Motion& /*motion*/, const RobotDescri
   return r;
 }
 
+WriteResult MotionFormatCodec::write_into(std::string_view /*existing*/, const std::string& file,
+                                         const std::string& /*name*/, const Motion& /*motion*/,
+                                         const RobotDescription* /*robot*/) const {
+  WriteResult r;
+  r.diagnostics.error(file, 0, "KME does not write one motion into an existing " + info().title +
+                                   " file; write to a new file");
+  return r;
+}
+
 bool detail::make_linear_for_writing(Motion& motion, const RobotDescription* robot, double period,
                                      const std::string& what, WriteResult& out) {
   if (motion.all_linear()) return true;
@@ -393,7 +402,9 @@ std::string write_motion_file(const std::string& path, const Motion& motion, con
   if (format_info(format).holds_many && fs::exists(path, ec))
     return path + ": exists, and a " + format_info(format).title +
            " holds several motions; KME writes a fresh file with this one only, which would replace all of them. "
-           "Write to a new file";
+           "Write to a new file" +
+           (format_info(format).replaces_one ? ", or name the one motion to replace or add (kme convert --into NAME)"
+                                             : std::string());
   auto written = write_motion_text(motion, robot, format);
   if (warnings) warnings->append(written.diagnostics);
   if (losses) *losses = written.losses;
@@ -402,6 +413,21 @@ std::string write_motion_file(const std::string& path, const Motion& motion, con
       if (d.severity == Severity::error) return path + ": " + d.message;
   }
 
+  return write_file_atomically(path, written.text);
+}
+
+std::string write_motion_into_file(const std::string& path, const std::string& name, const Motion& motion,
+                                   const RobotDescription* robot, MotionFormat format, Diagnostics* warnings,
+                                   std::vector<std::string>* losses) {
+  const MotionFormatCodec* codec = motion_format_registry().find(format);
+  if (!codec) return path + ": unknown motion format '" + std::string(format.name()) + "'";
+  // the file as it is now: the motions kept come from its bytes
+  auto bytes = read_motion_bytes(path);
+  if (bytes.failed) return bytes.failed->diagnostics.first_error();
+  auto written = codec->write_into(bytes.text, path, name, motion, robot);
+  if (warnings) warnings->append(written.diagnostics);
+  if (losses) *losses = written.losses;
+  if (written.diagnostics.has_errors()) return written.diagnostics.first_error();
   return write_file_atomically(path, written.text);
 }
 

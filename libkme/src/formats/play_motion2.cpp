@@ -94,6 +94,15 @@ std::optional<std::vector<T>> list_of(const YAML::Node& node, const char* what, 
   return out;
 }
 
+// the comment a motion's meta reads as: "name: Wave; usage: demo; description: ..."
+std::string comment_of(const YAML::Node& meta) {
+  std::string comment;
+  for (const char* field : {"name", "usage", "description"})
+    if (meta[field] && meta[field].IsScalar())
+      comment += (comment.empty() ? "" : "; ") + std::string(field) + ": " + meta[field].as<std::string>();
+  return comment;
+}
+
 // one motion of the file, for `robot` (or for its own joints when no robot has them)
 void read_one(const std::string& key, const YAML::Node& node, const std::string& file, const RobotDescription* robot,
               MotionReadResult& result) {
@@ -164,13 +173,7 @@ void read_one(const std::string& key, const YAML::Node& node, const std::string&
     last = t;
   }
   // meta: the comment
-  if (const YAML::Node meta = node["meta"]; meta && meta.IsMap()) {
-    std::string comment;
-    for (const char* field : {"name", "usage", "description"})
-      if (meta[field] && meta[field].IsScalar())
-        comment += (comment.empty() ? "" : "; ") + std::string(field) + ": " + meta[field].as<std::string>();
-    motion.comment = comment;
-  }
+  if (const YAML::Node meta = node["meta"]; meta && meta.IsMap()) motion.comment = comment_of(meta);
   if (!dropped.empty())
     diags.warn(file, line_of(node["joints"]), "robot " + chosen->name + " has no " + dropped + ": those columns are not kept");
   result.motion = std::move(motion);
@@ -227,40 +230,175 @@ std::string key_of(const Motion& motion) {
   return key;
 }
 
+// the motion as the map play_motion2 reads under its key (joints, positions, times_from_start,
+// meta) into y; `meta` the motion's old meta, kept when the comment is still what it read as
+void emit_motion(YAML::Emitter& y, const Motion& motion, const RobotDescription* robot, const std::string& key,
+                 const YAML::Node& meta) {
+  // the joints the motion moves (play_motion2 commands those it lists and no other); every row
+  // complete: a joint unset so far is at the robot's rest pose (or 0 without a robot)
+  std::vector<std::size_t> used;
+  for (std::size_t j = 0; j < motion.joints.size(); ++j)
+    if (std::any_of(motion.poses.begin(), motion.poses.end(),
+                    [j](const Pose& p) { return j < p.values.size() && p.values[j]; }))
+      used.push_back(j);
+  std::vector<double> held(motion.joints.size(), 0.0);
+  if (robot && motion.joints == robot->joint_names()) held = robot->rest_pose();
+  std::vector<std::string> joints, positions, times;  // numbers as the shortest text that reads back
+  for (std::size_t j : used) joints.push_back(motion.joints[j]);
+  double t = 0;
+  for (const Pose& pose : motion.poses) {
+    t += pose.time;
+    times.push_back(format_double(t));
+    for (std::size_t j = 0; j < motion.joints.size(); ++j)
+      if (j < pose.values.size() && pose.values[j]) held[j] = *pose.values[j];
+    for (std::size_t j : used) positions.push_back(format_double(held[j]));
+  }
+  y << YAML::BeginMap;
+  y << YAML::Key << "joints" << YAML::Value << YAML::Flow << joints;
+  y << YAML::Key << "positions" << YAML::Value << YAML::Flow << positions;
+  y << YAML::Key << "times_from_start" << YAML::Value << YAML::Flow << times;
+  if (meta && meta.IsMap() && comment_of(meta) == motion.comment) {
+    y << YAML::Key << "meta" << YAML::Value << meta;
+  } else {
+    y << YAML::Key << "meta" << YAML::Value << YAML::BeginMap << YAML::Key << "name" << YAML::Value << key;
+    if (!motion.comment.empty()) y << YAML::Key << "description" << YAML::Value << motion.comment;
+    y << YAML::EndMap;
+  }
+  y << YAML::EndMap;
+}
+
+std::vector<std::string> losses_of_rows(const Motion& motion) {
+  if (!motion.poses.empty() && motion.poses.front().time <= 0)
+    return {"the first pose's 0 s (play_motion2 computes its own approach to the first row)"};
+  return {};
+}
+
 WriteResult write_play_motion2(const Motion& given, const RobotDescription* robot) {
   WriteResult out;
   Motion motion = given;
   if (!make_linear_for_writing(motion, robot, kResamplePeriod, "play_motion2", out)) return out;
-  // every row complete: a joint unset so far is at the robot's rest pose (or 0 without a robot)
-  std::vector<double> held(motion.joints.size(), 0.0);
-  if (robot && motion.joints == robot->joint_names()) held = robot->rest_pose();
   YAML::Emitter y;
   y << YAML::BeginMap << YAML::Key << "/**" << YAML::Value << YAML::BeginMap << YAML::Key << "ros__parameters"
     << YAML::Value << YAML::BeginMap << YAML::Key << "motions" << YAML::Value << YAML::BeginMap;
-  y << YAML::Key << key_of(motion) << YAML::Value << YAML::BeginMap;
-  y << YAML::Key << "joints" << YAML::Value << YAML::Flow << motion.joints;
-  std::vector<double> positions, times;
-  double t = 0;
-  for (const Pose& pose : motion.poses) {
-    t += pose.time;
-    times.push_back(t);
-    for (std::size_t j = 0; j < motion.joints.size(); ++j) {
-      if (j < pose.values.size() && pose.values[j]) held[j] = *pose.values[j];
-      positions.push_back(held[j]);
-    }
-  }
-  y << YAML::Key << "positions" << YAML::Value << YAML::Flow << positions;
-  y << YAML::Key << "times_from_start" << YAML::Value << YAML::Flow << times;
-  y << YAML::Key << "meta" << YAML::Value << YAML::BeginMap << YAML::Key << "name" << YAML::Value << key_of(motion);
-  if (!motion.comment.empty()) y << YAML::Key << "description" << YAML::Value << motion.comment;
-  y << YAML::EndMap << YAML::EndMap << YAML::EndMap << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  y << YAML::Key << key_of(motion) << YAML::Value;
+  emit_motion(y, motion, robot, key_of(motion), YAML::Node());
+  y << YAML::EndMap << YAML::EndMap << YAML::EndMap << YAML::EndMap;
   if (!y.good()) {
     out.diagnostics.error("", 0, "writing YAML failed: " + y.GetLastError());
     return out;
   }
   out.text = std::string(y.c_str()) + "\n";
-  if (!motion.poses.empty() && motion.poses.front().time <= 0)
-    out.losses.push_back("the first pose's 0 s (play_motion2 computes its own approach to the first row)");
+  out.losses = losses_of_rows(motion);
+  return out;
+}
+
+// the lines of a text, each with its line end
+std::vector<std::string_view> lines_of(std::string_view text) {
+  std::vector<std::string_view> out;
+  while (!text.empty()) {
+    const std::size_t end = text.find('\n');
+    const std::size_t n = end == std::string_view::npos ? text.size() : end + 1;
+    out.push_back(text.substr(0, n));
+    text.remove_prefix(n);
+  }
+  return out;
+}
+
+// the last line of the block a key at (line, column) starts: its own line and those after it
+// that are indented deeper (blank and comment lines after its last one are not its)
+std::size_t block_end(const std::vector<std::string_view>& lines, std::size_t line, std::size_t column) {
+  std::size_t last = line;
+  for (std::size_t i = line + 1; i < lines.size(); ++i) {
+    const std::string_view l = lines[i];
+    const std::size_t indent = l.find_first_not_of(' ');
+    if (indent == std::string_view::npos || l[indent] == '\n' || l[indent] == '\r' || l[indent] == '#') continue;
+    if (indent <= column) break;
+    last = i;
+  }
+  return last;
+}
+
+// the motion `name` of an existing play_motion2 file replaced by this one (or added after the
+// last), as text: the lines of every other motion, comment and parameter are kept as they are
+WriteResult write_play_motion2_into(std::string_view existing, const std::string& file, const std::string& name,
+                                    const Motion& given, const RobotDescription* robot) {
+  WriteResult out;
+  auto& diags = out.diagnostics;
+  // the file must read as play_motion2 motions first
+  MotionReadResult before = read_play_motion2(existing, file, nullptr, MotionReadOptions{.motion = name});
+  const bool has_it =
+      std::find(before.motions_in_file.begin(), before.motions_in_file.end(), name) != before.motions_in_file.end();
+  if (before.motions_in_file.empty()) {
+    diags.error(file, 0, "not a play_motion2 file KME can write into (" + before.diagnostics.first_error() +
+                             "); write to a new file");
+    return out;
+  }
+  Motion motion = given;
+  if (!make_linear_for_writing(motion, robot, kResamplePeriod, "play_motion2", out)) return out;
+  // the key whose block is replaced: this motion's, else the last one (the new motion goes after it)
+  YAML::Mark key_at;
+  YAML::Node meta;
+  try {
+    const YAML::Node motions = motions_of(YAML::Load(std::string(existing)));
+    for (const auto& entry : motions) {
+      if (!entry.first.IsScalar()) continue;
+      if (!has_it || entry.first.as<std::string>() == name) {
+        key_at = entry.first.Mark();
+        if (has_it && entry.second.IsMap() && entry.second["meta"]) meta.reset(entry.second["meta"]);
+        if (has_it) break;
+      }
+    }
+  } catch (const YAML::Exception& e) {  // it read above, so this is not expected; said, never thrown
+    diags.error(file, e.mark.line + 1, "not valid YAML: " + e.msg);
+    return out;
+  }
+  const auto lines = lines_of(existing);
+  const std::size_t line = static_cast<std::size_t>(std::max(0, key_at.line));
+  const std::size_t column = static_cast<std::size_t>(std::max(0, key_at.column));
+  if (key_at.line < 0 || line >= lines.size() || lines[line].find_first_not_of(' ') != column) {
+    diags.error(file, key_at.line + 1, "the motions are written in flow style ({...}) or on one line; KME replaces a "
+                                       "motion only in block style (one key a line); write to a new file");
+    return out;
+  }
+  const std::size_t last = block_end(lines, line, column);
+  // the new block, at the key's indentation, with the file's line ends
+  YAML::Emitter y;
+  y << YAML::BeginMap << YAML::Key << name << YAML::Value;
+  emit_motion(y, motion, robot, name, meta);
+  y << YAML::EndMap;
+  if (!y.good()) {
+    diags.error(file, 0, "writing YAML failed: " + y.GetLastError());
+    return out;
+  }
+  const std::string_view eol = lines[line].ends_with("\r\n") ? "\r\n" : "\n";
+  std::string block;
+  for (const auto l : lines_of(y.c_str())) {
+    std::string_view text = l;
+    if (text.ends_with('\n')) text.remove_suffix(1);
+    block += std::string(column, ' ') + std::string(text) + std::string(eol);
+  }
+  // before the block, the block, after it (a new motion goes after the last one's block)
+  std::string text;
+  const std::size_t from = has_it ? line : last + 1;
+  for (std::size_t i = 0; i < from; ++i) text += lines[i];
+  if (!has_it && from > 0 && !lines[from - 1].ends_with('\n')) text += eol;
+  text += block;
+  for (std::size_t i = last + 1; i < lines.size(); ++i) text += lines[i];
+  // what was written reads back: every motion the file held, and this one
+  MotionReadResult after = read_play_motion2(text, file, nullptr, MotionReadOptions{.motion = name});
+  auto expected = before.motions_in_file;
+  if (!has_it) expected.push_back(name);
+  if (!after.motion || after.diagnostics.has_errors() || after.motions_in_file != expected) {
+    diags.error(file, line + 1, "the file with motion '" + excerpt(name) + "' " + (has_it ? "replaced" : "added") +
+                                    " does not read back as it should (" + after.diagnostics.first_error() +
+                                    "); nothing written");
+    return out;
+  }
+  diags.warn(file, static_cast<int>(line) + 1,
+             "motion '" + name + "' " + (has_it ? "replaced" : "added") + "; the file's other " +
+                 std::to_string(before.motions_in_file.size() - (has_it ? 1 : 0)) + " motions are kept as they were");
+  out.text = std::move(text);
+  out.losses = losses_of_rows(motion);
   return out;
 }
 
@@ -275,10 +413,11 @@ void register_play_motion2(MotionFormatRegistry& registry) {
   info.holds_many = true;
   info.robots = "any ros2_control robot: joints named (a bundled robot with them, else the file's own names)";
   info.loses = "interpolation kinds other than linear (resampled into 40 ms linear steps), Bezier handles, unset "
-               "joints (written as held), pose names, goal and start; other motions of the file when writing";
+               "joints (written as held), pose names, goal and start; writing into an existing file (--into NAME) "
+               "replaces or adds that one motion and keeps the rest as it was";
   info.holds.comment = true;  // meta description
   info.holds.resamples_kinds = true;
-  registry.add(std::make_unique<SimpleCodec>(std::move(info), read_play_motion2, write_play_motion2));
+  registry.add(std::make_unique<SimpleCodec>(std::move(info), read_play_motion2, write_play_motion2, write_play_motion2_into));
 }
 
 }  // namespace kme::detail

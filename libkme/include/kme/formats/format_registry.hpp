@@ -28,6 +28,11 @@ class MotionFormatCodec {
   // motion -> bytes, diagnostics, and what of this motion the file could not hold (losses). The
   // default refuses: a read-only format
   virtual WriteResult write(const Motion& motion, const RobotDescription* robot) const;
+  // a container format (MotionFormatInfo::replaces_one): `existing`, a file of it, with the motion
+  // `name` replaced by this one (added when it holds none of that name) and every other byte kept.
+  // The default refuses
+  virtual WriteResult write_into(std::string_view existing, const std::string& file, const std::string& name,
+                                 const Motion& motion, const RobotDescription* robot) const;
 };
 
 class MotionFormatRegistry {

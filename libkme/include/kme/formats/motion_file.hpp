@@ -56,6 +56,7 @@ struct MotionFormatInfo {
   bool writes = false;                  // KME writes it too
   bool names_robot = false;             // its files say which robot they are for
   bool holds_many = false;              // a file may hold several named motions (--motion picks one)
+  bool replaces_one = false;            // KME writes one motion into an existing file, keeping the others
   std::string robots;                   // the robots it is for (kme formats)
   std::string loses;                    // what it cannot hold of a KME motion, "" nothing (kme formats, docs/formats.md)
   FormatHolds holds;
@@ -146,6 +147,12 @@ WriteResult write_motion_text(const Motion& motion, const RobotDescription* robo
 std::string write_motion_file(const std::string& path, const Motion& motion, const RobotDescription* robot,
                               MotionFormat format, Diagnostics* warnings = nullptr,
                               std::vector<std::string>* losses = nullptr);
+
+// the motion `name` of the existing file at path (a format that holds several, MotionFormatInfo::
+// replaces_one) replaced by this one, or added, every other byte of the file kept; "" or the error
+std::string write_motion_into_file(const std::string& path, const std::string& name, const Motion& motion,
+                                   const RobotDescription* robot, MotionFormat format, Diagnostics* warnings = nullptr,
+                                   std::vector<std::string>* losses = nullptr);
 
 // writes text to path beside it, flushed to disk, then renamed over it: a crash never leaves half
 // a file, and a failure leaves the old one; "" or the error ("<path>: ...")
