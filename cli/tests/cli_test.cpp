@@ -146,7 +146,7 @@ TEST_F(Cli, ConvertIntoReplacesOneMotionOfAnExistingFile) {
   EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
   r = kme({"convert", path("wave.kmotion"), path("w.motion"), "--into", "wave"});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("--into writes one motion into a file that holds several (play_motion2)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--into writes one motion into a file that holds several (robotis, play_motion2)"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, Version) {

@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "kme/formats/format_registry.hpp"
 #include "kme/formats/motion_file.hpp"
 #include "test_util.hpp"
 
@@ -462,6 +463,80 @@ TEST(RobotisAction, WritingChainsPagesAndSaysWhatItCannotHold) {
   auto resampled = write_motion_text(smooth, &op3, robotis);
   ASSERT_FALSE(resampled.diagnostics.has_errors()) << resampled.diagnostics.to_string();
   EXPECT_THAT(resampled.diagnostics.to_string(), HasSubstr("resampled"));
+}
+
+// the pages whose bytes differ between two files
+std::vector<int> changed_pages(const std::string& a, const std::string& b) {
+  std::vector<int> out;
+  for (int p = 0; p < 256; ++p)
+    if (a.compare(static_cast<std::size_t>(p) * 512, 512, b, static_cast<std::size_t>(p) * 512, 512) != 0) out.push_back(p);
+  return out;
+}
+
+WriteResult write_into(const std::string& bytes, const std::string& name, const Motion& m, const RobotDescription& robot) {
+  return motion_format_registry().find(robotis)->write_into(bytes, "motion_4095.bin", name, m, &robot);
+}
+
+TEST(RobotisAction, WritingIntoAFileReplacesOnePageAndKeepsEveryOther) {
+  const auto op3 = test::bundled("op3");
+  ActionFile f;
+  f.motion(1, "stand", 2);
+  f.motion(2, "wave", 3);
+  f.next(2, 3);
+  f.motion(3, "wave_end", 1);
+  f.set(2, 26, 9);  // its exit page
+  f.motion(9, "wave_stop", 1);
+  f.set(2, 32, 0x20);  // its first P gain
+  auto wave = read(f, "wave", &op3);
+  ASSERT_TRUE(wave.motion) << wave.diagnostics.to_string();
+  ASSERT_EQ(wave.motion->poses.size(), 4u);  // its three steps and wave_end's
+  Motion slower = *wave.motion;
+  for (auto& p : slower.poses) p.time = std::round(p.time * 2 / kCycle) * kCycle;
+  auto w = write_into(f.bytes(), "wave", slower, op3);
+  ASSERT_FALSE(w.diagnostics.has_errors()) << w.diagnostics.to_string();
+  // page 2 alone changes: 4 steps fit in it; its name, exit and gains are kept, its next now 0
+  EXPECT_EQ(changed_pages(f.bytes(), w.text), (std::vector<int>{2}));
+  EXPECT_EQ(w.text.substr(1024, 4), "wave");
+  EXPECT_EQ(static_cast<unsigned char>(w.text[1024 + 26]), 9u);
+  EXPECT_EQ(static_cast<unsigned char>(w.text[1024 + 32]), 0x20u);
+  EXPECT_EQ(static_cast<unsigned char>(w.text[1024 + 25]), 0u);
+  EXPECT_THAT(w.diagnostics.to_string(), HasSubstr("motion 'wave' written into page 2; the file's other 3 motions"));
+  EXPECT_THAT(w.diagnostics.to_string(), HasSubstr("the pages its next chain played before (from page 3) are kept"));
+  // it reads back as written; wave_end is as it was
+  auto back = read_motion_text(w.text, robotis, "back.bin", &op3, MotionReadOptions{.motion = "wave"});
+  ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
+  ASSERT_EQ(back.motion->poses.size(), slower.poses.size());
+  for (std::size_t i = 0; i < slower.poses.size(); ++i) {
+    EXPECT_NEAR(back.motion->poses[i].time, slower.poses[i].time, 1e-9) << i;
+    EXPECT_EQ(back.motion->poses[i].values, slower.poses[i].values) << i;  // ticks in, ticks out
+  }
+  EXPECT_EQ(read(f, "wave_end", &op3).motion->poses, read_motion_text(w.text, robotis, "b", &op3,
+                                                                       MotionReadOptions{.motion = "wave_end"}).motion->poses);
+}
+
+TEST(RobotisAction, WritingIntoAFileAddsAMotionAndChainsFreePages) {
+  const auto op3 = test::bundled("op3");
+  ActionFile f;
+  f.motion(1, "stand", 1);
+  f.motion(2, "walk", 1);
+  f.next(2, 4);   // page 4 is played after walk: not free
+  f.set(5, 26, 6);  // page 6 is page 5's exit: not free
+  Motion m = test::empty_motion(op3);
+  for (int i = 0; i < 9; ++i) m.poses.push_back(pose_of(op3, 0.2, std::nullopt, "head_pan", 0.05 * i));
+  auto w = write_into(f.bytes(), "nod", m, op3);
+  ASSERT_FALSE(w.diagnostics.has_errors()) << w.diagnostics.to_string();
+  // 9 steps: the first free page (3) named nod, chained to the next free one (5)
+  EXPECT_EQ(changed_pages(f.bytes(), w.text), (std::vector<int>{3, 5}));
+  EXPECT_EQ(w.text.substr(3 * 512, 4), std::string("nod\0", 4));
+  EXPECT_EQ(static_cast<unsigned char>(w.text[3 * 512 + 25]), 5u);
+  EXPECT_THAT(w.diagnostics.to_string(), HasSubstr("motion 'nod' added as page 3 (then 5, free pages chained by next)"));
+  auto back = read_motion_text(w.text, robotis, "back.bin", &op3, MotionReadOptions{.motion = "nod"});
+  ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
+  EXPECT_EQ(back.motion->poses.size(), 9u);
+  // what cannot be written is said and nothing is
+  EXPECT_THAT(write_into(f.bytes(), "a_name_too_long", m, op3).diagnostics.first_error(), HasSubstr("cannot name a new page"));
+  EXPECT_THAT(write_into(f.bytes().substr(0, 1000), "nod", m, op3).diagnostics.first_error(),
+              HasSubstr("not 131,072"));
 }
 
 TEST(RobotisAction, TheLongestChainStopsAtTheValueLimit) {

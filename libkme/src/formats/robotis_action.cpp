@@ -41,7 +41,7 @@ constexpr unsigned kInvalid = 0x4000, kTorqueOff = 0x2000, kMaxTick = 4095, kCen
 constexpr unsigned kSpeedBase = 0x00, kTimeBase = 0x0a;
 constexpr double kCycle = 0.008;  // s: the action module's control cycle (OP3.robot, Darwin TIME_UNIT)
 // header byte offsets
-constexpr std::size_t kRepeat = 15, kSchedule = 16, kStepnum = 20, kSpeed = 22, kAccel = 24, kNext = 25,
+constexpr std::size_t kRepeat = 15, kSchedule = 16, kStepnum = 20, kSpeed = 22, kAccel = 24, kNext = 25, kExit = 26,
                       kChecksum = 31, kGains = 32, kGainCount = 31;
 
 // The joint each servo id drives (op3_manager/config/OP3.robot; the Darwin-OP numbers its
@@ -454,18 +454,16 @@ void seal_page(std::string& bytes, int page) {
   bytes[static_cast<std::size_t>(page) * kPageBytes + kChecksum] = static_cast<char>(0xff - Page(bytes, page).sum());
 }
 
-// the steps' pages: accel 0, so that each step moves at constant speed (the player's middle
-// section alone), which is KME's linear transition
-std::string file_of(const std::vector<Step>& steps) {
-  std::string bytes(kFileBytes, '\0');
-  for (std::size_t p = 0; p < kPages; ++p) blank_page(bytes, p);
-  const std::size_t pages = (steps.size() + kMaxSteps - 1) / kMaxSteps;
-  for (std::size_t p = 1; p <= pages; ++p) {
-    char* page = bytes.data() + p * kPageBytes;
-    const std::size_t first = (p - 1) * kMaxSteps, count = std::min<std::size_t>(kMaxSteps, steps.size() - first);
+// the steps into these pages in turn (blank ones), chained by next: accel 0, so that each step
+// moves at constant speed (the player's middle section alone), which is KME's linear transition;
+// each page sealed with its checksum
+void write_steps(std::string& bytes, const std::vector<Step>& steps, const std::vector<int>& pages) {
+  for (std::size_t i = 0; i < pages.size(); ++i) {
+    char* page = bytes.data() + static_cast<std::size_t>(pages[i]) * kPageBytes;
+    const std::size_t first = i * kMaxSteps, count = std::min<std::size_t>(kMaxSteps, steps.size() - first);
     page[kStepnum] = static_cast<char>(count);
     page[kAccel] = 0;
-    page[kNext] = static_cast<char>(p < pages ? p + 1 : 0);
+    page[kNext] = static_cast<char>(i + 1 < pages.size() ? pages[i + 1] : 0);
     for (std::size_t s = 0; s < count; ++s) {
       char* out = page + kHeaderBytes + s * kStepBytes;
       const Step& step = steps[first + s];
@@ -477,8 +475,7 @@ std::string file_of(const std::vector<Step>& steps) {
       out[63] = static_cast<char>(step.time);
     }
   }
-  for (int p = 0; p < static_cast<int>(kPages); ++p) seal_page(bytes, p);
-  return bytes;
+  for (int p : pages) seal_page(bytes, p);
 }
 
 // a pose's ticks per id (unset: none), rounded and clamped to the servo's range
@@ -548,11 +545,12 @@ std::vector<std::string> losses_of_writing(const WriteCounts& n, const std::stri
   return out;
 }
 
-WriteResult write_robotis(const Motion& given, const RobotDescription* robot) {
-  WriteResult out;
+// the motion as the player's steps (linear: other kinds resampled), and what was lost; nullopt
+// with the error in `out` when it cannot be written
+std::optional<std::vector<Step>> steps_of(const Motion& given, const RobotDescription* robot, WriteResult& out) {
   Motion motion = given;
   // the player's steps are linear here: other kinds become linear steps
-  if (!make_linear_for_writing(motion, robot, kResamplePeriod, "a ROBOTIS action file", out)) return out;
+  if (!make_linear_for_writing(motion, robot, kResamplePeriod, "a ROBOTIS action file", out)) return std::nullopt;
   std::array<int, kIds> column{};
   column.fill(-1);
   int found = 0;
@@ -566,7 +564,7 @@ WriteResult write_robotis(const Motion& given, const RobotDescription* robot) {
   if (found == 0) {
     out.diagnostics.error("", 0, "the motion has none of the OP3's joints (r_sho_pitch .. head_tilt) that a ROBOTIS action "
                                  "file's servo ids 1..20 drive; nothing written");
-    return out;
+    return std::nullopt;
   }
   std::vector<Step> steps;
   Ticks held{};
@@ -577,19 +575,121 @@ WriteResult write_robotis(const Motion& given, const RobotDescription* robot) {
     if (!numbers || !(pose.time >= 0 && pose.time <= max_transition_time)) {
       out.diagnostics.error("", 0, "pose " + std::to_string(p + 1) + ": a value or the time is not a number or out of "
                                    "range; nothing written");
-      return out;
+      return std::nullopt;
     }
     add_steps(steps, held, pose_ticks(pose, column, n), pose.time, n);
     if (steps.size() > kLastPage * kMaxSteps) {
       out.diagnostics.error("", 0, "pose " + std::to_string(p + 1) + ": the motion needs more than the 1,785 steps "
                                    "a ROBOTIS action file holds (255 pages of 7); nothing written (split the motion)");
-      return out;
+      return std::nullopt;
     }
   }
-  out.text = file_of(steps);
   out.losses = losses_of_writing(n, dropped);
+  return steps;
+}
+
+WriteResult write_robotis(const Motion& given, const RobotDescription* robot) {
+  WriteResult out;
+  const auto steps = steps_of(given, robot, out);
+  if (!steps) return out;
+  std::vector<int> pages;
+  for (std::size_t p = 1; p <= (steps->size() + kMaxSteps - 1) / kMaxSteps; ++p) pages.push_back(static_cast<int>(p));
+  out.text = std::string(kFileBytes, '\0');
+  for (std::size_t p = 0; p < kPages; ++p) blank_page(out.text, p);
+  write_steps(out.text, *steps, pages);
   out.diagnostics.warn("", 0, "a fresh action file: the motion is page 1 (and the pages after it, chained by next), "
-                              "every other page blank (KME does not write over an existing one)");
+                              "every other page blank (kme convert --into NAME writes into an existing one)");
+  return out;
+}
+
+// the pages no motion uses: not played (no steps, or repeat 0) with a good checksum, and no
+// page's next or exit leads to them; page 0 is never one
+std::vector<int> free_pages(std::string_view bytes) {
+  std::set<int> led_to;
+  for (int p = 0; p <= kLastPage; ++p) {
+    const Page page(bytes, p);
+    led_to.insert(page.next());
+    led_to.insert(static_cast<int>(page.byte(kExit)));
+  }
+  std::vector<int> out;
+  for (int p = 1; p <= kLastPage; ++p) {
+    const Page page(bytes, p);
+    if (page.checksum_ok() && !page.playable() && !led_to.count(p)) out.push_back(p);
+  }
+  return out;
+}
+
+// the motion `name` of an existing action file replaced: written into its page (the steps beyond
+// that page's 7 into free pages, chained by next), the page's name, exit and gains kept; a name
+// the file does not hold goes into a free page of that name. Every other page is kept byte for byte
+WriteResult write_robotis_into(std::string_view existing, const std::string& file, const std::string& name,
+                               const Motion& given, const RobotDescription* robot) {
+  WriteResult out;
+  auto& diags = out.diagnostics;
+  if (existing.size() != kFileBytes) {
+    diags.error(file, 0, "not a ROBOTIS action file KME can write into (" + with_commas(existing.size()) +
+                             " bytes, not 131,072); write to a new file");
+    return out;
+  }
+  const auto steps = steps_of(given, robot, out);
+  if (!steps) return out;
+  if (steps->empty()) {
+    diags.error(file, 0, "the motion has no poses; nothing written");
+    return out;
+  }
+  const auto listed = motions_of(existing);
+  int page = 0;
+  for (const auto& l : listed)
+    if (l.label == name) page = l.page;
+  if (page == 0 && (is_number(name) || looks_like_page(name))) {
+    Diagnostics ignored;
+    page = chosen_page(existing, listed, name, file, ignored);  // a page by its number, if it plays
+  }
+  std::vector<int> spare = free_pages(existing);
+  const bool adding = page == 0;
+  if (adding) {
+    if (name.empty() || name.size() > kNameBytes - 1 || looks_like_page(name) ||
+        !std::all_of(name.begin(), name.end(), [](char c) { return c >= 0x20 && c <= 0x7e; })) {
+      diags.error(file, 0, "no motion '" + excerpt(name) + "' in this file (it holds " + list_of(listed) + "), and '" +
+                               excerpt(name) + "' cannot name a new page (1 to 13 printable characters, not a number)");
+      return out;
+    }
+    if (spare.empty()) {
+      diags.error(file, 0, "no motion '" + excerpt(name) + "' in this file, and no free page to add it to");
+      return out;
+    }
+    page = spare.front();
+    spare.erase(spare.begin());
+  }
+  const std::size_t needed = (steps->size() + kMaxSteps - 1) / kMaxSteps;
+  if (needed - 1 > spare.size()) {
+    diags.error(file, 0, "the motion needs " + std::to_string(needed) + " pages of 7 steps; the file has " +
+                             std::to_string(spare.size() + 1) + " for it (its page and the free ones); nothing written");
+    return out;
+  }
+  std::vector<int> pages{page};
+  pages.insert(pages.end(), spare.begin(), spare.begin() + static_cast<std::ptrdiff_t>(needed - 1));
+  out.text = std::string(existing);
+  // the page keeps its name, exit and gains; the overflow pages are fresh
+  const Page old(existing, page);
+  const std::string old_name = adding ? name : std::string(existing.substr(static_cast<std::size_t>(page) * kPageBytes, kNameBytes));
+  const unsigned old_exit = adding ? 0 : old.byte(kExit);
+  std::string gains(existing.substr(static_cast<std::size_t>(page) * kPageBytes + kGains, kGainCount));
+  for (int p : pages) blank_page(out.text, static_cast<std::size_t>(p));
+  char* head = out.text.data() + static_cast<std::size_t>(page) * kPageBytes;
+  std::copy(old_name.begin(), old_name.end(), head);
+  head[kExit] = static_cast<char>(old_exit);
+  if (!adding) std::copy(gains.begin(), gains.end(), head + kGains);
+  write_steps(out.text, *steps, pages);
+  std::string where = "page " + std::to_string(page);
+  for (std::size_t i = 1; i < pages.size(); ++i) where += (i == 1 ? " (then " : ", ") + std::to_string(pages[i]);
+  if (pages.size() > 1) where += ", free pages chained by next)";
+  const int others = static_cast<int>(listed.size()) - (adding ? 0 : 1);
+  diags.warn(file, 0, "motion '" + name + "' " + (adding ? "added as " : "written into ") + where + "; the file's other " +
+                          std::to_string(others) + " motions and every other page are kept as they were" +
+                          (!adding && old.next() != 0 ? "; the pages its next chain played before (from page " +
+                                                            std::to_string(old.next()) + ") are kept, no longer played after it"
+                                                      : ""));
   return out;
 }
 
@@ -604,12 +704,13 @@ void register_robotis_action(MotionFormatRegistry& registry) {
   info.holds_many = true;
   info.robots = "ROBOTIS OP3 (op3); a Darwin-OP's motion_4096.bin reads too (the same servo ids)";
   info.loses = "reading: the pages' P gains (or compliance slopes), and each step plays linearly instead of "
-               "ROBOTIS's ramped profile. Writing (page 1 onwards of a fresh file): pose names, the comment, goal and "
+               "ROBOTIS's ramped profile. Writing (page 1 onwards of a fresh file, or one page of an existing file with "
+               "--into NAME, the rest kept byte for byte): pose names, the comment, goal and "
                "start, interpolation kinds other than linear (resampled into 40 ms linear steps), Bezier handles, "
                "joints without a servo id; values rounded to ticks, times to 8 ms cycles";
   info.holds.partial_poses = true;
   info.holds.resamples_kinds = true;
-  registry.add(std::make_unique<SimpleCodec>(std::move(info), read_robotis, write_robotis));
+  registry.add(std::make_unique<SimpleCodec>(std::move(info), read_robotis, write_robotis, write_robotis_into));
 }
 
 }  // namespace kme::detail
