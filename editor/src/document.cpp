@@ -139,6 +139,16 @@ LoadReport Document::open(const QString& path, const QString& motion) {
     r.robotChanged = true;
   }
   resetMotion(std::move(*read.motion), QFileInfo(path).absoluteFilePath(), true);
+  // the motion of a file of several, by its name there (Save writes it back into the file)
+  motionInFile_.clear();
+  if (kme::format_info(*format).holds_many && !read.motions_in_file.empty()) {
+    const auto& names = read.motions_in_file;
+    const std::string wanted = motion.toStdString();
+    if (wanted.empty()) motionInFile_ = QString::fromStdString(names.front());
+    else if (std::find(names.begin(), names.end(), wanted) != names.end()) motionInFile_ = motion;
+    else if (bool ok = false; motion.toULongLong(&ok), ok && motion.toULongLong() >= 1 && motion.toULongLong() <= names.size())
+      motionInFile_ = QString::fromStdString(names[motion.toULongLong() - 1]);
+  }
   recovery_->remove();
   r.ok = true;
   r.summary = QStringLiteral("Opened %1: %2 poses for robot %3%4%5")
@@ -152,11 +162,6 @@ LoadReport Document::open(const QString& path, const QString& motion) {
   return r;
 }
 
-QString Document::save() {
-  if (filePath_.isEmpty()) return QStringLiteral("the motion has no file name yet: use Save As");
-  return saveAs(filePath_);
-}
-
 namespace {
 // one line of a writer's loss report, for Messages
 QString lossLine(const QString& path, kme::MotionFormat format, const std::string& lost) {
@@ -164,6 +169,35 @@ QString lossLine(const QString& path, kme::MotionFormat format, const std::strin
       .arg(QFileInfo(path).fileName(), QString::fromStdString(kme::format_info(format).title), QString::fromStdString(lost));
 }
 }  // namespace
+
+bool Document::savesInPlace() const {
+  if (filePath_.isEmpty()) return false;
+  const auto format = kme::format_from_path(filePath_.toStdString());
+  if (!format || !kme::format_info(*format).writes) return false;
+  if (!kme::format_info(*format).holds_many) return true;
+  return kme::format_info(*format).replaces_one && !motionInFile_.isEmpty();
+}
+
+QString Document::save() {
+  if (filePath_.isEmpty()) return QStringLiteral("the motion has no file name yet: use Save As");
+  if (!motionInFile_.isEmpty() && savesInPlace()) {
+    // one motion of a file of several: written into it, the others kept as they are
+    const auto format = kme::format_from_path(filePath_.toStdString());
+    kme::Diagnostics warnings;
+    std::vector<std::string> losses;
+    auto error = kme::write_motion_into_file(filePath_.toStdString(), motionInFile_.toStdString(), motion_, &robot_,
+                                             *format, &warnings, &losses);
+    if (!error.empty()) return QString::fromStdString(error);
+    for (const auto& w : warnings.all()) emit message(QString::fromStdString(w.to_string()), false);
+    for (const auto& lost : losses) emit message(lossLine(filePath_, *format, lost), false);
+    saved_ = motion_;
+    undo_->setClean();
+    recovery_->remove();
+    updateDirty();
+    return {};
+  }
+  return saveAs(filePath_);
+}
 
 QString Document::saveAs(const QString& path, QStringList* notes) {
   auto format = kme::format_from_path(path.toStdString());
@@ -180,6 +214,7 @@ QString Document::saveAs(const QString& path, QStringList* notes) {
   if (notes) *notes = lines;
   filePath_ = QFileInfo(path).absoluteFilePath();
   fileFormat_ = format;
+  motionInFile_.clear();  // a fresh file of this one motion
   saved_ = motion_;
   undo_->setClean();
   recovery_->remove();

@@ -65,6 +65,12 @@ class Document : public QObject {
   const kme::Motion& motion() const { return motion_; }
   int poseCount() const { return static_cast<int>(motion_.poses.size()); }
   QString filePath() const { return filePath_; }
+  // the motion of a file that holds several (a play_motion2 file, an action file) this one was
+  // opened as; "" for a file of one motion
+  QString motionInFile() const { return motionInFile_; }
+  // Save writes back where it came from: a file of one motion in a format KME writes, or one
+  // motion of a file that holds several, which KME writes into (the others kept)
+  bool savesInPlace() const;
   QString displayName() const;  // file name or "untitled"
   bool isDirty() const { return dirty_; }
   QUndoStack* undoStack() const { return undo_; }
@@ -73,7 +79,7 @@ class Document : public QObject {
   // motion: in a file of several motions, the one to open (name or number); "" the only one
   LoadReport open(const QString& path, const QString& motion = {});
   // "" or the error; save() needs a path (the caller asks for one when filePath() is empty or
-  // the format cannot keep everything)
+  // savesInPlace() is false); one motion of a file of several is written into it, the rest kept
   QString save();
   // writes the motion to path in its format; `notes` (if given) gets what the file did not hold
   QString saveAs(const QString& path, QStringList* notes = nullptr);
@@ -182,6 +188,7 @@ class Document : public QObject {
   std::optional<kme::Motion> saved_;  // as last saved / opened; nullopt = never (recovered)
   std::optional<kme::MotionFormat> fileFormat_;
   QString filePath_;
+  QString motionInFile_;
   QUndoStack* undo_ = nullptr;
   std::vector<double> pose_;
   kme::Couplings couplings_;

@@ -158,7 +158,18 @@ bool cannotSaveInPlace(const QString& path) {
 }  // namespace
 
 bool FileActions::save() {
-  if (document_->filePath().isEmpty() || cannotSaveInPlace(document_->filePath())) return saveAs();
+  if (!document_->savesInPlace()) return saveAs();
+  if (!document_->motionInFile().isEmpty()) {
+    // one motion of a file of several, written back into it
+    auto error = document_->save();
+    if (!error.isEmpty()) {
+      emit message(QStringLiteral("Cannot save %1: %2").arg(document_->filePath(), error), true);
+      emit status(QStringLiteral("Save failed: %1").arg(error));
+      return false;
+    }
+    emit status(QStringLiteral("Saved motion '%1' into %2").arg(document_->motionInFile(), document_->filePath()));
+    return true;
+  }
   return saveTo(document_->filePath());
 }
 

@@ -609,6 +609,37 @@ class OfflineTest : public QObject {
     w->files()->askMotion = [&](const QString&, const QStringList&) { return QStringLiteral("wave"); };
     QVERIFY(w->files()->openPath(file));
     QCOMPARE(w->document()->poseCount(), 3);
+    QCOMPARE(w->document()->motionInFile(), QStringLiteral("wave"));
+  }
+
+  // Save writes the motion back into the file it was one of, the others kept as they were
+  void saveWritesOneMotionBackIntoAFileOfSeveral() {
+    QTemporaryDir dir;
+    const QString file = dir.filePath(QStringLiteral("robot_motions.yaml"));
+    QVERIFY(QFile::copy(QStringLiteral(KME_FIXTURES_DIR "/foreign/two-motions.yaml"), file));
+    QFile::setPermissions(file, QFile::ReadOwner | QFile::WriteOwner);
+    const auto text = [&] {
+      QFile f(file);
+      f.open(QIODevice::ReadOnly);
+      return QString::fromUtf8(f.readAll());
+    };
+    const QString reach = text().mid(text().indexOf(QStringLiteral("      reach:")));
+    auto w = window();
+    w->files()->askMotion = [&](const QString&, const QStringList&) { return QStringLiteral("wave"); };
+    QVERIFY(w->files()->openPath(file));
+    QVERIFY(w->document()->savesInPlace());
+    QVERIFY(w->document()->retimePose(0, 1.5).isEmpty());
+    bool askedForPath = false;
+    w->files()->askPath = [&](const QString&, const QString&, bool, const QString&) {
+      askedForPath = true;
+      return QString();
+    };
+    QVERIFY(w->files()->save());
+    QVERIFY(!askedForPath);  // Save, not Save As
+    QVERIFY(!w->document()->isDirty());
+    QVERIFY2(text().contains(QStringLiteral("times_from_start: [1.5, 2.7, 4.2]")), qPrintable(text()));
+    QVERIFY(text().endsWith(reach));
+    QCOMPARE(w->document()->filePath(), QFileInfo(file).absoluteFilePath());
   }
 
   void dropAFileToOpenIt() {
