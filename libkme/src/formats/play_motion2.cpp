@@ -267,6 +267,16 @@ void emit_motion(YAML::Emitter& y, const Motion& motion, const RobotDescription*
   y << YAML::EndMap;
 }
 
+// a motion that sets no joint in any pose: play_motion2 takes no motion without joints (nor
+// would it command anything), so none is written
+bool sets_no_joint(const Motion& motion, WriteResult& out) {
+  for (const Pose& p : motion.poses)
+    if (std::any_of(p.values.begin(), p.values.end(), [](const auto& v) { return v.has_value(); })) return false;
+  out.diagnostics.error("", 0, "the motion sets no joint in any pose, and a play_motion2 motion needs at least one "
+                               "joint; nothing written");
+  return true;
+}
+
 std::vector<std::string> losses_of_rows(const Motion& motion) {
   if (!motion.poses.empty() && motion.poses.front().time <= 0)
     return {"the first pose's 0 s (play_motion2 computes its own approach to the first row)"};
@@ -276,7 +286,8 @@ std::vector<std::string> losses_of_rows(const Motion& motion) {
 WriteResult write_play_motion2(const Motion& given, const RobotDescription* robot) {
   WriteResult out;
   Motion motion = given;
-  if (!make_linear_for_writing(motion, robot, kResamplePeriod, "play_motion2", out)) return out;
+  if (sets_no_joint(motion, out) || !make_linear_for_writing(motion, robot, kResamplePeriod, "play_motion2", out))
+    return out;
   YAML::Emitter y;
   y << YAML::BeginMap << YAML::Key << "/**" << YAML::Value << YAML::BeginMap << YAML::Key << "ros__parameters"
     << YAML::Value << YAML::BeginMap << YAML::Key << "motions" << YAML::Value << YAML::BeginMap;
@@ -334,7 +345,8 @@ WriteResult write_play_motion2_into(std::string_view existing, const std::string
     return out;
   }
   Motion motion = given;
-  if (!make_linear_for_writing(motion, robot, kResamplePeriod, "play_motion2", out)) return out;
+  if (sets_no_joint(motion, out) || !make_linear_for_writing(motion, robot, kResamplePeriod, "play_motion2", out))
+    return out;
   // the key whose block is replaced: this motion's, else the last one (the new motion goes after it)
   YAML::Mark key_at;
   YAML::Node meta;
