@@ -1,11 +1,13 @@
 // kme info, check, convert, mirror, scale: commands on motion files.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "cli_common.hpp"
 #include "kme/check.hpp"
+#include "kme/formats/write_loss.hpp"
 #include "kme/interpolation/resample.hpp"
 #include "kme/transform.hpp"
 
@@ -119,8 +121,30 @@ struct ConvertOptions {
   bool mirror = false;
   double scale = 1;
   double resample_ms = default_resample_period * 1000;
-  bool keep_going = false, verbose = false, clamp = false;
+  bool keep_going = false, verbose = false, clamp = false, json = false;
 };
+
+// what was written and what of the motion it does not hold, for --json: the loss report's lines
+// and the measured difference in how it plays, per joint and per pose (poses and times as the
+// text report gives them: poses from 1, seconds after the first pose)
+nlohmann::ordered_json written_json(const ConvertOptions& o, MotionFormat format, const Motion& motion,
+                                    const std::vector<std::string>& losses, const MeasuredLoss& measured) {
+  const auto deviations = [](const std::vector<Deviation>& list) {
+    auto out = nlohmann::ordered_json::array();
+    for (const auto& d : list)
+      out.push_back({{"joint", d.joint}, {"largest", std::isfinite(d.largest) ? nlohmann::ordered_json(d.largest) : nullptr},
+                     {"pose", d.pose + 1}, {"time", d.time}});
+    return out;
+  };
+  nlohmann::ordered_json played = {{"measured", measured.measured}};
+  if (!measured.measured) played["not_measured"] = measured.not_measured;
+  played["largest"] = measured.largest();
+  played["joints"] = deviations(measured.joints);
+  played["poses"] = deviations(measured.poses);
+  return {{"file", o.out},        {"format", std::string(to_string(format))}, {"motion", o.into},
+          {"poses", motion.poses.size()}, {"duration", motion.duration()},     {"losses", losses},
+          {"plays_differently", played}};
+}
 
 int run_convert(const ConvertOptions& o) {
   auto robot = robot_option(o.robot);
@@ -156,9 +180,14 @@ int run_convert(const ConvertOptions& o) {
     fail(o.out + ": a .kme file has no joint names, so writing one needs the robot, which is not known; say --robot");
   Diagnostics written;
   // the original format holds linear poses: other kinds are resampled (and the deviation said)
-  if (out_format == MotionFormat::legacy_kme && motion.joints == r->joint_names())
+  // (at another step than the writer's own: then what is measured below is the file against the
+  // resampled motion, and the resampling's own deviation is said here)
+  if (out_format == MotionFormat::legacy_kme && motion.joints == r->joint_names() &&
+      o.resample_ms != default_resample_period * 1000)
     motion = linear_poses(motion, *r, o.resample_ms / 1000, written);
   std::vector<std::string> losses;
+  MeasuredLoss measured;
+  measured.not_measured = "the robot is not known (say --robot)";
   std::string error;
   if (!o.into.empty()) {
     // one motion of an existing container replaced (or added), the others kept as they are
@@ -169,13 +198,14 @@ int run_convert(const ConvertOptions& o) {
     if (!std::filesystem::exists(o.out, ec))
       fail(o.out + ": does not exist; --into replaces or adds a motion in an existing file (without it KME writes "
                    "a fresh one)");
-    error = write_motion_into_file(o.out, o.into, motion, r, out_format, &written, &losses);
+    error = write_motion_into_file(o.out, o.into, motion, r, out_format, &written, &losses, &measured);
   } else {
-    error = write_motion_file(o.out, motion, r, out_format, &written, &losses);
+    error = write_motion_file(o.out, motion, r, out_format, &written, &losses, &measured);
   }
   if (!error.empty()) fail(written.has_errors() ? error_line(written, o.out, false) : error);
   print_warnings(written, o.out);
   print_losses(o.out, out_format, losses);  // what the file could not hold of this motion
+  if (o.json) std::cout << written_json(o, out_format, motion, losses, measured).dump(2) << "\n";
   if (std::any_of(written.all().begin(), written.all().end(),
                   [](const Diagnostic& d) { return d.group.starts_with("write limits "); }))
     std::cerr << "kme: values outside their limits are written exactly; --clamp writes them clamped\n";
@@ -206,6 +236,10 @@ void add_io_options(CLI::App* sub, ConvertOptions& o) {
   sub->add_flag("--clamp", o.clamp,
                 "write values outside their joint's limits clamped to the limits (default: exactly, with a warning)");
   sub->add_flag("-v,--verbose", o.verbose, "say what was written");
+  sub->add_flag("--json", o.json,
+                "print JSON of what was written: file, format, motion, poses, duration, losses (the loss report's "
+                "lines) and plays_differently (read back and played beside the motion: measured, largest, and per "
+                "joint and per pose the largest difference, rad, with its pose and time)");
 }
 
 void add_in_out(CLI::App* sub, ConvertOptions& o) {

@@ -345,7 +345,13 @@ TEST_F(Cli, RetargetMovesAMotionOntoAnotherRobotAndSaysWhatChanged) {
 TEST_F(Cli, MirrorKeepsTheSharedHipMotor) {
   auto r = kme({"mirror", legacy("recorded-10hz.kme"), path("right.kme"), "--literal-times"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.err, "");
+  // its 0.1 s times, kept, play as 1 s where the original KME plays it: said, and measured
+  EXPECT_NE(r.err.find("right.kme (Original KME) does not hold times under 0.2 s as they are (60 poses): the original "
+                       "KME plays each as 1 s, and so does KME unless read with --literal-times"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("right.kme (Original KME) does not hold the motion exactly as it plays: up to"), std::string::npos)
+      << r.err;
   // LHipYawPitch leads the motor both joints share: it keeps its value, and RHipYawPitch its own
   auto kick = read_back(legacy("recorded-10hz.kme")), right = read_back(path("right.kme"));
   auto idx = [&](const char* n) { return std::find(kick.joints.begin(), kick.joints.end(), n) - kick.joints.begin(); };
@@ -364,6 +370,36 @@ TEST_F(Cli, MirrorKeepsTheSharedHipMotor) {
 }
 
 // ---- convert ------------------------------------------------------------------------------
+
+TEST_F(Cli, ConvertSaysHowMuchTheFilePlaysDifferentlyAndJsonListsIt) {
+  const std::string bezier = kme::testing::fixture("foreign/wave-bezier.py");
+  // Bezier curves into Webots' linear steps: read back and played beside the motion, measured
+  auto r = kme({"convert", bezier, path("wave.motion"), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["format"], "webots");
+  EXPECT_EQ(doc["poses"], 5);
+  const auto& played = doc["plays_differently"];
+  EXPECT_TRUE(played["measured"].get<bool>());
+  EXPECT_GT(played["largest"].get<double>(), 0.0);
+  EXPECT_LT(played["largest"].get<double>(), 0.01);  // 40 ms steps through 0.4 s curves
+  ASSERT_FALSE(played["joints"].empty());
+  EXPECT_EQ(played["joints"][0]["largest"], played["largest"]);
+  EXPECT_GE(played["joints"][0]["pose"].get<int>(), 1);
+  EXPECT_LE(played["joints"][0]["pose"].get<int>(), 5);
+  ASSERT_FALSE(played["poses"].empty());
+  const std::string line = path("wave.motion") + " (Webots motion) does not hold the motion exactly as it plays: up to ";
+  EXPECT_NE(r.err.find(line), std::string::npos) << r.err;
+  // the native format holds the curves: nothing off, nothing said
+  r = kme({"convert", bezier, path("wave.kmotion"), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  doc = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(doc["plays_differently"]["measured"].get<bool>());
+  EXPECT_EQ(doc["plays_differently"]["largest"].get<double>(), 0.0);
+  EXPECT_TRUE(doc["plays_differently"]["joints"].empty());
+  EXPECT_TRUE(doc["losses"].empty());
+  EXPECT_EQ(r.err.find("exactly as it plays"), std::string::npos) << r.err;
+}
 
 TEST_F(Cli, ConvertRoundTripKmeKmotionKme) {
   for (const auto& name : samples) {

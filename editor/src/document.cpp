@@ -243,7 +243,10 @@ QString Document::exportTo(const QString& path, const ExportOptions& options, QS
   if (!error.isEmpty()) return error;
   kme::Diagnostics w;
   // the step chosen (kme convert --resample-ms): the writer would resample at the default one
-  if (*format == kme::MotionFormat::legacy_kme && m.joints == robot_.joint_names())
+  // (the writer resamples at the default step itself, and the loss report then measures the file
+  // against the motion as designed)
+  if (*format == kme::MotionFormat::legacy_kme && m.joints == robot_.joint_names() &&
+      options.resamplePeriod != kme::default_resample_period)
     m = kme::linear_poses(m, robot_, options.resamplePeriod, w);
   std::vector<std::string> losses;
   auto e = kme::write_motion_file(path.toStdString(), m, &robot_, *format, &w, &losses);

@@ -459,6 +459,23 @@ class OfflineTest : public QObject {
     QCOMPARE(shown, 1);
   }
 
+  // a format that cannot hold the curves: the report says how far the file plays from the motion,
+  // measured by reading it back (kme/formats/write_loss.hpp), at which joint and pose
+  void saveAsReportsHowMuchTheFilePlaysDifferently() {
+    QTemporaryDir dir;
+    auto w = window();
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave-smooth.kmotion"))));
+    const QString out = dir.filePath(QStringLiteral("smooth.motion"));
+    w->files()->askPath = [&](const QString&, const QString&, bool, const QString&) { return out; };
+    QStringList report;
+    w->files()->showExportReport = [&](const QString&, const QStringList& lines) { report = lines; };
+    QVERIFY(w->files()->saveAs());
+    const QString all = report.join(QLatin1Char('\n'));
+    QVERIFY2(all.contains(QStringLiteral("smooth.motion (Webots motion) does not hold the motion exactly as it plays: up to ")),
+             qPrintable(all));
+    QVERIFY2(all.contains(QStringLiteral(" rad (")) && all.contains(QStringLiteral(" at pose ")), qPrintable(all));
+  }
+
   // File > Export > for the executor: the .kmx kme compile writes, loaded by the executor itself
   void exportForTheExecutor() {
     auto w = window();

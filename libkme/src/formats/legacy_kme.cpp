@@ -239,6 +239,14 @@ WriteResult write_legacy_kme(const Motion& motion, const RobotDescription& robot
                                       " is partial; .kme needs every joint, so unset joints hold their previous value");
     out.text += line;
   }
+  // written as they are, and played as the original KME plays them
+  const auto short_times = std::count_if(motion.poses.begin(), motion.poses.end(), [](const Pose& p) {
+    return original_transition_time(p.time) != p.time;
+  });
+  if (short_times > 0)
+    out.losses.push_back("times under 0.2 s as they are (" + std::to_string(short_times) +
+                         (short_times == 1 ? " pose" : " poses") +
+                         "): the original KME plays each as 1 s, and so does KME unless read with --literal-times");
   return out;
 }
 

@@ -8,6 +8,7 @@
 
 #include "formats_internal.hpp"
 #include "kme/formats/format_registry.hpp"
+#include "kme/formats/write_loss.hpp"
 #include "kme/executor.hpp"
 #include "kme/interpolation/resample.hpp"
 #include "kme/numbers.hpp"
@@ -395,8 +396,22 @@ std::vector<std::string> detail::losses_of(const Motion& motion, const FormatHol
   return out;
 }
 
+namespace {
+// what the bytes written play differently from the motion, into the loss report (when asked for and
+// the robot known: playing needs its limits)
+void measure_into(const Motion& motion, const WriteResult& written, MotionFormat format, const RobotDescription* robot,
+                  const std::string& name, std::vector<std::string>* losses, MeasuredLoss* measured) {
+  if ((!losses && !measured) || !robot) return;
+  MeasuredLoss m = measure_written_loss(motion, written.text, format, *robot, name);
+  if (losses)
+    if (auto line = loss_summary(m, motion); !line.empty()) losses->push_back(std::move(line));
+  if (measured) *measured = std::move(m);
+}
+}  // namespace
+
 std::string write_motion_file(const std::string& path, const Motion& motion, const RobotDescription* robot,
-                              MotionFormat format, Diagnostics* warnings, std::vector<std::string>* losses) {
+                              MotionFormat format, Diagnostics* warnings, std::vector<std::string>* losses,
+                              MeasuredLoss* measured) {
   // a file of several motions is written fresh: over an existing one it would lose the others
   std::error_code ec;
   if (format_info(format).holds_many && fs::exists(path, ec))
@@ -412,13 +427,13 @@ std::string write_motion_file(const std::string& path, const Motion& motion, con
     for (const auto& d : written.diagnostics.all())
       if (d.severity == Severity::error) return path + ": " + d.message;
   }
-
+  measure_into(motion, written, format, robot, {}, losses, measured);
   return write_file_atomically(path, written.text);
 }
 
 std::string write_motion_into_file(const std::string& path, const std::string& name, const Motion& motion,
                                    const RobotDescription* robot, MotionFormat format, Diagnostics* warnings,
-                                   std::vector<std::string>* losses) {
+                                   std::vector<std::string>* losses, MeasuredLoss* measured) {
   const MotionFormatCodec* codec = motion_format_registry().find(format);
   if (!codec) return path + ": unknown motion format '" + std::string(format.name()) + "'";
   // the file as it is now: the motions kept come from its bytes
@@ -428,6 +443,7 @@ std::string write_motion_into_file(const std::string& path, const std::string& n
   if (warnings) warnings->append(written.diagnostics);
   if (losses) *losses = written.losses;
   if (written.diagnostics.has_errors()) return written.diagnostics.first_error();
+  measure_into(motion, written, format, robot, name, losses, measured);
   return write_file_atomically(path, written.text);
 }
 

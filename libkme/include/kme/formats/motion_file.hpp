@@ -142,17 +142,21 @@ struct WriteResult {
 // number. A value outside its joint's limits (robot given, with the motion's joints) is written
 // exactly, with a warning (group "write limits JOINT"); clamp_to_limits clamps when asked.
 WriteResult write_motion_text(const Motion& motion, const RobotDescription* robot, MotionFormat format);
+struct MeasuredLoss;  // kme/formats/write_loss.hpp
+
 // writes atomically (temporary file, then rename); returns "" or the error; losses, when given,
-// gets the loss report (WriteResult::losses)
+// gets the loss report (WriteResult::losses) and, with a robot, what the written file plays
+// differently, measured (kme/formats/write_loss.hpp: its loss_summary line, and all of it in
+// `measured` when given)
 std::string write_motion_file(const std::string& path, const Motion& motion, const RobotDescription* robot,
                               MotionFormat format, Diagnostics* warnings = nullptr,
-                              std::vector<std::string>* losses = nullptr);
+                              std::vector<std::string>* losses = nullptr, MeasuredLoss* measured = nullptr);
 
 // the motion `name` of the existing file at path (a format that holds several, MotionFormatInfo::
 // replaces_one) replaced by this one, or added, every other byte of the file kept; "" or the error
 std::string write_motion_into_file(const std::string& path, const std::string& name, const Motion& motion,
                                    const RobotDescription* robot, MotionFormat format, Diagnostics* warnings = nullptr,
-                                   std::vector<std::string>* losses = nullptr);
+                                   std::vector<std::string>* losses = nullptr, MeasuredLoss* measured = nullptr);
 
 // writes text to path beside it, flushed to disk, then renamed over it: a crash never leaves half
 // a file, and a failure leaves the old one; "" or the error ("<path>: ...")
