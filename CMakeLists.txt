@@ -52,9 +52,9 @@ if(KME_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
-# copy bundled robots, motions and behaviours beside the programs (build/share/kme)
+# copy bundled robots, motions, behaviours and joint maps beside the programs (build/share/kme)
 file(GLOB KME_DATA_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/robots/* ${CMAKE_SOURCE_DIR}/data/motions/*
-  ${CMAKE_SOURCE_DIR}/data/behaviours/*)
+  ${CMAKE_SOURCE_DIR}/data/behaviours/* ${CMAKE_SOURCE_DIR}/data/maps/*)
 add_custom_target(kme_data ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_SOURCE_DIR}/data ${KME_SHARE_DIR}
   DEPENDS ${KME_DATA_FILES}

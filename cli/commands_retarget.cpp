@@ -1,5 +1,6 @@
 // kme retarget: a motion moved onto another robot by a joint map (kme/retarget.hpp,
 // docs/retarget.md).
+#include <filesystem>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -27,21 +28,29 @@ int run_retarget(const RetargetOptions& o) {
   const Motion& motion = *loaded.read.motion;
 
   // the map: the file given, else by name
+  // the map: the file given (or a bundled one of that name), else by name, else the bundled map
+  // that fits the motion's joints and the robot's
   JointMap map;
-  if (!o.map.empty()) {
-    Diagnostics d;
-    auto parsed = read_joint_map(o.map, d);
-    if (!parsed) fail(error_line(d, o.map) + "; nothing written");
-    map = std::move(*parsed);
-  } else {
+  std::string map_file = o.map;
+  std::error_code ec;
+  if (!map_file.empty() && !std::filesystem::exists(map_file, ec) && !bundled_map_path(map_file).empty())
+    map_file = bundled_map_path(map_file);
+  if (map_file.empty()) {
     map = map_by_name(motion.joints, *target);
-    if (map.entries.empty())
+    if (map.entries.empty()) map_file = bundled_map_for(motion.joints, *target);
+    if (map.entries.empty() && map_file.empty())
       fail(o.in + ": no joint of the motion is named as a joint of robot " + target->name +
-           "; give a joint map (--map FILE, docs/retarget.md)");
+           ", and no bundled map fits both; give a joint map (--map FILE, docs/retarget.md)");
+  }
+  if (!map_file.empty()) {
+    Diagnostics d;
+    auto parsed = read_joint_map(map_file, d);
+    if (!parsed) fail(error_line(d, map_file) + "; nothing written");
+    map = std::move(*parsed);
   }
   auto result = retarget(motion, *target, map);
   if (!result.motion) {
-    for (auto& d : result.diagnostics.all()) std::cerr << "kme: " << (o.map.empty() ? std::string() : o.map + ":" + std::to_string(d.line) + ": ") << d.message << "\n";
+    for (auto& d : result.diagnostics.all()) std::cerr << "kme: " << (map_file.empty() ? std::string() : map_file + ":" + std::to_string(d.line) + ": ") << d.message << "\n";
     fail("the map does not fit; nothing written");
   }
   // written for the target robot, with what the file could not hold said
@@ -52,6 +61,7 @@ int run_retarget(const RetargetOptions& o) {
   print_warnings(written, o.out);
   std::cout << "retargeted " << o.in << " (" << (motion.robot.empty() ? "its joints" : motion.robot) << ") onto "
             << target->name << ": " << result.motion->poses.size() << " poses\n";
+  if (!map_file.empty()) std::cout << "  joint map: " << map_file << (map_file != o.map ? " (bundled)" : "") << "\n";
   for (const auto& line : result.report) std::cout << "  " << line << "\n";
   print_losses(o.out, out_format, losses);
   return exit_ok;
@@ -70,8 +80,9 @@ void add_retarget_command(CLI::App& app, std::vector<Command>& commands) {
   sub->add_option("--from-robot", o->from_robot, "the motion's robot, when its file does not say it")
       ->option_text("NAME|FILE");
   sub->add_option("--map", o->map,
-                  "joint map: one line 'TO FROM [SIGN [OFFSET [SCALE]]]' per target joint (default: by name)")
-      ->option_text("FILE");
+                  "joint map: a file of one line 'TO FROM [SIGN [OFFSET [SCALE]]]' per target joint, or a bundled "
+                  "map's name (nao-to-op3, op3-to-nao; default: by name, else the bundled map that fits both robots)")
+      ->option_text("FILE|NAME");
   add_out_format_option(sub, &o->to);
   add_format_option(sub, &o->from);
   sub->footer("Joints the target lacks are dropped, joints it has in addition stay unset, values are clamped to its "

@@ -342,6 +342,31 @@ TEST_F(Cli, RetargetMovesAMotionOntoAnotherRobotAndSaysWhatChanged) {
   EXPECT_FALSE(fs::exists(path("none.kmotion")));
 }
 
+TEST_F(Cli, RetargetBetweenANaoAndTheOp3TakesTheBundledMap) {
+  // no joint shares a name: the bundled map that fits both robots is taken, and said
+  auto r = kme({"retarget", legacy("recorded-10hz.kme"), path("op3.kmotion"), "--robot", "op3", "--literal-times"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("nao-to-op3.map (bundled)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("l_sho_pitch = -1.5707963267948966 + LShoulderPitch"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("dropped (robot op3 has no such joint): LElbowYaw, RHipYawPitch, RElbowYaw"), std::string::npos)
+      << r.out;
+  // back by the map's name: the joints the OP3 reaches as far as the Nao come back as they were
+  r = kme({"retarget", path("op3.kmotion"), path("back.kmotion"), "--robot", "nao-rc", "--map", "op3-to-nao"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("op3-to-nao.map (bundled)"), std::string::npos) << r.out;
+  auto original = read_back(legacy("recorded-10hz.kme")), back = read_back(path("back.kmotion"));
+  ASSERT_EQ(back.poses.size(), original.poses.size());
+  for (const char* joint : {"HeadYaw", "LHipPitch", "RHipPitch", "LKneePitch", "RKneePitch"}) {
+    const auto j = std::find(original.joints.begin(), original.joints.end(), joint) - original.joints.begin();
+    for (std::size_t p = 0; p < original.poses.size(); ++p)
+      EXPECT_NEAR(*back.poses[p].values[j], *original.poses[p].values[j], 1e-9) << joint << " in pose " << p + 1;
+  }
+  // a name that is neither a file nor a bundled map
+  r = kme({"retarget", legacy("recorded-10hz.kme"), path("x.kmotion"), "--robot", "op3", "--map", "nao-to-nothing"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("nao-to-nothing: cannot open the joint map"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, MirrorKeepsTheSharedHipMotor) {
   auto r = kme({"mirror", legacy("recorded-10hz.kme"), path("right.kme"), "--literal-times"});
   ASSERT_EQ(r.code, 0) << r.err;

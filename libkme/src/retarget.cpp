@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -206,6 +207,37 @@ RetargetResult retarget(const Motion& motion, const RobotDescription& to, const 
   if (!limited.empty()) out.report.push_back("clamped to robot " + to.name + "'s limits: " + joined(limited));
   out.motion = std::move(m);
   return out;
+}
+
+std::vector<std::string> bundled_map_paths() {
+  std::vector<std::string> paths;
+  for (const auto& robots : robot_search_path()) {
+    std::error_code ec;
+    const auto dir = std::filesystem::path(robots).parent_path() / "maps";
+    for (const auto& entry : std::filesystem::directory_iterator(dir, ec))
+      if (entry.path().extension() == ".map") paths.push_back(entry.path().lexically_normal().string());
+  }
+  std::sort(paths.begin(), paths.end());
+  return paths;
+}
+
+std::string bundled_map_path(const std::string& name) {
+  for (const auto& path : bundled_map_paths())
+    if (std::filesystem::path(path).stem() == name) return path;
+  return {};
+}
+
+std::string bundled_map_for(const std::vector<std::string>& from_joints, const RobotDescription& to) {
+  for (const auto& path : bundled_map_paths()) {
+    Diagnostics ignored;  // (a bundled map that does not read fits nothing; its tests say why)
+    const auto map = read_joint_map(path, ignored);
+    if (!map) continue;
+    const bool fits = std::all_of(map->entries.begin(), map->entries.end(), [&](const JointMapEntry& e) {
+      return std::find(from_joints.begin(), from_joints.end(), e.from) != from_joints.end() && to.index_of(e.to) >= 0;
+    });
+    if (fits) return path;
+  }
+  return {};
 }
 
 }  // namespace kme

@@ -35,6 +35,15 @@ std::optional<JointMap> read_joint_map(const std::string& path, Diagnostics& dia
 // every target joint from the motion's joint of the same name
 JointMap map_by_name(const std::vector<std::string>& from_joints, const RobotDescription& to);
 
+// the bundled joint maps (data/maps/NAME.map, in a "maps" folder beside each folder of
+// robot_search_path(): build/share/kme/maps, or the installed prefix's), by path, sorted
+std::vector<std::string> bundled_map_paths();
+// a bundled map by its name ("nao-to-op3"); "" if there is none
+std::string bundled_map_path(const std::string& name);
+// the bundled map that moves a motion of these joints onto this robot: the one every FROM joint of
+// which the motion has and every TO joint of which the robot has; "" when none fits
+std::string bundled_map_for(const std::vector<std::string>& from_joints, const RobotDescription& to);
+
 struct RetargetResult {
   std::optional<Motion> motion;     // for the target robot (its joints, in its order)
   std::vector<std::string> report;  // what happened, one line per kind of change
