@@ -1,6 +1,5 @@
 // kme retarget: a motion moved onto another robot by a joint map (kme/retarget.hpp,
 // docs/retarget.md).
-#include <filesystem>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -30,24 +29,13 @@ int run_retarget(const RetargetOptions& o) {
   // the map: the file given, else by name
   // the map: the file given (or a bundled one of that name), else by name, else the bundled map
   // that fits the motion's joints and the robot's
-  JointMap map;
-  std::string map_file = o.map;
-  std::error_code ec;
-  if (!map_file.empty() && !std::filesystem::exists(map_file, ec) && !bundled_map_path(map_file).empty())
-    map_file = bundled_map_path(map_file);
-  if (map_file.empty()) {
-    map = map_by_name(motion.joints, *target);
-    if (map.entries.empty()) map_file = bundled_map_for(motion.joints, *target);
-    if (map.entries.empty() && map_file.empty())
-      fail(o.in + ": no joint of the motion is named as a joint of robot " + target->name +
-           ", and no bundled map fits both; give a joint map (--map FILE, docs/retarget.md)");
+  auto chosen = choose_joint_map(motion.joints, *target, o.map);
+  if (!chosen.map) {
+    if (chosen.diagnostics.has_errors()) fail(error_line(chosen.diagnostics, chosen.file) + "; nothing written");
+    fail(o.in + ": " + chosen.error + " (--map FILE|NAME)");
   }
-  if (!map_file.empty()) {
-    Diagnostics d;
-    auto parsed = read_joint_map(map_file, d);
-    if (!parsed) fail(error_line(d, map_file) + "; nothing written");
-    map = std::move(*parsed);
-  }
+  const JointMap& map = *chosen.map;
+  const std::string& map_file = chosen.file;
   auto result = retarget(motion, *target, map);
   if (!result.motion) {
     for (auto& d : result.diagnostics.all()) std::cerr << "kme: " << (map_file.empty() ? std::string() : map_file + ":" + std::to_string(d.line) + ": ") << d.message << "\n";
@@ -61,7 +49,7 @@ int run_retarget(const RetargetOptions& o) {
   print_warnings(written, o.out);
   std::cout << "retargeted " << o.in << " (" << (motion.robot.empty() ? "its joints" : motion.robot) << ") onto "
             << target->name << ": " << result.motion->poses.size() << " poses\n";
-  if (!map_file.empty()) std::cout << "  joint map: " << map_file << (map_file != o.map ? " (bundled)" : "") << "\n";
+  if (!map_file.empty()) std::cout << "  joint map: " << map_file << (chosen.bundled ? " (bundled)" : "") << "\n";
   for (const auto& line : result.report) std::cout << "  " << line << "\n";
   print_losses(o.out, out_format, losses);
   return exit_ok;

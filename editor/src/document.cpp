@@ -7,6 +7,7 @@
 #include <QFileInfo>
 #include <QUndoStack>
 
+#include "kme/retarget.hpp"
 #include "kme/transform.hpp"
 #include "recovery.hpp"
 #include "undo_commands.hpp"
@@ -110,6 +111,23 @@ void Document::resetMotion(kme::Motion motion, const QString& path, bool clean) 
 }
 
 void Document::newMotion() { resetMotion({}, {}, true); }
+
+QString Document::retargetOnto(const kme::RobotDescription& robot, QStringList* report) {
+  auto chosen = kme::choose_joint_map(motion_.joints, robot);
+  if (!chosen.map) return QString::fromStdString(chosen.error);
+  auto result = kme::retarget(motion_, robot, *chosen.map);
+  if (!result.motion) return QString::fromStdString(result.diagnostics.first_error());
+  if (report) {
+    if (!chosen.file.empty())
+      *report << QStringLiteral("joint map: %1%2").arg(QString::fromStdString(chosen.file),
+                                                     chosen.bundled ? QStringLiteral(" (bundled)") : QString());
+    for (const auto& line : result.report) *report << QString::fromStdString(line);
+  }
+  setRobot(robot);
+  resetMotion(std::move(*result.motion), {}, false);
+  motionInFile_.clear();
+  return {};
+}
 
 LoadReport Document::open(const QString& path, const QString& motion) {
   LoadReport r;

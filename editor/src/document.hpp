@@ -60,6 +60,11 @@ class Document : public QObject {
   LoadReport loadRobot(const QString& nameOrPath);
   // switches robot; the motion is kept when its joints are the robot's, else a new one starts
   void setRobot(const kme::RobotDescription& robot);
+  // the motion moved onto another robot by a joint map (kme::retarget: by joint name, else the
+  // bundled map that fits both, as kme retarget) and the editor switched to that robot; the result
+  // is a new, unsaved motion (the file it came from is for the other robot). "" or why not; the
+  // retarget's report (the map, what was dropped, unset, clamped) into `report`
+  QString retargetOnto(const kme::RobotDescription& robot, QStringList* report);
 
   // ---- motion and file ----
   const kme::Motion& motion() const { return motion_; }

@@ -13,6 +13,7 @@
 
 #include "kme/formats/motion_file.hpp"
 #include "kme/interpolation/executor_file.hpp"
+#include "kme/retarget.hpp"
 
 namespace kme::editor {
 
@@ -139,6 +140,7 @@ bool FileActions::openPath(const QString& path) {
 }
 
 bool FileActions::openAsking(const QString& path) {
+  const kme::RobotDescription before = document_->robot();
   auto r = document_->open(path);
   if (!r.ok && r.motionsInFile.size() > 1) {
     const QString chosen = askMotion(QFileInfo(path).fileName(), r.motionsInFile);
@@ -146,6 +148,13 @@ bool FileActions::openAsking(const QString& path) {
     r = document_->open(path, chosen);
   }
   if (r.ok) addRecent(document_->filePath());
+  // a motion for a robot of other joints: the editor switched to it, and offers the way back
+  if (r.ok && r.robotChanged && document_->robot().joint_names() != before.joint_names() &&
+      kme::choose_joint_map(document_->motion().joints, before).map)
+    r.messages << QStringLiteral("%1 is a motion for %2; the editor was on %3. File > Retarget onto > %3 moves it "
+                                 "onto %3 (a new motion: the file stays as it is)")
+                      .arg(QFileInfo(path).fileName(), QString::fromStdString(document_->robot().name),
+                           QString::fromStdString(before.name));
   return report(r);
 }
 
@@ -284,6 +293,32 @@ bool FileActions::chooseRobot(const QString& nameOrPath) {
   r.summary = QStringLiteral("Robot %1: %2 joints").arg(QString::fromStdString(loaded.robot->name)).arg(loaded.robot->size());
   for (const auto& d : loaded.diagnostics.all()) r.messages << QString::fromStdString(d.to_string());
   return report(r);
+}
+
+bool FileActions::retargetOnto(const QString& nameOrPath) {
+  auto loaded = kme::find_robot(nameOrPath.toStdString());
+  LoadReport r;
+  if (!loaded.robot) {
+    r.summary = QStringLiteral("Cannot load robot %1: %2").arg(nameOrPath, QString::fromStdString(loaded.diagnostics.first_error()));
+    return report(r);
+  }
+  const QString from = QString::fromStdString(document_->robot().name);
+  const QString error = document_->retargetOnto(*loaded.robot, &r.messages);
+  r.ok = error.isEmpty();
+  r.summary = r.ok ? QStringLiteral("Retargeted the motion from %1 onto %2: %3 poses, not saved yet")
+                         .arg(from, QString::fromStdString(loaded.robot->name))
+                         .arg(document_->poseCount())
+                   : QStringLiteral("Cannot retarget onto %1: %2").arg(nameOrPath, error);
+  return report(r);
+}
+
+void FileActions::fillRetargetMenu(QMenu* menu) {
+  menu->clear();
+  for (const auto& name : kme::bundled_robot_names()) {
+    if (name == document_->robot().name) continue;
+    auto* a = menu->addAction(QString::fromStdString(name));
+    connect(a, &QAction::triggered, this, [this, name] { retargetOnto(QString::fromStdString(name)); });
+  }
 }
 
 bool FileActions::chooseRobotFile() {

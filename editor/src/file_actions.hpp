@@ -62,11 +62,15 @@ class FileActions final : public QObject {
   bool exportExecutor(const QString& path = {});
   bool chooseRobot(const QString& nameOrPath);
   bool chooseRobotFile();
+  // the motion moved onto another robot (Document::retargetOnto), said in Messages
+  bool retargetOnto(const QString& nameOrPath);
 
   // recent files (QSettings "recentFiles"), newest first
   QStringList recentFiles() const;
   void fillRecentMenu(QMenu* menu);
   void fillRobotMenu(QMenu* menu);
+  // File > Retarget onto: every bundled robot but the editor's
+  void fillRetargetMenu(QMenu* menu);
 
  signals:
   void message(const QString& text, bool isError);

@@ -208,6 +208,8 @@ void MainWindow::buildMenus() {
     robots->addSeparator();
     robots->addAction(actions_.robotFile);
   });
+  auto* retarget = file->addMenu(QStringLiteral("Re&target onto"));
+  connect(retarget, &QMenu::aboutToShow, this, [this, retarget] { files_->fillRetargetMenu(retarget); });
   file->addSeparator();
   file->addAction(a.quit);
 

@@ -459,6 +459,36 @@ class OfflineTest : public QObject {
     QCOMPARE(shown, 1);
   }
 
+  // a Nao motion opened while the editor is on the OP3: the editor switches to the Nao and offers
+  // the retarget; File > Retarget onto > op3 moves it there by the bundled map, a new motion
+  void aMotionForAnotherRobotIsOfferedTheRetarget() {
+    auto w = window();
+    QVERIFY(w->files()->chooseRobot(QStringLiteral("op3")));
+    QStringList lines;
+    connect(w->files(), &FileActions::messageLines, w.get(), [&](const QStringList& l, bool) { lines << l; });
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    QCOMPARE(QString::fromStdString(w->document()->robot().name), QStringLiteral("nao-rc"));
+    QVERIFY2(lines.join(QLatin1Char('\n')).contains(QStringLiteral("wave.kmotion is a motion for nao-rc; the editor was on op3. "
+                                                                   "File > Retarget onto > op3")),
+             qPrintable(lines.join(QLatin1Char('\n'))));
+    lines.clear();
+    QVERIFY(w->files()->retargetOnto(QStringLiteral("op3")));
+    QCOMPARE(QString::fromStdString(w->document()->robot().name), QStringLiteral("op3"));
+    QCOMPARE(w->document()->motion().joints, w->document()->robot().joint_names());
+    QCOMPARE(w->document()->poseCount(), 9);
+    QVERIFY(w->document()->filePath().isEmpty());  // the Nao's file is not written over by Save
+    QVERIFY(w->document()->isDirty());
+    const QString all = lines.join(QLatin1Char('\n'));
+    QVERIFY2(all.contains(QStringLiteral("nao-to-op3.map (bundled)")), qPrintable(all));
+    QVERIFY2(all.contains(QStringLiteral("dropped (robot op3 has no such joint): LElbowYaw")), qPrintable(all));
+    // a raised right arm on the Nao (ShoulderPitch below 90 deg) is one on the OP3 (r_sho_pitch above 0)
+    const auto& op3 = w->document()->robot();
+    bool raised = false;
+    for (const auto& pose : w->document()->motion().poses)
+      if (const auto& v = pose.values[static_cast<std::size_t>(op3.index_of("r_sho_pitch"))]; v && *v > 0.5) raised = true;
+    QVERIFY(raised);
+  }
+
   // a format that cannot hold the curves: the report says how far the file plays from the motion,
   // measured by reading it back (kme/formats/write_loss.hpp), at which joint and pose
   void saveAsReportsHowMuchTheFilePlaysDifferently() {

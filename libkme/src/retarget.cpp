@@ -240,4 +240,33 @@ std::string bundled_map_for(const std::vector<std::string>& from_joints, const R
   return {};
 }
 
+ChosenMap choose_joint_map(const std::vector<std::string>& from_joints, const RobotDescription& to,
+                           const std::string& given) {
+  ChosenMap out;
+  out.file = given;
+  std::error_code ec;
+  // a name that is no file: the bundled map of that name
+  if (!given.empty() && !std::filesystem::exists(given, ec) && !bundled_map_path(given).empty()) {
+    out.file = bundled_map_path(given);
+    out.bundled = true;
+  }
+  if (out.file.empty()) {
+    JointMap by_name = map_by_name(from_joints, to);
+    if (!by_name.entries.empty()) {
+      out.map = std::move(by_name);
+      return out;
+    }
+    out.file = bundled_map_for(from_joints, to);
+    out.bundled = true;
+    if (out.file.empty()) {
+      out.error = "no joint of the motion is named as a joint of robot " + to.name +
+                  ", and no bundled map fits both; give a joint map (docs/retarget.md)";
+      return out;
+    }
+  }
+  out.map = read_joint_map(out.file, out.diagnostics);
+  if (!out.map) out.error = out.diagnostics.first_error();
+  return out;
+}
+
 }  // namespace kme

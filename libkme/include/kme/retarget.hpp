@@ -44,6 +44,19 @@ std::string bundled_map_path(const std::string& name);
 // which the motion has and every TO joint of which the robot has; "" when none fits
 std::string bundled_map_for(const std::vector<std::string>& from_joints, const RobotDescription& to);
 
+// the map kme retarget and the editor use: `given`, a map file or a bundled map's name; without
+// one, by joint name, else the bundled map that fits both (bundled_map_for). No map: `error` says
+// why (a file that does not read: its diagnostics, with file:line, in `diagnostics`)
+struct ChosenMap {
+  std::optional<JointMap> map;
+  std::string file;      // the map file read, "" for by name
+  bool bundled = false;  // a bundled map (named, or the one that fits)
+  std::string error;
+  Diagnostics diagnostics;
+};
+ChosenMap choose_joint_map(const std::vector<std::string>& from_joints, const RobotDescription& to,
+                           const std::string& given = {});
+
 struct RetargetResult {
   std::optional<Motion> motion;     // for the target robot (its joints, in its order)
   std::vector<std::string> report;  // what happened, one line per kind of change
