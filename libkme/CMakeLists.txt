@@ -42,6 +42,7 @@ add_library(kme_core STATIC
   src/formats/robotis_action.cpp
   src/formats/robotis_action_write.cpp
   src/formats/write_loss.cpp
+  src/formats/qianim_write.cpp
   src/formats/play_motion2.cpp
   src/formats/pypot_move.cpp
   src/formats/fcp_slots.cpp

@@ -8,6 +8,7 @@
 
 #include "kme/formats/format_registry.hpp"
 #include "kme/formats/motion_file.hpp"
+#include "kme/formats/write_loss.hpp"
 #include "kme/interpolation/bezier.hpp"
 #include "kme/interpolation/joint_limits.hpp"
 #include "kme/interpolation/trajectory.hpp"
@@ -557,11 +558,90 @@ TEST(ChoregrapheFormats, AreRegisteredReadOnlyByTheirExtensions) {
   EXPECT_EQ(registry.for_path("test.anim")->info().name, "choregraphe");
   EXPECT_EQ(registry.for_path("traveling.qianim")->info().name, "qianim");
   EXPECT_TRUE(registry.find("choregraphe")->info().holds_many);
-  for (const char* name : {"choregraphe-py", "choregraphe", "qianim"}) {
+  EXPECT_TRUE(registry.find("qianim")->info().writes);
+  for (const char* name : {"choregraphe-py", "choregraphe"}) {
     EXPECT_FALSE(registry.find(name)->info().writes) << name;
     const auto w = registry.find(name)->write(Motion{}, nullptr);
     EXPECT_TRUE(w.diagnostics.has_errors()) << name;
   }
+}
+
+// ---- writing a .qianim -------------------------------------------------------------------
+
+// every kind a Bezier holds, partial poses and given handles: written as qianim curves, read
+// back, played the same (the measured loss is nothing), one key per pose a joint is set up to
+TEST(QianimWrite, LinearCubicAndBezierSegmentsAndPartialPosesPlayTheSame) {
+  const auto rc = bundled("nao-rc");
+  Motion m = test::empty_motion(rc);
+  const auto j = [&](const char* name) { return static_cast<std::size_t>(rc.index_of(name)); };
+  const auto pose = [&](double time, Interpolation kind) {
+    Pose p;
+    p.time = time;
+    p.interpolation = kind;
+    p.values.resize(rc.size());
+    return p;
+  };
+  Pose a = pose(0.5, Interpolation::linear);
+  a.values = Pose::full(rc.rest_pose());
+  Pose b = pose(0.8, Interpolation::cubic);
+  b.values[j("HeadYaw")] = 0.4;
+  b.values[j("LShoulderPitch")] = 0.2;
+  Pose c = pose(0.013, Interpolation::linear);  // 0.325 frames: a qianim frame is a number
+  c.values[j("HeadYaw")] = 0.5;
+  Pose d = pose(1.2, Interpolation::bezier);
+  d.values[j("HeadYaw")] = -0.3;
+  d.values[j("LShoulderPitch")] = 1.0;  // unset in c: it holds 0.2 there, then moves in d
+  d.handles.resize(rc.size());
+  d.handles[j("HeadYaw")] = JointHandles{{-0.3, 0.1}, {0.2, 0}};
+  m.poses = {a, b, c, d};
+  const auto written = write_motion_text(m, &rc, qianim);
+  ASSERT_FALSE(written.diagnostics.has_errors()) << written.diagnostics.to_string();
+  EXPECT_THAT(written.text, HasSubstr("<Animation xmlns:editor=\"http://www.ald.softbankrobotics.com/animation/editor\" "
+                                      "typeVersion=\"2.0\""));
+  EXPECT_THAT(written.text, HasSubstr("<Key value=\"0.5\" frame=\"32.825\">"));  // (0.5 + 0.8 + 0.013) x 25
+  EXPECT_THAT(written.text, HasSubstr("<Key value=\"0\" frame=\"12.5\"/>"));  // HeadPitch: set once
+  EXPECT_THAT(written.text, ::testing::Not(HasSubstr("RHipYawPitch")));  // LHipYawPitch's motor, named once
+  const auto back = read_motion_text(written.text, qianim, "back.qianim", &rc);
+  ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
+  ASSERT_FALSE(back.diagnostics.has_errors()) << back.diagnostics.to_string();
+  const auto measured = measure_written_loss(m, written.text, qianim, rc);
+  ASSERT_TRUE(measured.measured) << measured.not_measured;
+  EXPECT_LT(measured.largest(), 1e-9) << (measured.joints.empty() ? "" : deviation_line(measured.joints[0], m));
+  // nothing lost but the pose names, which it has none of here
+  EXPECT_TRUE(written.losses.empty()) << written.losses.front();
+}
+
+TEST(QianimWrite, ATimelineReadAndWrittenBackPlaysTheSame) {
+  const std::string file = kme::testing::fixture("foreign/wave.qianim");
+  const auto read = read_motion_file(file, nullptr);
+  ASSERT_TRUE(read.motion && read.robot) << read.diagnostics.to_string();
+  const auto written = write_motion_text(*read.motion, &*read.robot, qianim);
+  ASSERT_FALSE(written.diagnostics.has_errors()) << written.diagnostics.to_string();
+  const auto measured = measure_written_loss(*read.motion, written.text, qianim, *read.robot);
+  ASSERT_TRUE(measured.measured) << measured.not_measured;
+  EXPECT_LT(measured.largest(), 1e-9);
+}
+
+TEST(QianimWrite, KindsNoBezierHoldsAreResampledAndSaid) {
+  const auto rc = bundled("nao-rc");
+  Motion m = test::empty_motion(rc);
+  Pose a, b;
+  a.values = Pose::full(rc.rest_pose());
+  b.values = a.values;
+  b.time = 1.0;
+  b.interpolation = Interpolation::minimum_jerk;
+  b.values[static_cast<std::size_t>(rc.index_of("HeadYaw"))] = 1.0;
+  m.poses = {a, b};
+  const auto written = write_motion_text(m, &rc, qianim);
+  ASSERT_FALSE(written.diagnostics.has_errors()) << written.diagnostics.to_string();
+  EXPECT_THAT(written.diagnostics.to_string(), HasSubstr("resampled every 40 ms"));
+  ASSERT_FALSE(written.losses.empty());
+  EXPECT_THAT(written.losses.front(), HasSubstr("the interpolation of 1 pose (resampled into linear steps)"));
+  const auto measured = measure_written_loss(m, written.text, qianim, rc);
+  ASSERT_TRUE(measured.measured);
+  ASSERT_FALSE(measured.joints.empty());
+  EXPECT_EQ(measured.joints[0].joint, "HeadYaw");
+  EXPECT_LT(measured.largest(), 0.02);  // 40 ms chords of a 1 rad, 1 s minimum-jerk curve
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
-// Choregraphe motions (read only): the Python export of a timeline ("choregraphe-py", .py), and
-// the timeline itself in a behaviour (.xar), an animation (.anim) or a QiSDK animation (.qianim).
-// This file registers them; the readers are choregraphe_python.cpp and choregraphe_timeline.cpp,
+// Choregraphe motions: the Python export of a timeline ("choregraphe-py", .py), and the timeline
+// itself in a behaviour (.xar), an animation (.anim) or a QiSDK animation (.qianim), which KME also
+// writes (qianim_write.cpp). This file registers them; the readers are choregraphe_python.cpp and
+// choregraphe_timeline.cpp,
 // and what they share (keys per joint made a motion) is choregraphe_keys.hpp, which says in short
 // what is read (docs/formats.md "Choregraphe motions" in full).
 #include <memory>
@@ -42,9 +43,13 @@ void register_choregraphe(MotionFormatRegistry& registry) {
   timeline.aliases = {"xar"};
   timeline.holds_many = true;
   registry.add(std::make_unique<SimpleCodec>(std::move(timeline), choregraphe::read_timeline));
-  registry.add(std::make_unique<SimpleCodec>(info_of("qianim", {".qianim"}, "Choregraphe animation (qianim)",
-                                                     "read only; " + sparse + "; labels are not read"),
-                                             choregraphe::read_timeline));
+  // written too: every KME segment one Bezier (qianim_write.cpp)
+  auto qianim = info_of("qianim", {".qianim"}, "Choregraphe animation (qianim)",
+                        sparse + "; labels are not read; written: minimum-jerk, sine and spline transitions "
+                                 "resampled into 40 ms linear keys, pose names, the comment, goal and start");
+  qianim.holds.kinds = {Interpolation::bezier, Interpolation::linear, Interpolation::cubic};
+  qianim.holds.resamples_kinds = true;
+  registry.add(std::make_unique<SimpleCodec>(std::move(qianim), choregraphe::read_timeline, choregraphe::write_qianim));
 }
 
 }  // namespace kme::detail

@@ -106,5 +106,6 @@ MotionReadResult read_python(std::string_view text, const std::string& file, con
                              const MotionReadOptions&);  // choregraphe_python.cpp
 MotionReadResult read_timeline(std::string_view bytes, const std::string& file, const RobotDescription* robot,
                                const MotionReadOptions& options);  // choregraphe_timeline.cpp
+WriteResult write_qianim(const Motion& motion, const RobotDescription* robot);  // qianim_write.cpp
 
 }  // namespace kme::detail::choregraphe

@@ -387,12 +387,10 @@ std::vector<std::string> detail::losses_of(const Motion& motion, const FormatHol
   if (!holds.partial_poses && partial > 0)
     out.push_back("unset joints in " + poses(partial) + " (written as the values they hold)");
   if (!holds.handles && handled > 0) out.push_back("the Bezier handles of " + poses(handled));
-  if (other_kind > 0) {
-    std::string kinds;
-    for (Interpolation k : holds.kinds) kinds += (kinds.empty() ? "" : ", ") + std::string(to_string(k));
+  // (every writer that resamples makes linear steps: make_linear_for_writing)
+  if (other_kind > 0)
     out.push_back("the interpolation of " + poses(other_kind) +
-                  (holds.resamples_kinds ? " (resampled into " + kinds + " steps)" : " (they play as linear)"));
-  }
+                  (holds.resamples_kinds ? " (resampled into linear steps)" : " (they play as linear)"));
   return out;
 }
 
