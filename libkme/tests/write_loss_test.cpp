@@ -118,6 +118,21 @@ TEST(WriteLoss, RunswiftPosRoundsDegreesToThousandthsAndSaysSo) {
   EXPECT_THAT(losses, IsEmpty());
 }
 
+TEST(WriteLoss, AMotionOfHoursIsComparedMoreCoarselyNotForHours) {
+  // 1000 poses of an hour each: 3.6e6 s, 720 million 5 ms steps; compared at 2 million
+  const auto rc = test::bundled("nao-rc");
+  Motion m = three_poses(rc);
+  m.poses.resize(1000, m.poses[1]);
+  for (auto& p : m.poses) p.time = 3600;
+  Motion off = m;
+  *off.poses[500].values[static_cast<std::size_t>(rc.index_of("HeadYaw"))] += 0.25;
+  const auto measured = measure_loss(m, off, rc);
+  ASSERT_TRUE(measured.measured);
+  ASSERT_EQ(measured.joints.size(), 1u);
+  EXPECT_NEAR(measured.joints[0].largest, 0.25, 1e-9);  // (keyframes are always compared)
+  EXPECT_EQ(measured.joints[0].pose, 500u);
+}
+
 TEST(WriteLoss, BytesThatDoNotReadBackAreNotMeasuredAndSayWhy) {
   const auto op3 = test::bundled("op3");
   Motion m = test::empty_motion(op3);

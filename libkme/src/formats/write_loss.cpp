@@ -89,8 +89,11 @@ MeasuredLoss measure_loss(const Motion& original, const Motion& written, const R
       if (d > per_pose[pose].largest) per_pose[pose] = {per_joint[j].joint, d, pose, t};
     }
   };
-  // every step until both are over, and every keyframe of either
+  // every step until both are over (at most kMaxSteps of them: a motion of hours is compared more
+  // coarsely, never for hours), and every keyframe of either
+  constexpr double kMaxSteps = 2e6;
   const double end = std::max(a.duration(), b.duration());
+  step = std::max(step, end / kMaxSteps);
   const auto steps = static_cast<std::size_t>(std::ceil(end / step));
   for (std::size_t i = 0; i <= steps; ++i) compare(std::min(end, static_cast<double>(i) * step));
   for (const Trajectory* t : {&a, &b})

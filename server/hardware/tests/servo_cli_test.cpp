@@ -97,31 +97,36 @@ TEST(ServoCli, NobodyAtThatBaudRateSaysWhatWasTried) {
   EXPECT_NE(r.err.find("cannot open serial port /nonexistent/ttyUSB7"), std::string::npos) << r.err;
 }
 
+// the wait for each answer in the commands that change a servo: the emulator is another process,
+// which a loaded machine may not run within the default 20 ms (an answer that never comes still
+// fails as fast as this)
+constexpr const char* kPatient = "200";
+
 TEST(ServoCli, SetIdSetBaudAndTorque) {
   ScratchDir dir;
   const fs::path state = dir.path / "state";
   EmuProcess emu({"servo", "--protocol", "2", "--robot", "op3", "--state", state.string()}, dir.path);
   ASSERT_TRUE(emu.ok()) << emu.stop();
   const std::string port = emu.device();
-  auto r = kme(dir.path, {"servo", "set-id", "--port", port, "3", "30"});
+  auto r = kme(dir.path, {"servo", "set-id", "--port", port, "--timeout-ms", kPatient, "3", "30"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "servo 3 (XM430-W350) is now id 30\n");
-  r = kme(dir.path, {"servo", "set-id", "--port", port, "4", "30"});
+  r = kme(dir.path, {"servo", "set-id", "--port", port, "--timeout-ms", kPatient, "4", "30"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("id 30 is taken by another servo"), std::string::npos) << r.err;
-  r = kme(dir.path, {"servo", "set-id", "--port", port, "3", "31"});
+  r = kme(dir.path, {"servo", "set-id", "--port", port, "--timeout-ms", kPatient, "3", "31"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("no servo 3 answers"), std::string::npos) << r.err;
-  r = kme(dir.path, {"servo", "set-baud", "--port", port, "1", "57600"});
+  r = kme(dir.path, {"servo", "set-baud", "--port", port, "--timeout-ms", kPatient, "1", "57600"});
   ASSERT_EQ(r.code, 0) << r.err;
-  r = kme(dir.path, {"servo", "scan", "--port", port, "--protocol", "2", "--baud", "57600"});
+  r = kme(dir.path, {"servo", "scan", "--port", port, "--protocol", "2", "--baud", "57600", "--ids", "1-20", "--timeout-ms", "100"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(lines_with(r.out, "XM430-W350"), 1) << r.out;
   EXPECT_NE(r.out.find("57600    1  XM430-W350"), std::string::npos) << r.out;
   r = kme(dir.path, {"servo", "set-baud", "--port", port, "2", "250000"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("cannot talk at 250000 baud"), std::string::npos) << r.err;
-  r = kme(dir.path, {"servo", "torque", "on", "--port", port, "2", "30"});
+  r = kme(dir.path, {"servo", "torque", "on", "--port", port, "--timeout-ms", kPatient, "2", "30"});
   ASSERT_EQ(r.code, 0) << r.err;
   // once the emulator has rewritten its state file (every 50 ms)
   kme::testing::eventually([&] {

@@ -40,8 +40,9 @@ struct MeasuredLoss {
 };
 
 // both motions played from their first pose on `robot` (unset joints at its rest pose, velocity
-// limits stretching segments alike), compared every `step` seconds and at every keyframe of either,
-// until both are over. The motions' joints are matched to the robot's by name.
+// limits stretching segments alike), compared every `step` seconds (longer for a motion over 10000
+// s: at most 2 million steps) and at every keyframe of either, until both are over. The motions'
+// joints are matched to the robot's by name.
 MeasuredLoss measure_loss(const Motion& original, const Motion& written, const RobotDescription& robot,
                           double step = 0.005);
 
