@@ -136,6 +136,14 @@ int main(int argc, char** argv) {
       skipped += (skipped.empty() ? "" : "; ") + f.title + " (no generator for its files here yet)";
       continue;
     }
+    if (text.size() > kme::max_motion_file_bytes) {
+      // (what KME reads of any format at most: a file this large is refused, so there is no read to time)
+      char why[160];
+      std::snprintf(why, sizeof why, "%zu poses are %.0f MiB in this format, over the %zu MiB KME reads", poses,
+                    static_cast<double>(text.size()) / (1024.0 * 1024.0), kme::max_motion_file_bytes >> 20);
+      skipped += (skipped.empty() ? "" : "; ") + f.title + " (" + why + ")";
+      continue;
+    }
     std::ofstream(path, std::ios::binary) << text;
     Row row{f.name, f.title, static_cast<double>(text.size()) / (1024.0 * 1024.0), {}};
     const kme::MotionFormat format = f.format;
