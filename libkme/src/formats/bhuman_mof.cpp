@@ -439,19 +439,9 @@ MotionReadResult read_mof(std::string_view text, const std::string& file, const 
 
 std::optional<RobotDescription> bhuman_robot_for(MotionReadResult& result, const std::string& file,
                                                  const RobotDescription* given) {
-  if (given) {
-    result.choice = RobotChoice::given;
-    return *given;
-  }
-  auto found = find_robot("nao-academics");
-  if (!found.robot) {
-    result.diagnostics.error(file, 0, "the bundled robot nao-academics does not load; say --robot");
-    return std::nullopt;
-  }
-  result.choice = RobotChoice::value_count;
-  result.robot_note = "a B-Human file drives the Nao's 26 joints, those of nao-academics (both HipYawPitch, wrists "
-                      "and hands)";
-  return std::move(found.robot);
+  return given_or_bundled(result, file, given, "nao-academics", RobotChoice::value_count,
+                          "a B-Human file drives the Nao's 26 joints, those of nao-academics (both HipYawPitch, "
+                          "wrists and hands)");
 }
 
 void register_bhuman_mof(MotionFormatRegistry& registry) {

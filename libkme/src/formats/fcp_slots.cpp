@@ -244,20 +244,10 @@ MotionReadResult read_fcp_slots(std::string_view text, const std::string& file, 
     return result;
   }
   // the robot: the one given, else the bundled Nao with both HipYawPitch (as SimSpark's NAO has)
-  std::optional<RobotDescription> chosen;
-  if (robot) {
-    chosen = *robot;
-    result.choice = RobotChoice::given;
-  } else {
-    auto found = find_robot("nao-academics");
-    if (!found.robot) {
-      diags.error(file, 0, "the bundled robot nao-academics does not load; say --robot");
-      return result;
-    }
-    chosen = std::move(found.robot);
-    result.choice = RobotChoice::joint_names;
-    result.robot_note = "FC Portugal's ids are the SimSpark NAO's joints: a Nao with both HipYawPitch, as SimSpark has them";
-  }
+  std::optional<RobotDescription> chosen =
+      given_or_bundled(result, file, robot, "nao-academics", RobotChoice::joint_names,
+                       "FC Portugal's ids are the SimSpark NAO's joints: a Nao with both HipYawPitch, as SimSpark has them");
+  if (!chosen) return result;
   bool any = false;
   for (const auto& joint : kJoints) any = any || (joint.nao && chosen->index_of(joint.nao) >= 0);
   if (!any) {

@@ -115,6 +115,13 @@ MotionReadResult read_runswift_pos(std::string_view text, const std::string& fil
 std::optional<std::size_t> choose_motion(const std::vector<std::string>& names, const std::string& wanted,
                                          const std::string& file, Diagnostics& diags);
 
+// the robot a reader reads for: the one given (RobotChoice::given), else the bundled robot `name`
+// the format is for, with `choice` and `note` saying so; nullopt when that does not load (said,
+// with "say --robot")
+std::optional<RobotDescription> given_or_bundled(MotionReadResult& result, const std::string& file,
+                                                 const RobotDescription* given, const std::string& name,
+                                                 RobotChoice choice, std::string note);
+
 // the robot a B-Human file is read for: the one given, else nao-academics (the Nao's 26 joints,
 // both HipYawPitch, wrists and hands, as B-Human drives them); nullopt when that does not load (said)
 std::optional<RobotDescription> bhuman_robot_for(MotionReadResult& result, const std::string& file,

@@ -367,6 +367,23 @@ bool detail::make_linear_for_writing(Motion& motion, const RobotDescription* rob
   return true;
 }
 
+std::optional<RobotDescription> detail::given_or_bundled(MotionReadResult& result, const std::string& file,
+                                                         const RobotDescription* given, const std::string& name,
+                                                         RobotChoice choice, std::string note) {
+  if (given) {
+    result.choice = RobotChoice::given;
+    return *given;
+  }
+  auto found = find_robot(name);
+  if (!found.robot) {
+    result.diagnostics.error(file, 0, "the bundled robot " + name + " does not load; say --robot");
+    return std::nullopt;
+  }
+  result.choice = choice;
+  result.robot_note = std::move(note);
+  return std::move(found.robot);
+}
+
 std::vector<std::string> detail::losses_of(const Motion& motion, const FormatHolds& holds) {
   std::vector<std::string> out;
   std::size_t named = 0, partial = 0, handled = 0, other_kind = 0;

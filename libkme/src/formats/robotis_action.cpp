@@ -264,18 +264,8 @@ void play_chain(Reading& r, std::string_view bytes, int first) {
 
 // the robot: the one given, else the OP3; and which of its joints each id drives
 std::optional<RobotDescription> robot_of(MotionReadResult& result, const RobotDescription* given, const std::string& file) {
-  if (given) {
-    result.choice = RobotChoice::given;
-    return *given;
-  }
-  auto found = find_robot("op3");
-  if (!found.robot) {
-    result.diagnostics.error(file, 0, "the bundled robot op3 does not load; say --robot");
-    return std::nullopt;
-  }
-  result.choice = RobotChoice::named_by_file;
-  result.robot_note = "a ROBOTIS action file is for the OP3; a Darwin-OP's uses the same servo ids";
-  return found.robot;
+  return given_or_bundled(result, file, given, "op3", RobotChoice::named_by_file,
+                          "a ROBOTIS action file is for the OP3; a Darwin-OP's uses the same servo ids");
 }
 
 MotionReadResult read_robotis(std::string_view bytes, const std::string& file, const RobotDescription* robot,

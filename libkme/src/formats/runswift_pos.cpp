@@ -75,20 +75,9 @@ MotionReadResult read_runswift_pos(std::string_view text, const std::string& fil
   MotionReadResult result;
   auto& diags = result.diagnostics;
   // the robot: the one given, else the Nao V6 rUNSWift writes for
-  std::optional<RobotDescription> chosen;
-  if (robot) {
-    chosen = *robot;
-    result.choice = RobotChoice::given;
-  } else {
-    auto found = find_robot("nao-v6");
-    if (!found.robot) {
-      diags.error(file, 0, "the bundled robot nao-v6 does not load; say --robot");
-      return result;
-    }
-    chosen = std::move(found.robot);
-    result.choice = RobotChoice::named_by_file;
-    result.robot_note = "a rUNSWift .pos file is for the Nao V6";
-  }
+  std::optional<RobotDescription> chosen = given_or_bundled(result, file, robot, "nao-v6", RobotChoice::named_by_file,
+                                                            "a rUNSWift .pos file is for the Nao V6");
+  if (!chosen) return result;
   const RobotDescription& r = *chosen;
   // where each column goes (-1: the robot has no such joint)
   std::array<int, kColumns.size()> target{};
