@@ -67,6 +67,8 @@ int run_info(const InfoOptions& o) {
     checks = check_motion(motion, *loaded.robot(), options);
   }
   const std::string robot_name = loaded.robot() ? loaded.robot()->name : motion.robot;
+  std::size_t stiffened = 0;  // poses that set a stiffness (docs/formats.md, "Stiffness per pose")
+  for (const Pose& p : motion.poses) stiffened += p.has_stiffness() ? 1 : 0;
 
   if (o.json) {
     // "warnings" holds every finding (read errors and warnings, check findings); "errors" the read errors
@@ -77,6 +79,7 @@ int run_info(const InfoOptions& o) {
                           {"joints", motion.joints.size()},
                           {"poses", motion.poses.size()},
                           {"duration", motion.duration()},
+                          {"stiffness_poses", stiffened},
                           {"motions_in_file", loaded.read.motions_in_file},
                           {"warnings", warnings},
                           {"errors", to_json(read, true)}};
@@ -92,6 +95,9 @@ int run_info(const InfoOptions& o) {
               << "joints:    " << motion.joints.size() << "\n"
               << "poses:     " << motion.poses.size() << "\n"
               << "duration:  " << human_number(motion.duration()) << " s\n";
+    if (stiffened > 0)
+      std::cout << "stiffness: set by " << stiffened << " of the " << motion.poses.size()
+                << " poses (from the transition into each on)\n";
     if (!loaded.robot()) std::cout << "check:     not done (the robot is not known)\n";
     std::cout << "errors:    " << read.error_count() << "\n";
     for (const auto& d : read.all())
@@ -265,7 +271,7 @@ void add_file_commands(CLI::App& app, std::vector<Command>& commands) {
     sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ")")->required();
     sub->add_option("--robot", o->robot, robot_help)->option_text("NAME|FILE");
     add_format_option(sub, &o->from);
-    sub->add_flag("--json", o->json, "print JSON: robot, joints, poses, duration, warnings, errors");
+    sub->add_flag("--json", o->json, "print JSON: robot, joints, poses, duration, stiffness_poses (poses that set a stiffness), motions_in_file, warnings, errors");
     sub->footer("Exit status: 0 read without errors (warnings are fine), 1 read errors (what was read is "
                 "still shown), 2 usage error.");
     commands.push_back({sub, [o] { return run_info(*o); }});

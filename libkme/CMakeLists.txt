@@ -37,7 +37,9 @@ add_library(kme_core STATIC
   src/formats/choregraphe_python.cpp
   src/formats/choregraphe_timeline.cpp
   src/formats/bhuman_mof.cpp
+  src/formats/bhuman_cfg.cpp
   src/formats/bhuman_keyframes.cpp
+  src/formats/bhuman_keyframes_write.cpp
   src/formats/container.cpp
   src/formats/robotis_action.cpp
   src/formats/robotis_action_write.cpp

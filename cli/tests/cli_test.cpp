@@ -146,7 +146,30 @@ TEST_F(Cli, ConvertIntoReplacesOneMotionOfAnExistingFile) {
   EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
   r = kme({"convert", path("wave.kmotion"), path("w.motion"), "--into", "wave"});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("--into writes one motion into a file that holds several (robotis, play_motion2)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--into writes one motion into a file that holds several (bhuman-keyframes, robotis, play_motion2)"),
+            std::string::npos)
+      << r.err;
+}
+
+// a B-Human get-up edited and written back into its keyframeMotionEngine.cfg: its keyframes'
+// durations rewritten where they stand, the rest of the file as it was
+TEST_F(Cli, ConvertIntoWritesABHumanMotionBackInPlace) {
+  const std::string original = slurp(kme::testing::fixture("foreign/get-ups.cfg"));
+  const std::string file = write("keyframeMotionEngine.cfg", original);
+  auto r = kme({"convert", "--motion", "back", file, path("back.kmotion")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = kme({"scale", path("back.kmotion"), file, "2", "--into", "back"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("motion 'back': 3 of its 3 keyframes rewritten in place"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("block 'rise' is played by motion 'rise' too"), std::string::npos) << r.err;
+  const std::string now = slurp(file);
+  for (const char* d : {"duration = 800;", "duration = 1200;", "duration = 2000;"}) EXPECT_NE(now.find(d), std::string::npos) << d;
+  // the same length less the changed digits: 400 -> 800, 600 -> 1200, 1000 -> 2000
+  EXPECT_EQ(now.size(), original.size() + 1);
+  // a fresh B-Human file is refused: its ids would load nowhere
+  r = kme({"convert", path("back.kmotion"), path("fresh.cfg")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--into"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, Version) {
@@ -236,7 +259,7 @@ TEST_F(Cli, InfoJsonOnEachSample) {
     ASSERT_TRUE(doc.is_object());
     std::set<std::string> keys;
     for (const auto& [k, v] : doc.items()) keys.insert(k);
-    EXPECT_EQ(keys, (std::set<std::string>{"robot", "joints", "poses", "duration", "motions_in_file", "warnings", "errors"}));
+    EXPECT_EQ(keys, (std::set<std::string>{"robot", "joints", "poses", "duration", "stiffness_poses", "motions_in_file", "warnings", "errors"}));
     EXPECT_EQ(doc["robot"], "nao-rc");
     EXPECT_EQ(doc["joints"], 22);
     EXPECT_EQ(doc["poses"], count_lines(text));

@@ -147,7 +147,12 @@ Status Connection::upload_motion(const Motion& motion, Millis timeout) {
     return make_error(Error::Kind::invalid, "the server speaks protocol " + std::to_string(info_.protocol_version) +
                                                 ", which plays linear poses only; this motion has other kinds or "
                                                 "Bezier handles (update kme-server)");
-  // one motion_add per pose; handles that would make a line too long follow as motion_handles
+  if (motion.has_stiffness() && info_.protocol_version < 6)
+    return make_error(Error::Kind::invalid, "the server speaks protocol " + std::to_string(info_.protocol_version) +
+                                                ", which plays no stiffness per pose; this motion sets stiffness "
+                                                "(update kme-server)");
+  // one motion_add per pose; handles that would make a line too long follow as motion_handles, a
+  // pose's stiffness as motion_stiffness
   std::vector<std::string> lines;
   std::vector<std::size_t> pose_of;  // the pose each line is about (after motion_clear)
   lines.reserve(motion.poses.size() + 1);
@@ -180,6 +185,13 @@ Status Connection::upload_motion(const Motion& motion, Millis timeout) {
                                                   std::to_string(protocol::max_line_bytes) + "-byte line");
     lines.push_back(line);
     pose_of.push_back(i + 1);
+    if (p.has_stiffness()) {
+      PoseValues stiffness(motion.joints.size());
+      for (std::size_t j = 0; j < stiffness.size() && j < p.stiffness.size(); ++j) stiffness[j] = p.stiffness[j];
+      if (auto c = check_pose(stiffness); !c)
+        return make_error(Error::Kind::invalid, "pose " + std::to_string(i + 1) + " stiffness: " + c.error().text);
+      extra.push_back(protocol::pose_line("motion_stiffness%" + std::to_string(i), stiffness));
+    }
     for (auto& e : extra) {
       lines.push_back(std::move(e));
       pose_of.push_back(i + 1);
@@ -189,7 +201,10 @@ Status Connection::upload_motion(const Motion& motion, Millis timeout) {
   if (!replies) return replies.error();
   for (std::size_t i = 0; i < replies->size(); ++i) {
     const auto& m = (*replies)[i];
-    const std::string what = i == 0 ? "motion_clear" : lines[i].rfind("motion_handles", 0) == 0 ? "motion_handles" : "motion_add";
+    const std::string what = i == 0                                          ? "motion_clear"
+                             : lines[i].rfind("motion_handles", 0) == 0     ? "motion_handles"
+                             : lines[i].rfind("motion_stiffness", 0) == 0   ? "motion_stiffness"
+                                                                            : "motion_add";
     if (m.is_error) {
       auto e = server_error(m);
       if (i > 0) e.text = "pose " + std::to_string(pose_of[i]) + ": " + e.text;

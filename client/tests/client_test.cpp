@@ -486,6 +486,50 @@ TEST(Client, UploadCarriesKindsAndHandles) {
   EXPECT_FALSE(s.c.run_motion(1.0, 0, 1.5));  // the approach fraction is checked before sending
 }
 
+TEST(Client, UploadCarriesEachPosesStiffnessAndTheServerPlaysIt) {
+  START(s, std::vector<std::string>{"--robot", "nao-rc", "--backend", "ideal", "--time-factor", "0"});
+  EXPECT_GE(s.info.protocol_version, 6);  // stiffness per pose since version 6
+  auto rest = rest_pose();
+  kme::Motion m;
+  m.joints = s.info.joints;
+  for (int i = 0; i < 2; ++i) {
+    kme::Pose p;
+    p.time = 1.0;
+    auto v = rest;
+    v[0] = 0.2 * (i + 1);
+    p.values = kme::Pose::full(v);
+    m.poses.push_back(p);
+  }
+  // the second pose lets HeadPitch (joint 1) go and softens joint 2 (LShoulderPitch)
+  m.poses[1].stiffness.assign(m.joints.size(), std::nullopt);
+  m.poses[1].stiffness[1] = 0.0;
+  m.poses[1].stiffness[2] = 0.25;
+  ASSERT_TRUE(s.c.upload_motion(m));
+  ASSERT_TRUE(s.c.run_motion(1.0, 0));
+  auto last = rest;
+  last[0] = 0.4;
+  EXPECT_TRUE(reaches(s.c, last));
+  // ramped within the pose's second (0.5 s from 0 to 1): reached by the end
+  std::vector<double> applied;
+  for (auto end = Clock::now() + 10s; Clock::now() < end;) {
+    auto got = s.c.get_stiffness();
+    ASSERT_TRUE(got) << got.error().message();
+    applied = *got;
+    if (applied[1] == 0.0 && std::abs(applied[2] - 0.25) < 1e-12) break;
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_EQ(applied.size(), m.joints.size());
+  EXPECT_EQ(applied[1], 0.0);
+  EXPECT_NEAR(applied[2], 0.25, 1e-12);
+  EXPECT_EQ(applied[0], 1.0);  // no pose set it
+  // a stiffness outside 0..1 is refused before anything moves
+  m.poses[1].stiffness[2] = 1.5;
+  auto refused = s.c.upload_motion(m);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().text.find("pose 2: stiffness of LShoulderPitch 1.5 is outside 0..1"), std::string::npos)
+      << refused.error().text;
+}
+
 TEST(Client, LargeUploadDoesNotDeadlock) {
   START(s);
   auto rest = rest_pose();

@@ -191,9 +191,10 @@ QString lossLine(const QString& path, kme::MotionFormat format, const std::strin
 bool Document::savesInPlace() const {
   if (filePath_.isEmpty()) return false;
   const auto format = kme::format_from_path(filePath_.toStdString());
-  if (!format || !kme::format_info(*format).writes) return false;
-  if (!kme::format_info(*format).holds_many) return true;
-  return kme::format_info(*format).replaces_one && !motionInFile_.isEmpty();
+  if (!format) return false;
+  // a file of several motions is written back one motion at a time (B-Human's only so)
+  if (kme::format_info(*format).holds_many) return kme::format_info(*format).replaces_one && !motionInFile_.isEmpty();
+  return kme::format_info(*format).writes;
 }
 
 QString Document::save() {

@@ -89,10 +89,12 @@ PastedPoses posesFromMime(const QMimeData* data, const kme::RobotDescription& ro
     pose.interpolation = p.interpolation;
     pose.values.assign(robot.size(), std::nullopt);
     if (!p.handles.empty()) pose.handles.assign(robot.size(), std::nullopt);
+    if (!p.stiffness.empty()) pose.stiffness.assign(robot.size(), std::nullopt);
     for (std::size_t i = 0; i < from.joints.size(); ++i) {
       if (map[i] < 0) continue;
       if (i < p.values.size()) pose.values[map[i]] = p.values[i];
       if (i < p.handles.size()) pose.handles[map[i]] = p.handles[i];
+      if (i < p.stiffness.size()) pose.stiffness[map[i]] = p.stiffness[i];
     }
     out.poses.push_back(std::move(pose));
   }

@@ -689,6 +689,27 @@ class OfflineTest : public QObject {
     QCOMPARE(w->document()->filePath(), QFileInfo(file).absoluteFilePath());
   }
 
+  // a B-Human get-up is saved back into its keyframeMotionEngine.cfg: the keyframe rewritten in place
+  void saveWritesABHumanMotionBackInPlace() {
+    QTemporaryDir dir;
+    const QString file = dir.filePath(QStringLiteral("keyframeMotionEngine.cfg"));
+    QVERIFY(QFile::copy(QStringLiteral(KME_FIXTURES_DIR "/foreign/get-ups.cfg"), file));
+    QFile::setPermissions(file, QFile::ReadOwner | QFile::WriteOwner);
+    auto w = window();
+    w->files()->askMotion = [&](const QString&, const QStringList&) { return QStringLiteral("back"); };
+    QVERIFY(w->files()->openPath(file));
+    QVERIFY(w->document()->savesInPlace());
+    QVERIFY(w->document()->retimePose(0, 0.5).isEmpty());
+    w->files()->askPath = [&](const QString&, const QString&, bool, const QString&) { return QString(); };
+    QVERIFY(w->files()->save());
+    QVERIFY(!w->document()->isDirty());
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QString now = QString::fromUtf8(f.readAll());
+    QVERIFY2(now.contains(QStringLiteral("        duration = 500;\n        interpolationType = Default;")), qPrintable(now));
+    QVERIFY(now.contains(QStringLiteral("duration = 600;")));
+  }
+
   void dropAFileToOpenIt() {
     auto w = window();
     QMimeData mime;

@@ -39,12 +39,30 @@ bool Pose::has_handles() const {
   return false;
 }
 
+bool Pose::has_stiffness() const {
+  for (const auto& s : stiffness)
+    if (s) return true;
+  return false;
+}
+
 PoseValues Pose::full(const std::vector<double>& values) { return PoseValues(values.begin(), values.end()); }
+
+namespace {
+// per joint, a missing entry being unset: [] and [null, null] say the same
+bool same_stiffness(const PoseStiffness& a, const PoseStiffness& b) {
+  for (std::size_t j = 0; j < a.size() || j < b.size(); ++j) {
+    const bool x = j < a.size() && a[j].has_value(), y = j < b.size() && b[j].has_value();
+    if (x != y || (x && *a[j] != *b[j])) return false;
+  }
+  return true;
+}
+}  // namespace
 
 bool operator==(const Pose& a, const Pose& b) {
   // source_line is where a pose came from, not what it is
   return a.name == b.name && a.time == b.time && a.interpolation == b.interpolation && a.values == b.values &&
-         a.has_handles() == b.has_handles() && (!a.has_handles() || a.handles == b.handles);
+         a.has_handles() == b.has_handles() && (!a.has_handles() || a.handles == b.handles) &&
+         same_stiffness(a.stiffness, b.stiffness);
 }
 
 double Motion::duration() const {
@@ -63,6 +81,12 @@ bool Motion::all_linear() const {
   for (const auto& p : poses)
     if (p.interpolation != Interpolation::linear || p.has_handles()) return false;
   return true;
+}
+
+bool Motion::has_stiffness() const {
+  for (const auto& p : poses)
+    if (p.has_stiffness()) return true;
+  return false;
 }
 
 bool Motion::operator==(const Motion& other) const {

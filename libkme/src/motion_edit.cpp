@@ -161,6 +161,12 @@ std::string check_pose(const Motion& m, const Pose& pose, const char* what) {
   if (!pose.handles.empty() && pose.handles.size() != m.joints.size())
     return std::string(what) + ": the pose has handles for " + std::to_string(pose.handles.size()) +
            " joints, the motion has " + std::to_string(m.joints.size());
+  if (!pose.stiffness.empty() && pose.stiffness.size() != m.joints.size())
+    return std::string(what) + ": the pose has stiffness for " + std::to_string(pose.stiffness.size()) +
+           " joints, the motion has " + std::to_string(m.joints.size());
+  for (std::size_t j = 0; j < pose.stiffness.size(); ++j)
+    if (pose.stiffness[j] && !(*pose.stiffness[j] >= 0 && *pose.stiffness[j] <= 1))
+      return std::string(what) + ": the stiffness of joint '" + m.joints[j] + "' is not a number 0..1";
   return check_time(pose.time, what);
 }
 

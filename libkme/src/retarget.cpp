@@ -163,6 +163,13 @@ RetargetResult retarget(const Motion& motion, const RobotDescription& to, const 
         q.handles[t] = h;
       }
     }
+    // a stiffness goes with its joint
+    for (std::size_t t = 0; t < to.size(); ++t) {
+      const int c = column[t];
+      if (c < 0 || static_cast<std::size_t>(c) >= p.stiffness.size() || !p.stiffness[static_cast<std::size_t>(c)]) continue;
+      if (q.stiffness.empty()) q.stiffness.assign(to.size(), std::nullopt);
+      q.stiffness[t] = p.stiffness[static_cast<std::size_t>(c)];
+    }
     m.poses.push_back(std::move(q));
   }
 

@@ -64,6 +64,11 @@ Motion mirror(const Motion& motion, const RobotDescription& robot, std::string* 
       const double sign = target[i].sign;
       for (double* dv : {&handles[m]->in.dvalue, &handles[m]->out.dvalue}) *dv = *dv * sign == 0 ? 0.0 : *dv * sign;
     }
+    // a stiffness goes to the mirror joint too (no sign)
+    const auto& sin = motion.poses[p].stiffness;
+    auto& stiffness = out.poses[p].stiffness;
+    for (std::size_t i = 0; i < sin.size() && i < target.size(); ++i)
+      if (target[i].joint < stiffness.size()) stiffness[target[i].joint] = sin[i];
   }
   return out;
 }
@@ -101,6 +106,11 @@ Motion copy_side(const Motion& motion, const RobotDescription& robot, bool from_
         } else {
           to.values[m] = std::nullopt;
         }
+      }
+      // a stiffness goes with its joint, as mirror() takes it
+      if (!in.stiffness.empty() || !to.stiffness.empty()) {
+        if (to.stiffness.size() < robot.size()) to.stiffness.resize(robot.size());
+        if (m < to.stiffness.size()) to.stiffness[m] = i < in.stiffness.size() ? in.stiffness[i] : std::nullopt;
       }
       // handles go with their values, as mirror() takes them
       if (in.handles.empty()) {

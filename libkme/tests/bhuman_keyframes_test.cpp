@@ -64,13 +64,168 @@ TEST(BhumanKeyframes, AMotionIsItsBlocksKeyframesInTurnWithUnitsKindsAndIgnore) 
   EXPECT_NEAR(*value(r, p[1], "RHipYawPitch"), -10 * deg, 1e-12);
   const std::string said = r.diagnostics.to_string();
   for (const char* what : {"startAsNextPhaseMotion", "keyframeBranches", "waitConditions", "balanceWithJoints",
-                           "SinusZeroToMax", "10000 (off", "baseLimbStiffness", "rightLeg's HipYawPitch"})
+                           "SinusZeroToMax", "10000 (off", "rightLeg's HipYawPitch"})
     EXPECT_THAT(said, HasSubstr(what));
   EXPECT_THAT(said, HasSubstr("get-ups.cfg:43: warning: 1 keyframe: keyframe branches"));
   EXPECT_THAT(said, HasSubstr("get-ups.cfg:6: warning: motion 'back' ends balancing out (balanceOut)"));
   EXPECT_THAT(said, HasSubstr("get-ups.cfg:2: warning: maxTryCounter"));
-  EXPECT_THAT(said, HasSubstr("get-ups.cfg:23: warning: stiffness (baseLimbStiffness"));  // the block's, first
+  EXPECT_THAT(said, ::testing::Not(HasSubstr("baseLimbStiffness")));  // kept
   EXPECT_THAT(said, HasSubstr("torsoAngleBreakUpStart"));
+}
+
+TEST(BhumanKeyframes, StiffnessIsTheBlocksPerLimbThenSingleMotorChangesAndOffIsLimp) {
+  auto r = read("back");
+  ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
+  const auto& p = r.motion->poses;
+  ASSERT_EQ(p.size(), 3u);
+  const auto stiffness = [&](const Pose& pose, const char* joint) {
+    const int j = r.robot->index_of(joint);
+    return static_cast<std::size_t>(j) < pose.stiffness.size() ? pose.stiffness[static_cast<std::size_t>(j)] : std::nullopt;
+  };
+  // block back: baseLimbStiffness = [20, 60, 60, 100, 100] (head, lArm, rArm, lLeg, rLeg), 0..100 as 0..1
+  EXPECT_EQ(stiffness(p[0], "HeadYaw"), 0.2);
+  EXPECT_EQ(stiffness(p[0], "HeadPitch"), 0.2);
+  for (const char* arm : {"LShoulderPitch", "LHand", "RElbowRoll", "RWristYaw"}) EXPECT_EQ(stiffness(p[0], arm), 0.6) << arm;
+  for (const char* leg : {"LHipYawPitch", "RHipYawPitch", "LKneePitch", "RAnkleRoll"}) EXPECT_EQ(stiffness(p[0], leg), 1.0) << leg;
+  // its second keyframe sets the elbows' rolls off (10000): limp there
+  EXPECT_EQ(stiffness(p[1], "LElbowRoll"), 0.0);
+  EXPECT_EQ(stiffness(p[1], "RElbowRoll"), 0.0);
+  EXPECT_FALSE(stiffness(p[1], "LShoulderPitch"));
+  // block rise keeps every limb's (-1); its keyframe stiffens the elbows again (their value is back)
+  // and changes lKneePitch alone (singleMotorStiffnessChange, B-Human's joint name)
+  EXPECT_EQ(stiffness(p[2], "LElbowRoll"), 0.6);
+  EXPECT_EQ(stiffness(p[2], "RElbowRoll"), 0.6);
+  EXPECT_EQ(stiffness(p[2], "LKneePitch"), 0.3);
+  EXPECT_FALSE(stiffness(p[2], "RKneePitch"));
+  EXPECT_FALSE(stiffness(p[2], "HeadYaw"));
+}
+
+// the lines of b that are not a's (a longest common subsequence of lines is kept)
+std::vector<std::string> changed_lines(const std::string& a, const std::string& b) {
+  const auto lines = [](const std::string& t) {
+    std::vector<std::string> out;
+    std::size_t at = 0;
+    while (at <= t.size()) {
+      const auto nl = t.find('\n', at);
+      out.push_back(t.substr(at, nl == std::string::npos ? std::string::npos : nl - at));
+      if (nl == std::string::npos) break;
+      at = nl + 1;
+    }
+    return out;
+  };
+  const auto x = lines(a), y = lines(b);
+  // common[i][k]: the longest common run of lines of x[i..] and y[k..]
+  std::vector<std::vector<int>> common(x.size() + 1, std::vector<int>(y.size() + 1, 0));
+  for (std::size_t i = x.size(); i-- > 0;)
+    for (std::size_t k = y.size(); k-- > 0;)
+      common[i][k] = x[i] == y[k] ? common[i + 1][k + 1] + 1 : std::max(common[i + 1][k], common[i][k + 1]);
+  std::vector<std::string> out;
+  std::size_t i = 0, k = 0;
+  while (k < y.size()) {
+    if (i < x.size() && x[i] == y[k]) ++i, ++k;
+    else if (i < x.size() && common[i + 1][k] >= common[i][k + 1]) ++i;
+    else out.push_back(y[k++]);
+  }
+  return out;
+}
+
+TEST(BhumanKeyframes, AnEditedMotionIsWrittenBackInPlaceEveryOtherByteKept) {
+  const std::string original = test::read_text(kme::testing::fixture("foreign/get-ups.cfg"));
+  auto r = read("back");
+  ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
+  const RobotDescription& robot = *r.robot;
+  // unchanged: the same bytes
+  auto same = write_motion_into_text(original, "get-ups.cfg", "back", *r.motion, &robot, keyframes);
+  ASSERT_FALSE(same.diagnostics.has_errors()) << same.diagnostics.to_string();
+  EXPECT_EQ(same.text, original);
+  EXPECT_TRUE(same.losses.empty()) << ::testing::PrintToString(same.losses);
+  // an arm raised (a deg word), a time (a duration there), a kind (none there: added), a joint set
+  // where the file said ignore (20000), and the hip's one motor
+  Motion m = *r.motion;
+  const auto at = [&](const char* joint) { return static_cast<std::size_t>(robot.index_of(joint)); };
+  m.poses[0].values[at("LShoulderPitch")] = 80 * deg;
+  m.poses[0].values[at("HeadPitch")] = -0.5 * deg;
+  m.poses[1].time = 0.75;
+  m.poses[1].values[at("LHipYawPitch")] = -20 * deg;
+  m.poses[1].values[at("RHipYawPitch")] = -20 * deg;
+  m.poses[2].interpolation = Interpolation::sine;
+  m.poses[2].values[at("LElbowRoll")] = 0.125;  // in the word's unit, degrees
+  auto w = write_motion_into_text(original, "get-ups.cfg", "back", m, &robot, keyframes);
+  ASSERT_FALSE(w.diagnostics.has_errors()) << w.diagnostics.to_string();
+  const auto lines = changed_lines(original, w.text);
+  EXPECT_EQ(lines, (std::vector<std::string>{"          head = [0deg, -0.5deg];",
+                                             "            leftArm = [80deg, 10deg, 0, -0.05rad, -90deg, 0];",
+                                             "        duration = 750;",
+                                             "            leftLeg = [-20deg, 0deg, -80deg, 120deg, -60deg, 0deg];",
+                                             "            rightLeg = [-20deg, 0deg, -80deg, 120deg, -60deg, 0deg];",
+                                             "        interpolationType = SinusMinToMax;",
+                                             "            leftArm = [90deg, 10deg, -90deg, 7.161972deg, 0deg, 0];"}))
+      << w.text;
+  // the kind, which the keyframe did not say, is its first line now
+  EXPECT_NE(w.text.find("      {\n        interpolationType = SinusMinToMax;\n        duration = 1000;"), std::string::npos) << w.text;
+  EXPECT_EQ(changed_lines(w.text, original).size(), 6u);  // the six lines replaced; nothing else went
+  // the block rise is motion rise's too: said
+  EXPECT_THAT(w.diagnostics.to_string(), HasSubstr("block 'rise' is played by motion 'rise' too"));
+  // read back: the edited motion, to the digits written
+  MotionReadOptions o;
+  o.motion = "back";
+  auto back = read_motion_text(w.text, keyframes, "get-ups.cfg", &robot, o);
+  ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
+  ASSERT_EQ(back.motion->poses.size(), m.poses.size());
+  for (std::size_t p = 0; p < m.poses.size(); ++p) {
+    EXPECT_DOUBLE_EQ(back.motion->poses[p].time, m.poses[p].time);
+    EXPECT_EQ(back.motion->poses[p].interpolation, m.poses[p].interpolation);
+    for (std::size_t j = 0; j < robot.size(); ++j) {
+      ASSERT_EQ(back.motion->poses[p].values[j].has_value(), m.poses[p].values[j].has_value()) << p << " " << j;
+      if (m.poses[p].values[j]) {
+        EXPECT_NEAR(*back.motion->poses[p].values[j], *m.poses[p].values[j], 1e-8) << p << " " << j;  // 1e-6 deg
+      }
+    }
+  }
+}
+
+TEST(BhumanKeyframes, WhatAKeyframeCannotHoldIsRefusedOrSaid) {
+  const std::string original = test::read_text(kme::testing::fixture("foreign/get-ups.cfg"));
+  auto r = read("back");
+  ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
+  const RobotDescription& robot = *r.robot;
+  // a pose more or less: refused, nothing written
+  Motion more = *r.motion;
+  more.poses.push_back(more.poses.back());
+  auto refused = write_motion_into_text(original, "get-ups.cfg", "back", more, &robot, keyframes);
+  EXPECT_THAT(refused.diagnostics.first_error(), HasSubstr("the motion has 4 poses and motion 'back' in the file 3 keyframes"));
+  EXPECT_TRUE(refused.text.empty());
+  // a motion the file does not have: B-Human's ids cannot be made up
+  refused = write_motion_into_text(original, "get-ups.cfg", "kick", *r.motion, &robot, keyframes);
+  EXPECT_THAT(refused.diagnostics.first_error(), HasSubstr("motion 'kick' is not in the file (it holds back, rise, empty)"));
+  // a kind B-Human lacks, a time off the ms grid, a stiffness: written as near as it goes, said
+  Motion m = *r.motion;
+  m.poses[2].interpolation = Interpolation::minimum_jerk;
+  m.poses[0].time = 0.4004;
+  m.poses[1].stiffness.assign(robot.size(), 0.5);
+  auto w = write_motion_into_text(original, "get-ups.cfg", "back", m, &robot, keyframes);
+  ASSERT_FALSE(w.diagnostics.has_errors()) << w.diagnostics.to_string();
+  const std::string lost = ::testing::PrintToString(w.losses);
+  EXPECT_THAT(lost, HasSubstr("the interpolation of 1 pose (B-Human has Linear and sines: written as SinusMinToMax"));
+  EXPECT_THAT(lost, HasSubstr("exact times (1 pose rounded to whole milliseconds)"));
+  EXPECT_THAT(lost, HasSubstr("the stiffness edited in 1 pose"));
+  EXPECT_NE(w.text.find("interpolationType = SinusMinToMax;"), std::string::npos);
+  // a block the motion plays twice is one keyframe: both must agree
+  const std::string twice =
+      "motions = { m = { keyframes = [a, a]; }; };\n"
+      "keyframeBlock = { a = { keyframes = [{duration = 100; angles = {head = [0deg, 0deg];};}]; }; };\n";
+  MotionReadOptions o;
+  o.motion = "m";
+  auto t = read_motion_text(twice, keyframes, "twice.cfg", &robot, o);
+  ASSERT_TRUE(t.motion) << t.diagnostics.to_string();
+  Motion edited = *t.motion;
+  edited.poses[1].values[static_cast<std::size_t>(robot.index_of("HeadYaw"))] = 0.3;
+  refused = write_motion_into_text(twice, "twice.cfg", "m", edited, &robot, keyframes);
+  EXPECT_THAT(refused.diagnostics.first_error(), HasSubstr("poses 1 and 2 are one keyframe of block 'a', which the motion plays twice"));
+  edited.poses[0] = edited.poses[1];
+  auto both = write_motion_into_text(twice, "twice.cfg", "m", edited, &robot, keyframes);
+  ASSERT_FALSE(both.diagnostics.has_errors()) << both.diagnostics.to_string();
+  EXPECT_NE(both.text.find("head = [17.188734deg, 0deg]"), std::string::npos) << both.text;
 }
 
 TEST(BhumanKeyframes, TheFileHoldsManyMotionsChosenByNameOrNumber) {
@@ -118,6 +273,12 @@ TEST(BhumanKeyframes, BadFilesSayWhatAndWhere) {
   EXPECT_THAT(error("keyframeBlock = { m = { keyframes = [{interpolationType = Cubic;}]; }; };"),
               HasSubstr("interpolationType 'Cubic'"));
   EXPECT_THAT(error("keyframeBlock = { m = {"), HasSubstr("the file ends inside a record"));
+  EXPECT_THAT(error("keyframeBlock = { m = { baseLimbStiffness = [20, 60]; keyframes = [{duration = 5;}]; }; };"),
+              HasSubstr("baseLimbStiffness has 2 values; B-Human's has 5"));
+  EXPECT_THAT(error("keyframeBlock = { m = { baseLimbStiffness = [20, 60, 60, 101, 0]; keyframes = [{duration = 5;}]; }; };"),
+              HasSubstr("stiffness '101' is not a whole number 0..100 or -1 (keep)"));
+  EXPECT_THAT(error("keyframeBlock = { m = { keyframes = [{singleMotorStiffnessChange = [{joint = lKneePitch;}];}]; }; };"),
+              HasSubstr("a singleMotorStiffnessChange entry is not { joint = NAME; s = 0..100; }"));
   // a comma before an array's closing bracket, as B-Human's grammar allows
   {
     MotionReadOptions o;

@@ -76,8 +76,9 @@ TEST(BhumanMof, ReadsDegreesLabelsJumpsAndSaysWhatItCannotKeep) {
   EXPECT_THAT(r.motion->comment, HasSubstr("a comment of the other kind"));
   EXPECT_THAT(r.motion->comment, Not(HasSubstr("LHYP")));
   const std::string said = r.diagnostics.to_string();
-  EXPECT_THAT(said, HasSubstr("sit-down.mof:8: warning: 1 stiffness line not kept"));
-  EXPECT_THAT(said, HasSubstr("sit-down.mof:10: warning: 16 joint values '-' (off: the joint unstiffened) left unset"));
+  EXPECT_THAT(said, HasSubstr("sit-down.mof:8: warning: 1 stiffness line kept as the stiffness of the pose after each, "
+                              "but not their ramp times"));
+  EXPECT_THAT(said, HasSubstr("sit-down.mof:10: warning: 16 joint values '-' (off): the joint is limp (stiffness 0)"));
   EXPECT_THAT(said, HasSubstr("sit-down.mof:10: warning: 1 jump line (Int bit 0 clear): each is a 0 s pose"));
   EXPECT_THAT(said, HasSubstr("sit-down.mof:11: warning: 1 line with deShake (Int bit 1) not kept"));
   EXPECT_THAT(said, HasSubstr("sit-down.mof:10: warning: 1 line gives RHipYawPitch (RHYP) another value than LHipYawPitch"));
@@ -86,6 +87,47 @@ TEST(BhumanMof, ReadsDegreesLabelsJumpsAndSaysWhatItCannotKeep) {
                               "(line 13): B-Human holds the pose reached there while sitDown is requested; KME ends the motion there"));
   EXPECT_THAT(said, Not(HasSubstr("those columns are not kept")));  // every column has its joint
   EXPECT_THAT(said, Not(HasSubstr("never plays")));
+}
+
+TEST(BhumanMof, AStiffnessLineIsTheNextPosesStiffnessAndOffIsLimpUntilTheNextValue) {
+  auto r = read_motion_file(kme::testing::fixture("foreign/sit-down.mof"), nullptr);
+  ASSERT_TRUE(r.motion) << r.diagnostics.to_string();
+  const auto& p = r.motion->poses;
+  ASSERT_EQ(p.size(), 4u);
+  const auto stiffness = [&](const Pose& pose, const char* joint) {
+    const int j = r.robot->index_of(joint);
+    return static_cast<std::size_t>(j) < pose.stiffness.size() ? pose.stiffness[static_cast<std::size_t>(j)] : std::nullopt;
+  };
+  // `stiffness * * 50 x 12 * ...`: the arms and hands at 0.5 from the first pose on; '*' unchanged
+  for (const char* arm : {"LShoulderPitch", "LElbowRoll", "LHand", "RWristYaw", "RHand"}) EXPECT_EQ(stiffness(p[0], arm), 0.5) << arm;
+  for (const char* other : {"HeadYaw", "HeadPitch", "LKneePitch", "RAnkleRoll"}) EXPECT_FALSE(stiffness(p[0], other)) << other;
+  // the jump line's '-' joints are limp, its hold changes nothing
+  for (const char* off : {"LShoulderRoll", "LElbowRoll", "RShoulderRoll", "RElbowRoll"}) EXPECT_EQ(stiffness(p[1], off), 0.0) << off;
+  EXPECT_FALSE(stiffness(p[1], "LShoulderPitch"));
+  EXPECT_FALSE(p[2].has_stiffness());
+  // the last line lets the legs go ('*' arms stay as they were: the off ones limp)
+  for (const char* leg : {"LHipYawPitch", "RHipYawPitch", "LKneePitch", "RAnkleRoll"}) EXPECT_EQ(stiffness(p[3], leg), 0.0) << leg;
+  EXPECT_FALSE(stiffness(p[3], "LElbowRoll"));
+  // a value after '-' stiffens the joint again, to what the stiffness line said (else 1)
+  std::string text = "label start\nstiffness";
+  for (int c = 0; c < 26; ++c) text += c == 2 ? " 70" : " *";
+  text += " 10\n";
+  std::string off_line, back_line;
+  for (int c = 0; c < 26; ++c) {
+    off_line += c == 2 || c == 3 ? "- " : "0 ";
+    back_line += "0 ";
+  }
+  text += off_line + "1 100\n" + back_line + "1 100\n";
+  auto again = read_motion_text(text, mof, "again.mof", nullptr);
+  ASSERT_TRUE(again.motion) << again.diagnostics.to_string();
+  ASSERT_EQ(again.motion->poses.size(), 2u);
+  const auto& q = again.motion->poses;
+  const int lsp = again.robot->index_of("LShoulderPitch"), lsr = again.robot->index_of("LShoulderRoll");
+  EXPECT_EQ(q[0].stiffness[static_cast<std::size_t>(lsp)], 0.0);  // off wins over the stiffness line's 0.7
+  EXPECT_EQ(q[0].stiffness[static_cast<std::size_t>(lsr)], 0.0);
+  EXPECT_EQ(q[1].stiffness[static_cast<std::size_t>(lsp)], 0.7);
+  EXPECT_EQ(q[1].stiffness[static_cast<std::size_t>(lsr)], 1.0);
+  EXPECT_FALSE(q[1].stiffness[static_cast<std::size_t>(again.robot->index_of("HeadYaw"))]);
 }
 
 TEST(BhumanMof, ARepeatIsSaidAndLinesBHumanNeverReachesAreReadInFileOrder) {

@@ -14,6 +14,7 @@ namespace kme {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using test::bundled;
 
 Motion read_ok(const std::string& path, const RobotDescription* robot = nullptr) {
@@ -101,6 +102,33 @@ TEST(NativeFormat, KindsAndBezierHandlesRoundTripAndPlainMotionsStayVersionOne) 
   EXPECT_THAT(refused.diagnostics.first_error(), HasSubstr("poses[0]: handles for 'LShoulderPitch': the in handle's dt must be <= 0"));
 }
 
+TEST(NativeFormat, APosesStiffnessRoundTripsAsVersionThreeAndBadOnesAreRefused) {
+  auto rc = bundled("nao-rc");
+  auto m = partial_motion(rc);
+  m.poses[1].stiffness.assign(rc.size(), std::nullopt);
+  m.poses[1].stiffness[2] = 0.25;  // LShoulderPitch
+  m.poses[1].stiffness[3] = 0;
+  auto w = write_motion_text(m, &rc, MotionFormat::native);
+  ASSERT_FALSE(w.diagnostics.has_errors()) << w.diagnostics.to_string();
+  EXPECT_THAT(w.text, HasSubstr("\"version\": 3,"));  // a KME without stiffness refuses it rather than drop it
+  EXPECT_THAT(w.text, HasSubstr("\"stiffness\": [null, null, 0.25, 0, null"));
+  auto back = read_motion_text(w.text, MotionFormat::native, "m.kmotion", nullptr);
+  ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
+  EXPECT_TRUE(back.diagnostics.empty()) << back.diagnostics.to_string();
+  EXPECT_EQ(*back.motion, m);
+  EXPECT_FALSE(back.motion->poses[0].has_stiffness());
+  // the stiffness is part of what a pose is
+  Motion other = m;
+  other.poses[1].stiffness[2] = 0.5;
+  EXPECT_FALSE(other == m);
+  // outside 0..1 or not a number: refused with where
+  std::string bad = w.text;
+  bad.replace(bad.find("0.25, 0, null"), 4, "1.25");
+  auto refused = read_motion_text(bad, MotionFormat::native, "m.kmotion", nullptr);
+  EXPECT_FALSE(refused.motion);
+  EXPECT_THAT(refused.diagnostics.first_error(), HasSubstr("poses[1]: stiffness of 'LShoulderPitch' must be a number 0..1 or null"));
+}
+
 TEST(NativeFormat, OnePosePerLineForDiffs) {
   auto rc = bundled("nao-rc");
   auto text = write_motion_text(partial_motion(rc), &rc, MotionFormat::native).text;
@@ -150,7 +178,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadNative{"binary", std::string("\x89PNG\r\n\x1a\n\0\0", 10), "not a valid .kmotion (JSON) file"},
         BadNative{"not kme", R"({"format": "other"})", "\"format\": expected \"kme-motion\""},
         BadNative{"newer version", R"({"format": "kme-motion", "version": 9, "joints": [], "poses": []})",
-                  "file version 9 is newer than this KME reads (2); update KME"},
+                  "file version 9 is newer than this KME reads (3); update KME"},
         BadNative{"wrong count", head + R"([{"name": "a", "time": 1, "values": [1, 2]}]})", "poses[0]: has 2 values for 1 joints"},
         BadNative{"non-numeric", head + R"([{"name": "a", "time": 1, "values": ["x"]}]})",
                   "poses[0]: value for 'HeadYaw' is not a number or null"},
@@ -277,7 +305,13 @@ TEST(RunswiftPos, ReadsPosesAsRunswiftDoesAndSaysWhatItCannotKeep) {
   const std::string said = v6.diagnostics.to_string();
   EXPECT_THAT(said, HasSubstr("two-poses.pos:7: warning: a pose ('!') has no duration: 0 ms, as rUNSWift reads it"));
   EXPECT_THAT(said, HasSubstr("two-poses.pos:8: error: a pose ('!') has 3 angles before 'x', which is not a number"));
-  EXPECT_THAT(said, HasSubstr("1 stiffness line ('$', for the next pose only) not kept"));
+  // the '$' line is the next pose's stiffness; rUNSWift goes back to 1 after it
+  ASSERT_EQ(v6.motion->poses[0].stiffness.size(), v6.robot->size());
+  for (std::size_t j = 0; j < v6.robot->size(); ++j) {
+    EXPECT_EQ(v6.motion->poses[0].stiffness[j], 0.5) << v6.robot->joints[j].name;
+    EXPECT_EQ(v6.motion->poses[1].stiffness[j], 1.0) << v6.robot->joints[j].name;
+  }
+  EXPECT_THAT(said, Not(HasSubstr("stiffness")));
   // for nao-rc: RHipYawPitch follows LHipYawPitch (one motor); wrists and hands are said to be left out
   auto rc = bundled("nao-rc");
   auto r = read_motion_file(file, &rc);
@@ -289,10 +323,13 @@ TEST(RunswiftPos, ReadsPosesAsRunswiftDoesAndSaysWhatItCannotKeep) {
   auto w = write_motion_text(*v6.motion, &*v6.robot, MotionFormat("pos"));
   ASSERT_FALSE(w.diagnostics.has_errors()) << w.diagnostics.to_string();
   EXPECT_THAT(w.text, HasSubstr("! 0.000 10.000 "));
+  EXPECT_THAT(w.text, HasSubstr("\n$ 0.5 0.5 0.5 "));  // one '$' line, before the first pose only
+  EXPECT_EQ(w.text.find("$", w.text.find("$ 0.5") + 1), std::string::npos) << w.text;
   auto back = read_motion_text(w.text, MotionFormat("pos"), "back.pos", &*v6.robot);
   ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
   ASSERT_EQ(back.motion->poses.size(), v6.motion->poses.size());
   for (std::size_t p = 0; p < back.motion->poses.size(); ++p) {
+    EXPECT_EQ(back.motion->poses[p].stiffness, v6.motion->poses[p].stiffness);
     EXPECT_DOUBLE_EQ(back.motion->poses[p].time, v6.motion->poses[p].time);
     for (std::size_t j = 0; j < v6.robot->size(); ++j)
       EXPECT_NEAR(*back.motion->poses[p].values[j], *v6.motion->poses[p].values[j], 1e-6);
@@ -301,6 +338,40 @@ TEST(RunswiftPos, ReadsPosesAsRunswiftDoesAndSaysWhatItCannotKeep) {
   const auto op3 = bundled("op3");
   EXPECT_THAT(write_motion_text(test::empty_motion(op3), &op3, MotionFormat("pos")).diagnostics.first_error(),
               HasSubstr("robot op3 is not a Nao"));
+}
+
+TEST(RunswiftPos, AStiffnessSetOnceHoldsInEveryPoseAfterItAsRunswiftResetsAfterEach) {
+  const auto v6 = bundled("nao-v6");
+  Motion m = test::empty_motion(v6);
+  for (int p = 0; p < 3; ++p) {
+    Pose pose;
+    pose.time = 0.5;
+    pose.values = Pose::full(v6.rest_pose());
+    m.poses.push_back(pose);
+  }
+  // KME: the arms go limp from pose 2 on; rUNSWift needs it said before every pose
+  const int lsp = v6.index_of("LShoulderPitch");
+  m.poses[1].stiffness.assign(v6.size(), std::nullopt);
+  m.poses[1].stiffness[static_cast<std::size_t>(lsp)] = 0.0;
+  auto w = write_motion_text(m, &v6, MotionFormat("pos"));
+  ASSERT_FALSE(w.diagnostics.has_errors()) << w.diagnostics.to_string();
+  std::size_t dollars = 0;
+  for (std::size_t at = w.text.find("\n$"); at != std::string::npos; at = w.text.find("\n$", at + 1)) ++dollars;
+  EXPECT_EQ(dollars, 2u) << w.text;  // none before pose 1 (all 1), one before poses 2 and 3
+  EXPECT_THAT(w.text, HasSubstr("\n$ 1 1 0 1 1 "));  // HY HP LSP ...
+  EXPECT_THAT(::testing::PrintToString(w.losses), HasSubstr("the stiffness kme-server holds for joints no pose sets, in 2 poses"));
+  auto back = read_motion_text(w.text, MotionFormat("pos"), "back.pos", &v6);
+  ASSERT_TRUE(back.motion) << back.diagnostics.to_string();
+  ASSERT_EQ(back.motion->poses.size(), 3u);
+  EXPECT_EQ(back.motion->poses[0].stiffness[static_cast<std::size_t>(lsp)], 1.0);
+  EXPECT_EQ(back.motion->poses[1].stiffness[static_cast<std::size_t>(lsp)], 0.0);
+  EXPECT_EQ(back.motion->poses[2].stiffness[static_cast<std::size_t>(lsp)], 0.0);
+  // a bad stiffness line is said with its line, and the pose after it plays at 1
+  auto bad = read_motion_text("$ 0.5 x\n! 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 100\n", MotionFormat("pos"), "bad.pos", &v6);
+  EXPECT_THAT(bad.diagnostics.first_error(), HasSubstr("bad.pos:1: error: a stiffness line ('$') has 1 stiffnesses before 'x'"));
+  // a format that holds no stiffness says what it lost
+  auto csv = write_motion_text(m, &v6, MotionFormat("csv"));
+  EXPECT_THAT(::testing::PrintToString(csv.losses), HasSubstr("the stiffness of 1 pose"));
 }
 
 TEST(MotionFiles, OneListOfFormatsForEveryMessage) {

@@ -29,6 +29,7 @@ ControlLoop::Impl::Impl(const RobotDescription& robot_ref, std::unique_ptr<Robot
   rest = limits.rest;
   const double s0 = std::isfinite(opt.initial_stiffness) ? std::clamp(opt.initial_stiffness, 0.0, 1.0) : 1.0;
   inbox_stiffness.assign(n, s0);
+  inbox_stiffness_set.assign(n, 0);  // start() takes them all
   inbox_hand.assign(n, HandCommand{});
   reset_pose.assign(n, std::numeric_limits<double>::quiet_NaN());
   reset_pose_work = reset_pose;
@@ -100,6 +101,7 @@ bool ControlLoop::start(std::string* error) {
     std::lock_guard lock(m.cmd_mutex);
     m.desired_stiffness = m.inbox_stiffness;  // applied from the start, not ramped from 0
     m.stiffness_dirty = false;
+    std::fill(m.inbox_stiffness_set.begin(), m.inbox_stiffness_set.end(), 0);
   }
   m.applied_stiffness = m.desired_stiffness;
   m.hand_work.assign(n, Impl::HandCommand{});
@@ -313,6 +315,7 @@ std::uint64_t ControlLoop::run_motion(const Motion& motion, double scale, std::s
   o.time_scale = scale;
   o.first_scale = approach_scale;
   auto plan = MotionPlan::move(m.next_id++, PreparedMotion(motion, m.limits, o), true);
+  plan->set_stiffness(motion);  // the poses' stiffness, from the transition into each on
   const double estimate = plan->estimate_duration(m.estimate_start());
   if (planned) *planned = estimate;
   // stretched beyond what any motion may last (or forever): not played at all, not even a cycle
@@ -332,8 +335,10 @@ void ControlLoop::set_stiffness(int joint, double value) {
   std::lock_guard lock(m.cmd_mutex);
   if (joint == -1) {
     for (double& s : m.inbox_stiffness) s = value;
+    for (auto& set : m.inbox_stiffness_set) set = 1;
   } else if (joint >= 0 && static_cast<std::size_t>(joint) < m.n) {
     m.inbox_stiffness[static_cast<std::size_t>(joint)] = value;
+    m.inbox_stiffness_set[static_cast<std::size_t>(joint)] = 1;
   } else {
     return;
   }

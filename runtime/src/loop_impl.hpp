@@ -53,7 +53,8 @@ struct ControlLoop::Impl {
   std::unique_ptr<detail::MotionPlan> retired;  // handed back by the loop; freed by callers
   std::array<std::uint64_t, kDropped> dropped{};  // reported plans replaced before the loop saw them
   std::size_t dropped_count = 0;
-  std::vector<double> inbox_stiffness;  // desired stiffness per joint
+  std::vector<double> inbox_stiffness;       // desired stiffness per joint
+  std::vector<unsigned char> inbox_stiffness_set;  // the joints a request set since the last pick-up
   bool stiffness_dirty = false;
   std::vector<HandCommand> inbox_hand;
   bool hand_dirty = false;

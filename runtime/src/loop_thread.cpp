@@ -145,7 +145,9 @@ bool ControlLoop::Impl::take_inbox() noexcept {
     if (active->kind() == detail::MotionPlan::Kind::move) end_safe_state();  // commanded again
   }
   if (stiffness_dirty) {
-    for (std::size_t j = 0; j < n; ++j) desired_stiffness[j] = inbox_stiffness[j];
+    // only the joints asked for: the others keep what a motion's pose may have set
+    for (std::size_t j = 0; j < n; ++j)
+      if (inbox_stiffness_set[j]) desired_stiffness[j] = inbox_stiffness[j], inbox_stiffness_set[j] = 0;
     stiffness_dirty = false;
     end_safe_state();
   }
@@ -290,6 +292,7 @@ ControlLoop::Impl::PlanStep ControlLoop::Impl::advance_plan(bool paused_now) noe
     ++plan_cycles;
     const double t = static_cast<double>(plan_cycles) * period;  // the first step is one period in
     step.over = active->sample(t, planned);
+    active->take_stiffness(desired_stiffness);  // a pose's stiffness, from its transition on
     step.commanding = true;
     work.pose_index = active->pose_index();
     work.elapsed = t < active->duration() ? t : active->duration();

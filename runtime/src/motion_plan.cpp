@@ -22,6 +22,23 @@ std::unique_ptr<MotionPlan> MotionPlan::move(std::uint64_t id, PreparedMotion pr
   return plan;
 }
 
+void MotionPlan::set_stiffness(const Motion& motion) {
+  stiffness_.clear();
+  if (kind_ != Kind::move || !motion.has_stiffness() || prepared_.segments() == 0) return;
+  const std::size_t n = prepared_.joints(), first = prepared_.first_pose();
+  stiffness_.assign(prepared_.segments() * n, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t s = 0; s < prepared_.segments(); ++s) {
+    // segment 0 (the ease-in into pose `first`) takes the stiffness of every pose up to it
+    const std::size_t lo = s == 0 ? 0 : first + s, hi = first + s;
+    for (std::size_t p = lo; p <= hi && p < motion.poses.size(); ++p) {
+      const auto& stiffness = motion.poses[p].stiffness;
+      for (std::size_t j = 0; j < n && j < stiffness.size(); ++j)
+        if (stiffness[j] && std::isfinite(*stiffness[j]))
+          stiffness_[s * n + j] = *stiffness[j] < 0 ? 0.0 : *stiffness[j] > 1 ? 1.0 : *stiffness[j];
+    }
+  }
+}
+
 double MotionPlan::estimate_duration(std::span<const double> start) const {
   if (kind_ == Kind::stop) return stop_time_;
   std::vector<double> scratch(3 * prepared_.joints()), pose(prepared_.joints(), 0.0);
@@ -37,6 +54,7 @@ void MotionPlan::begin(std::span<const double> start, std::span<const double> ve
     // the start pose has one value per joint (the loop's commanded pose)
     head_.begin(prepared_.view(), start.data(), scratch_.data());
     duration_ = head_.duration();
+    stiffness_next_ = 0;
     return;
   }
   limits_ = &limits;
@@ -65,6 +83,15 @@ bool MotionPlan::sample(double t, std::span<double> out) noexcept {
     out[j] = limits_->clamp(j, from_[j] + speed_[j] * travelled);
   limits_->couple(out.data());
   return t >= T;
+}
+
+void MotionPlan::take_stiffness(std::span<double> desired) noexcept {
+  if (stiffness_.empty()) return;
+  const std::size_t n = prepared_.joints(), segments = prepared_.segments();
+  const std::size_t now = head_.segment() < segments ? head_.segment() : segments - 1;
+  for (; stiffness_next_ <= now; ++stiffness_next_)
+    for (std::size_t j = 0; j < n && j < desired.size(); ++j)
+      if (const double v = stiffness_[stiffness_next_ * n + j]; !std::isnan(v)) desired[j] = v;
 }
 
 double MotionPlan::stop_point(std::size_t j, double velocity) const noexcept {

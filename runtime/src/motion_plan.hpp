@@ -32,6 +32,10 @@ class MotionPlan {
   static std::unique_ptr<MotionPlan> stop(std::uint64_t id, std::size_t joints, double stop_time);
   // reports_end: the loop records how it ended (go_to, run_motion; not set_target)
   static std::unique_ptr<MotionPlan> move(std::uint64_t id, PreparedMotion prepared, bool reports_end);
+  // the stiffness the poses of `motion` (the one prepared) set (Pose::stiffness): the first pose
+  // played takes its own with that of the poses before it, each later one its own, from the
+  // segment into it on
+  void set_stiffness(const Motion& motion);
   // the duration begin() would give from `start` (allocates: caller thread only)
   double estimate_duration(std::span<const double> start) const;
 
@@ -43,6 +47,9 @@ class MotionPlan {
   // targets at plan time t (seconds since pick-up, never going back); true once t reached the
   // end (out: the final pose)
   bool sample(double t, std::span<double> out) noexcept;
+  // after sample: the stiffness of the segments begun since the last call, into `desired` (the
+  // joints their poses set; a motion setting none leaves it alone)
+  void take_stiffness(std::span<double> desired) noexcept;
 
   std::uint64_t id() const { return id_; }
   Kind kind() const { return kind_; }
@@ -66,6 +73,8 @@ class MotionPlan {
   PreparedMotion prepared_;
   kernel::Playhead head_;
   std::vector<double> scratch_;  // the playhead's 3 x joints
+  std::vector<double> stiffness_;  // segments x joints, NaN: not set; empty when no pose sets one
+  std::size_t stiffness_next_ = 0;  // the first segment whose stiffness is not yet taken
   // stop
   const JointLimits* limits_ = nullptr;
   std::vector<double> from_, speed_;

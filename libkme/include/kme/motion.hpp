@@ -48,6 +48,12 @@ using PoseHandles = std::vector<std::optional<JointHandles>>;
 // and holds whatever value it had reached
 using PoseValues = std::vector<std::optional<double>>;
 
+// a pose's stiffness, per joint in wire order, 0 (limp) .. 1 (full); empty, or nullopt for a
+// joint: the pose does not change it. A value set holds from the start of the transition into
+// this pose until a later pose (or the user) changes it; kme-server ramps a change as it ramps the
+// `stiffness` request (docs/formats.md, "Stiffness")
+using PoseStiffness = std::vector<std::optional<double>>;
+
 // the longest transition kme-server plays (and so the longest any KME writer writes), seconds
 inline constexpr double max_transition_time = 3600.0;
 
@@ -57,10 +63,12 @@ struct Pose {
   Interpolation interpolation = Interpolation::linear;
   PoseValues values;
   PoseHandles handles;  // Bezier handles of this keyframe (used by bezier segments next to it)
+  PoseStiffness stiffness;  // stiffness from the start of this transition on (rUNSWift's '$', B-Human's)
   int source_line = 0;  // line in the file it was read from, 0 if none
 
   bool complete() const;  // every joint set
   bool has_handles() const;  // some joint has handles
+  bool has_stiffness() const;  // some joint's stiffness is set
   static PoseValues full(const std::vector<double>& values);
 };
 
@@ -78,6 +86,7 @@ struct Motion {
   double duration() const;  // sum of transition times
   bool complete() const;    // every pose complete
   bool all_linear() const;  // every pose linear, no handles: what the original .kme format holds
+  bool has_stiffness() const;  // some pose sets a stiffness
   bool operator==(const Motion& other) const;
 };
 

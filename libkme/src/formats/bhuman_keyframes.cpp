@@ -12,8 +12,11 @@
 // KME reads one motion (--motion NAME; the file holds many) as the keyframes of its blocks in turn:
 // each a pose of its duration, Linear as linear, SinusMinToMax as sine (the same curve), and
 // SinusZeroToMax (an ease-out, no KME kind) as sine, said. 20000 (ignore: the value before) leaves
-// a joint unset; 10000 (off) too, said. What KME cannot keep (balancing, branches, wait
-// conditions, stiffness, the Cartesian poses) is said once each. A file without `motions` has
+// a joint unset; 10000 (off) too, with the joint limp (stiffness 0) in that pose until its next
+// value. Stiffness (0..100, as 0..1) is kept as B-Human sets it: a block's baseLimbStiffness
+// (head, lArm, rArm, lLeg, rLeg; -1 keeps) from its first keyframe on, a keyframe's
+// singleMotorStiffnessChange [{joint; s}] from that keyframe on. What KME cannot keep (balancing,
+// branches, wait conditions, the Cartesian poses) is said once each. A file without `motions` has
 // its blocks as its motions. RHipYawPitch is LHipYawPitch's motor, as B-Human sends it.
 #include <array>
 #include <cmath>
@@ -22,6 +25,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "bhuman_cfg.hpp"
 #include "formats_internal.hpp"
 #include "kme/numbers.hpp"
 
@@ -29,200 +33,7 @@ namespace kme::detail {
 
 namespace {
 
-constexpr int kMaxDepth = 64;                 // records and arrays nested deeper are refused
-constexpr double kIgnore = 20000, kOff = 10000;  // JointAngles::ignore and ::off
-constexpr double kMaxDuration = 3600e3;       // ms: KME's longest transition
-
-// ---- the streaming syntax -------------------------------------------------------------------
-
-struct Field;
-struct Value {
-  enum class Kind { word, record, array } kind = Kind::word;
-  std::string word;
-  int line = 0;
-  std::vector<Field> fields;  // a record's, in file order
-  std::vector<Value> items;   // an array's
-  const Value* field(std::string_view name) const;
-};
-struct Field {
-  std::string name;
-  Value value;
-};
-const Value* Value::field(std::string_view name) const {
-  for (const Field& f : fields)
-    if (f.name == name) return &f.value;
-  return nullptr;
-}
-
-class Parser {
- public:
-  Parser(std::string_view text, const std::string& file, Diagnostics& diags) : text_(text), file_(file), diags_(diags) {}
-
-  // the top level: entries up to the end
-  std::optional<Value> file() {
-    Value top;
-    top.kind = Value::Kind::record;
-    top.line = 1;
-    if (!entries(top, 0, false)) return std::nullopt;
-    return top;
-  }
-
- private:
-  bool fail(const std::string& what) {
-    diags_.error(file_, line_, what);
-    return false;
-  }
-  void skip() {
-    // blanks and comments
-    while (pos_ < text_.size()) {
-      const char c = text_[pos_];
-      if (c == '\n') {
-        ++line_;
-        ++pos_;
-      } else if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v' || c == '\0') {
-        ++pos_;
-      } else if (text_.compare(pos_, 2, "//") == 0) {
-        while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
-      } else if (text_.compare(pos_, 2, "/*") == 0) {
-        pos_ += 2;
-        while (pos_ < text_.size() && text_.compare(pos_, 2, "*/") != 0) line_ += text_[pos_++] == '\n';
-        pos_ = std::min(text_.size(), pos_ + 2);
-      } else {
-        return;
-      }
-    }
-  }
-  bool at_end() {
-    skip();
-    return pos_ >= text_.size();
-  }
-  char peek() {
-    skip();
-    return pos_ < text_.size() ? text_[pos_] : '\0';
-  }
-  static bool word_char(char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-' ||
-           c == '+';
-  }
-  std::optional<std::string> word() {
-    skip();
-    const std::size_t from = pos_;
-    if (pos_ < text_.size() && text_[pos_] == '"') {  // a quoted string
-      ++pos_;
-      while (pos_ < text_.size() && text_[pos_] != '"' && text_[pos_] != '\n') ++pos_;
-      if (pos_ >= text_.size() || text_[pos_] != '"') {
-        fail("a string without its closing quote");
-        return std::nullopt;
-      }
-      ++pos_;
-      return std::string(text_.substr(from + 1, pos_ - from - 2));
-    }
-    while (pos_ < text_.size() && word_char(text_[pos_])) ++pos_;
-    if (pos_ == from) {
-      const char c = pos_ < text_.size() ? text_[pos_] : '\0';
-      fail(c ? "unexpected '" + std::string(1, c) + "' (expected a name, a number, '{' or '[')"
-             : "the file ends where a value should be");
-      return std::nullopt;
-    }
-    return std::string(text_.substr(from, pos_ - from));
-  }
-  // `name = value;` up to '}' (inner) or the end (top level)
-  bool entries(Value& record, int depth, bool inner) {
-    for (;;) {
-      const char c = peek();
-      if (inner && c == '}') {
-        ++pos_;
-        return true;
-      }
-      if (!inner && at_end()) return true;
-      if (inner && at_end()) return fail("the file ends inside a record ('}' missing)");
-      const int line = line_;
-      auto name = word();
-      if (!name) return false;
-      if (peek() != '=') return fail("'" + excerpt(*name) + "' is not followed by '='");
-      ++pos_;
-      Value v;
-      if (!value(v, depth)) return false;
-      if (peek() == ';') ++pos_;
-      v.line = v.line ? v.line : line;
-      record.fields.push_back(Field{std::move(*name), std::move(v)});
-    }
-  }
-  bool value(Value& v, int depth) {
-    if (depth >= kMaxDepth) return fail("records and arrays nested more than 64 deep");
-    const char c = peek();
-    v.line = line_;
-    if (c == '{') {
-      ++pos_;
-      v.kind = Value::Kind::record;
-      return entries(v, depth + 1, true);
-    }
-    if (c == '[') {
-      ++pos_;
-      v.kind = Value::Kind::array;
-      if (peek() == ']') {
-        ++pos_;
-        return true;
-      }
-      for (;;) {
-        Value item;
-        if (!value(item, depth + 1)) return false;
-        v.items.push_back(std::move(item));
-        const char next = peek();
-        ++pos_;
-        if (next == ']') return true;
-        if (next != ',') return fail(next ? "expected ',' or ']' in an array, not '" + std::string(1, next) + "'"
-                                          : "the file ends inside an array (']' missing)");
-        // a comma before the closing bracket, as B-Human's grammar allows
-        if (peek() == ']') {
-          ++pos_;
-          return true;
-        }
-      }
-    }
-    auto w = word();
-    if (!w) return false;
-    v.kind = Value::Kind::word;
-    v.word = std::move(*w);
-    return true;
-  }
-
-  std::string_view text_;
-  const std::string& file_;
-  Diagnostics& diags_;
-  std::size_t pos_ = 0;
-  int line_ = 1;
-};
-
-// ---- angles ---------------------------------------------------------------------------------
-
-// a number with B-Human's optional unit: deg, rad or pi (times pi); a bare number is radians
-std::optional<double> angle_of(const std::string& word) {
-  std::string_view w = word;
-  double scale = 1;
-  if (w.ends_with("deg")) {
-    scale = std::numbers::pi / 180;
-    w.remove_suffix(3);
-  } else if (w.ends_with("rad")) {
-    w.remove_suffix(3);
-  } else if (w.ends_with("pi")) {
-    scale = std::numbers::pi;
-    w.remove_suffix(2);
-  }
-  const auto v = parse_double(w);
-  if (!v || !std::isfinite(*v)) return std::nullopt;
-  if (*v == kIgnore || *v == kOff) return *v;  // the markers as written, not scaled
-  return *v * scale;
-}
-
-// the limbs' joints, as KME names them (B-Human's Joints.h order)
-const std::array<std::array<const char*, 6>, 4> kLimbs = {{
-    {"LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw", "LHand"},
-    {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw", "RHand"},
-    {"LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch", "LAnkleRoll"},
-    {"RHipYawPitch", "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch", "RAnkleRoll"},
-}};
-const std::array<const char*, 4> kLimbNames = {"leftArm", "rightArm", "leftLeg", "rightLeg"};
+using namespace bhuman;
 
 // ---- one motion -----------------------------------------------------------------------------
 
@@ -244,7 +55,7 @@ class MotionBuilder {
     }
     const std::string kind = word_of(b->field("interpolationType"), "Linear");
     if (const Value* s = b->field("baseLimbStiffness"); s && s->kind == Value::Kind::array && !s->items.empty())
-      stiffness_ = stiffness_ ? stiffness_ : s->line;
+      if (!base_stiffness(*s)) return false;
     if (const Value* ks = b->field("keyframes"); ks && ks->kind == Value::Kind::array) {
       for (const Value& k : ks->items)
         if (!keyframe(name, k, kind)) return false;
@@ -272,11 +83,8 @@ class MotionBuilder {
          "keyframes with SinusZeroToMax (an ease-out only, which KME has no kind for) played as sine (ease in and "
          "out): the same poses at the same times, a different way between them");
     warn(off_, off_count_,
-         "joint values 10000 (off: the joint unstiffened) left unset: KME has no per-pose off, so such a joint holds "
-         "where it is, stiff");
-    if (stiffness_)
-      diags_.warn(file_, stiffness_, "stiffness (baseLimbStiffness, singleMotorStiffnessChange) not kept: KME plays at "
-                                     "the stiffness the editor or kme-server sets");
+         "joint values 10000 (off: the joint unstiffened): the joint is limp (stiffness 0) in that keyframe and its "
+         "value unset; its next value stiffens it again");
     if (hyp_differs_)
       diags_.warn(file_, hyp_differs_, "rightLeg's HipYawPitch differs from leftLeg's: one motor drives both, and B-Human "
                                        "sends only the left one; KME keeps that one");
@@ -310,6 +118,93 @@ class MotionBuilder {
   void warn(int line, int count, const std::string& what) {
     if (count) diags_.warn(file_, line, std::to_string(count) + (count == 1 ? " keyframe: " : " keyframes: ") + what);
   }
+  // a stiffness 0..100 (B-Human's int), or -1 where keep is allowed; an error otherwise
+  std::optional<int> stiffness_of(const Value& v, bool keep_allowed) {
+    const auto x = v.kind == Value::Kind::word ? parse_double(v.word) : std::nullopt;
+    if (x && std::trunc(*x) == *x && ((*x >= 0 && *x <= 100) || (keep_allowed && *x == -1))) return static_cast<int>(*x);
+    diags_.error(file_, v.line, "stiffness '" + excerpt(v.word) + "' is not a whole number 0..100" +
+                                    (keep_allowed ? std::string(" or -1 (keep)") : std::string()));
+    return std::nullopt;
+  }
+  // baseLimbStiffness [head, lArm, rArm, lLeg, rLeg]: for the block's first keyframe
+  bool base_stiffness(const Value& s) {
+    if (s.items.size() != 5) {
+      diags_.error(file_, s.line, "baseLimbStiffness has " + std::to_string(s.items.size()) +
+                                      " values; B-Human's has 5 (head, lArm, rArm, lLeg, rLeg)");
+      return false;
+    }
+    std::array<int, 5> base{};
+    for (std::size_t i = 0; i < 5; ++i) {
+      const auto v = stiffness_of(s.items[i], true);
+      if (!v) return false;
+      base[i] = *v;
+    }
+    pending_base_ = base;
+    return true;
+  }
+  // stiffness joint j takes from this keyframe on
+  void stiffen(PoseStiffness& out, int j, double value) {
+    if (j < 0) return;
+    out[static_cast<std::size_t>(j)] = value;
+    set_stiffness_[static_cast<std::size_t>(j)] = value;
+  }
+  // what a keyframe changes: its block's base stiffness (first keyframe), its single motor changes,
+  // joints off (limp) and joints off before that have a value again
+  bool keyframe_stiffness(Pose& pose, const Value& k) {
+    PoseStiffness out(robot_.size(), std::nullopt);
+    if (pending_base_) {
+      for (const char* j : {"HeadYaw", "HeadPitch"})
+        if ((*pending_base_)[0] >= 0) stiffen(out, robot_.index_of(j), (*pending_base_)[0] / 100.0);
+      for (std::size_t l = 0; l < kLimbs.size(); ++l)
+        for (const char* j : kLimbs[l])
+          if ((*pending_base_)[l + 1] >= 0) stiffen(out, robot_.index_of(j), (*pending_base_)[l + 1] / 100.0);
+      pending_base_.reset();
+    }
+    if (const Value* changes = k.field("singleMotorStiffnessChange"); changes && changes->kind == Value::Kind::array)
+      for (const Value& c : changes->items) {
+        const Value* joint = c.kind == Value::Kind::record ? c.field("joint") : nullptr;
+        const Value* value = c.kind == Value::Kind::record ? c.field("s") : nullptr;
+        if (!joint || !value || joint->kind != Value::Kind::word) {
+          diags_.error(file_, c.line, "a singleMotorStiffnessChange entry is not { joint = NAME; s = 0..100; }");
+          return false;
+        }
+        const auto v = stiffness_of(*value, false);
+        if (!v) return false;
+        // B-Human's joint names (lShoulderPitch, headYaw) are KME's with a small first letter
+        std::string name = joint->word;
+        if (!name.empty() && name[0] >= 'a' && name[0] <= 'z') name[0] = static_cast<char>(name[0] - 'a' + 'A');
+        const int j = robot_.index_of(name);
+        if (j < 0) {
+          // a Nao joint this robot lacks is said with the values; another name is a mistake
+          bool nao = name == "HeadYaw" || name == "HeadPitch";
+          for (const auto& limb : kLimbs)
+            for (const char* n : limb) nao = nao || name == n;
+          if (!nao)
+            diags_.warn(file_, joint->line, "singleMotorStiffnessChange: '" + excerpt(joint->word) +
+                                                "' is not a joint of B-Human's Nao; not kept");
+          continue;
+        }
+        stiffen(out, j, *v / 100.0);
+      }
+    for (std::size_t j = 0; j < robot_.size(); ++j) {
+      if (off_here_[j]) {
+        out[j] = 0.0;
+        off_now_[j] = true;
+      } else if (off_now_[j] && pose.values[j]) {
+        if (!out[j]) out[j] = set_stiffness_[j].value_or(1.0);
+        off_now_[j] = false;
+      }
+      off_here_[j] = false;
+    }
+    const int l = robot_.index_of("LHipYawPitch"), r = robot_.index_of("RHipYawPitch");
+    if (l >= 0 && r >= 0) out[static_cast<std::size_t>(r)] = out[static_cast<std::size_t>(l)];
+    for (const auto& v : out)
+      if (v) {
+        pose.stiffness = std::move(out);
+        break;
+      }
+    return true;
+  }
   void set(Pose& pose, const char* joint, const Value& v, int& hyp_line) {
     const auto a = v.kind == Value::Kind::word ? angle_of(v.word) : std::nullopt;
     if (!a) {
@@ -319,6 +214,7 @@ class MotionBuilder {
     if (*a == kIgnore) return;
     if (*a == kOff) {
       said_once(v.line, off_, off_count_);
+      if (const int j = robot_.index_of(joint); j >= 0) off_here_[static_cast<std::size_t>(j)] = true;
       return;
     }
     // the right HipYawPitch is the left one's motor: B-Human sends the left one's value
@@ -369,7 +265,6 @@ class MotionBuilder {
     if (non_empty(k.field("balanceWithJoints"))) said_once(k.line, balance_, balance_count_);
     if (non_empty(k.field("jointCompensation"))) said_once(k.line, compensation_, compensation_count_);
     if (non_empty(k.field("robotPoses"))) said_once(k.line, poses_, poses_count_);
-    if (non_empty(k.field("singleMotorStiffnessChange"))) stiffness_ = stiffness_ ? stiffness_ : k.line;
     if (k.field("torsoAngleBreakUpStart") || k.field("torsoAngleBreakUpEnd")) said_once(k.line, breakup_, breakup_count_);
     // the angles
     const Value* angles = k.field("angles");
@@ -391,7 +286,7 @@ class MotionBuilder {
           for (std::size_t i = 0; i < 6; ++i) set(pose, kLimbs[l][i], limb->items[i], hyp_differs_);
         }
     }
-    if (diags_.has_errors()) return false;
+    if (diags_.has_errors() || !keyframe_stiffness(pose, k)) return false;
     motion_.poses.push_back(std::move(pose));
     return true;
   }
@@ -404,15 +299,19 @@ class MotionBuilder {
   std::map<std::string, int> index_in_block_;
   int branches_ = 0, branch_count_ = 0, waits_ = 0, wait_count_ = 0, balance_ = 0, balance_count_ = 0;
   int compensation_ = 0, compensation_count_ = 0, poses_ = 0, poses_count_ = 0, zero_to_max_ = 0, zero_to_max_count_ = 0;
-  int off_ = 0, off_count_ = 0, stiffness_ = 0, hyp_differs_ = 0, breakup_ = 0, breakup_count_ = 0;
+  int off_ = 0, off_count_ = 0, hyp_differs_ = 0, breakup_ = 0, breakup_count_ = 0;
+  // stiffness: a block's base for its first keyframe; per joint what was set last, off now, off in
+  // the keyframe being read
+  std::optional<std::array<int, 5>> pending_base_;
+  std::vector<std::optional<double>> set_stiffness_ = std::vector<std::optional<double>>(robot_.size());
+  std::vector<bool> off_now_ = std::vector<bool>(robot_.size()), off_here_ = std::vector<bool>(robot_.size());
 };
 
 MotionReadResult read_keyframes(std::string_view text, const std::string& file, const RobotDescription* robot,
                                 const MotionReadOptions& options) {
   MotionReadResult result;
   Diagnostics& diags = result.diagnostics;
-  Parser parser(text, file, diags);
-  const auto top = parser.file();
+  const auto top = parse_cfg(text, file, diags);
   if (!top) return result;
   const Value* blocks = top->field("keyframeBlock");
   if (!blocks || blocks->kind != Value::Kind::record) {
@@ -420,22 +319,8 @@ MotionReadResult read_keyframes(std::string_view text, const std::string& file, 
     return result;
   }
   // the motions and the blocks each plays; without `motions`, every block is one
-  std::vector<std::pair<std::vector<std::string>, int>> played;
-  if (const Value* motions = top->field("motions"); motions && motions->kind == Value::Kind::record) {
-    for (const Field& m : motions->fields) {
-      std::vector<std::string> list;
-      if (const Value* ks = m.value.field("keyframes"); ks && ks->kind == Value::Kind::array)
-        for (const Value& id : ks->items)
-          if (id.kind == Value::Kind::word) list.push_back(id.word);
-      result.motions_in_file.push_back(m.name);
-      played.emplace_back(std::move(list), m.value.line);
-    }
-  } else {
-    for (const Field& b : blocks->fields) {
-      result.motions_in_file.push_back(b.name);
-      played.push_back({{b.name}, b.value.line});
-    }
-  }
+  const std::vector<PlayedMotion> played = played_motions(*top, *blocks);
+  for (const auto& m : played) result.motions_in_file.push_back(m.name);
   const auto chosen = choose_motion(result.motions_in_file, options.motion, file, diags);
   if (!chosen) return result;
   auto for_robot = bhuman_robot_for(result, file, robot);
@@ -445,8 +330,8 @@ MotionReadResult read_keyframes(std::string_view text, const std::string& file, 
   std::unordered_map<std::string_view, const Value*> by_name;
   for (const Field& b : blocks->fields) by_name.emplace(b.name, &b.value);
   MotionBuilder builder(result, file, *for_robot);
-  for (const std::string& id : played[*chosen].first)
-    if (!builder.block(id, by_name, played[*chosen].second)) return result;
+  for (const std::string& id : played[*chosen].blocks)
+    if (!builder.block(id, by_name, played[*chosen].line)) return result;
   if (const Value* motions = top->field("motions")) {
     const Value* m = motions->field(name);
     const Value* next = m ? m->field("startAsNextPhaseMotion") : nullptr;
@@ -469,6 +354,10 @@ MotionReadResult read_keyframes(std::string_view text, const std::string& file, 
 
 }  // namespace
 
+// bhuman_keyframes_write.cpp
+WriteResult write_bhuman_keyframes_into(std::string_view existing, const std::string& file, const std::string& name,
+                                        const Motion& motion, const RobotDescription* robot);
+
 void register_bhuman_keyframes(MotionFormatRegistry& registry) {
   MotionFormatInfo info;
   info.name = "bhuman-keyframes";
@@ -476,10 +365,17 @@ void register_bhuman_keyframes(MotionFormatRegistry& registry) {
   info.extensions = {".cfg"};
   info.title = "B-Human keyframe motions (keyframeMotionEngine.cfg)";
   info.robots = "Nao (nao-academics by default, the 26 joints B-Human drives; nao-v6 and nao-rc read it too)";
-  info.loses = "read only; one motion of the file (--motion NAME) as its blocks' keyframes in turn: balancing, branches, "
-               "wait conditions, stiffness, Cartesian poses and SinusZeroToMax's ease-out are not kept";
+  info.loses = "one motion of the file (--motion NAME) as its blocks' keyframes in turn: balancing, branches, wait "
+               "conditions, Cartesian poses and SinusZeroToMax's ease-out are not kept. Written only back into its own "
+               "file (--into NAME): each keyframe's duration, kind and changed angles in place, every other byte kept; "
+               "no poses added or removed, kinds other than Linear and sine written as SinusMinToMax, edited stiffness not written";
   info.holds_many = true;
-  registry.add(std::make_unique<SimpleCodec>(std::move(info), read_keyframes));
+  info.holds.partial_poses = true;  // 20000: ignore
+  info.holds.stiffness = true;      // read; an edit is said (the file's is kept)
+  info.holds.pose_names = true;     // the blocks' (not written: B-Human's names are ids)
+  // the writer says itself what it writes as SinusMinToMax
+  info.holds.kinds = {all_interpolations, all_interpolations + std::size(all_interpolations)};
+  registry.add(std::make_unique<SimpleCodec>(std::move(info), read_keyframes, nullptr, write_bhuman_keyframes_into));
 }
 
 }  // namespace kme::detail

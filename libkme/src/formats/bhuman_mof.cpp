@@ -15,8 +15,11 @@
 // Dur; a jump is a 0 s pose (played at the joints' speed limits) then a hold of Dur. Each value,
 // the hands' too, goes through B-Human's degrees-to-radians conversion: B-Human then sends a hand's
 // value to the robot as its opening (0 closed .. 1 open), which is KME's hand value. Labels name the
-// pose after them; what KME cannot keep (transitions and their repeats, stiffness, deShake, '-'
-// off) is said once each. RHipYawPitch is LHipYawPitch's motor on every Nao, as B-Human sends it.
+// pose after them. A stiffness line's values (0..100, as 0..1) are the stiffness of the next pose on;
+// a '-' (off) cell makes its joint limp (stiffness 0) for that pose, and its next value stiffens it
+// again (to what the stiffness lines last said, else 1). What KME cannot keep (transitions and
+// their repeats, the stiffness lines' ramp times, B-Human's default stiffness '*', deShake) is said
+// once each. RHipYawPitch is LHipYawPitch's motor on every Nao, as B-Human sends it.
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -106,6 +109,7 @@ class MofReader {
   std::optional<long long> int_of(int line, std::string_view word);
   std::optional<double> dur_of(int line, std::string_view word);
   PoseValues values_of(int line, const std::array<Cell, kColumns.size()>& cells);
+  PoseStiffness stiffness_of(const std::array<Cell, kColumns.size()>& cells);
   void reachable(int line);
   bool add(Pose pose);
   void error(int line, std::string message) {
@@ -134,6 +138,11 @@ class MofReader {
   bool labelled_ = false, left_ = false;  // a label seen; an `allMotions` transition left the motion
   int left_line_ = 0;
   Seen stiffness_, transitions_, off_, deshake_, jumps_, odd_int_, hyp_differs_, unreachable_;
+  // stiffness per column: the last stiffness line's (for the next data line), what the lines set
+  // so far (a joint off comes back to it), and the joints off now
+  std::array<std::optional<double>, kColumns.size()> line_stiffness_{}, set_stiffness_{};
+  std::array<bool, kColumns.size()> off_now_{};
+  bool stiffness_pending_ = false;
   std::string unreachable_why_;
   int errors_ = 0;
   bool stopped_ = false, comment_full_ = false;
@@ -225,7 +234,7 @@ void MofReader::transition(int line, const std::vector<std::string_view>& w) {
               "mof repeat", "a transition loops back: B-Human repeats those lines, KME plays them once");
 }
 
-// checked as MofCompiler checks it, then not kept (said once)
+// checked as MofCompiler checks it; the stiffness of the next data line on ('*' and -1: as it is)
 void MofReader::stiffness(int line, const std::vector<std::string_view>& w) {
   if (w.size() != kColumns.size() + 2) {
     error(line, "a stiffness line has " + std::to_string(w.size() - 1) + " values; expected 26 stiffnesses (0..100 or "
@@ -246,6 +255,12 @@ void MofReader::stiffness(int line, const std::vector<std::string_view>& w) {
   }
   reachable(line);
   stiffness_.at(line);
+  for (std::size_t c = 0; c < kColumns.size(); ++c) {
+    const std::string_view v = w[c + 1];
+    line_stiffness_[c] = v == "*" || v == "-1" ? std::nullopt : std::optional<double>(std::trunc(*number_of(v)) / 100.0);
+    if (line_stiffness_[c]) set_stiffness_[c] = line_stiffness_[c];
+  }
+  stiffness_pending_ = true;
 }
 
 // a data line (or a line of no kind B-Human knows, by its count of words)
@@ -270,6 +285,7 @@ void MofReader::data(int line, const std::vector<std::string_view>& w) {
   pose.name = std::move(pending_labels_);
   pending_labels_.clear();
   pose.values = values_of(line, cells);
+  pose.stiffness = stiffness_of(cells);
   if ((*mode & 1) != 0) {
     pose.time = *dur / 1000.0;
     add(std::move(pose));
@@ -280,6 +296,7 @@ void MofReader::data(int line, const std::vector<std::string_view>& w) {
   pose.time = 0;
   Pose hold = pose;
   hold.name.clear();
+  hold.stiffness.clear();  // set with the jump
   hold.time = *dur / 1000.0;
   if (add(std::move(pose))) add(std::move(hold));
 }
@@ -351,6 +368,27 @@ PoseValues MofReader::values_of(int line, const std::array<Cell, kColumns.size()
   return values;
 }
 
+// the stiffness a data line changes: a stiffness line just before it, joints off ('-': limp), and
+// joints off before that have a value again; empty when it changes none
+PoseStiffness MofReader::stiffness_of(const std::array<Cell, kColumns.size()>& cells) {
+  PoseStiffness out(motion_.joints.size(), std::nullopt);
+  bool any = false;
+  for (std::size_t c = 0; c < kColumns.size(); ++c) {
+    std::optional<double> s;
+    if (cells[c].kind == CellKind::off) s = 0.0;
+    else if (stiffness_pending_ && line_stiffness_[c]) s = line_stiffness_[c];
+    else if (off_now_[c] && cells[c].kind == CellKind::degrees) s = set_stiffness_[c].value_or(1.0);
+    if (cells[c].kind != CellKind::ignore) off_now_[c] = cells[c].kind == CellKind::off;
+    if (!s || target_[c] < 0) continue;
+    out[static_cast<std::size_t>(target_[c])] = s;
+    any = true;
+  }
+  stiffness_pending_ = false;
+  if (lhyp_ >= 0 && rhyp_ >= 0) out[static_cast<std::size_t>(rhyp_)] = out[static_cast<std::size_t>(lhyp_)];
+  if (!any) out.clear();
+  return out;
+}
+
 // a line B-Human never plays is read all the same, said once
 void MofReader::reachable(int line) {
   if (labelled_ && !left_) return;
@@ -388,10 +426,11 @@ void MofReader::finish() {
                          " not kept: a .mof is a motion net (labels and transitions between them); KME reads its data "
                          "lines in file order as one motion, each label naming the pose after it");
   warn(stiffness_, plural(stiffness_.count, "stiffness line", "stiffness lines") +
-                       " not kept: KME plays at the stiffness the editor or kme-server sets");
+                       " kept as the stiffness of the pose after each, but not their ramp times: kme-server ramps a "
+                       "stiffness change at its own rate; '*' (B-Human's default stiffness) leaves a joint's stiffness as it is");
   warn(off_, plural(off_.count, "joint value", "joint values") +
-                 " '-' (off: the joint unstiffened) left unset: KME has no per-pose off, so such a joint holds where it "
-                 "is, stiff; switch its stiffness off in the editor or kme-server where the motion needs it limp");
+                 " '-' (off): the joint is limp (stiffness 0) in that pose and its value unset; its next value stiffens "
+                 "it again");
   warn(jumps_, plural(jumps_.count, "jump line", "jump lines") +
                    " (Int bit 0 clear): each is a 0 s pose, which KME plays as fast as the joints' speed limits allow "
                    "(B-Human commands it at once), then the same pose held for its Dur");
@@ -451,8 +490,8 @@ void register_bhuman_mof(MotionFormatRegistry& registry) {
   info.extensions = {".mof"};
   info.title = "B-Human motion net (.mof)";
   info.robots = "Nao (nao-academics by default, whose 26 joints are its 26 columns; nao-v6 and nao-rc read it too)";
-  info.loses = "read only; its transitions (a motion net, read in file order), stiffness lines, deShake and '-' (off: "
-               "unstiffened) joints are not kept";
+  info.loses = "read only; its transitions (a motion net, read in file order), the stiffness lines' ramp times and "
+               "deShake are not kept";
   registry.add(std::make_unique<SimpleCodec>(std::move(info), read_mof));
 }
 

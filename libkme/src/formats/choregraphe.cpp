@@ -46,7 +46,7 @@ void register_choregraphe(MotionFormatRegistry& registry) {
   // written too: every KME segment one Bezier (qianim_write.cpp)
   auto qianim = info_of("qianim", {".qianim"}, "Choregraphe animation (qianim)",
                         sparse + "; labels are not read; written: minimum-jerk, sine and spline transitions "
-                                 "resampled into 40 ms linear keys, pose names, the comment, goal and start");
+                                 "resampled into 40 ms linear keys, pose names, the comment, goal and start, stiffness");
   qianim.holds.kinds = {Interpolation::bezier, Interpolation::linear, Interpolation::cubic};
   qianim.holds.resamples_kinds = true;
   registry.add(std::make_unique<SimpleCodec>(std::move(qianim), choregraphe::read_timeline, choregraphe::write_qianim));

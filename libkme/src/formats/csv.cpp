@@ -194,7 +194,7 @@ void register_csv(MotionFormatRegistry& registry) {
   info.extensions = {".csv"};
   info.title = "CSV";
   info.robots = "any robot: joints named in the header";
-  info.loses = "interpolation kinds and Bezier handles, pose names, the comment, goal and start";
+  info.loses = "interpolation kinds and Bezier handles, pose names, the comment, goal and start, stiffness";
   info.holds.partial_poses = true;  // an empty cell
   registry.add(std::make_unique<SimpleCodec>(
       std::move(info),

@@ -259,7 +259,7 @@ void register_legacy_kme(MotionFormatRegistry& registry) {
   info.robots = "any robot: values in its description's joint order, the robot known by their count";
   info.loses =
       "interpolation kinds other than linear (resampled into linear steps of at least 200 ms), Bezier handles, "
-      "unset joints (filled in), pose names, the comment, goal and start; times under 0.2 s play as 1 s";
+      "unset joints (filled in), pose names, the comment, goal and start, stiffness; times under 0.2 s play as 1 s";
   info.holds.resamples_kinds = true;
   registry.add(std::make_unique<SimpleCodec>(
       std::move(info),

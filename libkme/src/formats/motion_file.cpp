@@ -319,6 +319,25 @@ WriteResult write_motion_text(const Motion& motion, const RobotDescription* robo
   return written;
 }
 
+WriteResult write_motion_into_text(std::string_view existing, const std::string& file, const std::string& name,
+                                   const Motion& motion, const RobotDescription* robot, MotionFormat format) {
+  WriteResult written;
+  written.diagnostics = check_before_writing(motion, robot);
+  if (written.diagnostics.has_errors()) return written;
+  const MotionFormatCodec* codec = motion_format_registry().find(format);
+  if (!codec) {
+    written.diagnostics.error(file, 0, "unknown motion format '" + std::string(format.name()) + "'");
+    return written;
+  }
+  auto into = codec->write_into(existing, file, name, motion, robot);
+  written.diagnostics.append(into.diagnostics);
+  if (written.diagnostics.has_errors()) return written;
+  written.text = std::move(into.text);
+  written.losses = detail::losses_of(motion, codec->info().holds);
+  written.losses.insert(written.losses.end(), into.losses.begin(), into.losses.end());
+  return written;
+}
+
 namespace {
 WriteResult write_motion_text_unchecked(const Motion& motion, const RobotDescription* robot, MotionFormat format) {
   if (const MotionFormatCodec* codec = motion_format_registry().find(format)) {
@@ -339,8 +358,11 @@ WriteResult write_motion_text_unchecked(const Motion& motion, const RobotDescrip
 
 WriteResult MotionFormatCodec::write(const Motion& /*motion*/, const RobotDescription* /*robot*/) const {
   WriteResult r;
-  r.diagnostics.error("", 0, "KME reads " + info().title + " files but does not write them; write " +
-                                 motion_file_types(true));
+  r.diagnostics.error("", 0, info().replaces_one
+                                 ? "KME writes " + info().title + " files only back into an existing one (kme convert "
+                                   "--into NAME: that motion rewritten in place); or write " + motion_file_types(true)
+                                 : "KME reads " + info().title + " files but does not write them; write " +
+                                       motion_file_types(true));
   return r;
 }
 
@@ -386,13 +408,14 @@ std::optional<RobotDescription> detail::given_or_bundled(MotionReadResult& resul
 
 std::vector<std::string> detail::losses_of(const Motion& motion, const FormatHolds& holds) {
   std::vector<std::string> out;
-  std::size_t named = 0, partial = 0, handled = 0, other_kind = 0;
+  std::size_t named = 0, partial = 0, handled = 0, other_kind = 0, stiffened = 0;
   for (std::size_t p = 0; p < motion.poses.size(); ++p) {
     const Pose& pose = motion.poses[p];
     // (a reader of a format without names calls its poses "pose N": nothing to lose)
     named += pose.name.empty() || pose.name == "pose " + std::to_string(p + 1) ? 0 : 1;
     partial += pose.complete() ? 0 : 1;
     handled += pose.has_handles() ? 1 : 0;
+    stiffened += pose.has_stiffness() ? 1 : 0;
     other_kind += std::find(holds.kinds.begin(), holds.kinds.end(), pose.interpolation) == holds.kinds.end() ? 1 : 0;
   }
   const auto poses = [](std::size_t n) { return std::to_string(n) + (n == 1 ? " pose" : " poses"); };
@@ -404,6 +427,7 @@ std::vector<std::string> detail::losses_of(const Motion& motion, const FormatHol
   if (!holds.partial_poses && partial > 0)
     out.push_back("unset joints in " + poses(partial) + " (written as the values they hold)");
   if (!holds.handles && handled > 0) out.push_back("the Bezier handles of " + poses(handled));
+  if (!holds.stiffness && stiffened > 0) out.push_back("the stiffness of " + poses(stiffened));
   // (every writer that resamples makes linear steps: make_linear_for_writing)
   if (other_kind > 0)
     out.push_back("the interpolation of " + poses(other_kind) +
@@ -449,12 +473,10 @@ std::string write_motion_file(const std::string& path, const Motion& motion, con
 std::string write_motion_into_file(const std::string& path, const std::string& name, const Motion& motion,
                                    const RobotDescription* robot, MotionFormat format, Diagnostics* warnings,
                                    std::vector<std::string>* losses, MeasuredLoss* measured) {
-  const MotionFormatCodec* codec = motion_format_registry().find(format);
-  if (!codec) return path + ": unknown motion format '" + std::string(format.name()) + "'";
   // the file as it is now: the motions kept come from its bytes
   auto bytes = read_motion_bytes(path);
   if (bytes.failed) return bytes.failed->diagnostics.first_error();
-  auto written = codec->write_into(bytes.text, path, name, motion, robot);
+  auto written = write_motion_into_text(bytes.text, path, name, motion, robot, format);
   if (warnings) warnings->append(written.diagnostics);
   if (losses) *losses = written.losses;
   if (written.diagnostics.has_errors()) return written.diagnostics.first_error();

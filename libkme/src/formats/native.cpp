@@ -11,9 +11,10 @@
 namespace kme::detail {
 
 namespace {
-// version 2 adds interpolation kinds besides linear and Bezier handles; a file that uses neither is
-// written as version 1, which the first KME reads too
-constexpr int native_version = 2;
+// version 2 adds interpolation kinds besides linear and Bezier handles, version 3 a pose's
+// stiffness; a file is written in the lowest version that holds it (one with neither is version 1,
+// which the first KME reads too)
+constexpr int native_version = 3;
 constexpr const char* native_format_name = "kme-motion";
 using json = nlohmann::json;
 
@@ -177,6 +178,20 @@ MotionReadResult read_native_document(std::string_view text, const std::string& 
         pose.handles[column_to_joint[c]] = JointHandles{{v[0], v[1]}, {v[2], v[3]}};
       }
     }
+    // stiffness from this transition on, one 0..1 or null (unchanged) per joint
+    if (jp.contains("stiffness")) {
+      const auto& stiffness = jp["stiffness"];
+      if (!stiffness.is_array() || stiffness.size() != file_joints.size())
+        return fail(where, "\"stiffness\" must be a list with one entry per joint (" + std::to_string(file_joints.size()) +
+                               "): a number 0..1 or null");
+      for (std::size_t c = 0; c < stiffness.size(); ++c) {
+        if (stiffness[c].is_null()) continue;
+        if (!stiffness[c].is_number() || !(stiffness[c].get<double>() >= 0 && stiffness[c].get<double>() <= 1))
+          return fail(where, "stiffness of '" + file_joints[c] + "' must be a number 0..1 or null");
+        pose.stiffness.resize(motion.joints.size());
+        pose.stiffness[column_to_joint[c]] = stiffness[c].get<double>();
+      }
+    }
     motion.poses.push_back(std::move(pose));
   }
   result.motion = std::move(motion);
@@ -191,7 +206,8 @@ WriteResult write_native(const Motion& motion) {
   std::string& t = out.text;
   t += "{\n";
   t += "  \"format\": \"kme-motion\",\n";
-  t += "  \"version\": " + std::to_string(motion.all_linear() ? 1 : native_version) + ",\n";
+  const int version = motion.has_stiffness() ? 3 : motion.all_linear() ? 1 : 2;
+  t += "  \"version\": " + std::to_string(version) + ",\n";
   t += "  \"robot\": " + quoted(motion.robot) + ",\n";
   if (!motion.comment.empty()) t += "  \"comment\": " + quoted(motion.comment) + ",\n";
   if (!motion.goal.empty()) t += "  \"goal\": " + quoted(motion.goal) + ",\n";
@@ -241,6 +257,19 @@ WriteResult write_native(const Motion& motion) {
       }
       t += "]";
     }
+    if (pose.has_stiffness()) {
+      t += ", \"stiffness\": [";
+      for (std::size_t j = 0; j < motion.joints.size(); ++j) {
+        if (j) t += ", ";
+        const auto s = j < pose.stiffness.size() ? pose.stiffness[j] : std::nullopt;
+        if (s && !(*s >= 0 && *s <= 1)) {
+          out.diagnostics.error("", 0, "pose " + std::to_string(p + 1) + ": the stiffness of " + motion.joints[j] + " is not 0..1");
+          return out;
+        }
+        t += s ? format_double(*s) : std::string("null");
+      }
+      t += "]";
+    }
     t += "}";
   }
   t += motion.poses.empty() ? "]\n}\n" : "\n  ]\n}\n";
@@ -255,7 +284,7 @@ void register_native(MotionFormatRegistry& registry) {
   info.title = "KME native";
   info.names_robot = true;
   info.robots = "any robot: it names the robot and its joints";
-  info.holds = {true, true, true, true, true, {all_interpolations, all_interpolations + std::size(all_interpolations)}};
+  info.holds = {true, true, true, true, true, true, {all_interpolations, all_interpolations + std::size(all_interpolations)}};
   registry.add(std::make_unique<SimpleCodec>(
       std::move(info),
       [](std::string_view bytes, const std::string& file, const RobotDescription* robot, const MotionReadOptions&) {

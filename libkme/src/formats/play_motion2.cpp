@@ -425,7 +425,7 @@ void register_play_motion2(MotionFormatRegistry& registry) {
   info.holds_many = true;
   info.robots = "any ros2_control robot: joints named (a bundled robot with them, else the file's own names)";
   info.loses = "interpolation kinds other than linear (resampled into 40 ms linear steps), Bezier handles, unset "
-               "joints (written as held), pose names, goal and start; writing into an existing file (--into NAME) "
+               "joints (written as held), pose names, goal and start, stiffness; writing into an existing file (--into NAME) "
                "replaces or adds that one motion and keeps the rest as it was";
   info.holds.comment = true;  // meta description
   info.holds.resamples_kinds = true;

@@ -329,7 +329,7 @@ void register_robotis_action(MotionFormatRegistry& registry) {
                "ROBOTIS's ramped profile. Writing (page 1 onwards of a fresh file, or one page of an existing file with "
                "--into NAME, the rest kept byte for byte): pose names, the comment, goal and "
                "start, interpolation kinds other than linear (resampled into 40 ms linear steps), Bezier handles, "
-               "joints without a servo id; values rounded to ticks, times to 8 ms cycles";
+               "joints without a servo id, stiffness; values rounded to ticks, times to 8 ms cycles";
   info.holds.partial_poses = true;
   info.holds.resamples_kinds = true;
   registry.add(std::make_unique<SimpleCodec>(std::move(info), read_robotis, robotis::write_robotis, robotis::write_robotis_into));

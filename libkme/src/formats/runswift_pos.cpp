@@ -7,10 +7,14 @@
 //    reads numbers: whitespace separates them, and a number ends where it stops being one, so
 //    columns written glued ("-33.23-89.950") are two numbers; a missing duration reads as 0 ms (a
 //    warning), a missing angle is an error;
-//  - '$': 25 stiffnesses 0..1 for the next pose only.
-// KME keeps the poses (linear, as rUNSWift interpolates them) and says what it cannot keep: the
-// stiffness lines, and for a robot without them (nao-rc) the wrists and hands; RHipYawPitch, which
-// rUNSWift does not list (one motor with LHipYawPitch), takes LHipYawPitch's value.
+//  - '$': 25 stiffnesses 0..1 for the next pose only; rUNSWift sets every joint back to 1 after
+//    each pose.
+// KME keeps the poses (linear, as rUNSWift interpolates them) and their stiffness: in a file with
+// '$' lines every pose gets its stiffness (the '$' before it, else 1), so it plays as on the robot;
+// a file without any keeps the stiffness the editor or kme-server sets. What KME cannot keep is
+// said: for a robot without them (nao-rc) the wrists and hands. RHipYawPitch, which rUNSWift does
+// not list (one motor with LHipYawPitch), takes LHipYawPitch's value and stiffness.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -93,7 +97,8 @@ MotionReadResult read_runswift_pos(std::string_view text, const std::string& fil
   motion.joints = r.joint_names();
   LineCursor lines(text);
   TextLine line;
-  int stiffness_lines = 0, first_stiffness = 0;
+  int stiffness_lines = 0, clamped_stiffness = 0;
+  std::optional<std::array<double, kColumns.size()>> pending;  // the '$' line for the next pose
   while (lines.next(line)) {
     const std::string_view t = line.text;
     if (t.empty() || (t[0] != '!' && t[0] != '$')) continue;  // a comment
@@ -101,12 +106,29 @@ MotionReadResult read_runswift_pos(std::string_view text, const std::string& fil
       diags.error(file, line.number, "not a text line; skipped");
       continue;
     }
-    if (t[0] == '$') {
-      if (stiffness_lines++ == 0) first_stiffness = line.number;
-      continue;
-    }
     std::string_view bad;
     auto fields = fields_of(t, &bad);
+    if (t[0] == '$') {
+      ++stiffness_lines;
+      std::array<double, kColumns.size()> s{};
+      std::size_t i = 0;
+      for (; i < kColumns.size() && i < fields.size(); ++i) {
+        const auto x = parse_double(fields[i]);
+        if (!x || !std::isfinite(*x)) break;
+        if (*x < 0 || *x > 1) ++clamped_stiffness;
+        s[i] = std::clamp(*x, 0.0, 1.0);
+      }
+      if (i < kColumns.size()) {
+        diags.error(file, line.number,
+                    "a stiffness line ('$') has " + std::to_string(i) + " stiffnesses" +
+                        (i < fields.size() ? " before '" + excerpt(fields[i]) + "', which is not one"
+                                           : bad.empty() ? std::string() : " before '" + excerpt(bad) + "', which is not a number") +
+                        "; expected 25 from 0 to 1; skipped (the next pose plays at 1)");
+        continue;
+      }
+      pending = s;
+      continue;
+    }
     if (fields.size() < kColumns.size()) {
       diags.error(file, line.number,
                   "a pose ('!') has " + std::to_string(fields.size()) + " angles" +
@@ -149,15 +171,24 @@ MotionReadResult read_runswift_pos(std::string_view text, const std::string& fil
     for (std::size_t c = 0; c < kColumns.size(); ++c)
       if (target[c] >= 0) pose.values[static_cast<std::size_t>(target[c])] = v[c] * std::numbers::pi / 180.0;
     if (rhyp >= 0 && lhyp >= 0) pose.values[static_cast<std::size_t>(rhyp)] = pose.values[static_cast<std::size_t>(lhyp)];
+    // its stiffness, rUNSWift's default (1) where no '$' line came before it
+    pose.stiffness.assign(motion.joints.size(), std::nullopt);
+    for (std::size_t c = 0; c < kColumns.size(); ++c)
+      if (target[c] >= 0) pose.stiffness[static_cast<std::size_t>(target[c])] = pending ? (*pending)[c] : 1.0;
+    if (rhyp >= 0 && lhyp >= 0) pose.stiffness[static_cast<std::size_t>(rhyp)] = pose.stiffness[static_cast<std::size_t>(lhyp)];
+    pending.reset();
     motion.poses.push_back(std::move(pose));
   }
+  // a file without '$' lines says nothing of stiffness: KME keeps the one set when it plays
+  if (stiffness_lines == 0)
+    for (Pose& pose : motion.poses) pose.stiffness.clear();
   if (motion.poses.empty() && !diags.has_errors())
     diags.error(file, 0, "no poses: a rUNSWift .pos file has lines starting with '!' (25 angles in degrees, a duration in ms)");
   // what KME cannot keep, once each
-  if (stiffness_lines > 0)
-    diags.warn(file, first_stiffness,
-               std::to_string(stiffness_lines) + " stiffness line" + (stiffness_lines > 1 ? "s" : "") +
-                   " ('$', for the next pose only) not kept: KME plays at the stiffness the editor or kme-server sets");
+  if (clamped_stiffness > 0)
+    diags.warn(file, 0, std::to_string(clamped_stiffness) + " stiffness value" + (clamped_stiffness > 1 ? "s" : "") +
+                            " outside 0..1, taken as the nearest of 0 and 1");
+  if (pending) diags.warn(file, 0, "the last stiffness line ('$') has no pose after it; not kept");
   if (!dropped.empty() && !motion.poses.empty())
     diags.warn(file, 0, "robot " + r.name + " has no " + dropped + ": those columns are not kept");
   result.motion = std::move(motion);
@@ -169,7 +200,9 @@ namespace {
 
 // the motion as rUNSWift reads it: every pose a '!' line of the 25 V6 columns in degrees (a joint
 // the motion does not set holds its value; before any value, the robot's rest pose), then its
-// duration in whole ms; other kinds resampled into linear steps
+// duration in whole ms; other kinds resampled into linear steps. A motion that sets stiffness gets
+// a '$' line before every pose it plays at other than full stiffness (rUNSWift's default, which it
+// goes back to after each pose): the stiffness set last for each joint, 1 where none was
 WriteResult write_runswift_pos(const Motion& given, const RobotDescription* robot) {
   WriteResult out;
   if (!robot || given.joints != robot->joint_names()) {
@@ -191,10 +224,28 @@ WriteResult write_runswift_pos(const Motion& given, const RobotDescription* robo
   std::vector<double> held = robot->rest_pose();
   out.text = "  HY    HP    LSP   LSR   LEY   LER   LWY   LHYP  LHR   LHP   LKP   LAP   LAR   RHR   RHP   RKP   RAP   "
              "RAR   RSP   RSR   REY   RER   RWY   LH    RH    DUR\n";
-  int rounded = 0;
+  int rounded = 0, never_set = 0;
+  const bool stiffness = motion.has_stiffness();
+  std::vector<std::optional<double>> stiff(held.size());
   for (const Pose& pose : motion.poses) {
     for (std::size_t j = 0; j < held.size() && j < pose.values.size(); ++j)
       if (pose.values[j]) held[j] = *pose.values[j];
+    for (std::size_t j = 0; j < stiff.size() && j < pose.stiffness.size(); ++j)
+      if (pose.stiffness[j]) stiff[j] = *pose.stiffness[j];
+    if (stiffness) {
+      std::string line = "$";
+      bool full = true, unset = false;
+      for (std::size_t c = 0; c < kColumns.size(); ++c) {
+        const auto v = column[c] >= 0 ? stiff[static_cast<std::size_t>(column[c])] : std::optional<double>();
+        full = full && (!v || *v == 1.0);
+        unset = unset || (column[c] >= 0 && !v);
+        line += " " + format_double(v ? *v : 1.0);
+      }
+      if (!full) {
+        out.text += line + "\n";
+        never_set += unset ? 1 : 0;
+      }
+    }
     std::string line = "!";
     for (std::size_t c = 0; c < kColumns.size(); ++c)
       line += " " + format_fixed(column[c] >= 0 ? held[static_cast<std::size_t>(column[c])] * 180.0 / std::numbers::pi : 0.0, 3);
@@ -204,6 +255,9 @@ WriteResult write_runswift_pos(const Motion& given, const RobotDescription* robo
   }
   if (!missing.empty()) out.losses.push_back("nothing for " + missing + " (robot " + robot->name + " has no such joints; written as 0)");
   if (rounded > 0) out.losses.push_back("exact times (" + std::to_string(rounded) + " rounded to whole milliseconds)");
+  if (never_set > 0)
+    out.losses.push_back("the stiffness kme-server holds for joints no pose sets, in " + std::to_string(never_set) +
+                         (never_set == 1 ? " pose" : " poses") + " (a stiffness line gives them 1, rUNSWift's default)");
   return out;
 }
 
@@ -216,9 +270,10 @@ void register_runswift_pos(MotionFormatRegistry& registry) {
   info.extensions = {".pos"};
   info.title = "rUNSWift pos";
   info.robots = "Nao V6 (nao-v6; nao-rc reads it too)";
-  info.loses = "reading: its stiffness lines; writing: interpolation kinds other than linear (resampled into 50 ms "
-               "steps), Bezier handles, unset joints (written as held), pose names, the comment, goal and start";
+  info.loses = "writing: interpolation kinds other than linear (resampled into 50 ms steps), Bezier handles, unset "
+               "joints (written as held), pose names, the comment, goal and start";
   info.holds.resamples_kinds = true;
+  info.holds.stiffness = true;
   registry.add(std::make_unique<SimpleCodec>(
       std::move(info),
       [](std::string_view bytes, const std::string& file, const RobotDescription* robot, const MotionReadOptions&) {

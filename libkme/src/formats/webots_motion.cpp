@@ -296,7 +296,7 @@ void register_webots_motion(MotionFormatRegistry& registry) {
   info.robots = "any Webots robot whose motors a bundled robot names (the NAO's NAOqi names; hands and the second "
                 "HipYawPitch are dropped)";
   info.loses = "interpolation kinds other than linear (resampled into 40 ms linear steps), Bezier handles, unset "
-               "joints after their first value (written as held), the comment, goal and start; times rounded to ms";
+               "joints after their first value (written as held), the comment, goal and start, stiffness; times rounded to ms";
   info.holds.pose_names = true;
   info.holds.resamples_kinds = true;
   registry.add(std::make_unique<SimpleCodec>(std::move(info), read_webots, write_webots));

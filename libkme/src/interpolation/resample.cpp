@@ -26,6 +26,7 @@ Resampled resample_linear(const Motion& motion, const JointLimits& limits, doubl
   first.name = motion.poses[0].name;
   first.time = motion.poses[0].time;
   first.values = Pose::full(std::vector<double>(t.start_pose().begin(), t.start_pose().end()));
+  first.stiffness = motion.poses[0].stiffness;
   out.motion.poses.push_back(first);
 
   for (std::size_t s = 0; s < t.segments(); ++s) {
@@ -42,6 +43,8 @@ Resampled resample_linear(const Motion& motion, const JointLimits& limits, doubl
       p.name = i == steps ? motion.poses[seg.pose].name : std::string();
       p.time = step;
       p.values = Pose::full(row);
+      // a stiffness begins with the transition into its pose: with the first step
+      if (i == 1) p.stiffness = motion.poses[seg.pose].stiffness;
       // how far the straight step strays from the curve (ten points inside it)
       for (int k = 1; k < 10 && seg.kind != Interpolation::linear; ++k) {
         const double u = k / 10.0;

@@ -111,6 +111,7 @@ void Session::dispatch(const Message& m) {
   if (w == "motion_add") return cmd_motion_add(m);
   if (w == "motion_run") return cmd_motion_run(m);
   if (w == "motion_handles") return cmd_motion_handles(m);
+  if (w == "motion_stiffness") return cmd_motion_stiffness(m);
   if (w == "motion_clear") {
     if (!expect_fields(m, 0, 0, "no fields")) return;
     clear_upload();
@@ -253,16 +254,46 @@ void Session::cmd_motion_add(const Message& m) {
   send("ok%motion_add%" + std::to_string(uploaded.poses.size() - 1));
 }
 
-void Session::cmd_motion_handles(const Message& m) {
-  if (m.fields.empty()) return reply_error(protocol::malformed, "expected motion_handles%<index>%<handle>...");
+Pose* Session::uploaded_pose(const Message& m, const char* usage) {
+  if (m.fields.empty()) {
+    reply_error(protocol::malformed, std::string("expected ") + usage);
+    return nullptr;
+  }
   Error e;
   auto index = protocol::parse_number(m.fields[0], "index", &e);
-  if (!index) return reply_error(e);
-  if (std::floor(*index) != *index || *index < 0 || *index >= static_cast<double>(uploaded.poses.size()))
-    return reply_error(protocol::conflict, "index " + excerpt(m.fields[0]) + " is not an uploaded pose" +
-                                               (uploaded.poses.empty() ? std::string(" (send motion_add first)")
-                                                                       : " (0.." + std::to_string(uploaded.poses.size() - 1) + ")"));
-  Pose& pose = uploaded.poses[static_cast<std::size_t>(*index)];
+  if (!index) {
+    reply_error(e);
+    return nullptr;
+  }
+  if (std::floor(*index) != *index || *index < 0 || *index >= static_cast<double>(uploaded.poses.size())) {
+    reply_error(protocol::conflict, "index " + excerpt(m.fields[0]) + " is not an uploaded pose" +
+                                        (uploaded.poses.empty() ? std::string(" (send motion_add first)")
+                                                                : " (0.." + std::to_string(uploaded.poses.size() - 1) + ")"));
+    return nullptr;
+  }
+  return &uploaded.poses[static_cast<std::size_t>(*index)];
+}
+
+void Session::cmd_motion_stiffness(const Message& m) {
+  Pose* pose = uploaded_pose(m, "motion_stiffness%<index>%<s1>...%<sN> (0..1, empty or - for unchanged)");
+  if (!pose) return;
+  Error e;
+  const auto& robot = server_.loop.robot();
+  auto stiffness = protocol::parse_pose(m.fields, 1, robot.size(), true, &e);
+  if (!stiffness) return reply_error(e);
+  for (std::size_t j = 0; j < stiffness->size(); ++j)
+    if ((*stiffness)[j] && !(*(*stiffness)[j] >= 0 && *(*stiffness)[j] <= 1))
+      return reply_error(protocol::out_of_range, "stiffness of " + robot.joints[j].name + " " +
+                                                     format_double(*(*stiffness)[j]) + " is outside 0..1");
+  pose->stiffness = std::move(*stiffness);
+  send("ok%motion_stiffness");
+}
+
+void Session::cmd_motion_handles(const Message& m) {
+  Pose* found = uploaded_pose(m, "motion_handles%<index>%<handle>...");
+  if (!found) return;
+  Error e;
+  Pose& pose = *found;
   Pose added = pose;
   if (!protocol::parse_handle_fields(m.fields, 1, server_.loop.robot().size(), &added, &e)) return reply_error(e);
   pose = std::move(added);

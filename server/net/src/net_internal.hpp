@@ -197,6 +197,9 @@ class Session : public std::enable_shared_from_this<Session> {
   void cmd_motion_run(const protocol::Message& m);
   void cmd_motion_handles(const protocol::Message& m);
   void cmd_stiffness(const protocol::Message& m);
+  void cmd_motion_stiffness(const protocol::Message& m);
+  // the uploaded pose fields[0] names, or nullptr after replying with an error (usage: its syntax)
+  Pose* uploaded_pose(const protocol::Message& m, const char* usage);
   void cmd_stiffness_all(const protocol::Message& m, double value);
   void cmd_subscribe(const protocol::Message& m);
   void cmd_button(const protocol::Message& m);

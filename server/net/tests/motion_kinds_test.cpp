@@ -84,7 +84,13 @@ TEST(ServerNetMotionKinds, BadKindsAndHandlesAreRefusedWithWhatIsWrong) {
   is(values_line("motion_add", pose, "1") + "%bezier%0:-1:nan:0:0", "error 402");
   is(values_line("motion_add", pose, "1") + "%bezier%0:-1", "error 400 handle '0:-1' is not");
   is("motion_handles%0%0:-1:0:0:0", "error 409 index 0 is not an uploaded pose (send motion_add first)");
+  is("motion_stiffness%0" + std::string(22, '%'), "error 409 index 0 is not an uploaded pose (send motion_add first)");
   is(values_line("motion_add", pose, "1") + "%minimum-jerk", "ok%motion_add%0");
+  // version 6: a pose's stiffness, 0..1 or empty (unchanged) per joint
+  is("motion_stiffness%0%0.5", "error 401 expected 22 joint values, got 1");
+  is("motion_stiffness%0%2" + std::string(21, '%'), "error 422 stiffness of HeadYaw 2 is outside 0..1");
+  is("motion_stiffness%0%nan" + std::string(21, '%'), "error 402");
+  is("motion_stiffness%0%0.5" + std::string(21, '%'), "ok%motion_stiffness");
   is("motion_run%1%0%0", "error 422 approach 0 is out of range");
   is("motion_run%1%0%1.5", "error 422 approach 1.5 is out of range");
   is("motion_run%1%0%1e-300", "error 422 approach 1e-300 is out of range (0.01 .. 1)");  // an endless ease-in

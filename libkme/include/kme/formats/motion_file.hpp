@@ -43,6 +43,7 @@ struct FormatHolds {
   bool goal_and_start = false;  // Motion::goal, Motion::start
   bool partial_poses = false;   // a joint left unset in a pose (else written as the value held)
   bool handles = false;         // Bezier handles
+  bool stiffness = false;       // a pose's stiffness (Pose::stiffness)
   std::vector<Interpolation> kinds{Interpolation::linear};  // the kinds it holds
   bool resamples_kinds = false;  // the writer resamples other kinds into these (else they play as linear)
 };
@@ -142,6 +143,11 @@ struct WriteResult {
 // number. A value outside its joint's limits (robot given, with the motion's joints) is written
 // exactly, with a warning (group "write limits JOINT"); clamp_to_limits clamps when asked.
 WriteResult write_motion_text(const Motion& motion, const RobotDescription* robot, MotionFormat format);
+// `existing`, a file of a format that holds several (MotionFormatInfo::replaces_one), with the
+// motion `name` replaced by this one (or added, where the format can), every other byte kept;
+// checked and its losses reported as write_motion_text's
+WriteResult write_motion_into_text(std::string_view existing, const std::string& file, const std::string& name,
+                                   const Motion& motion, const RobotDescription* robot, MotionFormat format);
 struct MeasuredLoss;  // kme/formats/write_loss.hpp
 
 // writes atomically (temporary file, then rename); returns "" or the error; losses, when given,
