@@ -47,15 +47,94 @@ kme::Motion big_motion(const kme::RobotDescription& robot, std::size_t poses) {
   return m;
 }
 
-// the same poses as rUNSWift writes a .pos (25 V6 columns in degrees, ms), for a format KME only reads
-std::string runswift_text(std::size_t poses) {
+// joint c's value at pose p, in degrees, for the formats generated here
+double degrees(std::size_t c, std::size_t p) { return 20.0 * std::sin(0.37 * static_cast<double>(c) + 0.011 * static_cast<double>(p)); }
+
+// the same poses as Choregraphe's simplified Python export writes them (angleInterpolation: per joint
+// its times in s and its angles in rad)
+std::string choregraphe_py_text(const kme::RobotDescription& robot, std::size_t poses) {
   std::ostringstream out;
   out.imbue(std::locale::classic());
-  for (std::size_t p = 0; p < poses; ++p) {
-    out << "!";
-    for (int c = 0; c < 25; ++c) out << ' ' << fixed(20.0 * std::sin(0.37 * c + 0.011 * static_cast<double>(p)), 2);
-    out << " 20\n";
+  out << "from naoqi import ALProxy\nnames = list()\ntimes = list()\nkeys = list()\n\n";
+  for (std::size_t c = 0; c < robot.size(); ++c) {
+    out << "names.append(\"" << robot.joints[c].name << "\")\ntimes.append([";
+    for (std::size_t p = 0; p < poses; ++p) out << (p ? ", " : "") << fixed(0.02 * static_cast<double>(p + 1), 2);
+    out << "])\nkeys.append([";
+    for (std::size_t p = 0; p < poses; ++p) out << (p ? ", " : "") << fixed(degrees(c, p) * std::numbers::pi / 180, 5);
+    out << "])\n\n";
   }
+  out << "motion = ALProxy(\"ALMotion\")\nmotion.angleInterpolation(names, keys, times, True)\n";
+  return out.str();
+}
+
+// the same poses as a Choregraphe timeline box (.xar): per joint an ActuatorCurve of keys at 50 fps, degrees
+std::string choregraphe_xar_text(const kme::RobotDescription& robot, std::size_t poses) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n<ChoregrapheProject xar_version=\"3\">\n"
+         "<Box name=\"root\" id=\"-1\"><Timeline enable=\"0\"><BehaviorLayer name=\"l\"><BehaviorKeyframe name=\"k\" index=\"1\"><Diagram>\n"
+         "<Box name=\"bench\" id=\"1\"><Timeline enable=\"1\" fps=\"50\" start_frame=\"1\" end_frame=\"-1\" size=\""
+      << poses << "\"><ActuatorList model=\"nao\">\n";
+  for (std::size_t c = 0; c < robot.size(); ++c) {
+    out << "<ActuatorCurve name=\"value\" actuator=\"" << robot.joints[c].name << "\" mute=\"0\" unit=\"0\">\n";
+    for (std::size_t p = 0; p < poses; ++p) out << "<Key frame=\"" << p + 1 << "\" value=\"" << fixed(degrees(c, p), 2) << "\" />\n";
+    out << "</ActuatorCurve>\n";
+  }
+  out << "</ActuatorList></Timeline></Box>\n</Diagram></BehaviorKeyframe></BehaviorLayer></Timeline></Box>\n</ChoregrapheProject>\n";
+  return out.str();
+}
+
+// the same poses as one B-Human keyframeMotionEngine.cfg block: a keyframe of 20 ms each, degrees
+std::string bhuman_keyframes_text(std::size_t poses) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << "keyframeBlock = {\n  bench = {\n    keyframes = [\n";
+  const auto limb = [&](const char* name, std::size_t first, std::size_t p) {
+    out << name << " = [";
+    for (std::size_t i = 0; i < 6; ++i) out << (i ? ", " : "") << fixed(degrees(first + i, p), 2) << "deg";
+    out << "]; ";
+  };
+  for (std::size_t p = 0; p < poses; ++p) {
+    out << "      {duration = 20; angles = {head = [" << fixed(degrees(0, p), 2) << "deg, " << fixed(degrees(1, p), 2)
+        << "deg]; positions = {";
+    limb("leftArm", 2, p);
+    limb("rightArm", 8, p);
+    limb("leftLeg", 14, p);
+    limb("rightLeg", 20, p);
+    out << "};};},\n";
+  }
+  out << "    ];\n    interpolationType = Linear;\n  };\n};\n";
+  return out.str();
+}
+
+// the same poses as pypot's MoveRecorder writes a move (50 Hz samples: per time each motor's
+// [position in degrees, speed]), the motors named as the robot's joints
+std::string pypot_text(const kme::RobotDescription& robot, std::size_t poses) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << "{\"framerate\": 50, \"positions\": {";
+  for (std::size_t p = 0; p < poses; ++p) {
+    out << (p ? ", " : "") << "\"" << fixed(0.02 * static_cast<double>(p), 2) << "\": {";
+    for (std::size_t c = 0; c < robot.size(); ++c)
+      out << (c ? ", " : "") << "\"" << robot.joints[c].name << "\": [" << fixed(degrees(c, p), 2) << ", 0.0]";
+    out << "}";
+  }
+  out << "}}\n";
+  return out.str();
+}
+
+// the same poses as FC Portugal's slot behaviors: a slot of 20 ms each moving the 22 joints (ids
+// 0..21), degrees
+std::string fcp_text(std::size_t poses) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<behavior description=\"bench\" auto_head=\"0\">\n";
+  for (std::size_t p = 0; p < poses; ++p) {
+    out << "<slot delta=\"0.02\">";
+    for (std::size_t c = 0; c < 22; ++c) out << "<move id=\"" << c << "\" angle=\"" << fixed(degrees(c, p), 1) << "\"/>";
+    out << "</slot>\n";
+  }
+  out << "</behavior>\n";
   return out.str();
 }
 
@@ -65,7 +144,7 @@ std::string mof_text(std::size_t poses) {
   out.imbue(std::locale::classic());
   out << "motion_id = bench\nlabel start\n";
   for (std::size_t p = 0; p < poses; ++p) {
-    for (int c = 0; c < 26; ++c) out << fixed(20.0 * std::sin(0.37 * c + 0.011 * static_cast<double>(p)), 1) << ' ';
+    for (std::size_t c = 0; c < 26; ++c) out << fixed(degrees(c, p), 1) << ' ';
     out << "1 20\n";
   }
   return out.str();
@@ -120,18 +199,31 @@ int main(int argc, char** argv) {
   for (const auto& f : kme::motion_formats()) {
     const std::string path = dir + "/motion" + f.extensions.front();
     std::string text;
-    if (f.writes) {
+    // reduced to keyframes as it is read (pypot's samples): another count of poses
+    const bool reduces = f.name == "pypot";
+    if (f.name == "robotis") {
+      // (its 255 pages of 7 steps hold 1,785 poses, and only for the OP3)
+      skipped += (skipped.empty() ? "" : "; ") + f.title + " (a file holds at most 1,785 steps, of the OP3's servos)";
+      continue;
+    } else if (f.writes) {
       auto written = kme::write_motion_text(motion, &robot, f.format);
       if (written.diagnostics.has_errors()) {
-        // a format that cannot hold this many poses (a ROBOTIS file holds 1,785 steps)
         skipped += (skipped.empty() ? "" : "; ") + f.title + " (" + written.diagnostics.first_error() + ")";
         continue;
       }
       text = std::move(written.text);
-    } else if (f.name == "pos") {
-      text = runswift_text(poses);
     } else if (f.name == "mof") {
       text = mof_text(poses);
+    } else if (f.name == "choregraphe-py") {
+      text = choregraphe_py_text(robot, poses);
+    } else if (f.name == "choregraphe") {
+      text = choregraphe_xar_text(robot, poses);
+    } else if (f.name == "bhuman-keyframes") {
+      text = bhuman_keyframes_text(poses);
+    } else if (f.name == "pypot") {
+      text = pypot_text(robot, poses);
+    } else if (f.name == "fcp") {
+      text = fcp_text(poses);
     } else {
       skipped += (skipped.empty() ? "" : "; ") + f.title + " (no generator for its files here yet)";
       continue;
@@ -149,7 +241,7 @@ int main(int argc, char** argv) {
     const kme::MotionFormat format = f.format;
     row.read = kme::bench::run_in_child([&] {
       auto read = kme::read_motion_file(path, &robot, format);
-      return read.motion && read.motion->poses.size() == poses && !read.diagnostics.has_errors();
+      return read.motion && (reduces || read.motion->poses.size() == poses) && !read.diagnostics.has_errors();
     });
     if (!row.read.ok) {
       std::fprintf(stderr, "%s: reading %s failed\n", argv[0], path.c_str());
@@ -183,9 +275,11 @@ int main(int argc, char** argv) {
   std::ostringstream out;
   out << "## Reading a large motion in each format (`bench/bench_formats.cpp`)\n\n"
       << "One motion of " << poses << " linear poses of nao-rc's " << robot.size()
-      << " joints, written by KME's writer for each format it writes (generated as rUNSWift writes them for "
-         "`.pos`), read back with `kme::read_motion_file` for nao-rc; the baseline, in the same run, is the "
-         "same motion as CSV. Each read runs in a child process of its own; peak RSS is the child's "
+      << " joints, written by KME's writer for each format it writes and generated as their tools write them "
+         "for the formats KME only reads (bench_formats.cpp: Choregraphe's simplified Python export, a timeline "
+         "box at 50 fps, one B-Human keyframe block, a .mof, a pypot move of 50 Hz samples, FC Portugal slots), "
+         "read back with `kme::read_motion_file` for nao-rc (a pypot move is reduced to keyframes as it is read, "
+         "so it gives fewer poses); the baseline, in the same run, is the same motion as CSV. Each read runs in a child process of its own; peak RSS is the child's "
          "`ru_maxrss` (the motion itself, 100,000 × 22 optional doubles, is about 35 MiB).\n\n"
       << "- date: " << kme::bench::today_utc() << "\n"
       << "- machine: " << std::thread::hardware_concurrency() << " cores (nproc), " << kme::bench::cpu_model()
