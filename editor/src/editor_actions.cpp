@@ -63,6 +63,11 @@ EditorActions createEditorActions(QObject* p) {
                      QStringLiteral("Copy the selected poses to the clipboard (paste them into any open motion)"));
   a.pastePoses = make(p, "PastePoses", QStringLiteral("&Paste Poses"), {QKeySequence::Paste},
                       QStringLiteral("Insert the poses of the clipboard after the selected pose (joints matched by name)"));
+  a.storeStiffness = make(p, "StoreStiffness", QStringLiteral("Store Robot's S&tiffness in Poses"), {},
+                          QStringLiteral("The selected poses set the stiffness the robot has now (the Stiffness panel's), "
+                                         "from the transition into each on: e.g. limp arms during a stand-up"));
+  a.clearStiffness = make(p, "ClearStiffness", QStringLiteral("Clear Pose Stiffness"), {},
+                          QStringLiteral("The selected poses no longer set a stiffness"));
 
   a.play = make(p, "Play", QStringLiteral("▶ Play"), {QKeySequence(Qt::Key_F5)},
                 QStringLiteral("Play the sequence on the robot from the selected pose"));

@@ -34,6 +34,8 @@ struct EditorActions {
   QAction* rightToLeft = nullptr;
   QAction* copyPoses = nullptr;
   QAction* pastePoses = nullptr;
+  QAction* storeStiffness = nullptr;  // the robot's stiffness into the selected poses
+  QAction* clearStiffness = nullptr;
   // playback
   QAction* play = nullptr;
   QAction* step = nullptr;

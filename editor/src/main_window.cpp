@@ -239,6 +239,8 @@ void MainWindow::buildMenus() {
   for (QAction* x : {a.remove, a.swap, a.up, a.down}) edit->addAction(x);
   edit->addSeparator();
   for (QAction* x : {a.copyPoses, a.pastePoses, a.mirrorPoses, a.leftToRight, a.rightToLeft}) edit->addAction(x);
+  edit->addSeparator();
+  for (QAction* x : {a.storeStiffness, a.clearStiffness}) edit->addAction(x);
 
   auto* robot = menuBar()->addMenu(QStringLiteral("&Robot"));
   for (QAction* x : {a.play, a.step, a.stop}) robot->addAction(x);
@@ -309,6 +311,10 @@ void MainWindow::wire() {
   connect(a.rightToLeft, &QAction::triggered, this, [this] { poseOps_->copySide(sequence_->selectedRows(), false); });
   connect(a.copyPoses, &QAction::triggered, this, [this] { poseOps_->copy(sequence_->selectedRows()); });
   connect(a.pastePoses, &QAction::triggered, poseOps_, &PoseOperations::paste);
+  connect(a.storeStiffness, &QAction::triggered, this, [this] {
+    poseOps_->storeStiffness(sequence_->selectedRows(), link_->isConnected() ? link_->stiffness() : std::vector<double>());
+  });
+  connect(a.clearStiffness, &QAction::triggered, this, [this] { poseOps_->clearStiffness(sequence_->selectedRows()); });
   connect(poseOps_, &PoseOperations::message, this, &MainWindow::showMessage);
   connect(curves_, &CurvesPanel::message, this, &MainWindow::showMessage);
   connect(a.play, &QAction::triggered, controller_, &RobotController::play);

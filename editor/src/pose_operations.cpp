@@ -1,6 +1,7 @@
 #include "pose_operations.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <QApplication>
 #include <QClipboard>
@@ -156,6 +157,41 @@ QString PoseOperations::copy(const QList<int>& selected) {
   if (!data) return fail(QStringLiteral("Copy poses: %1").arg(error));
   QApplication::clipboard()->setMimeData(data);
   emit message(QStringLiteral("Copied %1 pose(s) to the clipboard").arg(rows.size()), false);
+  return {};
+}
+
+QString PoseOperations::storeStiffness(const QList<int>& rows, const std::vector<double>& stiffness) {
+  return setStiffness(rows, &stiffness);
+}
+
+QString PoseOperations::clearStiffness(const QList<int>& rows) { return setStiffness(rows, nullptr); }
+
+QString PoseOperations::setStiffness(const QList<int>& selected, const std::vector<double>* given) {
+  const bool clear = !given;
+  const std::vector<double> none;
+  const std::vector<double>& stiffness = given ? *given : none;
+  const auto rows = targetRows(selected, clear ? "Clear stiffness" : "Store stiffness");
+  if (rows.isEmpty()) return QStringLiteral("no pose selected");
+  const auto& motion = document_->motion();
+  if (!clear && stiffness.size() != motion.joints.size())
+    return fail(QStringLiteral("Store stiffness: the robot's stiffness is not known (connect to the robot first)"));
+  kme::Motion changed = subMotion(motion, rows);
+  int set = 0;
+  for (auto& pose : changed.poses) {
+    pose.stiffness.clear();
+    if (clear) continue;
+    pose.stiffness.assign(motion.joints.size(), std::nullopt);
+    for (std::size_t j = 0; j < stiffness.size(); ++j)
+      if (std::isfinite(stiffness[j])) pose.stiffness[j] = std::clamp(stiffness[j], 0.0, 1.0), ++set;
+  }
+  if (!clear && set == 0) return fail(QStringLiteral("Store stiffness: the robot reports no stiffness yet"));
+  const QString where = rows.size() == 1 ? QStringLiteral("pose %1").arg(rows.first() + 1) : QStringLiteral("%1 poses").arg(rows.size());
+  const QString text = clear ? QStringLiteral("Clear stiffness of %1").arg(where) : QStringLiteral("Stiffness into %1").arg(where);
+  if (auto why = apply(rows, changed, text); !why.isEmpty()) return fail(why);
+  emit message(clear ? QStringLiteral("%1 no longer sets a stiffness").arg(where)
+                     : QStringLiteral("%1 now sets the robot's stiffness from the transition into it on (kme-server ramps "
+                                      "to it when it plays)").arg(where),
+               false);
   return {};
 }
 

@@ -42,6 +42,10 @@ class PoseOperations final : public QObject {
   QString copySide(const QList<int>& rows, bool fromLeft);
   QString copy(const QList<int>& rows);
   QString paste();  // after the current pose (at the end when none is selected)
+  // the poses' stiffness (docs/formats.md, "Stiffness per pose"): set to `stiffness` (per joint,
+  // NaN: not set; empty: not known, refused), or cleared
+  QString storeStiffness(const QList<int>& rows, const std::vector<double>& stiffness);
+  QString clearStiffness(const QList<int>& rows);
 
  signals:
   void message(const QString& text, bool isError);
@@ -50,6 +54,7 @@ class PoseOperations final : public QObject {
   QList<int> targetRows(const QList<int>& rows, const char* what);
   QString apply(const QList<int>& rows, const kme::Motion& changed, const QString& text);
   QString fail(const QString& why);
+  QString setStiffness(const QList<int>& rows, const std::vector<double>* stiffness);
 
   Document* document_;
 };

@@ -147,16 +147,27 @@ QVariant PoseTableModel::data(const QModelIndex& index, int role) const {
   if (role == Qt::ForegroundRole && c == kindColumn && pose.interpolation != kme::Interpolation::linear)
     return QBrush(QColor(0x60, 0x30, 0xA0));
   if (role == Qt::BackgroundRole && changed) return QBrush(QColor(0xDC, 0xE8, 0xFF));
-  if (role == Qt::FontRole && index.row() == cursor_) {
+  // a stiffness this pose sets: the joint's value in italics (the tooltip says it)
+  const auto stiffness = j >= 0 && static_cast<std::size_t>(j) < pose.stiffness.size() ? pose.stiffness[j] : std::nullopt;
+  if (role == Qt::FontRole && (index.row() == cursor_ || stiffness)) {
     QFont f;
-    f.setBold(true);
+    f.setBold(index.row() == cursor_);
+    f.setItalic(stiffness.has_value());
     return f;
   }
   if (role == Qt::ToolTipRole && j >= 0) {
     const auto& v = pose.values[j];
-    return QStringLiteral("%1: %2").arg(QString::fromStdString(motion.joints[j]),
-                                        v ? QString::number(*v, 'f', 6) + QStringLiteral(" rad")
-                                          : QStringLiteral("not set: the joint holds where it is (type a value to set it)"));
+    return QStringLiteral("%1: %2%3")
+        .arg(QString::fromStdString(motion.joints[j]),
+             v ? QString::number(*v, 'f', 6) + QStringLiteral(" rad")
+               : QStringLiteral("not set: the joint holds where it is (type a value to set it)"),
+             stiffness ? QStringLiteral("\nstiffness %1 from the transition into this pose on").arg(*stiffness, 0, 'f', 2)
+                       : QString());
+  }
+  if (role == Qt::ToolTipRole && c == nameColumn && pose.has_stiffness()) {
+    int set = 0;
+    for (const auto& s : pose.stiffness) set += s ? 1 : 0;
+    return QStringLiteral("sets the stiffness of %1 joint(s) (in italics) from the transition into it on").arg(set);
   }
   if (role == Qt::ToolTipRole && c == kindColumn)
     return QStringLiteral("how the joints travel from the previous pose to this one (%1)%2")

@@ -8,6 +8,7 @@
 #include <QApplication>
 #include <QClipboard>
 #include <QComboBox>
+#include <QFont>
 #include <QListWidget>
 #include <QMenu>
 #include <QMimeData>
@@ -413,6 +414,44 @@ class CurvesTest : public QObject {
     doc->setCurrentRow(-1);
     QVERIFY(!w->poseOperations()->mirror({}).isEmpty());
     QCOMPARE(doc->undoStack()->index(), steps);
+  }
+
+  // the robot's stiffness stored in the selected poses (one undo step), shown in italics, cleared
+  void storeAndClearPoseStiffness() {
+    auto w = smoothWave();
+    auto* doc = w->document();
+    const kme::Motion before = doc->motion();
+    const int steps = doc->undoStack()->count();
+    // offline the robot's stiffness is not known: said, nothing done
+    doc->setCurrentRow(1);
+    w->findChild<QAction*>(QStringLiteral("actionStoreStiffness"))->trigger();
+    QVERIFY2(w->messages()->text().contains(QStringLiteral("connect to the robot first")), qPrintable(w->messages()->text()));
+    QCOMPARE(doc->undoStack()->count(), steps);
+    // what the robot reports (NaN: not known) goes into the pose
+    std::vector<double> stiffness(doc->robot().size(), std::nan(""));
+    stiffness[2] = 0.25;
+    stiffness[3] = 1.5;  // clamped
+    QVERIFY(w->poseOperations()->storeStiffness({1}, stiffness).isEmpty());
+    QCOMPARE(doc->undoStack()->count(), steps + 1);
+    const auto& pose = doc->motion().poses[1];
+    QVERIFY(pose.has_stiffness());
+    QCOMPARE(*pose.stiffness[2], 0.25);
+    QCOMPARE(*pose.stiffness[3], 1.0);
+    QVERIFY(!pose.stiffness[0]);
+    QVERIFY(doc->motion().poses[1].values == before.poses[1].values);
+    auto* model = w->sequence()->model();
+    const int column = model->columnOf(2);
+    QVERIFY(column >= 0);
+    QVERIFY(model->data(model->index(1, column), Qt::FontRole).value<QFont>().italic());
+    QVERIFY(model->data(model->index(1, column), Qt::ToolTipRole).toString().contains(QStringLiteral("stiffness 0.25")));
+    QVERIFY(!model->data(model->index(0, column), Qt::FontRole).value<QFont>().italic());
+    // cleared, then both undone
+    QVERIFY(w->poseOperations()->clearStiffness({1}).isEmpty());
+    QVERIFY(!doc->motion().poses[1].has_stiffness());
+    doc->undoStack()->undo();
+    QVERIFY(doc->motion().poses[1].has_stiffness());
+    doc->undoStack()->undo();
+    QVERIFY(doc->motion() == before);
   }
 
   // copy in one open file, paste in another (of another robot: joints matched by name)
