@@ -248,6 +248,52 @@ TEST(ExecutorTiming, ZeroTimeSegmentsOfAKmxMotionArePassedOverInstantly) {
   EXPECT_NEAR(out[0], 15.0, 1e-4);
 }
 
+// .kmx version 2: a pose's stiffness, from the transition into it on, until another pose sets it
+TEST(ExecutorStiffness, APosesStiffnessHoldsFromTheTransitionIntoItOn) {
+  Executor ex(2);
+  std::string err;
+  const std::string head = "kmx%2\napproach%1\njoint%a%-10%10%1e6%-1%1\njoint%b%-10%10%1e6%-1%1\n";
+  ASSERT_TRUE(ex.load_text("m", head + "pose%linear%1%1%1\npose%linear%1%2%2\nstiffness%0%\npose%linear%1%3%3\nstiffness%%0.5\n", &err))
+      << err;
+  const double* set = ex.pose_stiffness(0, 1);
+  ASSERT_NE(set, nullptr);
+  EXPECT_EQ(set[0], 0.0);
+  EXPECT_TRUE(std::isnan(set[1]));
+  double s[2] = {-1, -1};
+  EXPECT_FALSE(ex.stiffness(s));  // idle
+  const double p0[2] = {1, 1};
+  double out[2] = {};
+  ASSERT_TRUE(ex.start("m", 1.0, p0));
+  ASSERT_TRUE(ex.tick(0.5, out));  // pose 1: none set yet
+  ASSERT_TRUE(ex.stiffness(s));
+  EXPECT_TRUE(std::isnan(s[0]) && std::isnan(s[1]));
+  ASSERT_TRUE(ex.tick(1.0, out));  // pose 2: joint a limp
+  ASSERT_TRUE(ex.stiffness(s));
+  EXPECT_EQ(s[0], 0.0);
+  EXPECT_TRUE(std::isnan(s[1]));
+  ASSERT_TRUE(ex.tick(1.0, out));  // pose 3: b at 0.5, a still limp
+  ASSERT_TRUE(ex.stiffness(s));
+  EXPECT_EQ(s[0], 0.0);
+  EXPECT_EQ(s[1], 0.5);
+  EXPECT_FALSE(ex.tick(1.0, out));  // finished: what the last pose left
+  ASSERT_TRUE(ex.stiffness(s));
+  EXPECT_EQ(s[1], 0.5);
+  // a motion without stiffness says so
+  ASSERT_TRUE(ex.load_text("plain", "kmx%1\napproach%1\njoint%a%-10%10%1e6%-1%1\njoint%b%-10%10%1e6%-1%1\npose%linear%1%1%1\n", &err));
+  EXPECT_EQ(ex.pose_stiffness(ex.find("plain"), 0), nullptr);
+  ASSERT_TRUE(ex.start("plain", 1.0, p0));
+  EXPECT_FALSE(ex.stiffness(s));
+  // refused with the line: outside 0..1, a stiffness line that follows no pose, a wrong count
+  EXPECT_FALSE(ex.load_text("bad", head + "pose%linear%1%1%1\nstiffness%1.5%\n", &err));
+  EXPECT_NE(err.find("bad:6: stiffness 1 is outside 0..1"), std::string::npos) << err;
+  EXPECT_FALSE(ex.load_text("bad", head + "stiffness%1%1\npose%linear%1%1%1\n", &err));
+  EXPECT_NE(err.find("bad:5: a stiffness line belongs right after its pose"), std::string::npos) << err;
+  EXPECT_FALSE(ex.load_text("bad", head + "pose%linear%1%1%1\nstiffness%1\n", &err));
+  EXPECT_NE(err.find("expected 'stiffness%s1%...%s2'"), std::string::npos) << err;
+  EXPECT_FALSE(ex.load_text("bad", "kmx%3\n", &err));
+  EXPECT_NE(err.find("version 1 or 2"), std::string::npos) << err;
+}
+
 TEST(ExecutorTiming, ElapsedIsTheSumOfTicksAndBadDtCountsAsZero) {
   Executor ex(1);
   std::string err;

@@ -110,6 +110,41 @@ TEST(Agreement, OriginalKmeFilesPlayAsLibkmeWithoutLimits) {
   }
 }
 
+// kme compile carries each pose's stiffness (.kmx version 2); the executor gives, at every tick, the
+// stiffness the poses played so far set, the rule kme-server plays (docs/formats.md)
+TEST(Agreement, CompiledStiffnessIsWhatThePosesPlayedSoFarSet) {
+  auto rc = test::bundled("nao-rc");
+  Motion motion = random_motion(rc, Interpolation::cubic, 5, 7);
+  ASSERT_GE(motion.poses.size(), 4u);
+  motion.poses[1].stiffness.assign(rc.size(), std::nullopt);
+  motion.poses[1].stiffness[2] = 0.0;
+  motion.poses[3].stiffness.assign(rc.size(), std::nullopt);
+  motion.poses[3].stiffness[2] = 0.75;
+  motion.poses[3].stiffness[5] = 0.25;
+  const auto text = executor_file_text(motion, rc);
+  EXPECT_EQ(text.rfind("kmx%2\n", 0), 0u);
+  exec::Executor ex(rc.size());
+  std::string error;
+  ASSERT_TRUE(ex.load_text("m", text, &error, "m.kmx")) << error;
+  ASSERT_TRUE(ex.start("m", 1.0, rc.rest_pose().data()));
+  std::vector<double> out(rc.size()), s(rc.size());
+  for (bool running = true; running;) {
+    running = ex.tick(0.01, out.data());
+    ASSERT_TRUE(ex.stiffness(s.data()));
+    const std::size_t k = std::min(ex.current_pose(), motion.poses.size() - 1);
+    std::vector<double> want(rc.size(), std::nan(""));
+    for (std::size_t p = 0; p <= k; ++p)
+      for (std::size_t j = 0; j < motion.poses[p].stiffness.size(); ++j)
+        if (motion.poses[p].stiffness[j]) want[j] = *motion.poses[p].stiffness[j];
+    for (std::size_t j = 0; j < rc.size(); ++j)
+      ASSERT_TRUE(std::isnan(want[j]) ? std::isnan(s[j]) : s[j] == want[j]) << "pose " << k << " joint " << j;
+  }
+  // a motion without stiffness stays version 1, which every executor reads
+  Motion plain = motion;
+  for (auto& p : plain.poses) p.stiffness.clear();
+  EXPECT_EQ(executor_file_text(plain, rc).rfind("kmx%1\n", 0), 0u);
+}
+
 TEST(Agreement, ExecutorFilesAreCheckedOnLoad) {
   auto rc = test::bundled("nao-rc");
   const auto text = executor_file_text(random_motion(rc, Interpolation::bezier, 5, 3), rc);

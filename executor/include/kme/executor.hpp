@@ -14,7 +14,7 @@
 // Two file formats (docs/formats.md):
 //  - .kmx, written by `kme compile FILE --robot R`: a motion prepared for one robot, every
 //    interpolation kind and Bezier handle, partial poses, the robot's limits, velocity limits and
-//    shared motors. The executor plays it exactly as kme-server does: same ease-in from the pose
+//    shared motors; version 2 (kmx%2) adds each pose's stiffness (stiffness() gives it). The executor plays it exactly as kme-server does: same ease-in from the pose
 //    given to start(), same stretching, same values bit for bit (`kme sample` prints them). A file
 //    is taken for .kmx when its first line is "kmx%1"; its errors read "<source>:<line>: <reason>"
 //    (a wrong number of fields, a value that is not a number or not finite, an unknown kind, a
@@ -917,6 +917,9 @@ struct Prepared {
   double first_scale = 1.0;
   std::vector<double> nominal, fixed;      // per pose: scaled times and start-independent durations of a run
   std::vector<std::size_t> lines;          // per pose: its line in the file (errors)
+  // .kmx version 2: the stiffness each pose sets (pose-major, NaN: not set) and the stiffness in
+  // force from each pose on (the last one set, NaN: none yet); both empty when no pose sets one
+  std::vector<double> stiffness, stiffness_held;
 };
 
 // which segments' durations depend on the start pose: where a joint is first set
@@ -1066,15 +1069,18 @@ inline bool parse_kmx(std::string_view text, const std::string& source, std::siz
   std::vector<std::string_view> f;
   // the keyframes' room at once (growing would hold two copies: loading stays within about 8 bytes
   // per byte of the file, the size of a double per empty field)
-  std::size_t poses = 0, bezier = 0;
+  std::size_t poses = 0, bezier = 0, stiffened = 0;
   for (std::size_t at = 0; at < text.size();) {
     const std::size_t eol = std::min(text.find('\n', at), text.size());
     const std::string_view line = trim(text.substr(at, eol - at));
     if (line.substr(0, 5) == "pose%") ++poses;
     if (line.substr(0, 11) == "pose%bezier") ++bezier;
+    if (line.substr(0, 10) == "stiffness%") ++stiffened;
     at = eol + 1;
   }
   m->knots.reserve(poses * joint_count);
+  if (stiffened > 0) m->stiffness.reserve(poses * joint_count);
+  bool after_pose = false;  // the line before was a pose (or its handles): its stiffness may follow
   m->handles.reserve(bezier * joint_count * kernel::Bezier::size);
   m->times.reserve(poses);
   m->lines.reserve(poses);
@@ -1103,15 +1109,33 @@ inline bool parse_kmx(std::string_view text, const std::string& source, std::siz
       return false;
     };
     if (!header) {
-      if (word != "kmx" || f.size() < 2 || f[1] != "1")
-        return fail(error, where() + "not a KME executor motion of version 1 ('kmx%1' expected; written by a newer "
-                                     "kme? update the executor)");
+      if (word != "kmx" || f.size() < 2 || (f[1] != "1" && f[1] != "2"))
+        return fail(error, where() + "not a KME executor motion of version 1 or 2 ('kmx%1' or 'kmx%2' expected; "
+                                     "written by a newer kme? update the executor)");
       header = true;
       continue;
     }
     if (pending_handles && word != "handles")
       return fail(error, where() + "a bezier pose needs a 'handles%...' line right after it");
+    const bool follows_pose = after_pose;
+    after_pose = word == "pose" || word == "handles";
     if (word == "robot") continue;  // informational
+    if (word == "stiffness") {
+      // version 2: the stiffness the pose before sets, 0..1 per joint, empty: not set
+      if (!follows_pose) return fail(error, where() + "a stiffness line belongs right after its pose (or its handles)");
+      if (f.size() != joint_count + 1)
+        return fail(error, where() + "expected 'stiffness%s1%...%s" + std::to_string(joint_count) + "' (" +
+                               std::to_string(joint_count + 1) + " fields), found " + std::to_string(f.size()));
+      for (std::size_t j = 0; j < joint_count; ++j) {
+        double v = std::numeric_limits<double>::quiet_NaN();
+        if (!f[1 + j].empty() && !number(1 + j, ("stiffness " + std::to_string(j + 1)).c_str(), &v)) return false;
+        if (!std::isnan(v) && !(v >= 0.0 && v <= 1.0))
+          return fail(error, where() + "stiffness " + std::to_string(j + 1) + " is outside 0..1: " + quote(f[1 + j]));
+        m->stiffness[(m->times.size() - 1) * joint_count + j] = v;
+      }
+      after_pose = false;
+      continue;
+    }
     if (word == "approach") {
       if (f.size() != 2) return fail(error, where() + "expected 'approach%<fraction>'");
       if (!number(1, "the approach fraction", &m->first_scale)) return false;
@@ -1160,6 +1184,7 @@ inline bool parse_kmx(std::string_view text, const std::string& source, std::siz
         m->knots.push_back(v);
       }
       m->times.push_back(t);
+      if (stiffened > 0) m->stiffness.insert(m->stiffness.end(), joint_count, std::numeric_limits<double>::quiet_NaN());
       m->lines.push_back(line_number);
       m->kinds.push_back(kind);
       m->handle_at.push_back(m->handles.size());
@@ -1178,13 +1203,21 @@ inline bool parse_kmx(std::string_view text, const std::string& source, std::siz
       pending_handles = false;
       continue;
     }
-    return fail(error, where() + "unknown line " + quote(line) + " (kmx, robot, approach, joint, pose, handles)");
+    return fail(error, where() + "unknown line " + quote(line) + " (kmx, robot, approach, joint, pose, handles, stiffness)");
   }
   if (!header) return fail(error, source + ": empty file (not a KME executor motion)");
   if (pending_handles) return fail(error, source + ": the last bezier pose has no 'handles%...' line");
   if (m->times.empty()) return fail(error, source + ": no poses (the motion is empty)");
   if (!check_playable(*m, joint_count, source, error)) return false;
   mark_dependent(m, joint_count);
+  // the stiffness in force from each pose on
+  if (!m->stiffness.empty()) {
+    m->stiffness_held = m->stiffness;
+    for (std::size_t k = 1; k < m->times.size(); ++k)
+      for (std::size_t j = 0; j < joint_count; ++j)
+        if (std::isnan(m->stiffness_held[k * joint_count + j]))
+          m->stiffness_held[k * joint_count + j] = m->stiffness_held[(k - 1) * joint_count + j];
+  }
   return true;
 }
 
@@ -1283,6 +1316,12 @@ class Executor {
     if (motion >= motions_.size() || j >= joint_count_) return std::numeric_limits<double>::quiet_NaN();
     return motions_[motion].m.hi[j];
   }
+  // the stiffness pose k sets (joint_count values 0..1, NaN where it sets none; a .kmx of version
+  // 2, from `kme compile` of a motion whose poses set stiffness); nullptr when the motion sets none
+  const double* pose_stiffness(std::size_t motion, std::size_t k) const noexcept {
+    if (k >= pose_count(motion) || motions_[motion].m.stiffness.empty()) return nullptr;
+    return motions_[motion].m.stiffness.data() + k * joint_count_;
+  }
   // the nominal (unscaled) transition time into pose k, seconds
   double pose_time(std::size_t motion, std::size_t k) const noexcept {
     if (k >= pose_count(motion)) return std::numeric_limits<double>::quiet_NaN();
@@ -1372,6 +1411,19 @@ class Executor {
   std::size_t current_motion() const noexcept { return active_; }
   // the pose being played (0-based; pose_count when finished)
   std::size_t current_pose() const noexcept { return state_ == State::idle ? 0 : head_.segment(); }
+  // the stiffness the motion asks for now, per joint (0..1; NaN where no pose played so far set
+  // one): a pose's from the start of the transition into it on, as kme-server plays it
+  // (docs/formats.md, "Stiffness per pose"). Ramp a change as your hardware needs (kme-server
+  // ramps 0 -> 1 over 0.5 s). false, out untouched, when idle or the motion sets no stiffness.
+  // Allocation-free, O(joint_count)
+  bool stiffness(double* out) const noexcept {
+    if (state_ == State::idle || active_ >= motions_.size() || out == nullptr) return false;
+    const detail::Prepared& m = motions_[active_].m;
+    if (m.stiffness_held.empty() || m.times.empty()) return false;
+    const std::size_t k = head_.segment() < m.times.size() ? head_.segment() : m.times.size() - 1;
+    for (std::size_t j = 0; j < joint_count_; ++j) out[j] = m.stiffness_held[k * joint_count_ + j];
+    return true;
+  }
 
  private:
   struct Motion {

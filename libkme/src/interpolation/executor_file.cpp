@@ -1,5 +1,6 @@
 #include "kme/interpolation/executor_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "kme/executor.hpp"
@@ -16,7 +17,8 @@ std::string executor_file_text(const Motion& motion, const RobotDescription& rob
   const PreparedMotion prepared(motion, limits, o);  // time scale 1: the executor applies its own
   const kernel::MotionView& m = prepared.view();
   const std::size_t n = m.joints;
-  std::string t = "kmx%1\n";
+  // version 2 where a pose sets stiffness (an executor of version 1 refuses it rather than drop it)
+  std::string t = motion.has_stiffness() ? "kmx%2\n" : "kmx%1\n";
   t += "robot%" + robot.name + "\n";
   t += "approach%" + format_double(m.first_scale) + "\n";
   for (std::size_t j = 0; j < n; ++j)
@@ -36,6 +38,13 @@ std::string executor_file_text(const Motion& motion, const RobotDescription& rob
       t += "handles";
       const double* h = m.handles + m.handle_at[s];
       for (std::size_t i = 0; i < n * kernel::Bezier::size; ++i) t += "%" + format_double(h[i]);
+      t += "\n";
+    }
+    if (motion.poses[s].has_stiffness()) {
+      t += "stiffness";
+      const auto& stiffness = motion.poses[s].stiffness;
+      for (std::size_t j = 0; j < n; ++j)
+        t += "%" + (j < stiffness.size() && stiffness[j] ? format_double(std::clamp(*stiffness[j], 0.0, 1.0)) : std::string());
       t += "\n";
     }
   }
