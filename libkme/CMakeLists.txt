@@ -8,6 +8,7 @@ add_library(kme_core STATIC
   src/numbers.cpp
   src/robot.cpp
   src/robot_xml.cpp
+  src/robot_xml_structure.cpp
   src/robot_write.cpp
   src/robot_hardware.cpp
   src/motion.cpp
