@@ -46,6 +46,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         fuzz::expect(out[j] >= ex.joint_min(0, j) && out[j] <= ex.joint_max(0, j), "every target is within the limits");
       }
       fuzz::expect(static_cast<double>(ticks) * dt <= duration + 3 * dt, "the motion ends within duration()");
+      // a stiffness the poses set is one of 0..1, or NaN where none did
+      std::vector<double> stiffness(joints);
+      if (ex.stiffness(stiffness.data()))
+        for (double v : stiffness) fuzz::expect(std::isnan(v) || (v >= 0 && v <= 1), "every stiffness is 0..1 or NaN");
     }
   }
   return 0;

@@ -1131,6 +1131,8 @@ inline bool parse_kmx(std::string_view text, const std::string& source, std::siz
         if (!f[1 + j].empty() && !number(1 + j, ("stiffness " + std::to_string(j + 1)).c_str(), &v)) return false;
         if (!std::isnan(v) && !(v >= 0.0 && v <= 1.0))
           return fail(error, where() + "stiffness " + std::to_string(j + 1) + " is outside 0..1: " + quote(f[1 + j]));
+        // (the count above only reserves: a line the count did not see, " stiffness %...", still fits)
+        if (m->stiffness.empty()) m->stiffness.assign(m->times.size() * joint_count, std::numeric_limits<double>::quiet_NaN());
         m->stiffness[(m->times.size() - 1) * joint_count + j] = v;
       }
       after_pose = false;
@@ -1184,7 +1186,7 @@ inline bool parse_kmx(std::string_view text, const std::string& source, std::siz
         m->knots.push_back(v);
       }
       m->times.push_back(t);
-      if (stiffened > 0) m->stiffness.insert(m->stiffness.end(), joint_count, std::numeric_limits<double>::quiet_NaN());
+      if (!m->stiffness.empty()) m->stiffness.insert(m->stiffness.end(), joint_count, std::numeric_limits<double>::quiet_NaN());
       m->lines.push_back(line_number);
       m->kinds.push_back(kind);
       m->handle_at.push_back(m->handles.size());
