@@ -114,7 +114,7 @@ TEST(LoopPolicy, ALateCycleIsOneLateCycleNotABurst) {
   ControlLoop loop(bundled_robot("nao-rc"), std::move(hw), real_time());
   std::string error;
   ASSERT_TRUE(loop.start(&error)) << error;
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  loop.wait_cycles(60);  // the stall at cycle 20 and 40 cycles after it, however long they take
   const Snapshot s = loop.snapshot();
   loop.stop();
   const auto starts = raw->starts();
@@ -143,7 +143,7 @@ TEST(LoopPolicy, RealHardwareGetsTheMeasuredPeriod) {
   ControlLoop loop(bundled_robot("nao-rc"), std::move(hw), real_time());
   std::string error;
   ASSERT_TRUE(loop.start(&error)) << error;
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  loop.wait_cycles(30);  // the stall at cycle 10 and 20 after it
   loop.stop();
   const auto periods = raw->periods();
   ASSERT_GT(periods.size(), 15u);

@@ -159,7 +159,10 @@ TEST(ServoPlay, RtSaysWhatPriorityTheLoopGot) {
       {"--robot", op3_copy(dir.path).string(), "--backend", "dynamixel", "--device", emu.device(), "--rt", "--port",
        std::to_string(port)},
       dir.path, "server", nullptr);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // the scheduling is said before "listening on" (stdout): wait for that, not a fixed time
+  EXPECT_TRUE(kme::testing::eventually([&] {
+    return kme::testing::slurp(dir.path / "server.out").find("listening on") != std::string::npos;
+  })) << "the server did not start listening within 20 s";
   kill(pid, SIGTERM);
   const auto run = kme::testing::finish_program(pid, dir.path, "server");
   EXPECT_EQ(run.code, 0) << run.err;
