@@ -261,9 +261,14 @@ TEST_F(CliRobot, PlayCommandsWhatSampleSays) {
   away[static_cast<std::size_t>(robot.index_of("HeadPitch"))] = -0.3;
   auto moved = c.go_to(away, 0.5);
   ASSERT_TRUE(moved) << moved.error().message();
-  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(*moved * 1000) + 400));
+  // there, however long a loaded machine takes
+  const auto rsp = static_cast<std::size_t>(robot.index_of("RShoulderPitch"));
+  ASSERT_TRUE(kme::testing::eventually([&] {
+    auto st = c.status();
+    auto t = c.get_target();
+    return st && !st->moving && t && std::abs((*t)[rsp] - 0.4) < 1e-6;
+  }));
   ASSERT_TRUE(c.release_control());
-  std::this_thread::sleep_for(300ms);
   auto start = c.get_target();
   ASSERT_TRUE(start) << start.error().message();
   json pose = json::object();
@@ -328,7 +333,10 @@ TEST_F(CliRobot, CtrlCStopsAndTheRobotHolds) {
   kme::client::Connection c;
   ASSERT_TRUE(c.connect("127.0.0.1", server.port(), 5s));
   ASSERT_TRUE(c.hello("cli_robot_test"));
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(kme::testing::eventually([&] {
+    auto st = c.status();
+    return st && !st->moving;
+  }));
   auto a = c.get_target();
   ASSERT_TRUE(a) << a.error().message();
   std::this_thread::sleep_for(400ms);
