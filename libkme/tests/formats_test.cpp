@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "kme/formats/motion_file.hpp"
+#include "kme/retarget.hpp"
 #include "kme/transform.hpp"
 #include "kme/testing/fixtures.hpp"
 #include "test_util.hpp"
@@ -280,6 +281,29 @@ TEST(RoundTrips, MirrorTwiceIsIdentityAndScaleTwoThenHalfIsIdentity) {
       }
     }
   }
+}
+
+// a pose's stiffness goes where its joint goes: mirrored, copied to the other side, retargeted
+TEST(RoundTrips, APosesStiffnessFollowsItsJoint) {
+  const auto rc = bundled("nao-rc");
+  Motion m = test::empty_motion(rc);
+  Pose p;
+  p.values = Pose::full(rc.rest_pose());
+  p.stiffness.assign(rc.size(), std::nullopt);
+  const auto at = [&](const char* joint) { return static_cast<std::size_t>(rc.index_of(joint)); };
+  p.stiffness[at("LShoulderPitch")] = 0.25;
+  m.poses = {p};
+  const Motion mirrored = mirror(m, rc);
+  EXPECT_EQ(mirrored.poses[0].stiffness[at("RShoulderPitch")], 0.25);
+  EXPECT_FALSE(mirrored.poses[0].stiffness[at("LShoulderPitch")]);
+  EXPECT_EQ(mirror(mirrored, rc), m);
+  const Motion copied = copy_side(m, rc, true);
+  EXPECT_EQ(copied.poses[0].stiffness[at("RShoulderPitch")], 0.25);
+  EXPECT_EQ(copied.poses[0].stiffness[at("LShoulderPitch")], 0.25);
+  const auto v6 = bundled("nao-v6");
+  const auto moved = retarget(m, v6, map_by_name(m.joints, v6));
+  ASSERT_TRUE(moved.motion) << moved.diagnostics.to_string();
+  EXPECT_EQ(moved.motion->poses[0].stiffness[static_cast<std::size_t>(v6.index_of("LShoulderPitch"))], 0.25);
 }
 
 TEST(RunswiftPos, ReadsPosesAsRunswiftDoesAndSaysWhatItCannotKeep) {
