@@ -198,18 +198,44 @@ TEST(BhumanKeyframes, WhatAKeyframeCannotHoldIsRefusedOrSaid) {
   // a motion the file does not have: B-Human's ids cannot be made up
   refused = write_motion_into_text(original, "get-ups.cfg", "kick", *r.motion, &robot, keyframes);
   EXPECT_THAT(refused.diagnostics.first_error(), HasSubstr("motion 'kick' is not in the file (it holds back, rise, empty)"));
-  // a kind B-Human lacks, a time off the ms grid, a stiffness: written as near as it goes, said
+  // a kind B-Human lacks, a time off the ms grid: written as near as it goes, said
   Motion m = *r.motion;
   m.poses[2].interpolation = Interpolation::minimum_jerk;
   m.poses[0].time = 0.4004;
-  m.poses[1].stiffness.assign(robot.size(), 0.5);
   auto w = write_motion_into_text(original, "get-ups.cfg", "back", m, &robot, keyframes);
   ASSERT_FALSE(w.diagnostics.has_errors()) << w.diagnostics.to_string();
   const std::string lost = ::testing::PrintToString(w.losses);
   EXPECT_THAT(lost, HasSubstr("the interpolation of 1 pose (B-Human has Linear and sines: written as SinusMinToMax"));
   EXPECT_THAT(lost, HasSubstr("exact times (1 pose rounded to whole milliseconds)"));
-  EXPECT_THAT(lost, HasSubstr("the stiffness edited in 1 pose"));
   EXPECT_NE(w.text.find("interpolationType = SinusMinToMax;"), std::string::npos);
+  // a stiffness set in KME goes into the keyframe's singleMotorStiffnessChange (B-Human's names, 0..100):
+  // added where the keyframe has none, merged where it has one; a joint off (10000) there stays limp, said
+  Motion s = *r.motion;
+  const auto at = [&](const char* joint) { return static_cast<std::size_t>(robot.index_of(joint)); };
+  s.poses[1].stiffness.assign(robot.size(), std::nullopt);
+  s.poses[1].stiffness[at("HeadYaw")] = 0.5;
+  s.poses[1].stiffness[at("LElbowRoll")] = 0.5;  // off in that keyframe
+  s.poses[2].stiffness[at("LKneePitch")] = 0.6;
+  s.poses[2].stiffness[at("RKneePitch")] = 0.404;
+  auto ws = write_motion_into_text(original, "get-ups.cfg", "back", s, &robot, keyframes);
+  ASSERT_FALSE(ws.diagnostics.has_errors()) << ws.diagnostics.to_string();
+  EXPECT_NE(ws.text.find("        singleMotorStiffnessChange = [{joint = headYaw; s = 50;}];\n        duration = 600;"),
+            std::string::npos)
+      << ws.text;
+  EXPECT_NE(ws.text.find("singleMotorStiffnessChange = [{joint = lKneePitch; s = 60;}, {joint = rKneePitch; s = 40;}];"),
+            std::string::npos)
+      << ws.text;
+  const std::string said = ::testing::PrintToString(ws.losses);
+  EXPECT_THAT(said, HasSubstr("the stiffness of 1 pose where it was cleared or its joint is off (10000)"));
+  EXPECT_THAT(said, HasSubstr("exact stiffness (1 pose rounded to B-Human's whole percents)"));
+  MotionReadOptions back_options;
+  back_options.motion = "back";
+  auto sb = read_motion_text(ws.text, keyframes, "get-ups.cfg", &robot, back_options);
+  ASSERT_TRUE(sb.motion) << sb.diagnostics.to_string();
+  EXPECT_EQ(sb.motion->poses[1].stiffness[at("HeadYaw")], 0.5);
+  EXPECT_EQ(sb.motion->poses[1].stiffness[at("LElbowRoll")], 0.0);  // off
+  EXPECT_EQ(sb.motion->poses[2].stiffness[at("LKneePitch")], 0.6);
+  EXPECT_EQ(sb.motion->poses[2].stiffness[at("RKneePitch")], 0.4);
   // a block the motion plays twice is one keyframe: both must agree
   const std::string twice =
       "motions = { m = { keyframes = [a, a]; }; };\n"

@@ -128,7 +128,7 @@ class Parser {
       ++pos_;
       v.kind = Value::Kind::array;
       if (peek() == ']') {
-        ++pos_;
+        v.end = ++pos_;
         return true;
       }
       for (;;) {
@@ -137,12 +137,15 @@ class Parser {
         v.items.push_back(std::move(item));
         const char next = peek();
         ++pos_;
-        if (next == ']') return true;
+        if (next == ']') {
+          v.end = pos_;
+          return true;
+        }
         if (next != ',') return fail(next ? "expected ',' or ']' in an array, not '" + std::string(1, next) + "'"
                                           : "the file ends inside an array (']' missing)");
         // a comma before the closing bracket, as B-Human's grammar allows
         if (peek() == ']') {
-          ++pos_;
+          v.end = ++pos_;
           return true;
         }
       }

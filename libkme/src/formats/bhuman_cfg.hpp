@@ -25,7 +25,7 @@ struct Value {
   std::string word;
   int line = 0;
   // bytes of the file it spans: a word as written (a string with its quotes), a record from '{' to
-  // past its '}'
+  // past its '}', an array from '[' to past its ']'
   std::size_t begin = 0, end = 0;
   std::vector<Field> fields;  // a record's, in file order
   std::vector<Value> items;   // an array's

@@ -368,10 +368,11 @@ void register_bhuman_keyframes(MotionFormatRegistry& registry) {
   info.loses = "one motion of the file (--motion NAME) as its blocks' keyframes in turn: balancing, branches, wait "
                "conditions, Cartesian poses and SinusZeroToMax's ease-out are not kept. Written only back into its own "
                "file (--into NAME): each keyframe's duration, kind and changed angles in place, every other byte kept; "
-               "no poses added or removed, kinds other than Linear and sine written as SinusMinToMax, edited stiffness not written";
+               "no poses added or removed, kinds other than Linear and sine written as SinusMinToMax, a stiffness in whole percents "
+               "as singleMotorStiffnessChange, a cleared one not";
   info.holds_many = true;
   info.holds.partial_poses = true;  // 20000: ignore
-  info.holds.stiffness = true;      // read; an edit is said (the file's is kept)
+  info.holds.stiffness = true;      // read; written as singleMotorStiffnessChange
   info.holds.pose_names = true;     // the blocks' (not written: B-Human's names are ids)
   // the writer says itself what it writes as SinusMinToMax
   info.holds.kinds = {all_interpolations, all_interpolations + std::size(all_interpolations)};

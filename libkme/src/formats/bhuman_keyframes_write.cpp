@@ -4,10 +4,14 @@
 // keyframe it was read from (the blocks the motion plays, in turn); a keyframe's `duration`,
 // `interpolationType` and the angles that changed are rewritten in their place, in the unit each
 // was written in, and every other byte (phases, conditions, branches, balancing, stiffness,
-// comments, the other motions) is kept. What it cannot do is refused or said: adding or removing
-// poses (B-Human's blocks are shared ids), a block played twice with different edits, kinds
-// B-Human lacks (written as SinusMinToMax), edited stiffness (the file's is kept).
+// comments, the other motions) is kept. A stiffness set in KME that differs from what the file
+// gives goes into the keyframe's singleMotorStiffnessChange ("from this keyframe on", B-Human's
+// rule and KME's). What it cannot do is refused or said: adding or removing poses (B-Human's blocks
+// are shared ids), a block played twice with different edits, kinds B-Human lacks (written as
+// SinusMinToMax), a stiffness cleared in KME (B-Human has no "unchanged" to go back to) or between
+// B-Human's whole percents (rounded).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -68,7 +72,7 @@ std::string indentation_at(std::string_view text, std::size_t at) {
 
 // a field set in keyframe record k: its value replaced, or `name = value;` added as its first line
 void set_field(std::string_view text, const Value& k, const char* name, const std::string& value, std::vector<Edit>& edits) {
-  if (const Value* v = k.field(name); v && v->kind == Value::Kind::word) {
+  if (const Value* v = k.field(name)) {
     edits.push_back({v->begin, v->end, value});
     return;
   }
@@ -96,6 +100,7 @@ class InPlaceWriter {
 
  private:
   bool keyframe(const Value& k, const Pose& now, const Pose& before, std::size_t p);
+  void stiffness(const Value& k, const Pose& now, const Pose& before);
   void angle(const Value& word, const char* joint, const Pose& now, const Pose& before);
 
   std::string_view text_;
@@ -104,7 +109,7 @@ class InPlaceWriter {
   const RobotDescription& robot_;
   WriteResult& out_;
   std::vector<Edit> edits_;
-  int other_kinds_ = 0, rounded_ = 0, stiffness_ = 0;
+  int other_kinds_ = 0, rounded_ = 0, cleared_ = 0, rounded_stiffness_ = 0;
 };
 
 bool InPlaceWriter::write(const std::string& name) {
@@ -193,9 +198,11 @@ bool InPlaceWriter::write(const std::string& name) {
     out_.losses.push_back("the interpolation of " + poses(other_kinds_) +
                           " (B-Human has Linear and sines: written as SinusMinToMax, the nearest ease)");
   if (rounded_ > 0) out_.losses.push_back("exact times (" + poses(rounded_) + " rounded to whole milliseconds)");
-  if (stiffness_ > 0)
-    out_.losses.push_back("the stiffness edited in " + poses(stiffness_) +
-                          " (the file's baseLimbStiffness and singleMotorStiffnessChange are kept as they are)");
+  if (cleared_ > 0)
+    out_.losses.push_back("the stiffness of " + poses(cleared_) + " where it was cleared or its joint is off (10000) "
+                          "in the keyframe (B-Human keeps the one set before, an off joint is limp: the file's is kept)");
+  if (rounded_stiffness_ > 0)
+    out_.losses.push_back("exact stiffness (" + poses(rounded_stiffness_) + " rounded to B-Human's whole percents)");
   return true;
 }
 
@@ -221,10 +228,7 @@ bool InPlaceWriter::keyframe(const Value& k, const Pose& now, const Pose& before
     }
     if (*word != "SinusMinToMax" || before.interpolation != Interpolation::sine) set_field(text_, k, "interpolationType", *word, edits_);
   }
-  Pose a, b;  // the stiffness alone, compared as poses compare it
-  a.stiffness = now.stiffness;
-  b.stiffness = before.stiffness;
-  if (!(a == b)) ++stiffness_;
+  stiffness(k, now, before);
   // the angles that changed, each in its own place
   const Value* angles = k.field("angles");
   if (!angles || angles->kind != Value::Kind::record) {
@@ -245,6 +249,63 @@ bool InPlaceWriter::keyframe(const Value& k, const Pose& now, const Pose& before
       for (std::size_t i = 0; i < limb->items.size() && i < 6; ++i) angle(limb->items[i], kLimbs[l][i], now, before);
     }
   return true;
+}
+
+// the stiffness the pose sets that the file does not give it: into the keyframe's
+// singleMotorStiffnessChange (B-Human's names: KME's with a small first letter; 0..100)
+void InPlaceWriter::stiffness(const Value& k, const Pose& now, const Pose& before) {
+  const auto at = [](const PoseStiffness& s, std::size_t j) { return j < s.size() ? s[j] : std::optional<double>(); };
+  std::vector<std::pair<std::string, int>> changes;  // B-Human joint name, 0..100
+  // a joint off (10000) in this keyframe is limp there whatever its stiffness says
+  std::vector<bool> off(robot_.size(), false);
+  if (const Value* angles = k.field("angles"); angles && angles->kind == Value::Kind::record) {
+    const auto mark = [&](const Value* list, const char* const* names, std::size_t count) {
+      if (!list || list->kind != Value::Kind::array) return;
+      for (std::size_t i = 0; i < list->items.size() && i < count; ++i)
+        if (const int j = robot_.index_of(names[i]); j >= 0 && angle_of(list->items[i].word) == kOff) off[j] = true;
+    };
+    mark(angles->field("head"), kHead.data(), kHead.size());
+    if (const Value* positions = angles->field("positions"); positions && positions->kind == Value::Kind::record)
+      for (std::size_t l = 0; l < kLimbs.size(); ++l) mark(positions->field(kLimbNames[l]), kLimbs[l].data(), 6);
+  }
+  bool cleared = false, rounded = false;
+  for (std::size_t j = 0; j < robot_.size(); ++j) {
+    const auto v = at(now.stiffness, j), was = at(before.stiffness, j);
+    if (v == was || robot_.joints[j].name == "RHipYawPitch") continue;  // (the left one's motor)
+    if (!v || off[j]) {
+      cleared = true;
+      continue;
+    }
+    const double percent = std::round(*v * 100);
+    rounded = rounded || std::abs(percent - *v * 100) > 1e-9;
+    if (was && std::abs(*was * 100 - percent) < 1e-9) continue;  // the same whole percent
+    std::string name = robot_.joints[j].name;
+    name[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(name[0])));
+    changes.emplace_back(std::move(name), static_cast<int>(percent));
+  }
+  cleared_ += cleared ? 1 : 0;
+  rounded_stiffness_ += rounded ? 1 : 0;
+  if (changes.empty()) return;
+  // the entries already there stay (those changed take the new value), the others follow
+  std::vector<std::pair<std::string, std::string>> entries;
+  const Value* list = k.field("singleMotorStiffnessChange");
+  if (list && list->kind == Value::Kind::array)
+    for (const Value& e : list->items) {
+      const Value* joint = e.kind == Value::Kind::record ? e.field("joint") : nullptr;
+      const Value* s = e.kind == Value::Kind::record ? e.field("s") : nullptr;
+      if (joint && s) entries.emplace_back(joint->word, s->word);
+    }
+  for (const auto& [name, percent] : changes) {
+    auto it = std::find_if(entries.begin(), entries.end(), [&](const auto& e) { return e.first == name; });
+    if (it != entries.end()) it->second = std::to_string(percent);
+    else entries.emplace_back(name, std::to_string(percent));
+  }
+  std::string text = "[";
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    text += (i ? ", " : "") + std::string("{joint = ") + entries[i].first + "; s = " + entries[i].second + ";}";
+  text += "]";
+  if (list && list->kind == Value::Kind::array) edits_.push_back({list->begin, list->end, text});
+  else set_field(text_, k, "singleMotorStiffnessChange", text, edits_);
 }
 
 void InPlaceWriter::angle(const Value& word, const char* joint, const Pose& now, const Pose& before) {
