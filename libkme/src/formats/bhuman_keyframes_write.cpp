@@ -295,10 +295,11 @@ void InPlaceWriter::stiffness(const Value& k, const Pose& now, const Pose& befor
       const Value* s = e.kind == Value::Kind::record ? e.field("s") : nullptr;
       if (joint && s) entries.emplace_back(joint->word, s->word);
     }
-  for (const auto& [name, percent] : changes) {
+  for (const auto& change : changes) {
+    const std::string& name = change.first;  // (a lambda may not capture a structured binding in clang 14)
     auto it = std::find_if(entries.begin(), entries.end(), [&](const auto& e) { return e.first == name; });
-    if (it != entries.end()) it->second = std::to_string(percent);
-    else entries.emplace_back(name, std::to_string(percent));
+    if (it != entries.end()) it->second = std::to_string(change.second);
+    else entries.emplace_back(name, std::to_string(change.second));
   }
   std::string text = "[";
   for (std::size_t i = 0; i < entries.size(); ++i)
