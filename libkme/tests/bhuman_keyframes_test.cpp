@@ -158,11 +158,13 @@ TEST(BhumanKeyframes, AnEditedMotionIsWrittenBackInPlaceEveryOtherByteKept) {
                                              "        duration = 750;",
                                              "            leftLeg = [-20deg, 0deg, -80deg, 120deg, -60deg, 0deg];",
                                              "            rightLeg = [-20deg, 0deg, -80deg, 120deg, -60deg, 0deg];",
-                                             "        interpolationType = SinusMinToMax;",
-                                             "            leftArm = [90deg, 10deg, -90deg, 7.161972deg, 0deg, 0];"}))
+                                             "            leftArm = [90deg, 10deg, -90deg, 7.161972deg, 0deg, 0];",
+                                             "        interpolationType = SinusMinToMax;"}))
       << w.text;
-  // the kind, which the keyframe did not say, is its first line now
-  EXPECT_NE(w.text.find("      {\n        interpolationType = SinusMinToMax;\n        duration = 1000;"), std::string::npos) << w.text;
+  // the kind, which the keyframe did not say, is its last entry now (before its '}', never inside a comment)
+  EXPECT_NE(w.text.find("        };\n        interpolationType = SinusMinToMax;\n      }\n    ];\n    interpolationType = Linear;"),
+            std::string::npos)
+      << w.text;
   EXPECT_EQ(changed_lines(w.text, original).size(), 6u);  // the six lines replaced; nothing else went
   // the block rise is motion rise's too: said
   EXPECT_THAT(w.diagnostics.to_string(), HasSubstr("block 'rise' is played by motion 'rise' too"));
@@ -219,7 +221,7 @@ TEST(BhumanKeyframes, WhatAKeyframeCannotHoldIsRefusedOrSaid) {
   s.poses[2].stiffness[at("RKneePitch")] = 0.404;
   auto ws = write_motion_into_text(original, "get-ups.cfg", "back", s, &robot, keyframes);
   ASSERT_FALSE(ws.diagnostics.has_errors()) << ws.diagnostics.to_string();
-  EXPECT_NE(ws.text.find("        singleMotorStiffnessChange = [{joint = headYaw; s = 50;}];\n        duration = 600;"),
+  EXPECT_NE(ws.text.find("max = 45deg;};};\n        singleMotorStiffnessChange = [{joint = headYaw; s = 50;}];\n      }"),
             std::string::npos)
       << ws.text;
   EXPECT_NE(ws.text.find("singleMotorStiffnessChange = [{joint = lKneePitch; s = 60;}, {joint = rKneePitch; s = 40;}];"),
@@ -248,6 +250,26 @@ TEST(BhumanKeyframes, WhatAKeyframeCannotHoldIsRefusedOrSaid) {
   edited.poses[1].values[static_cast<std::size_t>(robot.index_of("HeadYaw"))] = 0.3;
   refused = write_motion_into_text(twice, "twice.cfg", "m", edited, &robot, keyframes);
   EXPECT_THAT(refused.diagnostics.first_error(), HasSubstr("poses 1 and 2 are one keyframe of block 'a', which the motion plays twice"));
+  Motion stiffer = *t.motion;  // the stiffness of one play alone: refused as well
+  stiffer.poses[1].stiffness.assign(robot.size(), std::nullopt);
+  stiffer.poses[1].stiffness[static_cast<std::size_t>(robot.index_of("HeadYaw"))] = 0.5;
+  refused = write_motion_into_text(twice, "twice.cfg", "m", stiffer, &robot, keyframes);
+  EXPECT_THAT(refused.diagnostics.first_error(), HasSubstr("poses 1 and 2 are one keyframe of block 'a'"));
+  // a joint off (10000) given a value is driven again: said; a later duplicate entry changes too
+  Motion unoff = *r.motion;
+  unoff.poses[1].values[at("LElbowRoll")] = -0.1;
+  auto wu = write_motion_into_text(original, "get-ups.cfg", "back", unoff, &robot, keyframes);
+  ASSERT_FALSE(wu.diagnostics.has_errors()) << wu.diagnostics.to_string();
+  EXPECT_THAT(::testing::PrintToString(wu.losses), HasSubstr("the limp joints of 1 pose: a joint off (10000) there was given a value"));
+  const std::string dup = "keyframeBlock = { m = { keyframes = [{duration = 5; singleMotorStiffnessChange = "
+                          "[{joint = headYaw; s = 30;}, {joint = headYaw; s = 50;}]; angles = {head = [0deg, 0deg];};}]; }; };";
+  auto d = read_motion_text(dup, keyframes, "dup.cfg", &robot, o);
+  ASSERT_TRUE(d.motion) << d.diagnostics.to_string();
+  Motion dm = *d.motion;
+  dm.poses[0].stiffness[static_cast<std::size_t>(robot.index_of("HeadYaw"))] = 0.8;
+  auto wd = write_motion_into_text(dup, "dup.cfg", "m", dm, &robot, keyframes);
+  ASSERT_FALSE(wd.diagnostics.has_errors()) << wd.diagnostics.to_string();
+  EXPECT_NE(wd.text.find("[{joint = headYaw; s = 80;}, {joint = headYaw; s = 80;}]"), std::string::npos) << wd.text;
   edited.poses[0] = edited.poses[1];
   auto both = write_motion_into_text(twice, "twice.cfg", "m", edited, &robot, keyframes);
   ASSERT_FALSE(both.diagnostics.has_errors()) << both.diagnostics.to_string();

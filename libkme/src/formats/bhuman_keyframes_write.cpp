@@ -76,18 +76,15 @@ void set_field(std::string_view text, const Value& k, const char* name, const st
     edits.push_back({v->begin, v->end, value});
     return;
   }
-  if (k.fields.empty()) {
-    edits.push_back({k.begin + 1, k.begin + 1, std::string(" ") + name + " = " + value + "; "});
-    return;
-  }
-  // before the first field's line, indented as it is
-  std::size_t at = text.rfind('\n', k.fields[0].value.begin);
-  if (at == std::string_view::npos || at < k.begin) {
-    edits.push_back({k.begin + 1, k.begin + 1, std::string(" ") + name + " = " + value + ";"});
-    return;
-  }
-  const std::string indent = indentation_at(text, k.fields[0].value.begin);
-  edits.push_back({at + 1, at + 1, indent + name + " = " + value + ";\n"});
+  // added as the record's last entry, right before its '}' (a real token: never inside a comment
+  // or a value); on a line of its own when the '}' has one, indented one step more
+  const std::size_t close = k.end - 1;
+  const std::size_t line = text.rfind('\n', close == 0 ? 0 : close - 1);
+  const std::size_t from = line == std::string_view::npos ? 0 : line + 1;
+  const bool alone = line != std::string_view::npos && line >= k.begin &&
+                     text.substr(from, close - from).find_first_not_of(" \t") == std::string_view::npos;
+  if (alone) edits.push_back({from, from, indentation_at(text, close) + "  " + name + " = " + value + ";\n"});
+  else edits.push_back({close, close, std::string(" ") + name + " = " + value + "; "});
 }
 
 class InPlaceWriter {
@@ -110,6 +107,8 @@ class InPlaceWriter {
   WriteResult& out_;
   std::vector<Edit> edits_;
   int other_kinds_ = 0, rounded_ = 0, cleared_ = 0, rounded_stiffness_ = 0;
+  int unoff_ = 0, unwritten_ = 0;  // poses: a joint off given a value; a changed angle without its word
+  bool pose_unoff_ = false, pose_unwritten_ = false;
 };
 
 bool InPlaceWriter::write(const std::string& name) {
@@ -163,7 +162,10 @@ bool InPlaceWriter::write(const std::string& name) {
     if (!fresh) {
       const Pose& a = motion_.poses[at->second];
       const Pose& b = motion_.poses[p];
-      if (a.values != b.values || a.time != b.time || a.interpolation != b.interpolation) {
+      Pose sa, sb;  // the stiffness alone, compared as poses compare it
+      sa.stiffness = a.stiffness;
+      sb.stiffness = b.stiffness;
+      if (a.values != b.values || a.time != b.time || a.interpolation != b.interpolation || !(sa == sb)) {
         diags.error(file_, keyframes[p].first->line,
                     "poses " + std::to_string(at->second + 1) + " and " + std::to_string(p + 1) + " are one keyframe of block '" +
                         excerpt(keyframes[p].second) + "', which the motion plays twice, and differ; make them the same");
@@ -201,6 +203,12 @@ bool InPlaceWriter::write(const std::string& name) {
   if (cleared_ > 0)
     out_.losses.push_back("the stiffness of " + poses(cleared_) + " where it was cleared or its joint is off (10000) "
                           "in the keyframe (B-Human keeps the one set before, an off joint is limp: the file's is kept)");
+  if (unoff_ > 0)
+    out_.losses.push_back("the limp joints of " + poses(unoff_) + ": a joint off (10000) there was given a value, so "
+                          "B-Human drives it again at the stiffness set before");
+  if (unwritten_ > 0)
+    out_.losses.push_back("changed angles in " + poses(unwritten_) +
+                          " whose keyframe has no word for them (a head or limb list missing or short)");
   if (rounded_stiffness_ > 0)
     out_.losses.push_back("exact stiffness (" + poses(rounded_stiffness_) + " rounded to B-Human's whole percents)");
   return true;
@@ -240,14 +248,27 @@ bool InPlaceWriter::keyframe(const Value& k, const Pose& now, const Pose& before
       }
     return true;
   }
-  if (const Value* head = angles->field("head"); head && head->kind == Value::Kind::array)
-    for (std::size_t i = 0; i < head->items.size() && i < kHead.size(); ++i) angle(head->items[i], kHead[i], now, before);
-  if (const Value* positions = angles->field("positions"); positions && positions->kind == Value::Kind::record)
-    for (std::size_t l = 0; l < kLimbs.size(); ++l) {
-      const Value* limb = positions->field(kLimbNames[l]);
-      if (!limb || limb->kind != Value::Kind::array) continue;
-      for (std::size_t i = 0; i < limb->items.size() && i < 6; ++i) angle(limb->items[i], kLimbs[l][i], now, before);
+  pose_unoff_ = pose_unwritten_ = false;
+  std::vector<bool> worded(robot_.size(), false);
+  const auto words = [&](const Value* list, const char* const* names, std::size_t count) {
+    if (!list || list->kind != Value::Kind::array) return;
+    for (std::size_t i = 0; i < list->items.size() && i < count; ++i) {
+      if (const int j = robot_.index_of(names[i]); j >= 0) worded[static_cast<std::size_t>(j)] = true;
+      angle(list->items[i], names[i], now, before);
     }
+  };
+  words(angles->field("head"), kHead.data(), kHead.size());
+  if (const Value* positions = angles->field("positions"); positions && positions->kind == Value::Kind::record)
+    for (std::size_t l = 0; l < kLimbs.size(); ++l) words(positions->field(kLimbNames[l]), kLimbs[l].data(), 6);
+  // a changed angle with no word to hold it
+  for (std::size_t j = 0; j < robot_.size(); ++j) {
+    const auto& v = now.values[j];
+    const auto& was = before.values[j];
+    const bool same = v == was || (v && was && std::abs(*v - *was) < 1e-12);
+    if (!worded[j] && !same && robot_.joints[j].name != "RHipYawPitch") pose_unwritten_ = true;
+  }
+  unoff_ += pose_unoff_ ? 1 : 0;
+  unwritten_ += pose_unwritten_ ? 1 : 0;
   return true;
 }
 
@@ -271,7 +292,13 @@ void InPlaceWriter::stiffness(const Value& k, const Pose& now, const Pose& befor
   bool cleared = false, rounded = false;
   for (std::size_t j = 0; j < robot_.size(); ++j) {
     const auto v = at(now.stiffness, j), was = at(before.stiffness, j);
-    if (v == was || robot_.joints[j].name == "RHipYawPitch") continue;  // (the left one's motor)
+    if (v == was) continue;
+    if (robot_.joints[j].name == "RHipYawPitch") {
+      // the left one's motor: written with LHipYawPitch; a value of its own is lost
+      const int l = robot_.index_of("LHipYawPitch");
+      if (l < 0 || at(now.stiffness, static_cast<std::size_t>(l)) != v) cleared = true;
+      continue;
+    }
     if (!v || off[j]) {
       cleared = true;
       continue;
@@ -296,10 +323,11 @@ void InPlaceWriter::stiffness(const Value& k, const Pose& now, const Pose& befor
       if (joint && s) entries.emplace_back(joint->word, s->word);
     }
   for (const auto& change : changes) {
-    const std::string& name = change.first;  // (a lambda may not capture a structured binding in clang 14)
-    auto it = std::find_if(entries.begin(), entries.end(), [&](const auto& e) { return e.first == name; });
-    if (it != entries.end()) it->second = std::to_string(change.second);
-    else entries.emplace_back(name, std::to_string(change.second));
+    // every entry of that joint (B-Human applies them in turn: the last one wins)
+    bool found = false;
+    for (auto& e : entries)
+      if (e.first == change.first) e.second = std::to_string(change.second), found = true;
+    if (!found) entries.emplace_back(change.first, std::to_string(change.second));
   }
   std::string text = "[";
   for (std::size_t i = 0; i < entries.size(); ++i)
@@ -318,6 +346,7 @@ void InPlaceWriter::angle(const Value& word, const char* joint, const Pose& now,
   const auto& v = now.values[static_cast<std::size_t>(j)];
   const auto& was = before.values[static_cast<std::size_t>(j)];
   if (v == was || (v && was && std::abs(*v - *was) < 1e-12)) return;
+  if (v && angle_of(word.word) == kOff) pose_unoff_ = true;
   edits_.push_back({word.begin, word.end, v ? angle_word(*v, word.word) : std::string("20000")});
 }
 
@@ -330,6 +359,12 @@ WriteResult write_bhuman_keyframes_into(std::string_view existing, const std::st
     out.diagnostics.error(file, 0, "writing into a B-Human file needs the motion's robot (a Nao: say --robot)");
     return out;
   }
+  for (std::size_t p = 0; p < motion.poses.size(); ++p)
+    if (motion.poses[p].values.size() != robot->size() || motion.poses[p].stiffness.size() > robot->size()) {
+      out.diagnostics.error(file, 0, "pose " + std::to_string(p + 1) + " has " + std::to_string(motion.poses[p].values.size()) +
+                                         " values for the robot's " + std::to_string(robot->size()) + " joints");
+      return out;
+    }
   InPlaceWriter writer(existing, file, motion, *robot, out);
   if (!writer.write(name)) out.text.clear();
   return out;

@@ -44,7 +44,9 @@ std::string executor_file_text(const Motion& motion, const RobotDescription& rob
       t += "stiffness";
       const auto& stiffness = motion.poses[s].stiffness;
       for (std::size_t j = 0; j < n; ++j)
-        t += "%" + (j < stiffness.size() && stiffness[j] ? format_double(std::clamp(*stiffness[j], 0.0, 1.0)) : std::string());
+        t += "%" + (j < stiffness.size() && stiffness[j] && std::isfinite(*stiffness[j])
+                        ? format_double(std::clamp(*stiffness[j], 0.0, 1.0))
+                        : std::string());
       t += "\n";
     }
   }
