@@ -47,8 +47,6 @@ bool Pose::has_stiffness() const {
 
 PoseValues Pose::full(const std::vector<double>& values) { return PoseValues(values.begin(), values.end()); }
 
-namespace {
-// per joint, a missing entry being unset: [] and [null, null] say the same
 bool same_stiffness(const PoseStiffness& a, const PoseStiffness& b) {
   for (std::size_t j = 0; j < a.size() || j < b.size(); ++j) {
     const bool x = j < a.size() && a[j].has_value(), y = j < b.size() && b[j].has_value();
@@ -56,7 +54,6 @@ bool same_stiffness(const PoseStiffness& a, const PoseStiffness& b) {
   }
   return true;
 }
-}  // namespace
 
 bool operator==(const Pose& a, const Pose& b) {
   // source_line is where a pose came from, not what it is

@@ -91,6 +91,8 @@ struct Motion {
 };
 
 bool operator==(const Pose& a, const Pose& b);
+// the same stiffness per joint, a missing entry being unset ([] and [null, null] say the same)
+bool same_stiffness(const PoseStiffness& a, const PoseStiffness& b);
 
 // the goals and starts a motion may say (Motion::goal, Motion::start)
 bool is_motion_goal(std::string_view goal);

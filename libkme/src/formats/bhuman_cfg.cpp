@@ -191,6 +191,19 @@ std::optional<double> angle_of(const std::string& word) {
   return *v * scale;
 }
 
+const Value* keyframe_blocks(const Value& top, const std::string& file, Diagnostics& diags) {
+  const Value* blocks = top.field("keyframeBlock");
+  if (blocks && blocks->kind == Value::Kind::record) return blocks;
+  diags.error(file, 0, "no keyframeBlock record: not a B-Human keyframeMotionEngine.cfg");
+  return nullptr;
+}
+
+BlocksByName blocks_by_name(const Value& blocks) {
+  BlocksByName by_name;
+  for (const Field& b : blocks.fields) by_name.emplace(b.name, &b.value);
+  return by_name;
+}
+
 std::vector<PlayedMotion> played_motions(const Value& top, const Value& blocks) {
   std::vector<PlayedMotion> played;
   if (const Value* motions = top.field("motions"); motions && motions->kind == Value::Kind::record) {

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "kme/diagnostics.hpp"
@@ -52,6 +53,12 @@ inline constexpr std::array<std::array<const char*, 6>, 4> kLimbs = {{
 }};
 inline constexpr std::array<const char*, 4> kLimbNames = {"leftArm", "rightArm", "leftLeg", "rightLeg"};
 inline constexpr std::array<const char*, 2> kHead = {"HeadYaw", "HeadPitch"};
+
+// keyframeBlock, the file's record of blocks; nullptr, with the error in diags, when it has none
+const Value* keyframe_blocks(const Value& top, const std::string& file, Diagnostics& diags);
+// the blocks by name (a motion may play thousands: no search per block), the first of a name
+using BlocksByName = std::unordered_map<std::string_view, const Value*>;
+BlocksByName blocks_by_name(const Value& blocks);
 
 // a motion of the file and the blocks it plays in turn (`motions`; without it, each block is one)
 struct PlayedMotion {

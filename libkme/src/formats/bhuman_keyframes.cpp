@@ -23,7 +23,6 @@
 #include <map>
 #include <memory>
 #include <numbers>
-#include <unordered_map>
 
 #include "bhuman_cfg.hpp"
 #include "formats_internal.hpp"
@@ -46,7 +45,7 @@ class MotionBuilder {
   }
 
   // blocks: keyframeBlock's records by name
-  bool block(const std::string& name, const std::unordered_map<std::string_view, const Value*>& blocks, int line) {
+  bool block(const std::string& name, const BlocksByName& blocks, int line) {
     const auto found = blocks.find(name);
     const Value* b = found == blocks.end() ? nullptr : found->second;
     if (!b || b->kind != Value::Kind::record) {
@@ -313,11 +312,8 @@ MotionReadResult read_keyframes(std::string_view text, const std::string& file, 
   Diagnostics& diags = result.diagnostics;
   const auto top = parse_cfg(text, file, diags);
   if (!top) return result;
-  const Value* blocks = top->field("keyframeBlock");
-  if (!blocks || blocks->kind != Value::Kind::record) {
-    diags.error(file, 0, "no keyframeBlock record: not a B-Human keyframeMotionEngine.cfg");
-    return result;
-  }
+  const Value* blocks = keyframe_blocks(*top, file, diags);
+  if (!blocks) return result;
   // the motions and the blocks each plays; without `motions`, every block is one
   const std::vector<PlayedMotion> played = played_motions(*top, *blocks);
   for (const auto& m : played) result.motions_in_file.push_back(m.name);
@@ -326,9 +322,7 @@ MotionReadResult read_keyframes(std::string_view text, const std::string& file, 
   auto for_robot = bhuman_robot_for(result, file, robot);
   if (!for_robot) return result;
   const std::string& name = result.motions_in_file[*chosen];
-  // the blocks by name (a motion may play thousands: no search per block), the first of a name
-  std::unordered_map<std::string_view, const Value*> by_name;
-  for (const Field& b : blocks->fields) by_name.emplace(b.name, &b.value);
+  const BlocksByName by_name = blocks_by_name(*blocks);
   MotionBuilder builder(result, file, *for_robot);
   for (const std::string& id : played[*chosen].blocks)
     if (!builder.block(id, by_name, played[*chosen].line)) return result;

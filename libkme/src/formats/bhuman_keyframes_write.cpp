@@ -15,7 +15,6 @@
 #include <cmath>
 #include <map>
 #include <numbers>
-#include <unordered_map>
 
 #include "bhuman_cfg.hpp"
 #include "formats_internal.hpp"
@@ -97,8 +96,8 @@ class InPlaceWriter {
 
  private:
   bool keyframe(const Value& k, const Pose& now, const Pose& before, std::size_t p);
-  void stiffness(const Value& k, const Pose& now, const Pose& before);
-  void angle(const Value& word, const char* joint, const Pose& now, const Pose& before);
+  void stiffness(const Value& k, const Pose& now, const Pose& before, const std::vector<bool>& off);
+  bool angle(const Value& word, const char* joint, const Pose& now, const Pose& before);
 
   std::string_view text_;
   const std::string& file_;
@@ -108,18 +107,14 @@ class InPlaceWriter {
   std::vector<Edit> edits_;
   int other_kinds_ = 0, rounded_ = 0, cleared_ = 0, rounded_stiffness_ = 0;
   int unoff_ = 0, unwritten_ = 0;  // poses: a joint off given a value; a changed angle without its word
-  bool pose_unoff_ = false, pose_unwritten_ = false;
 };
 
 bool InPlaceWriter::write(const std::string& name) {
   Diagnostics& diags = out_.diagnostics;
   const auto top = parse_cfg(text_, file_, diags);
   if (!top) return false;
-  const Value* blocks = top->field("keyframeBlock");
-  if (!blocks || blocks->kind != Value::Kind::record) {
-    diags.error(file_, 0, "no keyframeBlock record: not a B-Human keyframeMotionEngine.cfg");
-    return false;
-  }
+  const Value* blocks = keyframe_blocks(*top, file_, diags);
+  if (!blocks) return false;
   const std::vector<PlayedMotion> played = played_motions(*top, *blocks);
   const auto it = std::find_if(played.begin(), played.end(), [&](const PlayedMotion& m) { return m.name == name; });
   if (it == played.end()) {
@@ -139,11 +134,11 @@ bool InPlaceWriter::write(const std::string& name) {
     return false;
   }
   // its keyframes in play order
-  std::unordered_map<std::string_view, const Value*> by_name;
-  for (const Field& b : blocks->fields) by_name.emplace(b.name, &b.value);
+  const BlocksByName by_name = blocks_by_name(*blocks);
   std::vector<std::pair<const Value*, std::string>> keyframes;
   for (const std::string& id : it->blocks) {
-    const Value* ks = by_name.count(id) ? by_name[id]->field("keyframes") : nullptr;
+    const auto found = by_name.find(id);
+    const Value* ks = found != by_name.end() ? found->second->field("keyframes") : nullptr;
     if (ks && ks->kind == Value::Kind::array)
       for (const Value& k : ks->items) keyframes.emplace_back(&k, id);
   }
@@ -162,10 +157,8 @@ bool InPlaceWriter::write(const std::string& name) {
     if (!fresh) {
       const Pose& a = motion_.poses[at->second];
       const Pose& b = motion_.poses[p];
-      Pose sa, sb;  // the stiffness alone, compared as poses compare it
-      sa.stiffness = a.stiffness;
-      sb.stiffness = b.stiffness;
-      if (a.values != b.values || a.time != b.time || a.interpolation != b.interpolation || !(sa == sb)) {
+      if (a.values != b.values || a.time != b.time || a.interpolation != b.interpolation ||
+          !same_stiffness(a.stiffness, b.stiffness)) {
         diags.error(file_, keyframes[p].first->line,
                     "poses " + std::to_string(at->second + 1) + " and " + std::to_string(p + 1) + " are one keyframe of block '" +
                         excerpt(keyframes[p].second) + "', which the motion plays twice, and differ; make them the same");
@@ -236,10 +229,10 @@ bool InPlaceWriter::keyframe(const Value& k, const Pose& now, const Pose& before
     }
     if (*word != "SinusMinToMax" || before.interpolation != Interpolation::sine) set_field(text_, k, "interpolationType", *word, edits_);
   }
-  stiffness(k, now, before);
   // the angles that changed, each in its own place
   const Value* angles = k.field("angles");
   if (!angles || angles->kind != Value::Kind::record) {
+    stiffness(k, now, before, std::vector<bool>(robot_.size(), false));
     for (std::size_t j = 0; j < now.values.size(); ++j)
       if (now.values[j] != before.values[j]) {
         out_.diagnostics.error(file_, k.line, "pose " + std::to_string(p + 1) + ": its keyframe has no angles record, so KME "
@@ -248,13 +241,18 @@ bool InPlaceWriter::keyframe(const Value& k, const Pose& now, const Pose& before
       }
     return true;
   }
-  pose_unoff_ = pose_unwritten_ = false;
-  std::vector<bool> worded(robot_.size(), false);
+  // one walk over the angle words: each rewritten where it changed; which joints have a word, and
+  // which are off (10000: limp in this keyframe whatever its stiffness says)
+  std::vector<bool> worded(robot_.size(), false), off(robot_.size(), false);
+  bool unoff = false, unwritten = false;
   const auto words = [&](const Value* list, const char* const* names, std::size_t count) {
     if (!list || list->kind != Value::Kind::array) return;
     for (std::size_t i = 0; i < list->items.size() && i < count; ++i) {
-      if (const int j = robot_.index_of(names[i]); j >= 0) worded[static_cast<std::size_t>(j)] = true;
-      angle(list->items[i], names[i], now, before);
+      if (const int j = robot_.index_of(names[i]); j >= 0) {
+        worded[static_cast<std::size_t>(j)] = true;
+        off[static_cast<std::size_t>(j)] = angle_of(list->items[i].word) == kOff;
+      }
+      unoff = angle(list->items[i], names[i], now, before) || unoff;
     }
   };
   words(angles->field("head"), kHead.data(), kHead.size());
@@ -265,30 +263,19 @@ bool InPlaceWriter::keyframe(const Value& k, const Pose& now, const Pose& before
     const auto& v = now.values[j];
     const auto& was = before.values[j];
     const bool same = v == was || (v && was && std::abs(*v - *was) < 1e-12);
-    if (!worded[j] && !same && robot_.joints[j].name != "RHipYawPitch") pose_unwritten_ = true;
+    if (!worded[j] && !same && robot_.joints[j].name != "RHipYawPitch") unwritten = true;
   }
-  unoff_ += pose_unoff_ ? 1 : 0;
-  unwritten_ += pose_unwritten_ ? 1 : 0;
+  unoff_ += unoff ? 1 : 0;
+  unwritten_ += unwritten ? 1 : 0;
+  stiffness(k, now, before, off);
   return true;
 }
 
 // the stiffness the pose sets that the file does not give it: into the keyframe's
 // singleMotorStiffnessChange (B-Human's names: KME's with a small first letter; 0..100)
-void InPlaceWriter::stiffness(const Value& k, const Pose& now, const Pose& before) {
+void InPlaceWriter::stiffness(const Value& k, const Pose& now, const Pose& before, const std::vector<bool>& off) {
   const auto at = [](const PoseStiffness& s, std::size_t j) { return j < s.size() ? s[j] : std::optional<double>(); };
   std::vector<std::pair<std::string, int>> changes;  // B-Human joint name, 0..100
-  // a joint off (10000) in this keyframe is limp there whatever its stiffness says
-  std::vector<bool> off(robot_.size(), false);
-  if (const Value* angles = k.field("angles"); angles && angles->kind == Value::Kind::record) {
-    const auto mark = [&](const Value* list, const char* const* names, std::size_t count) {
-      if (!list || list->kind != Value::Kind::array) return;
-      for (std::size_t i = 0; i < list->items.size() && i < count; ++i)
-        if (const int j = robot_.index_of(names[i]); j >= 0 && angle_of(list->items[i].word) == kOff) off[j] = true;
-    };
-    mark(angles->field("head"), kHead.data(), kHead.size());
-    if (const Value* positions = angles->field("positions"); positions && positions->kind == Value::Kind::record)
-      for (std::size_t l = 0; l < kLimbs.size(); ++l) mark(positions->field(kLimbNames[l]), kLimbs[l].data(), 6);
-  }
   bool cleared = false, rounded = false;
   for (std::size_t j = 0; j < robot_.size(); ++j) {
     const auto v = at(now.stiffness, j), was = at(before.stiffness, j);
@@ -337,17 +324,18 @@ void InPlaceWriter::stiffness(const Value& k, const Pose& now, const Pose& befor
   else set_field(text_, k, "singleMotorStiffnessChange", text, edits_);
 }
 
-void InPlaceWriter::angle(const Value& word, const char* joint, const Pose& now, const Pose& before) {
-  if (word.kind != Value::Kind::word) return;
+// a changed angle rewritten in its word; true when that gives a joint off (10000) a value
+bool InPlaceWriter::angle(const Value& word, const char* joint, const Pose& now, const Pose& before) {
+  if (word.kind != Value::Kind::word) return false;
   // B-Human drives both HipYawPitch from the left one's value: the right follows it
   const std::string_view name = joint;
   const int j = robot_.index_of(name == "RHipYawPitch" ? "LHipYawPitch" : joint);
-  if (j < 0) return;  // a joint this robot lacks: as written
+  if (j < 0) return false;  // a joint this robot lacks: as written
   const auto& v = now.values[static_cast<std::size_t>(j)];
   const auto& was = before.values[static_cast<std::size_t>(j)];
-  if (v == was || (v && was && std::abs(*v - *was) < 1e-12)) return;
-  if (v && angle_of(word.word) == kOff) pose_unoff_ = true;
+  if (v == was || (v && was && std::abs(*v - *was) < 1e-12)) return false;
   edits_.push_back({word.begin, word.end, v ? angle_word(*v, word.word) : std::string("20000")});
+  return v && angle_of(word.word) == kOff;
 }
 
 }  // namespace
