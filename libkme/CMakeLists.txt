@@ -13,6 +13,7 @@ add_library(kme_core STATIC
   src/robot_hardware.cpp
   src/motion.cpp
   src/motion_edit.cpp
+  src/joint_trajectory.cpp
   src/coupling.cpp
   src/transform.cpp
   src/retarget.cpp

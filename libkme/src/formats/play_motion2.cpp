@@ -19,6 +19,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "formats_internal.hpp"
+#include "kme/joint_trajectory.hpp"
 #include "kme/numbers.hpp"
 
 namespace kme::detail {
@@ -136,42 +137,33 @@ void read_one(const std::string& key, const YAML::Node& node, const std::string&
     result.choice = RobotChoice::joint_names;
     result.robot_note = "joint names of motion '" + key + "'";
   }
-  Motion motion;
-  std::vector<int> target(joints->size(), -1);
-  std::string dropped;
-  if (chosen) {
-    motion.robot = chosen->name;
-    motion.joints = chosen->joint_names();
-    for (std::size_t c = 0; c < joints->size(); ++c) {
-      target[c] = chosen->index_of((*joints)[c]);
-      if (target[c] < 0) dropped += (dropped.empty() ? "" : ", ") + (*joints)[c];
-    }
-  } else {
-    motion.joints = *joints;  // no robot has them: kept as named (commands that need limits say so)
-    for (std::size_t c = 0; c < joints->size(); ++c) target[c] = static_cast<int>(c);
+  // the poses by the one trajectory rule (kme/joint_trajectory.hpp); columns of joints the robot
+  // lacks are left out
+  JointTrajectory trajectory;
+  trajectory.joint_names = *joints;
+  trajectory.points.resize(times->size());
+  for (std::size_t r = 0; r < times->size(); ++r) {
+    trajectory.points[r].time_from_start = (*times)[r];
+    trajectory.points[r].positions.assign(positions->begin() + static_cast<std::ptrdiff_t>(r * joints->size()),
+                                          positions->begin() + static_cast<std::ptrdiff_t>((r + 1) * joints->size()));
+  }
+  if (!chosen)
     diags.warn(file, line_of(node["joints"]),
                "no bundled robot has the joints of motion '" + key + "'; read with its own joint names (say --robot "
                "for limits and a body)");
+  // no robot has them: kept as named (commands that need limits say so)
+  const std::vector<std::string> columns = chosen ? chosen->joint_names() : *joints;
+  TrajectoryMotion made = motion_from_trajectory(trajectory, columns, UnknownJoints::drop);
+  if (!made.motion) {
+    const int line = made.point >= 0 ? line_of(node["times_from_start"]) : line_of(node);
+    diags.error(file, line, "motion '" + key + "': " + made.error + "; nothing read of it");
+    return;
   }
-  double last = 0;
-  const int time_line = line_of(node["times_from_start"]);
-  for (std::size_t r = 0; r < times->size(); ++r) {
-    const double t = (*times)[r];
-    if (t < 0 || (r > 0 && t <= last)) {
-      diags.error(file, time_line, "motion '" + key + "': times_from_start[" + std::to_string(r) + "] = " +
-                                       format_double(t) + " is not after the time before it; nothing read of it");
-      return;
-    }
-    Pose pose;
-    pose.source_line = time_line;
-    pose.name = "pose " + std::to_string(r + 1);
-    pose.time = t - (r == 0 ? 0.0 : last);
-    pose.values.assign(motion.joints.size(), std::nullopt);
-    for (std::size_t c = 0; c < joints->size(); ++c)
-      if (target[c] >= 0) pose.values[static_cast<std::size_t>(target[c])] = (*positions)[r * joints->size() + c];
-    motion.poses.push_back(std::move(pose));
-    last = t;
-  }
+  Motion motion = std::move(*made.motion);
+  if (chosen) motion.robot = chosen->name;
+  for (Pose& pose : motion.poses) pose.source_line = line_of(node["times_from_start"]);
+  std::string dropped;
+  for (const std::string& name : made.dropped) dropped += (dropped.empty() ? "" : ", ") + name;
   // meta: the comment
   if (const YAML::Node meta = node["meta"]; meta && meta.IsMap()) motion.comment = comment_of(meta);
   if (!dropped.empty())
