@@ -19,6 +19,7 @@ add_library(kme_server_net STATIC
   src/session.cpp
   src/limits.cpp
   src/heartbeat.cpp
+  src/peer.cpp
   src/access.cpp
   src/commands.cpp
   src/commands_robot.cpp
@@ -39,6 +40,10 @@ target_compile_definitions(kme-server PRIVATE KME_SERVER_VERSION="${KME_SERVER_V
 # --view, when server/viewer found GLFW (it defines KME_HAVE_VIEWER)
 if(TARGET kme_server_viewer)
   target_link_libraries(kme-server PRIVATE kme::server_viewer)
+endif()
+# --dds, when server/dds found Cyclone DDS (it defines KME_HAVE_DDS)
+if(TARGET kme_server_dds)
+  target_link_libraries(kme-server PRIVATE kme::server_dds)
 endif()
 add_dependencies(kme-server kme_data)
 install(TARGETS kme-server)

@@ -22,6 +22,9 @@
 #ifdef KME_HAVE_VIEWER
 #include "kme/server/viewer.hpp"
 #endif
+#ifdef KME_HAVE_DDS
+#include "kme/server/dds_bridge.hpp"
+#endif
 
 namespace {
 
@@ -76,6 +79,11 @@ struct Settings {
   bool view = false, realtime = false, insecure = false;
   int rt_priority = 80;
   std::string token_file;
+  // ROS 2 over DDS (docs/ros2.md)
+  bool dds = false, dds_control = false;
+  int dds_domain = 0;
+  std::string dds_namespace = "kme";
+  double dds_rate = 0;
 };
 
 // the options into o; -1 to go on, else the exit status (0 after --help or --version, 2 a usage error)
@@ -180,6 +188,24 @@ int parse_options(int argc, char** argv, const kme::server::HardwareRegistry& ba
   app.add_flag("--view", o.view,
                "show the robot live in a window (sim: the physics; ideal: the kinematic pose); "
                "closing it leaves the server running");
+  app.add_flag("--dds", o.dds,
+               "ROS 2 without ROS: publish joint_states and take joint_trajectory over DDS (docs/ros2.md)")
+      ->group("ROS 2");
+  app.add_option("--domain", o.dds_domain, "with --dds: the DDS domain (ROS_DOMAIN_ID)")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str()
+      ->group("ROS 2");
+  app.add_option("--namespace", o.dds_namespace, "with --dds: trajectories are taken on <namespace>/joint_trajectory")
+      ->capture_default_str()
+      ->group("ROS 2");
+  app.add_option("--dds-rate", o.dds_rate, "with --dds: joint_states per second (0 = every control cycle)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str()
+      ->group("ROS 2");
+  app.add_flag("--dds-control", o.dds_control,
+               "with --dds: a trajectory takes control when no client holds it (else a client hands control over "
+               "with give_control%dds)")
+      ->group("ROS 2");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -239,6 +265,36 @@ std::optional<kme::RobotDescription> load_robot(const std::string& name) {
   return *loaded.robot;
 }
 
+// --dds: the ROS 2 bridge beside the TCP sessions; false (said) when it cannot start
+bool attach_dds(kme::server::NetServer& server, const kme::RobotDescription& robot, const Settings& o) {
+#ifdef KME_HAVE_DDS
+  kme::server::DdsOptions options;
+  options.domain = o.dds_domain;
+  options.ns = o.dds_namespace;
+  options.rate_hz = o.dds_rate;
+  options.control = o.dds_control;
+  std::string error;
+  auto bridge = kme::server::open_dds_bridge(robot, options, &error);
+  if (!bridge) {
+    std::cerr << "kme-server: --dds: " << error << "\n";
+    return false;
+  }
+  server.attach(std::move(bridge), {"dds", o.dds_control, "start kme-server with --dds-control, or send give_control%dds"});
+  std::cerr << "kme-server: DDS domain " << o.dds_domain << ": publishing joint_states, taking "
+            << kme::server::trajectory_topic(o.dds_namespace, &error).substr(3)
+            << (o.dds_control ? " (trajectories take control when it is free)" : " (trajectories need control: give_control%dds)")
+            << std::endl;
+  return true;
+#else
+  (void)server;
+  (void)robot;
+  (void)o;
+  std::cerr << "kme-server: --dds: this kme-server was built without DDS (Cyclone DDS not found at build time; apt "
+               "install cyclonedds-dev cyclonedds-tools and rebuild)\n";
+  return false;
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -275,6 +331,7 @@ int main(int argc, char** argv) {
   net.rate_hz = loop_options.rate_hz;
   kme::server::ControlLoop loop(robot, std::move(hardware), loop_options);
   kme::server::NetServer server(loop, net);
+  if (o.dds && !attach_dds(server, robot, o)) return 1;
   if (!server.bind(&error)) {
     std::cerr << "kme-server: " << error << "\n";
     return 1;

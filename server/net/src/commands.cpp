@@ -137,6 +137,7 @@ void Session::dispatch(const Message& m) {
   if (w == "stiffness_on_all" || w == "stiffness_off_all") return cmd_stiffness_all(m, w == "stiffness_on_all");
   if (w == "subscribe") return cmd_subscribe(m);
   if (w == "control" || w == "take_control" || w == "release_control") return cmd_control(m, w);
+  if (w == "give_control") return cmd_give_control(m);
   if (w == "button") return cmd_button(m);
   if (w == "sim_hand") return cmd_sim_hand(m);
   if (w == "sim_release") return cmd_sim_release(m);
@@ -379,7 +380,7 @@ void Session::cmd_control(const Message& m, const std::string& word) {
   if (!expect_fields(m, 0, 0, "no fields")) return;
   if (word == "control") {
     int c = server_.controller;
-    return send(std::string("control%") + (c == 0 ? "none" : c == id ? "you" : std::to_string(c)));
+    return send(std::string("control%") + (c == 0 ? "none" : c == id ? "you" : server_.holder_word(c)));
   }
   if (word == "take_control") {
     if (Error e; !server_.may_control(*this, &e)) return reply_error(e);

@@ -49,6 +49,7 @@ void NetServer::Impl::tick() {
   close_idle(now);
   watch_heartbeat(s, now);
   if (behaviour) step_behaviour(s);
+  poll_peer(s);
   // copy: a send may close a session, which erases it from `sessions`
   std::vector<std::shared_ptr<Session>> all;
   all.reserve(sessions.size());

@@ -64,7 +64,20 @@ struct NetServer::Impl {
 
   int next_id = 1;
   std::map<int, std::shared_ptr<Session>> sessions;
-  int controller = 0;  // id of the session in control, 0 = none
+  int controller = 0;  // id of the session in control, 0 = none, kPeerController = the external peer
+  static constexpr int kPeerController = -1;
+  // the controller beside the sessions (the DDS bridge, server.cpp), and its name in events
+  std::unique_ptr<ExternalPeer> peer;
+  ExternalPeerOptions peer_options;
+  // "client 3", or the peer's name: who holds control, for messages and logs
+  std::string holder_text(int holder) const;
+  // the `control` reply's and events' word for a holder: its id, or the peer's name
+  std::string holder_word(int holder) const;
+  // the peer takes control (when free and allowed, or handed over); false and *why when not
+  bool peer_may_command(std::string* why);
+  // a client hands control to the peer (give_control%<name>): the robot holds until it commands
+  void give_control_to_peer(Session& from);
+  void poll_peer(const Snapshot& s);  // each tick
   // what all sessions hold together (limits.cpp)
   std::size_t uploaded_poses = 0;
   std::size_t queued_plays = 0;
@@ -209,6 +222,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void cmd_sim_time(const protocol::Message& m);  // sim_pause, sim_resume, sim_time_factor
   void cmd_status(const protocol::Message& m);
   void cmd_control(const protocol::Message& m, const std::string& word);
+  void cmd_give_control(const protocol::Message& m);
   // commands_behaviour.cpp: behaviour_clear, behaviour_line, behaviour_motion, behaviour_run, behaviour_stop
   void cmd_behaviour(const protocol::Message& m, const std::string& word);
   bool commanding_allowed();  // control + backend health; sends the error when refused

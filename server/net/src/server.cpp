@@ -76,9 +76,7 @@ bool NetServer::Impl::may_command(Session& s, protocol::Error* error) {
     take_control(s);
     return true;
   }
-  if (error)
-    *error = {protocol::not_in_control,
-              "client " + std::to_string(controller) + " controls the robot (send take_control)"};
+  if (error) *error = {protocol::not_in_control, holder_text(controller) + " controls the robot (send take_control)"};
   return false;
 }
 
@@ -90,7 +88,7 @@ void NetServer::Impl::take_control(Session& s) {
   // taking control does not stop it)
   if (Session* p = find(previous)) p->clear_plays();
   if (previous != 0) {
-    log("client " + std::to_string(s.id) + " took control from client " + std::to_string(previous));
+    log("client " + std::to_string(s.id) + " took control from " + holder_text(previous));
     if (Session* p = find(previous); p && p->extended) p->send("event%control%lost%" + std::to_string(s.id));
   } else {
     log("client " + std::to_string(s.id) + " has control");

@@ -157,3 +157,21 @@ TEST(ServerNetControl, ClientThatDoesNotReadIsDisconnected) {
 }
 
 }  // namespace
+
+namespace {
+
+// give_control%<name> hands control to the controller beside the sessions (the DDS bridge,
+// server/dds/tests); a server without one says so, and nothing changes
+TEST(ServerNetControl, GivingControlToAControllerTheServerLacksIsRefusedWithTheReason) {
+  ServerProcess server({"--backend", "ideal"});
+  ASSERT_TRUE(server.ok()) << server.first_line();
+  Ext a(server.port(), "a");
+  EXPECT_EQ(a.request(values_line("set", pose_at(0.2))), "ok%set");
+  const auto refused = a.request("give_control%dds");
+  EXPECT_EQ(refused.rfind("error 409 ", 0), 0u) << refused;
+  EXPECT_NE(refused.find("kme-server runs without --dds"), std::string::npos) << refused;
+  EXPECT_EQ(a.request("give_control").rfind("error 400 ", 0), 0u);
+  EXPECT_EQ(a.request("control"), "control%you");
+}
+
+}  // namespace

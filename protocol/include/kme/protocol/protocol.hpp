@@ -11,7 +11,7 @@
 
 namespace kme::protocol {
 
-inline constexpr int version = 6;  // docs/protocol.md, Versions
+inline constexpr int version = 7;  // docs/protocol.md, Versions
 inline constexpr std::size_t max_line_bytes = 4096;  // including the terminator
 inline constexpr std::size_t max_motion_poses = 10000;
 

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "kme/runtime/control_loop.hpp"
+#include "kme/server/net/external_peer.hpp"
 
 namespace kme::server {
 
@@ -83,6 +84,10 @@ class NetServer {
   bool bind(std::string* error);
   int port() const;
   std::string address() const;  // "127.0.0.1:50000"
+
+  // a controller beside the TCP sessions (the DDS bridge), polled every tick from run() on; one
+  // at most, attached before run()
+  void attach(std::unique_ptr<ExternalPeer> peer, ExternalPeerOptions options);
 
   // from now on SIGINT and SIGTERM stop run() (call before announcing the port)
   void catch_signals();
