@@ -19,6 +19,15 @@ option(KME_BUILD_BENCH "build the benchmarks in bench/" ON)
 option(KME_WITH_MUJOCO "build the MuJoCo simulation (sim backend, viewer, physics in kme-emu)" ON)
 # kme robust and kme refine over the processes of mpirun / srun, where Open MPI is found (docs/refine.md)
 option(KME_WITH_MPI "spread kme robust's and kme refine's rollouts over processes with Open MPI, where found" ON)
+# kme-server --dds: ROS 2 topics over Cyclone DDS, where found (server/dds, docs/ros2.md); its
+# message types are C that idlc writes, so C is enabled here, above every target that compiles them
+option(KME_WITH_DDS "kme-server --dds: ROS 2 joint_states and joint_trajectory over Cyclone DDS, where found" ON)
+if(KME_WITH_DDS)
+  find_package(CycloneDDS CONFIG QUIET)
+  if(CycloneDDS_FOUND)
+    enable_language(C)
+  endif()
+endif()
 
 # AddressSanitizer + UndefinedBehaviorSanitizer (with float-cast-overflow, which GCC's "undefined"
 # leaves out) on everything, editor included; the first finding ends the program (preset "sanitize",

@@ -87,6 +87,21 @@ if(TARGET kme-server AND TARGET kme_client AND KME_WITH_MUJOCO)
     USES_TERMINAL)
 endif()
 
+# bench_dds: kme-server --dds's joint_states and trajectories, one way on loopback, against Cyclone
+# DDS alone and raw UDP in the same run; `--target bench-dds` updates docs/benchmarks.md
+if(TARGET kme-server AND TARGET kme_server_dds)
+  add_executable(bench_dds bench_dds.cpp server/processes.cpp)
+  target_link_libraries(bench_dds PRIVATE kme_ros2_messages CycloneDDS::ddsc kme_bench_report Threads::Threads)
+  target_compile_definitions(bench_dds PRIVATE KME_SERVER_BINARY="$<TARGET_FILE:kme-server>")
+  add_dependencies(bench_dds kme-server)
+  add_custom_target(bench-dds
+    COMMAND bench_dds --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+    DEPENDS bench_dds
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    COMMENT "running bench_dds (about a minute), updating docs/benchmarks.md"
+    USES_TERMINAL)
+endif()
+
 # bench_admission: with --token, the holder's time to control and the controller's round trip
 # under a crowd of strangers, against the same with nobody else; `--target bench-admission`
 if(TARGET kme-server AND TARGET kme_client)

@@ -1,20 +1,16 @@
 # kme_server_dds: kme-server --dds, ROS 2 topics over plain DDS (Eclipse Cyclone DDS; docs/ros2.md).
 # Optional: without Cyclone DDS (Debian: cyclonedds-dev and cyclonedds-tools, for idlc) or with
 # KME_WITH_DDS=OFF, kme-server is built without it and --dds says so.
-option(KME_WITH_DDS "kme-server --dds: ROS 2 joint_states and joint_trajectory over Cyclone DDS, where found" ON)
+# (KME_WITH_DDS and find_package(CycloneDDS): the top-level CMakeLists.txt)
 if(NOT KME_WITH_DDS)
   return()
 endif()
-find_package(CycloneDDS CONFIG QUIET)
 find_program(KME_IDLC idlc)
 if(NOT CycloneDDS_FOUND OR NOT KME_IDLC)
   message(STATUS "server/dds: Cyclone DDS or its idlc not found (Debian: apt install cyclonedds-dev cyclonedds-tools): "
                  "kme-server is built without --dds")
   return()
 endif()
-# idlc writes C
-enable_language(C)
-
 # the ROS 2 messages as C types and Cyclone's type descriptors: @final, no XTypes type information
 # (as rmw_cyclonedds puts them on the wire)
 idlc_generate(TARGET kme_ros2_messages FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/ros2_messages.idl
