@@ -22,7 +22,7 @@ option(KME_WITH_MPI "spread kme robust's and kme refine's rollouts over processe
 # kme-server --dds: ROS 2 topics over Cyclone DDS, where found (server/dds, docs/ros2.md); its
 # message types are C that idlc writes, so C is enabled here, above every target that compiles them
 option(KME_WITH_DDS "kme-server --dds: ROS 2 joint_states and joint_trajectory over Cyclone DDS, where found" ON)
-if(KME_WITH_DDS)
+if(KME_WITH_DDS AND NOT KME_FUZZ)  # (the fuzz targets need none of it, and clang's flags are not gcc's)
   find_package(CycloneDDS CONFIG QUIET)
   if(CycloneDDS_FOUND)
     enable_language(C)
