@@ -3,7 +3,7 @@
 # hardware's here, one folder each. A backend folder builds a library defining
 # register_<name>_backend(HardwareRegistry&) and announces it with kme_hardware_backend()
 # (cmake/kme_backends.cmake); this file then writes builtin_backends.inc, so no code lists them.
-foreach(part servo lola)
+foreach(part servo lola dds)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -18,38 +18,15 @@
 #include "kme/client/client.hpp"
 #include "kme/testing/process.hpp"
 #include "kme/testing/server_process.hpp"
+#include "dds_test_util.hpp"
 #include "ros2_wire.h"
 
 namespace {
 
 using namespace std::chrono_literals;
 using kme::testing::eventually;
-
-// loopback only, no multicast: the test's participants find each other on this machine alone
-const bool kLoopbackOnly = [] {
-  setenv("CYCLONEDDS_URI",
-         "<CycloneDDS><Domain><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
-         "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-         "<MaxAutoParticipantIndex>60</MaxAutoParticipantIndex><Peers><Peer Address=\"127.0.0.1\"/></Peers>"
-         "</Discovery></Domain></CycloneDDS>",
-         1);
-  return true;
-}();
-
-// a domain no other test of this run uses at the same time (ctest runs them in parallel)
-int private_domain() {
-  static std::random_device rd;
-  return 100 + static_cast<int>(rd() % 130);
-}
-
-// ROS 2's SystemDefaultsQoS (rmw_cyclonedds): reliable, volatile, keep last `depth`
-dds_qos_t* ros_qos(int depth) {
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_INFINITY);
-  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
-  return q;
-}
+using kme::dds_test::private_domain;
+using kme::dds_test::ros_qos;
 
 // a ROS 2 node's end: subscribes to rt/joint_states, publishes to rt/<ns>/joint_trajectory
 class RosNode {

@@ -1,0 +1,10 @@
+# dds backend: a ROS 2 robot (its joint_states and joint_trajectory_controller) over plain DDS;
+# built where server/dds found Cyclone DDS (docs/ros2.md)
+if(NOT TARGET kme_ros2_types)
+  return()
+endif()
+add_library(kme_hw_dds STATIC dds_backend.cpp)
+target_link_libraries(kme_hw_dds PUBLIC kme::runtime PRIVATE kme_ros2_types)
+target_compile_features(kme_hw_dds PUBLIC cxx_std_20)
+set_target_properties(kme_hw_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)
+kme_hardware_backend(dds kme_hw_dds)
