@@ -14,6 +14,7 @@ add_executable(kme
   commands_retarget.cpp
   commands_robots.cpp
   commands_robot.cpp
+  commands_fleet.cpp
   commands_record.cpp
   commands_sim.cpp
   server_session.cpp

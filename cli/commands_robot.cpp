@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "commands_behaviour.hpp"
+#include "commands_play.hpp"
 #include "commands_sample.hpp"
 #include "kme/behaviour_file.hpp"
 #include "kme/client/client.hpp"
@@ -27,14 +28,8 @@ using client::Millis;
 
 // ---- kme play -------------------------------------------------------------------------------
 
-struct PlayOptions {
-  ServerOptions server;
-  std::string file, robot, format;
-  PlaybackCli play;
-  bool quiet = false, take_control = false, release = false, detach = false;
-};
+}  // namespace
 
-// the motion read for the server's robot, and that robot's description when it is known here
 Motion load_for_server(const PlayOptions& o, const Session& s, std::optional<RobotDescription>* known) {
   const MotionFormat format = format_of(o.file, format_option(o.format, "--format"), "--format");
   std::optional<RobotDescription> robot = robot_option(o.robot);
@@ -73,6 +68,8 @@ Motion load_for_server(const PlayOptions& o, const Session& s, std::optional<Rob
   else if (auto bundled = bundled_robot_for_joints(s.info.joints)) *known = std::move(bundled);
   return motion;
 }
+
+namespace {
 
 // the progress line on stderr: a bar redrawn in place on a terminal, a line per pose otherwise
 class ProgressBar {
@@ -121,9 +118,14 @@ class ProgressBar {
   std::string line_, printed_;
 };
 
-int run_play(const PlayOptions& o) {
+int run_play(PlayOptions o) {
   // a missing file is reported before anything else
   if (!std::ifstream(o.file)) fail(o.file + ": cannot open for reading (does it exist? is it readable?)");
+  if (o.servers.size() > 1) {
+    if (is_behaviour_path(o.file)) fail("a behaviour (.kbeh) plays on one server; give one --server", exit_usage);
+    return run_play_fleet(o);
+  }
+  if (o.servers.size() == 1) o.server.server = o.servers[0];
   if (is_behaviour_path(o.file))  // a .kbeh: kme-server runs it (commands_behaviour.cpp)
     return run_play_behaviour(o.server, o.file, o.robot, o.detach, o.take_control, o.quiet);
   if (o.detach) fail("--detach is for behaviours (.kbeh); a motion stops when kme play ends", exit_usage);
@@ -327,7 +329,7 @@ void add_server_commands(CLI::App& app, std::vector<Command>& commands) {
     auto o = std::make_shared<PlayOptions>();
     auto* sub = app.add_subcommand("play", "play a motion file on the robot of a kme-server");
     sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ") or behaviour (.kbeh)")->required();
-    add_server_options(sub, o->server);
+    add_server_options(sub, o->server, &o->servers);
     sub->add_option("--robot", o->robot,
                     "read FILE for this robot (a bundled name or a description file); default: an original .kme "
                     "file is read for the server's robot, other files name their own")
@@ -349,7 +351,9 @@ void add_server_commands(CLI::App& app, std::vector<Command>& commands) {
         "holds the pose it has reached). The file's joints must be the server robot's, in its order.\n"
         "Exit status: 0 the motion completed, 1 the file could not be read or does not fit the server's\n"
         "robot, the connection failed or broke, or the server refused a request, 2 usage error, 4 the\n"
-        "motion was stopped or replaced before it completed (another client), 130 Ctrl-C (143 SIGTERM).");
+        "motion was stopped or replaced before it completed (another client), 130 Ctrl-C (143 SIGTERM).\n"
+        "Several --server: the motion is uploaded to each, their clocks are measured against this machine's, and it\n"
+        "starts on all at one agreed time; the offsets and each server's start are reported (docs/protocol.md, Fleets).");
     commands.push_back({sub, [o] { return run_play(*o); }});
   }
   {

@@ -28,8 +28,14 @@ client::Millis ServerOptions::timeout_ms() const {
   return client::Millis(static_cast<long long>(std::min(timeout, 365.0 * 86400) * 1000));
 }
 
-void add_server_options(CLI::App* sub, ServerOptions& o) {
-  sub->add_option("-s,--server", o.server, server_help)->option_text("HOST:PORT");
+void add_server_options(CLI::App* sub, ServerOptions& o, std::vector<std::string>* several) {
+  if (several)
+    sub->add_option("-s,--server", *several,
+                    std::string(server_help) + "; give it again for more servers: the motion starts on all at one "
+                    "agreed time (a fleet, docs/protocol.md)")
+        ->option_text("HOST:PORT");
+  else
+    sub->add_option("-s,--server", o.server, server_help)->option_text("HOST:PORT");
   sub->add_option("--timeout", o.timeout, "seconds to wait for the server to connect and to answer each request (default 5)")
       ->check(positive_factor_validator())
       ->option_text("S")

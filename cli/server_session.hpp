@@ -19,7 +19,8 @@ struct ServerOptions {
   client::Millis timeout_ms() const;
 };
 
-void add_server_options(CLI::App* sub, ServerOptions& o);
+// --server and --timeout; with `several`, --server may be given more than once (into *several)
+void add_server_options(CLI::App* sub, ServerOptions& o, std::vector<std::string>* several = nullptr);
 
 struct Session {
   client::Endpoint endpoint;

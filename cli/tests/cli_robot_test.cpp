@@ -507,3 +507,75 @@ TEST_F(CliRobot, WrongRobotIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// a fleet: one motion on three servers at one agreed moment (docs/protocol.md, Fleets). Each
+// server's loop must take it at that moment, not when its upload or request arrived: a server
+// reports the wall clock of the cycle that took it, kme play each start after the moment.
+TEST_F(CliRobot, PlayOnSeveralServersStartsThemAllAtTheAgreedMoment) {
+  START_SERVER(a, "1");
+  START_SERVER(b, "1");
+  START_SERVER(c, "1");
+  auto r = kme({"play", wave, "--time-scale", "0.25", "--server", server_arg(a), "--server", server_arg(b), "--server",
+                server_arg(c)});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("3 servers start in"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("clock offsets: " + server_arg(a)), std::string::npos) << r.err;
+  // each start after the agreed moment: never before it (beyond the clocks' error, under 0.1 ms on
+  // one machine) and within a few loop cycles of it (the request itself arrived 0.5 s earlier)
+  static const std::regex start(R"(127\.0\.0\.1:([0-9]+) ([+-][0-9.]+) ms)");
+  const auto line = r.err.substr(r.err.find("started after the agreed moment:"));
+  std::vector<double> starts;
+  for (auto it = std::sregex_iterator(line.begin(), line.end(), start); it != std::sregex_iterator(); ++it)
+    starts.push_back(std::stod((*it)[2]));
+  ASSERT_EQ(starts.size(), 3u) << r.err;
+  for (double s : starts) {
+    EXPECT_GE(s, -1.0) << r.err;
+    EXPECT_LT(s, 400.0) << r.err;
+  }
+  std::smatch skew;
+  ASSERT_TRUE(std::regex_search(r.err, skew, std::regex(R"(start skew ([0-9.]+) ms)"))) << r.err;
+  std::cout << "measured: " << skew[0] << " over three kme-servers on this machine\n";
+  // every robot ended where the motion does
+  for (const ServerProcess* s : {&a, &b, &c}) expect_pose(capture(*s), final_pose(read_motion(wave)));
+}
+
+TEST_F(CliRobot, AFleetStartThatCannotBeKeptIsRefusedAndAStopCancelsOne) {
+  START_SERVER(server, "1");
+  kme::client::Connection c;
+  ASSERT_TRUE(c.connect("127.0.0.1", server.port()));
+  ASSERT_TRUE(c.hello("fleet test"));
+  ASSERT_TRUE(c.upload_motion(read_motion(wave)));
+  auto clock = c.clock_offset();
+  ASSERT_TRUE(clock) << clock.error().message();
+  const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  auto past = c.run_motion_at(1, 0, 0.5, now - 1);
+  ASSERT_FALSE(past);
+  EXPECT_EQ(past.error().code, 409);
+  EXPECT_NE(past.error().message().find("has passed"), std::string::npos) << past.error().message();
+  auto far = c.run_motion_at(1, 0, 0.5, now + 120);
+  ASSERT_FALSE(far);
+  EXPECT_NE(far.error().message().find("more than the 60 s a server waits"), std::string::npos);
+  // scheduled, then stopped before its time: it never starts
+  auto wait = c.run_motion_at(1, 0, 0.5, now + 1);
+  ASSERT_TRUE(wait) << wait.error().message();
+  EXPECT_GT(*wait, 0.5);
+  ASSERT_TRUE(c.stop());
+  bool stopped = false;
+  kme::testing::eventually([&] {
+    auto events = c.poll_events(50ms);
+    if (events)
+      for (const auto& e : *events) stopped = stopped || kme::client::as_done(e) == std::optional<std::string>("stopped");
+    return stopped;
+  }, 5s);
+  EXPECT_TRUE(stopped);
+  // past the moment it was to start: nothing moves
+  std::this_thread::sleep_until(std::chrono::system_clock::time_point(
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(now + 1.3))));
+  auto st = c.status();
+  ASSERT_TRUE(st);
+  EXPECT_FALSE(st->moving);
+}
+
+}  // namespace

@@ -1,7 +1,10 @@
 // The typed requests of docs/protocol.md, on top of Connection's plumbing.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include "client_internal.hpp"
 
@@ -234,6 +237,43 @@ Result<double> Connection::run_motion(double scale, std::size_t from, double app
   if (!reply) return reply.error();
   if (reply->fields.size() < 2 || reply->fields[0] != "motion_run" || !parse_double(reply->fields[1]))
     return make_error(Error::Kind::protocol, "unexpected reply '" + reply_text(*reply) + "' to motion_run");
+  return *parse_double(reply->fields[1]);
+}
+
+Result<Connection::ClockOffset> Connection::clock_offset(int samples, Millis timeout) {
+  if (info_.protocol_version < 7)
+    return make_error(Error::Kind::invalid, "the server speaks protocol " + std::to_string(info_.protocol_version) +
+                                                ", which has no clock (update kme-server)");
+  const auto wall = [] { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); };
+  std::optional<ClockOffset> best;
+  for (int i = 0; i < std::max(1, samples); ++i) {
+    const double sent = wall();
+    auto reply = expect("clock", "clock", timeout);
+    const double back = wall();
+    if (!reply) return reply.error();
+    const auto server = reply->fields.empty() ? std::nullopt : parse_double(reply->fields[0]);
+    if (!server) return make_error(Error::Kind::protocol, "unexpected reply '" + reply_text(*reply) + "' to clock");
+    // the server read its clock somewhere in the round trip: the middle, at most rtt/2 off
+    const ClockOffset sample{*server - (sent + back) / 2, back - sent};
+    if (!best || sample.rtt < best->rtt) best = sample;
+  }
+  return *best;
+}
+
+Result<double> Connection::run_motion_at(double scale, std::size_t from, double approach, double at, Millis timeout) {
+  if (!std::isfinite(scale) || scale <= 0) return make_error(Error::Kind::invalid, "the time scale must be > 0");
+  if (!(approach > 0) || approach > 1) return make_error(Error::Kind::invalid, "the approach fraction must be > 0 and at most 1");
+  if (!std::isfinite(at)) return make_error(Error::Kind::invalid, "the start time must be a number");
+  if (info_.protocol_version < 7)
+    return make_error(Error::Kind::invalid, "the server speaks protocol " + std::to_string(info_.protocol_version) +
+                                                ", which cannot start at an agreed time (update kme-server)");
+  char at_text[32];
+  std::snprintf(at_text, sizeof at_text, "%.6f", at);  // microseconds of the epoch's seconds
+  auto reply = expect("motion_run_at%" + number(scale) + "%" + std::to_string(from) + "%" + number(approach) + "%" + at_text,
+                      "ok", timeout);
+  if (!reply) return reply.error();
+  if (reply->fields.size() < 2 || reply->fields[0] != "motion_run_at" || !parse_double(reply->fields[1]))
+    return make_error(Error::Kind::protocol, "unexpected reply '" + reply_text(*reply) + "' to motion_run_at");
   return *parse_double(reply->fields[1]);
 }
 

@@ -254,6 +254,9 @@ void ControlLoop::Impl::take_commands(SimulatorControls* sim) noexcept {
     plan_cycles = 0;
     plan_running = true;
     work.plan_id = active->id();
+    // the wall clock of the cycle that took it (fleets compare starts across machines; no allocation)
+    work.plan_started_wall =
+        std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     work.elapsed = 0;
     work.duration = active->duration();
   }

@@ -16,6 +16,7 @@ add_library(kme_server_net STATIC
   src/server.cpp
   src/events.cpp
   src/commands_behaviour.cpp
+  src/commands_fleet.cpp
   src/session.cpp
   src/limits.cpp
   src/heartbeat.cpp

@@ -110,6 +110,8 @@ void Session::dispatch(const Message& m) {
   if (w == "goto" || w == "play" || w == "pose") return cmd_goto(m, w);
   if (w == "motion_add") return cmd_motion_add(m);
   if (w == "motion_run") return cmd_motion_run(m);
+  if (w == "motion_run_at") return cmd_motion_run_at(m);
+  if (w == "clock") return cmd_clock(m);
   if (w == "motion_handles") return cmd_motion_handles(m);
   if (w == "motion_stiffness") return cmd_motion_stiffness(m);
   if (w == "motion_clear") {
@@ -121,6 +123,7 @@ void Session::dispatch(const Message& m) {
   if (w == "stop") {
     if (!expect_fields(m, 0, 0, "no fields") || !commanding_allowed()) return;
     if (server_.behaviour) server_.stop_behaviour("stop");
+    cancel_start("stop");
     server_.loop.hold();
     return send("ok%stop");
   }
@@ -301,51 +304,64 @@ void Session::cmd_motion_handles(const Message& m) {
   send("ok%motion_handles");
 }
 
-void Session::cmd_motion_run(const Message& m) {
-  if (!expect_fields(m, 2, 3, "motion_run%<scale>%<from>[%<approach>]")) return;
+bool Session::parse_run(const Message& m, std::size_t count, RunRequest* run) {
   Error e;
   auto scale = protocol::parse_number(m.fields[0], "scale", &e);
-  if (!scale) return reply_error(e);
+  if (!scale) return reply_error(e), false;
   if (*scale <= 0 || *scale > max_scale)
-    return reply_error(protocol::out_of_range, "scale " + format_double(*scale) + " is out of range (must be > 0 and at most 100)");
+    return reply_error(protocol::out_of_range, "scale " + format_double(*scale) + " is out of range (must be > 0 and at most 100)"), false;
   auto from = protocol::parse_number(m.fields[1], "from", &e);
-  if (!from) return reply_error(e);
-  if (std::floor(*from) != *from)
-    return reply_error(protocol::malformed, "from " + excerpt(m.fields[1]) + " is not a pose index");
-  if (*from < 0) return reply_error(protocol::out_of_range, "from " + excerpt(m.fields[1]) + " is negative");
-  if (uploaded.poses.empty())
-    return reply_error(protocol::conflict, "no motion uploaded (send motion_add first)");
+  if (!from) return reply_error(e), false;
+  if (std::floor(*from) != *from) return reply_error(protocol::malformed, "from " + excerpt(m.fields[1]) + " is not a pose index"), false;
+  if (*from < 0) return reply_error(protocol::out_of_range, "from " + excerpt(m.fields[1]) + " is negative"), false;
+  if (uploaded.poses.empty()) return reply_error(protocol::conflict, "no motion uploaded (send motion_add first)"), false;
   if (*from >= static_cast<double>(uploaded.poses.size()))
     return reply_error(protocol::conflict, "from " + excerpt(m.fields[1]) + " is beyond the motion's " +
                                                std::to_string(uploaded.poses.size()) + " poses (0.." +
-                                               std::to_string(uploaded.poses.size() - 1) + ")");
+                                               std::to_string(uploaded.poses.size() - 1) + ")"),
+           false;
   double total = 0;
   for (std::size_t i = static_cast<std::size_t>(*from); i < uploaded.poses.size(); ++i) total += uploaded.poses[i].time;
   if (total * *scale > max_motion_s)
     return reply_error(protocol::out_of_range, "the motion would take " + seconds_text(total * *scale) + " s (" +
                                                    seconds_text(total) + " s x scale " + format_double(*scale) +
-                                                   "), more than 24 h (86400 s)");
-  if (!commanding_allowed()) return;
+                                                   "), more than 24 h (86400 s)"),
+           false;
+  run->scale = *scale;
+  run->from = static_cast<std::size_t>(*from);
   // version 2: the ease-in's fraction of the velocity limits
-  double approach = kme::default_approach_scale;
-  if (m.fields.size() > 2) {
+  run->approach = kme::default_approach_scale;
+  if (count > 2) {
     auto a = protocol::parse_number(m.fields[2], "approach", &e);
-    if (!a) return reply_error(e);
+    if (!a) return reply_error(e), false;
     // (1e-300 stretched the ease-in forever: a plan of infinite length was accepted)
     if (!(*a >= 0.01) || *a > 1)
-      return reply_error(protocol::out_of_range, "approach " + format_double(*a) + " is out of range (0.01 .. 1)");
-    approach = *a;
+      return reply_error(protocol::out_of_range, "approach " + format_double(*a) + " is out of range (0.01 .. 1)"), false;
+    run->approach = *a;
   }
-  double planned = 0;
-  auto plan = server_.loop.run_motion(uploaded, *scale, static_cast<std::size_t>(*from), &planned, approach);
+  return true;
+}
+
+std::uint64_t Session::start_run(const RunRequest& run, double* planned) {
+  auto plan = server_.loop.run_motion(uploaded, run.scale, run.from, planned, run.approach);
   // stretched by the robot's velocity limits to twice what any motion may last (or forever): not
   // played (a motion of the longest time with its ease-in stretched is still played)
-  if (plan == 0) {
-    return reply_error(protocol::out_of_range, "the motion would take " +
-                                                   (std::isfinite(planned) ? seconds_text(planned) + " s" : std::string("forever")) +
-                                                   " within the robot's velocity limits, more than 48 h; not played");
-  }
-  track(plan, true);
+  if (plan != 0) track(plan, true);
+  return plan;
+}
+
+std::string Session::too_long(double planned) {
+  return "the motion would take " + (std::isfinite(planned) ? seconds_text(planned) + " s" : std::string("forever")) +
+         " within the robot's velocity limits, more than 48 h; not played";
+}
+
+void Session::cmd_motion_run(const Message& m) {
+  if (!expect_fields(m, 2, 3, "motion_run%<scale>%<from>[%<approach>]")) return;
+  RunRequest run;
+  if (!parse_run(m, m.fields.size(), &run) || !commanding_allowed()) return;
+  cancel_start("replaced by motion_run");
+  double planned = 0;
+  if (start_run(run, &planned) == 0) return reply_error(protocol::out_of_range, too_long(planned));
   send("ok%motion_run%" + seconds_text(planned));
 }
 

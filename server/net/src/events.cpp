@@ -137,6 +137,14 @@ void NetServer::Impl::tick() {
   }
 
   // plan ends, oldest first; ends[k % size] is the k-th end (0-based)
+  // a scheduled start (motion_run_at) the loop took: the wall clock of that cycle and the plan's
+  // length, told before its end
+  for (auto& p : all)
+    if (p->start_plan != 0 && !p->closed() && s.plan_id >= p->start_plan) {
+      if (s.plan_id == p->start_plan)
+        p->send("event%started%" + seconds_text(s.plan_started_wall) + "%" + seconds_text(s.duration));
+      p->start_plan = 0;
+    }
   const std::uint64_t ring = s.ends.size();
   bool lost = s.end_count - seen_ends > ring;  // more ended than the ring keeps since the last tick
   std::uint64_t first = lost ? s.end_count - ring : seen_ends;

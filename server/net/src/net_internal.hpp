@@ -191,6 +191,11 @@ class Session : public std::enable_shared_from_this<Session> {
   void clear_plays();
   // forget the uploaded motion (keeps the server-wide count right)
   void clear_upload();
+  // motion_run_at: the start waiting for its time, and the plan whose start the tick reports
+  // (event%started%<wall>); cancel_start drops a waiting one (told as event%done%stopped)
+  std::unique_ptr<asio::steady_timer> start_timer;
+  std::uint64_t start_plan = 0;
+  void cancel_start(const std::string& why);
   // close once an `error <code> <text>` line is sent (idle, evicted)
   void close_with_error(int code, const std::string& text);
 
@@ -208,6 +213,19 @@ class Session : public std::enable_shared_from_this<Session> {
   void cmd_goto(const protocol::Message& m, const std::string& word);
   void cmd_motion_add(const protocol::Message& m);
   void cmd_motion_run(const protocol::Message& m);
+  // motion_run's and motion_run_at's scale, from and approach (the first `count` fields), checked
+  // against the upload; false after replying with the error
+  struct RunRequest {
+    double scale = 1, approach = 0;
+    std::size_t from = 0;
+  };
+  bool parse_run(const protocol::Message& m, std::size_t count, RunRequest* run);
+  // posts it to the loop and tracks it; 0 when the velocity limits stretch it beyond 48 h
+  std::uint64_t start_run(const RunRequest& run, double* planned);
+  static std::string too_long(double planned);
+  // commands_fleet.cpp: the wall clock, and a motion started at an agreed time (fleets)
+  void cmd_clock(const protocol::Message& m);
+  void cmd_motion_run_at(const protocol::Message& m);
   void cmd_motion_handles(const protocol::Message& m);
   void cmd_stiffness(const protocol::Message& m);
   void cmd_motion_stiffness(const protocol::Message& m);

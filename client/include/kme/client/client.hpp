@@ -228,6 +228,17 @@ class Connection {
   // server's default: kme::default_approach_scale)
   Result<double> run_motion(double scale, std::size_t from, Millis timeout = default_timeout);
   Result<double> run_motion(double scale, std::size_t from, double approach, Millis timeout = default_timeout);
+  // fleets (protocol 7): the server's wall clock against this machine's, from the sample of
+  // `samples` with the shortest round trip (the offset's error is at most half of it)
+  struct ClockOffset {
+    double offset = 0;  // s: server's wall clock - this machine's
+    double rtt = 0;     // s: that sample's round trip
+  };
+  Result<ClockOffset> clock_offset(int samples = 8, Millis timeout = default_timeout);
+  // play the uploaded motion from pose `from` at `at`, a time on the server's wall clock (s since
+  // the epoch, within the next 60 s); the reply is the wait, event%started%<wall>%<s> follows
+  Result<double> run_motion_at(double scale, std::size_t from, double approach, double at,
+                               Millis timeout = default_timeout);
   Status stop(Millis timeout = default_timeout);
   Status stiffness_all(double stiffness, Millis timeout = default_timeout);
   Status stiffness_chain(const std::string& chain, double stiffness, Millis timeout = default_timeout);

@@ -68,6 +68,7 @@ struct Snapshot {
   // motion or transition in progress
   bool moving = false;
   std::uint64_t plan_id = 0;       // id of the plan running or last run
+  double plan_started_wall = 0;    // the wall clock (s since the epoch) of the cycle that took plan_id
   int pose_index = -1;             // segment being played, -1 when idle
   double elapsed = 0, duration = 0;
   std::uint64_t overruns = 0;      // cycles that started late (each one late cycle, never a burst)
