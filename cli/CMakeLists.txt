@@ -15,6 +15,7 @@ add_executable(kme
   commands_robots.cpp
   commands_robot.cpp
   commands_fleet.cpp
+  fleet_discovery.cpp
   commands_record.cpp
   commands_sim.cpp
   server_session.cpp
@@ -30,6 +31,10 @@ add_executable(kme
 target_link_libraries(kme PRIVATE kme::core kme::client kme::servo_bus CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(kme PRIVATE KME_VERSION="${KME_CLI_VERSION}")
 # kme ik, balance, robot import need the body layer (MuJoCo); without it they say so
+# kme play --dds-domain: fleets found by their DDS announcements (server/dds)
+if(TARGET kme_server_dds)
+  target_link_libraries(kme PRIVATE kme::server_dds kme_ros2_types)
+endif()
 if(TARGET kme_body)
   target_sources(kme PRIVATE commands_balance.cpp)
   target_link_libraries(kme PRIVATE kme::body)

@@ -16,6 +16,8 @@ namespace kme::cli {
 struct PlayOptions {
   ServerOptions server;
   std::vector<std::string> servers;  // every --server given (two or more: a fleet)
+  int dds_domain = -1;               // --dds-domain: the servers announced there join the fleet
+  double discover_s = 1.5;           // how long to listen for them
   std::string file, robot, format;
   PlaybackCli play;
   bool quiet = false, take_control = false, release = false, detach = false;

@@ -13,6 +13,7 @@
 
 #include "commands_behaviour.hpp"
 #include "commands_play.hpp"
+#include "fleet_discovery.hpp"
 #include "commands_sample.hpp"
 #include "kme/behaviour_file.hpp"
 #include "kme/client/client.hpp"
@@ -121,6 +122,18 @@ class ProgressBar {
 int run_play(PlayOptions o) {
   // a missing file is reported before anything else
   if (!std::ifstream(o.file)) fail(o.file + ": cannot open for reading (does it exist? is it readable?)");
+  if (o.dds_domain >= 0) {  // the servers announced on a DDS domain join the ones named
+    std::string error;
+    const auto found = discover_servers(o.dds_domain, o.discover_s, &error);
+    if (!error.empty()) fail("--dds-domain: " + error, exit_usage);
+    if (found.empty())
+      fail("--dds-domain " + std::to_string(o.dds_domain) + ": no kme-server announced itself within " +
+           format_double(o.discover_s) + " s (were they started with --dds --domain " + std::to_string(o.dds_domain) +
+           "? on one network, with the same CYCLONEDDS_URI? docs/ros2.md)");
+    for (const auto& a : found)
+      if (std::find(o.servers.begin(), o.servers.end(), a) == o.servers.end()) o.servers.push_back(a);
+    if (!o.quiet) std::cerr << "kme: found on DDS domain " << o.dds_domain << ": " << joined(found) << std::endl;
+  }
   if (o.servers.size() > 1) {
     if (is_behaviour_path(o.file)) fail("a behaviour (.kbeh) plays on one server; give one --server", exit_usage);
     return run_play_fleet(o);
@@ -330,6 +343,15 @@ void add_server_commands(CLI::App& app, std::vector<Command>& commands) {
     auto* sub = app.add_subcommand("play", "play a motion file on the robot of a kme-server");
     sub->add_option("FILE", o->file, "motion file (" + motion_file_types() + ") or behaviour (.kbeh)")->required();
     add_server_options(sub, o->server, &o->servers);
+    sub->add_option("--dds-domain", o->dds_domain,
+                    "add every kme-server announced on this DDS domain (kme-server --dds; docs/ros2.md) to the --server "
+                    "list: a fleet found without naming it")
+        ->check(CLI::Range(0, 232))
+        ->option_text("N");
+    sub->add_option("--discover", o->discover_s, "with --dds-domain: seconds to listen for the servers' announcements")
+        ->check(CLI::Range(0.1, 60.0))
+        ->capture_default_str()
+        ->option_text("S");
     sub->add_option("--robot", o->robot,
                     "read FILE for this robot (a bundled name or a description file); default: an original .kme "
                     "file is read for the server's robot, other files name their own")

@@ -15,6 +15,10 @@ if(TARGET kme-server)
   target_compile_definitions(kme_cli_robot_test PRIVATE
     KME_EXE="$<TARGET_FILE:kme>"
     KME_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../data")
+  # kme play --dds-domain, where kme was built with DDS
+  if(TARGET kme_server_dds)
+    target_compile_definitions(kme_cli_robot_test PRIVATE KME_TEST_DDS=1)
+  endif()
   gtest_discover_tests(kme_cli_robot_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS client)
 endif()
 

@@ -26,6 +26,7 @@
 #include "kme/formats/motion_file.hpp"
 #include "kme/interpolation/trajectory.hpp"
 #include "kme/robot.hpp"
+#include "kme/testing/dds.hpp"
 #include "kme/testing/fixtures.hpp"
 #include "kme/testing/kme_cli_test.hpp"
 #include "kme/testing/server_process.hpp"
@@ -579,3 +580,31 @@ TEST_F(CliRobot, AFleetStartThatCannotBeKeptIsRefusedAndAStopCancelsOne) {
 }
 
 }  // namespace
+
+#ifdef KME_TEST_DDS
+namespace {
+
+// a fleet found on a DDS domain: every kme-server --dds announces itself there (docs/ros2.md)
+TEST_F(CliRobot, PlayOnEveryServerAnnouncedOnADdsDomain) {
+  kme::testing::dds_on_loopback_only();
+  const std::string domain = std::to_string(kme::testing::private_dds_domain());
+  std::vector<std::unique_ptr<ServerProcess>> fleet;
+  for (int i = 0; i < 3; ++i) {
+    auto args = ideal("1");
+    args.insert(args.end(), {"--dds", "--domain", domain});
+    fleet.push_back(std::make_unique<ServerProcess>(args));
+    ASSERT_TRUE(fleet.back()->ok()) << fleet.back()->first_line();
+  }
+  auto r = kme({"play", wave, "--time-scale", "0.25", "--dds-domain", domain, "--discover", "3"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("found on DDS domain " + domain + ": "), std::string::npos) << r.err;
+  for (const auto& s : fleet) EXPECT_NE(r.err.find(server_arg(*s)), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("completed on 3 servers"), std::string::npos) << r.err;
+  // nobody on another domain: said, with what to check
+  auto none = kme({"play", wave, "--dds-domain", "231", "--discover", "0.5"});
+  EXPECT_EQ(none.code, 1) << none.err;
+  EXPECT_NE(none.err.find("no kme-server announced itself within 0.5 s"), std::string::npos) << none.err;
+}
+
+}  // namespace
+#endif  // KME_TEST_DDS

@@ -13,6 +13,9 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include "kme/protocol/protocol.hpp"
 
 #include "kme/robot.hpp"
 #include "kme/runtime/control_loop.hpp"
@@ -273,6 +276,14 @@ bool attach_dds(kme::server::NetServer& server, const kme::RobotDescription& rob
   options.ns = o.dds_namespace;
   options.rate_hz = o.dds_rate;
   options.control = o.dds_control;
+  // announced for fleets: the address clients reach (a wildcard listener: this host's name)
+  std::string host = o.net.listen;
+  if (host == "0.0.0.0" || host == "::") {
+    char name[256] = "";
+    host = gethostname(name, sizeof name - 1) == 0 && name[0] ? name : "localhost";
+  }
+  if (host.find(':') != std::string::npos) host = "[" + host + "]";
+  options.announce = kme::server::announcement(robot.name, host + ":" + std::to_string(server.port()), kme::protocol::version);
   std::string error;
   auto bridge = kme::server::open_dds_bridge(robot, options, &error);
   if (!bridge) {
@@ -331,11 +342,11 @@ int main(int argc, char** argv) {
   net.rate_hz = loop_options.rate_hz;
   kme::server::ControlLoop loop(robot, std::move(hardware), loop_options);
   kme::server::NetServer server(loop, net);
-  if (o.dds && !attach_dds(server, robot, o)) return 1;
   if (!server.bind(&error)) {
     std::cerr << "kme-server: " << error << "\n";
     return 1;
   }
+  if (o.dds && !attach_dds(server, robot, o)) return 1;
   if (!loop.start(&error)) {
     std::cerr << "kme-server: cannot start the " << backend << " backend: " << error << "\n";
     return 1;

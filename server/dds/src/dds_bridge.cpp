@@ -96,6 +96,20 @@ class DdsBridge final : public ExternalPeer {
     dds_delete_qos(rq);
     if (reader_ < 0) return failed("cannot subscribe to " + trajectory_topic, reader_, error);
     topic_ = trajectory_topic;
+    // the announcement: kept for late joiners (transient local), one per server
+    if (!options_.announce.empty()) {
+      const dds_entity_t servers = dds_create_topic(participant_, &std_msgs_msg_dds__String__desc, kServersTopic, nullptr, nullptr);
+      dds_qos_t* aq = dds_create_qos();
+      dds_qset_reliability(aq, DDS_RELIABILITY_RELIABLE, DDS_INFINITY);
+      dds_qset_durability(aq, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(aq, DDS_HISTORY_KEEP_LAST, 1);
+      const dds_entity_t announcer = servers < 0 ? servers : dds_create_writer(participant_, servers, aq, nullptr);
+      dds_delete_qos(aq);
+      if (announcer < 0) return failed("cannot announce the server on " + std::string(kServersTopic), announcer, error);
+      std_msgs_msg_dds__String_ text{const_cast<char*>(options_.announce.c_str())};
+      if (const dds_return_t rc = dds_write(announcer, &text); rc < 0)
+        return failed("cannot announce the server on " + std::string(kServersTopic), rc, error);
+    }
     return true;
   }
 
@@ -236,6 +250,18 @@ std::string trajectory_topic(const std::string& ns, std::string* error) {
     start = slash + 1;
   }
   return "rt/" + path + "joint_trajectory";
+}
+
+std::string announcement(const std::string& robot, const std::string& tcp, int protocol) {
+  return "kme-server robot=" + robot + " tcp=" + tcp + " protocol=" + std::to_string(protocol);
+}
+
+std::string announced_address(const std::string& text) {
+  if (text.rfind("kme-server ", 0) != 0) return "";
+  const auto at = text.find(" tcp=");
+  if (at == std::string::npos) return "";
+  const auto end = text.find(' ', at + 5);
+  return text.substr(at + 5, end == std::string::npos ? std::string::npos : end - at - 5);
 }
 
 std::unique_ptr<ExternalPeer> open_dds_bridge(const RobotDescription& robot, const DdsOptions& options,

@@ -22,7 +22,16 @@ struct DdsOptions {
   std::string ns = "kme";       // trajectories on rt/<ns>/joint_trajectory
   double rate_hz = 0;           // joint_states per second on the loop's clock; 0 = every cycle
   bool control = false;         // trajectories may take control when nobody holds it (--dds-control)
+  // what the server announces on rt/kme/servers for fleets to find it (kme play --dds-domain):
+  // "kme-server robot=<name> tcp=<host:port> protocol=<n>"; "" = no announcement
+  std::string announce;
 };
+
+// the announcement's topic, and its text for a server of `robot` reachable at `tcp` ("host:port")
+inline constexpr const char* kServersTopic = "rt/kme/servers";
+std::string announcement(const std::string& robot, const std::string& tcp, int protocol);
+// the TCP address in an announcement ("" when it is not one)
+std::string announced_address(const std::string& text);
 
 // the bridge, its participant and endpoints created; nullptr and *error when DDS cannot start
 // (a bad domain, no network interface)
