@@ -91,7 +91,7 @@ endif()
 # DDS alone and raw UDP in the same run; `--target bench-dds` updates docs/benchmarks.md
 if(TARGET kme-server AND TARGET kme_server_dds)
   add_executable(bench_dds bench_dds.cpp server/processes.cpp)
-  target_link_libraries(bench_dds PRIVATE kme_ros2_types kme_bench_report Threads::Threads)
+  target_link_libraries(bench_dds PRIVATE kme_ros2_types kme::testing kme_bench_report Threads::Threads)
   target_compile_definitions(bench_dds PRIVATE KME_SERVER_BINARY="$<TARGET_FILE:kme-server>")
   add_dependencies(bench_dds kme-server)
   add_custom_target(bench-dds

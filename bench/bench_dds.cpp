@@ -27,6 +27,7 @@
 #include <dds/dds.h>
 #include <dds/version.h>
 
+#include "kme/testing/dds.hpp"
 #include "report.hpp"
 #include "ros2_messages.h"
 #include "server/processes.hpp"

@@ -8,6 +8,7 @@
 #include <dds/dds.h>
 
 #include "kme/server/dds_bridge.hpp"
+#include "kme/server/dds_wire.hpp"
 #include "ros2_messages.h"
 #endif
 
@@ -23,12 +24,7 @@ std::vector<std::string> discover_servers(int domain, double seconds, std::strin
   }
   const dds_entity_t topic = dds_create_topic(participant, &std_msgs_msg_dds__String__desc, kme::server::kServersTopic,
                                               nullptr, nullptr);
-  // as the servers write it: reliable, transient local (their announcement waits for us); every
-  // server's kept (one topic without a key: a history of one would keep only the last to come)
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_INFINITY);
-  dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qos_t* q = kme::server::dds_wire::announcement_qos(true);
   const dds_entity_t reader = topic < 0 ? topic : dds_create_reader(participant, topic, q, nullptr);
   dds_delete_qos(q);
   if (reader < 0) {

@@ -19,7 +19,7 @@ idlc_generate(TARGET kme_ros2_messages FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/ros
 # hands its sources to every target linking it, which would define the types twice in kme-server
 add_library(kme_ros2_types STATIC)
 target_link_libraries(kme_ros2_types PRIVATE kme_ros2_messages PUBLIC CycloneDDS::ddsc)
-target_include_directories(kme_ros2_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(kme_ros2_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set_target_properties(kme_ros2_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(kme_server_dds STATIC src/dds_bridge.cpp)

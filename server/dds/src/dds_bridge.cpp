@@ -11,30 +11,19 @@
 
 #include "kme/joint_trajectory.hpp"
 #include "kme/numbers.hpp"
+#include "kme/server/dds_wire.hpp"
 #include "ros2_messages.h"
 
 namespace kme::server {
 
 namespace {
 
-// ROS 2 (Iron on) reads each endpoint's type hash from USER_DATA; without it Jazzy warns per
-// endpoint. RIHS01 hashes only names and types of the fields: the same for every distribution
-constexpr const char* kJointStateHash =
-    "typehash=RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e;";
-constexpr const char* kJointTrajectoryHash =
-    "typehash=RIHS01_179b33eba59d676f6d967ac71fe35e7ca2f64b2f3928f4a018cec115e213796e;";
+using dds_wire::kJointStateHash;
+using dds_wire::kJointTrajectoryHash;
+using dds_wire::ros_qos;
+
 // trajectories taken per tick: a flood waits in the reader's history (the newest 10 kept)
 constexpr std::uint32_t kTakePerTick = 8;
-
-// ROS 2's SystemDefaultsQoS under rmw_cyclonedds: reliable, volatile, keep last `depth`
-dds_qos_t* ros_qos(std::int32_t depth, const char* type_hash) {
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_INFINITY);
-  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
-  dds_qset_userdata(q, type_hash, std::strlen(type_hash));
-  return q;
-}
 
 // text from the wire for the log: no control bytes, not too long; for an event line also no '%'
 // (the protocol's separator)
@@ -99,10 +88,7 @@ class DdsBridge final : public ExternalPeer {
     // the announcement: kept for late joiners (transient local), one per server
     if (!options_.announce.empty()) {
       const dds_entity_t servers = dds_create_topic(participant_, &std_msgs_msg_dds__String__desc, kServersTopic, nullptr, nullptr);
-      dds_qos_t* aq = dds_create_qos();
-      dds_qset_reliability(aq, DDS_RELIABILITY_RELIABLE, DDS_INFINITY);
-      dds_qset_durability(aq, DDS_DURABILITY_TRANSIENT_LOCAL);
-      dds_qset_history(aq, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qos_t* aq = dds_wire::announcement_qos(false);
       const dds_entity_t announcer = servers < 0 ? servers : dds_create_writer(participant_, servers, aq, nullptr);
       dds_delete_qos(aq);
       if (announcer < 0) return failed("cannot announce the server on " + std::string(kServersTopic), announcer, error);

@@ -26,24 +26,15 @@
 
 #include "kme/numbers.hpp"
 #include "kme/runtime/hardware_registry.hpp"
+#include "kme/server/dds_wire.hpp"
 #include "ros2_messages.h"
 
 namespace kme::server {
 namespace {
 
-constexpr const char* kJointStateHash =
-    "typehash=RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e;";
-constexpr const char* kJointTrajectoryHash =
-    "typehash=RIHS01_179b33eba59d676f6d967ac71fe35e7ca2f64b2f3928f4a018cec115e213796e;";
-
-dds_qos_t* ros_qos(std::int32_t depth, const char* type_hash) {
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_INFINITY);
-  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
-  dds_qset_userdata(q, type_hash, std::strlen(type_hash));
-  return q;
-}
+using dds_wire::kJointStateHash;
+using dds_wire::kJointTrajectoryHash;
+using dds_wire::ros_qos;
 
 // "rt/<name>" for a ROS 2 topic name given with or without its leading '/'
 std::string dds_topic(const std::string& ros_name) {
