@@ -1,6 +1,6 @@
 # kme_client: a kme-server client library without Qt (TCP, the extended dialect of
 # docs/protocol.md), used by the kme command line tool, the tests and the editor
-add_library(kme_client STATIC src/connection.cpp src/messages.cpp src/requests.cpp src/behaviour.cpp src/recorder.cpp)
+add_library(kme_client STATIC src/connection.cpp src/messages.cpp src/requests.cpp src/behaviour.cpp src/recorder.cpp src/fleet.cpp)
 add_library(kme::client ALIAS kme_client)
 target_include_directories(kme_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kme_client PUBLIC kme::protocol kme::core)
