@@ -10,6 +10,7 @@ set(KME_EDITOR_SOURCES
   src/joint_columns.cpp
   src/recovery.cpp
   src/robot_link.cpp
+  src/fleet/fleet_dialog.cpp
   src/robot_controller.cpp
   src/robot_sync.cpp
   src/main_window.cpp

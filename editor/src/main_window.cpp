@@ -1,5 +1,7 @@
 #include "main_window.hpp"
 
+#include "fleet/fleet_dialog.hpp"
+
 #include <QSettings>
 #include <algorithm>
 #include <QTableWidget>
@@ -246,6 +248,7 @@ void MainWindow::buildMenus() {
   for (QAction* x : {a.play, a.step, a.stop}) robot->addAction(x);
   robot->addSeparator();
   for (QAction* x : {a.sendSliders, a.showRobot}) robot->addAction(x);
+  installFleet(this, robot);
 
   simulator_ = new SimulatorMenu(link_, this);
   menuBar()->addMenu(simulator_->menu());

@@ -29,6 +29,9 @@
 #include "kme/client/client.hpp"
 #include "kme/testing/fixtures.hpp"
 #include "kme/testing/server_process.hpp"
+#include <QPlainTextEdit>
+
+#include "fleet/fleet_dialog.hpp"
 #include "main_window.hpp"
 #include "panels/connection_panel.hpp"
 #include <QStatusBar>
@@ -576,6 +579,44 @@ class OnlineTest : public QObject {
     QCOMPARE(obs.c.control().value(), std::string("none"));  // it did not even take control
     second.terminate();
     second.waitForFinished(5000);
+  }
+
+  // Robot > Play on Several Robots…: the open motion starts on the connected server and another at
+  // one agreed moment (kme::client::FleetPlayer); the dialog and Messages say each start and the skew
+  void playOnSeveralRobotsStartsThemTogether() {
+    START_RIG(rig);
+    ServerProcess second{idealArgs};
+    NEED_SERVER(second);
+    auto& w = rig.w;
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
+    auto* action = w->findChild<QAction*>(QStringLiteral("actionPlayFleet"));
+    QVERIFY(action);
+    action->trigger();
+    auto* dialog = w->findChild<FleetDialog*>(QStringLiteral("fleetDialog"));
+    QVERIFY(dialog);
+    // the connected server is there already; one more
+    QVERIFY(dialog->addresses()->toPlainText().contains(QString::number(rig.server.port())));
+    dialog->addresses()->appendPlainText(QStringLiteral("127.0.0.1:%1").arg(second.port()));
+    bool completed = false;
+    QString report;
+    QObject::connect(dialog, &FleetDialog::finished, [&](bool ok, const QString& text) {
+      completed = ok;
+      report = text;
+    });
+    QTest::mouseClick(dialog->playButton(), Qt::LeftButton);
+    QVERIFY(waitFor([&] { return !report.isEmpty(); }, 30000));
+    QVERIFY2(completed, qPrintable(report));
+    QVERIFY2(report.contains(QStringLiteral("completed on 2 servers")), qPrintable(report));
+    QVERIFY2(report.contains(QStringLiteral("start skew")), qPrintable(report));
+    // both robots ended where the motion does
+    Observer other(second.port());
+    QVERIFY(other.ok);
+    const auto a = rig.obs->target(), b = other.target();
+    QCOMPARE(a.size(), b.size());
+    for (std::size_t j = 0; j < a.size(); ++j) QVERIFY(std::abs(a[j] - b[j]) < 1e-6);
+    // tools/fleet-screenshot.sh: the dialog as it is now
+    if (const char* shot = std::getenv("KME_FLEET_SCREENSHOT")) QVERIFY(dialog->grab().save(QString::fromLocal8Bit(shot)));
+    dialog->close();
   }
 };
 
