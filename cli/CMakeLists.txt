@@ -15,7 +15,6 @@ add_executable(kme
   commands_robots.cpp
   commands_robot.cpp
   commands_fleet.cpp
-  fleet_discovery.cpp
   commands_record.cpp
   commands_sim.cpp
   server_session.cpp
@@ -33,7 +32,7 @@ target_compile_definitions(kme PRIVATE KME_VERSION="${KME_CLI_VERSION}")
 # kme ik, balance, robot import need the body layer (MuJoCo); without it they say so
 # kme play --dds-domain: fleets found by their DDS announcements (server/dds)
 if(TARGET kme_server_dds)
-  target_link_libraries(kme PRIVATE kme::server_dds kme_ros2_types)
+  target_link_libraries(kme PRIVATE kme::server_dds)
 endif()
 if(TARGET kme_body)
   target_sources(kme PRIVATE commands_balance.cpp)

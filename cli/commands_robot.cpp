@@ -13,12 +13,14 @@
 
 #include "commands_behaviour.hpp"
 #include "commands_play.hpp"
-#include "fleet_discovery.hpp"
 #include "commands_sample.hpp"
 #include "kme/behaviour_file.hpp"
 #include "kme/client/client.hpp"
 #include "kme/numbers.hpp"
 #include "server_session.hpp"
+#ifdef KME_HAVE_DDS
+#include "kme/server/dds_discovery.hpp"
+#endif
 
 namespace kme::cli {
 
@@ -123,8 +125,9 @@ int run_play(PlayOptions o) {
   // a missing file is reported before anything else
   if (!std::ifstream(o.file)) fail(o.file + ": cannot open for reading (does it exist? is it readable?)");
   if (o.dds_domain >= 0) {  // the servers announced on a DDS domain join the ones named
+#ifdef KME_HAVE_DDS
     std::string error;
-    const auto found = discover_servers(o.dds_domain, o.discover_s, &error);
+    const auto found = server::discover_servers(o.dds_domain, o.discover_s, &error);
     if (!error.empty()) fail("--dds-domain: " + error, exit_usage);
     if (found.empty())
       fail("--dds-domain " + std::to_string(o.dds_domain) + ": no kme-server announced itself within " +
@@ -133,6 +136,11 @@ int run_play(PlayOptions o) {
     for (const auto& a : found)
       if (std::find(o.servers.begin(), o.servers.end(), a) == o.servers.end()) o.servers.push_back(a);
     if (!o.quiet) std::cerr << "kme: found on DDS domain " << o.dds_domain << ": " << joined(found) << std::endl;
+#else
+    fail("--dds-domain: this kme was built without DDS (Cyclone DDS not found at build time; apt install "
+         "cyclonedds-dev cyclonedds-tools and rebuild): name each server with --server",
+         exit_usage);
+#endif
   }
   if (o.servers.size() > 1) {
     if (is_behaviour_path(o.file)) fail("a behaviour (.kbeh) plays on one server; give one --server", exit_usage);

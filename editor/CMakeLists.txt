@@ -41,6 +41,10 @@ add_library(kme_editor_lib STATIC ${KME_EDITOR_SOURCES})
 set_target_properties(kme_editor_lib PROPERTIES AUTOMOC ON)
 target_include_directories(kme_editor_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(kme_editor_lib PUBLIC kme::core kme::client Qt6::Widgets Qt6::Network)
+# Play on Several Robots: find the servers announced on a DDS domain (server/dds), where built
+if(TARGET kme_server_dds)
+  target_link_libraries(kme_editor_lib PRIVATE kme::server_dds)
+endif()
 target_compile_definitions(kme_editor_lib PRIVATE KME_VERSION="${CMAKE_PROJECT_VERSION}")
 
 # the 3D view (the body layer: MuJoCo's model and renderer) in its own library, so the editor's

@@ -58,7 +58,11 @@ void CurvesModel::setMotion(const kme::Motion& motion, const kme::RobotDescripti
   robot_ = robot;
   timeScale_ = timeScale > 0 && std::isfinite(timeScale) ? timeScale : 1.0;
   limits_ = kme::joint_limits(robot_);
-  if (motion_.joints != robot_.joint_names()) motion_ = kme::Motion{robot_.name, robot_.joint_names(), {}, {}};
+  if (motion_.joints != robot_.joint_names()) {
+    motion_ = kme::Motion{};
+    motion_.robot = robot_.name;
+    motion_.joints = robot_.joint_names();
+  }
   kme::ResolveOptions options;
   options.time_scale = timeScale_;
   trajectory_ = kme::resolve(motion_, limits_, options);

@@ -27,9 +27,12 @@
 #include "document.hpp"
 #include "file_actions.hpp"
 #include "kme/client/client.hpp"
+#include "kme/testing/dds.hpp"
 #include "kme/testing/fixtures.hpp"
 #include "kme/testing/server_process.hpp"
+#include <QLabel>
 #include <QPlainTextEdit>
+#include <QSpinBox>
 
 #include "fleet/fleet_dialog.hpp"
 #include "main_window.hpp"
@@ -616,6 +619,18 @@ class OnlineTest : public QObject {
     for (std::size_t j = 0; j < a.size(); ++j) QVERIFY(std::abs(a[j] - b[j]) < 1e-6);
     // tools/fleet-screenshot.sh: the dialog as it is now
     if (const char* shot = std::getenv("KME_FLEET_SCREENSHOT")) QVERIFY(dialog->grab().save(QString::fromLocal8Bit(shot)));
+    // servers found by their DDS announcement (an editor built with DDS has the row)
+    if (QSpinBox* domain = dialog->domain()) {
+      kme::testing::dds_on_loopback_only();
+      const int d = kme::testing::private_dds_domain();
+      ServerProcess announced{{"--robot", "nao-rc", "--backend", "ideal", "--dds", "--domain", std::to_string(d)}};
+      NEED_SERVER(announced);
+      domain->setValue(d);
+      QTest::mouseClick(dialog->findButton(), Qt::LeftButton);
+      QVERIFY2(dialog->addresses()->toPlainText().contains(QStringLiteral("127.0.0.1:%1").arg(announced.port())),
+               qPrintable(dialog->addresses()->toPlainText() + " / " + dialog->status()->text()));
+      QVERIFY2(dialog->status()->text().contains(QStringLiteral("found 1 servers")), qPrintable(dialog->status()->text()));
+    }
     dialog->close();
   }
 };

@@ -22,7 +22,7 @@ target_link_libraries(kme_ros2_types PRIVATE kme_ros2_messages PUBLIC CycloneDDS
 target_include_directories(kme_ros2_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set_target_properties(kme_ros2_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(kme_server_dds STATIC src/dds_bridge.cpp)
+add_library(kme_server_dds STATIC src/dds_bridge.cpp src/discovery.cpp)
 add_library(kme::server_dds ALIAS kme_server_dds)
 target_include_directories(kme_server_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(kme_server_dds PUBLIC kme::core kme::runtime kme_server_net PRIVATE kme_ros2_types)

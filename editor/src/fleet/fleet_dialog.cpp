@@ -1,6 +1,9 @@
 #include "fleet_dialog.hpp"
 
 #include <QAction>
+#include <QApplication>
+#include <QHBoxLayout>
+#include <QSpinBox>
 #include <QDialogButtonBox>
 #include <QLabel>
 #include <QMenu>
@@ -14,6 +17,9 @@
 #include "panels/message_panel.hpp"
 #include "robot_controller.hpp"
 #include "robot_link.hpp"
+#ifdef KME_HAVE_DDS
+#include "kme/server/dds_discovery.hpp"
+#endif
 
 namespace kme::editor {
 
@@ -31,6 +37,23 @@ FleetDialog::FleetDialog(MainWindow* window) : QDialog(window), window_(window) 
   addresses_->setPlaceholderText(QStringLiteral("robot1:50000\nrobot2:50000"));
   if (const QString connected = window->link()->endpoint(); !connected.isEmpty()) addresses_->setPlainText(connected);
   layout->addWidget(addresses_, 1);
+#ifdef KME_HAVE_DDS
+  // every kme-server --dds announces itself on its domain (docs/ros2.md)
+  auto* row = new QHBoxLayout;
+  row->addWidget(new QLabel(QStringLiteral("DDS domain")));
+  domain_ = new QSpinBox;
+  domain_->setObjectName(QStringLiteral("fleetDomain"));
+  domain_->setRange(0, 232);
+  domain_->setValue(qEnvironmentVariableIntValue("ROS_DOMAIN_ID"));
+  row->addWidget(domain_);
+  find_ = new QPushButton(QStringLiteral("&Find Servers"));
+  find_->setObjectName(QStringLiteral("fleetFind"));
+  find_->setToolTip(QStringLiteral("add every kme-server started with --dds --domain N (listens 1.5 s)"));
+  row->addWidget(find_);
+  row->addStretch(1);
+  layout->addLayout(row);
+  connect(find_, &QPushButton::clicked, this, &FleetDialog::findServers);
+#endif
   status_ = new QLabel(QStringLiteral("Not started."));
   status_->setObjectName(QStringLiteral("fleetStatus"));
   status_->setWordWrap(true);
@@ -124,6 +147,29 @@ void FleetDialog::startPlaying() {
 }
 
 void FleetDialog::stopPlaying() { stopRequested_ = true; }
+
+void FleetDialog::findServers() {
+#ifdef KME_HAVE_DDS
+  // (1.5 s on the GUI thread, as a modal wait: the user asked and waits for the list)
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  std::string error;
+  const auto found = kme::server::discover_servers(domain_->value(), 1.5, &error);
+  QApplication::restoreOverrideCursor();
+  if (!error.empty()) return say(QString::fromStdString(error), true);
+  QStringList have;
+  for (const QString& line : addresses_->toPlainText().split('\n', Qt::SkipEmptyParts)) have << line.trimmed();
+  int added = 0;
+  for (const auto& a : found)
+    if (!have.contains(QString::fromStdString(a))) {
+      addresses_->appendPlainText(QString::fromStdString(a));
+      ++added;
+    }
+  say(found.empty() ? QStringLiteral("no kme-server announced itself on DDS domain %1 within 1.5 s (started with --dds "
+                                     "--domain %1?)").arg(domain_->value())
+                    : QStringLiteral("found %1 servers on DDS domain %2 (%3 added)").arg(found.size()).arg(domain_->value()).arg(added),
+      found.empty());
+#endif
+}
 
 QAction* installFleet(MainWindow* window, QMenu* robotMenu) {
   auto* action = new QAction(QStringLiteral("Play on Several &Robots…"), window);

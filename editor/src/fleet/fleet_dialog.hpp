@@ -17,6 +17,7 @@
 class QLabel;
 class QPlainTextEdit;
 class QPushButton;
+class QSpinBox;
 
 namespace kme::client {
 class FleetPlayer;
@@ -36,6 +37,8 @@ class FleetDialog final : public QDialog {
   QPushButton* playButton() const { return play_; }
   QPushButton* stopButton() const { return stop_; }
   QLabel* status() const { return status_; }
+  QSpinBox* domain() const { return domain_; }        // nullptr where the editor has no DDS
+  QPushButton* findButton() const { return find_; }   // adds the servers announced on domain()
   bool playing() const { return worker_.joinable() && !finished_; }
 
  signals:
@@ -45,12 +48,15 @@ class FleetDialog final : public QDialog {
   void startPlaying();
   void stopPlaying();
   void say(const QString& text, bool error);
+  void findServers();
 
   MainWindow* window_;
   QPlainTextEdit* addresses_;
   QPushButton* play_;
   QPushButton* stop_;
   QLabel* status_;
+  QSpinBox* domain_ = nullptr;
+  QPushButton* find_ = nullptr;
   std::thread worker_;
   std::atomic<bool> stopRequested_{false};
   std::atomic<bool> finished_{false};

@@ -1,34 +1,31 @@
-#include "fleet_discovery.hpp"
+#include "kme/server/dds_discovery.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <thread>
 
-#ifdef KME_HAVE_DDS
 #include <dds/dds.h>
 
 #include "kme/server/dds_bridge.hpp"
 #include "kme/server/dds_wire.hpp"
 #include "ros2_messages.h"
-#endif
 
-namespace kme::cli {
+namespace kme::server {
 
 std::vector<std::string> discover_servers(int domain, double seconds, std::string* error) {
   std::vector<std::string> found;
-#ifdef KME_HAVE_DDS
   const dds_entity_t participant = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
   if (participant < 0) {
     if (error) *error = "cannot join DDS domain " + std::to_string(domain) + ": " + dds_strretcode(participant);
     return found;
   }
-  const dds_entity_t topic = dds_create_topic(participant, &std_msgs_msg_dds__String__desc, kme::server::kServersTopic,
+  const dds_entity_t topic = dds_create_topic(participant, &std_msgs_msg_dds__String__desc, kServersTopic,
                                               nullptr, nullptr);
-  dds_qos_t* q = kme::server::dds_wire::announcement_qos(true);
+  dds_qos_t* q = dds_wire::announcement_qos(true);
   const dds_entity_t reader = topic < 0 ? topic : dds_create_reader(participant, topic, q, nullptr);
   dds_delete_qos(q);
   if (reader < 0) {
-    if (error) *error = std::string("cannot read ") + kme::server::kServersTopic + ": " + dds_strretcode(reader);
+    if (error) *error = std::string("cannot read ") + kServersTopic + ": " + dds_strretcode(reader);
     dds_delete(participant);
     return found;
   }
@@ -40,21 +37,14 @@ std::vector<std::string> discover_servers(int domain, double seconds, std::strin
     for (dds_return_t i = 0; i < n; ++i) {
       if (!info[i].valid_data) continue;
       const auto* text = static_cast<const std_msgs_msg_dds__String_*>(loaned[i]);
-      const std::string address = kme::server::announced_address(text->data ? text->data : "");
+      const std::string address = announced_address(text->data ? text->data : "");
       if (!address.empty() && std::find(found.begin(), found.end(), address) == found.end()) found.push_back(address);
     }
     if (n > 0) dds_return_loan(reader, loaned, n);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   dds_delete(participant);
-#else
-  (void)domain;
-  (void)seconds;
-  if (error)
-    *error = "this kme was built without DDS (Cyclone DDS not found at build time; apt install cyclonedds-dev "
-             "cyclonedds-tools and rebuild): name each server with --server";
-#endif
   return found;
 }
 
-}  // namespace kme::cli
+}  // namespace kme::server
