@@ -12,6 +12,7 @@ add_library(kme_analysis STATIC
   src/analysis.cpp
   src/fix.cpp
   src/sim_check.cpp
+  src/check_rig.cpp
   src/sim_start.cpp
   src/behaviour_sim.cpp
   src/robust.cpp

@@ -75,28 +75,18 @@ BehaviourSimReport simulate_behaviour(const LoadedBehaviour& behaviour, const bo
       r.error = "a motion's joints are not those of robot '" + robot.name + "'";
       return r;
     }
+  // the simulator (its model perturbed as a trial's), the torso's rule, kme-server's loop over the
+  // simulated robot laid where the check starts: the one set-up of a check (sim_check_hardware.hpp)
   std::string why;
-  auto made = sim::MujocoSim::load(body, &why);
-  if (!made) {
+  detail::CheckRig rig;
+  if (!detail::set_up_check(body, o, perturbation, rig, &why)) {
     r.error = why;
     return r;
   }
-  sim::MujocoSim* s = made.get();
-  // down, up, upright and falls, as the physics check of a motion judges them
-  detail::TorsoWatch torso(*s, o);
+  sim::MujocoSim* s = rig.sim;
+  detail::TorsoWatch& torso = *rig.torso;
   r.standing_height = torso.standing();
-
-  // kme-server's loop over the simulated robot, laid where the check starts
-  auto hardware = std::make_unique<detail::SimCheckHardware>(server::make_sim_hardware(std::move(made)), s, o.start,
-                                                            perturbation);
-  server::LoopOptions lo;
-  lo.rate_hz = o.rate;
-  lo.time_factor = 0;
-  server::ControlLoop loop(robot, std::move(hardware), lo);
-  if (!loop.start_lock_step(&why)) {
-    r.error = why;
-    return r;
-  }
+  server::ControlLoop& loop = *rig.loop;
   r.start = to_string(o.start.kind);
 
   // the behaviour, as kme-server runs it: the host steps it at each cycle's snapshot

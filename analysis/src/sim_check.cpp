@@ -25,28 +25,6 @@
 namespace kme::analysis {
 namespace {
 
-// the perturbed robot: masses, centres of mass, friction, servos
-void perturb(sim::MujocoSim& s, const SimPerturbation& p) {
-  mjModel* m = s.mutable_model();
-  for (int b = 1; b < m->nbody; ++b) {
-    const auto i = static_cast<std::size_t>(b);
-    if (i < p.body_mass.size() && p.body_mass[i] > 0) {
-      m->body_mass[b] *= p.body_mass[i];
-      for (int k = 0; k < 3; ++k) m->body_inertia[3 * b + k] *= p.body_mass[i];
-    }
-    if (i < p.body_com.size())
-      for (int k = 0; k < 3; ++k) m->body_ipos[3 * b + k] += p.body_com[i][static_cast<std::size_t>(k)];
-  }
-  if (p.friction > 0)
-    for (int g = 0; g < m->ngeom; ++g) m->geom_friction[3 * g] *= p.friction;
-  s.model_changed();
-  for (int j = 0; j < s.joint_count(); ++j) {
-    const auto i = static_cast<std::size_t>(j);
-    s.perturb_servo(j, i < p.servo_strength.size() ? p.servo_strength[i] : 1.0,
-                    i < p.servo_damping.size() ? p.servo_damping[i] : 1.0);
-  }
-}
-
 // the force-limited position actuator of a model joint
 int actuator_of(const mjModel* m, int jid) {
   for (int a = 0; a < m->nu; ++a)
@@ -93,7 +71,7 @@ class SimRun {
     static const std::vector<body::FootGeoms> none;
     return none;
   }
-  bool upright() const { return torso->upright(); }
+  bool upright() const { return rig.torso->upright(); }
 
   // the simulator (perturbed), the loop in lock-step on its sim backend, what is measured per
   // joint and foot, and the server's plan from where the robot is; false: r.error says why
@@ -106,34 +84,17 @@ class SimRun {
       r.error = "the motion's joints are not those of robot '" + robot.name + "'";
       return false;
     }
-    if (body->root_qpos() < 0) {
-      r.error = "the model of robot '" + robot.name + "' is fixed to the world: nothing can fall or slip";
-      return false;
-    }
+    // the simulator, the torso's rule, the loop (sim_check_hardware.hpp: the one set-up of a check)
     std::string why;
-    auto made = sim::MujocoSim::load(body, &why);
-    if (!made) {
+    if (!detail::set_up_check(body, o, perturbation, rig, &why)) {
       r.error = why;
       return false;
     }
-    s = made.get();
-    // down, up, upright and falls, by the one rule (sim_check_hardware.hpp)
-    torso.emplace(*s, o);
-    standing = torso->standing();
+    s = rig.sim;
+    hw = rig.hardware;
+    standing = rig.torso->standing();
     r.standing_height = standing;
     r.goal = resolve_goal(o.goal, o.start);
-    if (perturbation) perturb(*s, *perturbation);
-    auto hardware = std::make_unique<detail::SimCheckHardware>(server::make_sim_hardware(std::move(made)), s, o.start,
-                                                              perturbation);
-    hw = hardware.get();
-    server::LoopOptions lo;
-    lo.rate_hz = o.rate;
-    lo.time_factor = 0;
-    loop.emplace(robot, std::move(hardware), lo);
-    if (!loop->start_lock_step(&why)) {
-      r.error = why;
-      return false;
-    }
     r.start = std::string(to_string(o.start.kind)) + (o.start.pose.empty() ? "" : " at a pose");
 
     // what is measured, per joint: its dof, sign, servo
@@ -157,18 +118,18 @@ class SimRun {
 
     // the server's plan, from where the robot is now
     double planned = 0;
-    id = loop->run_motion(motion, o.time_scale, 0, &planned);
+    id = rig.loop->run_motion(motion, o.time_scale, 0, &planned);
     if (id == 0) {
       r.error = "the motion would take " + (std::isfinite(planned) ? fixed(planned, 0) + " s" : std::string("forever")) +
                 " within the robot's velocity limits, more than 48 h; not simulated";
       return false;
     }
-    dt = loop->period();
+    dt = rig.loop->period();
     error_sq.assign(n, 0.0);
     saturated.assign(n, 0.0);
     loaded.assign(feet.size(), 0.0);
     slide.assign(feet.size(), -1.0);
-    torso->begin();
+    rig.torso->begin();
     r.started_upright = upright();
     upright_since = r.started_upright ? 0.0 : -1.0;
     last_pose = motion.poses.empty() ? -1 : static_cast<int>(motion.poses.size()) - 1;
@@ -179,12 +140,12 @@ class SimRun {
   // simulator failed
   bool play() {
     for (std::size_t cycle = 1;; ++cycle) {
-      if (!loop->step()) {
+      if (!rig.loop->step()) {
         r.error = "the simulator failed at " + fixed(static_cast<double>(cycle) * dt, 2) + " s";
         return false;
       }
       const double t = static_cast<double>(cycle) * dt;  // since the motion started
-      const server::Snapshot snap = loop->snapshot();
+      const server::Snapshot snap = rig.loop->snapshot();
       if (cycle == 1) {
         r.planned = snap.duration;
         limit_time = 2.0 * snap.duration + o.settle + 5.0;  // never forever
@@ -261,7 +222,7 @@ class SimRun {
       }
 
       // a fall: up before, down now
-      if (torso->sample() && !r.fell) {
+      if (rig.torso->sample() && !r.fell) {
         r.fell = true;
         r.fall_time = t;
         r.fall_pose = pose >= 0 ? pose : (ended_at >= 0 ? -1 : last_pose);
@@ -285,7 +246,7 @@ class SimRun {
       if (t >= limit_time) break;
     }
     if (ended_at < 0) r.played = r.simulated;
-    loop->stop();
+    rig.loop->stop();
     return true;
 
   }
@@ -435,10 +396,9 @@ class SimRun {
   SimReport r;
   // the simulator and the loop playing on it
   sim::MujocoSim* s = nullptr;            // owned by the loop's hardware
-  std::optional<detail::TorsoWatch> torso;  // down, up, upright and falls, by the one rule (sim_check_hardware.hpp)
+  detail::CheckRig rig;                    // the simulator, the torso's rule, the loop (sim_check_hardware.hpp)
   double standing = 0;                    // the torso's standing height
   const detail::SimCheckHardware* hw = nullptr;
-  std::optional<server::ControlLoop> loop;
   const mjModel* m = nullptr;
   const mjData* d = nullptr;
   std::vector<int> act;                   // each joint's servo (-1: none)

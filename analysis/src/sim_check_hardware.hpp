@@ -7,10 +7,12 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "kme/analysis/sim_check.hpp"
+#include "kme/runtime/control_loop.hpp"
 #include "kme/runtime/hardware.hpp"
 #include "kme/sim/mujoco_sim.hpp"
 
@@ -168,5 +170,19 @@ class SimCheckHardware final : public server::RobotHardware {
   std::size_t head_ = 0;
   bool primed_ = false;
 };
+
+// What a check plays on, the motion's and the behaviour's alike: the simulator (its model
+// perturbed), the torso's rule measured at rest, and kme-server's loop in lock-step over the sim
+// backend with the robot placed where the check starts.
+struct CheckRig {
+  sim::MujocoSim* sim = nullptr;               // owned by the loop's hardware
+  std::optional<TorsoWatch> torso;
+  const SimCheckHardware* hardware = nullptr;  // the loop's
+  std::optional<server::ControlLoop> loop;
+};
+// false and *why when there is no model, the model is fixed to the world (nothing could fall or
+// slip), the simulator does not load or the loop does not start
+bool set_up_check(const body::BodyModelPtr& body, const SimCheckOptions& o, const SimPerturbation* perturbation,
+                  CheckRig& rig, std::string* why);
 
 }  // namespace kme::analysis::detail

@@ -236,3 +236,32 @@ TEST_F(Nao, StartAndGoalTextsAsTheCommandLineTakesThem) {
 
 }  // namespace
 }  // namespace kme::analysis
+
+#include "kme/analysis/behaviour_sim.hpp"
+#include "kme/behaviour_file.hpp"
+
+namespace kme::analysis {
+namespace {
+
+// a behaviour's trial is perturbed as a motion's is: the model too (masses, friction, servos), not
+// only latency, noise and the start (the behaviour check had a set-up of its own that skipped it)
+TEST(BehaviourSim, ATrialsPerturbedModelIsTheOneTheBehaviourPlaysOn) {
+  const auto robot = test::bundled("nao-rc");
+  const auto body = test::load_or_fail(robot);
+  ASSERT_TRUE(body);
+  const auto b = load_behaviour_text("kme-behaviour 1\nrobot nao-rc\nwait 1.5\n", test::kTestData + "/stand.kbeh", &robot);
+  ASSERT_TRUE(b.tree) << b.diagnostics.to_string();
+  SimCheckOptions o;
+  const auto steady = simulate_behaviour(b, body, o, 10);
+  ASSERT_TRUE(steady.error.empty()) << steady.error;
+  EXPECT_TRUE(steady.ended_upright) << steady.verdict;
+  // servos at 2 % of their strength cannot hold the robot up
+  SimPerturbation weak;
+  weak.servo_strength.assign(robot.size(), 0.02);
+  const auto collapsed = simulate_behaviour(b, body, o, 10, &weak);
+  ASSERT_TRUE(collapsed.error.empty()) << collapsed.error;
+  EXPECT_FALSE(collapsed.ended_upright) << collapsed.verdict;
+}
+
+}  // namespace
+}  // namespace kme::analysis
