@@ -24,6 +24,8 @@ using dds_wire::ros_qos;
 
 // trajectories taken per tick: a flood waits in the reader's history (the newest 10 kept)
 constexpr std::uint32_t kTakePerTick = 8;
+// the largest trajectory played: points (as many as a motion KME plays) and joint names
+constexpr std::uint32_t kMaxPoints = 100000, kMaxNames = 1000;
 
 // text from the wire for the log: no control bytes, not too long; for an event line also no '%'
 // (the protocol's separator)
@@ -154,6 +156,14 @@ class DdsBridge final : public ExternalPeer {
   }
 
   void play(const trajectory_msgs_msg_dds__JointTrajectory_& m, Host& host) {
+    // what no robot's trajectory holds is refused before anything is copied (anyone on the domain
+    // may write to the topic)
+    if (m.points._length > kMaxPoints || m.joint_names._length > kMaxNames)
+      return refuse("a trajectory of " + std::to_string(m.points._length) + " points",
+                    std::to_string(m.joint_names._length) + " joint names and " + std::to_string(m.points._length) +
+                        " points, more than KME plays (" + std::to_string(kMaxNames) + " joints, " +
+                        std::to_string(kMaxPoints) + " points)",
+                    host);
     bool accelerations = false;
     const JointTrajectory t = trajectory_of(m, &accelerations);
     std::string why;
@@ -165,7 +175,7 @@ class DdsBridge final : public ExternalPeer {
       host.tell("event%dds%stopped");
       return;
     }
-    const TrajectoryMotion made = motion_from_trajectory(t, joints_, UnknownJoints::refuse, 100000);
+    const TrajectoryMotion made = motion_from_trajectory(t, joints_, UnknownJoints::refuse, kMaxPoints);
     const std::string what = "a trajectory of " + std::to_string(t.points.size()) + " points";
     if (!made.motion) return refuse(what, made.error, host);
     if (!host.may_command(&why)) return refuse(what, why, host);

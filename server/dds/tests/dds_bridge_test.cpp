@@ -300,6 +300,12 @@ TEST(DdsBridge, ABadTrajectoryIsRefusedWithTheReasonAndNothingMoves) {
   refused = b.event("event%dds%refused%");
   ASSERT_TRUE(refused);
   EXPECT_NE(refused->find("is not after the time before it"), std::string::npos) << *refused;
+  // more joint names than any robot has: refused before it is read
+  std::vector<std::string> many(1001, "HeadYaw");
+  b.node.publish(many, {{std::vector<double>(1001, 0.0), {}, 0.5}});
+  refused = b.event("event%dds%refused%");
+  ASSERT_TRUE(refused);
+  EXPECT_NE(refused->find("1001 joint names"), std::string::npos) << *refused;
   EXPECT_NEAR(b.joint("HeadYaw"), before, 1e-9);
   // a trajectory without points stops what runs, as joint_trajectory_controller takes one
   b.node.publish({"HeadYaw"}, {{{1.5}, {}, 20.0}});
