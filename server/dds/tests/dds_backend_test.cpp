@@ -118,7 +118,9 @@ class FakeRos2Robot {
   std::thread thread_;
 };
 
-// nao-rc's joints in another order than the description's (reversed), and one it does not have
+// nao-rc's joints in another order than the description's (reversed), and one it does not have;
+// the robot stands somewhere within every joint's limits (a joint outside them would be commanded
+// back inside at once: the loop's limits, not a jump of the backend's)
 struct RobotJoints {
   RobotJoints() {
     auto loaded = kme::find_robot("nao-rc");
@@ -126,7 +128,11 @@ struct RobotJoints {
     ros = robot;
     std::reverse(ros.begin(), ros.end());
     ros.push_back("gripper_joint");
-    for (std::size_t i = 0; i < ros.size(); ++i) start.push_back(0.01 * static_cast<double>(i));
+    for (std::size_t i = 0; i < ros.size(); ++i) {
+      const int j = loaded.robot ? loaded.robot->index_of(ros[i]) : -1;
+      const double v = 0.01 * static_cast<double>(i);
+      start.push_back(j >= 0 ? loaded.robot->joints[static_cast<std::size_t>(j)].clamp(v) : v);
+    }
   }
   std::vector<std::string> robot, ros;
   std::vector<double> start;
