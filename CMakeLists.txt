@@ -161,7 +161,7 @@ if(KME_BUILD_TESTS)
   # docs/cli.md is every program's and command's --help (tools/cli-reference.sh writes it)
   if(TARGET kme AND TARGET kme-server AND TARGET kme-emu AND TARGET kme-editor)
     add_test(NAME cli_reference COMMAND bash ${CMAKE_SOURCE_DIR}/testing/cli_reference.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-    set_tests_properties(cli_reference PROPERTIES TIMEOUT 60)
+    set_tests_properties(cli_reference PROPERTIES TIMEOUT 240)  # every program's --help, each one a process: ~26 s under ASan on an idle 2-core machine
   endif()
   add_test(NAME layer_order
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR} -DLINKS=${CMAKE_BINARY_DIR}/layer_links.txt
