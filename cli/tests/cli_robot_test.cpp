@@ -334,6 +334,13 @@ TEST_F(CliRobot, CtrlCStopsAndTheRobotHolds) {
   kme::client::Connection c;
   ASSERT_TRUE(c.connect("127.0.0.1", server.port(), 5s));
   ASSERT_TRUE(c.hello("cli_robot_test"));
+  // (and the server has seen kme play go: its disconnect holds the robot once more, which is
+  // another stop plan; the test read the target between the two before)
+  ASSERT_TRUE(kme::testing::eventually([&] {
+    auto st = c.status();
+    auto holder = c.control();
+    return st && !st->moving && holder && *holder == "none";
+  }));
   ASSERT_TRUE(kme::testing::eventually([&] {
     auto st = c.status();
     return st && !st->moving;

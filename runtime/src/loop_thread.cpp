@@ -358,7 +358,9 @@ void ControlLoop::Impl::enforce_limits(bool paused_now, const PlanStep& step) no
     if (active->reports_end()) record_end(active->id(), PlanEnd::completed);
   }
   if (!plan_running) work.pose_index = -1;
-  work.moving = plan_running;
+  // moving: a plan runs, or the safe state's brake still takes a joint to rest (it ends the plan
+  // at once, while the joints slow down over a few cycles)
+  work.moving = plan_running || (safe_active && !settled && !paused_now);
 }
 
 // 6. publish what this cycle measured and commanded; the clock advances (unless paused)
