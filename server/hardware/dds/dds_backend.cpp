@@ -59,10 +59,12 @@ class DdsBackend final : public RobotHardware {
     static const char* const kKnown[] = {"domain", "state_topic", "command_topic", "lead", "state_timeout",
                                          "connect_timeout"};
     if (info)
-      for (const auto& [k, v] : info->parameters)
+      for (const auto& parameter : info->parameters) {
+        const std::string& k = parameter.first;  // (no structured binding: clang 14 cannot capture one)
         if (std::find_if(std::begin(kKnown), std::end(kKnown), [&](const char* n) { return k == n; }) == std::end(kKnown))
           return fail(where + "unknown <param name=\"" + k +
                       "\"> (known: domain, state_topic, command_topic, lead, state_timeout, connect_timeout)");
+      }
     auto number = [&](const char* k, double fallback, double lo, double hi, double* out) {
       const std::string text = info ? info->parameter(k) : std::string();
       if (text.empty()) return (*out = fallback), true;
