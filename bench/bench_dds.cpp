@@ -18,7 +18,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -208,14 +207,8 @@ int main(int argc, char** argv) {
     }
   }
   // loopback only, no multicast, a domain of its own
-  setenv("CYCLONEDDS_URI",
-         "<CycloneDDS><Domain><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
-         "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-         "<MaxAutoParticipantIndex>60</MaxAutoParticipantIndex><Peers><Peer Address=\"127.0.0.1\"/></Peers>"
-         "</Discovery></Domain></CycloneDDS>",
-         1);
-  std::random_device rd;
-  const int domain = 100 + static_cast<int>(rd() % 130);
+  kme::testing::dds_on_loopback_only();
+  const int domain = kme::testing::private_dds_domain();
   const std::string load_before = kme::bench::load_average();
   kme::bench::ServerProcess server(KME_SERVER_BINARY, {"--robot", "nao-rc", "--backend", "ideal", "--dds", "--domain",
                                                        std::to_string(domain), "--dds-control"});

@@ -2,6 +2,7 @@
 // and joint names checked here, backend-specific names left to the backend.
 #include "robot_hardware.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -12,6 +13,24 @@ namespace kme {
 std::string HardwareInfo::parameter(std::string_view name, std::string_view fallback) const {
   auto it = parameters.find(std::string(name));
   return it == parameters.end() ? std::string(fallback) : it->second;
+}
+
+std::string HardwareInfo::unknown_parameter(std::initializer_list<std::string_view> known) const {
+  for (const auto& entry : parameters) {
+    if (std::find(known.begin(), known.end(), entry.first) != known.end()) continue;
+    std::string list;
+    for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+    return "unknown <param name=\"" + entry.first + "\"> (known: " + list + ")";
+  }
+  return "";
+}
+
+bool HardwareInfo::number_parameter(std::string_view name, double fallback, double lo, double hi, double* out) const {
+  const std::string text = parameter(name);
+  if (text.empty()) return (*out = fallback), true;
+  const auto v = parse_double(text);
+  if (!v || !(*v >= lo && *v <= hi)) return false;
+  return (*out = *v), true;
 }
 
 const HardwareJoint* HardwareInfo::joint_named(std::string_view joint_name) const {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <string>
@@ -123,6 +124,11 @@ struct HardwareInfo {
 
   // a parameter's text, or `fallback` when absent
   std::string parameter(std::string_view name, std::string_view fallback = {}) const;
+  // "unknown <param name=\"X\"> (known: a, b, c)" for the first parameter not in `known`, "" when
+  // there is none (every backend refuses a setting it would ignore)
+  std::string unknown_parameter(std::initializer_list<std::string_view> known) const;
+  // a number parameter: `fallback` when absent; false when it is not a number within lo..hi
+  bool number_parameter(std::string_view name, double fallback, double lo, double hi, double* out) const;
   const HardwareJoint* joint_named(std::string_view joint_name) const;  // nullptr if absent
   // "file:line: " for messages about this block
   std::string where() const;

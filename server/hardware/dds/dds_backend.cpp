@@ -56,36 +56,26 @@ class DdsBackend final : public RobotHardware {
       return ReturnType::error;
     };
     const std::string where = info ? info->where() : std::string();
-    static const char* const kKnown[] = {"domain", "state_topic", "command_topic", "lead", "state_timeout",
-                                         "connect_timeout"};
-    if (info)
-      for (const auto& parameter : info->parameters) {
-        const std::string& k = parameter.first;  // (no structured binding: clang 14 cannot capture one)
-        if (std::find_if(std::begin(kKnown), std::end(kKnown), [&](const char* n) { return k == n; }) == std::end(kKnown))
-          return fail(where + "unknown <param name=\"" + k +
-                      "\"> (known: domain, state_topic, command_topic, lead, state_timeout, connect_timeout)");
-      }
-    auto number = [&](const char* k, double fallback, double lo, double hi, double* out) {
-      const std::string text = info ? info->parameter(k) : std::string();
-      if (text.empty()) return (*out = fallback), true;
-      auto v = parse_double(text);
-      if (!v || !(*v >= lo && *v <= hi)) return false;
-      return (*out = *v), true;
-    };
+    const HardwareInfo none;
+    const HardwareInfo& in = info ? *info : none;
+    if (const std::string unknown =
+            in.unknown_parameter({"domain", "state_topic", "command_topic", "lead", "state_timeout", "connect_timeout"});
+        !unknown.empty())
+      return fail(where + unknown);
     // the domain: the description's, else ROS 2's environment variable, else 0
     double domain = 0;
     const char* env = std::getenv("ROS_DOMAIN_ID");
     const auto from_env = env && *env ? parse_double(env) : std::optional<double>(0.0);
     if (!from_env || !(*from_env >= 0 && *from_env <= 232) || std::floor(*from_env) != *from_env)
       return fail("ROS_DOMAIN_ID='" + excerpt(env ? env : "") + "' is no DDS domain (a whole number 0..232)");
-    if (!number("domain", *from_env, 0, 232, &domain) || std::floor(domain) != domain)
+    if (!in.number_parameter("domain", *from_env, 0, 232, &domain) || std::floor(domain) != domain)
       return fail(where + "<param name=\"domain\"> is a DDS domain, a whole number 0..232");
-    if (!number("lead", 0.05, 0.001, 10, &lead_) || !number("state_timeout", 0.5, 0.01, 60, &state_timeout_) ||
-        !number("connect_timeout", 5, 0, 600, &connect_timeout_))
+    if (!in.number_parameter("lead", 0.05, 0.001, 10, &lead_) ||
+        !in.number_parameter("state_timeout", 0.5, 0.01, 60, &state_timeout_) ||
+        !in.number_parameter("connect_timeout", 5, 0, 600, &connect_timeout_))
       return fail(where + "lead (0.001..10), state_timeout (0.01..60) and connect_timeout (0..600) are seconds");
-    const std::string states = dds_topic(info ? info->parameter("state_topic", "joint_states") : "joint_states");
-    const std::string commands = dds_topic(info ? info->parameter("command_topic", "joint_trajectory_controller/joint_trajectory")
-                                                : "joint_trajectory_controller/joint_trajectory");
+    const std::string states = dds_topic(in.parameter("state_topic", "joint_states"));
+    const std::string commands = dds_topic(in.parameter("command_topic", "joint_trajectory_controller/joint_trajectory"));
     states_topic_ = states;
 
     // the robot's joints, the buffers of read() and write()

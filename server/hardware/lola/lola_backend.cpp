@@ -47,24 +47,18 @@ class LolaBackend final : public RobotHardware {
     };
     path_ = info && !info->device.empty() ? info->device : "/tmp/robocup";
     const std::string where = info ? info->where() : std::string();
-    if (info)
-      for (const auto& [k, v] : info->parameters)
-        if (k != "safe_state" && k != "hold_time" && k != "connect_timeout" && k != "packet_timeout")
-          return fail(where + "unknown <param name=\"" + k +
-                      "\"> (known: safe_state, hold_time, connect_timeout, packet_timeout)");
-    auto number = [&](const char* k, double fallback, double lo, double hi, double* out) {
-      const std::string text = info ? info->parameter(k) : std::string();
-      if (text.empty()) return (*out = fallback), true;
-      auto v = parse_double(text);
-      if (!v || !(*v >= lo && *v <= hi)) return false;
-      return (*out = *v), true;
-    };
+    const HardwareInfo none;
+    const HardwareInfo& in = info ? *info : none;
+    if (const std::string unknown = in.unknown_parameter({"safe_state", "hold_time", "connect_timeout", "packet_timeout"});
+        !unknown.empty())
+      return fail(where + unknown);
     const std::string safe = info ? info->parameter("safe_state", "hold") : "hold";
     if (safe != "hold" && safe != "release") return fail(where + "<param name=\"safe_state\"> must be hold or release");
     safe_.kind = safe == "release" ? SafeState::Kind::release : SafeState::Kind::hold;
     safe_.holds_unattended = false;
-    if (!number("hold_time", 0.5, 0, 600, &safe_.hold_s) || !number("connect_timeout", 2.0, 0, 600, &connect_timeout_) ||
-        !number("packet_timeout", 1.0, 0.05, 60, &packet_timeout_))
+    if (!in.number_parameter("hold_time", 0.5, 0, 600, &safe_.hold_s) ||
+        !in.number_parameter("connect_timeout", 2.0, 0, 600, &connect_timeout_) ||
+        !in.number_parameter("packet_timeout", 1.0, 0.05, 60, &packet_timeout_))
       return fail(where + "hold_time, connect_timeout and packet_timeout are seconds (numbers >= 0)");
 
     // robot joints -> LoLA order; a mechanical follower reads its dominant joint

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 
 #include "kme/numbers.hpp"
 
@@ -90,14 +89,11 @@ bool read_servo_config(Family family, const RobotDescription& robot, const Hardw
   if (info->baud > 0) c.baud = info->baud;
 
   // parameters
-  static const std::set<std::string> known = {"timeout_us",  "return_delay_us", "fault_after",    "status_every",
-                                              "max_temperature", "safe_state", "hold_time"};
-  for (const auto& [name, value] : info->parameters)
-    if (!known.count(name)) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      return fail(c.where + "unknown <param name=\"" + name + "\"> (known: " + list + ")");
-    }
+  // (listed in the order this message always gave them)
+  if (const std::string unknown = info->unknown_parameter({"fault_after", "hold_time", "max_temperature", "return_delay_us",
+                                                           "safe_state", "status_every", "timeout_us"});
+      !unknown.empty())
+    return fail(c.where + unknown);
   std::string why;
   if (!int_param(*info, "timeout_us", 100, 1000000, &c.reply_slack_us, &why) ||
       !int_param(*info, "return_delay_us", 0, 508, &c.return_delay_us, &why) ||
