@@ -17,6 +17,7 @@ set(KME_EDITOR_SOURCES
   src/file_actions.cpp
   src/editor_actions.cpp
   src/simulator_menu.cpp
+  src/curves_lanes.cpp
   src/curves_model.cpp
   src/curves_view.cpp
   src/scrubber.cpp
@@ -136,6 +137,7 @@ if(KME_BUILD_TESTS)
     tests/offline_test.cpp
     tests/online_test.cpp
     tests/curves_test.cpp
+    tests/timeline_test.cpp
     tests/curves_online_test.cpp
     tests/test_util.cpp)
   set_target_properties(editor_test PROPERTIES AUTOMOC ON)

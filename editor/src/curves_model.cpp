@@ -29,15 +29,17 @@ kme::JointHandles explicitHandles(const kme::Motion& m, int pose, int joint) {
 // ---- mapping --------------------------------------------------------------------------------
 
 CurvesMapping CurvesMapping::layout(QSizeF size, double t0, double t1, double v0, double v1) {
-  constexpr double left = 58, right = 14, legendHeight = 18, rulerHeight = 24, kindsHeight = 20, axisHeight = 18;
+  constexpr double left = 58, right = 14, legendHeight = 18, rulerHeight = 22, findingsHeight = 16, blocksHeight = 34,
+                   axisHeight = 18;
   CurvesMapping m;
   const double w = std::max(10.0, size.width() - left - right);
   m.legend = QRectF(left, 0, w, legendHeight);
   m.ruler = QRectF(left, legendHeight, w, rulerHeight);
-  const double top = legendHeight + rulerHeight;
-  const double plotHeight = std::max(10.0, size.height() - top - kindsHeight - axisHeight);
+  m.findings = QRectF(left, legendHeight + rulerHeight, w, findingsHeight);
+  const double top = m.findings.bottom();
+  const double plotHeight = std::max(10.0, size.height() - top - blocksHeight - axisHeight);
   m.plot = QRectF(left, top, w, plotHeight);
-  m.kinds = QRectF(left, top + plotHeight, w, kindsHeight);
+  m.blocks = QRectF(left, top + plotHeight, w, blocksHeight);
   m.t0 = t0;
   m.t1 = t1 > t0 ? t1 : t0 + 1.0;
   m.v0 = v0;
@@ -80,6 +82,10 @@ double CurvesModel::keyTime(int pose) const {
   if (pose <= 0 || trajectory_.segments() == 0) return 0.0;
   const auto s = std::min<std::size_t>(static_cast<std::size_t>(pose - 1), trajectory_.segments() - 1);
   return trajectory_.segment(s).end();
+}
+
+double CurvesModel::easeIn() const {
+  return motion_.poses.empty() ? 0.0 : poseTime(motion_.poses.front()) * timeScale_;
 }
 
 double CurvesModel::keyValue(int pose, int joint) const {
@@ -240,11 +246,28 @@ CurvesHit hitTest(const CurvesModel& model, const CurvesMapping& map, QPointF at
     hit.kind = CurvesHit::Kind::ruler;
     return hit;
   }
-  if (map.kinds.contains(at)) {
-    if (segmentHere >= 0 && map.timeAt(at.x()) >= 0 && map.timeAt(at.x()) <= model.duration()) {
-      hit.kind = CurvesHit::Kind::kindLabel;
-      hit.segment = segmentHere;
+  if (map.findings.contains(at)) {
+    hit.kind = CurvesHit::Kind::findingLane;
+    return hit;
+  }
+  if (map.blocks.contains(at)) {
+    const double t = map.timeAt(at.x());
+    if (model.poseCount() == 0 || t < -model.easeIn() || t > model.duration()) return hit;
+    // a block's right end (the key of its pose) first: it is dragged to retime the pose
+    for (int k = 1; k < model.poseCount(); ++k)
+      if (std::abs(map.x(model.keyTime(k)) - at.x()) <= 4.0) {
+        hit = {CurvesHit::Kind::blockEdge, k, -1, false, k - 1};
+        return hit;
+      }
+    if (t < 0 || segmentHere < 0) {
+      hit.kind = CurvesHit::Kind::poseBlock;
+      hit.pose = 0;
+      return hit;
     }
+    const bool lower = at.y() > map.blocks.center().y();
+    hit.kind = lower ? CurvesHit::Kind::kindLabel : CurvesHit::Kind::poseBlock;
+    hit.segment = segmentHere;
+    hit.pose = model.segment(segmentHere).pose;
     return hit;
   }
   if (!map.plot.adjusted(-radius, -radius, radius, radius).contains(at)) return hit;
@@ -345,6 +368,16 @@ PoseChanges resetHandles(const kme::Motion& motion, int pose, int joint) {
   kme::Pose p = motion.poses[pose];
   p.handles[joint] = std::nullopt;
   if (!p.has_handles()) p.handles.clear();
+  out.emplace_back(pose, std::move(p));
+  return out;
+}
+
+PoseChanges retimePose(const kme::Motion& origin, const CurvesModel& model, int pose, double time) {
+  PoseChanges out;
+  if (pose <= 0 || pose >= static_cast<int>(origin.poses.size()) || !std::isfinite(time)) return out;
+  const double seconds = (time - model.keyTime(pose - 1)) / model.timeScale();
+  kme::Pose p = origin.poses[pose];
+  p.time = std::max(minimumPoseTime, std::round(seconds * 100.0) / 100.0);
   out.emplace_back(pose, std::move(p));
   return out;
 }

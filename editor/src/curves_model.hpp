@@ -53,10 +53,11 @@ struct CurveSegment {
   double limitingSpeed = 0;   // that joint's limit, rad/s
 };
 
-// where things are on the widget: the legend, the time ruler (the playhead is scrubbed there)
-// over the plot, the strip of segment kinds below it; (t0..t1, v0..v1) fill the plot
+// where things are on the widget, top to bottom: the legend, the time ruler (the playhead is
+// scrubbed there), the findings lane, the plot, the pose blocks (curves_lanes.hpp) and under them
+// the time labels; (t0..t1, v0..v1) fill the plot, and every lane shares its time axis
 struct CurvesMapping {
-  QRectF legend, ruler, plot, kinds;
+  QRectF legend, ruler, findings, plot, blocks;
   double t0 = 0, t1 = 1, v0 = -1, v1 = 1;
 
   static CurvesMapping layout(QSizeF size, double t0, double t1, double v0, double v1);
@@ -68,12 +69,14 @@ struct CurvesMapping {
 };
 
 struct CurvesHit {
-  enum class Kind { none, key, handle, playhead, ruler, kindLabel, segment };
+  // poseBlock: a pose's block (the upper line; pose 1's is the ease-in before 0), kindLabel: its kind
+  // (the lower line), blockEdge: a block's right end (a pose's key time), findingLane: the lane
+  enum class Kind { none, key, handle, playhead, ruler, kindLabel, segment, poseBlock, blockEdge, findingLane };
   Kind kind = Kind::none;
-  int pose = -1;     // key, handle
+  int pose = -1;     // key, handle, poseBlock, blockEdge
   int joint = -1;    // key, handle
   bool out = false;  // handle
-  int segment = -1;  // kindLabel, segment (also for key and handle: the segment at the point)
+  int segment = -1;  // kindLabel, segment, blockEdge (also for key and handle: the segment at the point)
 };
 
 // the poses an edit replaces: (index, new pose)
@@ -93,6 +96,10 @@ class CurvesModel {
   double timeScale() const { return timeScale_; }
   int poseCount() const { return static_cast<int>(motion_.poses.size()); }
   double duration() const { return trajectory_.duration(); }
+  // the ease-in before pose 1, from wherever the robot is: pose 1's own time at the time scale (the
+  // editor gives it at least RobotSync::minimumTransition and kme-server stretches it to keep the
+  // joints within their approach speed when the robot is elsewhere); drawn before t = 0
+  double easeIn() const;
 
   double keyTime(int pose) const;     // when pose `pose` is reached
   double keyValue(int pose, int joint) const;  // the joint's value there as played
@@ -152,6 +159,9 @@ PoseChanges moveHandle(const kme::Motion& origin, const CurvesModel& originModel
                        double time, double value);
 // the joint's handles of that pose back to the default (nullopt)
 PoseChanges resetHandles(const kme::Motion& motion, int pose, int joint);
+// the block of pose `pose` (> 0) dragged so that the pose is reached at `time` (on origin's axis):
+// its time becomes what that takes (at least minimumPoseTime, to 0.01 s), the later poses follow
+PoseChanges retimePose(const kme::Motion& origin, const CurvesModel& originModel, int pose, double time);
 // the segment ending at `pose` takes this kind
 PoseChanges setKind(const kme::Motion& motion, int pose, kme::Interpolation kind);
 

@@ -13,6 +13,7 @@
 #include <QToolTip>
 #include <QWheelEvent>
 
+#include "curves_lanes.hpp"
 #include "document.hpp"
 #include "motion_findings.hpp"
 
@@ -86,16 +87,16 @@ void CurvesView::rebuild() {
   model_.setMotion(document_->motion(), document_->robot(), timeScale_);
   model_.setJoints(joints);
   if (!rangeFrozen_) range_ = shownRange();
-  if (!zoomed_) fit();
-  playhead_ = std::clamp(playhead_, 0.0, model_.duration());
+  if (!zoomed_ && drag_ == Drag::none) fit();  // the axis stays put under a drag (it fits at the release)
+  playhead_ = std::clamp(playhead_, -model_.easeIn(), model_.duration());
   update();
 }
 
 void CurvesView::fit() {
   zoomed_ = false;
   const double d = std::max({model_.duration(), traceEnd_, 0.5});
-  const double pad = 0.02 * d;
-  t0_ = -pad;
+  const double pad = 0.02 * (d + model_.easeIn());
+  t0_ = -model_.easeIn() - pad;
   t1_ = d + pad;
   update();
 }
@@ -134,7 +135,7 @@ void CurvesView::paintTrace(QPainter& p, const CurvesMapping& m) const {
 
 void CurvesView::setPlayhead(double t) {
   if (!std::isfinite(t)) return;
-  playhead_ = std::clamp(t, 0.0, model_.duration());
+  playhead_ = std::clamp(t, -model_.easeIn(), model_.duration());
   update();
 }
 
@@ -163,9 +164,9 @@ void CurvesView::paintAxes(QPainter& p, const CurvesMapping& m) const {
   p.rotate(-90);
   p.drawText(QRectF(-60, -10, 120, 20), Qt::AlignCenter, QStringLiteral("rad"));
   p.restore();
-  // time: ticks on the ruler, labels under the kinds strip
+  // time: ticks on the ruler, labels under the pose blocks
   const double ts = niceStep(m.t1 - m.t0, std::max(2, static_cast<int>(m.plot.width() / 80)));
-  const double axisY = m.kinds.bottom();
+  const double axisY = m.blocks.bottom();
   for (double t = std::ceil(m.t0 / ts) * ts; t <= m.t1 + 1e-9; t += ts) {
     const double x = m.x(t);
     p.setPen(QColor(150, 150, 160));
@@ -176,63 +177,16 @@ void CurvesView::paintAxes(QPainter& p, const CurvesMapping& m) const {
   }
 }
 
+// a segment a velocity limit stretches: shaded, its designed end dashed (its block says why)
 void CurvesView::paintSegments(QPainter& p, const CurvesMapping& m) const {
-  const QFontMetrics fm(font());
   for (const auto& s : model_.segments()) {
+    if (!s.stretched) continue;
     const double x0 = std::max(m.plot.left(), m.x(s.start)), x1 = std::min(m.plot.right(), m.x(s.end));
     if (x1 <= m.plot.left() || x0 >= m.plot.right()) continue;
-    // stretched: shaded, the designed end dashed, the limiting joint named
-    if (s.stretched) {
-      p.fillRect(QRectF(x0, m.plot.top(), x1 - x0, m.plot.height()), stretchFill);
-      p.setPen(QPen(stretchLine, 1, Qt::DashLine));
-      const double xn = m.x(s.nominalEnd);
-      if (xn > m.plot.left() && xn < m.plot.right()) p.drawLine(QPointF(xn, m.plot.top()), QPointF(xn, m.plot.bottom()));
-    }
-    // the kind under the plot
-    const QRectF cell(x0, m.kinds.top() + 1, x1 - x0, m.kinds.height() - 2);
-    p.setPen(QColor(200, 200, 208));
-    p.setBrush(s.stretched ? stretchFill : s.kind == kme::Interpolation::linear ? QColor(246, 246, 248) : QColor(232, 240, 252));
-    p.drawRect(cell.adjusted(0.5, 0.5, -0.5, -0.5));
-    p.setBrush(Qt::NoBrush);
-    // a stretched one says by how much and which joint's velocity limit sets it
-    QString text = kindName(s.kind);
-    if (s.stretched) {
-      text += QStringLiteral(" ×%1").arg((s.end - s.start) / std::max(1e-9, s.nominalEnd - s.start), 0, 'f', 2);
-      if (s.limitingJoint >= 0) text += QStringLiteral(" ") + QString::fromStdString(model_.robot().joints[s.limitingJoint].name);
-    }
-    p.setPen(s.stretched ? stretchLine.darker(115) : QColor(50, 60, 90));
-    p.drawText(cell, Qt::AlignCenter, fm.elidedText(text, Qt::ElideRight, static_cast<int>(cell.width() - 4)));
-  }
-}
-
-// what kme check finds: a finding along the trajectory (collision, balance, ZMP, torque) shades
-// its interval red; one of a transition or a pose (limit, velocity, acceleration, time) is a band
-// at its moment; each names its kind on the plot's top (stacked where they would overlap)
-void CurvesView::paintFindings(QPainter& p, const CurvesMapping& m) const {
-  const QFontMetrics fm(font());
-  const QColor fill(230, 40, 30, 38), band(230, 40, 30, 90), line(200, 30, 20);
-  std::vector<double> rowEnd(3, -1e9);  // where each row of labels ends
-  for (const kme::Finding& f : document_->findings()->all()) {
-    if (f.pose < 0) continue;  // about no time of the motion
-    const bool along = f.kind == kme::FindingKind::collision || f.kind == kme::FindingKind::balance ||
-                       f.kind == kme::FindingKind::zmp || f.kind == kme::FindingKind::torque;
-    const double xt = m.x(f.time);
-    double x0 = along ? m.x(f.start) : xt - 3, x1 = along ? m.x(std::max(f.end, f.start)) : xt + 3;
-    if (x1 - x0 < 6) x0 = xt - 3, x1 = xt + 3;  // an instant, seen
-    x0 = std::max(x0, m.plot.left());
-    x1 = std::min(x1, m.plot.right());
-    if (x1 <= x0) continue;
-    p.fillRect(QRectF(x0, m.plot.top(), x1 - x0, m.plot.height()), along ? fill : band);
-    if (xt < m.plot.left() || xt > m.plot.right()) continue;
-    const QString kind = QString::fromStdString(std::string(kme::to_string(f.kind)));
-    const double w = fm.horizontalAdvance(kind) + 6;
-    std::size_t row = 0;
-    while (row + 1 < rowEnd.size() && rowEnd[row] > xt) ++row;
-    rowEnd[row] = xt + w;
-    const double y = m.plot.top() + 1 + static_cast<double>(row) * (fm.height() + 1);
-    p.setPen(QPen(line, 1.4));
-    p.drawLine(QPointF(xt, y), QPointF(xt, y + fm.height()));
-    p.drawText(QRectF(xt + 3, y, w, fm.height()), Qt::AlignLeft, kind);
+    p.fillRect(QRectF(x0, m.plot.top(), x1 - x0, m.plot.height()), stretchFill);
+    p.setPen(QPen(stretchLine, 1, Qt::DashLine));
+    const double xn = m.x(s.nominalEnd);
+    if (xn > m.plot.left() && xn < m.plot.right()) p.drawLine(QPointF(xn, m.plot.top()), QPointF(xn, m.plot.bottom()));
   }
 }
 
@@ -255,17 +209,26 @@ void CurvesView::paintEvent(QPaintEvent*) {
     return paintTrace(p, m);
   }
   paintSegments(p, m);
-  paintFindings(p, m);
+  paintFindingLane(p, m, document_->findings()->all(), font());
+  paintPoseBlocks(p, m, model_, document_->currentRow(), font());
   paintAxes(p, m);
   p.setClipRect(m.plot.united(m.ruler));
-  // keyframe times: a line per pose, its number on the ruler
+  // keyframe times: a line per pose, its number on the ruler where it has room (the selected one
+  // always; each pose's block below says it too)
+  const int current = document_->currentRow();
+  double numbersEnd = -1e9;
   for (int k = 0; k < model_.poseCount(); ++k) {
     const double x = m.x(model_.keyTime(k));
     if (x < m.plot.left() - 1 || x > m.plot.right() + 1) continue;
-    p.setPen(QPen(k == document_->currentRow() ? QColor(120, 140, 200) : keyLine, 1, Qt::DotLine));
+    p.setPen(QPen(k == current ? QColor(120, 140, 200) : keyLine, 1, Qt::DotLine));
     p.drawLine(QPointF(x, m.plot.top()), QPointF(x, m.plot.bottom()));
-    p.setPen(k == document_->currentRow() ? QColor(20, 60, 170) : QColor(100, 100, 110));
-    p.drawText(QRectF(x - 20, m.ruler.top() + 1, 40, 14), Qt::AlignCenter, QString::number(k + 1));
+    const QString number = QString::number(k + 1);
+    const double w = fm.horizontalAdvance(number) + 4;
+    const bool nextIsCurrent = k + 1 == current && std::abs(m.x(model_.keyTime(k + 1)) - x) < w + 2;
+    if ((x - w / 2 < numbersEnd || nextIsCurrent) && k != current) continue;
+    numbersEnd = x + w / 2;
+    p.setPen(k == current ? QColor(20, 60, 170) : QColor(100, 100, 110));
+    p.drawText(QRectF(x - 20, m.ruler.top() + 1, 40, 14), Qt::AlignCenter, number);
   }
   // the resolved curves, one sample per pixel (and every keyframe time), over a recording's samples
   p.setRenderHint(QPainter::Antialiasing, true);
@@ -325,7 +288,7 @@ void CurvesView::paintEvent(QPaintEvent*) {
     p.drawText(QRectF(lx + 20, m.legend.top(), w, m.legend.height()), Qt::AlignLeft | Qt::AlignVCenter, name);
     lx += w + 12;
   }
-  p.setClipRect(m.plot.united(m.ruler));
+  p.setClipRect(m.plot.united(m.ruler).united(m.blocks));
   if (joints.empty()) {
     p.setPen(QColor(110, 110, 120));
     p.drawText(m.plot, Qt::AlignCenter, QStringLiteral("Choose joints to plot in the list"));
@@ -334,7 +297,7 @@ void CurvesView::paintEvent(QPaintEvent*) {
   p.setRenderHint(QPainter::Antialiasing, false);
   const double px = m.x(playhead_);
   p.setPen(QPen(QColor(200, 30, 40), 1.5));
-  p.drawLine(QPointF(px, m.ruler.top()), QPointF(px, m.plot.bottom()));
+  p.drawLine(QPointF(px, m.ruler.top()), QPointF(px, m.blocks.bottom()));
   p.setRenderHint(QPainter::Antialiasing, true);
   p.setBrush(QColor(200, 30, 40));
   p.drawPolygon(QPolygonF({QPointF(px - 6, m.ruler.top() + 12), QPointF(px + 6, m.ruler.top() + 12), QPointF(px, m.ruler.bottom())}));
@@ -385,6 +348,19 @@ void CurvesView::mousePressEvent(QMouseEvent* event) {
     case CurvesHit::Kind::kindLabel:
       showKindMenu(pressed_.segment, -1, event->globalPosition().toPoint());
       break;
+    case CurvesHit::Kind::poseBlock:
+      // the pose in the table and the sliders; a click on the selected one loads it again
+      if (pressed_.pose == document_->currentRow()) document_->loadPoseIntoSliders(pressed_.pose);
+      else document_->setCurrentRow(pressed_.pose);
+      break;
+    case CurvesHit::Kind::blockEdge:
+      drag_ = Drag::retime;
+      origin_ = document_->motion();
+      originModel_.setMotion(origin_, document_->robot(), timeScale_);
+      originModel_.setJoints(model_.joints());
+      rangeFrozen_ = true;
+      document_->beginDrag();
+      break;
     default:
       selectedPose_ = selectedJoint_ = -1;
       update();
@@ -404,8 +380,10 @@ void CurvesView::dragTo(QPointF at, bool shift) {
   const int pose = pressed_.pose, joint = pressed_.joint;
   PoseChanges changes;
   QString text;
-  const QString name = QString::fromStdString(document_->robot().joints[joint].name);
-  if (drag_ == Drag::key) {
+  if (drag_ == Drag::retime) {
+    changes = retimePose(origin_, originModel_, pose, originModel_.keyTime(pose) + dt);
+    text = QStringLiteral("Retime pose %1").arg(pose + 1);
+  } else if (const QString name = QString::fromStdString(document_->robot().joints[joint].name); drag_ == Drag::key) {
     const double t = originModel_.keyTime(pose) + dt, v = originModel_.keyValue(pose, joint) + dv;
     changes = moveKey(origin_, originModel_, pose, joint, t, v, lockAxis_ != 2, lockAxis_ != 1);
     text = QStringLiteral("Move key %1 of pose %2").arg(name).arg(pose + 1);
@@ -423,11 +401,13 @@ void CurvesView::dragTo(QPointF at, bool shift) {
 
 void CurvesView::mouseMoveEvent(QMouseEvent* event) {
   if (drag_ == Drag::scrub) return scrubTo(event->position().x(), false);
-  if (drag_ == Drag::key || drag_ == Drag::handle) return dragTo(event->position(), event->modifiers() & Qt::ShiftModifier);
+  if (drag_ == Drag::key || drag_ == Drag::handle || drag_ == Drag::retime)
+    return dragTo(event->position(), event->modifiers() & Qt::ShiftModifier);
   const auto hit = hitTest(model_, mapping(), event->position(), playhead_);
   setCursor(hit.kind == CurvesHit::Kind::key || hit.kind == CurvesHit::Kind::handle ? Qt::SizeAllCursor
             : hit.kind == CurvesHit::Kind::ruler || hit.kind == CurvesHit::Kind::playhead ? Qt::SplitHCursor
-            : hit.kind == CurvesHit::Kind::kindLabel ? Qt::PointingHandCursor
+            : hit.kind == CurvesHit::Kind::kindLabel || hit.kind == CurvesHit::Kind::poseBlock ? Qt::PointingHandCursor
+            : hit.kind == CurvesHit::Kind::blockEdge                                           ? Qt::SizeHorCursor
                                                       : Qt::ArrowCursor);
   emit hovered(describe(event->position()));
 }
@@ -437,10 +417,11 @@ void CurvesView::mouseReleaseEvent(QMouseEvent* event) {
   const Drag was = drag_;
   drag_ = Drag::none;
   if (was == Drag::scrub) scrubTo(event->position().x(), true);
-  if (was == Drag::key || was == Drag::handle) {
+  if (was == Drag::key || was == Drag::handle || was == Drag::retime) {
     document_->endDrag();
     rangeFrozen_ = false;
     range_ = model_.valueRange();
+    if (!zoomed_) fit();
     update();
   }
 }
@@ -531,6 +512,25 @@ QString CurvesView::describe(QPointF at) const {
       return QStringLiteral("Click or drag to move the playhead (%1 s): the sliders show the motion there; connected "
                             "with joints stiff, the robot goes there at a safe speed")
           .arg(std::clamp(m.timeAt(at.x()), 0.0, model_.duration()), 0, 'f', 2);
+    case CurvesHit::Kind::findingLane:
+      return describeFindingsAt(document_->findings()->all(), m, at.x());
+    case CurvesHit::Kind::poseBlock: {
+      const bool easeIn = m.timeAt(at.x()) < 0 || hit.segment < 0;
+      QString text = QStringLiteral("Pose %1 “%2”").arg(hit.pose + 1).arg(poseName(hit.pose));
+      if (easeIn)
+        text += QStringLiteral(": the ease-in, from wherever the robot is to pose 1, at least %1 s (longer when the "
+                               "robot is far: the joints keep to their approach speed); not part of the motion's %2 s")
+                    .arg(model_.easeIn(), 0, 'f', 2)
+                    .arg(model_.duration(), 0, 'f', 2);
+      else
+        text += QStringLiteral(", reached at %1 s").arg(model_.keyTime(hit.pose), 0, 'f', 2);
+      return text + QStringLiteral(" · click to select it (again: load it into the sliders)");
+    }
+    case CurvesHit::Kind::blockEdge:
+      return QStringLiteral("Pose %1 reached at %2 s · drag to retime it (its time %3 s; the later poses follow)")
+          .arg(hit.pose + 1)
+          .arg(model_.keyTime(hit.pose), 0, 'f', 2)
+          .arg(model_.motion().poses[hit.pose].time, 0, 'f', 2);
     case CurvesHit::Kind::kindLabel:
     case CurvesHit::Kind::segment: {
       const auto s = model_.segment(hit.segment);

@@ -2,10 +2,12 @@
 // resolved trajectory), drawn with QPainter. Keyframes are points, the trajectory lines, segments a
 // velocity limit stretches are shaded and say which joint limits them, Bezier handles are squares
 // on their keys. Drag a key (value and time; Shift: one axis), drag a handle, click a segment's
-// kind under the plot (or right-click a segment) to change it: each is an edit of the Document, one
-// undo step per drag. Click or drag in the time ruler above the plot (or the playhead) to scrub:
-// scrubbed(t) is emitted and the Scrubber decides what moves. The wheel zooms time, a double-click
-// fits the whole motion.
+// kind in its pose block under the plot (or right-click a segment) to change it, drag a block's
+// right end to retime its pose (later poses follow): each is an edit of the Document, one undo step
+// per drag. A click on a block selects its pose (again: loads it into the sliders). The findings
+// lane over the plot and the pose blocks under it share its time axis (curves_lanes.hpp). Click
+// or drag in the time ruler above the plot (or the playhead) to scrub: scrubbed(t) is emitted and
+// the Scrubber decides what moves. The wheel zooms time, a double-click fits the whole motion.
 #pragma once
 
 #include <functional>
@@ -66,13 +68,12 @@ class CurvesView final : public QWidget {
   QSize minimumSizeHint() const override { return {320, 160}; }
 
  private:
-  enum class Drag { none, scrub, key, handle };
+  enum class Drag { none, scrub, key, handle, retime };
   void rebuild();
   void scrubTo(double x, bool final);
   void dragTo(QPointF at, bool shift);
   int shownIndex(int joint) const;
   void paintAxes(class QPainter& p, const CurvesMapping& m) const;
-  void paintFindings(class QPainter& p, const CurvesMapping& m) const;
   void paintSegments(class QPainter& p, const CurvesMapping& m) const;
   void paintTrace(class QPainter& p, const CurvesMapping& m) const;
   std::pair<double, double> shownRange() const;  // the curves' values and the trace's

@@ -264,8 +264,8 @@ class CurvesTest : public QObject {
     QCOMPARE(seg.kind, kme::Interpolation::spline);
     const int steps = doc->undoStack()->count();
     chooseInNextMenu(QStringLiteral("sine"));
-    mouse(view, QEvent::MouseButtonPress, QPointF(m.x(0.5 * (seg.start + seg.end)), m.kinds.center().y()));
-    mouse(view, QEvent::MouseButtonRelease, QPointF(m.x(0.5 * (seg.start + seg.end)), m.kinds.center().y()), Qt::NoButton);
+    mouse(view, QEvent::MouseButtonPress, QPointF(m.x(0.5 * (seg.start + seg.end)), m.blocks.bottom() - 8));
+    mouse(view, QEvent::MouseButtonRelease, QPointF(m.x(0.5 * (seg.start + seg.end)), m.blocks.bottom() - 8), Qt::NoButton);
     QCOMPARE(doc->motion().poses[2].interpolation, kme::Interpolation::sine);
     QCOMPARE(doc->undoStack()->count(), steps + 1);
     QCOMPARE(view->model().segment(1).kind, kme::Interpolation::sine);

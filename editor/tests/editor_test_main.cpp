@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   int failed = 0;
   if (which != "online") failed += kme::editor::test::runOfflineTests(argc, argv);
   if (which != "online") failed += kme::editor::test::runCurvesTests(argc, argv);
+  if (which != "online") failed += kme::editor::test::runTimelineTests(argc, argv);
   if (which != "offline") failed += kme::editor::test::runOnlineTests(argc, argv);
   if (which != "offline") failed += kme::editor::test::runCurvesOnlineTests(argc, argv);
   return failed == 0 ? 0 : 1;

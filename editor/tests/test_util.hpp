@@ -30,6 +30,7 @@ int runTestClass(QObject& tests, int argc, char** argv);
 int runOfflineTests(int argc, char** argv);
 int runOnlineTests(int argc, char** argv);
 int runCurvesTests(int argc, char** argv);        // curves_test.cpp
+int runTimelineTests(int argc, char** argv);      // timeline_test.cpp
 int runCurvesOnlineTests(int argc, char** argv);  // curves_online_test.cpp
 
 }  // namespace kme::editor::test
