@@ -237,7 +237,7 @@ int main(int argc, char** argv) {
   if (!write_path.empty()) {
     std::ostringstream out;
     out << "## The editor's 3D view (`bench/bench_view.cpp`)\n\n"
-        << "MuJoCo's renderer in the editor's `QOpenGLWidget` (offscreen, blitted into Qt's framebuffer) under Xvfb "
+        << "MuJoCo's renderer in the editor's `QOpenGLWidget` (on software OpenGL drawn straight into the widget's framebuffer) under Xvfb "
            "with software OpenGL (" << renderer.toStdString() << "), the bundled Nao (`nao-rc`). On a software "
            "rasteriser the view draws without shadows and multisampling (with both, MuJoCo's own render of the "
            "robot at 1600×1000 takes " << fixed(full.cpu_ms, 0) << " ms of CPU instead of " << fixed(bare.cpu_ms, 0)
@@ -252,8 +252,10 @@ int main(int argc, char** argv) {
         << "**The view at 1600×1000**, redrawn " << frames
         << " times as fast as it goes (each frame finished with `glFinish` before the next), against MuJoCo's own "
            "`mjr_render` of the plain robot scene into its offscreen buffer in the same OpenGL context (no ghost, no "
-           "decor, no blit, no Qt). The view's frame also holds the blit into Qt's framebuffer and Qt composing the "
-           "window with OpenGL, which on a software rasteriser is about as dear as the picture itself.\n\n"
+           "decor, no Qt). The view's frame also holds Qt composing the widget's framebuffer into the window with "
+           "OpenGL and presenting it to the X server, which on a software rasteriser is about as dear as the picture "
+           "itself (the blit from MuJoCo's offscreen buffer that the view did before 2026-12-25 cost another ~10 ms "
+           "per frame: 29 fps, 62.6 ms).\n\n"
         << "| frame | fps | CPU ms / frame |\n|---|---:|---:|\n"
         << "| the same pose each frame (an idle picture redrawn) | " << fixed(idle.fps, 1) << " | " << fixed(idle.cpu_ms, 1) << " |\n"
         << "| a new pose and a moving ghost each frame (playback) | " << fixed(play.fps, 1) << " | " << fixed(play.cpu_ms, 1) << " |\n"

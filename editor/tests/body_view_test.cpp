@@ -411,13 +411,15 @@ class BodyViewTest : public QObject {
     QCOMPARE(undo->index(), steps);
   }
 
-  // the Curves view shades each finding's interval red
-  void theCurvesViewShadesTheFindings() {
+  // the Curves view marks each finding's interval as a red bar in its findings lane over the plot,
+  // not as red shading over the curves (issue 25's "red wall")
+  void theCurvesViewMarksTheFindingsInItsLane() {
     BodyDock* dock = nullptr;
     auto w = editorWithView(&dock);
     QTemporaryDir dir;
     QVERIFY(w->files()->openPath(fastMotion(dir.path())));
     w->document()->findings()->refreshNow();
+    QVERIFY(!w->document()->findings()->all().empty());
     // a Curves view of the window's document on its own, at a known size
     CurvesView curves(w->document());
     curves.resize(900, 400);
@@ -425,25 +427,31 @@ class BodyViewTest : public QObject {
     curves.fit();
     QVERIFY(curves.model().poseCount() == 4);
     auto* view = &curves;
-    auto reddish = [&] {
+    // pixels of the findings' red (226, 60, 48) in the lane, and red laid over the white plot
+    auto count = [&](int& inLane, int& inPlot) {
       QCoreApplication::processEvents();
       const QImage image = view->grab().toImage();
-      int count = 0;
-      for (int y = 0; y < image.height(); y += 2)
-        for (int x = 0; x < image.width(); x += 2) {
+      const auto m = view->mapping();
+      inLane = inPlot = 0;
+      for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
           const QColor c = image.pixelColor(x, y);
-          // red laid thinly over the white plot: red stays, green and blue drop together
-          count += c.red() >= 235 && c.green() > 140 && c.green() < 235 && std::abs(c.green() - c.blue()) < 14;
+          if (m.findings.contains(QPointF(x, y)))
+            inLane += std::abs(c.red() - 226) < 6 && std::abs(c.green() - 60) < 6 && std::abs(c.blue() - 48) < 6;
+          else if (m.plot.contains(QPointF(x, y)))
+            inPlot += c.red() >= 235 && c.green() > 140 && c.green() < 235 && std::abs(c.green() - c.blue()) < 14;
         }
-      return count;
     };
-    const int shaded = reddish();
-    // without findings, no shading
+    int lane = 0, plot = 0, plainLane = 0, plainPlot = 0;
+    count(lane, plot);
+    // without findings, no bar
     w->document()->findings()->setProvider({});
-    const int plain = reddish();
-    qInfo("curves: %d shaded pixels (sampled), %d without findings", shaded, plain);
-    QVERIFY2(shaded > plain + 150, qPrintable(QStringLiteral("%1 shaded pixels, %2 without findings (view %3 x %4)")
-                                                  .arg(shaded).arg(plain).arg(view->width()).arg(view->height())));
+    count(plainLane, plainPlot);
+    qInfo("curves: %d lane pixels of findings, %d without; %d tinted plot pixels, %d without", lane, plainLane, plot,
+          plainPlot);
+    QCOMPARE(plainLane, 0);
+    QVERIFY2(lane >= 6 * 12, qPrintable(QStringLiteral("%1 lane pixels").arg(lane)));  // at least one bar, seen
+    QCOMPARE(plot, plainPlot);  // the curves are not shaded
   }
 
   // the 3D view draws the bodies that collide in the edited pose red

@@ -200,15 +200,25 @@ void BodyView::paintGL() {
   }
   if (!context_made_ || w > off_width_ || h > off_height_) makeMujocoContext(w, h);
   if (!context_ready_) return;
-  // MuJoCo renders offscreen, then the picture goes into the widget's framebuffer
   scene_->update();
   scene_->scene()->flags[mjRND_SHADOW] = software_ ? 0 : 1;
   const mjrRect viewport{0, 0, w, h};
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
-  mjr_render(viewport, scene_->scene(), &con_);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, con_.offFBO);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
-  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  if (software_) {
+    // a software rasteriser has no multisampling to resolve: MuJoCo draws straight into the
+    // widget's framebuffer (its offscreen target, which mjr_render rebinds, is Qt's for the call)
+    const unsigned own = con_.offFBO;
+    con_.offFBO = defaultFramebufferObject();
+    glBindFramebuffer(GL_FRAMEBUFFER, con_.offFBO);
+    mjr_render(viewport, scene_->scene(), &con_);
+    con_.offFBO = own;
+  } else {
+    // MuJoCo renders into its multisampled offscreen buffer, the blit resolves it into the widget's
+    mjr_render(viewport, scene_->scene(), &con_);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, con_.offFBO);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, defaultFramebufferObject());
   glViewport(0, 0, w, h);
   ++frames_;

@@ -1,6 +1,7 @@
-// The 3D view's widget: MuJoCo's renderer (mjr_) inside a QOpenGLWidget. MuJoCo draws into its
-// own offscreen framebuffer (its window path would bind framebuffer 0, which is not Qt's), which
-// is then blitted into the widget's; works with software OpenGL (Mesa llvmpipe under Xvfb).
+// The 3D view's widget: MuJoCo's renderer (mjr_) inside a QOpenGLWidget. MuJoCo's window path
+// would bind framebuffer 0, which is not Qt's: with hardware OpenGL it draws into its multisampled
+// offscreen framebuffer, blitted (resolved) into the widget's; with software OpenGL (Mesa llvmpipe
+// under Xvfb: no multisampling) straight into the widget's framebuffer, as its offscreen target.
 //
 // Mouse: left drag on the robot drags that body (signals; CartesianDrag turns them into poses),
 // left drag elsewhere (or with Shift) orbits, right drag pans, the wheel zooms toward the point
