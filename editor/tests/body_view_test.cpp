@@ -45,6 +45,7 @@
 #include "curves_view.hpp"
 #include "panels/curves_panel.hpp"
 #include "panels/connection_panel.hpp"
+#include "robot_controller.hpp"
 #include "panels/message_panel.hpp"
 #include "panels/sequence_panel.hpp"
 #include "panels/slider_panel.hpp"
@@ -534,6 +535,41 @@ class BodyViewTest : public QObject {
     QVERIFY(w->messages()->findChild<QWidget*>() != nullptr);
     sim->standUp->trigger();  // the editor stands it up again: the alert goes
     QVERIFY(dock->view()->bannerText().isEmpty());
+  }
+
+  // while the robot plays, the solid robot is the commanded pose placed as the robot's IMU has it
+  // (here standing: judged on its feet), not lying as the row selected before (pose 1 of a motion
+  // that starts face up); the info line says what plays; idle again, the row's placement is back
+  void whilePlayingTheRobotIsPlacedAsItIsNotAsTheSelectedRowLies() {
+    if (!QFileInfo::exists(QStringLiteral(KME_SERVER_BINARY))) QSKIP("kme-server is not built");
+    kme::testing::ServerProcess server({"--robot", "nao-rc", "--backend", "sim"});
+    QVERIFY2(server.ok(), server.first_line().c_str());
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    QTemporaryDir dir;
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/squat.kmotion"))));
+    kme::Motion m = w->document()->motion();
+    m.start = "face-up";
+    const QString file = dir.filePath(QStringLiteral("lying-squat.kmotion"));
+    QVERIFY(kme::write_motion_file(file.toStdString(), m, &w->document()->robot(), kme::MotionFormat::native).empty());
+    QVERIFY(w->files()->openPath(file));
+    selectRow(*w, 0);
+    QVERIFY(dock->scene()->lyingShown());
+    w->connectTo(QStringLiteral("127.0.0.1"), server.port());
+    QVERIFY(waitFor([&] { return w->link()->isConnected() && dock->scene()->hasLive() && w->link()->anyStiff(); }, 10000));
+    selectRow(*w, 0);
+    w->controller()->play();
+    QVERIFY(waitFor([&] { return w->controller()->playing() == RobotController::Playing::motion && !dock->scene()->lyingShown(); }, 5000));
+    QVERIFY2(dock->view()->infoText().contains(QStringLiteral("Playing pose")), qPrintable(dock->view()->infoText()));
+    QVERIFY(dock->view()->infoText().contains(QStringLiteral("Margin")));
+    const int root = dock->scene()->model()->root_body();
+    QVERIFY2(dock->scene()->edited().body_rotation(root)[8] > 0.9, "standing, as the robot is");
+    // the motion ends (or is stopped): pose 1 is drawn as the motion starts again once selected
+    w->controller()->stop();
+    QVERIFY(waitFor([&] { return w->controller()->playing() == RobotController::Playing::idle; }, 5000));
+    selectRow(*w, 0);
+    QVERIFY(dock->scene()->lyingShown());
+    QVERIFY(!dock->view()->infoText().contains(QStringLiteral("Playing")));
   }
 
   // the wheel zooms toward the point under the cursor, which stays under it (Blender's zoom to the

@@ -38,6 +38,7 @@
 #include "motion_findings.hpp"
 #include "panels/message_panel.hpp"
 #include "panels/sequence_panel.hpp"
+#include "robot_controller.hpp"
 #include "panels/slider_panel.hpp"
 #include "pose_table_model.hpp"
 #include "robot_link.hpp"
@@ -159,6 +160,9 @@ BodyDock::BodyDock(MainWindow* window) : QDockWidget(QStringLiteral("3D View"), 
   // a simulation found poses lying (or an edit made that stale): draw them as found
   connect(window_->sequence()->model(), &PoseTableModel::lyingChanged, this, &BodyDock::showPose);
   connect(doc, &Document::robotChanged, this, &BodyDock::rebuildScene);
+  // a playback starts, moves on or ends: how the robot is placed and what the info line says
+  connect(window_->controller(), &RobotController::playingChanged, this, &BodyDock::showPose);
+  connect(window_->controller(), &RobotController::cursorChanged, this, &BodyDock::showPose);
   // another motion: the robot back in the middle of the view
   connect(doc, &Document::motionReset, this, [this] {
     if (!scene_) return;
@@ -418,10 +422,20 @@ std::optional<std::array<double, 2>> BodyDock::lyingIn(int row) const {
   return std::nullopt;
 }
 
+// while the robot plays, the sliders (and so the solid robot) follow its commanded pose: it is
+// placed as the robot's IMU has its torso (lying when tilted past 60 degrees, else standing and
+// judged), not as the row selected before the playback would lie
+std::optional<std::array<double, 2>> BodyDock::placement() const {
+  if (window_->controller()->playing() == RobotController::Playing::idle) return lyingIn(window_->document()->currentRow());
+  if (!torso_) return std::nullopt;
+  const double upright = std::cos((*torso_)[0]) * std::cos((*torso_)[1]);  // the torso's up . the world's up
+  return upright < 0.5 ? torso_ : std::nullopt;
+}
+
 void BodyDock::showPose() {
   if (!scene_) return;
   shown_ = window_->document()->pose();
-  scene_->setPose(shown_, lyingIn(window_->document()->currentRow()));
+  scene_->setPose(shown_, placement());
   // the bodies that collide in this pose are drawn red (the CoM and polygon turn red outside)
   std::vector<int> colliding;
   if (collision_) {
@@ -460,16 +474,24 @@ void BodyDock::refreshInfo() {
   }
   const body::Balance& b = scene_->balance();
   QString text;
+  const auto* controller = window_->controller();
+  const bool playing = controller->playing() != RobotController::Playing::idle;
+  if (playing && controller->cursor() >= 0)
+    text = QStringLiteral("<b>%1 pose %2 of %3</b> <span style=\"color:#606060\">(as commanded)</span><br>")
+               .arg(controller->playing() == RobotController::Playing::motion ? QStringLiteral("Playing") : QStringLiteral("Stepping to"))
+               .arg(controller->cursor() + 1)
+               .arg(window_->document()->poseCount());
   if (scene_->lyingShown()) {
-    text = QStringLiteral("<b>Lying</b> <span style=\"color:#606060\">(%1; no support judged)</span>")
-               .arg(window_->sequence()->model()->lyingAngles(window_->document()->currentRow())
-                        ? QStringLiteral("as the simulation check found it")
-                        : QStringLiteral("as the motion starts"));
+    text += QStringLiteral("<b>Lying</b> <span style=\"color:#606060\">(%1; no support judged)</span>")
+                .arg(playing ? QStringLiteral("as the robot's IMU has it")
+                     : window_->sequence()->model()->lyingAngles(window_->document()->currentRow())
+                         ? QStringLiteral("as the simulation check found it")
+                         : QStringLiteral("as the motion starts"));
   } else if (!scene_->model()->feet().empty()) {
     const QColor c = to_qcolor(body::margin_colour(b.margin)).darker(140);
     const QString margin = std::isfinite(b.margin) ? QStringLiteral("%1%2 mm").arg(b.margin >= 0 ? "+" : "").arg(1000 * b.margin, 0, 'f', 0)
                                                    : QStringLiteral("no support");
-    text = QStringLiteral("Margin <b style=\"color:%1\">%2</b> <span style=\"color:#606060\">(%3)</span>")
+    text += QStringLiteral("Margin <b style=\"color:%1\">%2</b> <span style=\"color:#606060\">(%3)</span>")
                .arg(c.name(), margin, support_text(*scene_->model(), b));
   }
   if (scene_->hasLive())

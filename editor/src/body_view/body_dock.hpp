@@ -53,6 +53,7 @@ class BodyDock final : public QDockWidget {
   void rebuildScene();
   void showPose();
   std::optional<std::array<double, 2>> lyingIn(int row) const;
+  std::optional<std::array<double, 2>> placement() const;  // how the solid robot lies now, if it does
   void showLive(const std::vector<double>& values);
   void refreshInfo();
   void selectBody(int body);

@@ -88,6 +88,8 @@ void BodyView::setInfo(const QString& html) {
   layoutLabels();
 }
 
+QString BodyView::infoText() const { return info_->text(); }
+
 void BodyView::setBanner(const QString& text) {
   banner_->setText(text);
   banner_->setVisible(!text.isEmpty());

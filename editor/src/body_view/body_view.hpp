@@ -38,6 +38,7 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void setInfo(const QString& html);
   void setBanner(const QString& text);
   QString bannerText() const;
+  QString infoText() const;  // the info line's rich text
 
   // OpenGL state: "" while fine, else what went wrong (no OpenGL, a renderer MuJoCo cannot use)
   QString glProblem() const { return glProblem_; }
