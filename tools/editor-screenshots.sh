@@ -52,12 +52,12 @@ shoot 1280x800 "$OUT/editor-1280x800.png"
 "$BIN/kme-editor" "$ROOT/data/motions/wave-smooth.kmotion" --connect "$address" > "$TMP/editor.out" 2>&1 &
 PIDS+=($!)
 sleep 5
-# the curves view fills the bottom of the 1600x1000 window: its pose ruler is at y 685, 0 s at
-# x 345 and 4 s at x 1561; the segments' kind labels at y 905
-x_of() { python3 -c "print(round(345 + $1 * 304))"; }
+# the curves view fills the bottom of the 1600x1000 window: its pose ruler is at y 685, 0 s (pose
+# 1, after its ease-in block) at x 588 and 3.99 s at x 1559; the pose blocks' kind lines at y 906
+x_of() { python3 -c "print(round(588 + $1 * 243.4))"; }
 xdotool mousemove "$(x_of 1.42)" 685 click 1
 sleep 3
-xdotool mousemove "$(x_of 0.3)" 905
+xdotool mousemove "$(x_of 0.3)" 906
 sleep 2.5
 import -window root "$OUT/editor-curves.png"
 convert "$OUT/editor-curves.png" -crop 1600x330+0+640 +repage "$OUT/editor-curves-dock.png"

@@ -423,13 +423,17 @@ std::optional<std::array<double, 2>> BodyDock::lyingIn(int row) const {
 }
 
 // while the robot plays, the sliders (and so the solid robot) follow its commanded pose: it is
-// placed as the robot's IMU has its torso (lying when tilted past 60 degrees, else standing and
-// judged), not as the row selected before the playback would lie
+// placed as the robot's IMU has its torso (on the ground, tilted so, when tilted past 15 degrees;
+// else standing and judged on its feet), not as the row selected before the playback would lie
 std::optional<std::array<double, 2>> BodyDock::placement() const {
   if (window_->controller()->playing() == RobotController::Playing::idle) return lyingIn(window_->document()->currentRow());
   if (!torso_) return std::nullopt;
-  const double upright = std::cos((*torso_)[0]) * std::cos((*torso_)[1]);  // the torso's up . the world's up
-  return upright < 0.5 ? torso_ : std::nullopt;
+  return tiltDegrees(*torso_) > 15 ? torso_ : std::nullopt;
+}
+
+double BodyDock::tiltDegrees(const std::array<double, 2>& rollPitch) {
+  const double upright = std::cos(rollPitch[0]) * std::cos(rollPitch[1]);  // the torso's up . the world's up
+  return std::acos(std::clamp(upright, -1.0, 1.0)) * 180 / std::numbers::pi;
 }
 
 void BodyDock::showPose() {
@@ -481,10 +485,12 @@ void BodyDock::refreshInfo() {
                .arg(controller->playing() == RobotController::Playing::motion ? QStringLiteral("Playing") : QStringLiteral("Stepping to"))
                .arg(controller->cursor() + 1)
                .arg(window_->document()->poseCount());
-  if (scene_->lyingShown()) {
+  if (scene_->lyingShown() && playing && torso_) {
+    text += QStringLiteral("<b>Tilted %1°</b> <span style=\"color:#606060\">(as the robot's IMU has it; no support judged)</span>")
+                .arg(tiltDegrees(*torso_), 0, 'f', 0);
+  } else if (scene_->lyingShown()) {
     text += QStringLiteral("<b>Lying</b> <span style=\"color:#606060\">(%1; no support judged)</span>")
-                .arg(playing ? QStringLiteral("as the robot's IMU has it")
-                     : window_->sequence()->model()->lyingAngles(window_->document()->currentRow())
+                .arg(window_->sequence()->model()->lyingAngles(window_->document()->currentRow())
                          ? QStringLiteral("as the simulation check found it")
                          : QStringLiteral("as the motion starts"));
   } else if (!scene_->model()->feet().empty()) {

@@ -54,6 +54,7 @@ class BodyDock final : public QDockWidget {
   void showPose();
   std::optional<std::array<double, 2>> lyingIn(int row) const;
   std::optional<std::array<double, 2>> placement() const;  // how the solid robot lies now, if it does
+  static double tiltDegrees(const std::array<double, 2>& rollPitch);  // of the torso's up from the vertical
   void showLive(const std::vector<double>& values);
   void refreshInfo();
   void selectBody(int body);
