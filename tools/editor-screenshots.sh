@@ -5,7 +5,7 @@
 #  - editor-curves.png and the Curves dock alone, editor-curves-dock.png: the smooth wave open, the
 #    playhead clicked into the wave (the robot goes there at the ease-in speed) and the mouse
 #    resting on the stretched segment (its tool tip names the limiting joint).
-#   xvfb-run -a -s "-screen 0 1600x1000x24" tools/editor-screenshots.sh [BUILD_DIR]
+#   xvfb-run -a -s "-screen 0 1920x1080x24" tools/editor-screenshots.sh [BUILD_DIR]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BIN="${1:-$ROOT/build}/bin"
@@ -48,8 +48,9 @@ shoot() {  # WIDTHxHEIGHT OUT
 }
 shoot 1600x1000 "$OUT/editor.png"
 shoot 1280x800 "$OUT/editor-1280x800.png"
+shoot 1920x1080 "$OUT/editor-1920x1080.png"
 
-"$BIN/kme-editor" "$ROOT/data/motions/wave-smooth.kmotion" --connect "$address" > "$TMP/editor.out" 2>&1 &
+"$BIN/kme-editor" "$ROOT/data/motions/wave-smooth.kmotion" --connect "$address" -geometry 1600x1000+0+0 > "$TMP/editor.out" 2>&1 &
 PIDS+=($!)
 sleep 5
 # the curves view fills the bottom of the 1600x1000 window: its pose ruler is at y 685, 0 s (pose
@@ -59,6 +60,6 @@ xdotool mousemove "$(x_of 1.42)" 685 click 1
 sleep 3
 xdotool mousemove "$(x_of 0.3)" 906
 sleep 2.5
-import -window root "$OUT/editor-curves.png"
+import -window root -crop 1600x1000+0+0 +repage "$OUT/editor-curves.png"
 convert "$OUT/editor-curves.png" -crop 1600x330+0+640 +repage "$OUT/editor-curves-dock.png"
-echo "wrote $OUT/editor.png, editor-1280x800.png, editor-curves.png and editor-curves-dock.png"
+echo "wrote $OUT/editor.png, editor-1280x800.png, editor-1920x1080.png, editor-curves.png and editor-curves-dock.png"
