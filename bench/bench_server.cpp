@@ -198,6 +198,7 @@ int main(int argc, char** argv) {
     auto run = slider_via_get_target(srv, joints, joint, base, step, trials, f.period_ms / 1000.0, rng, poll_gap_us);
     f.slider_overruns += status_of(srv).overruns - before;
     f.slider.add_rep(run.latency_ms);
+    f.slider_arrive.add_rep(run.arrive_ms);
     f.poll_us.insert(f.poll_us.end(), run.poll_us.begin(), run.poll_us.end());
     f.phase_shift_ms.insert(f.phase_shift_ms.end(), run.phase_shift_ms.begin(), run.phase_shift_ms.end());
     f.slider_failures += run.failures;

@@ -43,9 +43,11 @@ std::vector<Row> rows(const Figures& f) {
     rtt("round trip (" + std::to_string(f.short_bytes) + " B), peers on another CPU", f.rtt_server_cross,
         f.rtt_echo_cross);
   }
-  r.push_back({"slider: `set` → `get_target` shows it, median / p99 ms", pair(f.slider.med(), f.slider.p99(), 2),
-               pair(f.period_ms / 2, f.period_ms, 2) + " (period / 2, period)",
+  r.push_back({"slider: `set` → the loop takes it (`get_target` moves), median / p99 ms",
+               pair(f.slider.med(), f.slider.p99(), 2), pair(f.period_ms / 2, f.period_ms, 2) + " (period / 2, period)",
                times(ratio(f.slider.med(), f.period_ms / 2)) + " / " + times(ratio(f.slider.p99(), f.period_ms))});
+  r.push_back({"slider: `set` → the commanded target gets there (`get_target` = the value), median / p99 ms",
+               pair(f.slider_arrive.med(), f.slider_arrive.p99(), 2), "", ""});
   r.push_back({"slider: min / max ms; trials over period + 1 ms", pair(f.slider.min(), f.slider.max(), 2) + "; " +
                    std::to_string(slow_trials(f)) + " of " + std::to_string(f.slider.all.size()),
                std::to_string(f.slider_overruns) + " loop overruns meanwhile; " + std::to_string(f.slow_on_grid) +
@@ -139,12 +141,13 @@ std::string section(const Figures& f, const std::string& command) {
        "software's own cost) and to another CPU (CPU "
     << f.cpu_a << " and " << f.cpu_b << "; the client stays on CPU " << f.cpu_a << ").\n"
     << "- **Slider latency**: " << f.trials << " trials per repetition on joint `" << f.joint
-    << "`, alternating between two targets 0.02 rad apart (less than one cycle's velocity-limited "
-       "step, so the commanded target equals the value sent, exactly). Each trial first waits a random time "
+    << "`, alternating between two targets 0.02 rad apart. Each trial first waits a random time "
        "in [0, period), so `set` arrives at a random phase of the loop; the loop takes commands only at the "
        "start of a cycle, so the ideal figures are period / 2 (median) and the period (p99). The clock runs "
        "from `send_target` (fire and forget, as a slider does) until a back-to-back `get_target` reply shows "
-       "the value; the resolution is one `get_target` round trip (median "
+       "the commanded target moving toward it (*takes it*), and on until it is the value sent (*gets there*: "
+       "the loop's acceleration limits ramp even a 0.02 rad step over a few cycles, so this is the taken "
+       "figure plus the ramp); the resolution is one `get_target` round trip (median "
     << fixed(median(f.poll_us), 1)
     << " µs). `get_target` is the least biased observer: it reads the snapshot the loop publishes at the "
        "end of the very cycle that took the target. A trial over period + 1 ms waited for a second cycle; "

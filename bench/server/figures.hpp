@@ -28,7 +28,7 @@ struct Figures {
   bool pinned = false;
   int cpu_a = -1, cpu_b = -1;
   // 2
-  Dist slider, slider_pose;
+  Dist slider, slider_arrive, slider_pose;  // taken by the loop, arrived, seen in event%pose
   std::vector<double> poll_us, phase_shift_ms;
   int slider_failures = 0, pose_failures = 0, slow_on_grid = 0;
   std::uint64_t slider_overruns = 0;  // loop overruns during the get_target trials

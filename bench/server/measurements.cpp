@@ -112,13 +112,17 @@ SliderRun slider_via_get_target(Connection& c, std::size_t joints, std::size_t j
     const auto t0 = Clock::now();
     if (auto s = c.send_target(pv); !s) die("set: " + s.error().message());
     auto last = t0;
+    bool taken = false;
     while (true) {
       if (poll_gap_us > 0 && last != t0) std::this_thread::sleep_for(std::chrono::microseconds(poll_gap_us));
       const auto r = get_target(c);
       const auto t1 = Clock::now();
       if (last != t0) run.poll_us.push_back(us_between(last, t1));
       last = t1;
-      if (r[joint] == v) {
+      // taken: the first cycle that moved the target toward v (the acceleration limits may take
+      // a few cycles more to get there)
+      if (!taken && r[joint] != current) {
+        taken = true;
         run.latency_ms.push_back(ms_between(t0, t1));
         if (seen_before) {
           const double p = period_s * 1e3, d = ms_between(previous_seen, t1);
@@ -128,6 +132,9 @@ SliderRun slider_via_get_target(Connection& c, std::size_t joints, std::size_t j
         }
         previous_seen = t1;
         seen_before = true;
+      }
+      if (r[joint] == v) {
+        run.arrive_ms.push_back(ms_between(t0, t1));
         current = v;
         break;
       }

@@ -52,7 +52,8 @@ void round_trips(Connection& srv, Connection& echo, int n, const std::string& pa
 // ---- 2. slider latency ------------------------------------------------------------------------
 
 struct SliderRun {
-  std::vector<double> latency_ms;
+  std::vector<double> latency_ms;  // until the loop took it: the first cycle whose target moved toward it
+  std::vector<double> arrive_ms;   // until the commanded target is the value sent (acceleration limits: later)
   std::vector<double> poll_us;  // time between consecutive get_target replies: the resolution
   // how far the loop's publication moved in phase since the previous trial, ms: the loop thread's
   // wake-up jitter as the client sees it (0 for a loop that wakes on time every cycle)
@@ -64,7 +65,8 @@ struct SliderRun {
 };
 
 // one joint alternates between base and base + step; a trial waits a random time in [0, period)
-// (a random phase of the loop), sends the new target and polls get_target until it shows it
+// (a random phase of the loop), sends the new target and polls get_target until it moves toward it
+// (taken) and then until it is the value sent (arrived)
 SliderRun slider_via_get_target(Connection& c, std::size_t joints, std::size_t joint, double base, double step,
                                 int trials, double period_s, std::mt19937& rng, int poll_gap_us);
 
