@@ -30,6 +30,7 @@
 #include "kme/testing/fixtures.hpp"
 #include "kme/testing/kme_cli_test.hpp"
 #include "kme/testing/server_process.hpp"
+#include "kme/testing/server_waits.hpp"
 
 namespace {
 
@@ -347,7 +348,9 @@ TEST_F(CliRobot, CtrlCStopsAndTheRobotHolds) {
   }));
   auto a = c.get_target();
   ASSERT_TRUE(a) << a.error().message();
-  std::this_thread::sleep_for(400ms);
+  // a target that holds is no event to wait for: a window it must not change in, counted in the
+  // server's loop time (0.4 s, 40 cycles), so a loaded machine cannot shrink it to a few cycles
+  ASSERT_TRUE(kme::testing::loop_time_passes(c, 0.4));
   auto b = c.get_target();
   ASSERT_TRUE(b) << b.error().message();
   EXPECT_EQ(*a, *b);

@@ -15,6 +15,7 @@
 #include "kme/client/client.hpp"
 #include "kme/testing/kme_cli_test.hpp"
 #include "kme/testing/server_process.hpp"
+#include "kme/testing/server_waits.hpp"
 
 namespace {
 
@@ -74,7 +75,12 @@ TEST_F(CliSim, PausesResumesAndSetsThePace) {
   ASSERT_EQ(kme({"sim", "pause"}, server).code, 0);
   ASSERT_TRUE(eventually([&] { return status(server)["paused"] == true; }));
   const double t0 = status(server)["time"];
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // a clock that stands still is no event to wait for: a window it must not move in, counted in
+  // the loop's cycles (they run on while paused, 20 are 0.2 s at 100 Hz), so a loaded machine cannot make it empty
+  kme::client::Connection watcher;
+  ASSERT_TRUE(watcher.connect("127.0.0.1", server.port()));
+  ASSERT_TRUE(watcher.hello("watcher"));
+  ASSERT_TRUE(kme::testing::loop_cycles_pass(watcher, 20));
   EXPECT_EQ(status(server)["time"], t0);
   EXPECT_NE(kme({"sim", "status"}, server).out.find("(paused)"), std::string::npos);
   ASSERT_EQ(kme({"sim", "time-factor", "0.25"}, server).code, 0);

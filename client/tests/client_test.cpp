@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include "kme/robot.hpp"
 #include "kme/testing/process.hpp"
 #include "kme/testing/server_process.hpp"
+#include "kme/testing/server_waits.hpp"
 
 namespace {
 
@@ -66,6 +68,25 @@ bool reaches(Connection& c, const std::vector<double>& want, double tol = 0.01, 
     std::this_thread::sleep_for(10ms);
   }
   return false;
+}
+
+// waits until a whole line (ended by its newline) has arrived on the socket, unread (peeked)
+bool whole_line_waiting(int fd, std::chrono::milliseconds limit) {
+  return kme::testing::eventually([&] {
+    char buffer[4096];
+    const ssize_t n = recv(fd, buffer, sizeof buffer, MSG_PEEK | MSG_DONTWAIT);
+    return n > 0 && std::memchr(buffer, '\n', static_cast<std::size_t>(n)) != nullptr;
+  }, limit);
+}
+
+// the local port of a connected socket (0 when it has none)
+int local_port(int fd) {
+  sockaddr_storage a{};
+  socklen_t size = sizeof a;
+  if (getsockname(fd, reinterpret_cast<sockaddr*>(&a), &size) != 0) return 0;
+  if (a.ss_family == AF_INET) return ntohs(reinterpret_cast<const sockaddr_in&>(a).sin_port);
+  if (a.ss_family == AF_INET6) return ntohs(reinterpret_cast<const sockaddr_in6&>(a).sin6_port);
+  return 0;
 }
 
 // ---- addresses ------------------------------------------------------------------------------
@@ -182,7 +203,8 @@ TEST(Client, HelloAfterOriginalDialectPoseLines) {
   ASSERT_TRUE(server.ok());
   Connection c;
   ASSERT_TRUE(c.connect("localhost", server.port(), 5s));
-  std::this_thread::sleep_for(1300ms);
+  // what the test needs: a whole unsolicited pose line waiting on the socket before hello is sent
+  ASSERT_TRUE(whole_line_waiting(c.fd(), 15s)) << "no unsolicited pose line within 15 s";
   auto h = c.hello("late");
   ASSERT_TRUE(h) << h.error().message();
   EXPECT_EQ(h->robot, "nao-rc");
@@ -333,9 +355,11 @@ TEST(Client, EventsInterleavedWithReplies) {
     }
   }
   ASSERT_TRUE(s.c.subscribe_pose(0));
-  // after unsubscribing, the stream dries up
-  std::this_thread::sleep_for(100ms);
+  // after unsubscribing, the stream dries up. No wait is needed before the drain: the server
+  // answers in order on one connection, so every event it sent before the reply came before it
+  // and is queued by now
   s.c.poll_events(0ms);
+  // an event that does not come is no condition to wait for: a window it must not arrive in
   auto later = s.c.poll_events(200ms);
   ASSERT_TRUE(later);
   EXPECT_TRUE(later->empty());
@@ -570,15 +594,21 @@ TEST(Client, TimeoutThenLateReplyIsDropped) {
 TEST(Client, ServerGoingAwayMidRequest) {
   START(s);
   const pid_t pid = s.server.pid();
+  const int server_port = s.server.port(), client_port = local_port(s.c.fd());
+  ASSERT_GT(client_port, 0);
   kill(pid, SIGSTOP);  // the request gets no answer...
-  std::thread killer([pid] {
-    std::this_thread::sleep_for(300ms);
+  bool arrived = false;
+  std::thread killer([&arrived, pid, server_port, client_port] {
+    // ...once it lies unread at the stopped server (the client waits for its reply)...
+    arrived = kme::testing::eventually(
+        [&] { return kme::testing::unread_by_server(server_port, client_port) > 0; }, 10s);
     kill(pid, SIGKILL);  // ...and then the server dies
   });
   auto start = Clock::now();
   auto r = s.c.get_pose(30s);
   auto took = Clock::now() - start;
   killer.join();
+  EXPECT_TRUE(arrived) << "the request never reached the stopped server";
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().kind, Error::Kind::lost);
   EXPECT_NE(r.error().message().find("connection lost"), std::string::npos) << r.error().message();

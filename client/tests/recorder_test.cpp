@@ -11,6 +11,7 @@
 #include "kme/interpolation/reduce.hpp"
 #include "kme/robot.hpp"
 #include "kme/testing/server_process.hpp"
+#include "kme/testing/server_waits.hpp"
 
 namespace {
 
@@ -118,7 +119,9 @@ TEST(Recorder, RecordsTheLimpArmMovedByHandAndStiffensItWhereItIs) {
   }
   for (std::size_t j = 0; j < after->size(); ++j) EXPECT_NEAR((*after)[j], (*before)[j], 1e-9) << s.info.joints[j];
   ASSERT_TRUE(s.c.sim_release());
-  std::this_thread::sleep_for(300ms);
+  // an arm that stays is no event to wait for: a window it must not fall back in, counted in the
+  // simulated time (0.3 s of physics), so a loaded machine cannot shrink it to a few cycles
+  ASSERT_TRUE(kme::testing::loop_time_passes(s.c, 0.3));
   auto held = s.c.get_pose();
   ASSERT_TRUE(held);
   EXPECT_NEAR((*held)[static_cast<std::size_t>(pitch)], to, 0.1);

@@ -454,9 +454,12 @@ TEST(IdealLoop, PacedByTheWallClock) {
   Rig rig("nao-rc", "ideal", o);
   const auto t0 = std::chrono::steady_clock::now();
   const auto c0 = rig.loop->snapshot().cycle;
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // 200 cycles (0.5 s when paced): a loop that ignored the pace runs them in a few ms, and a slow
+  // start on a loaded machine only makes the wait longer, never the count smaller
+  rig.loop->wait_cycles(200);
   const Snapshot s = rig.loop->snapshot();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_GE(s.cycle - c0, 200u) << "the loop stopped (wait_cycles returns early then)";
   const double rate = static_cast<double>(s.cycle - c0) / wall;
   std::printf("paced 100 Hz x4: %.1f cycles/s, %llu overruns in %llu cycles\n", rate,
               static_cast<unsigned long long>(s.overruns), static_cast<unsigned long long>(s.cycle));

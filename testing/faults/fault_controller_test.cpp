@@ -1,11 +1,13 @@
 // Faults of the client in control and of its connection: killed, stopped, cut mid-line.
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include "fault_util.hpp"
+#include "kme/testing/server_waits.hpp"
 
 namespace kme::faults {
 namespace {
@@ -51,7 +53,9 @@ TEST(FaultController, KilledMidMotionTheRobotHoldsAndControlIsFree) {
   EXPECT_TRUE(p.observer->event("control", 3s, "free"));
   EXPECT_TRUE(eventually([&] { return !p.observer->moving(); }, 2s));
   const auto held = p.observer->target();
-  std::this_thread::sleep_for(300ms);
+  // a hold is no event to wait for: a window the target must not change in, counted in the
+  // server's loop time (0.3 s, 30 cycles), so a loaded machine cannot shrink it to a few cycles
+  ASSERT_TRUE(testing::loop_time_passes(p.observer->c, 0.3));
   EXPECT_EQ(p.observer->target(), held) << "the robot holds the pose it had reached";
   EXPECT_GT(held.at(0), 0.01);  // mid-way, not snapped back to the start or on to the end
   EXPECT_LT(held.at(0), 1.49);
@@ -71,7 +75,8 @@ TEST(FaultController, StoppedMidMotionTheRobotHoldsAndThePlayerHearsWhy) {
   EXPECT_EQ(held_event->fields.at(1), "heartbeat");
   EXPECT_TRUE(eventually([&] { return !p.observer->moving(); }, 2s));
   const auto held = p.observer->target();
-  std::this_thread::sleep_for(500ms);
+  // a hold is no event to wait for: a window of the server's loop time (0.5 s) it must last
+  ASSERT_TRUE(testing::loop_time_passes(p.observer->c, 0.5));
   EXPECT_EQ(p.observer->target(), held);
   // woken up, it learns the motion was stopped and says so (exit 4), the robot still holding
   kill(p.play, SIGCONT);
@@ -79,6 +84,31 @@ TEST(FaultController, StoppedMidMotionTheRobotHoldsAndThePlayerHearsWhy) {
   p.play = -1;
   EXPECT_EQ(run.code, 4) << run.err;
   EXPECT_EQ(p.observer->target(), held);
+}
+
+// reads from fd until `text` has come (true), or the time is up or the connection ends (false)
+bool read_until(int fd, const std::string& text, std::chrono::milliseconds limit) {
+  std::string got;
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (got.find(text) == std::string::npos) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    pollfd p{fd, POLLIN, 0};
+    if (poll(&p, 1, static_cast<int>(left.count())) <= 0) return false;
+    char buffer[4096];
+    const ssize_t n = read(fd, buffer, sizeof buffer);
+    if (n <= 0) return false;
+    got.append(buffer, static_cast<std::size_t>(n));
+  }
+  return true;
+}
+
+// the local port of a connected socket (0 when it has none)
+int local_port(int fd) {
+  sockaddr_in a{};
+  socklen_t size = sizeof a;
+  if (getsockname(fd, reinterpret_cast<sockaddr*>(&a), &size) != 0 || a.sin_family != AF_INET) return 0;
+  return ntohs(a.sin_port);
 }
 
 // a raw session that says hello and takes control
@@ -108,8 +138,14 @@ TEST(FaultController, ALineCutInHalfIsNeverExecuted) {
     ASSERT_GE(fd, 0);
     // all of the line but its end: then a reset (RST), an orderly close (FIN), or nothing more
     const std::string half = go.substr(0, go.size() - 3);
+    // the session holds control (so a whole goto would move the robot)...
+    ASSERT_TRUE(read_until(fd, "ok%take_control\n", 5s)) << "case " << how;
     ASSERT_EQ(write(fd, half.data(), half.size()), static_cast<ssize_t>(half.size()));
-    std::this_thread::sleep_for(200ms);
+    // ...and the server has read the half line before the connection is cut
+    const int client_port = local_port(fd);
+    ASSERT_GT(client_port, 0);
+    ASSERT_TRUE(eventually([&] { return testing::unread_by_server(server.port(), client_port) == 0; }, 10s))
+        << "case " << how << ": the server did not read the half line";
     if (how == 0) {
       linger l{1, 0};
       setsockopt(fd, SOL_SOCKET, SO_LINGER, &l, sizeof l);
@@ -117,7 +153,14 @@ TEST(FaultController, ALineCutInHalfIsNeverExecuted) {
     } else if (how == 1) {
       shutdown(fd, SHUT_WR);
     }
-    std::this_thread::sleep_for(500ms);
+    // cut: the server has ended the session (with it the half line, executed or not)
+    if (how != 2) {
+      EXPECT_TRUE(eventually([&] { auto h = observer.c.control(); return h && *h == "none"; }, 5s))
+          << "case " << how << ": the session still holds control";
+    }
+    // a line that is not executed is no event to wait for: a window of the server's loop time
+    // (0.5 s) in which a goto taken from half a line would have moved the target
+    ASSERT_TRUE(testing::loop_time_passes(observer.c, 0.5));
     EXPECT_EQ(observer.target(), rest) << "case " << how << ": half a line moved the robot";
     EXPECT_FALSE(observer.moving());
     if (how == 2) {

@@ -65,8 +65,11 @@ TEST(ServerNetMotionKinds, AMotionStretchedBeyond48HoursIsRefusedAndNothingMoves
   const auto r = c.request("motion_run%1%0");
   EXPECT_EQ(r.rfind("error 422 the motion would take ", 0), 0u) << r;
   EXPECT_NE(r.find("more than 48 h; not played"), std::string::npos) << r;
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // nothing moving is no event to wait for: a window of the loop's own time (0.2 s, 20 cycles at
+  // 100 Hz) in which a plan that slipped through would have moved the target
+  ASSERT_TRUE(c.wait_loop_time(0.2, 15000)) << c.request("status");
   EXPECT_EQ(c.target(), start);
+  EXPECT_EQ(field_value(c.request("status"), "moving"), 0);
 }
 
 TEST(ServerNetMotionKinds, BadKindsAndHandlesAreRefusedWithWhatIsWrong) {

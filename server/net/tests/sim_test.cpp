@@ -140,8 +140,12 @@ TEST(ServerNetSim, PauseStopsTheSimulatedClockAndResumeGoesOn) {
   EXPECT_EQ(field_value(status, "time_factor"), 1) << status;
   EXPECT_EQ(c.request("sim_pause"), "ok%sim_pause");
   ASSERT_TRUE(eventually([&] { return field_value(c.request("status"), "paused") == 1; }, 2000, 5));
-  const double t0 = c.time();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  status = c.request("status");
+  const double t0 = field_value(status, "time"), c0 = field_value(status, "cycle");
+  // a clock that stands still is no event to wait for: a window it must not move in, counted in
+  // the loop's cycles (they run on while paused), so a loaded machine cannot make it empty
+  ASSERT_TRUE(eventually([&] { return field_value(c.request("status"), "cycle") >= c0 + 30; }, 15000, 10))
+      << c.request("status");
   EXPECT_EQ(c.time(), t0);
   EXPECT_EQ(c.request("sim_pause"), "ok%sim_pause");  // again: still paused
   EXPECT_EQ(c.request("sim_resume"), "ok%sim_resume");
@@ -155,13 +159,15 @@ TEST(ServerNetSim, TheTimeFactorChangesAtRunTime) {
   Ext c(server.port());
   EXPECT_EQ(c.request("sim_time_factor%0.25"), "ok%sim_time_factor%0.25");
   ASSERT_TRUE(eventually([&] { return field_value(c.request("status"), "time_factor") == 0.25; }, 2000, 5));
-  const double t0 = c.time();
+  // the wall clock runs from before the first reading is asked for to after the last one came,
+  // so it spans the server's two readings however long a reply takes on a loaded machine
   const auto w0 = std::chrono::steady_clock::now();
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
-  const double sim_s = c.time() - t0;
+  const double t0 = c.time();
+  // 0.2 s simulated: 0.8 s of wall time at a quarter of real time, only 0.2 s if the factor were ignored
+  double sim_s = 0;
+  ASSERT_TRUE(eventually([&] { return (sim_s = c.time() - t0) >= 0.2; }, 15000, 10)) << c.request("status");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   EXPECT_LE(sim_s, 0.25 * wall + 0.03) << sim_s << " s simulated in " << wall << " s";
-  EXPECT_GT(sim_s, 0.0);
   for (const char* bad : {"0", "-1", "101", "nan", "fast"})
     EXPECT_EQ(c.request(std::string("sim_time_factor%") + bad).substr(0, 6), "error ") << bad;
   EXPECT_EQ(c.request("sim_time_factor%101").substr(0, 10), "error 422 ");
