@@ -102,8 +102,9 @@ void RobotController::stop() {
   link_->stop();
   setPlaying(Playing::idle);
   sync_->release();  // the sliders show where it stopped
-  // said, and it replaces "Playing from pose 1 of 6" in the status bar
-  const int at = document_->currentRow();
+  // said, and it replaces "Playing from pose 1 of 6" in the status bar; the pose the playback was
+  // moving into is its cursor (the selected row stays where the playback started)
+  const int at = wasPlaying && cursor_ >= 0 ? cursor_ : document_->currentRow();
   emit message(wasPlaying && at >= 0 ? QStringLiteral("Stopped: the robot holds where it was, moving into pose %1 of %2.")
                                            .arg(at + 1)
                                            .arg(document_->poseCount())

@@ -48,6 +48,7 @@
 #include "robot_controller.hpp"
 #include "panels/message_panel.hpp"
 #include "panels/sequence_panel.hpp"
+#include "panels/sensor_panel.hpp"
 #include "panels/slider_panel.hpp"
 #include "pose_table_model.hpp"
 #include "robot_controller.hpp"
@@ -698,6 +699,7 @@ class BodyViewTest : public QObject {
     mouse(QEvent::MouseButtonPress, pos, Qt::LeftButton, Qt::LeftButton);
     QCOMPARE(s->hoverBody(), -1);
     mouse(QEvent::MouseMove, pos + QPointF(30, 0), Qt::NoButton, Qt::LeftButton);
+    // a hover would be picked 40 ms (BodyView::kHoverMs) after the move: only a window shows none is
     QTest::qWait(100);
     QCOMPARE(s->hoverBody(), -1);
     // let go over the head: lit again
@@ -776,12 +778,25 @@ class BodyViewTest : public QObject {
     QLabel* latency = w->connection()->latencyLabel();
     QVERIFY(waitFor([&] { return w->link()->isConnected() && latency->text().contains(QStringLiteral("round trip")); }, 10000));
     if (dock) QVERIFY(waitFor([&] { return dock->scene()->hasLive() && dock->view()->framesRendered() > 0; }, 10000));
-    QTest::qWait(1500);  // the streams' first values shown
+    // the streams' first values in: the commanded pose (the sliders), the sensors, the stiffness
+    QVERIFY(waitFor([&] {
+      return w->controller()->sync()->robotKnown() && w->sensors()->updates() > 0 && !w->link()->stiffness().empty() &&
+             std::isfinite(w->link()->stiffness().front());
+    }, 10000));
+    // and a measured pose after the sensors: the 3D view's ghost has the IMU's torso as well
+    QSignalSpy measured(w->link(), &RobotLink::measuredPoseReceived);
+    QVERIFY(waitFor([&] { return measured.count() > 0; }, 5000));
+    // the message cleared and painted, with whatever else was left to paint, before the window watched
+    PaintSpy settled;
+    qApp->installEventFilter(&settled);
     w->statusBar()->clearMessage();
-    QTest::qWait(200);
+    w->statusBar()->update();  // (painted even when there was no message to clear)
+    QVERIFY(waitFor([&] { return settled.painted.contains(w->statusBar()); }, 5000));
+    qApp->removeEventFilter(&settled);
     PaintSpy spy;
     qApp->installEventFilter(&spy);
     const quint64 frames = dock ? dock->view()->framesRendered() : 0;
+    // repainting nothing is no paint event coming: only a window shows it
     QTest::qWait(3000);
     qApp->removeEventFilter(&spy);
     if (dock) QCOMPARE(dock->view()->framesRendered(), frames);
@@ -839,6 +854,7 @@ class BodyViewTest : public QObject {
     QVERIFY2(blue > 30, qPrintable(QStringLiteral("%1 blue pixels").arg(blue)));
     // frames on demand: an idle view draws nothing
     const quint64 idle = dock->view()->framesRendered();
+    // drawing nothing is the count not changing: only a window shows it
     QTest::qWait(300);
     QCOMPARE(dock->view()->framesRendered(), idle);
     // floated and docked again (Qt makes the view a new OpenGL context each time), and resized

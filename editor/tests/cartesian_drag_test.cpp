@@ -1,6 +1,7 @@
 // editor_drag_test: Cartesian posing in the 3D view (kme::editor::CartesianDrag): a drag of a foot,
 // a hand, the mirror mode, couplings and locks, typed targets, a pose lying on the floor, and the
 // drags that reach a connected robot (a real kme-server: ideal, and sim for the hand). Offscreen.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -283,7 +284,19 @@ class CartesianDragTest : public QObject {
     const auto& robot = w->document()->robot();
     const int larm = robot.chain_index("LArm");
     w->link()->setStiffnessChain(QStringLiteral("LArm"), robot.chains[static_cast<std::size_t>(larm)].joints, false);
-    QTest::qWait(800);  // the stiffness ramps down in 0.5 s
+    // the server has LArm limp: its stiffness ramps down in 0.5 s
+    kme::client::Connection observer;
+    QVERIFY(observer.connect("127.0.0.1", server.port(), 3s) && observer.hello("observer"));
+    const auto& wire = observer.info().joints;
+    QVERIFY(waitFor([&] {
+      const auto stiffness = observer.get_stiffness();
+      if (!stiffness || stiffness->size() != wire.size()) return false;
+      for (int j : robot.chains[static_cast<std::size_t>(larm)].joints) {
+        const auto at = std::find(wire.begin(), wire.end(), robot.joints[static_cast<std::size_t>(j)].name);
+        if (at == wire.end() || (*stiffness)[static_cast<std::size_t>(at - wire.begin())] != 0.0) return false;
+      }
+      return true;
+    }, 5000));
     dock->handAction()->setChecked(true);
     const int steps = w->document()->undoStack()->count();
     const int lsp = robot.index_of("LShoulderPitch");

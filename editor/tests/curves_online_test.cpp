@@ -8,9 +8,11 @@
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QFileInfo>
+#include <QLabel>
 #include <QMouseEvent>
 #include <QRadioButton>
 #include <QSettings>
+#include <QStatusBar>
 #include <QTest>
 #include <QUndoStack>
 
@@ -171,7 +173,8 @@ class CurvesOnlineTest : public QObject {
     QCOMPARE(w->curves()->scrubber()->gotosSent(), 0);
     const int rsp = w->document()->robot().index_of("RShoulderPitch");
     QCOMPARE(w->document()->jointValue(rsp), *view->model().poseAt(view->playhead())[rsp]);
-    QTest::qWait(300);
+    // a send would reach the robot a moment later: only a window shows none does
+    QVERIFY(loopTimePasses(c.observer, 0.3));
     QCOMPARE(c.target(), before);
   }
 
@@ -203,6 +206,30 @@ class CurvesOnlineTest : public QObject {
     const auto t = c.target();
     QVERIFY(std::abs(t[rsp] + 0.5) < 1e-9);
     QVERIFY(std::abs(t[hy] - 0.3) < 1e-9);
+  }
+
+  // a playback from pose 1: the playhead crosses pose 1's ease-in block (before 0 s) and then the
+  // motion; a Stop late in it says the pose it was moving into (the cursor, not the selected row)
+  void thePlayheadCrossesTheEaseInAndStopSaysWhereItWas() {
+    START(c);
+    auto& w = c.w;
+    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave-smooth.kmotion"))));
+    auto* view = w->curves()->view();
+    QVERIFY(view->model().easeIn() > 0.5);
+    w->document()->setCurrentRow(0);
+    w->findChild<QAction*>(QStringLiteral("actionPlay"))->trigger();
+    QVERIFY(waitFor([&] { return view->playhead() < -0.05; }, 5000));
+    QVERIFY(view->playhead() >= -view->model().easeIn());
+    QVERIFY2(w->curves()->statusLine()->text().contains(QStringLiteral("the ease-in to pose 1")),
+             qPrintable(QStringLiteral("%1 at %2").arg(w->curves()->statusLine()->text()).arg(view->playhead())));
+    QVERIFY(waitFor([&] { return view->playhead() > 0.05; }, 10000));
+    QVERIFY(waitFor([&] { return w->controller()->cursor() >= 3; }, 10000));
+    QCOMPARE(w->document()->currentRow(), 0);  // the selection stays where the playback started
+    w->findChild<QAction*>(QStringLiteral("actionStop"))->trigger();
+    const QString said = w->statusBar()->currentMessage();
+    QVERIFY2(said.contains(QStringLiteral("moving into pose %1 of").arg(w->controller()->cursor() + 1)) &&
+                 !said.contains(QStringLiteral("moving into pose 1 of")),
+             qPrintable(said));
   }
 
   // Store with the scope "stiff joints": a limp chain is left unset

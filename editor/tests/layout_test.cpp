@@ -66,7 +66,8 @@ class LayoutTest : public QObject {
     w->resize(size);
     w->show();
     QVERIFY(QTest::qWaitForWindowExposed(w.get()));
-    QTest::qWait(200);
+    // laid out and drawn: the 3D view has rendered its first frame (or says why it cannot)
+    QVERIFY(waitFor([&] { return dock->view()->framesRendered() > 0 || !dock->view()->glProblem().isEmpty(); }, 10000));
     // the window is the size asked for: no part's minimum makes it grow off a laptop's screen
     QCOMPARE(w->size(), size);
     // the 3D view: at least 500x350

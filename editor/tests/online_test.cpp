@@ -107,6 +107,22 @@ struct Observer {
     auto t = c.get_pose();
     return t ? *t : std::vector<double>();
   }
+  // the server runs nothing (no motion, no goto, no stop still braking the joints: status moving=0)
+  // and the measured pose has caught up with the commanded one (the ideal backend's, a cycle later)
+  bool atRest() {
+    auto s = c.status();
+    if (!s || s->moving) return false;
+    const auto measured = pose(), commanded = target();
+    return !measured.empty() && maxDiff(measured, kme::Pose::full(commanded)) < 1e-9;
+  }
+  // every joint's applied stiffness is `value` (the server's 0.5-s ramp is over)
+  bool stiffnessIs(double value) {
+    auto s = c.get_stiffness();
+    if (!s || s->empty()) return false;
+    for (double v : *s)
+      if (v != value) return false;
+    return true;
+  }
 };
 
 // rest pose with these joints changed (clamped to their limits)
@@ -277,16 +293,20 @@ class OnlineTest : public QObject {
     w->playback()->timeScaleBox()->setValue(2.0);
     selectRow(*w, 0);
     action(*w, "Play")->trigger();
-    QTest::qWait(800);
+    // on the way: the robot has left row 3, where the steps took it
+    const auto stepped = w->document()->motion().poses[3].values;
+    QVERIFY(waitFor([&] { auto t = obs.target(); return !t.empty() && maxDiff(t, stepped) > 0.05; }, 10000));
     action(*w, "Stop")->trigger();
     QCOMPARE(w->controller()->playing(), RobotController::Playing::idle);
     // said, in the status bar (not "Playing from pose …" any more) and in Messages
     QVERIFY2(w->statusBar()->currentMessage().startsWith(QStringLiteral("Stopped: the robot holds where it was")),
              qPrintable(w->statusBar()->currentMessage()));
     QVERIFY(w->messages()->text().contains(QStringLiteral("Stopped: the robot holds where it was")));
-    QTest::qWait(300);
+    // the stop has braked the joints to rest
+    QVERIFY(waitFor([&] { return obs.atRest(); }, 5000));
     const auto held = obs.pose();
-    QTest::qWait(500);
+    // holding is the pose not changing: only a window shows it
+    QVERIFY(loopTimePasses(obs.c, 0.5));
     QVERIFY(maxDiff(obs.pose(), kme::Pose::full(held)) < 1e-6);
     QVERIFY(maxDiff(held, w->document()->motion().poses[last].values) > 1e-3);  // stopped on the way
   }
@@ -306,12 +326,15 @@ class OnlineTest : public QObject {
     action(*w, "Play")->trigger();
     QVERIFY(waitFor([&] { return w->controller()->playing() == RobotController::Playing::idle; }, 10000));
     QVERIFY(waitFor([&] { return maxDiff(obs.target(), kme::Pose::full(b)) < 1e-9; }, 3000));
-    QTest::qWait(100);
+    // the sliders show where the playback ended before the drag
+    QVERIFY2(waitFor([&] { return maxDiff(doc->pose(), kme::Pose::full(b)) < 1e-9; }, 5000),
+             qPrintable(QStringLiteral("sliders differ from B by %1").arg(maxDiff(doc->pose(), kme::Pose::full(b)))));
 
     const int yaw = doc->robot().index_of("HeadYaw");
     drag(w->sliders()->slider(yaw), {350, 250, 100, -100, -300});
     QVERIFY(waitFor([&] { auto t = obs.target(); return !t.empty() && std::abs(t[yaw] + 0.3) < 1e-9; }, 3000));
-    QTest::qWait(200);
+    // another joint sent after the drag's last value would come later: only a window shows none does
+    QVERIFY(loopTimePasses(obs.c, 0.2));
     auto expected = b;
     expected[yaw] = -0.3;
     const auto t = obs.target();
@@ -339,7 +362,8 @@ class OnlineTest : public QObject {
 
     selectRow(*w, 1);
     QCOMPARE(doc->jointValue(0), b[0]);  // the sliders show the row
-    QTest::qWait(500);
+    // a send of the row would reach the robot a moment later: only a window shows none does
+    QVERIFY(loopTimePasses(obs.c, 0.5));
     QVERIFY(maxDiff(obs.target(), kme::Pose::full(start)) < 1e-12);
     QVERIFY(w->controller()->sync()->differingCount() >= 8);
     const int pitch = doc->robot().index_of("LShoulderPitch");
@@ -361,8 +385,13 @@ class OnlineTest : public QObject {
     action(*w, "SendSliders")->trigger();
     auto want = b;
     want[roll] = 0.6;
-    QTest::qWait(300);
-    QVERIFY2(maxDiff(obs.target(), kme::Pose::full(want)) > 0.3, "the robot jumped to the slider pose");
+    // the first commanded pose on the way (it has left where it was): far from the slider pose
+    std::vector<double> first;
+    QVERIFY(waitFor([&] {
+      first = obs.target();
+      return !first.empty() && maxDiff(first, kme::Pose::full(expected)) > 1e-9;
+    }, 5000));
+    QVERIFY2(maxDiff(first, kme::Pose::full(want)) > 0.3, "the robot jumped to the slider pose");
     const bool reached = waitFor([&] { return maxDiff(obs.target(), kme::Pose::full(want)) < 1e-9; }, 5000);
     const auto got = obs.target();
     for (std::size_t j = 0; j < want.size() && !reached; ++j)
@@ -381,12 +410,19 @@ class OnlineTest : public QObject {
     QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/wave.kmotion"))));
     auto* doc = w->document();
     selectRow(*w, 0);
-    QSignalSpy moved(doc, &Document::poseChanged);
+    // the sliders' moves while the playback is at "ready" (the rest pose, 1 s) or on its way to "raise
+    // right arm", counted in the order the robot's events come (however late the test sees them)
+    int moved = 0;
+    QObject counting;
+    QObject::connect(doc, &Document::poseChanged, &counting, [&] {
+      if (w->controller()->cursor() <= 1) ++moved;
+    });
     action(*w, "Play")->trigger();
-    QTest::qWait(1800);  // "ready" (the rest pose, 1 s), then halfway to "raise right arm"
-    QVERIFY2(moved.count() >= 5, qPrintable(QStringLiteral("the sliders moved %1 times during playback").arg(moved.count())));
+    QVERIFY(waitFor([&] { return moved >= 5 || w->controller()->cursor() > 1; }, 10000));
+    QVERIFY2(moved >= 5, qPrintable(QStringLiteral("the sliders moved %1 times on the way to pose 2").arg(moved)));
     action(*w, "Stop")->trigger();
-    QTest::qWait(300);
+    // the stop has braked the joints to rest
+    QVERIFY(waitFor([&] { return obs.atRest(); }, 5000));
     const auto held = obs.target();
     QVERIFY(maxDiff(held, doc->motion().poses[1].values) > 0.1);  // stopped on the way
     QVERIFY(waitFor([&] { return maxDiff(doc->pose(), kme::Pose::full(held)) < 1e-9; }, 2000));
@@ -407,14 +443,16 @@ class OnlineTest : public QObject {
     auto* doc = w->document();
     w->stiffness()->offButton()->click();
     QVERIFY(waitFor([&] { return !w->link()->anyStiff(); }, 3000));
-    QTest::qWait(700);  // the stiffness ramp
+    QVERIFY(waitFor([&] { return obs.stiffnessIs(0.0); }, 5000));  // the server's ramp down is over
     const auto before = obs.target();
     const int yaw = doc->robot().index_of("HeadYaw");
     w->sliders()->spinBox(yaw)->setValue(before[yaw] + 0.8);  // limp: not sent, the slider differs
     QVERIFY(waitFor([&] { return w->sliders()->isMarkedDifferent(yaw); }, 1000));
     w->stiffness()->onButton()->click();
     QVERIFY(waitFor([&] { return w->link()->anyStiff(); }, 3000));
-    QTest::qWait(1500);
+    QVERIFY(waitFor([&] { return obs.stiffnessIs(1.0); }, 5000));  // the server's ramp up is over
+    // a move the switch caused could begin later still: only a window shows none does
+    QVERIFY(loopTimePasses(obs.c, 1.0));
     QVERIFY2(maxDiff(obs.target(), kme::Pose::full(before)) < 1e-6, "switching stiffness on moved the robot");
     QCOMPARE(doc->jointValue(yaw), before[yaw] + 0.8);  // the edit is kept, still marked
     QVERIFY(w->sliders()->isMarkedDifferent(yaw));
@@ -577,7 +615,10 @@ class OnlineTest : public QObject {
     const auto started = obs.target();
     QVERIFY(!started.empty());
     QVERIFY(waitFor([&] { return w->link()->isConnected(); }, 10000));
-    QTest::qWait(1500);  // the editor's reconnect, subscriptions and first events have all happened
+    // the first events are in: the sliders follow the new robot's commanded pose
+    QVERIFY(waitFor([&] { return maxDiff(w->document()->pose(), kme::Pose::full(started)) < 1e-9; }, 5000));
+    // a command the reconnection caused could come later still: only a window shows none does
+    QVERIFY(loopTimePasses(obs.c, 1.5));
     QCOMPARE(obs.target(), started);
     QCOMPARE(obs.c.control().value(), std::string("none"));  // it did not even take control
     second.terminate();

@@ -176,7 +176,7 @@ class RecordTest : public QObject {
     QVERIFY(r.ui.controller->setTolerance(0.002).isEmpty());
     const int fine = d->poseCount() - poses;
     r.ui.bar->toleranceBox()->setValue(0.2);
-    QTest::qWait(700);
+    QCOMPARE(undo->index(), steps + 2);  // the spin box's change, a step of its own at once
     QVERIFY(r.ui.controller->setTolerance(0.1).isEmpty());
     const int coarse = d->poseCount() - poses;
     QVERIFY2(coarse < fine, qPrintable(QStringLiteral("%1 vs %2").arg(coarse).arg(fine)));
@@ -219,7 +219,8 @@ class RecordTest : public QObject {
     QCOMPARE(r.ui.action->text(), QStringLiteral("Cancel (2)"));
     r.ui.action->trigger();
     QCOMPARE(r.ui.controller->state(), State::idle);
-    QTest::qWait(3000);
+    // the countdown would have ended 2 s after the cancel: only a window past that shows nothing goes limp
+    QVERIFY(loopTimePasses(r.watcher, 3.0));
     QCOMPARE(r.ui.controller->state(), State::idle);
     QCOMPARE(r.stiffness(), before);
     QVERIFY(r.armStiffness() > 0.9);
@@ -255,7 +256,8 @@ class RecordTest : public QObject {
              qPrintable(said));
     QVERIFY2(said.contains(QStringLiteral("stays limp")), qPrintable(said));
     QVERIFY(r.w->document()->poseCount() > poses);
-    QTest::qWait(700);
+    // a joint made stiff again would ramp up over 0.5 s: only a window shows none is
+    QVERIFY(loopTimePasses(r.watcher, 0.7));
     QCOMPARE(r.armStiffness(), 0.0);
   }
 
@@ -276,7 +278,10 @@ class RecordTest : public QObject {
     QVERIFY(r.w->document()->poseCount() > poses);
     QVERIFY2(r.w->messages()->text().contains(QStringLiteral("The connection broke while recording LArm")),
              qPrintable(r.w->messages()->text()));
-    QTest::qWait(700);
+    // the server has seen the editor go: nobody controls the robot
+    QVERIFY(waitFor([&] { auto holder = r.watcher.control(); return holder && *holder == "none"; }, 5000));
+    // its hold making the arm stiff would ramp up over 0.5 s: only a window shows it does not
+    QVERIFY(loopTimePasses(r.watcher, 0.7));
     QCOMPARE(r.armStiffness(), 0.0);
     QVERIFY(!r.ui.action->isEnabled());
   }
@@ -293,7 +298,7 @@ class RecordTest : public QObject {
     r.ui.action->trigger();
     QVERIFY(waitFor([&] { return r.ui.controller->state() == State::recording; }, 5000));
     QVERIFY(waitFor([&] { return r.armStiffness() == 0.0; }, 3000));
-    QTest::qWait(300);
+    QVERIFY(waitFor([&] { return r.ui.controller->samples().times.size() > 10; }, 3000));  // samples to insert
     QVERIFY(!r.w->close());
     QVERIFY(r.w->isVisible());
     QVERIFY(waitFor([&] { return !r.w->isVisible(); }, 15000));

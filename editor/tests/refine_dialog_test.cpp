@@ -217,7 +217,8 @@ class RefineScreenshot : public QObject {
     d->trials()->setValue(4);
     QCOMPARE(d->start(), QString());
     QVERIFY(ended(d, 170000));
-    QTest::qWait(200);
+    // the report's new text laid out before the grab (its layout requests are posted events)
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
     QVERIFY(d->grab().save(path));
     if (!qEnvironmentVariableIsEmpty("KME_REFINE_SCREENSHOT_WINDOW")) {
       QVERIFY(w->grab().save(qEnvironmentVariable("KME_REFINE_SCREENSHOT_WINDOW")));

@@ -108,17 +108,25 @@ class SimCheckDockTest : public QObject {
     QAction* slow = w->findChild<QAction*>(QStringLiteral("actionSimPace10"));
     QVERIFY(slow);
     slow->trigger();
-    QTest::qWait(300);
+    // the server took the pace (the link knows it once the server has answered)
+    QVERIFY(waitFor([&] { return std::fabs(w->link()->simStatus().timeFactor - 0.1) < 1e-9; }, 5000));
+    const auto before = obs.status();
+    QVERIFY(before);
     tryAction->trigger();
-    // it lies (torso low), with the arm where pose 1 has it while the motion starts
+    // it lies (torso low), with the arm where pose 1 has it while the motion starts: within 0.15 s
+    // of the server's own (simulated, ten times slow) clock, long before an ease-in could get there
     bool lay = false, inPose = false;
+    double simSeconds = 0;
     QVERIFY2(waitFor([&] {
       if (auto s = obs.sensors())
         for (const auto& [name, value] : *s)
           if (name == "sim.fallen" && value == 1) lay = true;
       if (auto p = obs.get_pose(); p && p->size() > arm && std::fabs((*p)[arm] - wanted) < 0.15) inPose = true;
+      if (auto st = obs.status()) simSeconds = st->time - before->time;
       return lay && inPose;
-    }, 1500), lay ? "lying, but not in pose 1" : "not lying");
+    }, 15000), lay ? "lying, but not in pose 1" : "not lying");
+    qInfo("in pose 1, lying, after %.3f s of the robot's clock", simSeconds);
+    QVERIFY2(simSeconds >= 0 && simSeconds < 0.15, qPrintable(QStringLiteral("in pose 1 after %1 s of the robot's clock").arg(simSeconds)));
     QVERIFY(checked(dock));
     const QString text = dock->summary()->text();
     QVERIFY2(text.startsWith(QStringLiteral("On the simulated robot: laid face up in pose 1 and played.")), qPrintable(text));

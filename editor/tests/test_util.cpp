@@ -9,6 +9,7 @@
 
 #include <vector>
 
+#include "kme/client/client.hpp"
 #include "recovery.hpp"
 
 namespace kme::editor::test {
@@ -50,6 +51,19 @@ double maxDifference(const kme::Motion& a, const kme::Motion& b) {
 }
 
 bool waitFor(const std::function<bool()>& pred, int timeoutMs) { return QTest::qWaitFor(pred, timeoutMs); }
+
+bool loopTimePasses(kme::client::Connection& c, double seconds, int timeoutMs) {
+  const auto first = c.status();
+  if (!first) return false;
+  const double until = first->time + seconds;
+  bool failed = false;
+  const bool passed = waitFor([&] {
+    const auto now = c.status();
+    failed = !now;
+    return failed || now->time >= until;
+  }, timeoutMs);
+  return passed && !failed;
+}
 
 int runTestClass(QObject& tests, int argc, char** argv) {
   std::vector<char*> args{argv[0]};

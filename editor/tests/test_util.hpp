@@ -9,6 +9,10 @@
 
 #include "kme/motion.hpp"
 
+namespace kme::client {
+class Connection;
+}
+
 namespace kme::editor::test {
 
 QString dataFile(const QString& relative);    // in data/ of the source tree
@@ -19,6 +23,11 @@ QString writeArmRobot(const QTemporaryDir& dir);
 double maxDifference(const kme::Motion& a, const kme::Motion& b);
 // spins the event loop until pred() or timeout
 bool waitFor(const std::function<bool()>& pred, int timeoutMs = 5000);
+// spins the event loop until the server's loop clock (status time, asked on `c`) has run `seconds`
+// past what it says now: a window in which nothing may change, counted in the loop's own time
+// however slow the machine is (kme/testing/server_waits.hpp's loop_time_passes, with the editor's
+// events handled meanwhile). False when a status request fails or timeoutMs passes first
+bool loopTimePasses(kme::client::Connection& c, double seconds, int timeoutMs = 20000);
 // removes every autosave of earlier test runs
 // removes the recovery files and the settings kept per user (couplings, layout)
 void clearRecoveryDir();

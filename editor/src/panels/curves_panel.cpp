@@ -100,6 +100,13 @@ CurvesPanel::CurvesPanel(Document* document, RobotLink* link, RobotController* c
   connect(link, &RobotLink::progress, this, [this](int pose, double elapsed, double) {
     if (controller_->playing() != RobotController::Playing::motion) return;
     const auto& m = view_->model();
+    // approaching pose 1: the playhead crosses its ease-in block, up to 0 s (a longer ease-in, the
+    // robot far away, waits there)
+    if (pose == 0) {
+      progressPose_ = pose;
+      view_->setPlayhead(std::min(0.0, elapsed - m.easeIn()));
+      return showPlayheadStatus();
+    }
     // the server's clock includes the ease-in from where the robot was: re-align at every new pose
     if (pose != progressPose_) {
       progressPose_ = pose;
@@ -203,7 +210,9 @@ void CurvesPanel::showPlayheadStatus() {
   const double t = view_->playhead();
   QString text = QStringLiteral("Playhead %1 s of %2 s").arg(t, 0, 'f', 2).arg(m.duration(), 0, 'f', 2);
   const int s = m.segmentAt(t);
-  if (s >= 0) {
+  if (t < 0) {
+    text += QStringLiteral(" · the ease-in to pose 1");
+  } else if (s >= 0) {
     const auto seg = m.segment(s);
     text += QStringLiteral(" · pose %1 → %2 (%3)").arg(seg.pose).arg(seg.pose + 1).arg(QString::fromStdString(std::string(kme::to_string(seg.kind))));
   }
