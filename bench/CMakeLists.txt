@@ -18,6 +18,12 @@ target_link_libraries(bench_executor PRIVATE kme::executor kme_bench_report)
 # bench_executor_load: time and peak memory of loading a ~60 MiB .kmx against reading its bytes
 add_executable(bench_executor_load bench_executor_load.cpp)
 target_link_libraries(bench_executor_load PRIVATE kme::executor kme_bench_report)
+add_custom_target(bench-executor-load
+  COMMAND bench_executor_load --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+  DEPENDS bench_executor_load
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  COMMENT "running bench_executor_load, updating docs/benchmarks.md"
+  USES_TERMINAL)
 
 # bench_formats: reading a 100,000-pose motion in each format against the same motion as CSV
 add_executable(bench_formats bench_formats.cpp)
@@ -54,6 +60,12 @@ endif()
 if(TARGET kme_runtime)
   add_executable(bench_behaviour bench_behaviour.cpp)
   target_link_libraries(bench_behaviour PRIVATE kme::core kme::runtime kme_bench_report)
+  add_custom_target(bench-behaviour
+    COMMAND bench_behaviour --write ${CMAKE_SOURCE_DIR}/docs/benchmarks.md
+    DEPENDS bench_behaviour
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    COMMENT "running bench_behaviour, updating docs/benchmarks.md"
+    USES_TERMINAL)
 endif()
 
 # bench_server: kme-server's round trip, slider latency and backlog against a raw TCP echo baseline
