@@ -184,8 +184,9 @@ std::string section(const Figures& f, const std::string& command) {
     << f.checked_reps
     << " separate repetitions with a second connection polling `get_target` in another thread (its load "
        "on the server's one network thread would skew the timed runs): every target it, or the sender, "
-       "sees must be one of the values sent, never older than one seen before, and the last one in the "
-       "end; the timed runs are checked the same way.\n";
+       "sees must be one of the values sent or on the loop's acceleration-limited ramp from one toward a "
+       "newer one (never beyond them), never older than one seen before, and the last one in the end; the "
+       "timed runs are checked the same way.\n";
   if (f.cycles)
     o << "- **Cycle cost**: a server with `--time-factor 0` runs its cycles back to back; wall time between "
          "two `status` replies divided by the cycles between them, "

@@ -337,18 +337,22 @@ void Observer::finish() {
 }
 
 void check_order(const BacklogLines& b, const std::vector<double>& seen, OrderCheck& out, bool must_end_last) {
-  long previous = -1;
+  // where v is in the sequence sent: k for value(k); between two for a target the loop's
+  // acceleration limits ramp toward a newer one (the values sent increase)
+  const double last = static_cast<double>(b.lines.size());
+  double previous = -1;
   for (double v : seen) {
     const long k = b.index_of(v);
-    if (k < 0) {
+    const double at = k >= 0 ? static_cast<double>(k) : (v - b.base) / b.delta;
+    if (!(at >= -1e-9 && at <= last + 1e-9)) {
       out.exact = false;
       continue;
     }
-    if (k < previous) out.ordered = false;
-    if (k != previous) ++out.observed;
-    previous = k;
+    if (at < previous - 1e-9) out.ordered = false;
+    if (at != previous) ++out.observed;
+    previous = at;
   }
-  if (must_end_last && previous != static_cast<long>(b.lines.size())) out.ends_at_last = false;
+  if (must_end_last && previous != last) out.ends_at_last = false;
 }
 
 // ---- 4. control-loop cycle cost ---------------------------------------------------------------

@@ -130,7 +130,9 @@ struct Observer {
 
 struct OrderCheck {
   std::size_t observed = 0;    // distinct targets seen, in order
-  bool exact = true;           // each was one of the values sent (or the start)
+  // each was one of the values sent (or the start), or on the loop's acceleration-limited way from
+  // one to a newer one: never beyond the values sent
+  bool exact = true;
   bool ordered = true;         // never an older one after a newer one
   bool ends_at_last = true;    // and the last one seen is the last one sent
 };
