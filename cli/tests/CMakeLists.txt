@@ -47,6 +47,11 @@ endif()
 add_test(NAME readme_layout COMMAND bash ${CMAKE_SOURCE_DIR}/testing/readme_layout.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(readme_layout PROPERTIES TIMEOUT 30)
 
+# docs/benchmarks.md's sections measured the code as it is: each section's recorded commit holds
+# the last change to what it measures (bench/measures.txt)
+add_test(NAME bench_staleness COMMAND bash ${CMAKE_SOURCE_DIR}/testing/bench_staleness.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(bench_staleness PROPERTIES TIMEOUT 60)
+
 # the README's shell snippets, run as printed (testing/readme_snippets.sh says how they are marked)
 if(TARGET kme-server)
   add_test(NAME readme_snippets
