@@ -138,7 +138,9 @@ TEST(ServoCli, SetIdSetBaudAndTorque) {
   EXPECT_NE(st.find("id 2 model XM430-W350 torque 1"), std::string::npos) << st;
   EXPECT_NE(st.find("id 30 model XM430-W350 torque 1"), std::string::npos) << st;
   EXPECT_NE(st.find("id 5 model XM430-W350 torque 0"), std::string::npos) << st;
-  r = kme(dir.path, {"servo", "torque", "off", "--port", port});  // every servo that answers at 1 Mbaud
+  // every servo that answers at 1 Mbaud (60 ms, not the default 20: under the sanitizers the
+  // emulated servo 11's answer came later; each absent id costs the whole wait)
+  r = kme(dir.path, {"servo", "torque", "off", "--port", port, "--timeout-ms", "60"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(lines_with(r.out, "torque off"), 19) << r.out;
 }

@@ -18,6 +18,7 @@ TEST(ServerNetErrors, EveryBadMessageGetsItsCode) {
   ServerProcess server({"--backend", "ideal"});
   ASSERT_TRUE(server.ok()) << server.first_line();
   Ext c(server.port());
+  const std::string target_before = c.request("get_target");
   auto pose = pose_at(0.5);
   auto short_pose = pose;
   short_pose.pop_back();
@@ -93,7 +94,12 @@ TEST(ServerNetErrors, EveryBadMessageGetsItsCode) {
 
   // nothing above moved the robot or broke the session
   EXPECT_EQ(c.request("ping%end"), "pong%end");
-  EXPECT_NE(c.request("status").find("moving=0"), std::string::npos);
+  // (moving within a moment: under the sanitizers a status right after the pause and resume once
+  // said moving=1 for a cycle or so; the target must be the one before every bad message)
+  std::string status;
+  EXPECT_TRUE(eventually([&] { return (status = c.request("status")).find("moving=0") != std::string::npos; }, 2000))
+      << status;
+  EXPECT_EQ(c.request("get_target"), target_before);
 
   // the bounds themselves are allowed, and replies carry finite numbers
   std::string line = c.request("motion_run%12%0");  // 86400 s: exactly 24 h
