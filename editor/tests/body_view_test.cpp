@@ -118,6 +118,16 @@ QString fastMotion(const QString& dir) {
   return path;
 }
 
+// the bundled squat saved into dir as a motion that starts lying face up, and opened
+bool openSquatStartingFaceUp(MainWindow& w, const QTemporaryDir& dir) {
+  if (!w.files()->openPath(dataFile(QStringLiteral("motions/squat.kmotion")))) return false;
+  kme::Motion m = w.document()->motion();
+  m.start = "face-up";
+  const QString file = dir.filePath(QStringLiteral("lying-squat.kmotion"));
+  return kme::write_motion_file(file.toStdString(), m, &w.document()->robot(), kme::MotionFormat::native).empty() &&
+         w.files()->openPath(file);
+}
+
 bool glWanted() { return qEnvironmentVariable("KME_EDITOR_GL") == QLatin1String("1"); }
 
 // the widgets that get paint events while it watches
@@ -222,12 +232,7 @@ class BodyViewTest : public QObject {
     auto w = editorWithView(&dock);
     QVERIFY(dock->scene());
     QTemporaryDir dir;
-    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/squat.kmotion"))));
-    kme::Motion m = w->document()->motion();
-    m.start = "face-up";
-    const QString file = dir.filePath(QStringLiteral("lying-squat.kmotion"));
-    QVERIFY(kme::write_motion_file(file.toStdString(), m, &w->document()->robot(), kme::MotionFormat::native).empty());
-    QVERIFY(w->files()->openPath(file));
+    QVERIFY(openSquatStartingFaceUp(*w, dir));
     const int root = dock->scene()->model()->root_body();
     const auto lowest = [&] {
       double z = INFINITY;
@@ -548,12 +553,7 @@ class BodyViewTest : public QObject {
     BodyDock* dock = nullptr;
     auto w = editorWithView(&dock);
     QTemporaryDir dir;
-    QVERIFY(w->files()->openPath(dataFile(QStringLiteral("motions/squat.kmotion"))));
-    kme::Motion m = w->document()->motion();
-    m.start = "face-up";
-    const QString file = dir.filePath(QStringLiteral("lying-squat.kmotion"));
-    QVERIFY(kme::write_motion_file(file.toStdString(), m, &w->document()->robot(), kme::MotionFormat::native).empty());
-    QVERIFY(w->files()->openPath(file));
+    QVERIFY(openSquatStartingFaceUp(*w, dir));
     selectRow(*w, 0);
     QVERIFY(dock->scene()->lyingShown());
     w->connectTo(QStringLiteral("127.0.0.1"), server.port());
