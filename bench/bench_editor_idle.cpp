@@ -7,8 +7,7 @@
 // 1. the program a user starts: kme-editor on wave.kmotion with --connect, as a child process; its
 //    CPU (utime + stime of /proc/PID/stat) over N seconds once it settled, and the server's;
 // 2. the same window in this process, to say where the time goes: the paint events per widget
-//    while idle (in a window with an OpenGL widget every repaint is composed with OpenGL, on a
-//    software rasteriser a dear one), and the frames the 3D view drew.
+//    while idle, and the frames the 3D view drew.
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -227,8 +226,7 @@ int main(int argc, char** argv) {
     std::ostringstream out;
     out << "## The editor while idle (`bench/bench_editor_idle.cpp`)\n\n"
         << "`kme-editor data/motions/wave.kmotion --connect` to a kme-server (`--robot nao-rc --backend ideal`) that "
-           "nobody moves, under Xvfb (" << screen.width() << "×" << screen.height() << ", software OpenGL: the 3D view and Qt's composing of a window that holds "
-           "it run on the CPU). CPU is utime + stime from `/proc/PID/stat` over the run, from "
+           "nobody moves, under Xvfb (" << screen.width() << "×" << screen.height() << ", software OpenGL: the 3D view is drawn on the CPU). CPU is utime + stime from `/proc/PID/stat` over the run, from "
         << fixed(settle, 0) << " s after the start (the window shown and connected), as a share of one core.\n\n"
         << "- date: " << kme::bench::today_utc(true) << "\n"
         << "- machine: " << std::thread::hardware_concurrency() << " cores (nproc), " << kme::bench::cpu_model()

@@ -1,12 +1,13 @@
-// bench_view.cpp - the editor's 3D view (MuJoCo's renderer in a QOpenGLWidget) frames per second,
-// at 1600x1000 with software OpenGL: run it under a virtual X server,
+// bench_view.cpp - the editor's 3D view (MuJoCo's renderer in an OpenGL window inside the widget)
+// frames per second, at 1600x1000 with software OpenGL: run it under a virtual X server,
 //
 //   xvfb-run -a -s "-screen 0 1600x1000x24" bench_view [--frames N] [--write PATH]
 //
 // 1. the view alone at 1600x1000, redrawn as fast as it goes: the same pose every frame (what a
 //    redraw of an idle picture costs) and a new pose with a moving ghost every frame (playback),
-//    against MuJoCo's own mjr_render of the plain robot scene into its offscreen buffer in the
-//    same OpenGL context (no ghost, no decor, no blit into Qt's framebuffer, no compositing);
+//    against MuJoCo's own mjr_render of the same scene (the view's, with its ground and balance
+//    marks) into MuJoCo's offscreen buffer in the same OpenGL context (no labels, no swap), and of
+//    the plain robot scene MuJoCo makes itself;
 // 2. the editor as a user has it (1600x1000 window, the 3D view docked): the frames it draws while
 //    idle and while it plays the wave motion on a kme-server (ideal backend) it started.
 #include <sys/resource.h>
@@ -78,18 +79,38 @@ Rate redraw(editor::BodyView& view, int n, Before&& before) {
   return {n / wall, 1000 * (process_cpu_s() - c0) / n};
 }
 
+// MuJoCo's offscreen buffer of width x height (samples: multisampling) in the view's context, made
+// current for the scope
+struct OffscreenTarget {
+  editor::BodyView& view;
+  mjrContext con;
+  OffscreenTarget(editor::BodyView& v, const mjModel* m, int width, int height, int samples) : view(v) {
+    view.makeCurrent();
+    mjModel* copy = mj_copyModel(nullptr, m);
+    copy->vis.global.offwidth = width;
+    copy->vis.global.offheight = height;
+    copy->vis.quality.offsamples = samples;
+    mjr_defaultContext(&con);
+    mjr_makeContext(copy, &con, mjFONTSCALE_100);
+    mj_deleteModel(copy);
+  }
+  ~OffscreenTarget() {
+    mjr_freeContext(&con);
+    view.doneCurrent();
+  }
+  // one frame of `scn` rendered and finished
+  void render(mjvScene* scn, int width, int height) {
+    mjr_setBuffer(mjFB_OFFSCREEN, &con);
+    mjr_render({0, 0, width, height}, scn, &con);
+    view.context()->functions()->glFinish();
+  }
+};
+
 // MuJoCo alone in the view's context: the plain robot scene rendered offscreen, finished
 Rate bare_mujoco(editor::BodyView& view, editor::BodyScene& scene, int n, int width, int height, int samples = 4,
                  bool shadows = true) {
-  view.makeCurrent();
   const mjModel* m = scene.model()->model();
-  mjModel* copy = mj_copyModel(nullptr, m);
-  copy->vis.global.offwidth = width;
-  copy->vis.global.offheight = height;
-  copy->vis.quality.offsamples = samples;
-  mjrContext con;
-  mjr_defaultContext(&con);
-  mjr_makeContext(copy, &con, mjFONTSCALE_100);
+  OffscreenTarget target(view, m, width, height, samples);
   mjvScene scn;
   mjv_defaultScene(&scn);
   mjv_makeScene(m, &scn, 2 * m->ngeom + 300);
@@ -102,17 +123,29 @@ Rate bare_mujoco(editor::BodyView& view, editor::BodyScene& scene, int n, int wi
   const double c0 = process_cpu_s();
   for (int i = 0; i < n; ++i) {
     mjv_updateScene(m, const_cast<mjData*>(scene.edited().data()), &opt, nullptr, &cam, mjCAT_ALL, &scn);
-    mjr_setBuffer(mjFB_OFFSCREEN, &con);
-    mjr_render({0, 0, width, height}, &scn, &con);
-    view.context()->functions()->glFinish();
+    target.render(&scn, width, height);
   }
   const double wall = seconds_since(t0);
-  const Rate r{n / wall, 1000 * (process_cpu_s() - c0) / n};
   mjv_freeScene(&scn);
-  mjr_freeContext(&con);
-  mj_deleteModel(copy);
-  view.doneCurrent();
-  return r;
+  return {n / wall, 1000 * (process_cpu_s() - c0) / n};
+}
+
+// MuJoCo alone in the view's context with the view's own scene (the same geoms: the robot, its
+// ground, the balance marks; the ghost when there is one) into MuJoCo's offscreen buffer, finished
+template <class Before>
+Rate same_scene_mujoco(editor::BodyView& view, editor::BodyScene& scene, int n, int width, int height, int samples,
+                       Before&& before) {
+  OffscreenTarget target(view, scene.model()->model(), width, height, samples);
+  const auto t0 = Clock::now();
+  const double c0 = process_cpu_s();
+  for (int i = 0; i < n; ++i) {
+    before(i);
+    scene.update();
+    scene.scene()->flags[mjRND_SHADOW] = samples > 0;
+    target.render(scene.scene(), width, height);
+  }
+  const double wall = seconds_since(t0);
+  return {n / wall, 1000 * (process_cpu_s() - c0) / n};
 }
 
 }  // namespace
@@ -182,14 +215,27 @@ int main(int argc, char** argv) {
     scene->setPose(pose);
     scene->setLive(ghost);
   });
-  scene->clearLive();
-  // the baseline draws as the view does: without shadows and multisampling on a software renderer
+  // the baselines draw as the view does: without shadows and multisampling on a software renderer
   const bool soft = view.softwareRenderer();
+  const Rate same_play = same_scene_mujoco(view, *scene, frames, W, H, soft ? 0 : 4, [&](int i) {
+    t.value(i / 30.0, pose);
+    t.value(i / 30.0 - 0.15, ghost);
+    scene->setPose(pose);
+    scene->setLive(ghost);
+  });
+  scene->clearLive();
+  scene->setPose(robot.rest_pose());
+  const Rate same_idle = same_scene_mujoco(view, *scene, frames, W, H, soft ? 0 : 4, [](int) {});
   const Rate bare = bare_mujoco(view, *scene, frames, W, H, soft ? 0 : 4, !soft);
   const Rate full = bare_mujoco(view, *scene, std::max(5, frames / 3), W, H, 4, true);  // what a GPU is asked to do
   view.hide();
-  std::printf("view 1600x1000 (%s): idle redraw %.1f fps (%.1f ms CPU), playback %.1f fps (%.1f ms CPU); bare mjr_render %.1f fps (%.1f ms CPU)\n",
-              qPrintable(renderer), idle.fps, idle.cpu_ms, play.fps, play.cpu_ms, bare.fps, bare.cpu_ms);
+  // a frame's cost against MuJoCo's own render of the same scene: its wall-clock time over theirs
+  const double idle_cost = same_idle.fps / idle.fps, play_cost = same_play.fps / play.fps;
+  std::printf("view 1600x1000 (%s): idle redraw %.1f fps (%.1f ms CPU), playback %.1f fps (%.1f ms CPU); "
+              "mjr_render of the same scene %.1f / %.1f fps (%.1f / %.1f ms CPU): a frame costs %.2fx / %.2fx; "
+              "bare mjr_render %.1f fps (%.1f ms CPU)\n",
+              qPrintable(renderer), idle.fps, idle.cpu_ms, play.fps, play.cpu_ms, same_idle.fps, same_play.fps,
+              same_idle.cpu_ms, same_play.cpu_ms, idle_cost, play_cost, bare.fps, bare.cpu_ms);
 
   // 2. the editor: idle, then playing the wave motion on a kme-server
   kme::testing::ServerProcess server({"--robot", "nao-rc", "--backend", "ideal"});
@@ -237,7 +283,9 @@ int main(int argc, char** argv) {
   if (!write_path.empty()) {
     std::ostringstream out;
     out << "## The editor's 3D view (`bench/bench_view.cpp`)\n\n"
-        << "MuJoCo's renderer in the editor's `QOpenGLWidget` (on software OpenGL drawn straight into the widget's framebuffer) under Xvfb "
+        << "MuJoCo's renderer in the editor's 3D view: an OpenGL window of its own (a `QWindow` in a window container) "
+           "that MuJoCo draws straight into and that is swapped, with no framebuffer of Qt's and no composition between; "
+           "a new picture is drawn at the next turn of the event loop. Under Xvfb "
            "with software OpenGL (" << renderer.toStdString() << "), the bundled Nao (`nao-rc`). On a software "
            "rasteriser the view draws without shadows and multisampling (with both, MuJoCo's own render of the "
            "robot at 1600×1000 takes " << fixed(full.cpu_ms, 0) << " ms of CPU instead of " << fixed(bare.cpu_ms, 0)
@@ -251,15 +299,24 @@ int main(int argc, char** argv) {
         << "` (or `cmake --build build --target bench-view`); " << fixed(seconds_since(started), 1) << " s\n\n"
         << "**The view at 1600×1000**, redrawn " << frames
         << " times as fast as it goes (each frame finished with `glFinish` before the next), against MuJoCo's own "
-           "`mjr_render` of the plain robot scene into its offscreen buffer in the same OpenGL context (no ghost, no "
-           "decor, no Qt). The view's frame also holds Qt composing the widget's framebuffer into the window with "
-           "OpenGL and presenting it to the X server, which on a software rasteriser is about as dear as the picture "
-           "itself (the blit from MuJoCo's offscreen buffer that the view did before 2026-12-25 cost another ~10 ms "
-           "per frame: 29 fps, 62.6 ms).\n\n"
-        << "| frame | fps | CPU ms / frame |\n|---|---:|---:|\n"
-        << "| the same pose each frame (an idle picture redrawn) | " << fixed(idle.fps, 1) << " | " << fixed(idle.cpu_ms, 1) << " |\n"
-        << "| a new pose and a moving ghost each frame (playback) | " << fixed(play.fps, 1) << " | " << fixed(play.cpu_ms, 1) << " |\n"
-        << "| bare `mjr_render` of the robot (baseline) | " << fixed(bare.fps, 1) << " | " << fixed(bare.cpu_ms, 1) << " |\n\n"
+           "`mjr_render` of the same scene (the view's: the robot, its ground, the balance marks and, for playback, "
+           "the same poses and ghost) into MuJoCo's offscreen buffer in the same OpenGL context. The view's frame "
+           "also holds the labels painted over the picture and the swap that presents it to the X server. "
+           "**Cost** is the view's frame time over MuJoCo's (the aim: at most 1.2×). Before 2026-12-25 the view was "
+           "a `QOpenGLWidget`: Qt composed its framebuffer into the window with OpenGL, and a frame cost about 2× (32 "
+           "fps, 56 ms of CPU, against 62 fps for MuJoCo's render of the same scene; 29 fps with the blit from "
+           "MuJoCo's offscreen buffer it did before that). A `QOpenGLWindow` (measured on the way) cost 1.3×: its "
+           "update waits 5 ms to gather others, which capped it at 50 fps.\n\n"
+        << "| frame | fps | CPU ms / frame | MuJoCo's render of the same scene: fps | CPU ms / frame | cost |\n"
+        << "|---|---:|---:|---:|---:|---:|\n"
+        << "| the same pose each frame (an idle picture redrawn) | " << fixed(idle.fps, 1) << " | " << fixed(idle.cpu_ms, 1)
+        << " | " << fixed(same_idle.fps, 1) << " | " << fixed(same_idle.cpu_ms, 1) << " | " << fixed(idle_cost, 2) << "× |\n"
+        << "| a new pose and a moving ghost each frame (playback) | " << fixed(play.fps, 1) << " | " << fixed(play.cpu_ms, 1)
+        << " | " << fixed(same_play.fps, 1) << " | " << fixed(same_play.cpu_ms, 1) << " | " << fixed(play_cost, 2) << "× |\n\n"
+        << "MuJoCo's render of the plain robot scene it makes itself (no ground of ours, no marks): "
+        << fixed(bare.fps, 1) << " fps, " << fixed(bare.cpu_ms, 1) << " ms of CPU. With hardware OpenGL the view "
+           "renders into MuJoCo's multisampled offscreen buffer and blits (resolves) it into the window: not measured "
+           "here (no GPU on this machine).\n\n"
         << "**The editor** (a 1600×1000 window, the 3D view docked at " << dock_size.width() << "×" << dock_size.height()
         << "), connected to a kme-server (ideal backend) it started: the frames its view drew while idle for 3 s, and "
            "while playing `wave.kmotion` (" << fixed(played, 1) << " s; the sliders and the ghost follow the robot).\n\n"

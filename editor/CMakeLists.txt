@@ -51,9 +51,9 @@ target_compile_definitions(kme_editor_lib PRIVATE KME_VERSION="${CMAKE_PROJECT_V
 # the 3D view (the body layer: MuJoCo's model and renderer) in its own library, so the editor's
 # core never depends on MuJoCo; the program has it when the body layer is built
 if(TARGET kme_body)
-  find_package(Qt6 6.2 COMPONENTS OpenGL OpenGLWidgets)
+  find_package(Qt6 6.2 COMPONENTS OpenGL)
 endif()
-if(TARGET kme_body AND NOT Qt6OpenGLWidgets_FOUND)
+if(TARGET kme_body AND NOT Qt6OpenGL_FOUND)
   message(WARNING "kme-editor: no 3D view (Qt's OpenGL module is missing: apt install libqt6opengl6-dev)")
 elseif(TARGET kme_body)
   add_library(kme_editor_body STATIC
@@ -64,7 +64,7 @@ elseif(TARGET kme_body)
   )
   set_target_properties(kme_editor_body PROPERTIES AUTOMOC ON)
   target_include_directories(kme_editor_body PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(kme_editor_body PUBLIC kme_editor_lib kme::body kme::analysis Qt6::OpenGL Qt6::OpenGLWidgets)
+  target_link_libraries(kme_editor_body PUBLIC kme_editor_lib kme::body kme::analysis Qt6::OpenGL)
 endif()
 
 # "Check in simulation" (kme check --sim in a dock): its own library over the analysis (MuJoCo)
@@ -186,7 +186,8 @@ if(KME_BUILD_TESTS AND TARGET kme_editor_body)
   find_program(KME_XVFB_RUN xvfb-run)
   if(KME_XVFB_RUN)
     add_test(NAME editor_body_gl_test
-             COMMAND ${KME_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:editor_body_test> rendersTheRobotWithSoftwareOpenGL anIdleConnectedEditorRepaintsNothing)
+             COMMAND ${KME_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:editor_body_test> rendersTheRobotWithSoftwareOpenGL
+                     theWindowShowsTheLabelsAndLetsTheMouseThroughWithSoftwareOpenGL anIdleConnectedEditorRepaintsNothing)
     set_tests_properties(editor_body_gl_test PROPERTIES ENVIRONMENT "KME_EDITOR_GL=1;HOME=${CMAKE_CURRENT_BINARY_DIR}/test-home" TIMEOUT 120 LABELS body)
     if(KME_SANITIZE)
       # Mesa's software driver (swrast_dri.so) is unloaded before exit, so LeakSanitizer cannot name

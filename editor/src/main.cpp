@@ -16,6 +16,7 @@
 #include "record/record_bar.hpp"
 #if KME_HAVE_BODY_VIEW
 #include "body_view/body_dock.hpp"
+#include "body_view/body_view.hpp"
 #endif
 #if KME_HAVE_SIM_CHECK
 #include "refine/refine_dialog.hpp"

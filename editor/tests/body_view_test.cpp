@@ -130,6 +130,16 @@ bool openSquatStartingFaceUp(MainWindow& w, const QTemporaryDir& dir) {
 
 bool glWanted() { return qEnvironmentVariable("KME_EDITOR_GL") == QLatin1String("1"); }
 
+// the editor shown at 1600x1000 and its 3D view's first frame drawn (false: it says why not)
+bool showAndDraw(MainWindow& w, BodyDock& dock) {
+  w.resize(1600, 1000);
+  w.show();
+  if (!QTest::qWaitForWindowExposed(&w)) return false;
+  if (!waitFor([&] { return dock.view()->framesRendered() > 0 || !dock.view()->glProblem().isEmpty(); }, 10000)) return false;
+  if (!dock.view()->glProblem().isEmpty()) qWarning("the 3D view cannot draw: %s", qPrintable(dock.view()->glProblem()));
+  return dock.view()->glProblem().isEmpty();
+}
+
 // the widgets that get paint events while it watches
 class PaintSpy final : public QObject {
  public:
@@ -819,11 +829,7 @@ class BodyViewTest : public QObject {
     if (!glWanted()) QSKIP("set KME_EDITOR_GL=1 and run under Xvfb (ctest does: editor_body_gl_test)");
     BodyDock* dock = nullptr;
     auto w = editorWithView(&dock);
-    w->resize(1600, 1000);
-    w->show();
-    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
-    QVERIFY(waitFor([&] { return dock->view()->framesRendered() > 0 || !dock->view()->glProblem().isEmpty(); }, 10000));
-    QVERIFY2(dock->view()->glProblem().isEmpty(), qPrintable(dock->view()->glProblem()));
+    QVERIFY(showAndDraw(*w, *dock));
     QImage image = dock->view()->grabFramebuffer();
     QVERIFY(!image.isNull());
     // the white robot in the middle, dark sky around it
@@ -875,6 +881,55 @@ class BodyViewTest : public QObject {
       QVERIFY2(brightShare() > 0.02, floating ? "floating: the 3D view is blank" : "docked again: the 3D view is blank");
     }
   }
+
+  // the picture is an OpenGL window's: the lines over it are painted into its frame, and the mouse
+  // goes through it to the view (a hover as the window system delivers it: to the top-level window)
+  void theWindowShowsTheLabelsAndLetsTheMouseThroughWithSoftwareOpenGL() {
+    if (!glWanted()) QSKIP("set KME_EDITOR_GL=1 and run under Xvfb (ctest does: editor_body_gl_test)");
+    BodyDock* dock = nullptr;
+    auto w = editorWithView(&dock);
+    QVERIFY(showAndDraw(*w, *dock));
+    BodyView* view = dock->view();
+    // the fall banner: red at the bottom middle of the frame
+    const auto bannerRed = [&] {
+      const QImage image = view->grabFramebuffer();
+      int red = 0;
+      for (int y = image.height() * 3 / 4; y < image.height(); ++y)
+        for (int x = image.width() / 4; x < image.width() * 3 / 4; ++x) {
+          const QColor c = image.pixelColor(x, y);
+          red += c.red() > 150 && c.green() < 60 && c.blue() < 60;
+        }
+      return red;
+    };
+    QCOMPARE(bannerRed(), 0);
+    view->setBanner(QStringLiteral("The robot fell"));
+    QVERIFY2(bannerRed() > 500, qPrintable(QStringLiteral("%1 red pixels").arg(bannerRed())));
+    view->setBanner({});
+    QCOMPARE(bannerRed(), 0);
+    // the info line: the frame's top left differs with it and without it
+    const QString info = view->infoText();
+    QVERIFY(!info.isEmpty());
+    const QImage with = view->grabFramebuffer();
+    view->setInfo({});
+    const QImage without = view->grabFramebuffer();
+    view->setInfo(info);
+    int differ = 0;
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 200; ++x) differ += with.pixel(x, y) != without.pixel(x, y);
+    QVERIFY2(differ > 1000, qPrintable(QStringLiteral("%1 pixels differ").arg(differ)));
+    // a mouse move over the head, delivered to the top-level window, reaches the view: its hover
+    BodyScene* s = dock->scene();
+    const int head = s->model()->body_id("Head");
+    s->update();
+    body::Vec3 middle = s->edited().body_position(head);
+    middle[2] += 0.062;  // the middle of the head's sphere
+    const QPointF at = project(*s, middle, view->aspect());
+    const QPoint pos(static_cast<int>(at.x() * view->width()), static_cast<int>((1 - at.y()) * view->height()));
+    QSignalSpy hovered(view, &BodyView::hoverChanged);
+    QTest::mouseMove(w->windowHandle(), view->mapTo(w.get(), pos));
+    QTRY_COMPARE(s->hoverBody(), head);
+    QCOMPARE(hovered.last().at(0).toInt(), head);
+  }
 };
 
 }  // namespace kme::editor::test
@@ -888,8 +943,8 @@ int main(int argc, char** argv) {
   QApplication::setOrganizationName(QStringLiteral("kme-test"));
   QApplication::setStyle(QStyleFactory::create(QStringLiteral("Fusion")));
   kme::editor::test::BodyViewTest t;
-  // without a GL display (the offscreen run), run every test but the rendering one, which
-  // editor_body_gl_test runs under Xvfb: no skipped test in either run
+  // without a GL display (the offscreen run), run every test but the rendering ones (...WithSoftwareOpenGL),
+  // which editor_body_gl_test runs under Xvfb: no skipped test in either run
   if (argc == 1 && !kme::editor::test::glWanted()) {
     QStringList args{QString::fromLocal8Bit(argv[0])};
     const QMetaObject* meta = t.metaObject();
@@ -898,7 +953,7 @@ int main(int argc, char** argv) {
       const QString name = QString::fromLatin1(m.name());
       if (m.methodType() != QMetaMethod::Slot || m.access() != QMetaMethod::Private || m.parameterCount() != 0) continue;
       if (name.startsWith(QLatin1String("init")) || name.startsWith(QLatin1String("cleanup"))) continue;
-      if (name.endsWith(QLatin1String("_data")) || name == QLatin1String("rendersTheRobotWithSoftwareOpenGL")) continue;
+      if (name.endsWith(QLatin1String("_data")) || name.endsWith(QLatin1String("WithSoftwareOpenGL"))) continue;
       args << name;
     }
     return QTest::qExec(&t, args);

@@ -15,8 +15,6 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QGuiApplication>
-#include <QOffscreenSurface>
-#include <QOpenGLContext>
 #include <QMenu>
 #include <QTimer>
 #include <QToolButton>
@@ -520,24 +518,6 @@ void BodyDock::selectBody(int body) {
   window_->sliders()->selectChain(chain);
   refreshInfo();
   view_->update();
-}
-
-bool openGLAvailable(QString* why) {
-  QOpenGLContext context;
-  const QString platform = QGuiApplication::platformName();
-  if (!context.create()) {
-    if (why) *why = QStringLiteral("no OpenGL on the '%1' display").arg(platform);
-    return false;
-  }
-  QOffscreenSurface surface;
-  surface.setFormat(context.format());
-  surface.create();
-  if (!surface.isValid() || !context.makeCurrent(&surface)) {
-    if (why) *why = QStringLiteral("an OpenGL context cannot be used on the '%1' display").arg(platform);
-    return false;
-  }
-  context.doneCurrent();
-  return true;
 }
 
 namespace {

@@ -84,8 +84,4 @@ class BodyDock final : public QDockWidget {
 // creates the dock, puts it right of the window's panels and its toggle into the View menu
 BodyDock* installBodyView(MainWindow* window);
 
-// whether this display gives OpenGL contexts (the 3D view needs one; Qt crashes flushing a window
-// with an OpenGL widget where there is none, e.g. QT_QPA_PLATFORM=offscreen); why not in `why`
-bool openGLAvailable(QString* why);
-
 }  // namespace kme::editor

@@ -1,14 +1,19 @@
-// body_view.cpp - MuJoCo's renderer in a QOpenGLWidget.
+// body_view.cpp - MuJoCo's renderer in an OpenGL window inside the widget.
 #include "body_view.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
+#include <QGuiApplication>
 #include <QLabel>
 #include <QMouseEvent>
+#include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QOpenGLFunctions>
+#include <QOpenGLPaintDevice>
+#include <QWindow>
+#include <QPainter>
 #include <QTimer>
-#include <QVBoxLayout>
 #include <QWheelEvent>
 
 #include "body_scene.hpp"
@@ -36,15 +41,125 @@ QLabel* overlay_label(QWidget* parent, const QString& style) {
 
 }  // namespace
 
-BodyView::BodyView(QWidget* parent) : QOpenGLWidget(parent) {
+bool openGLAvailable(QString* why) {
+  QOpenGLContext context;
+  const QString platform = QGuiApplication::platformName();
+  if (!context.create()) {
+    if (why) *why = QStringLiteral("no OpenGL on the '%1' display").arg(platform);
+    return false;
+  }
+  QOffscreenSurface surface;
+  surface.setFormat(context.format());
+  surface.create();
+  if (!surface.isValid() || !context.makeCurrent(&surface)) {
+    if (why) *why = QStringLiteral("an OpenGL context cannot be used on the '%1' display").arg(platform);
+    return false;
+  }
+  context.doneCurrent();
+  return true;
+}
+
+// the window MuJoCo draws into, with its own OpenGL context: a frame is drawn into its back buffer
+// and swapped. A new picture is drawn at the next turn of the event loop (several asked for before
+// then are one), not after the 5 ms a QOpenGLWindow's update waits to gather them, which capped the
+// view at 50 frames a second on a software rasteriser. Input passes through to the view.
+class BodySurface final : public QWindow {
+ public:
+  explicit BodySurface(BodyView* view) : view_(view) {
+    setSurfaceType(QWindow::OpenGLSurface);
+    setFlag(Qt::WindowTransparentForInput);
+    // MuJoCo needs depth (and stencil for its reflections) in the window's framebuffer
+    QSurfaceFormat format = QSurfaceFormat::defaultFormat();
+    format.setDepthBufferSize(24);
+    format.setStencilBufferSize(8);
+    setFormat(format);
+  }
+
+  QOpenGLContext* context() const { return context_.isValid() ? const_cast<QOpenGLContext*>(&context_) : nullptr; }
+  bool makeCurrent() { return context_.isValid() && handle() && context_.makeCurrent(this); }
+  void doneCurrent() {
+    if (context_.isValid()) context_.doneCurrent();
+  }
+
+  // a new picture at the next turn of the event loop
+  void requestFrame() {
+    if (frame_asked_) return;
+    frame_asked_ = true;
+    QMetaObject::invokeMethod(this, [this] {
+      frame_asked_ = false;
+      drawFrame();
+    }, Qt::QueuedConnection);
+  }
+
+  // the picture drawn into the back buffer and read back (null: nothing can be drawn)
+  QImage grab() {
+    if (!prepare()) return {};
+    view_->paintGL();
+    const qreal ratio = devicePixelRatio();
+    const int w = std::max(1, static_cast<int>(std::lround(width() * ratio)));
+    const int h = std::max(1, static_cast<int>(std::lround(height() * ratio)));
+    QImage image(w, h, QImage::Format_RGBA8888);
+    auto* f = context_.functions();
+    f->glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    f->glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, image.bits());
+    return image.mirrored();
+  }
+
+ protected:
+  void exposeEvent(QExposeEvent*) override {
+    if (isExposed()) drawFrame();
+  }
+  void resizeEvent(QResizeEvent*) override {
+    if (isExposed()) requestFrame();
+  }
+
+ private:
+  // the context made (at the first frame) and current on this window
+  bool prepare() {
+    if (!isExposed() || !handle()) return false;
+    if (!context_.isValid()) {
+      if (made_) return false;  // it could not be made: once is enough
+      made_ = true;
+      context_.setFormat(requestedFormat());
+      if (!context_.create() || !context_.makeCurrent(this)) return false;
+      view_->initializeGL();
+    }
+    return context_.makeCurrent(this);
+  }
+  void drawFrame() {
+    if (!prepare()) return;
+    view_->paintGL();
+    context_.swapBuffers(this);
+    ++view_->frames_;
+  }
+
+  BodyView* view_;
+  QOpenGLContext context_;
+  bool made_ = false, frame_asked_ = false;
+};
+
+BodyView::BodyView(QWidget* parent) : QWidget(parent) {
   setObjectName(QStringLiteral("bodyView"));
   setMinimumSize(240, 200);
   setFocusPolicy(Qt::StrongFocus);
   mjr_defaultContext(&con_);
-  info_ = overlay_label(this, QStringLiteral("QLabel { background: rgba(255,255,255,200); border-radius: 4px; padding: 3px 6px; }"));
-  banner_ = overlay_label(this, QStringLiteral("QLabel { background: rgba(190,20,10,230); color: white; font-weight: bold;"
-                                               " border-radius: 5px; padding: 6px 10px; }"));
-  placeholder_ = overlay_label(this, QStringLiteral("QLabel { color: #404040; padding: 16px; }"));
+  // the window MuJoCo draws into, where the display has OpenGL (the offscreen platform shows no
+  // windows, so there is nothing to draw into)
+  QString noGL;
+  if (QGuiApplication::platformName() != QLatin1String("offscreen") && openGLAvailable(&noGL)) {
+    surface_ = new BodySurface(this);
+    container_ = QWidget::createWindowContainer(surface_, this);
+    container_->setAttribute(Qt::WA_TransparentForMouseEvents);
+    container_->setFocusPolicy(Qt::NoFocus);
+    container_->setGeometry(rect());
+  }
+  // the labels: over the window only as pictures of them, so they are nobody's children then
+  // (grabbing a child of a window not shown yet lays out, and resizes, the whole window)
+  QWidget* labels = surface_ ? nullptr : this;
+  info_ = overlay_label(labels, QStringLiteral("QLabel { background: rgba(255,255,255,200); border-radius: 4px; padding: 3px 6px; }"));
+  banner_ = overlay_label(labels, QStringLiteral("QLabel { background: rgba(190,20,10,230); color: white; font-weight: bold;"
+                                                 " border-radius: 5px; padding: 6px 10px; }"));
+  placeholder_ = overlay_label(labels, QStringLiteral("QLabel { color: #404040; padding: 16px; }"));
   placeholder_->setWordWrap(true);
   placeholder_->setAlignment(Qt::AlignCenter);
   // moves without a button pressed come too: the hover, picked at most every kHoverMs
@@ -56,13 +171,18 @@ BodyView::BodyView(QWidget* parent) : QOpenGLWidget(parent) {
 }
 
 BodyView::~BodyView() {
-  // (QOpenGLWidget's destructor destroys the context after this one: its signal must not reach
-  // a BodyView that is gone)
+  // (the window, a child's, destroys the context after this one: its signal must not reach a
+  // BodyView that is gone)
   disconnect(context_gone_);
   if (context_made_ && context()) {
     makeCurrent();
     freeMujocoContext();
     doneCurrent();
+  }
+  if (surface_) {
+    delete info_;
+    delete banner_;
+    delete placeholder_;
   }
 }
 
@@ -77,26 +197,28 @@ void BodyView::setScene(BodyScene* scene, const QString& why) {
   if (scene_) scene_->setHoverBody(-1);
   context_ready_ = false;
   placeholder_->setText(why);
-  placeholder_->setVisible(!scene_ && !why.isEmpty());
   layoutLabels();
   update();
 }
 
 void BodyView::setInfo(const QString& html) {
+  // (the same line again is no new picture: an idle view draws nothing)
+  if (html == info_->text() && infoShown_ == !html.isEmpty()) return;
   info_->setText(html);
-  info_->setVisible(!html.isEmpty());
+  infoShown_ = !html.isEmpty();
   layoutLabels();
 }
 
 QString BodyView::infoText() const { return info_->text(); }
 
 void BodyView::setBanner(const QString& text) {
+  if (text == banner_->text() && bannerShown_ == !text.isEmpty()) return;
   banner_->setText(text);
-  banner_->setVisible(!text.isEmpty());
+  bannerShown_ = !text.isEmpty();
   layoutLabels();
 }
 
-QString BodyView::bannerText() const { return banner_->isHidden() ? QString() : banner_->text(); }
+QString BodyView::bannerText() const { return bannerShown_ ? banner_->text() : QString(); }
 
 void BodyView::layoutLabels() {
   info_->adjustSize();
@@ -104,6 +226,43 @@ void BodyView::layoutLabels() {
   banner_->adjustSize();
   banner_->move(std::max(6, (width() - banner_->width()) / 2), height() - banner_->height() - 10);
   placeholder_->setGeometry(rect());
+  placeholderShown_ = !placeholder_->text().isEmpty() && (!glProblem_.isEmpty() || !scene_);
+  if (!surface_) {
+    // no window: the labels are widgets over an empty view
+    info_->setVisible(infoShown_);
+    banner_->setVisible(bannerShown_);
+    placeholder_->setVisible(placeholderShown_);
+    return;
+  }
+  // a window: the labels are pictures painted into its frame
+  infoPicture_ = infoShown_ ? info_->grab() : QPixmap();
+  bannerPicture_ = bannerShown_ ? banner_->grab() : QPixmap();
+  placeholderPicture_ = placeholderShown_ ? placeholder_->grab() : QPixmap();
+  update();
+}
+
+void BodyView::update() {
+  if (surface_) surface_->requestFrame();
+  else QWidget::update();
+}
+
+QOpenGLContext* BodyView::context() const { return surface_ ? surface_->context() : nullptr; }
+
+void BodyView::makeCurrent() {
+  if (surface_) surface_->makeCurrent();
+}
+
+void BodyView::doneCurrent() {
+  if (surface_) surface_->doneCurrent();
+}
+
+QImage BodyView::grabFramebuffer() { return surface_ ? surface_->grab() : QImage(); }
+
+void BodyView::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  if (container_) container_->setGeometry(rect());
+  layoutLabels();
+  emit resized();
 }
 
 QPointF BodyView::relative(const QPointF& p) const {
@@ -149,7 +308,7 @@ void BodyView::initializeGL() {
                      .arg(f.minorVersion());
   if (!glProblem_.isEmpty()) {
     placeholder_->setText(QStringLiteral("The 3D view cannot draw: %1").arg(glProblem_));
-    placeholder_->show();
+    layoutLabels();
   }
 }
 
@@ -167,12 +326,14 @@ void BodyView::makeMujocoContext(int width, int height) {
     mjr_makeContext(copy, &con_, mjFONTSCALE_100);
     context_made_ = true;
     context_ready_ = true;
+    // (MuJoCo draws into the window's framebuffer, which it must have found complete)
+    if (!con_.windowAvailable) throw std::runtime_error("the window's OpenGL framebuffer cannot be drawn into");
   } catch (const std::exception& e) {
     glProblem_ = QString::fromUtf8(e.what());
     placeholder_->setText(QStringLiteral("The 3D view cannot draw: %1").arg(glProblem_));
-    placeholder_->show();
     context_made_ = true;  // partly made: free it
     context_ready_ = false;
+    layoutLabels();
   }
   mju_user_error = previous;
   mj_deleteModel(copy);
@@ -186,44 +347,60 @@ void BodyView::freeMujocoContext() {
   off_width_ = off_height_ = 0;
 }
 
-void BodyView::resizeGL(int, int) {
-  layoutLabels();
-  emit resized();
-}
-
 void BodyView::paintGL() {
-  const qreal ratio = devicePixelRatioF();
-  const int w = std::max(1, static_cast<int>(std::lround(width() * ratio)));
-  const int h = std::max(1, static_cast<int>(std::lround(height() * ratio)));
-  if (!scene_ || !glProblem_.isEmpty()) {
+  const qreal ratio = surface_->devicePixelRatio();
+  const int w = std::max(1, static_cast<int>(std::lround(surface_->width() * ratio)));
+  const int h = std::max(1, static_cast<int>(std::lround(surface_->height() * ratio)));
+  const GLuint window = 0;  // the window's own framebuffer
+  if (scene_ && glProblem_.isEmpty() && (!context_made_ || w > off_width_ || h > off_height_)) makeMujocoContext(w, h);
+  if (!scene_ || !glProblem_.isEmpty() || !context_ready_) {
+    glBindFramebuffer(GL_FRAMEBUFFER, window);
+    glViewport(0, 0, w, h);
     glClearColor(0.93f, 0.93f, 0.93f, 1);
     glClear(GL_COLOR_BUFFER_BIT);
+    paintLabels();
     return;
   }
-  if (!context_made_ || w > off_width_ || h > off_height_) makeMujocoContext(w, h);
-  if (!context_ready_) return;
   scene_->update();
   scene_->scene()->flags[mjRND_SHADOW] = software_ ? 0 : 1;
   const mjrRect viewport{0, 0, w, h};
-  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
   if (software_) {
-    // a software rasteriser has no multisampling to resolve: MuJoCo draws straight into the
-    // widget's framebuffer (its offscreen target, which mjr_render rebinds, is Qt's for the call)
-    const unsigned own = con_.offFBO;
-    con_.offFBO = defaultFramebufferObject();
-    glBindFramebuffer(GL_FRAMEBUFFER, con_.offFBO);
+    // a software rasteriser has no multisampling to resolve: MuJoCo draws into the window's own
+    mjr_setBuffer(mjFB_WINDOW, &con_);
     mjr_render(viewport, scene_->scene(), &con_);
-    con_.offFBO = own;
   } else {
-    // MuJoCo renders into its multisampled offscreen buffer, the blit resolves it into the widget's
+    // MuJoCo renders into its multisampled offscreen buffer, the blit resolves it into the window's
+    mjr_setBuffer(mjFB_OFFSCREEN, &con_);
     mjr_render(viewport, scene_->scene(), &con_);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, con_.offFBO);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, window);
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, defaultFramebufferObject());
+  glBindFramebuffer(GL_FRAMEBUFFER, window);
   glViewport(0, 0, w, h);
-  ++frames_;
+  paintLabels();
+}
+
+void BodyView::paintLabels() {
+  if (!infoShown_ && !bannerShown_ && !placeholderShown_) return;
+  // what MuJoCo's fixed-function drawing leaves set and Qt's painter does not set itself
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_STENCIL_TEST);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  glActiveTexture(GL_TEXTURE0);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  const qreal ratio = surface_->devicePixelRatio();
+  QOpenGLPaintDevice device(QSize(static_cast<int>(std::lround(surface_->width() * ratio)),
+                                  static_cast<int>(std::lround(surface_->height() * ratio))));
+  device.setDevicePixelRatio(ratio);
+  QPainter painter(&device);
+  if (placeholderShown_) painter.drawPixmap(placeholder_->pos(), placeholderPicture_);
+  if (infoShown_) painter.drawPixmap(info_->pos(), infoPicture_);
+  if (bannerShown_) painter.drawPixmap(banner_->pos(), bannerPicture_);
 }
 
 // ---- the mouse ----------------------------------------------------------------------------------
@@ -311,7 +488,7 @@ void BodyView::wheelEvent(QWheelEvent* event) {
 }
 
 void BodyView::leaveEvent(QEvent* event) {
-  QOpenGLWidget::leaveEvent(event);
+  QWidget::leaveEvent(event);
   hoverTimer_->stop();
   setHover(-1);
 }

@@ -1,30 +1,42 @@
-// The 3D view's widget: MuJoCo's renderer (mjr_) inside a QOpenGLWidget. MuJoCo's window path
-// would bind framebuffer 0, which is not Qt's: with hardware OpenGL it draws into its multisampled
-// offscreen framebuffer, blitted (resolved) into the widget's; with software OpenGL (Mesa llvmpipe
-// under Xvfb: no multisampling) straight into the widget's framebuffer, as its offscreen target.
+// The 3D view's widget: MuJoCo's renderer (mjr_) in an OpenGL window of its own (a QWindow with
+// its context, in a window container), so a frame is MuJoCo's render and the window's swap, with
+// nothing of Qt's composition between (a QOpenGLWidget's framebuffer, composed into the top-level
+// window by Qt, doubled a frame's cost on a software rasteriser: docs/benchmarks.md). With hardware OpenGL
+// MuJoCo draws into its multisampled offscreen framebuffer, blitted (resolved) into the window's;
+// with software OpenGL (Mesa llvmpipe under Xvfb: no multisampling) straight into the window's.
+// The window takes no input: the mouse reaches this widget through it, and the keyboard focus
+// stays with the widgets. The lines over the picture are labels painted into the frame.
 //
 // Mouse: left drag on the robot drags that body (signals; CartesianDrag turns them into poses),
 // left drag elsewhere (or with Shift) orbits, right drag pans, the wheel zooms toward the point
 // under the mouse (up: closer); a click on a body selects its chain; the body a drag would grab is
 // lit while the mouse is over it (picked at most every kHoverMs). Renders only when asked
-// (update()), so an idle editor costs nothing.
+// (update()), so an idle editor costs nothing. Where there is no OpenGL (the offscreen platform)
+// there is no window: the labels are shown as widgets, and the picture is not drawn.
 #pragma once
 
+#include <QImage>
 #include <QOpenGLExtraFunctions>
-#include <QOpenGLWidget>
+#include <QPixmap>
+#include <QWidget>
 
 #include <mujoco/mujoco.h>
 
 #include "kme/body/state.hpp"
 
 class QLabel;
+class QOpenGLContext;
 class QTimer;
 
 namespace kme::editor {
 
 class BodyScene;
+class BodySurface;
 
-class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
+// whether this display gives OpenGL contexts (the 3D view needs one); why not in `why`
+bool openGLAvailable(QString* why);
+
+class BodyView final : public QWidget, protected QOpenGLExtraFunctions {
   Q_OBJECT
  public:
   explicit BodyView(QWidget* parent = nullptr);
@@ -48,6 +60,14 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   bool softwareRenderer() const { return software_; }
   QString renderer() const { return renderer_; }
   quint64 framesRendered() const { return frames_; }
+  // a new picture, drawn when Qt next paints (hides QWidget::update: the picture is the window's)
+  void update();
+  // the picture as drawn now, labels included (null: no OpenGL)
+  QImage grabFramebuffer();
+  // the OpenGL context (nullptr: none yet, or no OpenGL), made current for this thread's calls
+  QOpenGLContext* context() const;
+  void makeCurrent();
+  void doneCurrent();
   // the picture in the widget's coordinates for (relx, rely) as MuJoCo wants them
   QPointF relative(const QPointF& widgetPos) const;
   double aspect() const;
@@ -65,9 +85,7 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void resized();
 
  protected:
-  void initializeGL() override;
-  void resizeGL(int w, int h) override;
-  void paintGL() override;
+  void resizeEvent(QResizeEvent* event) override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
@@ -75,6 +93,11 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void leaveEvent(QEvent* event) override;
 
  private:
+  friend class BodySurface;
+  // called by the window with its context current
+  void initializeGL();
+  void paintGL();
+  void paintLabels();
   void makeMujocoContext(int width, int height);
   void freeMujocoContext();
   void layoutLabels();
@@ -91,6 +114,12 @@ class BodyView final : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   QLabel* info_ = nullptr;
   QLabel* banner_ = nullptr;
   QLabel* placeholder_ = nullptr;
+  // the window MuJoCo draws into (owned by container_; nullptr: no OpenGL here)
+  BodySurface* surface_ = nullptr;
+  QWidget* container_ = nullptr;
+  // the labels as painted into the frame (with a window they are never shown as widgets)
+  bool infoShown_ = false, bannerShown_ = false, placeholderShown_ = false;
+  QPixmap infoPicture_, bannerPicture_, placeholderPicture_;
 
   // the mouse
   enum class Gesture { none, orbit, pan, drag };
