@@ -880,6 +880,13 @@ class BodyViewTest : public QObject {
       QVERIFY(waitFor([&] { return dock->view()->framesRendered() > before; }, 5000));
       QVERIFY2(brightShare() > 0.02, floating ? "floating: the 3D view is blank" : "docked again: the 3D view is blank");
     }
+    // hidden and shown again (View > 3D View twice): a new frame, not a blank one
+    dock->hide();
+    QCoreApplication::processEvents();
+    dock->show();
+    const quint64 hidden = dock->view()->framesRendered();
+    QVERIFY(waitFor([&] { return dock->view()->framesRendered() > hidden; }, 5000));
+    QVERIFY2(brightShare() > 0.02, "shown again: the 3D view is blank");
   }
 
   // the picture is an OpenGL window's: the lines over it are painted into its frame, and the mouse
