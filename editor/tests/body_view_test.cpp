@@ -26,6 +26,7 @@
 #include <QSignalSpy>
 #include <QTest>
 #include <QUndoStack>
+#include <QPaintEvent>
 #include <QWheelEvent>
 
 #include "body_view/body_dock.hpp"
@@ -144,8 +145,12 @@ bool showAndDraw(MainWindow& w, BodyDock& dock) {
 class PaintSpy final : public QObject {
  public:
   QList<QPointer<QWidget>> painted;
+  QList<QRect> rects;  // what each painted, in its own coordinates
   bool eventFilter(QObject* watched, QEvent* event) override {
-    if (event->type() == QEvent::Paint && watched->isWidgetType()) painted << static_cast<QWidget*>(watched);
+    if (event->type() == QEvent::Paint && watched->isWidgetType()) {
+      painted << static_cast<QWidget*>(watched);
+      rects << static_cast<QPaintEvent*>(event)->rect();
+    }
     return false;
   }
 };
@@ -810,9 +815,17 @@ class BodyViewTest : public QObject {
     QTest::qWait(3000);
     qApp->removeEventFilter(&spy);
     if (dock) QCOMPARE(dock->view()->framesRendered(), frames);
-    for (const QPointer<QWidget>& p : spy.painted)
-      QVERIFY2(p && (p == latency || p->isAncestorOf(latency)),
-               qPrintable(QStringLiteral("%1 '%2' repainted while idle").arg(p ? p->metaObject()->className() : "?", p ? p->objectName() : QString())));
+    // (the latency's figure, and what is behind it: a new figure lays out nothing, so no panel or
+    // dock repaints for it)
+    for (qsizetype i = 0; i < spy.painted.size(); ++i) {
+      const QPointer<QWidget>& p = spy.painted[i];
+      const bool behindLatency = p && p->isAncestorOf(latency) &&
+                                 QRect(latency->mapTo(p.data(), QPoint(0, 0)), latency->size()).contains(spy.rects[i]);
+      QVERIFY2(p && (p == latency || behindLatency),
+               qPrintable(QStringLiteral("%1 '%2' repainted %3x%4+%5+%6 while idle")
+                              .arg(p ? p->metaObject()->className() : "?", p ? p->objectName() : QString())
+                              .arg(spy.rects[i].width()).arg(spy.rects[i].height()).arg(spy.rects[i].x()).arg(spy.rects[i].y())));
+    }
     // and it is live: the robot moved by another client shows in the sliders
     const int hy = w->document()->robot().index_of("HeadYaw");
     kme::client::Connection mover;

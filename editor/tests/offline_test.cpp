@@ -39,6 +39,7 @@
 #include "panels/playback_panel.hpp"
 #include "panels/status_label.hpp"
 #include "panels/sync_bar.hpp"
+#include "panels/connection_panel.hpp"
 #include "panels/coupling_panel.hpp"
 #include "panels/message_panel.hpp"
 #include "panels/sequence_panel.hpp"
@@ -46,6 +47,7 @@
 #include "pose_table_model.hpp"
 #include "joint_columns.hpp"
 #include "recovery.hpp"
+#include "robot_link.hpp"
 #include "test_util.hpp"
 
 namespace kme::editor::test {
@@ -116,6 +118,40 @@ class OfflineTest : public QObject {
       QTest::qWait(30);
       QCOMPARE(where(table), tableAt);
     }
+  }
+
+  // the connection's latency figure changes each second or so: it lays out nothing (a layout
+  // request climbed to the main window, which repainted all its docks for it)
+  void aNewLatencyFigureLaysOutNothing() {
+    auto w = window();
+    w->resize(1280, 800);
+    w->show();
+    QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+    QLabel* latency = w->connection()->latencyLabel();
+    const QSize size = latency->size();
+    struct LayoutRequests final : QObject {
+      int count = 0;
+      bool eventFilter(QObject*, QEvent* event) override {
+        count += event->type() == QEvent::LayoutRequest;
+        return false;
+      }
+    } requests;
+    for (QWidget* p = latency->parentWidget(); p; p = p->parentWidget()) p->installEventFilter(&requests);
+    // (the layouts of the window just shown done first: none for a moment)
+    QVERIFY(waitFor([&] {
+      const int before = requests.count;
+      QTest::qWait(30);
+      return requests.count == before;
+    }));
+    requests.count = 0;
+    for (const double ms : {0.3, 12.5, 48213.7, -1.0, 0.04}) {
+      emit w->link()->latencyChanged(ms);
+      QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+      QCoreApplication::processEvents();
+    }
+    QCOMPARE(latency->text(), QStringLiteral("0.04 ms round trip"));
+    QCOMPARE(requests.count, 0);
+    QCOMPARE(latency->size(), size);
   }
 
   void opensBundledMotions_data() {

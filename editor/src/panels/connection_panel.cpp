@@ -44,6 +44,10 @@ ConnectionPanel::ConnectionPanel(RobotLink* link, QWidget* parent) : QWidget(par
   state_->setWordWrap(true);
   latency_ = new QLabel(QStringLiteral("–"));
   latency_->setObjectName(QStringLiteral("latency"));
+  // as wide as its widest figure, and fixed: a new figure (each second) lays out nothing (a layout
+  // request climbs to the main window, which repaints its docks for it)
+  latency_->setFixedSize(latency_->fontMetrics().horizontalAdvance(QStringLiteral("99999.9 ms round trip")) + 4,
+                         latency_->sizeHint().height());
   robot_ = new QLabel(QStringLiteral("–"));
   robot_->setWordWrap(true);
   form->addRow(QStringLiteral("State"), state_);
