@@ -146,11 +146,13 @@ class PaintSpy final : public QObject {
  public:
   QList<QPointer<QWidget>> painted;
   QList<QRect> rects;  // what each painted, in its own coordinates
+  int layouts = 0;     // layout requests (a widget whose size hint changed)
   bool eventFilter(QObject* watched, QEvent* event) override {
     if (event->type() == QEvent::Paint && watched->isWidgetType()) {
       painted << static_cast<QWidget*>(watched);
       rects << static_cast<QPaintEvent*>(event)->rect();
     }
+    layouts += event->type() == QEvent::LayoutRequest;
     return false;
   }
 };
@@ -801,9 +803,15 @@ class BodyViewTest : public QObject {
     // and a measured pose after the sensors: the 3D view's ghost has the IMU's torso as well
     QSignalSpy measured(w->link(), &RobotLink::measuredPoseReceived);
     QVERIFY(waitFor([&] { return measured.count() > 0; }, 5000));
-    // the message cleared and painted, with whatever else was left to paint, before the window watched
+    // the first values' labels laid out and painted (nothing for 0.3 s: a slow build, e.g. with the
+    // sanitizers, is still at it here), and the message cleared and painted, before the window watched
     PaintSpy settled;
     qApp->installEventFilter(&settled);
+    QVERIFY(waitFor([&] {
+      const qsizetype before = settled.painted.size() + settled.layouts;
+      QTest::qWait(300);
+      return settled.painted.size() + settled.layouts == before;
+    }, 10000));
     w->statusBar()->clearMessage();
     w->statusBar()->update();  // (painted even when there was no message to clear)
     QVERIFY(waitFor([&] { return settled.painted.contains(w->statusBar()); }, 5000));
@@ -826,6 +834,7 @@ class BodyViewTest : public QObject {
                               .arg(p ? p->metaObject()->className() : "?", p ? p->objectName() : QString())
                               .arg(spy.rects[i].width()).arg(spy.rects[i].height()).arg(spy.rects[i].x()).arg(spy.rects[i].y())));
     }
+    QCOMPARE(spy.layouts, 0);  // nothing laid out again
     // and it is live: the robot moved by another client shows in the sliders
     const int hy = w->document()->robot().index_of("HeadYaw");
     kme::client::Connection mover;
