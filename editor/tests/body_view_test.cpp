@@ -958,6 +958,14 @@ class BodyViewTest : public QObject {
     QTest::mouseMove(w->windowHandle(), view->mapTo(w.get(), pos));
     QTRY_COMPARE(s->hoverBody(), head);
     QCOMPARE(hovered.last().at(0).toInt(), head);
+    // what reaches the OpenGL window itself (a window system that does not let it through) is the
+    // view's too: over the sky, then the head again
+    QWindow* gl = view->glWindow();
+    QVERIFY(gl);
+    QTest::mouseMove(gl, QPoint(pos.x(), 3));
+    QTRY_COMPARE(s->hoverBody(), -1);
+    QTest::mouseMove(gl, pos);
+    QTRY_COMPARE(s->hoverBody(), head);
   }
 };
 

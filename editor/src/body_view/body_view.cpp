@@ -81,6 +81,36 @@ class BodySurface final : public QWindow {
     if (context_.isValid()) context_.doneCurrent();
   }
 
+  // input that reaches the window all the same (a window system that does not let it through):
+  // the view's, at the same place (the window covers the view from its top left)
+  bool event(QEvent* event) override {
+    switch (event->type()) {
+      case QEvent::MouseButtonPress:
+      case QEvent::MouseButtonRelease:
+      case QEvent::MouseButtonDblClick:
+      case QEvent::MouseMove: {
+        const auto* m = static_cast<QMouseEvent*>(event);
+        QMouseEvent copy(m->type(), m->position(), m->globalPosition(), m->button(), m->buttons(), m->modifiers());
+        QCoreApplication::sendEvent(view_, &copy);
+        return true;
+      }
+      case QEvent::Wheel: {
+        const auto* w = static_cast<QWheelEvent*>(event);
+        QWheelEvent copy(w->position(), w->globalPosition(), w->pixelDelta(), w->angleDelta(), w->buttons(), w->modifiers(),
+                         w->phase(), w->inverted());
+        QCoreApplication::sendEvent(view_, &copy);
+        return true;
+      }
+      case QEvent::Leave: {
+        QEvent leave(QEvent::Leave);
+        QCoreApplication::sendEvent(view_, &leave);
+        return true;
+      }
+      default:
+        return QWindow::event(event);
+    }
+  }
+
   // a new picture at the next turn of the event loop
   void requestFrame() {
     if (frame_asked_) return;
@@ -247,6 +277,8 @@ void BodyView::update() {
 }
 
 QOpenGLContext* BodyView::context() const { return surface_ ? surface_->context() : nullptr; }
+
+QWindow* BodyView::glWindow() const { return surface_; }
 
 void BodyView::makeCurrent() {
   if (surface_) surface_->makeCurrent();

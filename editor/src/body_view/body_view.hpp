@@ -4,8 +4,8 @@
 // window by Qt, doubled a frame's cost on a software rasteriser: docs/benchmarks.md). With hardware OpenGL
 // MuJoCo draws into its multisampled offscreen framebuffer, blitted (resolved) into the window's;
 // with software OpenGL (Mesa llvmpipe under Xvfb: no multisampling) straight into the window's.
-// The window takes no input: the mouse reaches this widget through it, and the keyboard focus
-// stays with the widgets. The lines over the picture are labels painted into the frame.
+// The window takes no input: the mouse reaches this widget through it (what a window system
+// delivers to it all the same is passed on), and the keyboard focus stays with the widgets. The lines over the picture are labels painted into the frame.
 //
 // Mouse: left drag on the robot drags that body (signals; CartesianDrag turns them into poses),
 // left drag elsewhere (or with Shift) orbits, right drag pans, the wheel zooms toward the point
@@ -27,6 +27,7 @@
 class QLabel;
 class QOpenGLContext;
 class QTimer;
+class QWindow;
 
 namespace kme::editor {
 
@@ -64,6 +65,8 @@ class BodyView final : public QWidget, protected QOpenGLExtraFunctions {
   void update();
   // the picture as drawn now, labels included (null: no OpenGL)
   QImage grabFramebuffer();
+  // the window MuJoCo draws into (nullptr: no OpenGL here)
+  QWindow* glWindow() const;
   // the OpenGL context (nullptr: none yet, or no OpenGL), made current for this thread's calls
   QOpenGLContext* context() const;
   void makeCurrent();
