@@ -34,6 +34,7 @@
 #include "pose_operations.hpp"
 #include "pose_table_model.hpp"
 #include "scrubber.hpp"
+#include "curves_test_util.hpp"
 #include "test_util.hpp"
 
 namespace kme::editor::test {
@@ -46,24 +47,7 @@ std::unique_ptr<MainWindow> window() {
   return w;
 }
 
-// the window with the smooth wave open and its curves view laid out and painted
-std::unique_ptr<MainWindow> smoothWave() {
-  auto w = window();
-  w->files()->openPath(dataFile(QStringLiteral("motions/wave-smooth.kmotion")));
-  w->show();
-  auto* view = w->curves()->view();
-  view->resize(1000, 320);
-  view->grab();  // paints
-  return w;
-}
-
 int joint(const MainWindow& w, const char* name) { return w.document()->robot().index_of(name); }
-
-void mouse(QWidget* w, QEvent::Type type, QPointF at, Qt::MouseButtons buttons = Qt::LeftButton,
-           Qt::KeyboardModifiers mods = Qt::NoModifier) {
-  QMouseEvent e(type, at, w->mapToGlobal(at), type == QEvent::MouseMove ? Qt::NoButton : Qt::LeftButton, buttons, mods);
-  QApplication::sendEvent(w, &e);
-}
 
 // a left-button drag from `from` through `steps` points to `to`
 void dragMouse(QWidget* w, QPointF from, QPointF to, int steps = 8, Qt::KeyboardModifiers mods = Qt::NoModifier) {

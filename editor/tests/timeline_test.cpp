@@ -18,29 +18,12 @@
 #include "file_actions.hpp"
 #include "main_window.hpp"
 #include "panels/curves_panel.hpp"
+#include "curves_test_util.hpp"
 #include "test_util.hpp"
 
 namespace kme::editor::test {
 
 namespace {
-std::unique_ptr<MainWindow> openWave() {
-  auto w = std::make_unique<MainWindow>();
-  w->files()->askSave = [](const QString&) { return FileActions::Answer::discard; };
-  w->resize(1500, 950);
-  w->files()->openPath(dataFile(QStringLiteral("motions/wave-smooth.kmotion")));
-  w->show();
-  auto* view = w->curves()->view();
-  view->resize(1000, 320);
-  view->grab();  // paints
-  return w;
-}
-
-void mouse(QWidget* w, QEvent::Type type, QPointF at, Qt::MouseButtons buttons = Qt::LeftButton) {
-  QMouseEvent e(type, at, w->mapToGlobal(at), type == QEvent::MouseMove ? Qt::NoButton : Qt::LeftButton, buttons,
-                Qt::NoModifier);
-  QApplication::sendEvent(w, &e);
-}
-
 kme::Finding finding(kme::FindingKind kind, double start, double end, const char* message) {
   kme::Finding f;
   f.kind = kind;
@@ -63,7 +46,7 @@ class TimelineTest : public QObject {
 
   // a block per pose on the curves' axis; pose 1's is the ease-in, before 0, as long as its time
   void everyPoseIsABlockAndTheEaseInComesBeforePoseOne() {
-    auto w = openWave();
+    auto w = smoothWave();
     auto* view = w->curves()->view();
     const auto& model = view->model();
     const auto blocks = poseBlocks(model);
@@ -97,7 +80,7 @@ class TimelineTest : public QObject {
   // a click on a block selects its pose (the table and the sliders follow); a drag of its end
   // retimes the pose, later poses follow, one undo step
   void aBlockSelectsItsPoseAndItsEndRetimesIt() {
-    auto w = openWave();
+    auto w = smoothWave();
     auto* doc = w->document();
     auto* view = w->curves()->view();
     const auto m = view->mapping();
