@@ -1,5 +1,5 @@
 // What `kme check` finds in the edited motion, for the pose table (a mark and the messages on the
-// pose's row), the Curves view (the finding's interval shaded) and the 3D view, and the "fix this"
+// pose's row), the Curves view (a bar in its findings lane) and the 3D view, and the "fix this"
 // actions (stretch a pose's transition, clamp a pose to its limits), each one undo step.
 //
 // The analysis itself needs the body layer (MuJoCo), which the editor's core does not link: the 3D
