@@ -177,6 +177,10 @@ class RecordTest : public QObject {
     const int fine = d->poseCount() - poses;
     r.ui.bar->toleranceBox()->setValue(0.2);
     QCOMPARE(undo->index(), steps + 2);  // the spin box's change, a step of its own at once
+    // another right after it (an arrow held, the wheel: less than 0.6 s apart) folds into that step
+    r.ui.bar->toleranceBox()->setValue(0.21);
+    QCOMPARE(undo->index(), steps + 2);
+    QCOMPARE(r.ui.controller->tolerance(), 0.21);
     QVERIFY(r.ui.controller->setTolerance(0.1).isEmpty());
     const int coarse = d->poseCount() - poses;
     QVERIFY2(coarse < fine, qPrintable(QStringLiteral("%1 vs %2").arg(coarse).arg(fine)));
