@@ -452,20 +452,23 @@ TEST(IdealLoop, PacedByTheWallClock) {
   LoopOptions o;
   o.time_factor = 4.0;
   Rig rig("nao-rc", "ideal", o);
+  rig.loop->wait_cycles(1);  // (the thread's start is not timed)
   const auto t0 = std::chrono::steady_clock::now();
-  const auto c0 = rig.loop->snapshot().cycle;
-  // 200 cycles (0.5 s when paced): a loop that ignored the pace runs them in a few ms, and a slow
-  // start on a loaded machine only makes the wait longer, never the count smaller
+  const Snapshot s0 = rig.loop->snapshot();
+  // 200 cycles (0.5 s when paced): a loop that ignored the pace runs them in a few ms. The test's
+  // own thread waking late does not lower the rate: the loop goes on cycling meanwhile
   rig.loop->wait_cycles(200);
   const Snapshot s = rig.loop->snapshot();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ASSERT_GE(s.cycle - c0, 200u) << "the loop stopped (wait_cycles returns early then)";
-  const double rate = static_cast<double>(s.cycle - c0) / wall;
+  ASSERT_GE(s.cycle - s0.cycle, 200u) << "the loop stopped (wait_cycles returns early then)";
+  const double rate = static_cast<double>(s.cycle - s0.cycle) / wall;
+  const std::uint64_t late = s.overruns - s0.overruns;
   std::printf("paced 100 Hz x4: %.1f cycles/s, %llu overruns in %llu cycles\n", rate,
-              static_cast<unsigned long long>(s.overruns), static_cast<unsigned long long>(s.cycle));
-  // never faster than paced; slower only when the machine is busy (counted as overruns)
+              static_cast<unsigned long long>(late), static_cast<unsigned long long>(s.cycle - s0.cycle));
+  // never faster than paced; slower only when the machine kept the loop from running, and then
+  // the cycles that started late are counted
   EXPECT_LT(rate, 440.0);
-  EXPECT_GT(rate, 100.0);
+  if (late == 0) EXPECT_GT(rate, 300.0) << "slower than paced, and no cycle counted late";
 }
 
 // (the cost of a cycle is a benchmark's figure, not a test's: bench_motion measures the loop's cycle
