@@ -42,21 +42,22 @@ QLabel* overlay_label(QWidget* parent, const QString& style) {
 }  // namespace
 
 bool openGLAvailable(QString* why) {
-  QOpenGLContext context;
-  const QString platform = QGuiApplication::platformName();
-  if (!context.create()) {
-    if (why) *why = QStringLiteral("no OpenGL on the '%1' display").arg(platform);
-    return false;
-  }
-  QOffscreenSurface surface;
-  surface.setFormat(context.format());
-  surface.create();
-  if (!surface.isValid() || !context.makeCurrent(&surface)) {
-    if (why) *why = QStringLiteral("an OpenGL context cannot be used on the '%1' display").arg(platform);
-    return false;
-  }
-  context.doneCurrent();
-  return true;
+  // tried once: the display does not change while the program runs (the editor asks before it
+  // makes the dock, and each view again)
+  static const QString problem = [] {
+    QOpenGLContext context;
+    const QString platform = QGuiApplication::platformName();
+    if (!context.create()) return QStringLiteral("no OpenGL on the '%1' display").arg(platform);
+    QOffscreenSurface surface;
+    surface.setFormat(context.format());
+    surface.create();
+    if (!surface.isValid() || !context.makeCurrent(&surface))
+      return QStringLiteral("an OpenGL context cannot be used on the '%1' display").arg(platform);
+    context.doneCurrent();
+    return QString();
+  }();
+  if (why) *why = problem;
+  return problem.isEmpty();
 }
 
 // the window MuJoCo draws into, with its own OpenGL context: a frame is drawn into its back buffer
@@ -73,6 +74,13 @@ class BodySurface final : public QWindow {
     format.setDepthBufferSize(24);
     format.setStencilBufferSize(8);
     setFormat(format);
+  }
+
+  // the window's size in device pixels (what OpenGL draws)
+  QSize pixelSize() const {
+    const qreal ratio = devicePixelRatio();
+    return {std::max(1, static_cast<int>(std::lround(width() * ratio))),
+            std::max(1, static_cast<int>(std::lround(height() * ratio)))};
   }
 
   QOpenGLContext* context() const { return context_.isValid() ? const_cast<QOpenGLContext*>(&context_) : nullptr; }
@@ -125,13 +133,11 @@ class BodySurface final : public QWindow {
   QImage grab() {
     if (!prepare()) return {};
     view_->paintGL();
-    const qreal ratio = devicePixelRatio();
-    const int w = std::max(1, static_cast<int>(std::lround(width() * ratio)));
-    const int h = std::max(1, static_cast<int>(std::lround(height() * ratio)));
-    QImage image(w, h, QImage::Format_RGBA8888);
+    const QSize size = pixelSize();
+    QImage image(size, QImage::Format_RGBA8888);
     auto* f = context_.functions();
     f->glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    f->glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, image.bits());
+    f->glReadPixels(0, 0, size.width(), size.height(), GL_RGBA, GL_UNSIGNED_BYTE, image.bits());
     return image.mirrored();
   }
 
@@ -147,14 +153,13 @@ class BodySurface final : public QWindow {
   // the context made (at the first frame) and current on this window
   bool prepare() {
     if (!isExposed() || !handle()) return false;
-    if (!context_.isValid()) {
-      if (made_) return false;  // it could not be made: once is enough
-      made_ = true;
-      context_.setFormat(requestedFormat());
-      if (!context_.create() || !context_.makeCurrent(this)) return false;
-      view_->initializeGL();
-    }
-    return context_.makeCurrent(this);
+    if (context_.isValid()) return context_.makeCurrent(this);
+    if (made_) return false;  // it could not be made: once is enough
+    made_ = true;
+    context_.setFormat(requestedFormat());
+    if (!context_.create() || !context_.makeCurrent(this)) return false;
+    view_->initializeGL();
+    return true;
   }
   void drawFrame() {
     if (!prepare()) return;
@@ -175,8 +180,7 @@ BodyView::BodyView(QWidget* parent) : QWidget(parent) {
   mjr_defaultContext(&con_);
   // the window MuJoCo draws into, where the display has OpenGL (the offscreen platform shows no
   // windows, so there is nothing to draw into)
-  QString noGL;
-  if (QGuiApplication::platformName() != QLatin1String("offscreen") && openGLAvailable(&noGL)) {
+  if (QGuiApplication::platformName() != QLatin1String("offscreen") && openGLAvailable(nullptr)) {
     surface_ = new BodySurface(this);
     container_ = QWidget::createWindowContainer(surface_, this);
     container_->setAttribute(Qt::WA_TransparentForMouseEvents);
@@ -380,9 +384,8 @@ void BodyView::freeMujocoContext() {
 }
 
 void BodyView::paintGL() {
-  const qreal ratio = surface_->devicePixelRatio();
-  const int w = std::max(1, static_cast<int>(std::lround(surface_->width() * ratio)));
-  const int h = std::max(1, static_cast<int>(std::lround(surface_->height() * ratio)));
+  const QSize size = surface_->pixelSize();
+  const int w = size.width(), h = size.height();
   const GLuint window = 0;  // the window's own framebuffer
   if (scene_ && glProblem_.isEmpty() && (!context_made_ || w > off_width_ || h > off_height_)) makeMujocoContext(w, h);
   if (!scene_ || !glProblem_.isEmpty() || !context_ready_) {
@@ -425,10 +428,8 @@ void BodyView::paintLabels() {
   glActiveTexture(GL_TEXTURE0);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-  const qreal ratio = surface_->devicePixelRatio();
-  QOpenGLPaintDevice device(QSize(static_cast<int>(std::lround(surface_->width() * ratio)),
-                                  static_cast<int>(std::lround(surface_->height() * ratio))));
-  device.setDevicePixelRatio(ratio);
+  QOpenGLPaintDevice device(surface_->pixelSize());
+  device.setDevicePixelRatio(surface_->devicePixelRatio());
   QPainter painter(&device);
   if (placeholderShown_) painter.drawPixmap(placeholder_->pos(), placeholderPicture_);
   if (infoShown_) painter.drawPixmap(info_->pos(), infoPicture_);

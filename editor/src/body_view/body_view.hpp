@@ -1,11 +1,12 @@
 // The 3D view's widget: MuJoCo's renderer (mjr_) in an OpenGL window of its own (a QWindow with
 // its context, in a window container), so a frame is MuJoCo's render and the window's swap, with
 // nothing of Qt's composition between (a QOpenGLWidget's framebuffer, composed into the top-level
-// window by Qt, doubled a frame's cost on a software rasteriser: docs/benchmarks.md). With hardware OpenGL
-// MuJoCo draws into its multisampled offscreen framebuffer, blitted (resolved) into the window's;
-// with software OpenGL (Mesa llvmpipe under Xvfb: no multisampling) straight into the window's.
-// The window takes no input: the mouse reaches this widget through it (what a window system
-// delivers to it all the same is passed on), and the keyboard focus stays with the widgets. The lines over the picture are labels painted into the frame.
+// window by Qt, doubled a frame's cost on a software rasteriser: docs/benchmarks.md). With
+// hardware OpenGL MuJoCo draws into its multisampled offscreen framebuffer, blitted (resolved) into
+// the window's; with software OpenGL (Mesa llvmpipe under Xvfb: no multisampling) straight into
+// the window's. The window takes no input: the mouse reaches this widget through it (what a window
+// system delivers to it all the same is passed on), and the keyboard focus stays with the widgets.
+// The lines over the picture are labels painted into the frame.
 //
 // Mouse: left drag on the robot drags that body (signals; CartesianDrag turns them into poses),
 // left drag elsewhere (or with Shift) orbits, right drag pans, the wheel zooms toward the point
@@ -34,7 +35,7 @@ namespace kme::editor {
 class BodyScene;
 class BodySurface;
 
-// whether this display gives OpenGL contexts (the 3D view needs one); why not in `why`
+// whether this display gives OpenGL contexts (the 3D view needs one; tried once); why not in `why`
 bool openGLAvailable(QString* why);
 
 class BodyView final : public QWidget, protected QOpenGLExtraFunctions {
